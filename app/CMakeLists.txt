@@ -1,0 +1,7 @@
+# app/ only parses the command line and turns flags into Options; the work is in core/ (and gui/).
+# Each subcommand is one cmd_*.cpp that registers itself (see command.hpp).
+file(GLOB MAPSTATION_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(mapstation main.cpp command.cpp ${MAPSTATION_COMMAND_SOURCES})
+target_link_libraries(mapstation PRIVATE mapstation_pipeline mapstation_simulation mapstation_evaluation mapstation_session mapstation_io mapstation_geometry)
+target_compile_definitions(mapstation PRIVATE MAPSTATION_VERSION="${PROJECT_VERSION}")
+target_compile_options(mapstation PRIVATE ${MAPSTATION_WARNINGS})

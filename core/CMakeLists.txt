@@ -1,0 +1,8 @@
+# Each capability is a small static library with a short public header set.
+# Dependencies point downwards: pipeline -> session -> io -> geometry.
+add_subdirectory(geometry)
+add_subdirectory(io)
+add_subdirectory(session)
+add_subdirectory(evaluation)
+add_subdirectory(simulation)
+add_subdirectory(pipeline)

@@ -1,0 +1,3 @@
+add_library(mapstation_evaluation STATIC src/placeholder.cpp)
+target_include_directories(mapstation_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapstation_evaluation PUBLIC mapstation_geometry)

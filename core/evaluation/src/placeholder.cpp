@@ -1,0 +1,1 @@
+// Filled in by the evaluation work of this change.

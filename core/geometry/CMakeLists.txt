@@ -1,0 +1,9 @@
+add_library(mapstation_geometry STATIC
+  src/rotation.cpp
+  src/se3.cpp
+  src/se2.cpp
+  src/point_cloud.cpp
+)
+target_include_directories(mapstation_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapstation_geometry PUBLIC Eigen3::Eigen)
+target_compile_options(mapstation_geometry PRIVATE ${MAPSTATION_WARNINGS})

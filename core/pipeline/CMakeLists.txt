@@ -1,0 +1,3 @@
+add_library(mapstation_pipeline STATIC src/placeholder.cpp)
+target_include_directories(mapstation_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapstation_pipeline PUBLIC mapstation_geometry)

@@ -1,0 +1,1 @@
+// Filled in by the session work of this change.

@@ -1,0 +1,3 @@
+add_library(mapstation_simulation STATIC src/placeholder.cpp)
+target_include_directories(mapstation_simulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapstation_simulation PUBLIC mapstation_geometry)

@@ -1,0 +1,27 @@
+# One GoogleTest executable per capability folder; each folder lists its own sources.
+include(GoogleTest)
+
+# Test support: locating ../shared/data and the crafted files under tests/data.
+add_library(mapstation_test_support STATIC support/test_data.cpp)
+target_include_directories(mapstation_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(mapstation_test_support PUBLIC GTest::gtest)
+target_compile_definitions(mapstation_test_support PRIVATE
+  MAPSTATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MAPSTATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# mapstation_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2)
+function(mapstation_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} mapstation_test_support GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${MAPSTATION_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(geometry)
+add_subdirectory(io)
+add_subdirectory(session)
+add_subdirectory(app)
+add_subdirectory(evaluation)
+add_subdirectory(simulation)
+add_subdirectory(pipeline)

@@ -1,0 +1,1 @@
+# tests for evaluation (filled in by this change)

@@ -1,0 +1,1 @@
+# tests for io (filled in by this change)

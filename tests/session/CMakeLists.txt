@@ -1,0 +1,1 @@
+# tests for session (filled in by this change)

@@ -1,0 +1,1 @@
+# tests for simulation (filled in by this change)
