@@ -67,6 +67,11 @@ struct LoopClosure {
   std::string method;        // e.g. "icp", "plane-icp", "ndt", "hdmapping"
 };
 
+// Bumped by Commands whenever a part changes, so views re-upload only what moved.
+struct Revisions {
+  std::uint64_t scans = 0, poses = 0, edges = 0, loops = 0, grid = 0, plan = 0, settings = 0;
+};
+
 struct Session {
   int format_version = kSessionFormatVersion;
   std::string name;
@@ -78,8 +83,9 @@ struct Session {
   std::vector<LoopClosure> loop_closures;
   nlohmann::json settings = nlohmann::json::object();  // step parameters by step name
 
-  // Not stored: the folder the session was loaded from or saved to.
+  // Not stored: the folder the session was loaded from or saved to, and the revisions.
   std::filesystem::path folder;
+  Revisions revisions;
 
   const Scan* findScan(ScanId id) const;
   Scan* findScan(ScanId id);
