@@ -1,7 +1,10 @@
 #pragma once
 // Per-scan pose lists: RESSO `.reg` and HDMapping `.mri` / `.mrp`. All three hold a count, then
-// per scan a file name and a 4x4 matrix (T_world_scan). Files written with 6 significant digits
-// are accepted (rotation re-orthonormalized); we write full precision.
+// per scan a file name (its own line) and a 4x4 matrix (T_world_scan), one row per line, the last
+// row `0 0 0 1`. Files written with 6 significant digits are accepted (rotation
+// re-orthonormalized); we write full precision (17 significant digits).
+// A count that does not match the entries, a short matrix, a non-numeric or NaN entry, or a
+// matrix that is clearly not a rigid transform is an IoError naming the file and line.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,6 +19,8 @@ struct ScanPose {
 };
 
 std::vector<ScanPose> readScanPoses(const std::filesystem::path& file);
+// Written through a temporary file and a rename. Names must be non-empty single lines without
+// leading/trailing blanks (HDMapping itself reads only up to the first blank); poses finite.
 void writeScanPoses(const std::filesystem::path& file, const std::vector<ScanPose>& poses);
 
 }  // namespace mapstation::io

@@ -1,0 +1,247 @@
+// PCD and PLY through PCL: the only translation unit that includes PCL (each one costs ~30 s to
+// compile). Our validators (pcd_header.cpp, ply_header.cpp) run first, because PCL's readers
+// trust the header; PCL's console output is silenced so our IoError is the one message.
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/console/print.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <cstring>
+#include <initializer_list>
+
+#include "cloud_decoding.hpp"
+#include "mapstation/io/atomic_file.hpp"
+#include "mapstation/io/error.hpp"
+#include "pcd_header.hpp"
+#include "ply_header.hpp"
+
+namespace mapstation::io::detail {
+namespace {
+
+using pcl::PCLPointField;
+
+void silencePcl() { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); }
+
+std::size_t datatypeSize(std::uint8_t datatype) {
+  switch (datatype) {
+    case PCLPointField::INT8:
+    case PCLPointField::UINT8: return 1;
+    case PCLPointField::INT16:
+    case PCLPointField::UINT16: return 2;
+    case PCLPointField::INT32:
+    case PCLPointField::UINT32:
+    case PCLPointField::FLOAT32: return 4;
+    case PCLPointField::INT64:
+    case PCLPointField::UINT64:
+    case PCLPointField::FLOAT64: return 8;
+    default: return 0;
+  }
+}
+
+template <typename T>
+double load(const std::uint8_t* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);  // PCL hands us host-order values
+  return static_cast<double>(v);
+}
+
+double loadValue(const std::uint8_t* p, std::uint8_t datatype) {
+  switch (datatype) {
+    case PCLPointField::INT8: return load<std::int8_t>(p);
+    case PCLPointField::UINT8: return load<std::uint8_t>(p);
+    case PCLPointField::INT16: return load<std::int16_t>(p);
+    case PCLPointField::UINT16: return load<std::uint16_t>(p);
+    case PCLPointField::INT32: return load<std::int32_t>(p);
+    case PCLPointField::UINT32: return load<std::uint32_t>(p);
+    case PCLPointField::INT64: return load<std::int64_t>(p);
+    case PCLPointField::UINT64: return load<std::uint64_t>(p);
+    case PCLPointField::FLOAT32: return load<float>(p);
+    default: return load<double>(p);
+  }
+}
+
+const PCLPointField* findField(const pcl::PCLPointCloud2& blob, std::initializer_list<const char*> names) {
+  for (const char* name : names) {  // in order of preference
+    for (const auto& f : blob.fields) {
+      if (f.name == name) return &f;
+    }
+  }
+  return nullptr;
+}
+
+// Checks what PCL produced against the header we validated, then pulls the fields we use.
+geometry::PointCloud extract(const std::filesystem::path& file, const pcl::PCLPointCloud2& blob,
+                             std::uint64_t expected_points) {
+  const std::uint64_t n = std::uint64_t(blob.width) * blob.height;
+  if (n != expected_points) {
+    fail(file, "PCL decoded " + std::to_string(n) + " points but the header declares " +
+                   std::to_string(expected_points));
+  }
+  if (blob.data.size() < n * blob.point_step) fail(file, "PCL returned less data than the points need");
+  auto checked = [&](const PCLPointField* f) {
+    if (f && (datatypeSize(f->datatype) == 0 || f->offset + datatypeSize(f->datatype) > blob.point_step)) {
+      fail(file, "field '" + f->name + "' has an unknown type or lies outside the point");
+    }
+    return f;
+  };
+  const PCLPointField* fx = checked(findField(blob, {"x"}));
+  const PCLPointField* fy = checked(findField(blob, {"y"}));
+  const PCLPointField* fz = checked(findField(blob, {"z"}));
+  if (!fx || !fy || !fz) fail(file, "the cloud has no x, y, z fields");
+  const PCLPointField* fi = checked(findField(blob, {"intensity", "i", "scalar_intensity", "reflectivity"}));
+  const PCLPointField* ft = checked(findField(blob, {"time", "t", "timestamp", "offset_time"}));
+
+  geometry::PointCloud cloud;
+  cloud.points.resize(n);
+  if (fi) cloud.intensity.resize(n);
+  if (ft) cloud.time.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* p = blob.data.data() + i * blob.point_step;
+    cloud.points[i] = Eigen::Vector3d(loadValue(p + fx->offset, fx->datatype), loadValue(p + fy->offset, fy->datatype),
+                                      loadValue(p + fz->offset, fz->datatype));
+    if (fi) cloud.intensity[i] = static_cast<float>(loadValue(p + fi->offset, fi->datatype));
+    if (ft) cloud.time[i] = loadValue(p + ft->offset, ft->datatype);
+  }
+  return cloud;
+}
+
+void addField(pcl::PCLPointCloud2& blob, const char* name, std::uint8_t datatype) {
+  PCLPointField f;
+  f.name = name;
+  f.offset = blob.point_step;
+  f.datatype = datatype;
+  f.count = 1;
+  blob.fields.push_back(f);
+  blob.point_step += static_cast<std::uint32_t>(datatypeSize(datatype));
+}
+
+template <typename T>
+void store(std::uint8_t* p, T value) {
+  std::memcpy(p, &value, sizeof value);
+}
+
+pcl::PCLPointCloud2 toBlob(const std::filesystem::path& file, const geometry::PointCloud& cloud,
+                           bool double_coordinates) {
+  if (!cloud.isConsistent()) fail(file, "cannot write: the cloud's fields differ in length");
+  pcl::PCLPointCloud2 blob;
+  const auto coordinate = double_coordinates ? PCLPointField::FLOAT64 : PCLPointField::FLOAT32;
+  for (const char* axis : {"x", "y", "z"}) addField(blob, axis, coordinate);
+  if (cloud.hasIntensity()) addField(blob, "intensity", PCLPointField::FLOAT32);
+  // Time is float64: absolute times (LAS gps_time, unix seconds) need its precision.
+  if (cloud.hasTime()) addField(blob, "time", PCLPointField::FLOAT64);
+  blob.width = static_cast<std::uint32_t>(cloud.size());
+  blob.height = 1;
+  blob.is_bigendian = false;
+  blob.row_step = blob.point_step * blob.width;
+  blob.data.resize(std::size_t(blob.row_step));
+  bool dense = true;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    std::uint8_t* p = blob.data.data() + i * blob.point_step;
+    const Eigen::Vector3d& v = cloud.points[i];
+    dense = dense && v.allFinite();
+    for (int k = 0; k < 3; ++k) {
+      if (double_coordinates) store(p + blob.fields[k].offset, v[k]);
+      else store(p + blob.fields[k].offset, static_cast<float>(v[k]));
+    }
+    std::size_t next = 3;
+    if (cloud.hasIntensity()) store(p + blob.fields[next++].offset, cloud.intensity[i]);
+    if (cloud.hasTime()) store(p + blob.fields[next++].offset, cloud.time[i]);
+  }
+  blob.is_dense = dense;
+  return blob;
+}
+
+// PCL writes to a path itself, so we give it the temporary path and rename on success.
+template <typename Write>
+void writeViaTemporary(const std::filesystem::path& file, const char* what, Write write) {
+  const auto temporary = temporaryPathFor(file);
+  silencePcl();
+  int rc = -1;
+  std::string why;
+  try {
+    rc = write(temporary.string());
+  } catch (const std::exception& e) {
+    why = std::string(": ") + e.what();
+  }
+  if (rc < 0) {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+    fail(file, std::string("PCL could not write the ") + what + " file" + why);
+  }
+  commitTemporary(temporary, file);
+}
+
+}  // namespace
+
+DecodedCloud readPcdWithPcl(const std::filesystem::path& file) {
+  const PcdHeader header = validatePcdFile(file);
+  pcl::PCLPointCloud2 blob;
+  silencePcl();
+  int rc = -1;
+  std::string why;
+  try {
+    pcl::PCDReader reader;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0;
+    rc = reader.read(file.string(), blob, origin, orientation, version);
+  } catch (const std::exception& e) {
+    why = std::string(": ") + e.what();
+  }
+  if (rc < 0) {
+    fail(file, "PCL could not decode the " + header.encodingName() + " data (corrupt file?)" + why);
+  }
+  return {extract(file, blob, header.points), header.encodingName(), header.fieldNames()};
+}
+
+DecodedCloud readPlyWithPcl(const std::filesystem::path& file) {
+  const PlyHeader header = validatePlyFile(file);
+  pcl::PCLPointCloud2 blob;
+  silencePcl();
+  int rc = -1;
+  std::string why;
+  try {
+    pcl::PLYReader reader;
+    rc = reader.read(file.string(), blob);
+  } catch (const std::exception& e) {
+    why = std::string(": ") + e.what();
+  }
+  if (rc < 0) {
+    fail(file, "PCL could not decode the " + header.encodingName() + " data (corrupt file?)" + why);
+  }
+  return {extract(file, blob, header.vertex()->count), header.encodingName(), header.vertexPropertyNames()};
+}
+
+void writePcdWithPcl(const std::filesystem::path& file, const geometry::PointCloud& cloud,
+                     PcdEncoding encoding, bool double_coordinates) {
+  const pcl::PCLPointCloud2 blob = toBlob(file, cloud, double_coordinates);
+  writeViaTemporary(file, "PCD", [&](const std::string& path) {
+    pcl::PCDWriter writer;
+    const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+    const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+    switch (encoding) {
+      // 17 significant digits round-trip every float64 (and so every float32) exactly.
+      case PcdEncoding::Ascii: return writer.writeASCII(path, blob, origin, orientation, 17);
+      case PcdEncoding::Binary: return writer.writeBinary(path, blob, origin, orientation);
+      default: return writer.writeBinaryCompressed(path, blob, origin, orientation);
+    }
+  });
+}
+
+void writePlyWithPcl(const std::filesystem::path& file, const geometry::PointCloud& cloud, bool binary,
+                     bool double_coordinates) {
+  if (!binary || cloud.empty()) {
+    writePlyAsciiOrEmpty(file, cloud, binary, double_coordinates);
+    return;
+  }
+  const pcl::PCLPointCloud2 blob = toBlob(file, cloud, double_coordinates);
+  writeViaTemporary(file, "PLY", [&](const std::string& path) {
+    pcl::PLYWriter writer;
+    const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+    const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+    // use_camera=false: no camera element, just the vertices.
+    return writer.writeBinary(path, blob, origin, orientation, false);
+  });
+}
+
+}  // namespace mapstation::io::detail
