@@ -1,0 +1,158 @@
+// `mapstation eval`: scores an estimated trajectory against ground truth (ATE, RPE, KITTI drift).
+// Only flag parsing lives here; the metrics are core/evaluation, the readers core/io.
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "mapstation/evaluation/evaluation_report.hpp"
+#include "mapstation/evaluation/trajectory_evaluation.hpp"
+#include "mapstation/io/atomic_file.hpp"
+#include "mapstation/io/trajectory_io.hpp"
+
+namespace mapstation::app {
+namespace {
+
+const char* const kUsage =
+    "usage: mapstation eval --gt GT --est EST [--format tum|kitti] [--align se3|sim3|none]\n"
+    "                       [--delta 10] [--delta-unit m|frames] [--max-dt 0.01] [--json FILE]\n"
+    "\n"
+    "Scores the estimated trajectory EST against the ground truth GT.\n"
+    "  --gt, --est     trajectory files; the format is detected from the first data line\n"
+    "  --format        force the format of both files (tum, kitti, hdmapping-lio, balm)\n"
+    "                  KITTI files are paired by line index (counts must match), others by\n"
+    "                  timestamp (nearest within --max-dt seconds, default 0.01, like evo)\n"
+    "  --align         alignment of EST onto GT before the metrics (Umeyama), default se3;\n"
+    "                  sim3 also fits the scale (monocular), none compares as given\n"
+    "  --delta         RPE pair distance, default 10, in --delta-unit (m or frames, default m)\n"
+    "  --json FILE     also write the numbers as JSON (ate_rmse_m, rpe, kitti, ...)\n"
+    "\n"
+    "Prints ATE (evo_ape -a translation), RPE (evo_rpe, pairs on the GT path) and the KITTI devkit\n"
+    "drift (t_rel %, r_rel deg/100m over 100..800 m segments, when GT is long enough).\n"
+    "Exit codes: 0 done, 1 unreadable or incomparable input, 2 bad usage.";
+
+const Command& evalCommand();
+
+std::optional<double> parseNumber(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+struct EvalArguments {
+  std::string gt, est, json;
+  std::optional<io::TrajectoryFormat> format;
+  evaluation::EvaluationOptions options;
+};
+
+// Returns an error message for bad usage, empty on success.
+std::string parseArguments(const std::vector<std::string>& args, EvalArguments& out) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string flag = args[i];
+    std::optional<std::string> value;
+    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = flag.substr(eq + 1);
+      flag = flag.substr(0, eq);
+    }
+    const auto take = [&]() -> std::optional<std::string> {
+      if (value) return value;
+      if (i + 1 >= args.size()) return std::nullopt;
+      return args[++i];
+    };
+    const bool known = flag == "--gt" || flag == "--est" || flag == "--format" || flag == "--align" ||
+                       flag == "--delta" || flag == "--delta-unit" || flag == "--max-dt" ||
+                       flag == "--json";
+    if (!known) return "unknown argument '" + args[i] + "'";
+    const std::optional<std::string> v = take();
+    if (!v || v->empty()) return flag + " needs a value";
+
+    if (flag == "--gt") {
+      out.gt = *v;
+    } else if (flag == "--est") {
+      out.est = *v;
+    } else if (flag == "--json") {
+      out.json = *v;
+    } else if (flag == "--format") {
+      out.format = io::trajectoryFormatFromName(*v);
+      if (!out.format) return "unknown format '" + *v + "' (tum, kitti, hdmapping-lio, balm)";
+    } else if (flag == "--align") {
+      const auto mode = evaluation::alignmentModeFromName(*v);
+      if (!mode) return "unknown alignment '" + *v + "' (se3, sim3, none)";
+      out.options.alignment = *mode;
+    } else if (flag == "--delta") {
+      const auto number = parseNumber(*v);
+      if (!number) return "--delta needs a number, got '" + *v + "'";
+      out.options.rpe.delta = *number;
+    } else if (flag == "--delta-unit") {
+      if (*v == "m") {
+        out.options.rpe.unit = evaluation::DeltaUnit::Metres;
+      } else if (*v == "frames" || *v == "f") {
+        out.options.rpe.unit = evaluation::DeltaUnit::Frames;
+      } else {
+        return "unknown delta unit '" + *v + "' (m, frames)";
+      }
+    } else if (flag == "--max-dt") {
+      const auto number = parseNumber(*v);
+      if (!number) return "--max-dt needs a number, got '" + *v + "'";
+      out.options.association.max_time_difference_s = *number;
+    }
+  }
+  if (out.gt.empty()) return "--gt is required";
+  if (out.est.empty()) return "--est is required";
+  if (const std::string problem = out.options.validate(); !problem.empty()) return problem;
+  return {};
+}
+
+int runEval(const std::vector<std::string>& args) {
+  EvalArguments a;
+  if (const std::string problem = parseArguments(args, a); !problem.empty()) {
+    return usageError(evalCommand(), problem);
+  }
+  const io::TrajectoryFormat gt_format = a.format ? *a.format : io::detectTrajectoryFormat(a.gt);
+  const io::TrajectoryFormat est_format = a.format ? *a.format : io::detectTrajectoryFormat(a.est);
+  const bool gt_kitti = gt_format == io::TrajectoryFormat::Kitti;
+  const bool est_kitti = est_format == io::TrajectoryFormat::Kitti;
+  if (gt_kitti != est_kitti) {
+    std::cerr << "mapstation eval: error: " << (gt_kitti ? a.gt : a.est)
+              << " is KITTI (no timestamps) but " << (gt_kitti ? a.est : a.gt) << " is "
+              << io::trajectoryFormatName(gt_kitti ? est_format : gt_format)
+              << ": KITTI pairs by line index, so both files must be KITTI\n";
+    return 1;
+  }
+  // KITTI lines carry no time (the reader numbers them), so they can only be paired by index.
+  a.options.association.method =
+      gt_kitti ? evaluation::AssociationMethod::ByIndex : evaluation::AssociationMethod::ByTimestamp;
+
+  const geometry::Trajectory gt = io::readTrajectory(a.gt, gt_format);
+  const geometry::Trajectory est = io::readTrajectory(a.est, est_format);
+  const evaluation::EvaluationResult result = evaluation::evaluateTrajectory(gt, est, a.options);
+
+  std::cout << "reference    " << a.gt << " (" << io::trajectoryFormatName(gt_format) << ", "
+            << gt.size() << " poses)\n"
+            << "estimate     " << a.est << " (" << io::trajectoryFormatName(est_format) << ", "
+            << est.size() << " poses)\n"
+            << evaluation::formatEvaluationTable(result);
+  if (!a.json.empty()) {
+    io::writeFileAtomically(a.json, evaluation::evaluationJson(result));
+    std::cout << "\nwrote " << a.json << "\n";
+  }
+  return 0;
+}
+
+const Command& evalCommand() {
+  static const Command command{"eval", "score a trajectory against ground truth (ATE, RPE, KITTI drift)",
+                               kUsage, runEval};
+  return command;
+}
+
+const bool registered = registerCommand(evalCommand());
+
+}  // namespace
+}  // namespace mapstation::app

@@ -1,1 +1,0 @@
-// Filled in by the evaluation work of this change.
