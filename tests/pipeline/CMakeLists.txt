@@ -1,1 +1,15 @@
-# tests for pipeline (filled in by this change)
+# Pipeline, console progress, voxel downsampling, the exports, and the --batch / export commands
+# run as the built binary (MAPSTATION_BINARY).
+mapstation_add_test(pipeline_tests
+  SOURCES
+    tiny_session.cpp
+    pipeline_test.cpp
+    console_progress_test.cpp
+    voxel_downsample_test.cpp
+    pose_export_test.cpp
+    map_export_test.cpp
+    session_file_export_test.cpp
+    cli_test.cpp
+  LIBS mapstation_pipeline)
+target_compile_definitions(pipeline_tests PRIVATE MAPSTATION_BINARY="$<TARGET_FILE:mapstation>")
+add_dependencies(pipeline_tests mapstation)

@@ -1,1 +1,0 @@
-// Filled in by the pipeline work of this change.

@@ -1,0 +1,109 @@
+#include "mapstation/pipeline/session_file_export.hpp"
+
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <sstream>
+
+#include "mapstation/io/atomic_file.hpp"
+#include "mapstation/io/error.hpp"
+#include "mapstation/io/text_reader.hpp"
+
+namespace mapstation::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string readWholeFile(const fs::path& file) {
+  io::fileSizeOrFail(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) io::fail(file, "cannot open for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) io::fail(file, "read failed");
+  return bytes;
+}
+
+// Copying a file onto itself through a temporary would be harmless but is surely a mistake.
+void refuseSameFile(const fs::path& source, const fs::path& output) {
+  std::error_code ec;
+  if (fs::exists(output, ec) && fs::equivalent(source, output, ec)) {
+    io::fail(output, "is the session's own file; choose another output");
+  }
+}
+
+void copyFileAtomically(const fs::path& source, const fs::path& output) {
+  refuseSameFile(source, output);
+  io::writeFileAtomically(output, readWholeFile(source));
+}
+
+// The value of a top-level `image:` entry of a map_server YAML (quotes and a trailing comment
+// removed), or nullopt when `line` is not that entry.
+std::optional<std::string> imageEntry(const std::string& line) {
+  if (line.rfind("image", 0) != 0) return std::nullopt;
+  std::string_view rest = io::trim(std::string_view(line).substr(5));
+  if (rest.empty() || rest.front() != ':') return std::nullopt;
+  rest = io::trim(rest.substr(1));
+  if (!rest.empty() && (rest.front() == '"' || rest.front() == '\'')) {
+    const std::size_t close = rest.find(rest.front(), 1);
+    return std::string(rest.substr(1, close == std::string_view::npos ? std::string_view::npos : close - 1));
+  }
+  if (const std::size_t comment = rest.find(" #"); comment != std::string_view::npos) {
+    rest = io::trim(rest.substr(0, comment));
+  }
+  return std::string(rest);
+}
+
+}  // namespace
+
+std::string FileExportReport::summary() const {
+  std::string text = "wrote";
+  for (std::size_t i = 0; i < written.size(); ++i) text += (i ? ", " : " ") + written[i].string();
+  return text;
+}
+
+FileExportReport exportGridMap(const session::Session& session, const fs::path& output_yaml) {
+  if (session.grid_map.empty()) throw ExportError("the session has no grid map yet (run the flatten step)");
+  const fs::path source_yaml = session.resolve(session.grid_map);
+  refuseSameFile(source_yaml, output_yaml);
+
+  // Copy the YAML line for line, remembering the image it names and pointing it at the new one.
+  // The new image sits beside the new YAML under the YAML's stem, so the pair stays together.
+  std::vector<std::string> lines;
+  std::optional<std::size_t> image_line;
+  std::string image_value;
+  io::TextReader reader(source_yaml);
+  std::string line;
+  while (reader.next(line)) {
+    if (auto value = imageEntry(line)) {
+      if (image_line) reader.fail("more than one 'image:' entry");
+      if (value->empty()) reader.fail("the 'image:' entry names no file");
+      image_line = lines.size();
+      image_value = *value;
+    }
+    lines.push_back(line);
+  }
+  if (!image_line) io::fail(source_yaml, "no top-level 'image:' entry (a map_server YAML names its image)");
+
+  // map_server resolves a relative image against the YAML's folder.
+  const fs::path image_in_yaml(image_value);
+  const fs::path source_image =
+      image_in_yaml.is_absolute() ? image_in_yaml : source_yaml.parent_path() / image_in_yaml;
+  const std::string image_name = output_yaml.stem().string() + source_image.extension().string();
+  const fs::path output_image = output_yaml.parent_path() / image_name;
+  lines[*image_line] = "image: " + image_name;
+  std::ostringstream rewritten;
+  for (const auto& l : lines) rewritten << l << '\n';
+
+  // Image first: a YAML must never point at an image that is not there yet.
+  copyFileAtomically(source_image, output_image);
+  io::writeFileAtomically(output_yaml, rewritten.str());
+  return {{output_yaml, output_image}};
+}
+
+FileExportReport exportPlan(const session::Session& session, const fs::path& output_csv) {
+  if (session.plan.empty()) throw ExportError("the session has no plan yet (run the plan step)");
+  copyFileAtomically(session.resolve(session.plan), output_csv);
+  return {{output_csv}};
+}
+
+}  // namespace mapstation::pipeline
