@@ -1,5 +1,16 @@
+# core/session: the model (Session, its JSON form and crash-safe store), the Commands that change
+# it, HDMapping session import, and the assembly of a new session from scan files.
 add_library(mapstation_session STATIC
   src/session.cpp
+  src/json_fields.cpp
+  src/session_json.cpp
+  src/session_store.cpp
+  src/command.cpp
+  src/command_stack.cpp
+  src/hdmapping.cpp
+  src/scan_files.cpp
+  src/initial_poses.cpp
+  src/new_session.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_session PUBLIC mapstation_io nlohmann_json::nlohmann_json)

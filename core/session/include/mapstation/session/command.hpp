@@ -12,6 +12,8 @@
 
 namespace mapstation::session {
 
+// apply() validates before it changes anything and throws std::invalid_argument when the command
+// does not fit the session (unknown scan or loop ids), leaving the session untouched.
 class Command {
  public:
   virtual ~Command() = default;
@@ -33,21 +35,24 @@ struct SessionPatch {
   std::map<std::string, nlohmann::json> settings;
 };
 
+// Revisions bumped: poses, edges, loops, grid (grid_map), plan, settings, for the parts present.
 std::unique_ptr<Command> makePatchCommand(std::string label, SessionPatch patch);
+// The loop commands bump revisions.loops.
 std::unique_ptr<Command> makeSetLoopStatusCommand(LoopId id, LoopStatus status);
 std::unique_ptr<Command> makeAddLoopCommand(LoopClosure loop);  // id assigned on first apply
-std::unique_ptr<Command> makeRemoveLoopCommand(LoopId id);
+std::unique_ptr<Command> makeRemoveLoopCommand(LoopId id);      // revert puts it back in place
 
 class CommandStack {
  public:
-  // Applies and pushes; drops the redo tail.
+  // Applies and pushes; drops the redo tail. When apply throws, nothing is pushed.
   void push(Session& session, std::unique_ptr<Command> command);
   bool canUndo() const;
   bool canRedo() const;
-  void undo(Session& session);
-  void redo(Session& session);
-  std::string undoLabel() const;
+  void undo(Session& session);  // does nothing when !canUndo()
+  void redo(Session& session);  // does nothing when !canRedo()
+  std::string undoLabel() const;  // "" when there is nothing to undo
   std::string redoLabel() const;
+  std::size_t size() const { return commands_.size(); }
   // "Unsaved changes" is position() != cleanIndex(); markClean() after a save.
   void markClean() { clean_ = position_; }
   bool isClean() const { return clean_ == position_; }

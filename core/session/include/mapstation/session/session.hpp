@@ -21,10 +21,12 @@ using geometry::Pose3;
 
 constexpr int kSessionFormatVersion = 1;
 constexpr const char* kSessionFileName = "session.json";
+constexpr const char* kSessionBackupFileName = "session.json.bak";  // the previous save
 
 // The pose sets a scan can have, in the order the pipeline produces them.
 enum class PoseSet { Initial, Odometry, Optimized, Refined };
-const char* poseSetName(PoseSet set);
+constexpr PoseSet kAllPoseSets[] = {PoseSet::Initial, PoseSet::Odometry, PoseSet::Optimized, PoseSet::Refined};
+const char* poseSetName(PoseSet set);  // "initial", "odometry", "optimized", "refined"
 std::optional<PoseSet> poseSetFromName(const std::string& name);
 
 struct Scan {
@@ -52,8 +54,10 @@ struct PoseGraphEdge {
 
 enum class LoopStatus { Proposed, Accepted, Rejected };
 enum class LoopOrigin { Auto, Manual };
-const char* loopStatusName(LoopStatus status);
-const char* loopOriginName(LoopOrigin origin);
+const char* loopStatusName(LoopStatus status);  // "proposed", "accepted", "rejected"
+const char* loopOriginName(LoopOrigin origin);  // "auto", "manual"
+std::optional<LoopStatus> loopStatusFromName(const std::string& name);
+std::optional<LoopOrigin> loopOriginFromName(const std::string& name);
 
 struct LoopClosure {
   LoopId id = 0;
@@ -98,18 +102,49 @@ struct Session {
   std::size_t countLoops(LoopStatus status) const;
 };
 
-// Reads `session.json` from a folder (or the json file itself). Fails with IoError naming the
-// file and the problem: unknown format_version, missing keys, wrong types, NaN poses,
-// duplicate ids, edges naming unknown scans.
+// `file` written relative to `folder`, as session.json stores paths. Computed lexically from the
+// absolute forms, so symbolic links in the path are kept as given.
+std::string pathRelativeTo(const std::filesystem::path& file, const std::filesystem::path& folder);
+
+// Reads `session.json` from a folder (or the json file itself) and sets `folder`. Fails with
+// IoError naming the file, a JSON path (e.g. "scans[3].odometry") and the problem: not JSON (with
+// the byte offset), nesting deeper than kMaxJsonDepth, duplicate object keys, unknown or newer
+// format_version, missing or unknown keys, wrong types, NaN/Inf, non-rotation poses, information
+// matrices that are not symmetric positive semi-definite, duplicate scan/loop ids, edges and loops
+// naming unknown scans.
 Session loadSession(const std::filesystem::path& folder_or_file);
 
-// Writes `<folder>/session.json` atomically: `session.json.tmp`, fsync, the old file kept as
-// `session.json.bak`, rename. Throws IoError and leaves the previous file intact on failure.
-// Sets session.folder when `folder` is given.
+// Writes `<folder>/session.json` atomically: `session.json.tmp` is written and fsynced, the old
+// file is kept as `session.json.bak`, then the temporary is renamed over `session.json`. Throws
+// IoError and leaves the previous file intact on failure. The folder must exist. When the session
+// already has a different folder, relative paths inside it are rebased onto the new folder so they
+// keep naming the same files ("save as"). Sets session.folder on success.
 void saveSession(Session& session, const std::filesystem::path& folder);
 void saveSession(Session& session);  // to session.folder
 
+// The session.json layout (format_version 1); every key below is written, the marked ones may be
+// left out of a hand-written file:
+//   format_version  integer, required
+//   name            string (optional, default "")
+//   scans           array, required; each {id (integer >= 0), file (non-empty string),
+//                   t_begin, t_end (seconds or null; optional), sensor_id (string, optional),
+//                   initial, odometry, optimized, refined (a pose or null; optional)}
+//   imu_file, grid_map, plan   strings, relative to the session folder (optional, default "")
+//   edges           array (optional); each {from, to (scan ids), kind (string, optional, default
+//                   "odometry"), measurement (pose), information}
+//   loop_closures   array (optional); each {id (integer >= 0), from, to, measurement, information,
+//                   status ("proposed"/"accepted"/"rejected"), origin ("auto"/"manual"),
+//                   fitness (in [0, 1]), inlier_rmse (>= 0), method (string)}; origin, fitness,
+//                   inlier_rmse and method are optional
+//   settings        object (optional): step parameters by step name
+// A pose is 16 numbers, the 4x4 matrix T_world_scan (or T_from_to) row by row; the last row must
+// be 0 0 0 1 and the rotation orthonormal within 1e-5 (it is re-orthonormalized when not exact).
+// An information matrix is the 21 numbers of its upper triangle row by row ((0,0) (0,1) .. (0,5)
+// (1,1) .. (5,5)); the full 36 row-major numbers are accepted on reading. Unknown keys are errors,
+// so typos in hand-edited files do not go unnoticed.
+constexpr int kMaxJsonDepth = 64;
 nlohmann::json toJson(const Session& session);
+// `source` names the file in errors; `folder` and `revisions` are left at their defaults.
 Session sessionFromJson(const nlohmann::json& json, const std::filesystem::path& source);
 
 }  // namespace mapstation::session
