@@ -1,1 +1,0 @@
-// Filled in by the simulation work of this change.
