@@ -22,6 +22,8 @@ void printHelp(std::ostream& out) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
+    // Without arguments MapStation will open its GUI; until that lands, say so plainly.
+    std::cerr << "mapstation: the operator GUI is not built yet; use one of the commands below.\n\n";
     printHelp(std::cerr);
     return 2;
   }

@@ -2,12 +2,13 @@
 include(GoogleTest)
 
 # Test support: locating ../shared/data and the crafted files under tests/data.
-add_library(mapstation_test_support STATIC support/test_data.cpp)
+add_library(mapstation_test_support STATIC support/test_data.cpp support/run_mapstation.cpp)
 target_include_directories(mapstation_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(mapstation_test_support PUBLIC GTest::gtest)
 target_compile_definitions(mapstation_test_support PRIVATE
   MAPSTATION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  MAPSTATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  MAPSTATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MAPSTATION_BINARY="$<TARGET_FILE:mapstation>")
 
 # mapstation_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2)
 function(mapstation_add_test name)
@@ -25,3 +26,4 @@ add_subdirectory(app)
 add_subdirectory(evaluation)
 add_subdirectory(simulation)
 add_subdirectory(pipeline)
+add_subdirectory(odometry)
