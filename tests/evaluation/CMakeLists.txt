@@ -16,5 +16,4 @@ mapstation_add_test(evaluation_tests
 mapstation_add_test(eval_cli_tests
   SOURCES eval_cli_test.cpp
   LIBS mapstation_geometry nlohmann_json::nlohmann_json)
-target_compile_definitions(eval_cli_tests PRIVATE MAPSTATION_BINARY="$<TARGET_FILE:mapstation>")
 add_dependencies(eval_cli_tests mapstation)

@@ -1,5 +1,5 @@
 # Pipeline, console progress, voxel downsampling, the exports, and the --batch / export commands
-# run as the built binary (MAPSTATION_BINARY).
+# run as the built binary (tests/support/run_mapstation).
 mapstation_add_test(pipeline_tests
   SOURCES
     tiny_session.cpp
@@ -11,5 +11,4 @@ mapstation_add_test(pipeline_tests
     session_file_export_test.cpp
     cli_test.cpp
   LIBS mapstation_pipeline)
-target_compile_definitions(pipeline_tests PRIVATE MAPSTATION_BINARY="$<TARGET_FILE:mapstation>")
 add_dependencies(pipeline_tests mapstation)

@@ -1,17 +1,14 @@
 // `mapstation --batch` and `mapstation export` run as the built binary on a tiny session.
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/io/posegraph_io.hpp"
 #include "mapstation/io/trajectory_io.hpp"
 #include "mapstation/session/session.hpp"
+#include "run_mapstation.hpp"
 #include "test_data.hpp"
 #include "tiny_session.hpp"
 
@@ -20,28 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fileText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CliRun mapstation(const std::vector<std::string>& args, const fs::path& scratch) {
-  std::string command = std::string("'") + MAPSTATION_BINARY + "'";
-  for (const auto& a : args) command += " '" + a + "'";
-  const fs::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
-  command += " > '" + out.string() + "' 2> '" + err.string() + "' < /dev/null";
-  const int status = std::system(command.c_str());
-  CliRun run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = fileText(out);
-  run.err = fileText(err);
-  return run;
-}
+using test::CliRun;
+using test::readFileText;
+using test::runMapstation;
 
 struct CliTest : ::testing::Test {
   void SetUp() override {
@@ -53,29 +31,30 @@ struct CliTest : ::testing::Test {
 };
 
 TEST_F(CliTest, BatchWithAnUnimplementedStepExits1WithTheMessage) {
-  const std::string before = fileText(session_dir / session::kSessionFileName);
-  const CliRun run = mapstation({"--batch", session_dir.string(), "--steps", "odometry,loops", "--json",
-                              (scratch / "report.json").string()},
-                             scratch);
+  const std::string before = readFileText(session_dir / session::kSessionFileName);
+  const CliRun run = runMapstation({"--batch", session_dir.string(), "--steps", "loops,posegraph", "--json",
+                                     (scratch / "report.json").string()},
+                                    scratch);
   EXPECT_EQ(run.exit_code, 1) << run.err;
-  EXPECT_NE(run.err.find("step odometry is not implemented yet"), std::string::npos) << run.err;
-  EXPECT_NE(run.out.find("odometry"), std::string::npos) << run.out;  // the summary table
+  EXPECT_NE(run.err.find("step loops is not implemented yet"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("loops"), std::string::npos) << run.out;  // the summary table
   EXPECT_NE(run.out.find("failed"), std::string::npos) << run.out;
-  EXPECT_EQ(fileText(session_dir / session::kSessionFileName), before);
+  EXPECT_EQ(readFileText(session_dir / session::kSessionFileName), before);
 
-  const nlohmann::json report = nlohmann::json::parse(fileText(scratch / "report.json"));
+  const nlohmann::json report = nlohmann::json::parse(readFileText(scratch / "report.json"));
   EXPECT_EQ(report["ok"], false);
   ASSERT_EQ(report["steps"].size(), 2u);
-  EXPECT_EQ(report["steps"][0]["name"], "odometry");
+  EXPECT_EQ(report["steps"][0]["name"], "loops");
   EXPECT_EQ(report["steps"][0]["status"], "failed");
-  EXPECT_EQ(report["steps"][0]["message"], "step odometry is not implemented yet");
+  EXPECT_EQ(report["steps"][0]["message"], "step loops is not implemented yet");
   EXPECT_TRUE(report["steps"][0]["figures"].is_object());
   EXPECT_TRUE(report["steps"][0]["seconds"].is_number());
+  EXPECT_EQ(report["steps"][1]["name"], "posegraph");
   EXPECT_EQ(report["steps"][1]["status"], "skipped");
 }
 
 TEST_F(CliTest, BatchBadUsageExits2) {
-  const CliRun unknown = mapstation({"--batch", session_dir.string(), "--steps", "odometry,bogus"}, scratch);
+  const CliRun unknown = runMapstation({"--batch", session_dir.string(), "--steps", "odometry,bogus"}, scratch);
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("unknown step 'bogus'; valid steps: odometry, loops, posegraph, refine, flatten, plan"),
             std::string::npos)
@@ -83,40 +62,42 @@ TEST_F(CliTest, BatchBadUsageExits2) {
   EXPECT_NE(unknown.err.find("usage: mapstation --batch"), std::string::npos);
 
   // Each run costs a process start (about 0.2 s here), so only a few more of the usage errors.
-  EXPECT_EQ(mapstation({"--batch", session_dir.string(), "--frobnicate"}, scratch).exit_code, 2);
+  EXPECT_EQ(runMapstation({"--batch", session_dir.string(), "--frobnicate"}, scratch).exit_code, 2);
 }
 
 TEST_F(CliTest, BatchRefusesABadConfig) {
   std::ofstream(scratch / "bad.json") << "{\"odometri\": {}}";
-  const CliRun typo = mapstation({"--batch", session_dir.string(), "--config", (scratch / "bad.json").string()}, scratch);
+  const CliRun typo =
+      runMapstation({"--batch", session_dir.string(), "--config", (scratch / "bad.json").string()}, scratch);
   EXPECT_EQ(typo.exit_code, 1);
   EXPECT_NE(typo.err.find("unknown step 'odometri'"), std::string::npos) << typo.err;
 
   std::ofstream(scratch / "broken.json") << "{\"odometry\": ";
-  const CliRun broken = mapstation({"--batch", session_dir.string(), "--config", (scratch / "broken.json").string()}, scratch);
+  const CliRun broken =
+      runMapstation({"--batch", session_dir.string(), "--config", (scratch / "broken.json").string()}, scratch);
   EXPECT_EQ(broken.exit_code, 1);
   EXPECT_NE(broken.err.find("not valid JSON"), std::string::npos) << broken.err;
 }
 
 TEST_F(CliTest, ExportPosesAndMap) {
-  const CliRun tum = mapstation({"export", session_dir.string(), "--poses", "initial", "--format", "tum", "-o",
-                              (scratch / "initial.tum").string()},
-                             scratch);
+  const CliRun tum = runMapstation({"export", session_dir.string(), "--poses", "initial", "--format", "tum", "-o",
+                                     (scratch / "initial.tum").string()},
+                                    scratch);
   ASSERT_EQ(tum.exit_code, 0) << tum.err;
   const geometry::Trajectory poses = io::readTrajectory(scratch / "initial.tum", io::TrajectoryFormat::Tum);
   ASSERT_EQ(poses.size(), 3u);
   EXPECT_DOUBLE_EQ(poses[2].t, 12.0);
   EXPECT_TRUE(poses[2].pose.isApprox(test::tinyInitialPose(2), 1e-9));
 
-  const CliRun map = mapstation({"export", session_dir.string(), "--map", (scratch / "map.pcd").string(), "--voxel", "1"},
-                             scratch);
+  const CliRun map = runMapstation(
+      {"export", session_dir.string(), "--map", (scratch / "map.pcd").string(), "--voxel", "1"}, scratch);
   ASSERT_EQ(map.exit_code, 0) << map.err;
   EXPECT_EQ(io::readPointCloud(scratch / "map.pcd").size(), 6u);  // 2 clusters x 3 scans, 1 m apart
   EXPECT_NE(map.out.find("6 points from 3 scans"), std::string::npos) << map.out;
 
-  const CliRun g2o = mapstation({"export", session_dir.string(), "--poses", "initial", "--format", "g2o", "-o",
-                              (scratch / "graph.g2o").string()},
-                             scratch);
+  const CliRun g2o = runMapstation({"export", session_dir.string(), "--poses", "initial", "--format", "g2o", "-o",
+                                     (scratch / "graph.g2o").string()},
+                                    scratch);
   ASSERT_EQ(g2o.exit_code, 0) << g2o.err;
   const io::PoseGraphFile graph = io::readPoseGraph(scratch / "graph.g2o");
   EXPECT_EQ(graph.vertices3.size(), 3u);
@@ -126,19 +107,20 @@ TEST_F(CliTest, ExportPosesAndMap) {
 }
 
 TEST_F(CliTest, ExportOfWhatTheSessionLacksExits1) {
-  const CliRun odometry = mapstation({"export", session_dir.string(), "--poses", "odometry", "--format", "kitti", "-o",
-                                   (scratch / "odo.txt").string()},
-                                  scratch);
+  const CliRun odometry = runMapstation({"export", session_dir.string(), "--poses", "odometry", "--format", "kitti",
+                                          "-o", (scratch / "odo.txt").string()},
+                                         scratch);
   EXPECT_EQ(odometry.exit_code, 1);
   EXPECT_NE(odometry.err.find("no scan has odometry poses yet (run the odometry step)"), std::string::npos)
       << odometry.err;
   EXPECT_FALSE(fs::exists(scratch / "odo.txt"));
 
-  const CliRun grid = mapstation({"export", session_dir.string(), "--grid", "-o", (scratch / "g.yaml").string()}, scratch);
+  const CliRun grid =
+      runMapstation({"export", session_dir.string(), "--grid", "-o", (scratch / "g.yaml").string()}, scratch);
   EXPECT_EQ(grid.exit_code, 1);
   EXPECT_NE(grid.err.find("the session has no grid map yet (run the flatten step)"), std::string::npos) << grid.err;
 
-  const CliRun plan = mapstation({"export", session_dir.string(), "--plan", (scratch / "p.csv").string()}, scratch);
+  const CliRun plan = runMapstation({"export", session_dir.string(), "--plan", (scratch / "p.csv").string()}, scratch);
   EXPECT_EQ(plan.exit_code, 1);
   EXPECT_NE(plan.err.find("the session has no plan yet (run the plan step)"), std::string::npos) << plan.err;
 }
@@ -146,10 +128,10 @@ TEST_F(CliTest, ExportOfWhatTheSessionLacksExits1) {
 TEST_F(CliTest, ExportBadUsageExits2) {
   const std::string s = session_dir.string();
   const std::string out = (scratch / "x.txt").string();
-  EXPECT_EQ(mapstation({"export", s, "--poses", "initial", "-o", out}, scratch).exit_code, 2);  // no --format
-  EXPECT_EQ(mapstation({"export", s, "--poses", "initially", "--format", "tum", "-o", out}, scratch).exit_code, 2);
-  EXPECT_EQ(mapstation({"export", s, "--map", "--grid", "-o", out}, scratch).exit_code, 2);
-  const CliRun missing_output = mapstation({"export", s, "--map"}, scratch);
+  EXPECT_EQ(runMapstation({"export", s, "--poses", "initial", "-o", out}, scratch).exit_code, 2);  // no --format
+  EXPECT_EQ(runMapstation({"export", s, "--poses", "initially", "--format", "tum", "-o", out}, scratch).exit_code, 2);
+  EXPECT_EQ(runMapstation({"export", s, "--map", "--grid", "-o", out}, scratch).exit_code, 2);
+  const CliRun missing_output = runMapstation({"export", s, "--map"}, scratch);
   EXPECT_EQ(missing_output.exit_code, 2);
   EXPECT_NE(missing_output.err.find("usage: mapstation export"), std::string::npos) << missing_output.err;
 }

@@ -179,10 +179,10 @@ TEST(StepRegistryTest, StepListsAreCheckedAndPutInCanonicalOrder) {
 
 TEST(StepRegistryTest, ImplementingAStepIsOneCallAndUnknownNamesAreRefused) {
   StepRegistry registry = StepRegistry::standard();
-  EXPECT_FALSE(registry.isImplemented("odometry"));
-  registry.implement("odometry", [](const nlohmann::json& o) { return std::make_unique<ShiftStep>("odometry", o); });
-  EXPECT_TRUE(registry.isImplemented("odometry"));
-  EXPECT_EQ(registry.create("odometry", {{"dx", 2.0}})->options()["dx"], 2.0);
+  EXPECT_FALSE(registry.isImplemented("loops"));
+  registry.implement("loops", [](const nlohmann::json& o) { return std::make_unique<ShiftStep>("loops", o); });
+  EXPECT_TRUE(registry.isImplemented("loops"));
+  EXPECT_EQ(registry.create("loops", {{"dx", 2.0}})->options()["dx"], 2.0);
   EXPECT_THROW(registry.implement("odometr", {}), UnknownStepError);
   EXPECT_THROW(registry.add("plan"), UnknownStepError);
 }

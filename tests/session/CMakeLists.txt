@@ -7,5 +7,4 @@ mapstation_add_test(session_tests
 # `mapstation new` end to end: runs the built binary (kept apart so the core tests do not wait for
 # the whole application to build).
 mapstation_add_test(session_cli_tests SOURCES cmd_new_test.cpp LIBS mapstation_session)
-target_compile_definitions(session_cli_tests PRIVATE MAPSTATION_BINARY="$<TARGET_FILE:mapstation>")
 add_dependencies(session_cli_tests mapstation)

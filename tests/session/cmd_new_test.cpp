@@ -1,14 +1,13 @@
 // `mapstation new` end to end: the built binary on the real BALM keyframes (30 scans, 177 poses
 // of which pose k belongs to full{k}.pcd), and its error lines and exit codes.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 
 #include "mapstation/io/trajectory_io.hpp"
 #include "mapstation/session/session.hpp"
+#include "run_mapstation.hpp"
 #include "test_data.hpp"
 
 namespace mapstation::session {
@@ -16,42 +15,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ProcessResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-ProcessResult runMapstation(const std::vector<std::string>& args) {
-  std::string command = quoted(MAPSTATION_BINARY);
-  for (const auto& a : args) command += " " + quoted(a);
-  command += " 2>&1";
-  ProcessResult run;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return run;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) run.output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
-}
+using mapstation::test::CliRun;
+using mapstation::test::runMapstation;
 
 std::size_t lineCount(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
 TEST(CmdNew, BalmKeyframesWithPosesPairedByTheNumberInTheName) {
   MAPSTATION_SHARED_DATA_OR_SKIP(balm, "lidar/balm_realworld_30_59");
   const auto dir = mapstation::test::freshTempDir("cmd_new_balm");
-  const ProcessResult run = runMapstation({"new", (dir / "by_name").string(), "--scans", (balm / "*.pcd").string(), "--poses",
+  const CliRun run = runMapstation({"new", (dir / "by_name").string(), "--scans", (balm / "*.pcd").string(), "--poses",
                                  (balm / "alidarPose.csv").string(), "--pose-index-from-name"});
-  ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_NE(run.output.find("scans: 30 (30 pcd)"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("initial poses: 30 of 177"), std::string::npos) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("scans: 30 (30 pcd)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("initial poses: 30 of 177"), std::string::npos) << run.out;
 
   const Session s = loadSession(dir / "by_name");
   ASSERT_EQ(s.scans.size(), 30u);
@@ -73,9 +49,9 @@ TEST(CmdNew, BalmKeyframesWithPosesPairedByTheNumberInTheName) {
   EXPECT_NEAR(s.scans[1].t_begin - s.scans[0].t_begin, 0.5, 0.05);
 
   // --first-pose 30 is the same pairing, said differently.
-  const ProcessResult first = runMapstation({"new", (dir / "first").string(), "--scans", (balm / "*.pcd").string(), "--poses",
+  const CliRun first = runMapstation({"new", (dir / "first").string(), "--scans", (balm / "*.pcd").string(), "--poses",
                                    (balm / "alidarPose.csv").string(), "--first-pose", "30"});
-  ASSERT_EQ(first.exit_code, 0) << first.output;
+  ASSERT_EQ(first.exit_code, 0) << first.out << first.err;
   const Session f = loadSession(dir / "first");
   for (std::size_t i = 0; i < s.scans.size(); ++i) {
     EXPECT_EQ(f.scans[i].initial->matrix(), s.scans[i].initial->matrix());
@@ -85,12 +61,13 @@ TEST(CmdNew, BalmKeyframesWithPosesPairedByTheNumberInTheName) {
 TEST(CmdNew, BalmWithoutAPairingRuleFailsWithOneLine) {
   MAPSTATION_SHARED_DATA_OR_SKIP(balm, "lidar/balm_realworld_30_59");
   const auto dir = mapstation::test::freshTempDir("cmd_new_balm_norule");
-  const ProcessResult run = runMapstation(
+  const CliRun run = runMapstation(
       {"new", (dir / "s").string(), "--scans", (balm / "*.pcd").string(), "--poses", (balm / "alidarPose.csv").string()});
-  EXPECT_EQ(run.exit_code, 1) << run.output;
-  EXPECT_EQ(lineCount(run.output), 1u) << run.output;
-  EXPECT_NE(run.output.find("alidarPose.csv"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("177 poses for 30 scans"), std::string::npos) << run.output;
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_EQ(run.out, "");
+  EXPECT_EQ(lineCount(run.err), 1u) << run.err;
+  EXPECT_NE(run.err.find("alidarPose.csv"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("177 poses for 30 scans"), std::string::npos) << run.err;
   EXPECT_FALSE(fs::exists(dir / "s" / "session.json"));
 }
 
@@ -101,15 +78,16 @@ TEST(CmdNew, RefusesToOverwriteWithoutForce) {
   std::ofstream(dir / "scans" / "b.ply") << "x";
   const std::vector<std::string> args = {"new", (dir / "s").string(), "--scans", (dir / "scans").string()};
   ASSERT_EQ(runMapstation(args).exit_code, 0);
-  const ProcessResult again = runMapstation(args);
-  EXPECT_EQ(again.exit_code, 1) << again.output;
-  EXPECT_EQ(lineCount(again.output), 1u) << again.output;
-  EXPECT_NE(again.output.find("already exists"), std::string::npos) << again.output;
+  const CliRun again = runMapstation(args);
+  EXPECT_EQ(again.exit_code, 1) << again.out << again.err;
+  EXPECT_EQ(again.out, "");
+  EXPECT_EQ(lineCount(again.err), 1u) << again.err;
+  EXPECT_NE(again.err.find("already exists"), std::string::npos) << again.err;
   std::vector<std::string> forced = args;
   forced.push_back("--force");
-  const ProcessResult replaced = runMapstation(forced);
-  EXPECT_EQ(replaced.exit_code, 0) << replaced.output;
-  EXPECT_NE(replaced.output.find("replaced"), std::string::npos) << replaced.output;
+  const CliRun replaced = runMapstation(forced);
+  EXPECT_EQ(replaced.exit_code, 0) << replaced.out << replaced.err;
+  EXPECT_NE(replaced.out.find("replaced"), std::string::npos) << replaced.out;
   EXPECT_EQ(loadSession(dir / "s").scans.size(), 2u);
 }
 
@@ -118,16 +96,17 @@ TEST(CmdNew, BadInputsExitOneNamingTheFileAndBadUsageExitsTwo) {
   fs::create_directories(dir / "scans");
   std::ofstream(dir / "scans" / "a.pcd") << "x";
   std::ofstream(dir / "imu.csv") << "0.0 0 0 9.81 0 0\n";  // 6 columns instead of 7
-  const ProcessResult imu = runMapstation({"new", (dir / "s").string(), "--scans", (dir / "scans" / "*.pcd").string(), "--imu",
+  const CliRun imu = runMapstation({"new", (dir / "s").string(), "--scans", (dir / "scans" / "*.pcd").string(), "--imu",
                                  (dir / "imu.csv").string()});
-  EXPECT_EQ(imu.exit_code, 1) << imu.output;
-  EXPECT_EQ(lineCount(imu.output), 1u) << imu.output;
-  EXPECT_NE(imu.output.find("imu.csv"), std::string::npos) << imu.output;
+  EXPECT_EQ(imu.exit_code, 1) << imu.out << imu.err;
+  EXPECT_EQ(imu.out, "");
+  EXPECT_EQ(lineCount(imu.err), 1u) << imu.err;
+  EXPECT_NE(imu.err.find("imu.csv"), std::string::npos) << imu.err;
   EXPECT_FALSE(fs::exists(dir / "s" / "session.json"));
 
-  const ProcessResult none = runMapstation({"new", (dir / "s").string(), "--scans", (dir / "scans" / "*.las").string()});
-  EXPECT_EQ(none.exit_code, 1) << none.output;
-  EXPECT_NE(none.output.find("no files match"), std::string::npos) << none.output;
+  const CliRun none = runMapstation({"new", (dir / "s").string(), "--scans", (dir / "scans" / "*.las").string()});
+  EXPECT_EQ(none.exit_code, 1) << none.out << none.err;
+  EXPECT_NE(none.err.find("no files match"), std::string::npos) << none.err;
 
   EXPECT_EQ(runMapstation({"new", (dir / "s").string()}).exit_code, 2);  // --scans missing
   EXPECT_EQ(runMapstation({"new", (dir / "s").string(), "--scans", "x", "--bogus"}).exit_code, 2);
