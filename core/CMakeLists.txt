@@ -3,6 +3,7 @@
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(session)
+add_subdirectory(odometry)
 add_subdirectory(evaluation)
 add_subdirectory(simulation)
 add_subdirectory(pipeline)

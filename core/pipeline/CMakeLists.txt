@@ -11,7 +11,10 @@ add_library(mapstation_pipeline STATIC
   src/pose_export.cpp
   src/map_export.cpp
   src/session_file_export.cpp
+  # Steps: one adapter per algorithm library, registered in StepRegistry::standard().
+  src/steps/odometry_step.cpp
 )
 target_include_directories(mapstation_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapstation_pipeline PUBLIC mapstation_session mapstation_io mapstation_geometry)
+target_link_libraries(mapstation_pipeline PUBLIC mapstation_session mapstation_io mapstation_geometry
+  PRIVATE mapstation_odometry)
 target_compile_options(mapstation_pipeline PRIVATE ${MAPSTATION_WARNINGS})

@@ -1,3 +1,4 @@
-# The command line as a user runs it: the top level and `mapstation info` on every format.
-mapstation_add_test(app_cli_tests SOURCES info_cli_test.cpp LIBS mapstation_session mapstation_io)
+# The command line as a user runs it: the top level, `mapstation info` on every format, and the
+# demo's main job end to end on a short simulated session.
+mapstation_add_test(app_cli_tests SOURCES info_cli_test.cpp demo_pipeline_test.cpp LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json)
 add_dependencies(app_cli_tests mapstation)

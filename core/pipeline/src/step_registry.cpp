@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "steps/odometry_step.hpp"
+
 namespace mapstation::pipeline {
 namespace {
 
@@ -28,8 +30,8 @@ StepRegistry::StepRegistry(std::vector<std::string> names_in_order) {
 
 StepRegistry StepRegistry::standard() {
   StepRegistry registry(canonicalStepNames());
-  // Each algorithm registers its Step here when it lands, one line each, for example
-  //   registry.implement("odometry", odometry::makeOdometryStep);
+  // Each algorithm registers its Step here when it lands, one line each.
+  registry.implement("odometry", makeOdometryStep);
   return registry;
 }
 

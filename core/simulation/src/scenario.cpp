@@ -99,6 +99,14 @@ Scenario loadScenario(const std::filesystem::path& file) {
     lidar.rejectUnknownKeys();
   }
   if (root.has("extrinsic_imu_lidar")) scenario.imu_from_lidar = readExtrinsic(root.object("extrinsic_imu_lidar"));
+  if (root.has("step_settings")) {
+    const nlohmann::json& steps = root.raw("step_settings");
+    if (!steps.is_object()) root.failKey("step_settings", "expected an object keyed by step name");
+    for (const auto& [step, value] : steps.items()) {
+      if (!value.is_object()) root.failKey("step_settings", "'" + step + "' must be an object of step options");
+    }
+    scenario.step_settings = steps;
+  }
   root.rejectUnknownKeys();
   return scenario;
 }

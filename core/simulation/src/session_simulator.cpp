@@ -96,6 +96,7 @@ nlohmann::json sessionSettings(const SimulationOptions& options, const Scenario&
   nlohmann::json extrinsic = poseJson(scenario.imu_from_lidar);
   extrinsic["description"] = "T_imu_lidar: the LiDAR frame's pose in the IMU (body) frame";
   settings["extrinsic"] = extrinsic;
+  for (const auto& [step, value] : scenario.step_settings.items()) settings[step] = value;
   return settings;
 }
 

@@ -3,6 +3,7 @@
 // are data files under assets/scenarios (format: assets/README.md); the assets folder is found
 // from an explicit path, the MAPSTATION_ASSETS environment variable, or the source tree.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,9 @@ struct Scenario {
   double range_noise_sigma = 0.02;  // metres
   // The LiDAR pose in the IMU (body) frame.
   geometry::Pose3 imu_from_lidar = geometry::Pose3::Identity();
+  // Step parameters an operator would choose for such a drive (e.g. the odometry preset for
+  // walking indoors), copied into the session's settings by step name. Never ground truth.
+  nlohmann::json step_settings = nlohmann::json::object();
 };
 
 // Throws io::IoError naming the file and the JSON location of the problem.

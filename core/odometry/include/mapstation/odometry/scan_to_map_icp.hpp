@@ -1,0 +1,65 @@
+#pragma once
+// Scan-to-map registration: robust Gauss-Newton on SE(3) over point-to-plane residuals (planes
+// fitted to the k nearest map points) with a point-to-point fallback where no plane fits.
+#include <Eigen/Core>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "mapstation/geometry/se3.hpp"
+#include "mapstation/odometry/voxel_hash_map.hpp"
+
+namespace mapstation::odometry {
+
+struct ScanToMapIcpOptions {
+  // A source point whose nearest map point is farther than this has no correspondence (metres).
+  double max_correspondence_distance = 1.0;
+  // Final Geman-McClure scale c (metres): residuals well above it barely count. The first round
+  // uses the correspondence distance and the scale shrinks threefold per round down to this.
+  double kernel_scale = 0.1;
+  // Association rounds (nearest-neighbour searches); each is followed by a few Gauss-Newton
+  // steps on the fixed matches, which cost far less than a search.
+  int max_iterations = 50;
+  int steps_per_association = 3;
+  // Converged when a round at the final kernel scale moves the pose by less than this
+  // (|log(T_before^-1 T_after)|, metres and radians together).
+  double convergence = 1e-4;
+  int plane_neighbours = 5;     // k of the plane fit, 3..VoxelHashMap::kMaxNeighbours
+  double planarity_ratio = 0.1;  // see fitLocalPlane
+  // Where no plane fits, a point-to-point residual is used if the nearest map point is at most
+  // this far (metres); farther, the gap between map samples would bias it. 0 disables it.
+  double max_point_to_point_distance = 0.5;
+  // Fewer correspondences than this and the problem is not trusted (6 unknowns need margin).
+  std::size_t min_correspondences = 10;
+  // 1: serial reference path; 0: all hardware threads; n: a TBB arena of n threads for this call.
+  int threads = 1;
+};
+
+struct ScanToMapIcpResult {
+  bool ok = false;  // false: too few correspondences or a singular / non-finite step
+  std::string message = "registration was not run";
+  geometry::Pose3 pose = geometry::Pose3::Identity();  // T_world_scan
+  bool converged = false;  // the step fell below `convergence` before max_iterations
+  int iterations = 0;  // association rounds
+  std::size_t source_points = 0;
+  std::size_t correspondences = 0;        // at the final pose
+  std::size_t plane_correspondences = 0;  // of which point-to-plane
+  double fitness = 0.0;  // correspondences / source points
+  double rmse = 0.0;     // of the residuals of the correspondences (metres, per component)
+  // Mean robust cost per source point at the final kernel scale, an unmatched point counting as
+  // the kernel's plateau c^2 / 2, at the guess and at the result: comparable between runs from
+  // different guesses (lower is better).
+  double initial_score = 0.0, score = 0.0;
+  // J^T W J at the final pose, over the right perturbation (x, y, z, rx, ry, rz).
+  geometry::Matrix6d hessian = geometry::Matrix6d::Zero();
+  // hessian / residual_variance: the Gauss-Newton inverse covariance of the pose, in 1/m^2 and
+  // 1/rad^2 units. Optimistic (residuals are treated as independent), like every ICP estimate.
+  geometry::Matrix6d information = geometry::Matrix6d::Zero();
+  double residual_variance = 0.0;  // weighted mean squared residual, floored at (1 mm)^2
+  int threads_used = 1;
+};
+
+ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, const VoxelHashMap& map,
+                                  const geometry::Pose3& initial_guess, const ScanToMapIcpOptions& options);
+
+}  // namespace mapstation::odometry

@@ -1,0 +1,82 @@
+#include "mapstation/odometry/scan_preprocessing.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "voxel_index.hpp"
+
+namespace mapstation::odometry {
+
+std::vector<std::size_t> selectInRange(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                                       double min_range, double max_range) {
+  const bool check_time = !times.empty();
+  const double min2 = min_range * min_range, max2 = max_range * max_range;
+  std::vector<std::size_t> kept;
+  kept.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& p = points[i];
+    if (!p.allFinite() || (check_time && !std::isfinite(times[i]))) continue;
+    const double r2 = p.squaredNorm();
+    if (r2 >= min2 && r2 <= max2) kept.push_back(i);
+  }
+  return kept;
+}
+
+std::vector<std::size_t> voxelDownsample(const std::vector<Eigen::Vector3d>& points,
+                                         const std::vector<std::size_t>& candidates, double voxel_size) {
+  detail::VoxelIndex index;
+  index.reserve(std::min<std::size_t>(candidates.size(), 1u << 20));
+  const double inverse = 1.0 / voxel_size;
+  std::vector<std::size_t> kept;
+  kept.reserve(candidates.size() / 4 + 16);
+  for (std::size_t i : candidates) {
+    bool added = false;
+    index.findOrAdd(detail::voxelKeyOf(points[i], inverse), added);
+    if (added) kept.push_back(i);
+  }
+  return kept;
+}
+
+ScanDeskewer::ScanDeskewer(const std::vector<double>& times, const geometry::Vector6d& velocity) : times_(times) {
+  double first = 0.0, last = 0.0;
+  bool any = false;
+  for (double t : times) {
+    if (!std::isfinite(t)) continue;
+    first = any ? std::min(first, t) : t;
+    last = any ? std::max(last, t) : t;
+    any = true;
+  }
+  t_first_ = first;
+  t_end_ = last;
+  const double span = last - first;
+  steps_per_second_ = span > 0.0 ? kSteps / span : 0.0;
+  table_.resize(kSteps + 1);
+  for (int s = 0; s <= kSteps; ++s) {
+    const double dt = span > 0.0 ? (first + span * s / kSteps) - last : 0.0;  // <= 0
+    table_[static_cast<std::size_t>(s)] = geometry::se3Exp(dt * velocity);
+  }
+}
+
+Eigen::Vector3d ScanDeskewer::operator()(const Eigen::Vector3d& point, std::size_t i) const {
+  if (i >= times_.size() || !std::isfinite(times_[i])) return point;
+  const double t = times_[i];
+  const double step = std::round((t - t_first_) * steps_per_second_);
+  const auto s = static_cast<std::size_t>(std::clamp(step, 0.0, static_cast<double>(kSteps)));
+  return table_[s] * point;
+}
+
+std::vector<Eigen::Vector3d> deskewPoints(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                                          const geometry::Vector6d& velocity, const std::vector<std::size_t>* indices) {
+  const ScanDeskewer deskew(times, velocity);
+  std::vector<Eigen::Vector3d> out;
+  if (indices) {
+    out.reserve(indices->size());
+    for (std::size_t i : *indices) out.push_back(deskew(points[i], i));
+  } else {
+    out.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) out.push_back(deskew(points[i], i));
+  }
+  return out;
+}
+
+}  // namespace mapstation::odometry

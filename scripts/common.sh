@@ -1,0 +1,37 @@
+# Shared by scripts/demo and scripts/test: install what is missing, configure, build.
+# Sourced, not run. Honours BUILD_DIR (default: build) and JOBS (default: nproc).
+set -euo pipefail
+
+REPO_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${BUILD_DIR:-$REPO_ROOT/build}"
+JOBS="${JOBS:-$(nproc)}"
+
+# Every Debian 12 package the build, the tests and the demo need, in one place.
+MAPSTATION_PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev libpcl-dev libopencv-dev libtbb-dev libnanoflann-dev nlohmann-json3-dev
+  libsuitesparse-dev libgtest-dev
+  libglfw3-dev libimgui-dev libstb-dev libosmesa6-dev
+)
+
+install_missing_packages() {
+  local missing=()
+  for p in "${MAPSTATION_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    return 0
+  fi
+  echo "== installing ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
+}
+
+configure_and_build() {
+  if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+    cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+  fi
+  cmake --build "$BUILD_DIR" -j "$JOBS"
+}

@@ -1,0 +1,54 @@
+// The demo's main job end to end, as scripts/demo runs it, on a short simulated garage drive:
+// simulate -> --batch odometry -> export -> eval against the simulator's ground truth.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "mapstation/session/session.hpp"
+#include "run_mapstation.hpp"
+#include "test_data.hpp"
+
+namespace mapstation {
+namespace {
+
+using test::runMapstation;
+
+TEST(DemoPipeline, SimulatedGarageOdometryScoresWithinBounds) {
+  const auto dir = test::freshTempDir("demo_pipeline");
+  const auto session_dir = dir / "garage";
+  // 12 s: 2 s standing still, then 10 m of walking with the first turns of the figure eight.
+  const auto sim = runMapstation({"simulate", "--out", session_dir.string(), "--scenario", "garage", "--sensor", "avia",
+                                  "--duration", "12", "--seed", "3"});
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+
+  const auto batch = runMapstation({"--batch", session_dir.string(), "--steps", "odometry", "--json",
+                                    (dir / "report.json").string()});
+  ASSERT_EQ(batch.exit_code, 0) << batch.err;
+  const auto report = nlohmann::json::parse(test::readFileText(dir / "report.json"));
+  EXPECT_EQ(report["steps"][0]["status"], "ok");
+
+  const auto saved = session::loadSession(session_dir);
+  ASSERT_EQ(saved.scans.size(), 120u);
+  for (const auto& scan : saved.scans) EXPECT_TRUE(scan.odometry.has_value()) << scan.id;
+  EXPECT_EQ(saved.edges.size(), 119u);
+
+  const auto exported = runMapstation({"export", session_dir.string(), "--poses", "odometry", "--format", "tum", "-o",
+                                       (dir / "odometry.tum").string()});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  const auto eval = runMapstation({"eval", "--gt", (session_dir / "ground_truth" / "scan_poses.tum").string(), "--est",
+                                   (dir / "odometry.tum").string(), "--json", (dir / "eval.json").string()});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const auto scores = nlohmann::json::parse(test::readFileText(dir / "eval.json"));
+  // LiDAR-only odometry on the Avia-like pattern indoors: a few centimetres over 10 m.
+  EXPECT_LT(scores["ate_rmse_m"].get<double>(), 0.05) << scores.dump(2);
+
+  // Steps that have not landed fail clearly and leave the session as it was.
+  const std::string before = test::readFileText(session_dir / session::kSessionFileName);
+  const auto missing = runMapstation({"--batch", session_dir.string(), "--steps", "loops"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("step loops is not implemented yet"), std::string::npos) << missing.err;
+  EXPECT_EQ(test::readFileText(session_dir / session::kSessionFileName), before);
+}
+
+}  // namespace
+}  // namespace mapstation

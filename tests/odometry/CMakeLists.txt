@@ -1,0 +1,31 @@
+# Odometry: components (map, preprocessing, residual Jacobians, ICP, options) and end-to-end runs on
+# synthetic ray-cast scans with a known trajectory.
+mapstation_add_test(odometry_tests
+  SOURCES
+    synthetic_lidar_world.cpp
+    voxel_hash_map_test.cpp
+    scan_preprocessing_test.cpp
+    scan_to_map_icp_test.cpp
+    lidar_odometry_options_test.cpp
+    degenerate_scans_test.cpp
+    lidar_odometry_test.cpp
+  LIBS mapstation_odometry)
+
+# Real data (skipped without shared/data): the BALM keyframes and their LIO poses.
+add_library(mapstation_balm_keyframes STATIC balm_keyframes.cpp)
+target_link_libraries(mapstation_balm_keyframes PUBLIC mapstation_odometry mapstation_io mapstation_evaluation)
+target_compile_options(mapstation_balm_keyframes PRIVATE ${MAPSTATION_WARNINGS})
+mapstation_add_test(odometry_balm_tests SOURCES balm_odometry_test.cpp LIBS mapstation_balm_keyframes)
+
+if(MAPSTATION_BUILD_BENCHMARKS)
+  add_executable(odometry_balm_bench balm_odometry_bench.cpp)
+  target_link_libraries(odometry_balm_bench PRIVATE mapstation_balm_keyframes)
+  target_compile_options(odometry_balm_bench PRIVATE ${MAPSTATION_WARNINGS})
+  target_compile_definitions(odometry_balm_bench PRIVATE
+    MAPSTATION_BALM_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lidar/balm_realworld_30_59")
+endif()
+
+# The pipeline step adapter (core/pipeline/src/steps/odometry_step.cpp, in mapstation_pipeline).
+mapstation_add_test(odometry_step_tests SOURCES odometry_step_test.cpp synthetic_lidar_world.cpp
+  LIBS mapstation_pipeline mapstation_odometry mapstation_session mapstation_io)
+target_include_directories(odometry_step_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)
