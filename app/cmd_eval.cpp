@@ -10,6 +10,7 @@
 
 #include "command.hpp"
 #include "mapstation/evaluation/evaluation_report.hpp"
+#include "mapstation/evaluation/evaluation_error.hpp"
 #include "mapstation/evaluation/trajectory_evaluation.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/trajectory_io.hpp"
@@ -36,15 +37,6 @@ const char* const kUsage =
     "Exit codes: 0 done, 1 unreadable or incomparable input, 2 bad usage.";
 
 const Command& evalCommand();
-
-std::optional<double> parseNumber(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  errno = 0;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
 
 struct EvalArguments {
   std::string gt, est, json;
@@ -132,7 +124,14 @@ int runEval(const std::vector<std::string>& args) {
 
   const geometry::Trajectory gt = io::readTrajectory(a.gt, gt_format);
   const geometry::Trajectory est = io::readTrajectory(a.est, est_format);
-  const evaluation::EvaluationResult result = evaluation::evaluateTrajectory(gt, est, a.options);
+  evaluation::EvaluationResult result;
+  try {
+    result = evaluation::evaluateTrajectory(gt, est, a.options);
+  } catch (const evaluation::EvaluationError& e) {
+    // The library speaks of "reference" and "estimate"; the user knows them by file name.
+    std::cerr << "mapstation eval: error: --gt " << a.gt << ", --est " << a.est << ": " << e.what() << "\n";
+    return 1;
+  }
 
   std::cout << "reference    " << a.gt << " (" << io::trajectoryFormatName(gt_format) << ", "
             << gt.size() << " poses)\n"

@@ -34,13 +34,6 @@ struct ExportArgs {
   std::optional<fs::path> output;
 };
 
-std::optional<double> parseNumber(const std::string& text) {
-  double value = 0.0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
-
 // Returns the usage problem, empty when the arguments are fine.
 std::string parseArgs(const std::vector<std::string>& args, ExportArgs& out) {
   bool have_session = false;

@@ -38,20 +38,12 @@ const char* const kUsage =
     "                   source tree's assets/)\n"
     "  --force          replace a session already in DIR";
 
-bool parseNumber(const std::string& text, double& out) {
-  try {
-    std::size_t used = 0;
-    out = std::stod(text, &used);
-    return used == text.size() && std::isfinite(out);
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
-template <class Integer>
-bool parseInteger(const std::string& text, Integer& out) {
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return ec == std::errc() && ptr == text.data() + text.size();
+// Stores a parsed flag value; false when it did not parse.
+template <class T>
+bool assign(const std::optional<T>& parsed, T& out) {
+  if (!parsed) return false;
+  out = *parsed;
+  return true;
 }
 
 const Command kCommand{
@@ -83,13 +75,13 @@ const Command kCommand{
         } else if (a == "--assets") {
           options.assets_dir = v;
         } else if (a == "--duration") {
-          if (!parseNumber(v, options.duration)) return usageError(kCommand, "--duration needs seconds, got '" + v + "'");
+          if (!assign(parseNumber(v), options.duration)) return usageError(kCommand, "--duration needs seconds, got '" + v + "'");
         } else if (a == "--imu-rate") {
-          if (!parseNumber(v, options.imu_rate)) return usageError(kCommand, "--imu-rate needs Hz, got '" + v + "'");
+          if (!assign(parseNumber(v), options.imu_rate)) return usageError(kCommand, "--imu-rate needs Hz, got '" + v + "'");
         } else if (a == "--seed") {
-          if (!parseInteger(v, options.seed)) return usageError(kCommand, "--seed needs a non-negative integer, got '" + v + "'");
+          if (!assign(parseInteger<decltype(options.seed)>(v), options.seed)) return usageError(kCommand, "--seed needs a non-negative integer, got '" + v + "'");
         } else if (a == "--threads") {
-          if (!parseInteger(v, options.threads)) return usageError(kCommand, "--threads needs a count, got '" + v + "'");
+          if (!assign(parseInteger<decltype(options.threads)>(v), options.threads)) return usageError(kCommand, "--threads needs a count, got '" + v + "'");
         } else if (a == "--sensor") {
           const auto model = simulation::lidarModelFromName(v);
           if (!model) return usageError(kCommand, "unknown sensor '" + v + "' (avia, mid360 or spinning32)");

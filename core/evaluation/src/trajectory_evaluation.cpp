@@ -73,6 +73,8 @@ EvaluationResult evaluateTrajectory(const geometry::Trajectory& reference,
   r.ate = absoluteError(pairs.reference, aligned);
   r.rpe = relativeError(pairs.reference, aligned, options.rpe);
   if (options.compute_kitti_drift) {
+    // Relative motions do not change under SE(3) alignment, so this is the devkit's number; with
+    // an explicit --align sim3 (monocular estimates) the drift is measured after scale correction.
     r.kitti = kittiDrift(pairs.reference, aligned, options.kitti);
   } else {
     r.kitti.message = "KITTI drift not requested";

@@ -41,7 +41,9 @@ geometry::PointCloud readLas(const std::filesystem::path& file, ReadReport* repo
   if (layout.gps_time >= 0) cloud.time.resize(n);
   if (layout.rgb >= 0) cloud.rgb.resize(n);
 
-  std::vector<unsigned char> block(kRecordsPerBlock * h.record_length);
+  // Sized by what the file holds, not by the block size alone: a header with a huge record
+  // length and few points must not make us allocate gigabytes.
+  std::vector<unsigned char> block(std::min(kRecordsPerBlock, n) * h.record_length);
   for (std::size_t first = 0; first < n; first += kRecordsPerBlock) {
     const std::size_t count = std::min(kRecordsPerBlock, n - first);
     const std::uint64_t block_offset = h.offset_to_points + std::uint64_t(first) * h.record_length;

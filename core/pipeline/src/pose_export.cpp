@@ -12,17 +12,6 @@ using session::PoseSet;
 using session::Scan;
 using session::Session;
 
-// Our own spelling (not session::poseSetName) so the messages stay exactly as documented.
-const char* setWord(PoseSet set) {
-  switch (set) {
-    case PoseSet::Initial: return "initial";
-    case PoseSet::Odometry: return "odometry";
-    case PoseSet::Optimized: return "optimized";
-    case PoseSet::Refined: return "refined";
-  }
-  return "unknown";
-}
-
 // Which step (or action) produces a pose set, for the hint in the error.
 const char* howToGet(PoseSet set) {
   switch (set) {
@@ -44,7 +33,7 @@ std::vector<std::size_t> scansWithPose(const Session& session, PoseSet set) {
     if (session.scans[i].pose(set)) indices.push_back(i);
   }
   if (indices.empty()) {
-    throw ExportError(std::string("no scan has ") + setWord(set) + " poses yet (" + howToGet(set) + ")");
+    throw ExportError(std::string("no scan has ") + session::poseSetName(set) + " poses yet (" + howToGet(set) + ")");
   }
   return indices;
 }
@@ -141,7 +130,7 @@ io::PoseGraphFile sessionPoseGraph(const Session& session, PoseSet set, PoseExpo
     report->edges = graph.edges3.size();
     report->edges_skipped = skipped;
     if (skipped > 0) {
-      report->warnings.push_back(std::to_string(skipped) + " edges touch scans without " + setWord(set) +
+      report->warnings.push_back(std::to_string(skipped) + " edges touch scans without " + session::poseSetName(set) +
                                  " poses and were left out");
     }
   }
@@ -162,7 +151,7 @@ PoseExportReport exportPoses(const Session& session, PoseSet set, PoseExportForm
         for (const Scan& scan : session.scans) {
           if (!scan.pose(set)) {
             throw ExportError("KITTI needs a pose for every scan (one line per scan), but " + scanLabel(scan) +
-                              " has no " + setWord(set) + " pose (" + std::to_string(indices.size()) + " of " +
+                              " has no " + session::poseSetName(set) + " pose (" + std::to_string(indices.size()) + " of " +
                               std::to_string(session.scans.size()) +
                               " scans have one); export --format tum or g2o instead");
           }
