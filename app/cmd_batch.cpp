@@ -88,10 +88,7 @@ std::string parseArgs(const std::vector<std::string>& args, BatchArgs& out) {
 }
 
 nlohmann::json readConfig(const fs::path& file) {
-  io::fileSizeOrFail(file);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) io::fail(file, "cannot open for reading");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = io::readWholeFile(file);
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {

@@ -29,7 +29,10 @@ void fsyncPath(const std::filesystem::path& path, bool directory) {
   }
 }
 
-void writeAll(const std::filesystem::path& path, const std::string& content) {
+
+}  // namespace
+
+void writeAndSync(const std::filesystem::path& path, const std::string& content) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail(path, "cannot create: " + errnoText());
   std::size_t done = 0;
@@ -57,8 +60,6 @@ void writeAll(const std::filesystem::path& path, const std::string& content) {
   }
 }
 
-}  // namespace
-
 std::filesystem::path temporaryPathFor(const std::filesystem::path& file) {
   return std::filesystem::path(file.string() + ".tmp");
 }
@@ -76,7 +77,7 @@ void commitTemporary(const std::filesystem::path& temporary, const std::filesyst
 
 void writeFileAtomically(const std::filesystem::path& file, const std::string& content) {
   const auto temporary = temporaryPathFor(file);
-  writeAll(temporary, content);
+  writeAndSync(temporary, content);
   commitTemporary(temporary, file);
 }
 

@@ -1,5 +1,7 @@
 #include "mapstation/io/error.hpp"
 
+#include <fstream>
+#include <iterator>
 #include <system_error>
 
 namespace mapstation::io {
@@ -40,6 +42,15 @@ std::uint64_t fileSizeOrFail(const std::filesystem::path& file) {
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) fail(file, "cannot read file size: " + ec.message());
   return size;
+}
+
+std::string readWholeFile(const std::filesystem::path& file) {
+  fileSizeOrFail(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot open for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail(file, "read failed");
+  return bytes;
 }
 
 void checkCountFits(const std::filesystem::path& file, std::uint64_t count, std::uint64_t bytes_each,

@@ -14,15 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string readWholeFile(const fs::path& file) {
-  io::fileSizeOrFail(file);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) io::fail(file, "cannot open for reading");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) io::fail(file, "read failed");
-  return bytes;
-}
-
 // Copying a file onto itself through a temporary would be harmless but is surely a mistake.
 void refuseSameFile(const fs::path& source, const fs::path& output) {
   std::error_code ec;
@@ -33,7 +24,7 @@ void refuseSameFile(const fs::path& source, const fs::path& output) {
 
 void copyFileAtomically(const fs::path& source, const fs::path& output) {
   refuseSameFile(source, output);
-  io::writeFileAtomically(output, readWholeFile(source));
+  io::writeFileAtomically(output, io::readWholeFile(source));
 }
 
 // The value of a top-level `image:` entry of a map_server YAML (quotes and a trailing comment

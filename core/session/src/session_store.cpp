@@ -21,42 +21,6 @@
 namespace mapstation::session {
 namespace {
 
-// Writes and fsyncs `content` to `path` (created or truncated); removes it again on failure.
-// (io's writeFileAtomically also renames at once; here the rename must wait for the backup.)
-void writeAndSync(const std::filesystem::path& path, const std::string& content) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) io::fail(path, std::string("cannot create: ") + std::strerror(errno));
-  auto failAndRemove = [&](const char* what) {
-    const std::string why = std::strerror(errno);
-    ::close(fd);
-    ::unlink(path.c_str());
-    io::fail(path, std::string(what) + ": " + why);
-  };
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      failAndRemove("write failed");
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0) failAndRemove("fsync failed");
-  if (::close(fd) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(path.c_str());
-    io::fail(path, "close failed: " + why);
-  }
-}
-
-std::string readWholeFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) io::fail(file, "cannot open for reading");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) io::fail(file, "read failed");
-  return text;
-}
-
 std::filesystem::path absoluteNormal(const std::filesystem::path& p) {
   auto a = std::filesystem::absolute(p).lexically_normal();
   if (!a.has_filename() && a.has_parent_path()) a = a.parent_path();  // "a/b/" -> "a/b"
@@ -98,12 +62,12 @@ void saveSession(Session& session, const std::filesystem::path& folder) {
   const std::string content = toJson(to_write).dump(2) + "\n";
 
   const auto temporary = io::temporaryPathFor(file);
-  writeAndSync(temporary, content);
+  io::writeAndSync(temporary, content);
   try {
     if (std::filesystem::is_regular_file(file, ec)) {
       const auto backup = folder / kSessionBackupFileName;
       const auto backup_temporary = io::temporaryPathFor(backup);
-      writeAndSync(backup_temporary, readWholeFile(file));
+      io::writeAndSync(backup_temporary, io::readWholeFile(file));
       io::commitTemporary(backup_temporary, backup);
     }
     io::commitTemporary(temporary, file);

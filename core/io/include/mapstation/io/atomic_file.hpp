@@ -20,6 +20,9 @@ namespace mapstation::io {
 // For writers that must write to a path themselves (PCL): the temporary path to write to,
 // and the commit that fsyncs it and renames it over `file`.
 std::filesystem::path temporaryPathFor(const std::filesystem::path& file);
+// Writes and fsyncs `content` to `path` (created or truncated) without renaming; the file is
+// removed again on failure. For saves that must do more (e.g. a backup) before the rename.
+void writeAndSync(const std::filesystem::path& path, const std::string& content);
 void commitTemporary(const std::filesystem::path& temporary, const std::filesystem::path& file);
 
 }  // namespace mapstation::io

@@ -35,6 +35,8 @@ struct ReadReport {
 
 // Size of a regular file; fails with a clear message when it does not exist or is not a file.
 std::uint64_t fileSizeOrFail(const std::filesystem::path& file);
+// The whole file as bytes; fails naming the file when it is missing or unreadable.
+std::string readWholeFile(const std::filesystem::path& file);
 
 // Guards allocations driven by size fields: `count` items of `bytes_each` must fit in
 // `available_bytes` of the file; otherwise fails naming the field (e.g. "point count").
