@@ -12,26 +12,16 @@
 #include <string>
 
 #include "mapstation/geometry/point_cloud.hpp"
+#include "io_error_expectations.hpp"
 #include "mapstation/io/error.hpp"
 
 namespace mapstation::test::clouds {
 
-// Runs `action`, expecting an IoError whose message names `file`, contains `problem`, and (when
-// `location` is not empty) starts its location with `location` (e.g. "byte", "line 3").
+// An IoError naming `file` and containing `problem`, its location starting with `location`
+// (e.g. "byte", "line 3"; empty accepts any).
 inline void expectCloudError(const std::function<void()>& action, const std::filesystem::path& file,
                              const std::string& problem, const std::string& location = "") {
-  try {
-    action();
-    ADD_FAILURE() << "expected an IoError for " << file;
-  } catch (const io::IoError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), file.string()) << what;
-    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-    EXPECT_NE(what.find(problem), std::string::npos) << "message: " << what << "\nexpected to contain: " << problem;
-    if (!location.empty()) {
-      EXPECT_EQ(e.location().rfind(location, 0), 0u) << "location '" << e.location() << "' in " << what;
-    }
-  }
+  expectIoErrorWhere(action, file, problem, location, LocationMatch::Prefix);
 }
 
 // `n` points spread over ±`extent` metres with integer intensities 0..65535 (so LAS stores them

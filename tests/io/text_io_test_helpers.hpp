@@ -11,27 +11,16 @@
 #include <string>
 
 #include "mapstation/geometry/se3.hpp"
+#include "io_error_expectations.hpp"
 #include "mapstation/io/error.hpp"
 
 namespace mapstation::test {
 
-// Runs `action`, expecting an IoError whose message names `file`, `location` ("line 7", or ""
-// for whole-file problems) and contains `problem`.
+// An IoError naming `file`, exactly at `location` ("line 7", or "" for whole-file problems), and
+// containing `problem`.
 inline void expectIoError(const std::function<void()>& action, const std::filesystem::path& file,
                           const std::string& location, const std::string& problem) {
-  try {
-    action();
-    ADD_FAILURE() << "expected an IoError for " << file;
-  } catch (const io::IoError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), file.string()) << what;
-    EXPECT_EQ(e.location(), location) << what;
-    EXPECT_NE(what.find(file.string()), std::string::npos) << what;
-    if (!location.empty()) {
-      EXPECT_NE(what.find(location), std::string::npos) << what;
-    }
-    EXPECT_NE(what.find(problem), std::string::npos) << "message: " << what << "\nexpected to contain: " << problem;
-  }
+  expectIoErrorWhere(action, file, problem, location, LocationMatch::Exact);
 }
 
 inline void expectIoErrorAtLine(const std::function<void()>& action, const std::filesystem::path& file,
