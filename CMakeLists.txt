@@ -17,11 +17,46 @@ option(MAPSTATION_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 
 set(MAPSTATION_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 
+# Reliability builds (see tests/reliability/README.md), each in its own build folder:
+#  - MAPSTATION_SANITIZE=address;undefined: every target compiled and linked with those
+#    sanitizers (gcc or clang), frame pointers kept, UBSan not recovering, so any report fails
+#    the test that triggered it (.ci/run's sanitizer stage);
+#  - MAPSTATION_FUZZ=ON (clang only): libFuzzer targets for every parser, built from
+#    tests/reliability/fuzz with -fsanitize=fuzzer,address,undefined (scripts/fuzz).
+set(MAPSTATION_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address;undefined")
+option(MAPSTATION_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(MAPSTATION_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MAPSTATION_FUZZ needs clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  if(NOT MAPSTATION_SANITIZE)
+    set(MAPSTATION_SANITIZE address undefined)
+  endif()
+  # Libraries get the coverage instrumentation; only the fuzz executables link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(MAPSTATION_SANITIZE)
+  list(JOIN MAPSTATION_SANITIZE "," _mapstation_sanitizers)
+  add_compile_options(-fsanitize=${_mapstation_sanitizers} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_mapstation_sanitizers})
+  message(STATUS "MapStation: sanitizers ${_mapstation_sanitizers}")
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+if(MAPSTATION_FUZZ)
+  # The fuzz build needs only the parsers: geometry, io and session (and configures in seconds).
+  add_subdirectory(core/geometry)
+  add_subdirectory(core/io)
+  add_subdirectory(core/session)
+  add_subdirectory(tests/reliability/fuzz)
+  return()
+endif()
+
 add_subdirectory(core)
+add_subdirectory(gui)
 add_subdirectory(app)
 
 if(MAPSTATION_BUILD_TESTS)

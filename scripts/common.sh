@@ -12,6 +12,7 @@ MAPSTATION_PACKAGES=(
   libeigen3-dev libpcl-dev libopencv-dev libtbb-dev libnanoflann-dev nlohmann-json3-dev
   libsuitesparse-dev libgtest-dev
   libglfw3-dev libimgui-dev libstb-dev libosmesa6-dev
+  libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev
 )
 
 install_missing_packages() {
@@ -29,9 +30,11 @@ install_missing_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
+# Extra cmake arguments for the first configure of $BUILD_DIR come from CMAKE_EXTRA_ARGS (an array
+# set by the caller), e.g. the sanitizer build of scripts/test --sanitize.
 configure_and_build() {
   if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-    cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+    cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_EXTRA_ARGS[@]+"${CMAKE_EXTRA_ARGS[@]}"}
   fi
   cmake --build "$BUILD_DIR" -j "$JOBS"
 }

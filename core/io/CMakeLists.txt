@@ -26,6 +26,7 @@ add_library(mapstation_io STATIC
   src/posegraph_io.cpp
   # grid maps (ROS map_server YAML + PGM/PNG, decoded with OpenCV)
   src/grid_map_io.cpp
+  src/image_header.cpp
 )
 target_include_directories(mapstation_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_io PUBLIC mapstation_geometry)

@@ -1,6 +1,7 @@
 # core/pipeline: runs the processing steps on a session (Step, Pipeline, Progress) and exports
 # what a session holds (pose sets, the merged map, the grid map, the plan). No PCL here: point
 # clouds go through mapstation_io.
+file(GLOB MAPSTATION_STEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/steps/*.cpp)
 add_library(mapstation_pipeline STATIC
   src/format_duration.cpp
   src/console_progress.cpp
@@ -11,10 +12,17 @@ add_library(mapstation_pipeline STATIC
   src/pose_export.cpp
   src/map_export.cpp
   src/session_file_export.cpp
-  # Steps: one adapter per algorithm library, registered in StepRegistry::standard().
-  src/steps/odometry_step.cpp
+  # Steps: one adapter per algorithm library (src/steps/<name>_step.cpp), registered in
+  # StepRegistry::standard().
+  ${MAPSTATION_STEP_SOURCES}
 )
 target_include_directories(mapstation_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_pipeline PUBLIC mapstation_session mapstation_io mapstation_geometry
   PRIVATE mapstation_odometry)
 target_compile_options(mapstation_pipeline PRIVATE ${MAPSTATION_WARNINGS})
+# The algorithm libraries the steps adapt (each exists once its code has landed).
+foreach(lib registration posegraph refine mapping planning)
+  if(TARGET mapstation_${lib})
+    target_link_libraries(mapstation_pipeline PRIVATE mapstation_${lib})
+  endif()
+endforeach()

@@ -5,6 +5,7 @@ add_library(mapstation_session STATIC
   src/json_fields.cpp
   src/session_json.cpp
   src/session_store.cpp
+  src/autosave.cpp
   src/command.cpp
   src/command_stack.cpp
   src/hdmapping.cpp

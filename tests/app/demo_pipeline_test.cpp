@@ -1,5 +1,6 @@
 // The demo's main job end to end, as scripts/demo runs it, on a short simulated garage drive:
-// simulate -> --batch odometry -> export -> eval against the simulator's ground truth.
+// simulate -> --batch odometry -> export -> eval against the simulator's ground truth, then the
+// loop proposal and the pose graph.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -39,15 +40,14 @@ TEST(DemoPipeline, SimulatedGarageOdometryScoresWithinBounds) {
                                    (dir / "odometry.tum").string(), "--json", (dir / "eval.json").string()});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const auto scores = nlohmann::json::parse(test::readFileText(dir / "eval.json"));
-  // LiDAR-only odometry on the Avia-like pattern indoors: a few centimetres over 10 m.
+  // The odometry (LiDAR-inertial: the simulated session has an IMU) indoors: a few centimetres over 10 m.
   EXPECT_LT(scores["ate_rmse_m"].get<double>(), 0.05) << scores.dump(2);
 
-  // Steps that have not landed fail clearly and leave the session as it was.
-  const std::string before = test::readFileText(session_dir / session::kSessionFileName);
-  const auto missing = runMapstation({"--batch", session_dir.string(), "--steps", "loops"});
-  EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_NE(missing.err.find("step loops is not implemented yet"), std::string::npos) << missing.err;
-  EXPECT_EQ(test::readFileText(session_dir / session::kSessionFileName), before);
+  // Loop proposal and the pose graph run on the odometry result and write the optimized poses.
+  const auto optimized = runMapstation({"--batch", session_dir.string(), "--steps", "loops,posegraph"});
+  ASSERT_EQ(optimized.exit_code, 0) << optimized.err;
+  const auto after = session::loadSession(session_dir);
+  for (const auto& scan : after.scans) EXPECT_TRUE(scan.optimized.has_value()) << scan.id;
 }
 
 }  // namespace

@@ -56,12 +56,6 @@ TEST(Cli, VersionHelpAndBadUsage) {
   EXPECT_TRUE(contains(info_help.out, "usage: mapstation info"));
 }
 
-TEST(Cli, NoArgumentsSaysTheGuiIsNotBuiltYet) {
-  const auto run = runMapstation({});
-  EXPECT_EQ(run.exit_code, 2);
-  EXPECT_TRUE(contains(run.err, "GUI is not built yet")) << run.err;
-}
-
 TEST(InfoCli, DescribesEveryFormat) {
   const auto dir = test::freshTempDir("info_formats");
   geometry::PointCloud cloud;

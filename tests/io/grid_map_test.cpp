@@ -108,6 +108,12 @@ TEST(GridMap, BadYamlIsRejectedWithFileAndLine) {
   EXPECT_NE(missing.find("does not exist"), std::string::npos) << missing;
   writeText(dir / "garbage.pgm", "P5\n10 10\n255\nxx");
   writeText(dir / "garbage.yaml", "image: garbage.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
-  EXPECT_NE(errorOf([&] { io::readGridMap(dir / "garbage.yaml"); }).find("cannot decode"), std::string::npos);
+  // A truncated PGM is caught by the header check before OpenCV allocates the image.
+  const std::string truncated = errorOf([&] { io::readGridMap(dir / "garbage.yaml"); });
+  EXPECT_NE(truncated.find("garbage.pgm: the header claims 10 × 10 pixels (100 bytes) but only 2 bytes follow it"),
+            std::string::npos) << truncated;
+  writeText(dir / "noise.png", "not an image at all");
+  writeText(dir / "noise.yaml", "image: noise.png\nresolution: 0.05\norigin: [0, 0, 0]\n");
+  EXPECT_NE(errorOf([&] { io::readGridMap(dir / "noise.yaml"); }).find("cannot decode"), std::string::npos);
   EXPECT_NE(errorOf([&] { io::readGridMapYaml(dir / "none.yaml"); }).find("does not exist"), std::string::npos);
 }

@@ -9,7 +9,9 @@ mapstation_add_test(odometry_tests
     lidar_odometry_options_test.cpp
     degenerate_scans_test.cpp
     lidar_odometry_test.cpp
-  LIBS mapstation_odometry)
+    imu_propagation_test.cpp
+    newer_college_deskew_test.cpp
+  LIBS mapstation_odometry mapstation_io mapstation_evaluation)
 
 # Real data (skipped without shared/data): the BALM keyframes and their LIO poses.
 add_library(mapstation_balm_keyframes STATIC balm_keyframes.cpp)
@@ -17,7 +19,26 @@ target_link_libraries(mapstation_balm_keyframes PUBLIC mapstation_odometry mapst
 target_compile_options(mapstation_balm_keyframes PRIVATE ${MAPSTATION_WARNINGS})
 mapstation_add_test(odometry_balm_tests SOURCES balm_odometry_test.cpp LIBS mapstation_balm_keyframes)
 
+# Runs either mode over a session written by `mapstation simulate` and scores it (tests + bench).
+add_library(mapstation_simulated_session_run STATIC simulated_session_run.cpp)
+target_link_libraries(mapstation_simulated_session_run PUBLIC mapstation_odometry mapstation_io mapstation_session
+  mapstation_evaluation mapstation_pipeline)
+target_include_directories(mapstation_simulated_session_run PUBLIC ${PROJECT_SOURCE_DIR}/core/pipeline/src)
+target_compile_options(mapstation_simulated_session_run PRIVATE ${MAPSTATION_WARNINGS})
+
+# The LiDAR-inertial odometry (and the LiDAR-only mode) on short sessions simulated in-process.
+mapstation_add_test(odometry_lio_tests SOURCES lidar_inertial_odometry_test.cpp
+  LIBS mapstation_simulated_session_run mapstation_simulation)
+
 if(MAPSTATION_BUILD_BENCHMARKS)
+  # Both modes on simulated garage sessions (Avia, Mid-360, spinning 32 with IMU; Avia LiDAR-only)
+  # and the LiDAR-only mode on the BALM keyframes.
+  add_executable(odometry_bench odometry_bench.cpp)
+  target_link_libraries(odometry_bench PRIVATE mapstation_simulated_session_run mapstation_balm_keyframes
+    mapstation_simulation)
+  target_compile_options(odometry_bench PRIVATE ${MAPSTATION_WARNINGS})
+  target_compile_definitions(odometry_bench PRIVATE
+    MAPSTATION_BALM_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lidar/balm_realworld_30_59")
   add_executable(odometry_balm_bench balm_odometry_bench.cpp)
   target_link_libraries(odometry_balm_bench PRIVATE mapstation_balm_keyframes)
   target_compile_options(odometry_balm_bench PRIVATE ${MAPSTATION_WARNINGS})
@@ -27,5 +48,5 @@ endif()
 
 # The pipeline step adapter (core/pipeline/src/steps/odometry_step.cpp, in mapstation_pipeline).
 mapstation_add_test(odometry_step_tests SOURCES odometry_step_test.cpp synthetic_lidar_world.cpp
-  LIBS mapstation_pipeline mapstation_odometry mapstation_session mapstation_io)
+  LIBS mapstation_pipeline mapstation_odometry mapstation_session mapstation_io mapstation_simulation)
 target_include_directories(odometry_step_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)

@@ -7,7 +7,11 @@
 #include <limits>
 
 #include "mapstation/io/error.hpp"
+#include "mapstation/io/imu_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/io/trajectory_io.hpp"
+#include "mapstation/session/session.hpp"
+#include "mapstation/simulation/session_simulator.hpp"
 #include "mapstation/pipeline/pipeline.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/command.hpp"
@@ -69,6 +73,16 @@ WalkSession writeWalkSession(const std::string& name, int count) {
 
 nlohmann::json indoorOptions() { return {{"preset", "indoor-walking"}}; }
 
+// What makeOdometryStep says when it refuses `options` ("accepted" when it does not).
+std::string message(const nlohmann::json& options) {
+  try {
+    makeOdometryStep(options);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 TEST(OdometryStep, SetsOdometryPosesAndConsecutiveEdges) {
   WalkSession w = writeWalkSession("odometry_step_walk", 10);
   session::LoopClosure loop;  // an existing non-odometry edge must survive the step
@@ -127,7 +141,7 @@ TEST(OdometryStep, SetsOdometryPosesAndConsecutiveEdges) {
   EXPECT_EQ(figures["deskewed_scans"], 9);  // all but the first, which has no velocity yet
   EXPECT_GT(figures["mean_ms_per_scan"].get<double>(), 0.0);
   EXPECT_NE(result.summary.text.find("lidar-only"), std::string::npos);
-  EXPECT_NE(result.summary.text.find("IMU is not used yet"), std::string::npos);
+  EXPECT_EQ(result.summary.text.find("IMU"), std::string::npos) << result.summary.text;  // the session has none
 }
 
 TEST(OdometryStep, RunsInAPipelineWithTheSessionsSettings) {
@@ -151,15 +165,122 @@ TEST(OdometryStep, RunsInAPipelineWithTheSessionsSettings) {
   for (const auto& scan : w.session.scans) EXPECT_FALSE(scan.odometry.has_value());
 }
 
-TEST(OdometryStep, SummarySaysTheSessionsImuIsNotUsed) {
+TEST(OdometryStep, ForcedLidarOnlyModeLeavesTheImuAlone) {
   WalkSession w = writeWalkSession("odometry_step_imu", 3);
-  w.session.imu_file = "imu.csv";
+  w.session.imu_file = "imu.csv";  // does not even exist: lidar-only never reads it
   RecordingProgress progress;
-  const StepResult result = makeOdometryStep(indoorOptions())->run(w.session, progress);
-  EXPECT_NE(result.summary.text.find("IMU is not used yet, not even this session's imu.csv"), std::string::npos)
+  const StepResult result =
+      makeOdometryStep({{"preset", "indoor-walking"}, {"mode", "lidar-only"}})->run(w.session, progress);
+  EXPECT_NE(result.summary.text.find("the session's IMU imu.csv is not used"), std::string::npos)
       << result.summary.text;
   EXPECT_EQ(result.summary.figures["session_has_imu"], true);
   EXPECT_EQ(result.summary.figures["imu_used"], false);
+  EXPECT_EQ(result.summary.figures["mode"], "lidar-only");
+}
+
+TEST(OdometryStep, AutoModeReadsTheImuAndAMissingFileIsAnIoError) {
+  WalkSession w = writeWalkSession("odometry_step_imu_missing", 3);
+  w.session.imu_file = "imu.csv";
+  RecordingProgress progress;
+  try {
+    makeOdometryStep(indoorOptions())->run(w.session, progress);
+    FAIL() << "a missing IMU file was not noticed";
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("imu.csv"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OdometryStep, LioModeWithoutAnImuIsRefused) {
+  WalkSession w = writeWalkSession("odometry_step_no_imu", 2);
+  RecordingProgress progress;
+  try {
+    makeOdometryStep({{"mode", "lio"}})->run(w.session, progress);
+    FAIL() << "lio mode ran without an IMU";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("needs an IMU"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OdometryStep, ImuOnAnotherClockIsRefused) {
+  WalkSession w = writeWalkSession("odometry_step_imu_clock", 3);
+  geometry::ImuStream imu;
+  for (int k = 0; k < 200; ++k) {
+    geometry::ImuSample s;
+    s.t = 1000.0 + 0.005 * k;  // the scans end at 0.1 .. 0.3 s
+    s.acc = Eigen::Vector3d(0.0, 0.0, geometry::kStandardGravity);
+    imu.push_back(s);
+  }
+  io::writeImu(w.session.folder / "imu.csv", imu);
+  w.session.imu_file = "imu.csv";
+  RecordingProgress progress;
+  try {
+    makeOdometryStep(indoorOptions())->run(w.session, progress);
+    FAIL() << "an IMU on another clock was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not the same clock"), std::string::npos) << e.what();
+  }
+}
+
+// A short simulated garage session with its IMU: the step runs the LIO, sets poses and edges, and
+// writes the IMU-rate trajectory beside session.json.
+TEST(OdometryStep, RunsTheLioOnASimulatedSessionWithImu) {
+  simulation::SimulationOptions sim;
+  sim.output_dir = test::freshTempDir("odometry_step_lio");
+  sim.duration = 4.0;
+  sim.threads = 2;
+  sim.overwrite = true;
+  simulation::simulateSession(sim);
+  session::Session s = session::loadSession(sim.output_dir);
+  const geometry::Trajectory truth = io::readTrajectory(sim.output_dir / "ground_truth" / "scan_poses.tum");
+  RecordingProgress progress;
+  const StepResult result = makeOdometryStep(s.settings["odometry"])->run(s, progress);
+  const auto& figures = result.summary.figures;
+  EXPECT_EQ(figures["mode"], "lidar-inertial") << result.summary.text;
+  EXPECT_EQ(figures["imu_used"], true);
+  EXPECT_EQ(figures["failures"], 0) << result.summary.text;
+  EXPECT_EQ(figures["edges"], s.scans.size() - 1);
+  EXPECT_EQ(figures["imu_static_start"], true);
+  EXPECT_EQ(figures["imu_gap_scans"], 0);
+  EXPECT_EQ(figures["imu_rate_trajectory"], kImuRateTrajectoryFile);
+  EXPECT_NE(result.summary.text.find("static start"), std::string::npos) << result.summary.text;
+  const geometry::Trajectory imu_rate = io::readTrajectory(sim.output_dir / kImuRateTrajectoryFile);
+  EXPECT_GT(imu_rate.size(), 700u);  // 200 Hz over 3.9 s
+  result.command->apply(s);
+  // Started at the identity (no initial poses): compare motions relative to the first scan.
+  const geometry::Pose3 first = *s.scans.front().odometry;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < s.scans.size(); ++i) {
+    ASSERT_TRUE(s.scans[i].odometry.has_value());
+    const auto error = test::poseError(geometry::relativePose(first, *s.scans[i].odometry),
+                                       geometry::relativePose(truth.front().pose, truth[i].pose));
+    worst = std::max(worst, error.translation);
+  }
+  EXPECT_LT(worst, 0.02);
+}
+
+TEST(OdometryStep, ModeAndLioOptionsAreCheckedByName) {
+  const auto step = makeOdometryStep({{"mode", "lio"}, {"lio", {{"point_sigma", 0.05}, {"max_iterations", 3}}}});
+  const nlohmann::json used = step->options();
+  EXPECT_EQ(used["mode"], "lio");
+  EXPECT_DOUBLE_EQ(used["lio"]["point_sigma"].get<double>(), 0.05);
+  EXPECT_EQ(used["lio"]["max_iterations"], 3);
+  EXPECT_EQ(makeOdometryStep(used)->options(), used);
+  EXPECT_NE(message({{"mode", "inertial"}}).find("mode must be"), std::string::npos);
+  EXPECT_NE(message({{"lio", {{"sigma", 1.0}}}}).find("unknown odometry option 'lio.sigma'"), std::string::npos);
+  EXPECT_NE(message({{"lio", {{"max_iterations", 2.5}}}}).find("lio.max_iterations must be an integer"), std::string::npos);
+  EXPECT_NE(message({{"lio", {{"point_sigma", -1.0}}}}).find("point_sigma must be positive"), std::string::npos);
+}
+
+TEST(OdometryStep, ExtrinsicIsReadFromTheSettings) {
+  nlohmann::json settings = {{"extrinsic", {{"translation", {0.1, -0.2, 0.3}}, {"quaternion_xyzw", {0.0, 0.0, 0.0, 1.0}}}}};
+  std::string note = "x";
+  const geometry::Pose3 T = imuFromLidarSetting(settings, &note);
+  EXPECT_TRUE(T.translation().isApprox(Eigen::Vector3d(0.1, -0.2, 0.3)));
+  EXPECT_TRUE(note.empty());
+  imuFromLidarSetting(nlohmann::json::object(), &note);
+  EXPECT_NE(note.find("identity"), std::string::npos);
+  settings["extrinsic"]["translation"] = {1.0, 2.0};
+  EXPECT_THROW(imuFromLidarSetting(settings, nullptr), std::invalid_argument);
 }
 
 TEST(OdometryStep, UnknownScanTimesTurnDeskewOff) {
@@ -221,14 +342,6 @@ TEST(OdometryStep, OptionsMergeOverThePresetAndBadOnesAreRefused) {
   // What options() reports is accepted back unchanged.
   EXPECT_EQ(makeOdometryStep(used)->options(), used);
 
-  auto message = [](const nlohmann::json& options) {
-    try {
-      makeOdometryStep(options);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
   EXPECT_NE(message({{"voxel_sise", 0.5}}).find("unknown odometry option 'voxel_sise'"), std::string::npos);
   EXPECT_NE(message({{"voxel_size", "big"}}).find("voxel_size must be a number"), std::string::npos);
   EXPECT_NE(message({{"threads", 1.5}}).find("threads must be an integer"), std::string::npos);

@@ -30,27 +30,26 @@ struct CliTest : ::testing::Test {
   fs::path scratch, session_dir;
 };
 
-TEST_F(CliTest, BatchWithAnUnimplementedStepExits1WithTheMessage) {
+TEST_F(CliTest, BatchWithAFailingStepExits1WithTheMessageAndKeepsTheSession) {
+  // The tiny session has no grid map, so the plan step cannot run.
   const std::string before = readFileText(session_dir / session::kSessionFileName);
-  const CliRun run = runMapstation({"--batch", session_dir.string(), "--steps", "loops,posegraph", "--json",
+  const CliRun run = runMapstation({"--batch", session_dir.string(), "--steps", "plan", "--json",
                                      (scratch / "report.json").string()},
                                     scratch);
   EXPECT_EQ(run.exit_code, 1) << run.err;
-  EXPECT_NE(run.err.find("step loops is not implemented yet"), std::string::npos) << run.err;
-  EXPECT_NE(run.out.find("loops"), std::string::npos) << run.out;  // the summary table
+  EXPECT_NE(run.err.find("the session has no grid map"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("plan"), std::string::npos) << run.out;  // the summary table
   EXPECT_NE(run.out.find("failed"), std::string::npos) << run.out;
   EXPECT_EQ(readFileText(session_dir / session::kSessionFileName), before);
 
   const nlohmann::json report = nlohmann::json::parse(readFileText(scratch / "report.json"));
   EXPECT_EQ(report["ok"], false);
-  ASSERT_EQ(report["steps"].size(), 2u);
-  EXPECT_EQ(report["steps"][0]["name"], "loops");
+  ASSERT_EQ(report["steps"].size(), 1u);
+  EXPECT_EQ(report["steps"][0]["name"], "plan");
   EXPECT_EQ(report["steps"][0]["status"], "failed");
-  EXPECT_EQ(report["steps"][0]["message"], "step loops is not implemented yet");
+  EXPECT_NE(report["steps"][0]["message"].get<std::string>().find("no grid map"), std::string::npos);
   EXPECT_TRUE(report["steps"][0]["figures"].is_object());
   EXPECT_TRUE(report["steps"][0]["seconds"].is_number());
-  EXPECT_EQ(report["steps"][1]["name"], "posegraph");
-  EXPECT_EQ(report["steps"][1]["status"], "skipped");
 }
 
 TEST_F(CliTest, BatchBadUsageExits2) {

@@ -142,7 +142,7 @@ TEST(StepRegistryTest, CanonicalNamesInOrder) {
 }
 
 TEST(StepRegistryTest, EveryUnimplementedStepFailsWithTheExactMessage) {
-  const StepRegistry registry = StepRegistry::standard();
+  const StepRegistry registry(canonicalStepNames());  // names only, nothing implemented
   const Pipeline pipeline(registry, {});
   Session empty;
   for (const auto& name : registry.names()) {
@@ -178,8 +178,12 @@ TEST(StepRegistryTest, StepListsAreCheckedAndPutInCanonicalOrder) {
 }
 
 TEST(StepRegistryTest, ImplementingAStepIsOneCallAndUnknownNamesAreRefused) {
-  StepRegistry registry = StepRegistry::standard();
+  for (const auto& name : canonicalStepNames()) {
+    EXPECT_TRUE(StepRegistry::standard().isImplemented(name)) << name;
+  }
+  StepRegistry registry(canonicalStepNames());  // names only, nothing implemented
   EXPECT_FALSE(registry.isImplemented("loops"));
+  EXPECT_THROW(registry.create("loops", {}), StepNotImplemented);
   registry.implement("loops", [](const nlohmann::json& o) { return std::make_unique<ShiftStep>("loops", o); });
   EXPECT_TRUE(registry.isImplemented("loops"));
   EXPECT_EQ(registry.create("loops", {{"dx", 2.0}})->options()["dx"], 2.0);

@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "image_header.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/text_reader.hpp"
 
@@ -111,8 +112,13 @@ geometry::OccupancyGrid readGridMap(const std::filesystem::path& yaml_file, Read
   const GridMapYaml y = readGridMapYaml(yaml_file);
   std::filesystem::path image_path = y.image;
   if (image_path.is_relative()) image_path = yaml_file.parent_path() / image_path;
-  fileSizeOrFail(image_path);
-  const cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_UNCHANGED);
+  detail::checkGridImageHeader(image_path);  // sizes checked before OpenCV allocates anything
+  cv::Mat image;
+  try {
+    image = cv::imread(image_path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {  // OpenCV's own limits and decoder failures
+    fail(image_path, "cannot decode the image: " + e.msg);
+  }
   if (image.empty()) fail(image_path, "cannot decode the image (expected PGM or PNG)");
   if (image.depth() != CV_8U) fail(image_path, "only 8-bit images are supported");
   const int channels = image.channels();
@@ -125,6 +131,7 @@ geometry::OccupancyGrid readGridMap(const std::filesystem::path& yaml_file, Read
   grid.origin_yaw = y.origin_yaw;
   const bool warn_gray = unknownGrayCountsAsFree(y);
   const double free_thresh = options.gray205_as_unknown ? std::min(y.free_thresh, kDefaultFreeThresh) : y.free_thresh;
+  const bool raw_mode = y.mode == "raw";
   for (int row = 0; row < image.rows; ++row) {
     const std::uint8_t* px = image.ptr<std::uint8_t>(row);
     const int gy = image.rows - 1 - row;  // image rows run down, grid rows run up
@@ -133,7 +140,7 @@ geometry::OccupancyGrid readGridMap(const std::filesystem::path& yaml_file, Read
       for (int c = 0; c < colour_channels; ++c) sum += px[col * channels + c];
       const double gray = static_cast<double>(sum) / colour_channels;
       geometry::Occupancy value;
-      if (y.mode == "raw") {
+      if (raw_mode) {
         value = gray <= 0.0 ? geometry::Occupancy::Free
                 : gray >= 100.0 ? geometry::Occupancy::Occupied : geometry::Occupancy::Unknown;
       } else {

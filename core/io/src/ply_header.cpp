@@ -195,6 +195,14 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
   header.data_offset = scan.offset();
   header.header_lines = scan.lineNumber();
 
+  // An element without properties takes no bytes, so no size check can bound its count, and
+  // PCL's parser loops over every item: 10^12 of them hang the reader (found by fuzz_ply).
+  for (const auto& element : header.elements) {
+    if (element.properties.empty() && element.count > 0) {
+      failAtLine(file, header.header_lines,
+                 "element " + element.name + " has " + std::to_string(element.count) + " items but no properties");
+    }
+  }
   const PlyElement* vertex = header.vertex();
   if (!vertex) fail(file, "PLY file has no vertex element");
   for (const char* axis : {"x", "y", "z"}) {

@@ -104,22 +104,10 @@ std::vector<Eigen::Vector3d> gather(const std::vector<Eigen::Vector3d>& points, 
   return out;
 }
 
-std::size_t countUnusable(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times) {
-  std::size_t bad = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    bad += !points[i].allFinite() || (!times.empty() && !std::isfinite(times[i]));
-  }
-  return bad;
-}
-
 double sweepDuration(const std::vector<double>& times) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (double t : times) {
-    if (!std::isfinite(t)) continue;
-    lo = std::min(lo, t);
-    hi = std::max(hi, t);
-  }
-  return hi > lo ? hi - lo : 0.0;
+  double first = 0.0, last = 0.0;
+  finiteTimeSpan(times, first, last);
+  return last - first;
 }
 
 }  // namespace
@@ -140,13 +128,9 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
     return result;
   };
 
-  if (!std::isfinite(scan_end_time)) return finish(ScanStatus::InvalidInput, "scan end time is not finite");
-  if (!times.empty() && times.size() != points.size()) {
-    return finish(ScanStatus::InvalidInput, std::to_string(times.size()) + " per-point times for " +
-                                                std::to_string(points.size()) + " points");
-  }
-  if (!s.trajectory.empty() && !(scan_end_time > s.trajectory.back().t)) {
-    return finish(ScanStatus::InvalidInput, "scan end time does not increase (previous scan ended later)");
+  const double* previous_end = s.trajectory.empty() ? nullptr : &s.trajectory.back().t;
+  if (const std::string problem = checkScanInput(points, times, scan_end_time, previous_end); !problem.empty()) {
+    return finish(ScanStatus::InvalidInput, problem);
   }
 
   // Constant-velocity prediction: T_pred = T_{k-1} exp((t_k - t_{k-1}) v).
@@ -163,7 +147,7 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
     return finish(status, std::move(message) + (has_previous ? "; pose is the constant-velocity prediction" : ""));
   };
 
-  result.dropped_points = countUnusable(points, times);
+  result.dropped_points = countUnusablePoints(points, times);
   const std::vector<std::size_t> in_range = selectInRange(points, times, o.min_range, o.max_range);
   result.used_points = in_range.size();
   if (in_range.size() < kMinScanPoints) {

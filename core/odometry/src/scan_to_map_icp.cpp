@@ -76,9 +76,6 @@ void forRange(std::size_t n, tbb::task_arena* arena, const Body& body) {
 std::vector<Correspondence> associate(const std::vector<Eigen::Vector3d>& source, const VoxelHashMap& map,
                                       const Pose3& T, const ScanToMapIcpOptions& o, tbb::task_arena* arena) {
   const int k = std::clamp(o.plane_neighbours, 3, VoxelHashMap::kMaxNeighbours);
-  // A wider set for a second chance: the k nearest points of a sparsely sampled surface often
-  // lie on one scan line, while a few more reach the neighbouring lines.
-  const int wide = std::min(4 * k, VoxelHashMap::kMaxNeighbours);
   const double gate_squared = o.max_correspondence_distance * o.max_correspondence_distance;
   // The plane may draw on neighbours up to a map voxel away, so a tight gate does not starve it.
   const double support = std::max(o.max_correspondence_distance, map.voxelSize());
@@ -88,29 +85,22 @@ std::vector<Correspondence> associate(const std::vector<Eigen::Vector3d>& source
 
   std::vector<std::optional<Correspondence>> slots(source.size());
   forRange(source.size(), arena, [&](std::size_t begin, std::size_t end) {
-    Eigen::Vector3d neighbours[VoxelHashMap::kMaxNeighbours];
-    double squared[VoxelHashMap::kMaxNeighbours];
     for (std::size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d q = T * source[i];
-      int found = map.nearestNeighbours(q, k, support, neighbours, squared);
-      if (found == 0 || squared[0] > gate_squared) continue;
-      Neighbourhood shape = classifyNeighbourhood(neighbours, found, o.planarity_ratio);
-      if (shape.shape != NeighbourhoodShape::Plane && found == k) {
-        found = map.nearestNeighbours(q, wide, support, neighbours, squared);
-        shape = classifyNeighbourhood(neighbours, found, o.planarity_ratio);
-      }
+      const MapNeighbourhood n = lookupNeighbourhood(map, q, k, support, o.planarity_ratio);
+      if (n.found == 0 || n.nearest_squared > gate_squared) continue;
       Correspondence c;
       c.source = i;
-      if (found >= 3 && shape.shape == NeighbourhoodShape::Plane) {
+      if (n.found >= 3 && n.shape.shape == NeighbourhoodShape::Plane) {
         c.is_plane = true;
-        c.plane = shape.plane;
+        c.plane = n.shape.plane;
       } else {
         // Point-to-point only where the map is scattered (vegetation, clutter) or too thin to
         // classify, and near: on a line of map points (one sparse scan line, an edge) the nearest
         // point mostly measures the sampling gap along the surface, a bias, not an alignment.
-        if (shape.shape == NeighbourhoodShape::Line && found >= 3) continue;
-        if (squared[0] > p2p_squared) continue;
-        c.target = neighbours[0];
+        if (n.shape.shape == NeighbourhoodShape::Line && n.found >= 3) continue;
+        if (n.nearest_squared > p2p_squared) continue;
+        c.target = n.nearest;
       }
       slots[i] = c;
     }
@@ -180,6 +170,25 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const std:
 }
 
 }  // namespace
+
+MapNeighbourhood lookupNeighbourhood(const VoxelHashMap& map, const Eigen::Vector3d& q, int k, double support,
+                                     double planarity_ratio) {
+  MapNeighbourhood n;
+  Eigen::Vector3d neighbours[VoxelHashMap::kMaxNeighbours];
+  double squared[VoxelHashMap::kMaxNeighbours];
+  k = std::clamp(k, 1, VoxelHashMap::kMaxNeighbours);
+  n.found = map.nearestNeighbours(q, k, support, neighbours, squared);
+  if (n.found == 0) return n;
+  n.nearest = neighbours[0];
+  n.nearest_squared = squared[0];
+  n.shape = classifyNeighbourhood(neighbours, n.found, planarity_ratio);
+  if (n.shape.shape != NeighbourhoodShape::Plane && n.found == k) {
+    const int wide = std::min(4 * k, VoxelHashMap::kMaxNeighbours);
+    n.found = map.nearestNeighbours(q, wide, support, neighbours, squared);
+    n.shape = classifyNeighbourhood(neighbours, n.found, planarity_ratio);
+  }
+  return n;
+}
 
 ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, const VoxelHashMap& map,
                                   const Pose3& initial_guess, const ScanToMapIcpOptions& options) {

@@ -3,6 +3,11 @@
 #include <algorithm>
 
 #include "steps/odometry_step.hpp"
+#include "steps/loops_step.hpp"
+#include "steps/posegraph_step.hpp"
+#include "steps/refine_step.hpp"
+#include "steps/flatten_step.hpp"
+#include "steps/plan_step.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -32,6 +37,11 @@ StepRegistry StepRegistry::standard() {
   StepRegistry registry(canonicalStepNames());
   // Each algorithm registers its Step here when it lands, one line each.
   registry.implement("odometry", makeOdometryStep);
+  registry.implement("loops", makeLoopsStep);
+  registry.implement("posegraph", makePosegraphStep);
+  registry.implement("refine", makeRefineStep);
+  registry.implement("flatten", makeFlattenStep);
+  registry.implement("plan", makePlanStep);
   return registry;
 }
 

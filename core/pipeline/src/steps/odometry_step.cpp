@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/io/imu_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/io/trajectory_io.hpp"
+#include "mapstation/odometry/lidar_inertial_odometry.hpp"
 #include "mapstation/odometry/lidar_odometry.hpp"
 #include "mapstation/session/command.hpp"
 
@@ -70,6 +73,85 @@ const std::vector<Field>& fields() {
   return all;
 }
 
+// The "lio" object: fields of LioOptions that have no LiDAR-only counterpart.
+struct LioField {
+  const char* name;
+  double odometry::LioOptions::*number = nullptr;
+  int odometry::LioOptions::*integer = nullptr;
+  double odometry::ImuNoiseDensities::*noise = nullptr;
+  double odometry::ImuInitializerOptions::*init = nullptr;
+
+  double* target(odometry::LioOptions& o) const {
+    if (number) return &(o.*number);
+    if (noise) return &(o.imu_noise.*noise);
+    if (init) return &(o.init.*init);
+    return nullptr;
+  }
+};
+
+const std::vector<LioField>& lioFields() {
+  using L = odometry::LioOptions;
+  using N = odometry::ImuNoiseDensities;
+  static const std::vector<LioField> all = {
+      {"max_iterations", nullptr, &L::max_iterations},
+      {"convergence", &L::convergence},
+      {"max_correspondence_distance", &L::max_correspondence_distance},
+      {"reassociation_distance", &L::reassociation_distance},
+      {"point_sigma", &L::point_sigma},
+      {"kernel_scale", &L::kernel_scale},
+      {"max_imu_gap", &L::max_imu_gap},
+      {"gyro_noise", nullptr, nullptr, &N::gyro_noise},
+      {"accel_noise", nullptr, nullptr, &N::accel_noise},
+      {"gyro_bias_walk", nullptr, nullptr, &N::gyro_bias_walk},
+      {"accel_bias_walk", nullptr, nullptr, &N::accel_bias_walk},
+      {"init_window", nullptr, nullptr, nullptr, &odometry::ImuInitializerOptions::window},
+  };
+  return all;
+}
+
+void readLioObject(const nlohmann::json& lio, odometry::LioOptions& o) {
+  if (!lio.is_object()) throw std::invalid_argument("odometry option lio must be an object");
+  for (const auto& [key, value] : lio.items()) {
+    const auto& all = lioFields();
+    const auto it = std::find_if(all.begin(), all.end(), [&](const LioField& f) { return key == f.name; });
+    if (it == all.end()) throw std::invalid_argument("unknown odometry option 'lio." + key + "'");
+    if (it->integer) {
+      if (!value.is_number_integer()) throw std::invalid_argument("odometry option lio." + key + " must be an integer");
+      o.*(it->integer) = value.get<int>();
+    } else {
+      if (!value.is_number()) throw std::invalid_argument("odometry option lio." + key + " must be a number");
+      *it->target(o) = value.get<double>();
+    }
+  }
+}
+
+nlohmann::json lioObject(const odometry::LioOptions& o) {
+  nlohmann::json json = nlohmann::json::object();
+  odometry::LioOptions copy = o;
+  for (const LioField& f : lioFields()) json[f.name] = f.integer ? nlohmann::json(o.*(f.integer)) : nlohmann::json(*f.target(copy));
+  return json;
+}
+
+const char* modeName(OdometryMode mode) {
+  switch (mode) {
+    case OdometryMode::Auto: return "auto";
+    case OdometryMode::Lio: return "lio";
+    case OdometryMode::LidarOnly: return "lidar-only";
+  }
+  return "auto";
+}
+
+OdometryMode modeOf(const nlohmann::json& options) {
+  if (!options.is_object() || !options.contains("mode")) return OdometryMode::Auto;
+  const nlohmann::json& m = options["mode"];
+  if (m.is_string()) {
+    for (OdometryMode mode : {OdometryMode::Auto, OdometryMode::Lio, OdometryMode::LidarOnly}) {
+      if (m.get<std::string>() == modeName(mode)) return mode;
+    }
+  }
+  throw std::invalid_argument("odometry option mode must be \"auto\", \"lio\" or \"lidar-only\"");
+}
+
 LidarOdometryOptions presetNamed(const std::string& name) {
   if (name == "default") return {};
   if (name == "indoor-walking") return LidarOdometryOptions::indoorWalking();
@@ -108,12 +190,19 @@ std::vector<double> scanTimes(const Session& s, bool& real) {
   return times;
 }
 
+// Mean of per-scan figures and the edges between consecutive good scans, shared by both modes.
+struct RunTally {
+  std::size_t failures = 0, edges = 0, deskewed = 0, dropped = 0, imu_gaps = 0, without_times = 0;
+  double read_seconds = 0.0, register_ms = 0.0, fitness_sum = 0.0;
+  std::string first_failure, first_warning;
+};
+
 class OdometryStep : public Step {
  public:
-  OdometryStep(LidarOdometryOptions options, std::string preset) : options_(options), preset_(std::move(preset)) {}
+  explicit OdometryStep(OdometryStepOptions options) : options_(std::move(options)) {}
 
   std::string name() const override { return "odometry"; }
-  nlohmann::json options() const override { return odometryOptionsToJson(options_, preset_); }
+  nlohmann::json options() const override { return odometryStepOptionsToJson(options_); }
 
   StepResult run(const Session& snapshot, Progress& progress) override {
     using Clock = std::chrono::steady_clock;
@@ -122,12 +211,59 @@ class OdometryStep : public Step {
 
     bool real_times = false;
     const std::vector<double> times = scanTimes(snapshot, real_times);
-    LidarOdometryOptions run_options = options_;
-    run_options.return_deskewed_points = false;  // the session keeps file paths, not clouds
+    const bool has_imu = !snapshot.imu_file.empty();
+    std::string mode_note;
+    bool use_lio = options_.mode == OdometryMode::Lio || (options_.mode == OdometryMode::Auto && has_imu);
+    if (options_.mode == OdometryMode::Lio && !has_imu) {
+      throw std::runtime_error("odometry mode \"lio\" needs an IMU, but the session has no imu_file");
+    }
+    if (use_lio && !real_times) {
+      if (options_.mode == OdometryMode::Lio) {
+        throw std::runtime_error("odometry mode \"lio\" needs the scan times (t_end of every scan, increasing) to "
+                                 "match scans with " + snapshot.imu_file);
+      }
+      use_lio = false;
+      mode_note = "; the IMU is not used because the scan times are unknown";
+    }
+
+    // Inputs of the LIO: the IMU stream (IoError naming the file on bad input), the extrinsic and
+    // gravity from the session settings, and a check that both sensors share one clock.
+    geometry::ImuStream imu;
+    odometry::LioOptions lio = options_.lio;
+    lio.return_deskewed_points = false;  // the session keeps file paths, not clouds
+    std::string extrinsic_note;
+    if (use_lio) {
+      imu = io::readImu(snapshot.resolve(snapshot.imu_file));
+      if (imu.empty()) throw std::runtime_error(snapshot.imu_file + ": the IMU file holds no samples");
+      const double first_scan = snapshot.scans.front().t_end, last_scan = snapshot.scans.back().t_end;
+      if (imu.back().t < first_scan || imu.front().t > last_scan) {
+        char text[300];
+        std::snprintf(text, sizeof text,
+                      "%s covers %.3f..%.3f s but the scans end at %.3f..%.3f s: not the same clock",
+                      snapshot.imu_file.c_str(), imu.front().t, imu.back().t, first_scan, last_scan);
+        throw std::runtime_error(text);
+      }
+      lio.imu_from_lidar = imuFromLidarSetting(snapshot.settings, &extrinsic_note);
+      if (snapshot.settings.is_object() && snapshot.settings.contains("imu") && snapshot.settings["imu"].is_object() &&
+          snapshot.settings["imu"].contains("gravity") && snapshot.settings["imu"]["gravity"].is_number()) {
+        lio.init.gravity = snapshot.settings["imu"]["gravity"].get<double>();
+      }
+      if (const std::string why = lio.validate(); !why.empty()) throw std::invalid_argument("odometry options: " + why);
+    }
+
+    LidarOdometryOptions run_options = options_.lidar;
+    run_options.return_deskewed_points = false;
     if (!real_times) run_options.deskew = false;
     // The odometry frame is the session's: the first scan's initial pose when it has one.
     const geometry::Pose3 start = snapshot.scans.front().initial.value_or(geometry::Pose3::Identity());
-    odometry::LidarOdometry lidar_odometry(run_options, start);
+    std::optional<odometry::LidarOdometry> lidar_odometry;
+    std::optional<odometry::LidarInertialOdometry> lio_odometry;
+    if (use_lio) {
+      lio_odometry.emplace(lio, start);
+      lio_odometry->addImu(imu);  // sorted and finite: readImu checked it
+    } else {
+      lidar_odometry.emplace(run_options, start);
+    }
 
     session::SessionPatch patch;
     auto& poses = patch.poses[PoseSet::Odometry];
@@ -135,9 +271,7 @@ class OdometryStep : public Step {
     for (const auto& e : snapshot.edges) {
       if (e.kind != "odometry") edges.push_back(e);  // loop edges and the like stay
     }
-    std::size_t failures = 0, edge_count = 0, deskewed = 0, dropped = 0;
-    double read_seconds = 0.0, register_ms = 0.0, fitness_sum = 0.0;
-    std::string first_failure;
+    RunTally tally;
     std::optional<geometry::Pose3> previous_pose;
     bool previous_ok = false;
 
@@ -148,19 +282,34 @@ class OdometryStep : public Step {
       const auto read_start = Clock::now();
       io::ReadReport report;
       const geometry::PointCloud cloud = io::readPointCloud(snapshot.resolve(scan.file), &report);
-      read_seconds += std::chrono::duration<double>(Clock::now() - read_start).count();
-      dropped += report.dropped_non_finite;
+      tally.read_seconds += std::chrono::duration<double>(Clock::now() - read_start).count();
+      tally.dropped += report.dropped_non_finite;
+      const std::vector<double> point_times = cloud.hasTime() ? timeOffsets(cloud.time) : std::vector<double>{};
+      tally.without_times += point_times.empty() ? 1 : 0;
 
-      const odometry::ScanResult result =
-          lidar_odometry.registerScan(cloud.points, cloud.hasTime() ? timeOffsets(cloud.time) : std::vector<double>{}, times[i]);
-      register_ms += result.milliseconds;
+      odometry::ScanResult result;
+      if (lio_odometry) {
+        const odometry::LioScanResult r = lio_odometry->registerScan(cloud.points, point_times, times[i]);
+        tally.imu_gaps += r.imu_gap ? 1 : 0;
+        if (tally.first_warning.empty() && !r.warning.empty()) {
+          tally.first_warning = "scan " + std::to_string(scan.id) + ": " + r.warning;
+        }
+        result = r;
+      } else {
+        result = lidar_odometry->registerScan(cloud.points, point_times, times[i]);
+      }
+      tally.register_ms += result.milliseconds;
       poses[scan.id] = result.pose;
       if (!result.ok()) {
-        ++failures;
-        if (first_failure.empty()) first_failure = "scan " + std::to_string(scan.id) + ": " + result.message;
+        ++tally.failures;
+        if (tally.first_failure.empty()) tally.first_failure = "scan " + std::to_string(scan.id) + ": " + result.message;
+        if (lio_odometry && !lio_odometry->initialized()) {
+          // Without an initialized filter every later scan would fail the same way.
+          throw std::runtime_error("LiDAR-inertial odometry: " + tally.first_failure);
+        }
       } else {
-        fitness_sum += result.fitness;
-        deskewed += result.deskewed ? 1 : 0;
+        tally.fitness_sum += result.fitness;
+        tally.deskewed += result.deskewed ? 1 : 0;
       }
       // An edge needs a measurement at both ends: a failed scan's pose is only a prediction.
       if (previous_pose && previous_ok && result.ok() && !result.first_scan) {
@@ -171,7 +320,7 @@ class OdometryStep : public Step {
         edge.information = result.information;
         edge.kind = "odometry";
         edges.push_back(edge);
-        ++edge_count;
+        ++tally.edges;
       }
       previous_pose = result.pose;
       previous_ok = result.ok();
@@ -179,49 +328,82 @@ class OdometryStep : public Step {
     progress.report(1.0, "odometry done");
     patch.edges = std::move(edges);
 
-    const std::size_t registered = n - failures;
-    const double mean_ms = register_ms / n;
+    // The IMU-rate trajectory goes beside session.json (the session schema has no place for it).
+    std::string imu_rate_file;
+    if (lio_odometry && !snapshot.folder.empty()) {
+      io::writeTrajectory(snapshot.folder / kImuRateTrajectoryFile, lio_odometry->imuRateTrajectory(),
+                          io::TrajectoryFormat::Tum);
+      imu_rate_file = kImuRateTrajectoryFile;
+    }
+
+    const std::size_t registered = n - tally.failures;
+    const double mean_ms = tally.register_ms / n;
     StepResult out;
     out.command = session::makePatchCommand("odometry", std::move(patch));
     char counts[160];
     std::snprintf(counts, sizeof counts, "%zu scans, %zu edges, %zu failed, %.1f ms per scan to register", n,
-                  edge_count, failures, mean_ms);
-    out.summary.text = std::string("lidar-only odometry: ") + counts + "; the IMU is not used yet" +
-                       (snapshot.imu_file.empty() ? "" : ", not even this session's " + snapshot.imu_file) +
-                       " (the inertial mode lands later)" +
-                       (real_times ? "" : "; scan times unknown, so one second per scan and no deskew");
-    if (!first_failure.empty()) out.summary.text += "; first failure: " + first_failure;
+                  tally.edges, tally.failures, mean_ms);
+    if (lio_odometry) {
+      out.summary.text = std::string("lidar-inertial odometry: ") + counts + "; IMU " + snapshot.imu_file + " (" +
+                         std::to_string(imu.size()) + " samples), " + lio_odometry->initialization().message;
+      if (!extrinsic_note.empty()) out.summary.text += "; " + extrinsic_note;
+      if (tally.imu_gaps) out.summary.text += "; " + std::to_string(tally.imu_gaps) + " scans with IMU gaps";
+      if (!imu_rate_file.empty()) out.summary.text += "; IMU-rate trajectory in " + imu_rate_file;
+    } else {
+      out.summary.text = std::string("lidar-only odometry: ") + counts +
+                         (has_imu ? "; the session's IMU " + snapshot.imu_file + " is not used" : std::string()) +
+                         mode_note + (real_times ? "" : "; scan times unknown, so one second per scan and no deskew");
+    }
+    if (tally.without_times && real_times) {
+      out.summary.text += "; " + std::to_string(tally.without_times) + " scans without per-point times were not undistorted";
+    }
+    if (!tally.first_failure.empty()) out.summary.text += "; first failure: " + tally.first_failure;
+    if (!tally.first_warning.empty()) out.summary.text += "; first warning: " + tally.first_warning;
     out.summary.figures = {
-        {"mode", "lidar-only"},
-        {"imu_used", false},
-        {"session_has_imu", !snapshot.imu_file.empty()},
+        {"mode", lio_odometry ? "lidar-inertial" : "lidar-only"},
+        {"imu_used", lio_odometry.has_value()},
+        {"session_has_imu", has_imu},
         {"scans", n},
         {"registered", registered},
-        {"failures", failures},
-        {"edges", edge_count},
+        {"failures", tally.failures},
+        {"edges", tally.edges},
         {"mean_ms_per_scan", mean_ms},
-        {"mean_fitness", registered ? fitness_sum / registered : 0.0},
-        {"deskewed_scans", deskewed},
+        {"mean_fitness", registered ? tally.fitness_sum / registered : 0.0},
+        {"deskewed_scans", tally.deskewed},
+        {"scans_without_point_times", tally.without_times},
         {"scan_times_known", real_times},
-        {"dropped_non_finite_points", dropped},
+        {"dropped_non_finite_points", tally.dropped},
     };
-    out.summary.timings = {{"read scans", read_seconds}, {"registration", register_ms / 1000.0}};
+    if (lio_odometry) {
+      const odometry::ImuInitialization& init = lio_odometry->initialization();
+      out.summary.figures["imu_samples"] = imu.size();
+      out.summary.figures["imu_static_start"] = init.is_static;
+      out.summary.figures["imu_gap_scans"] = tally.imu_gaps;
+      out.summary.figures["imu_rate_trajectory"] = imu_rate_file;  // empty: session not saved yet
+      const odometry::ImuState& x = lio_odometry->state();
+      out.summary.figures["final_gyro_bias"] = {x.bg.x(), x.bg.y(), x.bg.z()};
+      out.summary.figures["final_accel_bias"] = {x.ba.x(), x.ba.y(), x.ba.z()};
+    }
+    out.summary.timings = {{"read scans", tally.read_seconds}, {"registration", tally.register_ms / 1000.0}};
     return out;
   }
 
  private:
-  LidarOdometryOptions options_;
-  std::string preset_;
+  OdometryStepOptions options_;
 };
 
 }  // namespace
 
-LidarOdometryOptions odometryOptionsFromJson(const nlohmann::json& options) {
+OdometryStepOptions odometryStepOptionsFromJson(const nlohmann::json& options) {
   if (!options.is_null() && !options.is_object()) throw std::invalid_argument("odometry options must be a JSON object");
-  LidarOdometryOptions o = presetNamed(presetOf(options));
+  OdometryStepOptions out;
+  out.preset = presetOf(options);
+  out.mode = modeOf(options);
+  LidarOdometryOptions& o = out.lidar;
+  o = presetNamed(out.preset);
   if (options.is_object()) {
     for (const auto& [key, value] : options.items()) {
-      if (key == "preset") continue;
+      if (key == "preset" || key == "mode" || key == "lio") continue;
       const auto& all = fields();
       const auto it = std::find_if(all.begin(), all.end(), [&](const Field& f) { return key == f.name; });
       if (it == all.end()) throw std::invalid_argument("unknown odometry option '" + key + "'");
@@ -231,18 +413,56 @@ LidarOdometryOptions odometryOptionsFromJson(const nlohmann::json& options) {
   if (const std::string problem = o.validate(); !problem.empty()) {
     throw std::invalid_argument("odometry options: " + problem);
   }
-  return o;
+  out.lio = odometry::LioOptions::fromLidarOptions(o);
+  if (options.is_object() && options.contains("lio")) readLioObject(options["lio"], out.lio);
+  if (const std::string problem = out.lio.validate(); !problem.empty()) {
+    throw std::invalid_argument("odometry options: " + problem);
+  }
+  return out;
 }
 
-nlohmann::json odometryOptionsToJson(const LidarOdometryOptions& options, const std::string& preset) {
+LidarOdometryOptions odometryOptionsFromJson(const nlohmann::json& options) {
+  return odometryStepOptionsFromJson(options).lidar;
+}
+
+nlohmann::json odometryStepOptionsToJson(const OdometryStepOptions& options) {
   nlohmann::json json = nlohmann::json::object();
-  json["preset"] = preset;
-  for (const Field& f : fields()) json[f.name] = f.write(options);
+  json["preset"] = options.preset;
+  json["mode"] = modeName(options.mode);
+  for (const Field& f : fields()) json[f.name] = f.write(options.lidar);
+  json["lio"] = lioObject(options.lio);
   return json;
 }
 
+geometry::Pose3 imuFromLidarSetting(const nlohmann::json& settings, std::string* note) {
+  if (!settings.is_object() || !settings.contains("extrinsic") || settings["extrinsic"].is_null()) {
+    if (note) *note = "no settings.extrinsic: the LiDAR is taken to sit at the IMU (identity extrinsic)";
+    return geometry::Pose3::Identity();
+  }
+  const nlohmann::json& e = settings["extrinsic"];
+  auto numbers = [&](const char* key, std::size_t count) {
+    if (!e.is_object() || !e.contains(key) || !e[key].is_array() || e[key].size() != count) {
+      throw std::invalid_argument(std::string("settings.extrinsic.") + key + " must be an array of " +
+                                  std::to_string(count) + " numbers");
+    }
+    std::vector<double> v;
+    for (const auto& x : e[key]) {
+      if (!x.is_number() || !std::isfinite(x.get<double>())) {
+        throw std::invalid_argument(std::string("settings.extrinsic.") + key + " must hold finite numbers");
+      }
+      v.push_back(x.get<double>());
+    }
+    return v;
+  };
+  const std::vector<double> t = numbers("translation", 3), q = numbers("quaternion_xyzw", 4);
+  const Eigen::Quaterniond quaternion(q[3], q[0], q[1], q[2]);
+  if (!(quaternion.norm() > 1e-6)) throw std::invalid_argument("settings.extrinsic.quaternion_xyzw is zero");
+  if (note) note->clear();
+  return geometry::poseFromQuaternion(Eigen::Vector3d(t[0], t[1], t[2]), quaternion);
+}
+
 std::unique_ptr<Step> makeOdometryStep(const nlohmann::json& options) {
-  return std::make_unique<OdometryStep>(odometryOptionsFromJson(options), presetOf(options));
+  return std::make_unique<OdometryStep>(odometryStepOptionsFromJson(options));
 }
 
 }  // namespace mapstation::pipeline

@@ -4,6 +4,8 @@
 // motion compensation (deskew) with a constant body-frame velocity.
 #include <Eigen/Core>
 #include <cstddef>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "mapstation/geometry/se3.hpp"
@@ -14,6 +16,18 @@ namespace mapstation::odometry {
 // whose distance from the sensor origin lies in [min_range, max_range].
 std::vector<std::size_t> selectInRange(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
                                        double min_range, double max_range);
+
+// Points with a non-finite coordinate (or a non-finite time when `times` is not empty).
+std::size_t countUnusablePoints(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times);
+
+// Earliest and latest finite time; false (both 0) when there is none.
+bool finiteTimeSpan(const std::vector<double>& times, double& first, double& last);
+
+// The checks every odometry makes before a scan: a finite end time, one time per point (or none),
+// and an end time after `previous_end` (when there is a previous scan). Empty when all hold, else
+// the problem in a sentence.
+std::string checkScanInput(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                           double scan_end_time, const double* previous_end);
 
 // One index per occupied voxel of edge `voxel_size` among `candidates` (the first point seen in
 // each voxel: a real measured point, not a centroid, so thin structures are not smeared).
@@ -28,11 +42,15 @@ class ScanDeskewer {
  public:
   // `times` (same length as the points to correct) must outlive the deskewer.
   ScanDeskewer(const std::vector<double>& times, const geometry::Vector6d& velocity);
+  // Any motion: `end_from_offset(t)` is the sensor pose at offset t seen from the sensor at the
+  // scan end (T_end^-1 T(t)); the LiDAR-inertial odometry passes its IMU-propagated poses.
+  ScanDeskewer(const std::vector<double>& times, const std::function<geometry::Pose3(double)>& end_from_offset);
   // Point `i` of the scan, moved into the frame of the scan end.
   Eigen::Vector3d operator()(const Eigen::Vector3d& point, std::size_t i) const;
 
  private:
-  // exp((t - t_end) v) tabulated over [t_first, t_end] in kSteps steps, nearest entry used. For a
+  void tabulate(const std::function<geometry::Pose3(double)>& end_from_offset);
+  // exp((t - t_end) v) (or end_from_offset(t)) tabulated over [t_first, t_end] in kSteps steps, nearest entry used. For a
   // 0.1 s sweep one step is 0.1 ms, i.e. 1 mm at 10 m/s: far below the LiDAR noise, for a cost
   // of kSteps exponentials instead of one per point.
   static constexpr int kSteps = 1024;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mapstation/geometry/se3.hpp"
+#include "mapstation/odometry/icp_residuals.hpp"
 #include "mapstation/odometry/voxel_hash_map.hpp"
 
 namespace mapstation::odometry {
@@ -58,6 +59,19 @@ struct ScanToMapIcpResult {
   double residual_variance = 0.0;  // weighted mean squared residual, floored at (1 mm)^2
   int threads_used = 1;
 };
+
+// The map around a query point as every scan-to-map matcher here sees it: the k nearest map points
+// within `support` of q, classified; when they do not make a plane and all k were found, 4k are
+// searched and classified again (the k nearest points of a sparsely sampled surface often lie on
+// one scan line, while a few more reach the neighbouring lines).
+struct MapNeighbourhood {
+  int found = 0;  // neighbours used for the shape (0: none within support)
+  double nearest_squared = 0.0;
+  Eigen::Vector3d nearest = Eigen::Vector3d::Zero();
+  Neighbourhood shape;
+};
+MapNeighbourhood lookupNeighbourhood(const VoxelHashMap& map, const Eigen::Vector3d& q, int k, double support,
+                                     double planarity_ratio);
 
 ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, const VoxelHashMap& map,
                                   const geometry::Pose3& initial_guess, const ScanToMapIcpOptions& options);

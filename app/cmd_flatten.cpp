@@ -1,0 +1,95 @@
+// `mapstation flatten`: a session's scans (best poses) -> a ROS map_server grid map, without
+// changing the session. Only flag parsing lives here; the work is the pipeline step "flatten"
+// (core/pipeline/src/steps/flatten_step.cpp over core/mapping).
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "mapstation/pipeline/console_progress.hpp"
+#include "mapstation/pipeline/step_registry.hpp"
+#include "mapstation/session/session.hpp"
+
+namespace mapstation::app {
+namespace {
+
+const char* const kUsage =
+    "usage: mapstation flatten SESSION -o MAP.yaml [--resolution 0.05] [--band 0.1,1.8] [--poses best]\n"
+    "\n"
+    "Flattens the session's scans, each placed by its best pose (or --poses initial|odometry|\n"
+    "optimized|refined), into a 2D occupancy grid written as MAP.yaml + MAP.pgm (ROS map_server).\n"
+    "  --resolution  cell size in metres, default 0.05\n"
+    "  --band LO,HI  heights above the floor that block the robot, default 0.1,1.8 m\n"
+    "The session's own settings.flatten are the base the flags override; the session itself is\n"
+    "not changed (`mapstation --batch SESSION --steps flatten` stores the grid in it).\n"
+    "Exit codes: 0 done, 1 bad input or no floor found, 2 bad usage.";
+
+const Command& flattenCommand();
+
+int runFlatten(const std::vector<std::string>& args) {
+  std::string session_path, output;
+  nlohmann::json flags = nlohmann::json::object();
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
+    if (a == "-o" || a == "--output") {
+      const std::string* v = value();
+      if (!v) return usageError(flattenCommand(), a + " needs a file");
+      output = *v;
+    } else if (a == "--resolution") {
+      const std::string* v = value();
+      const auto number = v ? parseNumber(*v) : std::nullopt;
+      if (!number) return usageError(flattenCommand(), "--resolution needs a number");
+      flags["resolution"] = *number;
+    } else if (a == "--band") {
+      const std::string* v = value();
+      const std::size_t comma = v ? v->find(',') : std::string::npos;
+      const auto lo = comma != std::string::npos ? parseNumber(v->substr(0, comma)) : std::nullopt;
+      const auto hi = comma != std::string::npos ? parseNumber(v->substr(comma + 1)) : std::nullopt;
+      if (!lo || !hi) return usageError(flattenCommand(), "--band needs two numbers LO,HI");
+      flags["min_height"] = *lo;
+      flags["max_height"] = *hi;
+    } else if (a == "--poses") {
+      const std::string* v = value();
+      if (!v) return usageError(flattenCommand(), "--poses needs a pose set");
+      flags["poses"] = *v;
+    } else if (!a.empty() && a[0] == '-') {
+      return usageError(flattenCommand(), "unknown argument '" + a + "'");
+    } else if (session_path.empty()) {
+      session_path = a;
+    } else {
+      return usageError(flattenCommand(), "one SESSION only (got '" + a + "' too)");
+    }
+  }
+  if (session_path.empty()) return usageError(flattenCommand(), "SESSION is required");
+  if (output.empty()) return usageError(flattenCommand(), "-o MAP.yaml is required");
+  if (std::filesystem::is_regular_file(session_path) &&
+      std::filesystem::path(session_path).filename() != session::kSessionFileName) {
+    std::cerr << "mapstation flatten: error: " << session_path
+              << ": a single point cloud is not supported yet: the floor is found below the scan origins, "
+                 "so flatten needs a session (make one with `mapstation new`)\n";
+    return 1;
+  }
+  session::Session s = session::loadSession(session_path);
+  nlohmann::json options = s.settings.contains("flatten") && s.settings["flatten"].is_object()
+                               ? s.settings["flatten"]
+                               : nlohmann::json::object();
+  for (const auto& [key, value] : flags.items()) options[key] = value;
+  options["output"] = std::filesystem::absolute(output).string();
+  auto step = pipeline::StepRegistry::standard().create("flatten", options);
+  pipeline::ConsoleProgress progress(std::cerr);
+  const pipeline::StepResult result = step->run(s, progress);
+  std::cout << "flatten: " << result.summary.text << "\nwrote " << output << "\n";
+  return 0;
+}
+
+const Command& flattenCommand() {
+  static const Command command{"flatten", "flatten a session's scans into a 2D grid map (PGM + YAML)", kUsage,
+                               runFlatten};
+  return command;
+}
+
+const bool registered = registerCommand(flattenCommand());
+
+}  // namespace
+}  // namespace mapstation::app

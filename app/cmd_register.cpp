@@ -1,0 +1,176 @@
+// `mapstation register`: registers one point cloud onto another and prints T_target_source.
+// Only flag parsing lives here; the registration is core/registration, the readers core/io.
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "mapstation/io/atomic_file.hpp"
+#include "mapstation/io/error.hpp"
+#include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/registration/register_clouds.hpp"
+#include "mapstation/registration/transform_file.hpp"
+
+namespace mapstation::app {
+namespace {
+
+const char* const kUsage =
+    "usage: mapstation register SOURCE TARGET [--method icp|plane-icp|ndt] [--init T.txt] [--voxel 0.25]\n"
+    "                           [--threads N] [-o T.txt] [--json F]\n"
+    "\n"
+    "Registers the SOURCE cloud onto the TARGET cloud (PCD, PLY, LAS or KITTI .bin) and prints\n"
+    "T_target_source, the 4x4 matrix that maps source points into the target frame, with the\n"
+    "fitness (share of source points within the final correspondence distance), the inlier RMSE,\n"
+    "the iterations and the time.\n"
+    "  --method    icp (point-to-point), plane-icp (point-to-plane, default) or ndt\n"
+    "  --init      initial guess of T_target_source: a text file of 16 numbers (4x4, row by row);\n"
+    "              default identity\n"
+    "  --voxel     voxel size of the downsampling in metres, default 0.25 (0 keeps every point)\n"
+    "  --threads   worker threads, default 1 (0 = all cores); results do not depend on it\n"
+    "  -o FILE     also write T_target_source to FILE (same 16-number format as --init)\n"
+    "  --json F    also write the result as JSON (T_target_source, status, fitness, ...)\n"
+    "Exit codes: 0 registered, 1 unreadable input or a failed registration (the reason is printed),\n"
+    "2 bad usage.";
+
+const Command& registerCommand_();
+
+struct RegisterArguments {
+  std::vector<std::string> clouds;
+  std::string init, output, json;
+  registration::RegistrationOptions options;
+};
+
+std::string parseArguments(const std::vector<std::string>& args, RegisterArguments& out) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string flag = args[i];
+    std::optional<std::string> value;
+    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = flag.substr(eq + 1);
+      flag = flag.substr(0, eq);
+    }
+    if (flag.empty() || flag[0] != '-' || flag == "-") {
+      out.clouds.push_back(args[i]);
+      continue;
+    }
+    const bool known = flag == "--method" || flag == "--init" || flag == "--voxel" || flag == "--threads" ||
+                       flag == "-o" || flag == "--json";
+    if (!known) return "unknown argument '" + args[i] + "'";
+    if (!value) {
+      if (i + 1 >= args.size()) return flag + " needs a value";
+      value = args[++i];
+    }
+    if (value->empty()) return flag + " needs a value";
+    const std::string& v = *value;
+    if (flag == "--method") {
+      const auto m = registration::registrationMethodFromName(v);
+      if (!m) return "unknown method '" + v + "' (icp, plane-icp, ndt)";
+      out.options.method = *m;
+    } else if (flag == "--init") {
+      out.init = v;
+    } else if (flag == "--voxel") {
+      const auto number = parseNumber(v);
+      if (!number || *number < 0.0) return "--voxel needs a number >= 0, got '" + v + "'";
+      out.options.voxel_size = *number;
+    } else if (flag == "--threads") {
+      const auto n = parseInteger<int>(v);
+      if (!n || *n < 0) return "--threads needs an integer >= 0, got '" + v + "'";
+      out.options.threads = *n;
+    } else if (flag == "-o") {
+      out.output = v;
+    } else if (flag == "--json") {
+      out.json = v;
+    }
+  }
+  if (out.clouds.size() != 2) {
+    return "expected SOURCE and TARGET, got " + std::to_string(out.clouds.size()) + " cloud file" +
+           (out.clouds.size() == 1 ? "" : "s");
+  }
+  // NDT's fitness uses the same gate as ICP's final correspondence distance.
+  out.options.ndt.inlier_distance = out.options.icp.correspondence_distances.back();
+  if (const std::string problem = out.options.validate(); !problem.empty()) return problem;
+  return {};
+}
+
+nlohmann::json resultJson(const registration::RegistrationResult& r, const RegisterArguments& a) {
+  std::vector<double> matrix, information;
+  for (int row = 0; row < 4; ++row) {
+    for (int col = 0; col < 4; ++col) matrix.push_back(r.T_target_source.matrix()(row, col));
+  }
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 0; col < 6; ++col) information.push_back(r.information(row, col));
+  }
+  return {{"source", a.clouds[0]},
+          {"target", a.clouds[1]},
+          {"method", r.method},
+          {"status", registration::registrationStatusName(r.status)},
+          {"message", r.message},
+          {"T_target_source", matrix},
+          {"fitness", r.fitness},
+          {"inlier_rmse_m", r.inlier_rmse},
+          {"inliers", r.inliers},
+          {"iterations", r.iterations},
+          {"source_points", r.source_points},
+          {"target_points", r.target_points},
+          {"voxel_size", a.options.voxel_size},
+          {"threads", r.threads_used},
+          {"preprocessing_ms", r.preprocessing_ms},
+          {"registration_ms", r.registration_ms},
+          {"information", information}};
+}
+
+int runRegister(const std::vector<std::string>& args) {
+  RegisterArguments a;
+  if (const std::string problem = parseArguments(args, a); !problem.empty()) {
+    return usageError(registerCommand_(), problem);
+  }
+  geometry::Pose3 guess = geometry::Pose3::Identity();
+  if (!a.init.empty()) guess = registration::readTransformFile(a.init);
+  const geometry::PointCloud source = io::readPointCloud(a.clouds[0]);
+  const geometry::PointCloud target = io::readPointCloud(a.clouds[1]);
+  const registration::RegistrationResult r = registration::registerClouds(source.points, target.points, guess, a.options);
+  if (!r.usable()) {
+    std::cerr << "mapstation register: error: " << a.clouds[0] << " onto " << a.clouds[1] << ": "
+              << registration::registrationStatusName(r.status) << ": " << r.message << "\n";
+    return 1;
+  }
+  std::cout << "T_target_source (maps " << a.clouds[0] << " points into the frame of " << a.clouds[1] << "):\n";
+  for (int row = 0; row < 4; ++row) {
+    char line[160];
+    const auto& M = r.T_target_source.matrix();
+    std::snprintf(line, sizeof line, "  %12.8f %12.8f %12.8f %12.8f\n", M(row, 0), M(row, 1), M(row, 2), M(row, 3));
+    std::cout << line;
+  }
+  char figures[400];
+  std::snprintf(figures, sizeof figures,
+                "method       %s (%s)\nfitness      %.4f (%zu of %zu source points within %.2f m), inlier rmse %.4f m\n"
+                "iterations   %d\ntime         %.1f ms (%.1f preprocessing + %.1f registration), %d thread%s\n"
+                "points       %zu source, %zu target after %.3f m voxels\n",
+                r.method.c_str(), registration::registrationStatusName(r.status), r.fitness, r.inliers,
+                r.source_points, a.options.icp.correspondence_distances.back(), r.inlier_rmse, r.iterations,
+                r.preprocessing_ms + r.registration_ms, r.preprocessing_ms, r.registration_ms, r.threads_used,
+                r.threads_used == 1 ? "" : "s", r.source_points, r.target_points, a.options.voxel_size);
+  std::cout << figures;
+  if (!a.output.empty()) {
+    io::writeFileAtomically(a.output, registration::transformText(r.T_target_source));
+    std::cout << "wrote " << a.output << "\n";
+  }
+  if (!a.json.empty()) {
+    io::writeFileAtomically(a.json, resultJson(r, a).dump(2) + "\n");
+    std::cout << "wrote " << a.json << "\n";
+  }
+  return 0;
+}
+
+const Command& registerCommand_() {
+  static const Command command{"register", "register one point cloud onto another (ICP, point-to-plane ICP, NDT)",
+                               kUsage, runRegister};
+  return command;
+}
+
+const bool registered = registerCommand(registerCommand_());
+
+}  // namespace
+}  // namespace mapstation::app

@@ -1,0 +1,67 @@
+#include "mapstation/mapping/nogo_mask.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "mapstation/io/atomic_file.hpp"
+#include "mapstation/io/error.hpp"
+
+namespace mapstation::mapping {
+
+bool NoGoMask::isNoGo(int col, int row) const {
+  return inside(col, row) && nogo[static_cast<std::size_t>(row) * width + col] != 0;
+}
+
+std::size_t NoGoMask::count() const {
+  return static_cast<std::size_t>(std::count_if(nogo.begin(), nogo.end(), [](std::uint8_t v) { return v != 0; }));
+}
+
+std::filesystem::path noGoMaskPathFor(const std::filesystem::path& yaml) {
+  return yaml.parent_path() / (yaml.stem().string() + ".nogo.png");
+}
+
+std::optional<NoGoMask> readNoGoMaskFor(const std::filesystem::path& yaml, int width, int height) {
+  const std::filesystem::path file = noGoMaskPathFor(yaml);
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return std::nullopt;
+  // Decode from memory so a missing/unreadable file is reported by our reader, not silently
+  // turned into an empty cv::Mat.
+  const std::string bytes = io::readWholeFile(file);
+  const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+  const cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(encoded, cv::IMREAD_GRAYSCALE);
+  if (image.empty()) io::fail(file, "not a readable PNG image (no-go mask)");
+  if (image.depth() != CV_8U) io::fail(file, "no-go mask must be an 8-bit image");
+  if (image.cols != width || image.rows != height) {
+    io::fail(file, "no-go mask is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
+                       " pixels but the map is " + std::to_string(width) + " x " + std::to_string(height));
+  }
+  NoGoMask mask(width, height);
+  for (int r = 0; r < height; ++r) {
+    const std::uint8_t* src = image.ptr<std::uint8_t>(height - 1 - r);  // image top row = grid top row
+    std::uint8_t* dst = mask.nogo.data() + static_cast<std::size_t>(r) * width;
+    for (int c = 0; c < width; ++c) dst[c] = src[c] < 128 ? 1 : 0;
+  }
+  return mask;
+}
+
+void writeNoGoMaskFor(const std::filesystem::path& yaml, const NoGoMask& mask) {
+  const std::filesystem::path file = noGoMaskPathFor(yaml);
+  if (mask.width <= 0 || mask.height <= 0 ||
+      mask.nogo.size() != static_cast<std::size_t>(mask.width) * mask.height) {
+    io::fail(file, "cannot write an empty or inconsistent no-go mask");
+  }
+  cv::Mat image(mask.height, mask.width, CV_8UC1);
+  for (int r = 0; r < mask.height; ++r) {
+    const std::uint8_t* src = mask.nogo.data() + static_cast<std::size_t>(r) * mask.width;
+    std::uint8_t* dst = image.ptr<std::uint8_t>(mask.height - 1 - r);
+    for (int c = 0; c < mask.width; ++c) dst[c] = src[c] ? 0 : 255;
+  }
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", image, png)) io::fail(file, "could not encode the no-go mask as PNG");
+  io::writeFileAtomically(file, std::string(png.begin(), png.end()));
+}
+
+}  // namespace mapstation::mapping

@@ -1,0 +1,158 @@
+#include "posegraph_step.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "mapstation/pipeline/pose_export.hpp"
+#include "mapstation/posegraph/initialization.hpp"
+#include "mapstation/posegraph/optimizer.hpp"
+#include "mapstation/posegraph/summary_json.hpp"
+#include "mapstation/session/command.hpp"
+
+namespace mapstation::pipeline {
+namespace {
+
+using session::PoseSet;
+using session::Session;
+
+struct StepOptions {
+  posegraph::OptimizerOptions solver;
+  std::string init = "chordal";  // poses | odometry | chordal
+};
+
+std::string stringOption(const nlohmann::json& value, const std::string& key) {
+  if (!value.is_string()) throw std::invalid_argument("posegraph option " + key + " must be a string");
+  return value.get<std::string>();
+}
+
+StepOptions parseOptions(const nlohmann::json& options) {
+  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("posegraph options must be a JSON object");
+  StepOptions o;
+  o.solver.robust.scale = 3.0;
+  if (options.is_null()) return o;
+  for (const auto& [key, value] : options.items()) {
+    if (key == "param") {
+      const auto p = posegraph::parameterizationFromName(stringOption(value, key));
+      if (!p) throw std::invalid_argument("posegraph option param must be tait-bryan, quaternion or rodrigues");
+      o.solver.parameterization = *p;
+    } else if (key == "init") {
+      o.init = stringOption(value, key);
+      if (o.init != "poses" && o.init != "odometry" && o.init != "chordal") {
+        throw std::invalid_argument("posegraph option init must be poses, odometry or chordal");
+      }
+    } else if (key == "robust") {
+      const auto k = posegraph::robustKernelFromName(stringOption(value, key));
+      if (!k) throw std::invalid_argument("posegraph option robust must be none, huber or cauchy");
+      o.solver.robust.type = *k;
+    } else if (key == "robust_scale") {
+      if (!value.is_number()) throw std::invalid_argument("posegraph option robust_scale must be a number");
+      o.solver.robust.scale = value.get<double>();
+    } else if (key == "solver") {
+      const auto s = posegraph::linearSolverFromName(stringOption(value, key));
+      if (!s) throw std::invalid_argument("posegraph option solver must be auto, cholmod or eigen-ldlt");
+      o.solver.linear_solver = *s;
+    } else if (key == "max_iterations" || key == "threads") {
+      if (!value.is_number_integer()) throw std::invalid_argument("posegraph option " + key + " must be an integer");
+      (key == "threads" ? o.solver.threads : o.solver.max_iterations) = value.get<int>();
+    } else {
+      throw std::invalid_argument("unknown posegraph option '" + key + "'");
+    }
+  }
+  if (const std::string problem = o.solver.validate(); !problem.empty()) {
+    throw std::invalid_argument("posegraph options: " + problem);
+  }
+  return o;
+}
+
+class PosegraphStep : public Step {
+ public:
+  explicit PosegraphStep(StepOptions options) : options_(std::move(options)) {}
+  std::string name() const override { return "posegraph"; }
+  nlohmann::json options() const override {
+    return {{"param", posegraph::parameterizationName(options_.solver.parameterization)},
+            {"init", options_.init},
+            {"robust", posegraph::robustKernelName(options_.solver.robust.type)},
+            {"robust_scale", options_.solver.robust.scale},
+            {"solver", posegraph::linearSolverName(options_.solver.linear_solver)},
+            {"max_iterations", options_.solver.max_iterations},
+            {"threads", options_.solver.threads}};
+  }
+
+  StepResult run(const Session& snapshot, Progress& progress) override {
+    posegraph::Graph graph;
+    graph.dimension = 3;
+    posegraph::Values poses;
+    for (const session::Scan& scan : snapshot.scans) {
+      const auto& pose = scan.odometry ? scan.odometry : scan.initial;
+      if (!pose) continue;
+      graph.addVertex(scan.id, poses.poses3.empty());  // the first scan is the gauge
+      poses.poses3[scan.id] = *pose;
+    }
+    if (poses.poses3.empty()) throw std::runtime_error("no scan has an odometry or initial pose (run the odometry step)");
+    std::size_t skipped = 0, loops = 0;
+    const auto add = [&](session::ScanId from, session::ScanId to, const geometry::Pose3& z,
+                         const geometry::Matrix6d& info, const std::string& kind) {
+      if (!poses.poses3.count(from) || !poses.poses3.count(to) || from == to) {
+        ++skipped;
+        return;
+      }
+      graph.addEdge(posegraph::Edge3{from, to, z, g2oInformationFromTangent(info), std::nullopt, kind});
+    };
+    for (const auto& e : snapshot.edges) add(e.from, e.to, e.measurement, e.information, e.kind);
+    for (const auto& l : snapshot.loop_closures) {
+      if (l.status != session::LoopStatus::Accepted) continue;
+      ++loops;
+      add(l.from, l.to, l.measurement, l.information, "loop");
+    }
+    if (graph.edges3.empty()) throw std::runtime_error("the session has no pose-graph edges (run the odometry step)");
+    progress.report(0.0, "initializing (" + options_.init + ")");
+    throwIfCancelled(progress);
+    const posegraph::Initialization init = options_.init == "poses"      ? posegraph::Initialization::File
+                                           : options_.init == "odometry" ? posegraph::Initialization::Odometry
+                                                                         : posegraph::Initialization::Chordal;
+    const posegraph::Values start = posegraph::initialValues(graph, poses, init);
+    const int max_iterations = options_.solver.max_iterations;
+    const posegraph::OptimizationResult result =
+        posegraph::optimize(graph, start, options_.solver, [&](const posegraph::IterationSummary& it) {
+          progress.report(static_cast<double>(it.iteration) / std::max(1, max_iterations),
+                          "iteration " + std::to_string(it.iteration) + ", chi2 " + std::to_string(it.cost));
+          return progress.cancelled() ? posegraph::CallbackReturn::Abort : posegraph::CallbackReturn::Continue;
+        });
+    throwIfCancelled(progress);
+    const posegraph::Summary& s = result.summary;
+    if (!s.usable()) throw std::runtime_error("pose-graph optimization failed: " + s.message);
+
+    session::SessionPatch patch;
+    auto& optimized = patch.poses[PoseSet::Optimized];
+    for (const auto& [id, pose] : result.values.poses3) optimized[id] = pose;
+    StepResult out;
+    out.command = session::makePatchCommand("posegraph", std::move(patch));
+    char text[256];
+    std::snprintf(text, sizeof text, "%zu poses, %zu edges (%zu accepted loops): chi2 %.6g -> %.6g, %d iterations, %s",
+                  graph.vertices.size(), graph.edges3.size(), loops, s.initial_chi2, s.final_chi2, s.iterations,
+                  posegraph::terminationName(s.termination));
+    out.summary.text = text;
+    if (!s.suspects.empty()) out.summary.text += "; " + std::to_string(s.suspects.size()) + " suspect edges";
+    if (skipped) out.summary.text += "; " + std::to_string(skipped) + " edges without poses at both ends skipped";
+    for (const std::string& w : s.warnings) out.summary.text += "; " + w;
+    out.summary.figures = posegraph::summaryJson(s, false, 50);
+    out.summary.figures["init"] = options_.init;
+    out.summary.figures["accepted_loops"] = loops;
+    out.summary.figures["skipped_edges"] = skipped;
+    out.summary.timings = {{"preprocess", s.preprocess_seconds}, {"linearize", s.linearize_seconds + s.assemble_seconds},
+                           {"factorize", s.factorize_seconds},   {"evaluate", s.evaluate_seconds}};
+    return out;
+  }
+
+ private:
+  StepOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Step> makePosegraphStep(const nlohmann::json& options) {
+  return std::make_unique<PosegraphStep>(parseOptions(options));
+}
+
+}  // namespace mapstation::pipeline

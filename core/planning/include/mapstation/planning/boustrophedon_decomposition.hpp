@@ -1,0 +1,31 @@
+#pragma once
+// Boustrophedon cellular decomposition (Choset) of a free region on a grid, for one sweep
+// direction: the region is rotated so that the lanes run along the image columns, and a sweep
+// line moves column by column. Each column meets the region in intervals; a cell continues while
+// an interval overlaps exactly one interval of the previous column and vice versa. Where the
+// number of intervals changes (a split or merge at an obstacle: a critical point) new cells start,
+// and the cells on both sides become neighbours in the Reeb graph. Every cell is monotone along
+// the lane direction, so parallel lanes sweep it without leaving it.
+#include <utility>
+#include <vector>
+
+#include "mapstation/planning/configuration_space.hpp"
+
+namespace mapstation::planning {
+
+struct Decomposition {
+  double angle = 0.0;              // lane direction (radians, grid frame); the sweep line moves across it
+  int cell_count = 0;
+  std::vector<int> label;          // per grid cell: cell id, -1 outside the region
+  std::vector<std::size_t> cell_size;          // grid cells per cell
+  std::vector<std::pair<int, int>> reeb_edges; // cells adjacent at a critical point (a < b)
+  int critical_points = 0;         // split/merge events seen by the sweep line
+  int merged_small_cells = 0;      // cells under the minimum size merged into a neighbour
+};
+
+// `shape` is the (simplified) region that defines the cells; every cell of `region` gets the label
+// of the nearest cell of `shape`. Cells smaller than `min_cell_cells` are merged into their
+// largest Reeb neighbour (slivers from the map's clutter are not worth a cluster of their own).
+Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells);
+
+}  // namespace mapstation::planning

@@ -1,0 +1,95 @@
+#pragma once
+// Full-coverage path planning for a disc robot on an occupancy grid, minimising coverage time:
+// configuration space -> simplified polygons -> boustrophedon decompositions along the dominant
+// edge directions -> per cell the candidate sweeps -> the cell order as an E-GTSP (one cluster per
+// cell, one node per sweep) solved by a memetic algorithm -> one path with collision-free
+// transfers -> short fill-in runs for what the sweeps left -> times by the rest-to-rest model.
+// The baselines of the benchmark run through the same machinery (PlannerVariant).
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapstation/geometry/occupancy_grid.hpp"
+#include "mapstation/planning/boustrophedon_decomposition.hpp"
+#include "mapstation/planning/configuration_space.hpp"
+#include "mapstation/planning/gtsp_memetic.hpp"
+#include "mapstation/planning/time_model.hpp"
+
+namespace mapstation::planning {
+
+enum class PlannerVariant {
+  Full,          // (c) every candidate decomposition and sweep direction per cell, memetic E-GTSP order
+  OneDirection,  // (b) the dominant-direction decomposition, each cell only its best direction, E-GTSP order
+  GlobalGreedy,  // (a) the dominant-direction decomposition and direction everywhere, greedy nearest cell
+  NaiveLanes,    // (d) lanes along the better map axis over the whole region, greedy nearest lane
+};
+const char* plannerVariantName(PlannerVariant v);
+
+struct CoveragePlanOptions {
+  double radius = 0.25;    // coverage (and robot) radius, m: the seed's 0.5 m circle
+  KinematicLimits limits;  // v_max 1 m/s, a_max 0.3 m/s²
+  double overlap = 0.0;    // fraction of the coverage diameter neighbouring lanes share, [0, 0.9]
+  std::optional<Eigen::Vector2d> start;  // map frame, m; none: the plan starts where it likes
+  std::uint64_t seed = 1;
+  double time_budget_s = 10.0;  // for the tour solver
+  PlannerVariant variant = PlannerVariant::Full;
+  // Fill-in runs continue until this fraction of the reachable configuration space is covered.
+  double coverage_target = 0.995;
+  int max_directions = 4;             // candidate sweep directions (dominant edge directions)
+  // Decompositions the full planner compares (along the strongest directions): each costs a
+  // sweep generation and a tour, so the rest of the directions serve as per-cell sweeps only.
+  std::size_t max_decompositions = 2;
+  double simplify_tolerance_cells = 1.5;  // Douglas-Peucker tolerance of the polygonization
+  // Cells smaller than this many lane-spacings squared are merged into a neighbour.
+  double min_cell_lane_areas = 2.0;
+  std::string validate() const;
+};
+
+struct PlanCell {
+  double angle = 0.0;  // chosen sweep direction (rad, map grid frame)
+  int variant = 0;
+  std::size_t first_vertex = 0, last_vertex = 0;  // the sweep within the path
+};
+
+struct CoveragePlan {
+  // The path in the map frame (m) with the time at each vertex (s).
+  std::vector<Eigen::Vector2d> path;
+  std::vector<double> t;
+  std::vector<std::uint8_t> fill_in;  // per vertex: 1 when it belongs to a fill-in run
+
+  double coverage_time_s = 0.0, length_m = 0.0;
+  int turns = 0;                      // full stops at sharp turns
+  double covered_fraction = 0.0;      // of the reachable eroded free area
+  double covered_before_fill_in = 0.0;
+  double reachable_area_m2 = 0.0, free_area_m2 = 0.0, cspace_area_m2 = 0.0;
+  std::size_t collisions = 0;
+  double min_clearance_m = 0.0;
+  int fill_in_runs = 0;
+  bool start_snapped = false;
+
+  std::vector<double> directions;    // candidate sweep directions (rad)
+  Decomposition decomposition;       // the decomposition used (empty for NaiveLanes)
+  std::vector<PlanCell> cell_sweeps; // in visiting order
+  std::size_t sweep_candidates = 0;  // E-GTSP nodes
+  int polygon_vertices = 0;
+  GtspResult tour;
+
+  std::string variant;
+  double runtime_s = 0.0;
+  std::vector<std::pair<std::string, double>> timings;
+  std::string termination;
+  std::string summary() const;
+
+  // Grid geometry, for drawing and for map<->grid conversions.
+  int width = 0, height = 0;
+  double resolution = 0.05, origin_x = 0.0, origin_y = 0.0, origin_yaw = 0.0;
+};
+
+// `nogo` is empty or one byte per grid cell (row 0 = bottom, 1 = no-go). Throws PlanningError for
+// a map that cannot be planned on and std::invalid_argument for bad options.
+CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
+                          const CoveragePlanOptions& options);
+
+}  // namespace mapstation::planning

@@ -1,0 +1,94 @@
+#pragma once
+// Collision-free motion between two points of the configuration space: line-of-sight over every
+// grid cell a segment touches, grid A* (8-connected, no corner cutting) shortened by string pulling,
+// and a coarse geodesic distance field for the transfer-cost estimates of the tour solver.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "mapstation/planning/configuration_space.hpp"
+
+namespace mapstation::planning {
+
+// Visits the grid cells touched by the segment a-b (cell units), in order, with the entry and exit
+// parameters t0 <= t1 in [0, 1] of the segment inside each; stops when `visit` returns false.
+template <class Visit>
+void traverseCells(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Visit visit);
+
+class GridPaths {
+ public:
+  // Paths stay in `passable` (normally ConfigurationSpace::reachable); points are local metres.
+  GridPaths(const Mask& passable, double resolution);
+
+  // True when every cell the segment a-b touches is passable.
+  bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  // Shortest path a -> b (both included), nullopt when b cannot be reached from a.
+  std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+  // The straight segment when it is free, else shortestPath.
+  std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
+  std::size_t searches() const { return searches_; }
+
+ private:
+  const Mask& passable_;
+  double res_;
+  std::vector<float> g_;
+  std::vector<int> parent_;
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t current_ = 0;
+  std::size_t searches_ = 0;
+};
+
+// Geodesic distances on a coarse copy of the passable mask (a coarse cell is passable when any of
+// its cells is): cheap lower-bound-like estimates of transfer lengths between far-apart points.
+class CoarseDistances {
+ public:
+  // The coarsening factor is chosen so the coarse grid keeps at most `max_nodes` passable cells.
+  CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes);
+  // Metres from the nearest of `sources` (local metres) to every coarse cell (+inf when unreachable).
+  std::vector<float> distancesFrom(const std::vector<Eigen::Vector2d>& sources) const;
+  int nodeOf(const Eigen::Vector2d& p) const;  // coarse cell index, -1 outside the grid
+  int factor() const { return factor_; }
+
+ private:
+  int factor_ = 1, w_ = 0, h_ = 0;
+  double cell_m_ = 0.0;
+  std::vector<std::uint8_t> passable_;
+};
+
+template <class Visit>
+void traverseCells(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Visit visit) {
+  // Amanatides-Woo; where the segment passes exactly through a cell corner, both side cells are
+  // visited too (with an empty interval), so a line of sight never slips between two obstacles.
+  int x = static_cast<int>(std::floor(a.x())), y = static_cast<int>(std::floor(a.y()));
+  const int xe = static_cast<int>(std::floor(b.x())), ye = static_cast<int>(std::floor(b.y()));
+  const Eigen::Vector2d d = b - a;
+  const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double tdx = d.x() != 0 ? std::abs(1.0 / d.x()) : inf, tdy = d.y() != 0 ? std::abs(1.0 / d.y()) : inf;
+  double tx = d.x() != 0 ? ((sx > 0 ? std::floor(a.x()) + 1 - a.x() : a.x() - std::floor(a.x())) * tdx) : inf;
+  double ty = d.y() != 0 ? ((sy > 0 ? std::floor(a.y()) + 1 - a.y() : a.y() - std::floor(a.y())) * tdy) : inf;
+  double t = 0.0;
+  const int steps = std::abs(xe - x) + std::abs(ye - y);
+  for (int k = 0; k <= steps; ++k) {
+    const double next = std::min({tx, ty, 1.0});
+    if (!visit(x, y, t, next)) return;
+    if (k == steps) break;
+    t = next;
+    if (std::abs(tx - ty) < 1e-12 && k + 1 < steps) {
+      if (!visit(x + sx, y, t, t) || !visit(x, y + sy, t, t)) return;
+      x += sx, y += sy, tx += tdx, ty += tdy;
+      ++k;
+    } else if (tx < ty) {
+      x += sx, tx += tdx;
+    } else {
+      y += sy, ty += tdy;
+    }
+  }
+}
+
+}  // namespace mapstation::planning

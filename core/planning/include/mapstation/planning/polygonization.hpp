@@ -1,0 +1,31 @@
+#pragma once
+// Polygons with holes of a free region (OpenCV contours), simplified so that the 1-cell staircases
+// of rectilinear real maps (and of walls a little off the grid axes) become straight edges instead
+// of a saw-tooth of critical points for the decomposition.
+#include <Eigen/Core>
+#include <vector>
+
+#include "mapstation/planning/configuration_space.hpp"
+
+namespace mapstation::planning {
+
+struct PolygonWithHoles {
+  std::vector<Eigen::Vector2d> outer;               // cell-centre coordinates (cells, not metres)
+  std::vector<std::vector<Eigen::Vector2d>> holes;
+};
+
+struct Polygonization {
+  std::vector<PolygonWithHoles> polygons;
+  Mask simplified;  // the simplified polygons rasterized again (holes cut out)
+  std::size_t vertices = 0;
+};
+
+// `tolerance_cells` is the Douglas-Peucker tolerance; 1.5 cells removes 1-cell staircases.
+Polygonization polygonize(const Mask& region, double tolerance_cells = 1.5);
+
+// Dominant edge directions (radians in [0, π)) of the polygons, strongest first: a length-weighted
+// histogram of edge angles (1° bins, smoothed), peaks at least 10° apart; the perpendicular of the
+// strongest is always included. At most `max_directions`.
+std::vector<double> dominantDirections(const Polygonization& polygons, int max_directions = 4);
+
+}  // namespace mapstation::planning

@@ -1,0 +1,184 @@
+#include "mapstation/planning/boustrophedon_decomposition.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <numeric>
+#include <set>
+
+namespace mapstation::planning {
+namespace {
+
+constexpr int kMaxJaggedGap = 3;  // samples
+constexpr int kMinInterval = 2;   // samples; shorter slivers take their neighbours' labels
+
+struct Interval {
+  int lo, hi, cell;
+};
+
+// Union-find used to merge small cells.
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+}  // namespace
+
+Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells) {
+  Decomposition d;
+  d.angle = angle;
+  const int w = region.width, h = region.height;
+  // Rotation by alpha maps the lane direction onto +y (the image columns).
+  const double alpha = M_PI / 2.0 - angle;
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  double qminx = 1e300, qminy = 1e300, qmaxx = -1e300, qmaxy = -1e300;
+  for (const auto& [cx, cy] : {std::pair<double, double>{0, 0}, {double(w), 0}, {0, double(h)}, {double(w), double(h)}}) {
+    const double qx = ca * cx - sa * cy, qy = sa * cx + ca * cy;
+    qminx = std::min(qminx, qx), qmaxx = std::max(qmaxx, qx);
+    qminy = std::min(qminy, qy), qmaxy = std::max(qmaxy, qy);
+  }
+  const int cols = static_cast<int>(std::ceil(qmaxx - qminx)) + 1;
+  const int rows = static_cast<int>(std::ceil(qmaxy - qminy)) + 1;
+  const auto sample = [&](int i, int j) {
+    const double qx = qminx + i + 0.5, qy = qminy + j + 0.5;
+    const double cx = ca * qx + sa * qy, cy = -sa * qx + ca * qy;
+    return shape.on(static_cast<int>(std::floor(cx)), static_cast<int>(std::floor(cy)));
+  };
+
+  std::vector<std::vector<Interval>> columns(cols);
+  std::vector<int> parent;
+  std::vector<Interval> prev;
+  std::set<std::pair<int, int>> edges;
+  for (int i = 0; i < cols; ++i) {
+    std::vector<Interval> cur;
+    for (int j = 0; j < rows;) {
+      if (!sample(i, j)) { ++j; continue; }
+      const int lo = j;
+      while (j < rows && sample(i, j)) ++j;
+      // A column running along a rasterized edge alternates in and out every cell or two: close
+      // such gaps (real obstacles in the configuration space are at least two radii wide).
+      if (!cur.empty() && lo - cur.back().hi - 1 <= kMaxJaggedGap) {
+        cur.back().hi = j - 1;
+      } else {
+        cur.push_back({lo, j - 1, -1});
+      }
+    }
+    cur.erase(std::remove_if(cur.begin(), cur.end(), [](const Interval& iv) { return iv.hi - iv.lo + 1 < kMinInterval; }),
+              cur.end());
+    // Overlap counts between the previous and the current column (4-connected: shared rows).
+    std::vector<int> prev_count(prev.size(), 0), cur_count(cur.size(), 0), cur_only(cur.size(), -1);
+    for (std::size_t a = 0, b = 0; a < prev.size() && b < cur.size();) {
+      if (prev[a].lo <= cur[b].hi && cur[b].lo <= prev[a].hi) {
+        ++prev_count[a], ++cur_count[b];
+        cur_only[b] = static_cast<int>(a);
+      }
+      if (prev[a].hi < cur[b].hi) ++a; else ++b;
+    }
+    bool event = false;
+    for (std::size_t b = 0; b < cur.size(); ++b) {
+      if (cur_count[b] == 1 && prev_count[cur_only[b]] == 1) {
+        cur[b].cell = prev[cur_only[b]].cell;
+      } else {
+        cur[b].cell = static_cast<int>(parent.size());
+        parent.push_back(cur[b].cell);
+        event = event || cur_count[b] > 0;
+      }
+    }
+    for (std::size_t a = 0; a < prev.size(); ++a) event = event || prev_count[a] > 1;
+    if (event) ++d.critical_points;
+    for (std::size_t a = 0, b = 0; a < prev.size() && b < cur.size();) {
+      if (prev[a].lo <= cur[b].hi && cur[b].lo <= prev[a].hi && prev[a].cell != cur[b].cell) {
+        edges.insert({std::min(prev[a].cell, cur[b].cell), std::max(prev[a].cell, cur[b].cell)});
+      }
+      if (prev[a].hi < cur[b].hi) ++a; else ++b;
+    }
+    columns[i] = cur;
+    prev = std::move(cur);
+  }
+
+  // Label every region cell from the rotated intervals (nearest rotated sample, then 3x3).
+  const int raw_cells = static_cast<int>(parent.size());
+  d.label.assign(static_cast<std::size_t>(w) * h, -1);
+  const auto lookup = [&](int i, int j) {
+    if (i < 0 || i >= cols) return -1;
+    const auto& c = columns[i];
+    auto it = std::lower_bound(c.begin(), c.end(), j, [](const Interval& iv, int v) { return iv.hi < v; });
+    return it != c.end() && it->lo <= j ? it->cell : -1;
+  };
+  std::deque<int> queue;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (!region.on(x, y)) continue;
+      const double cx = x + 0.5, cy = y + 0.5;
+      const int i = static_cast<int>(std::floor(ca * cx - sa * cy - qminx));
+      const int j = static_cast<int>(std::floor(sa * cx + ca * cy - qminy));
+      int l = lookup(i, j);
+      for (int k = 0; l < 0 && k < 9; ++k) l = lookup(i + k % 3 - 1, j + k / 3 - 1);
+      d.label[static_cast<std::size_t>(y) * w + x] = l;
+      if (l >= 0) queue.push_back(y * w + x);
+    }
+  }
+  // Region cells the simplified shape left out take the label of the nearest labelled cell.
+  while (!queue.empty()) {
+    const int idx = queue.front();
+    queue.pop_front();
+    const int x = idx % w, y = idx / w;
+    for (int k = 0; k < 9; ++k) {
+      const int nx = x + k % 3 - 1, ny = y + k / 3 - 1;
+      if (!region.on(nx, ny)) continue;
+      int& l = d.label[static_cast<std::size_t>(ny) * w + nx];
+      if (l < 0) {
+        l = d.label[idx];
+        queue.push_back(ny * w + nx);
+      }
+    }
+  }
+  if (raw_cells == 0) {
+    // Nothing of the shape survived (a region thinner than the simplification): one cell.
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (region.on(x, y)) d.label[static_cast<std::size_t>(y) * w + x] = 0;
+    parent = {0};
+  }
+
+  // Merge small cells into their largest neighbour, smallest first.
+  std::vector<std::size_t> size(parent.size(), 0);
+  for (int l : d.label) if (l >= 0) ++size[l];
+  std::vector<std::vector<int>> neighbours(parent.size());
+  for (const auto& [a, b] : edges) neighbours[a].push_back(b), neighbours[b].push_back(a);
+  std::vector<int> order(parent.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size[a] < size[b]; });
+  std::vector<std::size_t> root_size = size;
+  for (int c : order) {
+    const int rc = findRoot(parent, c);
+    if (root_size[rc] >= min_cell_cells) continue;
+    int best = -1;
+    for (int n : neighbours[c]) {
+      const int rn = findRoot(parent, n);
+      if (rn != rc && (best < 0 || root_size[rn] > root_size[best])) best = rn;
+    }
+    if (best < 0) continue;
+    parent[rc] = best;
+    root_size[best] += root_size[rc];
+    ++d.merged_small_cells;
+  }
+  std::vector<int> compact(parent.size(), -1);
+  for (auto& l : d.label) {
+    if (l < 0) continue;
+    const int r = findRoot(parent, l);
+    if (compact[r] < 0) compact[r] = d.cell_count++;
+    l = compact[r];
+  }
+  d.cell_size.assign(d.cell_count, 0);
+  for (int l : d.label) if (l >= 0) ++d.cell_size[l];
+  std::set<std::pair<int, int>> reeb;
+  for (const auto& [a, b] : edges) {
+    const int ra = compact[findRoot(parent, a)], rb = compact[findRoot(parent, b)];
+    if (ra >= 0 && rb >= 0 && ra != rb) reeb.insert({std::min(ra, rb), std::max(ra, rb)});
+  }
+  d.reeb_edges.assign(reeb.begin(), reeb.end());
+  return d;
+}
+
+}  // namespace mapstation::planning

@@ -1,0 +1,523 @@
+#include "mapstation/planning/coverage_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "mapstation/planning/cell_sweeps.hpp"
+#include "mapstation/planning/coverage_check.hpp"
+#include "mapstation/planning/grid_paths.hpp"
+#include "mapstation/planning/polygonization.hpp"
+
+namespace mapstation::planning {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Vec = Eigen::Vector2d;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// Map frame <-> local frame (metres from the lower-left corner of cell (0, 0), grid axes).
+struct Frame {
+  double ox, oy, c, s;
+  explicit Frame(const geometry::OccupancyGrid& g)
+      : ox(g.origin_x), oy(g.origin_y), c(std::cos(g.origin_yaw)), s(std::sin(g.origin_yaw)) {}
+  Vec toLocal(const Vec& p) const {
+    const Vec d = p - Vec(ox, oy);
+    return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
+  }
+  Vec toWorld(const Vec& p) const { return {ox + c * p.x() - s * p.y(), oy + s * p.x() + c * p.y()}; }
+};
+
+std::vector<std::vector<Eigen::Vector2i>> pixelsPerCell(const Decomposition& d, int width) {
+  std::vector<std::vector<Eigen::Vector2i>> out(d.cell_count);
+  for (std::size_t i = 0; i < d.label.size(); ++i) {
+    if (d.label[i] >= 0) out[d.label[i]].emplace_back(static_cast<int>(i % width), static_cast<int>(i / width));
+  }
+  return out;
+}
+
+double angleDistance(double a, double b) {
+  double d = std::fmod(std::abs(a - b), M_PI);
+  return std::min(d, M_PI - d);
+}
+
+struct NodeSet {
+  std::vector<Sweep> sweeps;  // node id = index
+  std::vector<std::vector<int>> clusters;
+  std::vector<Vec> cluster_position;
+};
+
+NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
+                    const std::vector<double>& directions, PlannerVariant variant, double spacing,
+                    const KinematicLimits& limits) {
+  NodeSet out;
+  const int w = cs.reachable.width;
+  const auto pixels = pixelsPerCell(d, w);
+  for (int c = 0; c < d.cell_count; ++c) {
+    if (pixels[c].empty()) continue;
+    const auto inside = [&](int x, int y) {
+      return cs.reachable.on(x, y) && d.label[static_cast<std::size_t>(y) * w + x] == c;
+    };
+    std::vector<double> angles;
+    if (variant == PlannerVariant::GlobalGreedy) {
+      angles = {d.angle};
+    } else {
+      angles = directions;
+      if (std::none_of(angles.begin(), angles.end(), [&](double a) { return angleDistance(a, d.angle) < 1e-6; })) {
+        angles.insert(angles.begin(), d.angle);
+      }
+    }
+    std::vector<Sweep> candidates;
+    double best_time = kInf, best_angle = d.angle;
+    for (double angle : angles) {
+      const CellLanes lanes = computeLanes(pixels[c], inside, angle, spacing, cs.resolution);
+      // A direction the cell is far from monotone in breaks most lanes into pieces: not sweepable.
+      const bool natural = angleDistance(angle, d.angle) < 1e-6;
+      if (!natural && lanes.runs > 1.5 * lanes.lanes.size() + 1) continue;
+      for (Sweep& s : sweepVariants(c, lanes, paths, limits)) {
+        if (s.time < best_time) best_time = s.time, best_angle = angle;
+        candidates.push_back(std::move(s));
+      }
+    }
+    if (variant == PlannerVariant::OneDirection) {
+      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                      [&](const Sweep& s) { return angleDistance(s.angle, best_angle) > 1e-6; }),
+                       candidates.end());
+    }
+    if (candidates.empty()) {
+      // No lane fits (a sliver): visit its most central cell so its area is still reached.
+      Vec mean = Vec::Zero();
+      for (const auto& p : pixels[c]) mean += cs.centre(p.x(), p.y());
+      mean /= static_cast<double>(pixels[c].size());
+      Vec best = cs.centre(pixels[c][0].x(), pixels[c][0].y());
+      for (const auto& p : pixels[c]) {
+        const Vec q = cs.centre(p.x(), p.y());
+        if (cs.reachable.on(p.x(), p.y()) && (q - mean).squaredNorm() < (best - mean).squaredNorm()) best = q;
+      }
+      Sweep s;
+      s.cell = c;
+      s.angle = d.angle;
+      s.path = {best};
+      candidates.push_back(std::move(s));
+    }
+    std::vector<int> cluster;
+    for (Sweep& s : candidates) {
+      cluster.push_back(static_cast<int>(out.sweeps.size()));
+      out.sweeps.push_back(std::move(s));
+    }
+    Vec mean = Vec::Zero();
+    for (const auto& p : pixels[c]) mean += cs.centre(p.x(), p.y());
+    out.cluster_position.push_back(mean / static_cast<double>(pixels[c].size()));
+    out.clusters.push_back(std::move(cluster));
+  }
+  return out;
+}
+
+// Transfer-time estimates between sweep ends: the largest of the straight distance and two
+// coarse geodesic lower bounds (from the whole source cell to the target point and from the whole
+// target cell to the source point), driven rest to rest.
+class TransferEstimator {
+ public:
+  TransferEstimator(const ConfigurationSpace& cs, const Decomposition& d, const NodeSet& nodes,
+                    const std::optional<Vec>& start, const KinematicLimits& limits)
+      : nodes_(nodes), limits_(limits), coarse_(cs.reachable, cs.resolution, 0.25, 40000) {
+    ports_ = 2 * nodes.sweeps.size();
+    cells_ = nodes.clusters.size();
+    cell_of_node_.resize(nodes.sweeps.size());
+    for (std::size_t c = 0; c < nodes.clusters.size(); ++c)
+      for (int n : nodes.clusters[c]) cell_of_node_[n] = static_cast<int>(c);
+    port_node_.resize(ports_);
+    for (std::size_t n = 0; n < nodes.sweeps.size(); ++n) {
+      port_node_[2 * n] = coarse_.nodeOf(nodes.sweeps[n].path.front());
+      port_node_[2 * n + 1] = coarse_.nodeOf(nodes.sweeps[n].path.back());
+    }
+    geodesic_ = cells_ * ports_ <= 60'000'000;
+    if (geodesic_) {
+      // Cluster index -> decomposition cell (clusters skip empty cells).
+      std::vector<std::vector<Vec>> sources(cells_);
+      std::vector<int> cluster_of_cell(d.cell_count, -1);
+      for (std::size_t c = 0; c < nodes.clusters.size(); ++c) cluster_of_cell[nodes.sweeps[nodes.clusters[c][0]].cell] = static_cast<int>(c);
+      const int w = cs.reachable.width;
+      for (std::size_t i = 0; i < d.label.size(); ++i) {
+        const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+        if (d.label[i] < 0) continue;
+        const int c = cluster_of_cell[d.label[i]];
+        if (c >= 0) sources[c].push_back(cs.centre(x, y));
+      }
+      table_.resize(cells_ * ports_);
+      for (std::size_t c = 0; c < cells_; ++c) {
+        for (int n : nodes.clusters[c]) sources[c].push_back(nodes.sweeps[n].path.front());
+        const std::vector<float> dist = coarse_.distancesFrom(sources[c]);
+        for (std::size_t p = 0; p < ports_; ++p) table_[c * ports_ + p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
+      }
+    }
+    if (start) {
+      start_ = *start;
+      const std::vector<float> dist = coarse_.distancesFrom({*start});
+      start_table_.resize(ports_);
+      for (std::size_t p = 0; p < ports_; ++p) start_table_[p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
+    }
+  }
+
+  double distance(int from, int to) const {
+    const Vec& a = nodes_.sweeps[from].path.back();
+    const Vec& b = nodes_.sweeps[to].path.front();
+    double d = (a - b).norm();
+    if (geodesic_) {
+      const double g1 = table_[cell_of_node_[from] * ports_ + 2 * to];
+      const double g2 = table_[cell_of_node_[to] * ports_ + 2 * from + 1];
+      d = std::max({d, g1, g2});
+      if (!std::isfinite(d)) d = 3.0 * (a - b).norm();
+    }
+    return d;
+  }
+  double time(int from, int to) const {
+    if (!exact_.empty()) {
+      const auto it = exact_.find(key(from, to));
+      if (it != exact_.end()) return it->second;
+    }
+    return restToRestTime(distance(from, to), limits_);
+  }
+  // Replaces the estimate of a transfer by the time of the real collision-free path.
+  void setExact(int from, int to, double seconds) { exact_[key(from, to)] = seconds; }
+  bool hasExact(int from, int to) const { return exact_.count(key(from, to)) != 0; }
+  double startTime(int to) const {
+    if (!start_) return 0.0;
+    double d = (*start_ - nodes_.sweeps[to].path.front()).norm();
+    const double g = start_table_[2 * to];
+    d = std::isfinite(g) ? std::max(d, g) : 3.0 * d;
+    return restToRestTime(d, limits_);
+  }
+  bool geodesic() const { return geodesic_; }
+
+ private:
+  static std::uint64_t key(int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); }
+  std::unordered_map<std::uint64_t, double> exact_;
+  const NodeSet& nodes_;
+  KinematicLimits limits_;
+  CoarseDistances coarse_;
+  std::size_t ports_ = 0, cells_ = 0;
+  std::vector<int> cell_of_node_, port_node_;
+  std::vector<float> table_, start_table_;
+  std::optional<Vec> start_;
+  bool geodesic_ = false;
+};
+
+// Appends `piece` to `path` joined by a collision-free link from path.back().
+bool appendLinked(std::vector<Vec>& path, std::vector<std::uint8_t>& fill, const std::vector<Vec>& piece,
+                  GridPaths& paths, std::uint8_t flag) {
+  if (piece.empty()) return true;
+  if (!path.empty()) {
+    const auto link = paths.connect(path.back(), piece.front());
+    if (!link) return false;
+    for (std::size_t i = 1; i + 1 < link->size(); ++i) path.push_back((*link)[i]), fill.push_back(flag);
+  }
+  for (const Vec& p : piece) {
+    if (path.empty() || (path.back() - p).norm() > 1e-9) path.push_back(p), fill.push_back(flag);
+  }
+  return true;
+}
+
+// Short runs to the nearest uncovered cell until `target` of the reachable cells are covered.
+int fillIn(const ConfigurationSpace& cs, GridPaths& paths, std::vector<Vec>& path, std::vector<std::uint8_t>& fill,
+           double target) {
+  SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
+  std::size_t covered = disc.addPath(path, cs.reachable);
+  const auto need = static_cast<std::size_t>(std::ceil(target * static_cast<double>(cs.reachable_cells)));
+  std::vector<int> open;
+  const int w = cs.reachable.width;
+  for (std::size_t i = 0; i < cs.reachable.v.size(); ++i) {
+    if (cs.reachable.v[i] && !disc.covered().v[i]) open.push_back(static_cast<int>(i));
+  }
+  int runs = 0;
+  std::size_t unreachable = 0;
+  while (covered + unreachable < need && !open.empty()) {
+    const Vec here = path.empty() ? cs.centre(open[0] % w, open[0] / w) : path.back();
+    std::size_t best = 0;
+    double best_d = kInf;
+    for (std::size_t k = 0; k < open.size();) {
+      if (disc.covered().v[open[k]]) {
+        open[k] = open.back();
+        open.pop_back();
+        continue;
+      }
+      const double d = (cs.centre(open[k] % w, open[k] / w) - here).squaredNorm();
+      if (d < best_d) best_d = d, best = k;
+      ++k;
+    }
+    if (open.empty()) break;
+    const Vec goal = cs.centre(open[best] % w, open[best] / w);
+    const std::size_t before = path.size();
+    if (!appendLinked(path, fill, {goal}, paths, 1)) {
+      open[best] = open.back();
+      open.pop_back();
+      ++unreachable;
+      continue;
+    }
+    std::vector<Vec> added(path.begin() + static_cast<long>(before > 0 ? before - 1 : 0), path.end());
+    covered += disc.addPath(added, cs.reachable);
+    ++runs;
+  }
+  return runs;
+}
+
+// (d): lanes along one axis over the whole region, greedy nearest lane end.
+std::vector<Vec> naiveLanes(const ConfigurationSpace& cs, GridPaths& paths, double angle, double spacing,
+                            const std::optional<Vec>& start, std::vector<std::uint8_t>& fill) {
+  std::vector<Eigen::Vector2i> pixels;
+  for (int y = 0; y < cs.reachable.height; ++y)
+    for (int x = 0; x < cs.reachable.width; ++x)
+      if (cs.reachable.on(x, y)) pixels.emplace_back(x, y);
+  const CellLanes lanes = computeLanes(pixels, [&](int x, int y) { return cs.reachable.on(x, y); }, angle, spacing,
+                                       cs.resolution);
+  std::vector<Segment> runs;
+  for (const auto& lane : lanes.lanes) runs.insert(runs.end(), lane.begin(), lane.end());
+  std::vector<char> done(runs.size(), 0);
+  std::vector<Vec> path;
+  if (start) path.push_back(*start), fill.push_back(0);
+  for (std::size_t step = 0; step < runs.size(); ++step) {
+    const Vec here = path.empty() ? runs[0].first : path.back();
+    double best = kInf;
+    std::size_t pick = 0;
+    bool flip = false;
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      if (done[r]) continue;
+      const double d1 = (runs[r].first - here).squaredNorm(), d2 = (runs[r].second - here).squaredNorm();
+      if (d1 < best) best = d1, pick = r, flip = false;
+      if (d2 < best) best = d2, pick = r, flip = true;
+    }
+    done[pick] = 1;
+    const Segment& s = runs[pick];
+    appendLinked(path, fill, flip ? std::vector<Vec>{s.second, s.first} : std::vector<Vec>{s.first, s.second}, paths, 0);
+  }
+  return path;
+}
+
+}  // namespace
+
+const char* plannerVariantName(PlannerVariant v) {
+  switch (v) {
+    case PlannerVariant::Full: return "full";
+    case PlannerVariant::OneDirection: return "one-direction";
+    case PlannerVariant::GlobalGreedy: return "global-greedy";
+    case PlannerVariant::NaiveLanes: return "naive-lanes";
+  }
+  return "?";
+}
+
+std::string CoveragePlanOptions::validate() const {
+  if (!(radius > 0.0) || !std::isfinite(radius)) return "radius must be a positive number (m)";
+  if (const std::string p = limits.validate(); !p.empty()) return p;
+  if (!(overlap >= 0.0 && overlap <= 0.9)) return "overlap must be within [0, 0.9]";
+  if (start && !start->allFinite()) return "start must be finite";
+  if (!(time_budget_s > 0.0)) return "time_budget must be positive (s)";
+  if (!(coverage_target >= 0.0 && coverage_target <= 1.0)) return "coverage_target must be within [0, 1]";
+  if (max_directions < 1 || max_directions > 12) return "max_directions must be within [1, 12]";
+  if (max_decompositions < 1) return "max_decompositions must be at least 1";
+  if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
+  if (!(min_cell_lane_areas >= 0.0)) return "min_cell_lane_areas must be >= 0";
+  return {};
+}
+
+std::string CoveragePlan::summary() const {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "%s: %d cells, %zu sweep candidates, coverage time %.1f s, length %.1f m, %d turns, covered %.2f %% of "
+                "%.1f m² reachable, %zu collisions, %d fill-in runs, %.2f s runtime",
+                variant.c_str(), decomposition.cell_count, sweep_candidates, coverage_time_s, length_m, turns,
+                100.0 * covered_fraction, reachable_area_m2, collisions, fill_in_runs, runtime_s);
+  return buf;
+}
+
+CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
+                          const CoveragePlanOptions& options) {
+  if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument(problem);
+  const auto t_all = Clock::now();
+  CoveragePlan plan;
+  plan.variant = plannerVariantName(options.variant);
+  plan.width = grid.width, plan.height = grid.height, plan.resolution = grid.resolution;
+  plan.origin_x = grid.origin_x, plan.origin_y = grid.origin_y, plan.origin_yaw = grid.origin_yaw;
+  const Frame frame(grid);
+  const auto phase = [&](const char* name, Clock::time_point since) { plan.timings.emplace_back(name, seconds(since)); };
+
+  auto t = Clock::now();
+  std::optional<Vec> start_local;
+  if (options.start) start_local = frame.toLocal(*options.start);
+  const ConfigurationSpace cs = buildConfigurationSpace(grid, nogo, options.radius, start_local);
+  plan.start_snapped = cs.start_snapped;
+  const double cell_area = grid.resolution * grid.resolution;
+  plan.free_area_m2 = cs.free.count() * cell_area;
+  plan.cspace_area_m2 = cs.cspace_cells * cell_area;
+  plan.reachable_area_m2 = cs.reachable_cells * cell_area;
+  phase("configuration space", t);
+
+  const double spacing = 2.0 * options.radius * (1.0 - options.overlap);
+  GridPaths paths(cs.reachable, cs.resolution);
+  std::vector<Vec> path;
+  std::vector<std::uint8_t> fill;
+
+  if (options.variant == PlannerVariant::NaiveLanes) {
+    t = Clock::now();
+    double best = kInf;
+    for (double angle : {0.0, M_PI / 2.0}) {
+      std::vector<std::uint8_t> f;
+      std::vector<Vec> p = naiveLanes(cs, paths, angle, spacing, cs.start, f);
+      fillIn(cs, paths, p, f, 0.0);
+      const double time = timePath(p, options.limits).total_time;
+      if (time < best) best = time, path = std::move(p), fill = std::move(f), plan.directions = {angle};
+    }
+    phase("lanes", t);
+  } else {
+    t = Clock::now();
+    const Polygonization poly = polygonize(cs.reachable, options.simplify_tolerance_cells);
+    plan.polygon_vertices = static_cast<int>(poly.vertices);
+    plan.directions = dominantDirections(poly, options.max_directions);
+    phase("polygonization", t);
+
+    t = Clock::now();
+    const auto min_cells = static_cast<std::size_t>(options.min_cell_lane_areas * spacing * spacing / cell_area);
+    // (a) and (b) decompose along the dominant direction only. The full planner tries the
+    // decomposition of every candidate direction and keeps the one whose tour is fastest: its set
+    // includes the dominant one, so it can only gain on (b).
+    std::vector<double> decomposition_angles = {plan.directions.front()};
+    if (options.variant == PlannerVariant::Full) {
+      decomposition_angles.assign(plan.directions.begin(),
+                                  plan.directions.begin() + std::min<std::size_t>(plan.directions.size(), options.max_decompositions));
+    }
+    struct Candidate {
+      Decomposition decomposition;
+      NodeSet nodes;
+      std::unique_ptr<TransferEstimator> transfers;
+      GtspInstance instance;
+      GtspResult tour;
+    };
+    std::vector<std::unique_ptr<Candidate>> candidates;
+    double decompose_s = 0.0, sweeps_s = 0.0, transfer_s = 0.0, tour_s = 0.0;
+    const double budget = options.time_budget_s / (decomposition_angles.size() + 1.0);
+    for (double angle : decomposition_angles) {
+      auto c = std::make_unique<Candidate>();
+      auto tp = Clock::now();
+      c->decomposition = decompose(poly.simplified, cs.reachable, angle, min_cells);
+      decompose_s += seconds(tp);
+      tp = Clock::now();
+      c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits);
+      sweeps_s += seconds(tp);
+      tp = Clock::now();
+      c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
+      const TransferEstimator* tr = c->transfers.get();
+      const NodeSet* ns = &c->nodes;
+      c->instance.clusters = c->nodes.clusters;
+      c->instance.cluster_position = c->nodes.cluster_position;
+      c->instance.transfer = [tr](int a, int b) { return tr->time(a, b); };
+      c->instance.start_transfer = [tr](int b) { return tr->startTime(b); };
+      c->instance.node_cost = [ns](int b) { return ns->sweeps[b].time; };
+      transfer_s += seconds(tp);
+      tp = Clock::now();
+      if (options.variant == PlannerVariant::GlobalGreedy) {
+        c->tour = solveGtspGreedy(c->instance);
+      } else {
+        GtspOptions g;
+        g.seed = options.seed;
+        g.time_budget_s = budget;
+        c->tour = solveGtspMemetic(c->instance, g);
+      }
+      tour_s += seconds(tp);
+      candidates.push_back(std::move(c));
+    }
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < candidates.size(); ++i) {
+      if (candidates[i]->tour.cost < candidates[best]->tour.cost) best = i;
+    }
+    Candidate& chosen = *candidates[best];
+    // The estimates ignore the stops of a winding transfer: replace them by the times of the real
+    // collision-free paths along the tour (cached) and let the solver rework the order, until the
+    // tour keeps its transfers.
+    auto tp = Clock::now();
+    if (options.variant != PlannerVariant::GlobalGreedy) {
+      for (int round = 0; round < 3; ++round) {
+        int added = 0;
+        for (std::size_t p = 1; p < chosen.tour.nodes.size(); ++p) {
+          const int a = chosen.tour.nodes[p - 1], b = chosen.tour.nodes[p];
+          if (chosen.transfers->hasExact(a, b)) continue;
+          const auto link = paths.connect(chosen.nodes.sweeps[a].path.back(), chosen.nodes.sweeps[b].path.front());
+          if (!link) continue;
+          chosen.transfers->setExact(a, b, timePath(*link, options.limits).total_time);
+          ++added;
+        }
+        if (added == 0) break;
+        GtspOptions g;
+        g.seed = options.seed + 1 + round;
+        g.time_budget_s = budget / 3.0;
+        g.stall_generations = 20;
+        g.warm_start = chosen.tour.order;
+        const GtspResult again = solveGtspMemetic(chosen.instance, g);
+        const double old_cost = tourCost(chosen.instance, chosen.tour.nodes);
+        if (again.cost < old_cost) {
+          const double initial = chosen.tour.initial_cost;
+          chosen.tour = again;
+          chosen.tour.initial_cost = initial;
+        } else {
+          chosen.tour.cost = old_cost;
+        }
+      }
+    }
+    tour_s += seconds(tp);
+    plan.timings.emplace_back("decomposition", decompose_s);
+    plan.timings.emplace_back("sweeps", sweeps_s);
+    plan.timings.emplace_back("transfer costs", transfer_s);
+    plan.timings.emplace_back("tour", tour_s);
+    plan.decomposition = std::move(chosen.decomposition);
+    plan.tour = chosen.tour;
+    plan.sweep_candidates = chosen.nodes.sweeps.size();
+    const NodeSet& nodes = chosen.nodes;
+
+    t = Clock::now();
+    if (cs.start) path.push_back(*cs.start), fill.push_back(0);
+    for (int node : plan.tour.nodes) {
+      const Sweep& s = nodes.sweeps[node];
+      PlanCell pc;
+      pc.angle = s.angle;
+      pc.variant = s.variant;
+      if (!appendLinked(path, fill, s.path, paths, 0)) continue;  // cannot happen within one component
+      pc.last_vertex = path.size() - 1;
+      pc.first_vertex = path.size() >= s.path.size() ? path.size() - s.path.size() : 0;
+      plan.cell_sweeps.push_back(pc);
+    }
+    phase("assembly", t);
+  }
+
+  t = Clock::now();
+  {
+    SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
+    plan.covered_before_fill_in = cs.reachable_cells ? static_cast<double>(disc.addPath(path, cs.reachable)) / cs.reachable_cells : 0.0;
+  }
+  plan.fill_in_runs = fillIn(cs, paths, path, fill, options.coverage_target);
+  phase("fill-in", t);
+
+  t = Clock::now();
+  const PathTiming timing = timePath(path, options.limits);
+  const PathCheck check = checkPath(cs, path);
+  phase("checks", t);
+  plan.coverage_time_s = timing.total_time;
+  plan.length_m = timing.length;
+  plan.turns = timing.sharp_turns;
+  plan.covered_fraction = check.covered_fraction;
+  plan.collisions = check.collisions;
+  plan.min_clearance_m = check.min_clearance_m;
+  plan.t = timing.t;
+  plan.fill_in = fill;
+  plan.path.reserve(path.size());
+  for (const Vec& p : path) plan.path.push_back(frame.toWorld(p));
+  plan.termination = options.variant == PlannerVariant::NaiveLanes ? "lanes" : plan.tour.termination;
+  plan.runtime_s = seconds(t_all);
+  return plan;
+}
+
+}  // namespace mapstation::planning

@@ -1,0 +1,137 @@
+#include "mapstation/planning/grid_paths.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace mapstation::planning {
+
+GridPaths::GridPaths(const Mask& passable, double resolution) : passable_(passable), res_(resolution) {
+  const std::size_t n = passable.v.size();
+  g_.resize(n);
+  parent_.resize(n);
+  stamp_.assign(n, 0);
+}
+
+bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const {
+  bool free = true;
+  traverseCells(a_m / res_, b_m / res_, [&](int x, int y, double, double) { return free = passable_.on(x, y); });
+  return free;
+}
+
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  ++searches_;
+  const int w = passable_.width;
+  const int ax = static_cast<int>(std::floor(a.x() / res_)), ay = static_cast<int>(std::floor(a.y() / res_));
+  const int bx = static_cast<int>(std::floor(b.x() / res_)), by = static_cast<int>(std::floor(b.y() / res_));
+  if (!passable_.on(ax, ay) || !passable_.on(bx, by)) return std::nullopt;
+  if (++current_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    current_ = 1;
+  }
+  const auto h = [&](int x, int y) {
+    const double dx = std::abs(x - bx), dy = std::abs(y - by);
+    return static_cast<float>(std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy));
+  };
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const int start = ay * w + ax, goal = by * w + bx;
+  stamp_[start] = current_;
+  g_[start] = 0.f;
+  parent_[start] = -1;
+  open.push({h(ax, ay), start});
+  bool found = false;
+  while (!open.empty()) {
+    const auto [f, idx] = open.top();
+    open.pop();
+    const int x = idx % w, y = idx / w;
+    if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
+    if (idx == goal) { found = true; break; }
+    for (int k = 0; k < 9; ++k) {
+      const int dx = k % 3 - 1, dy = k / 3 - 1;
+      if (dx == 0 && dy == 0) continue;
+      const int nx = x + dx, ny = y + dy;
+      if (!passable_.on(nx, ny)) continue;
+      if (dx != 0 && dy != 0 && (!passable_.on(x + dx, y) || !passable_.on(x, y + dy))) continue;
+      const int n = ny * w + nx;
+      const float ng = g_[idx] + ((dx != 0 && dy != 0) ? static_cast<float>(M_SQRT2) : 1.f);
+      if (stamp_[n] == current_ && g_[n] <= ng) continue;
+      stamp_[n] = current_;
+      g_[n] = ng;
+      parent_[n] = idx;
+      open.push({ng + h(nx, ny), n});
+    }
+  }
+  if (!found) return std::nullopt;
+  std::vector<Eigen::Vector2d> cells;
+  for (int idx = goal; idx >= 0; idx = parent_[idx]) cells.emplace_back((idx % w + 0.5) * res_, (idx / w + 0.5) * res_);
+  std::reverse(cells.begin(), cells.end());
+  cells.front() = a;
+  cells.back() = b;
+  // String pulling: from each kept vertex, go as far along the grid path as the line of sight allows.
+  std::vector<Eigen::Vector2d> out{a};
+  std::size_t anchor = 0;
+  while (anchor + 1 < cells.size()) {
+    std::size_t j = anchor + 1;
+    while (j + 1 < cells.size() && lineOfSight(cells[anchor], cells[j + 1])) ++j;
+    out.push_back(cells[j]);
+    anchor = j;
+  }
+  return out;
+}
+
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  if (lineOfSight(a, b)) return std::vector<Eigen::Vector2d>{a, b};
+  return shortestPath(a, b);
+}
+
+CoarseDistances::CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes) {
+  const std::size_t fine = passable.count();
+  factor_ = std::max(1, static_cast<int>(std::lround(target_cell_m / resolution)));
+  while (fine / (static_cast<std::size_t>(factor_) * factor_) > max_nodes) ++factor_;
+  w_ = (passable.width + factor_ - 1) / factor_;
+  h_ = (passable.height + factor_ - 1) / factor_;
+  cell_m_ = factor_ * resolution;
+  passable_.assign(static_cast<std::size_t>(w_) * h_, 0);
+  for (int y = 0; y < passable.height; ++y) {
+    for (int x = 0; x < passable.width; ++x) {
+      if (passable.v[static_cast<std::size_t>(y) * passable.width + x]) passable_[(y / factor_) * w_ + x / factor_] = 1;
+    }
+  }
+}
+
+int CoarseDistances::nodeOf(const Eigen::Vector2d& p) const {
+  const int x = static_cast<int>(std::floor(p.x() / cell_m_)), y = static_cast<int>(std::floor(p.y() / cell_m_));
+  if (x < 0 || y < 0 || x >= w_ || y >= h_) return -1;
+  return y * w_ + x;
+}
+
+std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources) const {
+  std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
+  using Item = std::pair<float, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  for (const auto& s : sources) {
+    const int n = nodeOf(s);
+    if (n >= 0 && dist[n] > 0.f) dist[n] = 0.f, open.push({0.f, n});
+  }
+  const float diag = static_cast<float>(cell_m_ * M_SQRT2), straight = static_cast<float>(cell_m_);
+  while (!open.empty()) {
+    const auto [d, idx] = open.top();
+    open.pop();
+    if (d > dist[idx]) continue;
+    const int x = idx % w_, y = idx / w_;
+    for (int k = 0; k < 9; ++k) {
+      const int dx = k % 3 - 1, dy = k / 3 - 1;
+      const int nx = x + dx, ny = y + dy;
+      if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w_ || ny >= h_) continue;
+      const int n = ny * w_ + nx;
+      if (!passable_[n]) continue;
+      const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
+      if (nd < dist[n]) dist[n] = nd, open.push({nd, n});
+    }
+  }
+  return dist;
+}
+
+}  // namespace mapstation::planning

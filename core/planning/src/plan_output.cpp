@@ -1,0 +1,121 @@
+#include "mapstation/planning/plan_output.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mapstation::planning {
+
+std::string planCsv(const CoveragePlan& plan) {
+  std::string out = "x,y,t\n";
+  char line[96];
+  for (std::size_t i = 0; i < plan.path.size(); ++i) {
+    std::snprintf(line, sizeof line, "%.4f,%.4f,%.3f\n", plan.path[i].x(), plan.path[i].y(), plan.t[i]);
+    out += line;
+  }
+  return out;
+}
+
+nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& options) {
+  nlohmann::json j;
+  j["planner"] = plan.variant;
+  j["coverage_time_s"] = plan.coverage_time_s;
+  j["length_m"] = plan.length_m;
+  j["turns"] = plan.turns;
+  j["covered_fraction"] = plan.covered_fraction;
+  j["covered_fraction_before_fill_in"] = plan.covered_before_fill_in;
+  j["collisions"] = plan.collisions;
+  j["min_clearance_m"] = plan.min_clearance_m;
+  j["runtime_s"] = plan.runtime_s;
+  j["reachable_area_m2"] = plan.reachable_area_m2;
+  j["free_area_m2"] = plan.free_area_m2;
+  j["cspace_area_m2"] = plan.cspace_area_m2;
+  j["cells"] = plan.decomposition.cell_count;
+  j["reeb_edges"] = plan.decomposition.reeb_edges.size();
+  j["critical_points"] = plan.decomposition.critical_points;
+  j["decomposition_direction_deg"] = plan.decomposition.angle * 180.0 / M_PI;
+  nlohmann::json dirs = nlohmann::json::array();
+  for (double a : plan.directions) dirs.push_back(a * 180.0 / M_PI);
+  j["candidate_directions_deg"] = dirs;
+  j["sweep_candidates"] = plan.sweep_candidates;
+  j["polygon_vertices"] = plan.polygon_vertices;
+  j["fill_in_runs"] = plan.fill_in_runs;
+  j["vertices"] = plan.path.size();
+  j["start_snapped"] = plan.start_snapped;
+  j["tour"] = {{"cost_s", plan.tour.cost},
+               {"initial_cost_s", plan.tour.initial_cost},
+               {"generations", plan.tour.generations},
+               {"converged", plan.tour.converged},
+               {"termination", plan.tour.termination},
+               {"seconds", plan.tour.seconds}};
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& [name, s] : plan.timings) timings[name] = s;
+  j["timings_s"] = timings;
+  j["options"] = {{"radius", options.radius},
+                  {"vmax", options.limits.v_max},
+                  {"amax", options.limits.a_max},
+                  {"sharp_turn_deg", options.limits.sharp_turn_deg},
+                  {"overlap", options.overlap},
+                  {"seed", options.seed},
+                  {"time_budget_s", options.time_budget_s},
+                  {"coverage_target", options.coverage_target}};
+  if (options.start) j["options"]["start"] = {options.start->x(), options.start->y()};
+  return j;
+}
+
+void writePlanImage(const std::filesystem::path& png, const geometry::OccupancyGrid& grid,
+                    const std::vector<std::uint8_t>& nogo, const CoveragePlan& plan) {
+  const int w = grid.width, h = grid.height;
+  const int scale = std::max(1, 1200 / std::max(w, h));
+  cv::Mat img(h, w, CV_8UC3);
+  const auto& labels = plan.decomposition.label;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      cv::Vec3b c;
+      switch (grid.cells[i]) {
+        case geometry::Occupancy::Free: c = {255, 255, 255}; break;
+        case geometry::Occupancy::Occupied: c = {0, 0, 0}; break;
+        default: c = {180, 180, 180}; break;
+      }
+      if (!labels.empty() && labels[i] >= 0) {
+        // A pastel colour per cell from a cheap integer hash.
+        const unsigned k = static_cast<unsigned>(labels[i]) * 2654435761u;
+        c = {static_cast<std::uint8_t>(150 + (k >> 8) % 100), static_cast<std::uint8_t>(150 + (k >> 16) % 100),
+             static_cast<std::uint8_t>(150 + (k >> 24) % 100)};
+      }
+      if (!nogo.empty() && nogo[i]) c = {static_cast<std::uint8_t>(c[0] / 2), static_cast<std::uint8_t>(c[1] / 2), static_cast<std::uint8_t>(128 + c[2] / 2)};
+      img.at<cv::Vec3b>(h - 1 - y, x) = c;
+    }
+  }
+  if (scale > 1) cv::resize(img, img, cv::Size(w * scale, h * scale), 0, 0, cv::INTER_NEAREST);
+  const double c = std::cos(plan.origin_yaw), s = std::sin(plan.origin_yaw);
+  const auto toImage = [&](const Eigen::Vector2d& p) {
+    const double dx = p.x() - plan.origin_x, dy = p.y() - plan.origin_y;
+    const double lx = c * dx + s * dy, ly = -s * dx + c * dy;
+    return cv::Point(static_cast<int>(std::lround(lx / plan.resolution * scale)),
+                     static_cast<int>(std::lround((h - ly / plan.resolution) * scale)));
+  };
+  std::vector<std::uint8_t> in_sweep(plan.path.size(), 0);
+  for (const auto& cell : plan.cell_sweeps)
+    for (std::size_t v = cell.first_vertex; v < cell.last_vertex && v < in_sweep.size(); ++v) in_sweep[v] = 1;
+  const int thick = std::max(1, scale / 2);
+  for (std::size_t i = 1; i < plan.path.size(); ++i) {
+    const cv::Scalar colour = in_sweep[i - 1] ? cv::Scalar(200, 60, 0) : cv::Scalar(0, 140, 255);
+    cv::line(img, toImage(plan.path[i - 1]), toImage(plan.path[i]), colour, thick, cv::LINE_AA);
+  }
+  if (!plan.path.empty()) cv::circle(img, toImage(plan.path.front()), 4 * thick + 2, cv::Scalar(0, 180, 0), cv::FILLED);
+  bool ok = false;
+  try {
+    ok = cv::imwrite(png.string(), img);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) throw std::runtime_error(png.string() + ": cannot write the plan image");
+}
+
+}  // namespace mapstation::planning

@@ -1,0 +1,78 @@
+#include "mapstation/planning/time_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mapstation::planning {
+
+std::string KinematicLimits::validate() const {
+  if (!(v_max > 0.0) || !std::isfinite(v_max)) return "vmax must be a positive number";
+  if (!(a_max > 0.0) || !std::isfinite(a_max)) return "amax must be a positive number";
+  if (!(sharp_turn_deg >= 0.0 && sharp_turn_deg <= 180.0)) return "sharp_turn_deg must be within [0, 180]";
+  return {};
+}
+
+double restToRestTime(double length, const KinematicLimits& limits) {
+  return segmentTime(length, 0.0, 0.0, limits);
+}
+
+double segmentTime(double length, double v0, double v1, const KinematicLimits& lim) {
+  if (length <= 0.0) return 0.0;
+  const double a = lim.a_max;
+  // Peak speed of the triangular profile: v0² + 2 a d1 = vp², vp² - 2 a d2 = v1², d1 + d2 = L.
+  const double vp = std::sqrt((2.0 * a * length + v0 * v0 + v1 * v1) / 2.0);
+  if (vp <= lim.v_max) return (2.0 * vp - v0 - v1) / a;
+  const double vm = lim.v_max;
+  const double d_acc = (vm * vm - v0 * v0) / (2.0 * a);
+  const double d_dec = (vm * vm - v1 * v1) / (2.0 * a);
+  return (vm - v0) / a + (vm - v1) / a + (length - d_acc - d_dec) / vm;
+}
+
+PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& lim) {
+  PathTiming out;
+  const std::size_t n = path.size();
+  out.t.assign(n, 0.0);
+  if (n < 2) return out;
+  // Drop zero-length segments for the geometry, keep the mapping to the original vertices.
+  std::vector<std::size_t> keep;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (keep.empty() || (path[i] - path[keep.back()]).norm() > 1e-9) keep.push_back(i);
+  }
+  const std::size_t m = keep.size();
+  std::vector<double> seg(m > 0 ? m - 1 : 0);
+  for (std::size_t k = 0; k + 1 < m; ++k) seg[k] = (path[keep[k + 1]] - path[keep[k]]).norm();
+  // Speed limit at each kept vertex: 0 at the ends and at sharp turns.
+  std::vector<double> vlim(m, lim.v_max);
+  if (m > 0) vlim[0] = vlim[m - 1] = 0.0;
+  const double sharp = lim.sharp_turn_deg * M_PI / 180.0;
+  for (std::size_t k = 1; k + 1 < m; ++k) {
+    const Eigen::Vector2d a = path[keep[k]] - path[keep[k - 1]];
+    const Eigen::Vector2d b = path[keep[k + 1]] - path[keep[k]];
+    const double turn = std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));
+    if (turn > sharp) {
+      vlim[k] = 0.0;
+      ++out.sharp_turns;
+    } else if (turn > 1e-6) {
+      // A bend of angle θ smoothed over the shorter neighbour ℓ has curvature ≈ 2 sin(θ/2) / ℓ.
+      const double curvature = 2.0 * std::sin(turn / 2.0) / std::min(seg[k - 1], seg[k]);
+      vlim[k] = std::min(lim.v_max, std::sqrt(lim.a_max / curvature));
+    }
+  }
+  // Forward (acceleration) and backward (braking) passes.
+  std::vector<double> v = vlim;
+  for (std::size_t k = 1; k < m; ++k) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * lim.a_max * seg[k - 1]));
+  for (std::size_t k = m - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * lim.a_max * seg[k]));
+  std::vector<double> tk(m, 0.0);
+  for (std::size_t k = 0; k + 1 < m; ++k) {
+    tk[k + 1] = tk[k] + segmentTime(seg[k], v[k], v[k + 1], lim);
+    out.length += seg[k];
+  }
+  for (std::size_t k = 0, j = 0; k < n; ++k) {
+    while (j + 1 < m && keep[j + 1] <= k) ++j;
+    out.t[k] = tk[j];
+  }
+  out.total_time = m > 0 ? tk[m - 1] : 0.0;
+  return out;
+}
+
+}  // namespace mapstation::planning

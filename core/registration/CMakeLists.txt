@@ -1,0 +1,23 @@
+# core/registration: pairwise registration (ICP point-to-point, point-to-plane ICP, NDT), its
+# preprocessing (voxel downsampling, range filter, k-NN normals and covariances) and the
+# loop-closure candidate proposal. Plain Eigen/std types in the API; nanoflann and TBB only inside.
+find_package(TBB REQUIRED)
+
+add_library(mapstation_registration STATIC
+  src/parallel.cpp
+  src/preprocessing.cpp
+  src/kdtree.cpp
+  src/local_geometry.cpp
+  src/robust_kernel.cpp
+  src/residuals.cpp
+  src/solver_support.cpp
+  src/registration_result.cpp
+  src/icp.cpp
+  src/ndt.cpp
+  src/register_clouds.cpp
+  src/loop_candidates.cpp
+  src/transform_file.cpp
+)
+target_include_directories(mapstation_registration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapstation_registration PUBLIC mapstation_geometry PRIVATE mapstation_io TBB::tbb)
+target_compile_options(mapstation_registration PRIVATE ${MAPSTATION_WARNINGS})

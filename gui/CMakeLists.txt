@@ -1,0 +1,71 @@
+# gui/: the operator GUI library. Three parts (see README.md): the renderer (GL 3.3 core, draws a
+# Scene into a framebuffer; OSMesa reuses it for --screenshot and tests), the views (3D map with
+# camera and picking) and the panels (free functions over the session that start steps and push
+# commands). Depends on core/, never the reverse.
+find_package(glfw3 QUIET)
+find_path(MAPSTATION_IMGUI_INCLUDE imgui.h PATHS /usr/include/imgui)
+find_library(MAPSTATION_IMGUI_LIBRARY imgui)
+find_library(MAPSTATION_STB_LIBRARY stb)
+find_path(MAPSTATION_OSMESA_INCLUDE GL/osmesa.h)
+set(MAPSTATION_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
+
+if(NOT glfw3_FOUND OR NOT MAPSTATION_IMGUI_INCLUDE OR NOT MAPSTATION_IMGUI_LIBRARY OR NOT MAPSTATION_STB_LIBRARY
+   OR NOT MAPSTATION_OSMESA_INCLUDE OR NOT EXISTS ${MAPSTATION_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+  message(WARNING "gui/: GLFW, Dear ImGui (libimgui-dev with its backend sources), libstb-dev or "
+                  "libosmesa6-dev is missing, so mapstation is built without its GUI and --screenshot")
+  return()
+endif()
+
+# The shaders are embedded at build time, so the executable never searches for shaders/.
+file(GLOB MAPSTATION_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert
+     ${PROJECT_SOURCE_DIR}/shaders/*.frag ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
+set(MAPSTATION_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+add_custom_command(OUTPUT ${MAPSTATION_EMBEDDED_SHADERS}
+  COMMAND ${CMAKE_COMMAND} -DSHADER_DIR=${PROJECT_SOURCE_DIR}/shaders -DOUTPUT=${MAPSTATION_EMBEDDED_SHADERS}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${MAPSTATION_SHADER_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  COMMENT "Embedding shaders/")
+
+# Debian's libimgui.a carries an OpenGL3 backend that loads libGL itself (and aborts under
+# OSMesa): the backend sources are compiled here against our loader (src/gl_functions.hpp).
+# The archive's own backend objects are then never pulled in, since ours define the symbols.
+add_library(mapstation_imgui_backends STATIC
+  ${MAPSTATION_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp
+  ${MAPSTATION_IMGUI_BACKENDS}/imgui_impl_glfw.cpp)
+target_include_directories(mapstation_imgui_backends PUBLIC ${MAPSTATION_IMGUI_INCLUDE}
+  ${MAPSTATION_IMGUI_INCLUDE}/backends PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(mapstation_imgui_backends PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUSTOM GLFW_INCLUDE_NONE)
+target_compile_options(mapstation_imgui_backends PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/src/gl_functions.hpp -w)
+target_link_libraries(mapstation_imgui_backends PUBLIC ${MAPSTATION_IMGUI_LIBRARY} ${MAPSTATION_STB_LIBRARY} glfw)
+
+add_library(mapstation_gui STATIC
+  src/gl_functions.cpp
+  src/osmesa_context.cpp
+  src/glfw_context.cpp
+  src/camera.cpp
+  src/scene.cpp
+  src/renderer.cpp
+  src/png_image.cpp
+  src/display_clouds.cpp
+  src/session_scene.cpp
+  src/screenshot.cpp
+  src/job_runner.cpp
+  src/panel_state.cpp
+  src/panels.cpp
+  src/map_view.cpp
+  src/gui_app.cpp
+  ${MAPSTATION_EMBEDDED_SHADERS})
+target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})
+target_link_libraries(mapstation_gui
+  PUBLIC mapstation_pipeline mapstation_session mapstation_io mapstation_geometry Eigen3::Eigen Threads::Threads
+  PRIVATE mapstation_imgui_backends ${CMAKE_DL_LIBS})
+target_compile_options(mapstation_gui PRIVATE ${MAPSTATION_WARNINGS})
+# The edit operations the map editor offers, and registration for "Align" (once they exist).
+foreach(lib registration mapping)
+  if(TARGET mapstation_${lib})
+    target_link_libraries(mapstation_gui PRIVATE mapstation_${lib})
+    string(TOUPPER ${lib} LIB)
+    target_compile_definitions(mapstation_gui PRIVATE MAPSTATION_HAVE_${LIB}=1)
+  endif()
+endforeach()

@@ -1,0 +1,22 @@
+# cmake -DSHADER_DIR=... -DOUTPUT=... -P embed_shaders.cmake
+# Turns every shaders/*.vert|frag into a C++ string in OUTPUT; a line "//#include NAME" is
+# replaced by the text of shaders/NAME (the shared colour ramp).
+file(GLOB shader_files "${SHADER_DIR}/*.vert" "${SHADER_DIR}/*.frag")
+list(SORT shader_files)
+set(out "// Generated from shaders/ by gui/embed_shaders.cmake; edit the shaders, not this file.\n")
+string(APPEND out "#include \"embedded_shaders.hpp\"\n\nnamespace mapstation::gui {\n\n")
+string(APPEND out "const std::vector<EmbeddedShader>& embeddedShaders() {\n  static const std::vector<EmbeddedShader> all = {\n")
+foreach(file ${shader_files})
+  get_filename_component(name "${file}" NAME)
+  file(READ "${file}" text)
+  string(REGEX MATCHALL "//#include [A-Za-z0-9_.]+" includes "${text}")
+  foreach(inc ${includes})
+    string(REPLACE "//#include " "" inc_name "${inc}")
+    file(READ "${SHADER_DIR}/${inc_name}" inc_text)
+    string(REPLACE "${inc}" "${inc_text}" text "${text}")
+  endforeach()
+  string(APPEND out "    {\"${name}\", R\"MAPSTATION_GLSL(${text})MAPSTATION_GLSL\"},\n")
+endforeach()
+string(APPEND out "  };\n  return all;\n}\n\n}  // namespace mapstation::gui\n")
+file(WRITE "${OUTPUT}.tmp" "${out}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different "${OUTPUT}.tmp" "${OUTPUT}")

@@ -1,0 +1,98 @@
+#pragma once
+// Background work for the GUI. A BackgroundTask runs one function on a worker thread with a
+// Progress the UI thread polls every frame (fraction, text, elapsed time) and a cancel flag. The
+// JobRunner runs a pipeline Step that way on a snapshot of the session; when it is done the UI
+// thread takes the result and pushes its Command — refused when the session moved meanwhile, so
+// a stale optimisation never overwrites newer edits. One step is one undo.
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "mapstation/pipeline/pipeline.hpp"
+#include "mapstation/pipeline/progress.hpp"
+#include "mapstation/session/command.hpp"
+#include "mapstation/session/session.hpp"
+
+namespace mapstation::gui {
+
+struct TaskProgress {
+  std::string name;
+  double fraction = 0.0;
+  std::string text;
+  double elapsed_seconds = 0.0;
+  bool running = false;
+  bool cancel_requested = false;
+  std::uint64_t reports = 0;  // how many times the work reported (tests watch it advance)
+};
+
+class BackgroundTask {
+ public:
+  BackgroundTask() = default;
+  ~BackgroundTask();  // cancels and waits
+  BackgroundTask(const BackgroundTask&) = delete;
+  BackgroundTask& operator=(const BackgroundTask&) = delete;
+
+  // False when a task is still running. `work` may throw; the message is kept in error().
+  bool start(std::string name, std::function<void(pipeline::Progress&)> work);
+  bool running() const { return running_.load(); }
+  // True once after a task ended (the UI thread's cue to collect its result).
+  bool takeFinished();
+  void cancel() { cancel_.store(true); }
+  void wait();
+  TaskProgress progress() const;
+  std::string error() const;  // "" when the last task ended normally
+
+ private:
+  class Reporter;
+  mutable std::mutex mutex_;
+  std::thread thread_;
+  std::atomic<bool> running_{false}, cancel_{false}, finished_{false};
+  std::string name_, text_, error_;
+  double fraction_ = 0.0;
+  std::uint64_t reports_ = 0;
+  std::chrono::steady_clock::time_point started_{};
+  double elapsed_at_end_ = 0.0;
+};
+
+struct FinishedStep {
+  pipeline::StepOutcome outcome;                // status, message, summary, seconds
+  std::unique_ptr<session::Command> command;    // null unless it succeeded with a change
+  session::Revisions inputs;                    // the revisions of the snapshot it ran on
+};
+
+class JobRunner {
+ public:
+  explicit JobRunner(pipeline::Pipeline pipeline);
+  JobRunner();  // StepRegistry::standard(), no saving (the GUI saves when the operator says)
+
+  const pipeline::Pipeline& pipeline() const { return pipeline_; }
+  // Starts `step` on a copy of `session`. Returns "" when started, else why not (a job is
+  // running, the step is unknown or not built yet).
+  std::string start(const std::string& step, const session::Session& session);
+  bool running() const { return task_.running(); }
+  TaskProgress progress() const { return task_.progress(); }
+  void cancel() { task_.cancel(); }
+  void wait() { task_.wait(); }
+  // The finished step, once; nullopt while running or when nothing finished since.
+  std::optional<FinishedStep> takeFinished();
+
+ private:
+  pipeline::Pipeline pipeline_;
+  BackgroundTask task_;
+  std::mutex mutex_;
+  std::optional<FinishedStep> result_;
+};
+
+// Pushes a finished step's Command on the UI thread. Returns "" when applied (or when there was
+// nothing to apply), else why it was refused: the step failed or was cancelled, or the session
+// changed since the step's snapshot ("the session changed while odometry ran; run it again").
+std::string applyFinishedStep(session::Session& session, session::CommandStack& stack, FinishedStep& finished);
+
+bool sameRevisions(const session::Revisions& a, const session::Revisions& b);
+
+}  // namespace mapstation::gui

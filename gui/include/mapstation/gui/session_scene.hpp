@@ -1,0 +1,82 @@
+#pragma once
+// Turns a Session (plus the display clouds and the grid/plan files it names) into a Scene for one
+// of the views. Pure data work, no GL: the same scene feeds the window, --screenshot and tests.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mapstation/geometry/occupancy_grid.hpp"
+#include "mapstation/gui/display_clouds.hpp"
+#include "mapstation/gui/pick_id.hpp"
+#include "mapstation/gui/scene.hpp"
+#include "mapstation/session/session.hpp"
+
+namespace mapstation::gui {
+
+enum class View { Map, Graph, Loops, Grid, Plan };
+const char* viewName(View view);  // "map", "graph", "loops", "grid", "plan"
+std::optional<View> viewFromName(const std::string& name);
+
+// Colours of the line kinds, shared by the views, the legend and the pixel tests.
+namespace palette {
+constexpr Rgba kTrajectory = {255, 255, 255, 255};
+constexpr Rgba kOdometryEdge = {90, 150, 255, 255};
+constexpr Rgba kAcceptedLoop = {40, 220, 60, 255};
+constexpr Rgba kProposedLoop = {255, 200, 0, 255};
+constexpr Rgba kRejectedLoop = {230, 40, 40, 255};
+constexpr Rgba kSuspectEdge = {240, 60, 240, 255};
+constexpr Rgba kVertex = {255, 255, 255, 255};
+constexpr Rgba kPlan = {255, 120, 0, 255};
+constexpr Rgba kSelectionFrom = {255, 60, 200, 255};  // the two scans of the selected loop:
+constexpr Rgba kSelectionTo = {0, 230, 255, 255};     // magenta and cyan, apart from any ramp colour
+constexpr Rgba kDimmedPoints = {110, 110, 115, 255};
+constexpr Rgba kOccupied = {20, 20, 24, 255};
+constexpr Rgba kFree = {235, 235, 235, 255};
+constexpr Rgba kUnknown = {120, 120, 128, 255};
+}  // namespace palette
+
+Rgba edgeKindColor(const std::string& kind);  // odometry, suspect, anything else = accepted loop
+Rgba loopStatusColor(session::LoopStatus status);
+
+// The grid map and plan files of a session, re-read only when their revision moves.
+struct SessionFiles {
+  std::optional<geometry::OccupancyGrid> grid;
+  std::string grid_error;  // why the grid could not be read ("" when fine or absent)
+  std::vector<Eigen::Vector3d> plan;  // waypoints (z 0 when the CSV has none)
+  std::string plan_error;
+  std::uint64_t grid_revision = ~0ull, plan_revision = ~0ull;
+  std::string grid_file, plan_file;  // as last read
+
+  void refresh(const session::Session& session);
+};
+
+// Reads a plan CSV: a header naming x and y (and optionally z) columns, or bare numbers with x, y
+// first. Throws io::IoError naming the file and line.
+std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file);
+
+struct SceneOptions {
+  View view = View::Map;
+  PointColoring coloring = PointColoring::Height;
+  std::optional<session::LoopId> selected_loop;  // its two scans in contrasting colours
+  std::vector<session::ScanId> marked_scans;     // e.g. the first pick of "Add loop"
+  std::optional<session::ScanId> selected_scan;
+  std::size_t point_budget = 0;  // 0: every point
+  float point_size = 2.0f;
+  bool show_points = true;
+  // Cut points higher than this above the highest scan pose (the ceiling); <= 0 keeps them all.
+  float clip_above_track = 1.2f;
+};
+
+Scene buildScene(const session::Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
+                 const SceneOptions& options);
+
+// "" when the view has something to draw, else why not ("the session has no grid map yet (run
+// the flatten step)").
+std::string emptyViewReason(const session::Session& session, const SessionFiles& files, View view);
+
+// Size of each scan's last correction: |translation(best pose) - translation(odometry)|.
+double correctionSize(const session::Scan& scan);
+
+}  // namespace mapstation::gui

@@ -1,0 +1,93 @@
+#include "mapstation/gui/camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mapstation::gui {
+namespace {
+constexpr float kMaxPitch = 1.5702f;  // just short of straight down, where "up" is undefined
+}
+
+Eigen::Vector3f OrbitCamera::eye() const {
+  const Eigen::Vector3f dir(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+  return target + distance * dir;
+}
+
+Eigen::Matrix4f OrbitCamera::view() const {
+  const Eigen::Vector3f e = eye();
+  const Eigen::Vector3f f = (target - e).normalized();
+  // Near the pole use the yaw direction as up, so the top view keeps a stable orientation.
+  Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
+  if (std::abs(f.dot(up)) > 0.999f) up = Eigen::Vector3f(-std::cos(yaw), -std::sin(yaw), 0.f);
+  const Eigen::Vector3f s = f.cross(up).normalized();
+  const Eigen::Vector3f u = s.cross(f);
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(e);
+  m(1, 3) = -u.dot(e);
+  m(2, 3) = f.dot(e);
+  return m;
+}
+
+Eigen::Matrix4f OrbitCamera::projection(float aspect) const {
+  const float near_plane = std::max(0.01f, distance * 0.01f);
+  const float far_plane = distance * 20.f + 1000.f;
+  Eigen::Matrix4f p = Eigen::Matrix4f::Zero();
+  if (orthographic) {
+    const float half_h = distance * std::tan(fov_y * 0.5f);
+    const float half_w = half_h * aspect;
+    p(0, 0) = 1.f / half_w;
+    p(1, 1) = 1.f / half_h;
+    p(2, 2) = -2.f / (far_plane - near_plane);
+    p(2, 3) = -(far_plane + near_plane) / (far_plane - near_plane);
+    p(3, 3) = 1.f;
+  } else {
+    const float f = 1.f / std::tan(fov_y * 0.5f);
+    p(0, 0) = f / aspect;
+    p(1, 1) = f;
+    p(2, 2) = (far_plane + near_plane) / (near_plane - far_plane);
+    p(2, 3) = 2.f * far_plane * near_plane / (near_plane - far_plane);
+    p(3, 2) = -1.f;
+  }
+  return p;
+}
+
+Eigen::Matrix4f OrbitCamera::viewProjection(int width, int height) const {
+  const float aspect = height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.f;
+  return projection(aspect) * view();
+}
+
+void OrbitCamera::orbit(float dx, float dy) {
+  yaw -= dx * 0.008f;
+  pitch = std::clamp(pitch + dy * 0.008f, -kMaxPitch, kMaxPitch);
+}
+
+void OrbitCamera::pan(float dx, float dy, int viewport_height) {
+  const float metres_per_pixel = 2.f * distance * std::tan(fov_y * 0.5f) / std::max(1, viewport_height);
+  const Eigen::Matrix4f v = view();
+  const Eigen::Vector3f right = v.block<1, 3>(0, 0).transpose();
+  const Eigen::Vector3f up = v.block<1, 3>(1, 0).transpose();
+  target += (-dx * right + dy * up) * metres_per_pixel;
+}
+
+void OrbitCamera::zoom(float steps) { distance = std::clamp(distance * std::pow(0.85f, steps), 0.05f, 1e5f); }
+
+void OrbitCamera::topView() {
+  pitch = kMaxPitch;
+  yaw = -1.5707963f;  // eye on the -y side, so +y points up on the screen
+  orthographic = true;
+}
+
+void OrbitCamera::frame(const Eigen::AlignedBox3f& box, float aspect) {
+  if (box.isEmpty()) return;
+  target = box.center();
+  const Eigen::Vector3f size = box.sizes();
+  // Fit the horizontal extent seen from above (the usual case) and the full diagonal otherwise.
+  const float half_h = orthographic ? 0.5f * std::max(size.y(), size.x() / std::max(aspect, 1e-3f))
+                                    : 0.5f * size.norm();
+  distance = std::max(0.5f, 1.08f * half_h / std::tan(fov_y * 0.5f));
+}
+
+}  // namespace mapstation::gui

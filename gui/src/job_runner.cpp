@@ -1,0 +1,155 @@
+#include "mapstation/gui/job_runner.hpp"
+
+namespace mapstation::gui {
+
+// The Progress the work reports into: guarded text, atomic cancel.
+class BackgroundTask::Reporter : public pipeline::Progress {
+ public:
+  explicit Reporter(BackgroundTask& task) : task_(task) {}
+  void report(double fraction, const std::string& text) override {
+    std::lock_guard<std::mutex> lock(task_.mutex_);
+    task_.fraction_ = fraction < 0 ? 0 : (fraction > 1 ? 1 : fraction);
+    task_.text_ = text;
+    ++task_.reports_;
+  }
+  bool cancelled() const override { return task_.cancel_.load(); }
+
+ private:
+  BackgroundTask& task_;
+};
+
+BackgroundTask::~BackgroundTask() {
+  cancel();
+  wait();
+}
+
+bool BackgroundTask::start(std::string name, std::function<void(pipeline::Progress&)> work) {
+  if (running_.load()) return false;
+  if (thread_.joinable()) thread_.join();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    name_ = std::move(name);
+    text_ = "starting";
+    error_.clear();
+    fraction_ = 0.0;
+    reports_ = 0;
+    started_ = std::chrono::steady_clock::now();
+  }
+  cancel_.store(false);
+  finished_.store(false);
+  running_.store(true);
+  thread_ = std::thread([this, work = std::move(work)] {
+    Reporter reporter(*this);
+    std::string error;
+    try {
+      work(reporter);
+    } catch (const pipeline::Cancelled&) {
+      error = "cancelled";
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = error;
+      elapsed_at_end_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    }
+    running_.store(false);
+    finished_.store(true);
+  });
+  return true;
+}
+
+bool BackgroundTask::takeFinished() { return finished_.exchange(false); }
+
+void BackgroundTask::wait() {
+  if (thread_.joinable()) thread_.join();
+}
+
+TaskProgress BackgroundTask::progress() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  TaskProgress p;
+  p.name = name_;
+  p.fraction = fraction_;
+  p.text = text_;
+  p.running = running_.load();
+  p.cancel_requested = cancel_.load();
+  p.reports = reports_;
+  p.elapsed_seconds = p.running ? std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()
+                                : elapsed_at_end_;
+  return p;
+}
+
+std::string BackgroundTask::error() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return error_;
+}
+
+namespace {
+pipeline::Pipeline guiPipeline() {
+  pipeline::PipelineOptions options;
+  options.save_after_each_step = false;
+  return pipeline::Pipeline(pipeline::StepRegistry::standard(), options);
+}
+}  // namespace
+
+JobRunner::JobRunner() : pipeline_(guiPipeline()) {}
+JobRunner::JobRunner(pipeline::Pipeline pipeline) : pipeline_(std::move(pipeline)) {}
+
+std::string JobRunner::start(const std::string& step, const session::Session& session) {
+  if (task_.running()) return "a job is running already (" + task_.progress().name + ")";
+  if (!pipeline_.registry().contains(step)) return "unknown step '" + step + "'";
+  if (!pipeline_.registry().isImplemented(step)) return "step " + step + " is not implemented yet";
+  // The snapshot is a copy the worker owns: the UI keeps editing its session meanwhile.
+  auto snapshot = std::make_shared<const session::Session>(session);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    result_.reset();
+  }
+  task_.start(step, [this, step, snapshot](pipeline::Progress& progress) {
+    pipeline::StepRun run = pipeline_.runStep(step, *snapshot, progress);
+    FinishedStep finished{std::move(run.outcome), std::move(run.command), snapshot->revisions};
+    std::lock_guard<std::mutex> lock(mutex_);
+    result_ = std::move(finished);
+  });
+  return {};
+}
+
+std::optional<FinishedStep> JobRunner::takeFinished() {
+  if (task_.running() || !task_.takeFinished()) return std::nullopt;
+  task_.wait();
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::optional<FinishedStep> out = std::move(result_);
+  result_.reset();
+  if (!out) {
+    // runStep never throws for the step's own problems; anything else lands here.
+    FinishedStep failed;
+    failed.outcome.name = task_.progress().name;
+    failed.outcome.status = pipeline::StepStatus::Failed;
+    failed.outcome.message = task_.error().empty() ? "the job ended without a result" : task_.error();
+    out = std::move(failed);
+  }
+  return out;
+}
+
+bool sameRevisions(const session::Revisions& a, const session::Revisions& b) {
+  return a.scans == b.scans && a.poses == b.poses && a.edges == b.edges && a.loops == b.loops &&
+         a.grid == b.grid && a.plan == b.plan && a.settings == b.settings;
+}
+
+std::string applyFinishedStep(session::Session& session, session::CommandStack& stack, FinishedStep& finished) {
+  const auto& o = finished.outcome;
+  if (o.status == pipeline::StepStatus::Cancelled) return o.name + " was cancelled";
+  if (o.status != pipeline::StepStatus::Succeeded) return o.name + " failed: " + o.message;
+  if (!sameRevisions(finished.inputs, session.revisions)) {
+    return "the session changed while " + o.name + " ran; its result was not applied (run it again)";
+  }
+  if (!finished.command) return {};
+  try {
+    stack.push(session, std::move(finished.command));
+  } catch (const std::exception& e) {
+    return o.name + ": its result does not fit the session: " + e.what();
+  }
+  return {};
+}
+
+}  // namespace mapstation::gui

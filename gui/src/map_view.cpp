@@ -1,0 +1,82 @@
+#include "mapstation/gui/map_view.hpp"
+
+#include <imgui.h>
+
+#include "mapstation/gui/panels.hpp"
+
+namespace mapstation::gui {
+
+void applyPick(const session::Session& session, const Pick& pick, PanelState& state, UiCommands& commands) {
+  switch (pick.kind) {
+    case PickKind::Scan:
+    case PickKind::Vertex: {
+      if (state.adding_loop) {
+        if (state.add_loop_picks.empty() || state.add_loop_picks.back() != pick.id) state.add_loop_picks.push_back(pick.id);
+        if (state.add_loop_picks.size() == 2) {
+          const auto loop = loopFromCurrentEstimate(session, state.add_loop_picks[0], state.add_loop_picks[1]);
+          if (loop) {
+            commands.edits.push_back(session::makeAddLoopCommand(*loop));
+          } else {
+            state.addLog(LogLevel::Warning, "cannot add a loop between those scans (same scan, or one has no pose)");
+          }
+          state.adding_loop = false;
+          state.add_loop_picks.clear();
+        }
+        return;
+      }
+      state.selected_scan = pick.id;
+      state.selected_loop.reset();
+      state.addLog(LogLevel::Info, "scan " + std::to_string(pick.id) + " selected");
+      return;
+    }
+    case PickKind::Loop:
+      state.selected_loop = pick.id;
+      state.selected_scan.reset();
+      return;
+    case PickKind::Edge: {
+      const auto i = static_cast<std::size_t>(pick.id);
+      if (i < session.edges.size()) {
+        const auto& e = session.edges[i];
+        state.addLog(LogLevel::Info, "edge " + std::to_string(i) + ": " + e.kind + " " + std::to_string(e.from) + " - " +
+                                         std::to_string(e.to));
+      }
+      return;
+    }
+    case PickKind::Grid:
+    case PickKind::Plan:
+      return;
+    case PickKind::None:
+      if (!state.adding_loop) {
+        state.selected_loop.reset();
+        state.selected_scan.reset();
+      }
+      return;
+  }
+}
+
+void handleMapViewInput(const session::Session& session, const Renderer& renderer, OrbitCamera& camera,
+                        PanelState& state, UiCommands& commands) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const ImVec2 d = io.MouseDelta;
+  const bool moved = d.x != 0.f || d.y != 0.f;
+  if (ImGui::IsMouseDragging(ImGuiMouseButton_Left) && moved) {
+    if (io.KeyShift) {
+      camera.pan(d.x, d.y, renderer.height());
+    } else {
+      camera.orbit(d.x, d.y);
+      camera.orthographic = false;  // orbiting leaves the top view
+    }
+  }
+  if ((ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) && moved) {
+    camera.pan(d.x, d.y, renderer.height());
+  }
+  if (io.MouseWheel != 0.f) camera.zoom(io.MouseWheel);
+  // A click is a release close to where the button went down.
+  if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.f) {
+    const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;
+    const Pick pick = renderer.pickNear(static_cast<int>(io.MousePos.x * sx), static_cast<int>(io.MousePos.y * sy), 5);
+    applyPick(session, pick, state, commands);
+  }
+}
+
+}  // namespace mapstation::gui

@@ -1,0 +1,408 @@
+#include "mapstation/gui/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "embedded_shaders.hpp"
+#include "gl_functions.hpp"
+
+namespace mapstation::gui {
+
+const std::string& embeddedShader(const std::string& name) {
+  for (const auto& s : embeddedShaders()) {
+    if (s.name == name) return s.source;
+  }
+  throw std::logic_error("shader " + name + " was not embedded at build time");
+}
+
+namespace {
+
+GLuint compileShader(GLenum type, const std::string& name) {
+  const std::string& source = embeddedShader(name);
+  const GLuint shader = glCreateShader(type);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {0};
+    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    glDeleteShader(shader);
+    throw std::runtime_error("shader " + name + " does not compile: " + log);
+  }
+  return shader;
+}
+
+struct Program {
+  GLuint id = 0;
+  std::unordered_map<std::string, GLint> uniforms;
+
+  void build(const std::string& vert, const std::string& frag) {
+    const GLuint vs = compileShader(GL_VERTEX_SHADER, vert);
+    const GLuint fs = compileShader(GL_FRAGMENT_SHADER, frag);
+    id = glCreateProgram();
+    glAttachShader(id, vs);
+    glAttachShader(id, fs);
+    glLinkProgram(id);
+    glDetachShader(id, vs);
+    glDetachShader(id, fs);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(id, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[4096] = {0};
+      glGetProgramInfoLog(id, sizeof(log), nullptr, log);
+      throw std::runtime_error("shaders " + vert + " + " + frag + " do not link: " + log);
+    }
+  }
+  GLint at(const char* name) {
+    auto it = uniforms.find(name);
+    if (it == uniforms.end()) it = uniforms.emplace(name, glGetUniformLocation(id, name)).first;
+    return it->second;
+  }
+};
+
+struct GpuBuffer {
+  GLuint vao = 0, vbo = 0;
+  std::size_t count = 0;
+  std::uint64_t revision = 0;
+  bool used = false;
+};
+
+void release(GpuBuffer& b) {
+  if (b.vbo) glDeleteBuffers(1, &b.vbo);
+  if (b.vao) glDeleteVertexArrays(1, &b.vao);
+  b = {};
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  Program points, lines, grid;
+  GLuint fbo = 0, color_tex = 0, id_rb = 0, depth_rb = 0;
+  int width = 0, height = 0;
+  std::unordered_map<std::uint64_t, GpuBuffer> point_buffers, line_buffers;
+  GpuBuffer grid_quad;
+  GLuint grid_tex = 0;
+  std::uint64_t grid_revision = ~0ull;
+
+  void resize(int w, int h) {
+    if (w == width && h == height && fbo) return;
+    if (fbo) {
+      glDeleteFramebuffers(1, &fbo);
+      glDeleteTextures(1, &color_tex);
+      glDeleteRenderbuffers(1, &id_rb);
+      glDeleteRenderbuffers(1, &depth_rb);
+    }
+    width = w;
+    height = h;
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glGenTextures(1, &color_tex);
+    glBindTexture(GL_TEXTURE_2D, color_tex);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color_tex, 0);
+    glGenRenderbuffers(1, &id_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, id_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_R32I, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, id_rb);
+    glGenRenderbuffers(1, &depth_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      throw std::runtime_error("the render framebuffer is incomplete (status " + std::to_string(status) + ")");
+    }
+  }
+
+  void uploadPoints(GpuBuffer& b, const DisplayPoints& pts) {
+    if (!b.vao) {
+      glGenVertexArrays(1, &b.vao);
+      glGenBuffers(1, &b.vbo);
+    }
+    glBindVertexArray(b.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(Eigen::Vector4f)), pts.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), reinterpret_cast<void*>(3 * sizeof(float)));
+    b.count = pts.size();
+  }
+
+  void uploadLines(GpuBuffer& b, const std::vector<LineVertex>& v) {
+    if (!b.vao) {
+      glGenVertexArrays(1, &b.vao);
+      glGenBuffers(1, &b.vbo);
+    }
+    glBindVertexArray(b.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(LineVertex)), v.data(), GL_DYNAMIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<void*>(offsetof(LineVertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(LineVertex), reinterpret_cast<void*>(offsetof(LineVertex, color)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribIPointer(2, 1, GL_INT, sizeof(LineVertex), reinterpret_cast<void*>(offsetof(LineVertex, pick_id)));
+    b.count = v.size();
+  }
+
+  void uploadGrid(const GridLayer& g) {
+    if (!grid_tex) glGenTextures(1, &grid_tex);
+    glBindTexture(GL_TEXTURE_2D, grid_tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, g.width, g.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, g.cells.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    // The quad: the cells' corners rotated by origin_yaw about the origin (map_server's pose).
+    const float c = static_cast<float>(std::cos(g.origin_yaw)), s = static_cast<float>(std::sin(g.origin_yaw));
+    const float w = static_cast<float>(g.width * g.resolution), h = static_cast<float>(g.height * g.resolution);
+    auto corner = [&](float u, float v) {
+      const float x = u * w, y = v * h;
+      return std::array<float, 5>{static_cast<float>(g.origin_x) + c * x - s * y,
+                                  static_cast<float>(g.origin_y) + s * x + c * y, static_cast<float>(g.z), u, v};
+    };
+    const std::array<std::array<float, 5>, 6> quad = {corner(0, 0), corner(1, 0), corner(1, 1),
+                                                       corner(0, 0), corner(1, 1), corner(0, 1)};
+    if (!grid_quad.vao) {
+      glGenVertexArrays(1, &grid_quad.vao);
+      glGenBuffers(1, &grid_quad.vbo);
+    }
+    glBindVertexArray(grid_quad.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, grid_quad.vbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof(quad), quad.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    grid_quad.count = 6;
+    grid_revision = g.revision;
+  }
+};
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  impl_->points.build("points.vert", "points.frag");
+  impl_->lines.build("lines.vert", "lines.frag");
+  impl_->grid.build("grid.vert", "grid.frag");
+}
+
+Renderer::~Renderer() {
+  for (auto& [key, b] : impl_->point_buffers) release(b);
+  for (auto& [key, b] : impl_->line_buffers) release(b);
+  release(impl_->grid_quad);
+  if (impl_->grid_tex) glDeleteTextures(1, &impl_->grid_tex);
+  if (impl_->fbo) {
+    glDeleteFramebuffers(1, &impl_->fbo);
+    glDeleteTextures(1, &impl_->color_tex);
+    glDeleteRenderbuffers(1, &impl_->id_rb);
+    glDeleteRenderbuffers(1, &impl_->depth_rb);
+  }
+  glDeleteProgram(impl_->points.id);
+  glDeleteProgram(impl_->lines.id);
+  glDeleteProgram(impl_->grid.id);
+}
+
+FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int width, int height) {
+  Impl& d = *impl_;
+  FrameStats stats;
+  d.resize(std::max(1, width), std::max(1, height));
+  glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, buffers);
+  glViewport(0, 0, d.width, d.height);
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  const Eigen::Vector4f bg = toFloatColor(scene.background);
+  glClearBufferfv(GL_COLOR, 0, bg.data());
+  const GLint no_id[4] = {0, 0, 0, 0};
+  glClearBufferiv(GL_COLOR, 1, no_id);
+  const float one = 1.f;
+  glClearBufferfv(GL_DEPTH, 0, &one);
+  const Eigen::Matrix4f vp = camera.viewProjection(d.width, d.height);
+
+  for (auto& [key, b] : d.point_buffers) b.used = false;
+  for (auto& [key, b] : d.line_buffers) b.used = false;
+
+  // Grid first: the points stand on it.
+  if (scene.grid && scene.grid->width > 0 && scene.grid->height > 0) {
+    if (d.grid_revision != scene.grid->revision || !d.grid_tex) d.uploadGrid(*scene.grid);
+    glUseProgram(d.grid.id);
+    glUniformMatrix4fv(d.grid.at("u_view_projection"), 1, GL_FALSE, vp.data());
+    glUniform1i(d.grid.at("u_pick_id"), scene.grid->pick_id);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, d.grid_tex);
+    glUniform1i(d.grid.at("u_cells"), 0);
+    glBindVertexArray(d.grid_quad.vao);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+  }
+
+  // Points, thinned to the budget: every layer draws the same fraction of its (shuffled) points.
+  stats.points_total = scene.totalPoints();
+  const double keep = (scene.point_budget > 0 && stats.points_total > scene.point_budget)
+                          ? static_cast<double>(scene.point_budget) / static_cast<double>(stats.points_total)
+                          : 1.0;
+  glUseProgram(d.points.id);
+  glUniformMatrix4fv(d.points.at("u_view_projection"), 1, GL_FALSE, vp.data());
+  const Eigen::Vector2f* range = &scene.height_range;
+  if (scene.coloring == PointColoring::Intensity) range = &scene.intensity_range;
+  if (scene.coloring == PointColoring::Correction) range = &scene.value_range;
+  glUniform2f(d.points.at("u_range"), range->x(), range->y());
+  glUniform1f(d.points.at("u_clip_above"), scene.clip_above);
+  for (const auto& layer : scene.points) {
+    if (!layer.points || layer.points->empty()) continue;
+    GpuBuffer& b = d.point_buffers[layer.key];
+    if (!b.vao || b.revision != layer.revision || b.count != layer.points->size()) {
+      d.uploadPoints(b, *layer.points);
+      b.revision = layer.revision;
+      ++stats.layers_uploaded;
+    }
+    b.used = true;
+    const auto n = static_cast<std::size_t>(std::ceil(keep * static_cast<double>(b.count)));
+    const int mode = layer.override_color ? 2 : static_cast<int>(scene.coloring);
+    glUniform1i(d.points.at("u_coloring"), mode);
+    const Eigen::Vector4f c = toFloatColor(layer.color);
+    glUniform4f(d.points.at("u_color"), c.x(), c.y(), c.z(), c.w());
+    glUniform1f(d.points.at("u_value"), layer.value);
+    glUniform1f(d.points.at("u_point_size"), layer.point_size);
+    glUniform1i(d.points.at("u_pick_id"), layer.pick_id);
+    glUniformMatrix4fv(d.points.at("u_model"), 1, GL_FALSE, layer.model.data());
+    glBindVertexArray(b.vao);
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(std::min(n, b.count)));
+    stats.points_drawn += std::min(n, b.count);
+  }
+
+  // Lines and markers; the "on top" layers last, without depth test.
+  glUseProgram(d.lines.id);
+  glUniformMatrix4fv(d.lines.at("u_view_projection"), 1, GL_FALSE, vp.data());
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) glDisable(GL_DEPTH_TEST);
+    for (const auto& layer : scene.lines) {
+      if (layer.on_top != (pass == 1) || layer.vertices.empty()) continue;
+      GpuBuffer& b = d.line_buffers[layer.key];
+      if (!b.vao || b.revision != layer.revision || b.count != layer.vertices.size()) {
+        d.uploadLines(b, layer.vertices);
+        b.revision = layer.revision;
+        ++stats.layers_uploaded;
+      }
+      b.used = true;
+      glUniform1f(d.lines.at("u_point_size"), layer.width);
+      glLineWidth(layer.width);
+      glBindVertexArray(b.vao);
+      const GLenum mode = layer.primitive == Primitive::Lines       ? GL_LINES
+                          : layer.primitive == Primitive::LineStrip ? GL_LINE_STRIP
+                                                                    : GL_POINTS;
+      glDrawArrays(mode, 0, static_cast<GLsizei>(b.count));
+    }
+  }
+  glEnable(GL_DEPTH_TEST);
+  glLineWidth(1.f);
+  glBindVertexArray(0);
+
+  // Buffers of layers that left the scene are freed, so closing a session frees its GPU memory.
+  for (auto* cache : {&d.point_buffers, &d.line_buffers}) {
+    for (auto it = cache->begin(); it != cache->end();) {
+      if (!it->second.used) {
+        release(it->second);
+        it = cache->erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return stats;
+}
+
+int Renderer::width() const { return impl_->width; }
+int Renderer::height() const { return impl_->height; }
+
+std::vector<std::uint8_t> Renderer::readColor() const {
+  const Impl& d = *impl_;
+  std::vector<std::uint8_t> rows(static_cast<std::size_t>(d.width) * d.height * 4);
+  if (!d.fbo) return rows;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, d.width, d.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  // GL's rows go bottom-up; images go top-down.
+  std::vector<std::uint8_t> image(rows.size());
+  const std::size_t stride = static_cast<std::size_t>(d.width) * 4;
+  for (int y = 0; y < d.height; ++y) {
+    std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>((d.height - 1 - y) * stride), stride,
+                image.begin() + static_cast<std::ptrdiff_t>(y * stride));
+  }
+  return image;
+}
+
+Pick Renderer::pick(int x, int y) const {
+  const Impl& d = *impl_;
+  if (!d.fbo || x < 0 || y < 0 || x >= d.width || y >= d.height) return {};
+  GLint code = 0;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(x, d.height - 1 - y, 1, 1, GL_RED_INTEGER, GL_INT, &code);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  return decodePick(code);
+}
+
+Pick Renderer::pickNear(int x, int y, int radius) const {
+  const Impl& d = *impl_;
+  if (!d.fbo) return {};
+  const int x0 = std::max(0, x - radius), x1 = std::min(d.width - 1, x + radius);
+  const int y0 = std::max(0, y - radius), y1 = std::min(d.height - 1, y + radius);
+  if (x0 > x1 || y0 > y1) return {};
+  const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+  std::vector<GLint> codes(static_cast<std::size_t>(w) * h, 0);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(x0, d.height - 1 - y1, w, h, GL_RED_INTEGER, GL_INT, codes.data());
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  Pick best;
+  int best_d2 = radius * radius + 1;
+  for (int row = 0; row < h; ++row) {
+    for (int col = 0; col < w; ++col) {
+      const GLint code = codes[static_cast<std::size_t>(row) * w + col];
+      if (code <= 0) continue;
+      const int px = x0 + col, py = y1 - row;  // rows come bottom-up
+      const int d2 = (px - x) * (px - x) + (py - y) * (py - y);
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = decodePick(code);
+      }
+    }
+  }
+  return best;
+}
+
+void Renderer::blitToDefaultFramebuffer(int width, int height) const {
+  const Impl& d = *impl_;
+  if (!d.fbo) return;
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, d.fbo);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, d.width, d.height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+unsigned Renderer::colorTexture() const { return impl_->color_tex; }
+
+std::size_t Renderer::cachedLayers() const { return impl_->point_buffers.size() + impl_->line_buffers.size(); }
+
+}  // namespace mapstation::gui

@@ -1,0 +1,352 @@
+#include "mapstation/gui/session_scene.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "mapstation/io/error.hpp"
+#include "mapstation/io/grid_map_io.hpp"
+
+namespace mapstation::gui {
+namespace {
+
+using session::LoopStatus;
+using session::Session;
+
+Eigen::Vector3f position(const session::Pose3& pose) { return pose.translation().cast<float>(); }
+
+// Golden-angle hues: neighbouring scans get clearly different colours.
+Rgba scanColor(std::size_t index) {
+  const float h = std::fmod(static_cast<float>(index) * 0.618034f, 1.0f) * 6.0f;
+  const float x = 1.0f - std::abs(std::fmod(h, 2.0f) - 1.0f);
+  float r = 0, g = 0, b = 0;
+  if (h < 1) { r = 1; g = x; } else if (h < 2) { r = x; g = 1; } else if (h < 3) { g = 1; b = x; }
+  else if (h < 4) { g = x; b = 1; } else if (h < 5) { r = x; b = 1; } else { r = 1; b = x; }
+  auto c = [](float v) { return static_cast<std::uint8_t>(60 + 195 * v); };
+  return {c(r), c(g), c(b), 255};
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ',')) {
+    const auto b = cell.find_first_not_of(" \t\r");
+    const auto e = cell.find_last_not_of(" \t\r");
+    out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
+  }
+  return out;
+}
+
+bool parseDouble(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size() && std::isfinite(v);
+}
+
+}  // namespace
+
+const char* viewName(View view) {
+  switch (view) {
+    case View::Map: return "map";
+    case View::Graph: return "graph";
+    case View::Loops: return "loops";
+    case View::Grid: return "grid";
+    case View::Plan: return "plan";
+  }
+  return "map";
+}
+
+std::optional<View> viewFromName(const std::string& name) {
+  for (View v : {View::Map, View::Graph, View::Loops, View::Grid, View::Plan}) {
+    if (name == viewName(v)) return v;
+  }
+  return std::nullopt;
+}
+
+Rgba edgeKindColor(const std::string& kind) {
+  if (kind == "odometry") return palette::kOdometryEdge;
+  if (kind.find("suspect") != std::string::npos) return palette::kSuspectEdge;
+  return palette::kAcceptedLoop;
+}
+
+Rgba loopStatusColor(LoopStatus status) {
+  switch (status) {
+    case LoopStatus::Accepted: return palette::kAcceptedLoop;
+    case LoopStatus::Proposed: return palette::kProposedLoop;
+    case LoopStatus::Rejected: return palette::kRejectedLoop;
+  }
+  return palette::kProposedLoop;
+}
+
+double correctionSize(const session::Scan& scan) {
+  const auto best = scan.bestPose();
+  if (!best || !scan.odometry) return 0.0;
+  return (best->translation() - scan.odometry->translation()).norm();
+}
+
+std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw io::IoError(file, "", "cannot open the plan file");
+  std::vector<Eigen::Vector3d> points;
+  int cx = 0, cy = 1, cz = -1;
+  std::string line;
+  int number = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const auto cells = splitCsv(line);
+    double v = 0;
+    if (!header_seen && points.empty() && !parseDouble(cells[0], v)) {
+      // A header: find the coordinate columns by name.
+      header_seen = true;
+      cx = cy = cz = -1;
+      for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
+        if (cells[i] == "x") cx = i;
+        if (cells[i] == "y") cy = i;
+        if (cells[i] == "z") cz = i;
+      }
+      if (cx < 0 || cy < 0) throw io::IoError(file, "line " + std::to_string(number), "the header names no x and y columns");
+      continue;
+    }
+    Eigen::Vector3d p(0, 0, 0);
+    if (std::max(cx, std::max(cy, cz)) >= static_cast<int>(cells.size()) || !parseDouble(cells[cx], p.x()) ||
+        !parseDouble(cells[cy], p.y()) || (cz >= 0 && !parseDouble(cells[cz], p.z()))) {
+      throw io::IoError(file, "line " + std::to_string(number), "expected numeric x, y columns");
+    }
+    points.push_back(p);
+  }
+  return points;
+}
+
+void SessionFiles::refresh(const Session& session) {
+  if (grid_revision != session.revisions.grid || grid_file != session.grid_map) {
+    grid_revision = session.revisions.grid;
+    grid_file = session.grid_map;
+    grid.reset();
+    grid_error.clear();
+    if (!session.grid_map.empty()) {
+      try {
+        grid = io::readGridMap(session.resolve(session.grid_map));
+      } catch (const std::exception& e) {
+        grid_error = e.what();
+      }
+    }
+  }
+  if (plan_revision != session.revisions.plan || plan_file != session.plan) {
+    plan_revision = session.revisions.plan;
+    plan_file = session.plan;
+    plan.clear();
+    plan_error.clear();
+    if (!session.plan.empty()) {
+      try {
+        plan = readPlanCsv(session.resolve(session.plan));
+      } catch (const std::exception& e) {
+        plan_error = e.what();
+      }
+    }
+  }
+}
+
+std::string emptyViewReason(const Session& session, const SessionFiles& files, View view) {
+  const bool any_pose = std::any_of(session.scans.begin(), session.scans.end(),
+                                    [](const session::Scan& s) { return s.bestPose().has_value(); });
+  switch (view) {
+    case View::Map:
+      if (session.scans.empty()) return "the session has no scans";
+      if (!any_pose) return "no scan has a pose yet (run the odometry step)";
+      return {};
+    case View::Graph:
+      if (session.edges.empty() && session.loop_closures.empty()) return "the session has no pose-graph edges yet (run the odometry step)";
+      return {};
+    case View::Loops:
+      if (session.loop_closures.empty()) return "the session has no loop closures yet (run the loops step)";
+      return {};
+    case View::Grid:
+      if (session.grid_map.empty()) return "the session has no grid map yet (run the flatten step)";
+      if (!files.grid) return "the grid map cannot be read: " + files.grid_error;
+      return {};
+    case View::Plan:
+      if (session.plan.empty()) return "the session has no plan yet (run the plan step)";
+      if (!files.plan_error.empty()) return "the plan cannot be read: " + files.plan_error;
+      if (files.plan.size() < 2) return "the plan has fewer than two waypoints";
+      return {};
+  }
+  return {};
+}
+
+Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
+                 const SceneOptions& options) {
+  Scene scene;
+  scene.coloring = options.coloring;
+  scene.point_budget = options.point_budget;
+  const View view = options.view;
+  const session::LoopClosure* selected = options.selected_loop ? session.findLoop(*options.selected_loop) : nullptr;
+
+  // Points: in the map view coloured as asked; dimmed behind graphs and loops; hidden over grids
+  // unless a loop is selected.
+  double z_min = 1e30, z_max = -1e30, max_correction = 0.0;
+  if (options.show_points && view != View::Grid && view != View::Plan) {
+    for (std::size_t i = 0; i < session.scans.size(); ++i) {
+      const session::Scan& scan = session.scans[i];
+      const auto pose = scan.bestPose();
+      auto pts = clouds.get(scan.id);
+      if (!pose || !pts) continue;
+      PointLayer layer;
+      layer.key = static_cast<std::uint64_t>(scan.id);
+      layer.revision = session.revisions.scans;
+      layer.points = std::move(pts);
+      layer.model = pose->matrix().cast<float>();
+      layer.pick_id = encodePick(PickKind::Scan, scan.id);
+      layer.point_size = options.point_size;
+      layer.value = static_cast<float>(correctionSize(scan));
+      max_correction = std::max(max_correction, static_cast<double>(layer.value));
+      layer.color = options.coloring == PointColoring::Scan ? scanColor(i) : palette::kDimmedPoints;
+      if (view != View::Map) layer.override_color = true, layer.color = palette::kDimmedPoints;
+      if (selected && (scan.id == selected->from || scan.id == selected->to)) {
+        layer.override_color = true;
+        layer.color = scan.id == selected->from ? palette::kSelectionFrom : palette::kSelectionTo;
+        layer.point_size = options.point_size + 1.0f;
+      } else if (std::find(options.marked_scans.begin(), options.marked_scans.end(), scan.id) != options.marked_scans.end() ||
+                 (options.selected_scan && *options.selected_scan == scan.id)) {
+        layer.override_color = true;
+        layer.color = palette::kSelectionFrom;
+      } else if (selected) {
+        layer.override_color = true;  // the rest recedes so the pair stands out
+        layer.color = palette::kDimmedPoints;
+      }
+      const double z = pose->translation().z();
+      z_min = std::min(z_min, z);
+      z_max = std::max(z_max, z);
+      scene.points.push_back(std::move(layer));
+    }
+  }
+  if (z_min <= z_max) {
+    // Heights relative to the sensor track: floor below, ceiling above.
+    const double top = options.clip_above_track > 0 ? z_max + options.clip_above_track : z_max + 2.0;
+    scene.height_range = Eigen::Vector2f(static_cast<float>(z_min - 1.0), static_cast<float>(top));
+    if (options.clip_above_track > 0) scene.clip_above = static_cast<float>(top);
+  }
+  scene.value_range = Eigen::Vector2f(0.f, static_cast<float>(std::max(0.05, max_correction)));
+
+  const std::uint64_t pose_rev = session.revisions.poses;
+  auto poseOf = [&](session::ScanId id) -> std::optional<session::Pose3> {
+    const session::Scan* s = session.findScan(id);
+    return s ? s->bestPose() : std::nullopt;
+  };
+
+  // The trajectory (map view) as one strip through the best poses.
+  if (view == View::Map || view == View::Plan) {
+    LineLayer traj;
+    traj.key = 1;
+    traj.revision = pose_rev;
+    traj.primitive = Primitive::LineStrip;
+    for (const auto& scan : session.scans) {
+      if (const auto p = scan.bestPose()) traj.vertices.push_back({position(*p), palette::kTrajectory, encodePick(PickKind::Vertex, scan.id)});
+    }
+    if (view == View::Plan) traj.width = 1.0f;
+    if (traj.vertices.size() >= 2) scene.lines.push_back(std::move(traj));
+  }
+
+  // Pose-graph edges by kind, vertices as markers.
+  if (view == View::Graph) {
+    // Vertices first, edges over them: consecutive scans are centimetres apart, so markers drawn
+    // last would hide the odometry chain.
+    LineLayer vertices;
+    vertices.key = 3;
+    vertices.revision = pose_rev;
+    vertices.primitive = Primitive::Points;
+    vertices.width = 3.0f;
+    for (const auto& scan : session.scans) {
+      if (const auto p = scan.bestPose()) vertices.vertices.push_back({position(*p), palette::kVertex, encodePick(PickKind::Vertex, scan.id)});
+    }
+    scene.lines.push_back(std::move(vertices));
+    LineLayer edges;
+    edges.key = 2;
+    edges.revision = pose_rev * 1000003ull + session.revisions.edges;
+    edges.on_top = true;
+    for (std::size_t i = 0; i < session.edges.size(); ++i) {
+      const auto& e = session.edges[i];
+      const auto a = poseOf(e.from), b = poseOf(e.to);
+      if (!a || !b) continue;
+      const std::int32_t id = encodePick(PickKind::Edge, static_cast<std::int64_t>(i));
+      edges.vertices.push_back({position(*a), edgeKindColor(e.kind), id});
+      edges.vertices.push_back({position(*b), edgeKindColor(e.kind), id});
+    }
+    scene.lines.push_back(std::move(edges));
+  }
+
+  // Loop closures by status (graph and loops views; the map view shows the selected one).
+  if (view == View::Graph || view == View::Loops || selected) {
+    LineLayer loops;
+    loops.key = 4;
+    loops.revision = pose_rev * 1000003ull + session.revisions.loops;
+    loops.width = 3.0f;
+    loops.on_top = true;
+    for (const auto& loop : session.loop_closures) {
+      if (view == View::Map && selected && loop.id != selected->id) continue;
+      const auto a = poseOf(loop.from), b = poseOf(loop.to);
+      if (!a || !b) continue;
+      const std::int32_t id = encodePick(PickKind::Loop, loop.id);
+      const Rgba c = loopStatusColor(loop.status);
+      loops.vertices.push_back({position(*a), c, id});
+      loops.vertices.push_back({position(*b), c, id});
+    }
+    scene.lines.push_back(std::move(loops));
+    if (view == View::Loops) {
+      LineLayer traj;
+      traj.key = 5;
+      traj.revision = pose_rev;
+      traj.primitive = Primitive::LineStrip;
+      traj.width = 1.0f;
+      for (const auto& scan : session.scans) {
+        if (const auto p = scan.bestPose()) traj.vertices.push_back({position(*p), palette::kOdometryEdge, encodePick(PickKind::Vertex, scan.id)});
+      }
+      if (traj.vertices.size() >= 2) scene.lines.push_back(std::move(traj));
+    }
+  }
+
+  // The grid as a textured quad under everything, and the plan over it.
+  if ((view == View::Grid || view == View::Plan || view == View::Map) && files.grid) {
+    const geometry::OccupancyGrid& g = *files.grid;
+    GridLayer layer;
+    layer.revision = session.revisions.grid;
+    layer.width = g.width;
+    layer.height = g.height;
+    layer.resolution = g.resolution;
+    layer.origin_x = g.origin_x;
+    layer.origin_y = g.origin_y;
+    layer.origin_yaw = g.origin_yaw;
+    layer.z = z_min <= z_max ? z_min - 1.0 : 0.0;
+    layer.pick_id = encodePick(PickKind::Grid, 0);
+    layer.cells.resize(g.cells.size());
+    for (std::size_t i = 0; i < g.cells.size(); ++i) {
+      Rgba c = g.cells[i] == geometry::Occupancy::Occupied ? palette::kOccupied
+               : g.cells[i] == geometry::Occupancy::Free   ? palette::kFree
+                                                           : palette::kUnknown;
+      if (view == View::Map && g.cells[i] == geometry::Occupancy::Unknown) c[3] = 0;  // points show through
+      layer.cells[i] = c;
+    }
+    scene.grid = std::move(layer);
+  }
+  if ((view == View::Plan || view == View::Grid || view == View::Map) && files.plan.size() >= 2) {
+    LineLayer plan;
+    plan.key = 6;
+    plan.revision = session.revisions.plan;
+    plan.primitive = Primitive::LineStrip;
+    plan.width = 2.0f;
+    plan.on_top = true;
+    const float z = scene.grid ? static_cast<float>(scene.grid->z) + 0.05f : 0.0f;
+    for (const auto& p : files.plan) {
+      plan.vertices.push_back({Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                               p.z() != 0.0 ? static_cast<float>(p.z()) : z),
+                               palette::kPlan, encodePick(PickKind::Plan, 0)});
+    }
+    scene.lines.push_back(std::move(plan));
+  }
+  return scene;
+}
+
+}  // namespace mapstation::gui

@@ -1,0 +1,10 @@
+#version 330 core
+// The occupancy grid: a quad in the map plane, texture coordinates over the cells.
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec2 a_uv;
+uniform mat4 u_view_projection;
+out vec2 v_uv;
+void main() {
+  gl_Position = u_view_projection * vec4(a_position, 1.0);
+  v_uv = a_uv;
+}

@@ -1,0 +1,31 @@
+# Tests of gui/: renderer pixels (OSMesa), the GUI driven by synthetic ImGui input, the
+# --screenshot command, and the real-window smoke test under xvfb-run.
+if(NOT TARGET mapstation_gui)
+  message(STATUS "tests/gui: skipped (gui/ was not built)")
+  return()
+endif()
+
+add_library(mapstation_gui_test_session STATIC gui_test_session.cpp)
+target_link_libraries(mapstation_gui_test_session PUBLIC mapstation_session mapstation_io)
+target_compile_options(mapstation_gui_test_session PRIVATE ${MAPSTATION_WARNINGS})
+
+mapstation_add_test(gui_render_tests SOURCES render_pixel_test.cpp LIBS mapstation_gui)
+mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp
+  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
+mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)
+add_dependencies(gui_screenshot_cli_tests mapstation)
+
+add_executable(gui_make_test_session make_test_session.cpp)
+target_link_libraries(gui_make_test_session PRIVATE mapstation_gui_test_session)
+# The window smoke test: xvfb-run + xdotool; ctest shows it as skipped when they are missing.
+add_test(NAME gui_window_smoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window_smoke_test.sh $<TARGET_FILE:mapstation>
+          $<TARGET_FILE:gui_make_test_session> ${CMAKE_CURRENT_BINARY_DIR}/window_smoke)
+set_tests_properties(gui_window_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+add_dependencies(gui_make_test_session mapstation)
+
+if(MAPSTATION_BUILD_BENCHMARKS)
+  add_executable(gui_bench gui_bench.cpp)
+  target_link_libraries(gui_bench PRIVATE mapstation_gui)
+  target_compile_options(gui_bench PRIVATE ${MAPSTATION_WARNINGS})
+endif()

@@ -1,0 +1,306 @@
+// The GUI driven without a window: ImGui 1.86 synthetic input (io.MousePos, io.MouseDown[],
+// io.KeysDown[]) over frames rendered into an OSMesa buffer.
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
+
+#include "gui_test_session.hpp"
+#include "mapstation/gui/gl_context.hpp"
+#include "mapstation/gui/gui_app.hpp"
+#include "mapstation/gui/pick_id.hpp"
+#include "test_data.hpp"
+
+namespace mapstation::gui {
+namespace {
+
+using session::LoopStatus;
+
+struct Driver {
+  std::unique_ptr<GlContext> context = makeOsMesaContext(1280, 900);
+  std::unique_ptr<GuiApp> app;
+
+  explicit Driver(pipeline::Pipeline pipeline) {
+    app = std::make_unique<GuiApp>(*context, GuiPlatform::Headless, std::move(pipeline));
+  }
+  void frames(int n) {
+    for (int i = 0; i < n; ++i) app->frame();
+  }
+  ImVec2 centre(const std::string& name) {
+    const auto& boxes = app->state().hit_boxes;
+    const auto it = boxes.find(name);
+    if (it == boxes.end()) {
+      ADD_FAILURE() << "no widget '" << name << "' was drawn";
+      return ImVec2(-1, -1);
+    }
+    return ImVec2(0.5f * (it->second[0] + it->second[2]), 0.5f * (it->second[1] + it->second[3]));
+  }
+  // A click takes three frames: move there, press, release.
+  void clickAt(ImVec2 p) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = p;
+    app->frame();
+    io.MouseDown[0] = true;
+    app->frame();
+    io.MouseDown[0] = false;
+    app->frame();
+  }
+  void click(const std::string& widget) {
+    const ImVec2 c = centre(widget);
+    if (std::getenv("MAPSTATION_GUI_TEST_VERBOSE")) std::printf("click %s at %.0f,%.0f\n", widget.c_str(), c.x, c.y);
+    clickAt(c);
+  }
+  void key(int code, bool ctrl = false, bool shift = false) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.KeyCtrl = ctrl;
+    io.KeyShift = shift;
+    io.KeysDown[code] = true;
+    app->frame();
+    io.KeysDown[code] = false;
+    app->frame();
+    io.KeyCtrl = io.KeyShift = false;
+  }
+  void waitForClouds() {
+    for (int i = 0; i < 400 && (app->cloudLoader().running() || app->clouds().size() == 0); ++i) {
+      app->frame();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    app->frame();
+  }
+};
+
+pipeline::Pipeline guiPipeline(pipeline::StepRegistry registry = pipeline::StepRegistry::standard()) {
+  pipeline::PipelineOptions options;
+  options.save_after_each_step = false;
+  return pipeline::Pipeline(std::move(registry), options);
+}
+
+TEST(GuiInteraction, SelectAcceptUndoRedoALoop) {
+  const auto dir = test::freshTempDir("gui_accept");
+  test::makeGuiTestSession(dir, 4, 2);
+  Driver d(guiPipeline());
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  EXPECT_EQ(d.app->clouds().size(), 4u);
+  EXPECT_GT(d.app->lastFrame().points_drawn, 0u);
+
+  d.click("loops/row/2");
+  ASSERT_TRUE(d.app->state().selected_loop.has_value());
+  EXPECT_EQ(*d.app->state().selected_loop, 2);
+  d.click("loops/accept");
+  EXPECT_EQ(d.app->session().findLoop(2)->status, LoopStatus::Accepted);
+  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Proposed);
+  EXPECT_FALSE(d.app->stack().isClean());
+
+  d.key(GLFW_KEY_Z, /*ctrl=*/true);
+  EXPECT_EQ(d.app->session().findLoop(2)->status, LoopStatus::Proposed);
+  EXPECT_TRUE(d.app->stack().isClean());
+  d.key(GLFW_KEY_Z, /*ctrl=*/true, /*shift=*/true);
+  EXPECT_EQ(d.app->session().findLoop(2)->status, LoopStatus::Accepted);
+
+  // Reject through the button, then save and read back from disk.
+  d.click("loops/reject");
+  EXPECT_EQ(d.app->session().findLoop(2)->status, LoopStatus::Rejected);
+  d.key(GLFW_KEY_S, /*ctrl=*/true);
+  EXPECT_TRUE(d.app->stack().isClean());
+  EXPECT_EQ(session::loadSession(dir).findLoop(2)->status, LoopStatus::Rejected);
+}
+
+TEST(GuiInteraction, SelectingALoopColoursItsTwoScans) {
+  const auto dir = test::freshTempDir("gui_select_colours");
+  test::makeGuiTestSession(dir, 4, 1);
+  Driver d(guiPipeline());
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.click("loops/row/1");
+  d.frames(1);
+  const auto image = d.app->renderer().readColor();
+  std::size_t magenta = 0, cyan = 0;
+  for (std::size_t i = 0; i + 3 < image.size(); i += 4) {
+    const Rgba c = {image[i], image[i + 1], image[i + 2], image[i + 3]};
+    magenta += c == palette::kSelectionFrom;
+    cyan += c == palette::kSelectionTo;
+  }
+  EXPECT_GT(magenta, 50u);
+  EXPECT_GT(cyan, 50u);
+}
+
+TEST(GuiInteraction, AddLoopByPickingTwoScans) {
+  const auto dir = test::freshTempDir("gui_add_loop");
+  test::makeGuiTestSession(dir, 4, 0);
+  Driver d(guiPipeline());
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.app->state().view = View::Graph;  // vertices as markers: easy targets
+  d.app->state().request_frame = true;
+  d.waitForClouds();
+  d.click("loops/add");
+  EXPECT_TRUE(d.app->state().adding_loop);
+  // Find two scans' pixels through the pick buffer.
+  const Renderer& r = d.app->renderer();
+  std::vector<std::pair<session::ScanId, ImVec2>> found;
+  for (int y = 0; y < r.height() && found.size() < 2; y += 3) {
+    for (int x = 420; x < r.width() && found.size() < 2; x += 3) {  // right of the panel
+      const Pick p = r.pick(x, y);
+      if ((p.kind == PickKind::Vertex || p.kind == PickKind::Scan) && (found.empty() || found[0].first != p.id) &&
+          y < r.height() - 160) {
+        found.push_back({p.id, ImVec2(static_cast<float>(x), static_cast<float>(y))});
+      }
+    }
+  }
+  ASSERT_EQ(found.size(), 2u);
+  d.clickAt(found[0].second);
+  d.clickAt(found[1].second);
+  ASSERT_EQ(d.app->session().loop_closures.size(), 1u);
+  const auto& loop = d.app->session().loop_closures.front();
+  EXPECT_EQ(loop.origin, session::LoopOrigin::Manual);
+  EXPECT_EQ(loop.status, LoopStatus::Proposed);
+  // The measurement is the pair at the current estimate.
+  const auto a = d.app->session().findScan(loop.from)->bestPose();
+  const auto b = d.app->session().findScan(loop.to)->bestPose();
+  EXPECT_TRUE(loop.measurement.isApprox(a->inverse() * *b, 1e-9));
+  d.key(GLFW_KEY_Z, true);
+  EXPECT_TRUE(d.app->session().loop_closures.empty());
+}
+
+// A step that takes a while and reports as it goes; it moves every pose 1 m up.
+class SlowStep : public pipeline::Step {
+ public:
+  std::string name() const override { return "odometry"; }
+  nlohmann::json options() const override { return nlohmann::json::object(); }
+  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
+    for (int i = 0; i < 40; ++i) {
+      pipeline::throwIfCancelled(progress);
+      progress.report(i / 40.0, "unit " + std::to_string(i));
+      std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    }
+    session::SessionPatch patch;
+    for (const auto& scan : snapshot.scans) {
+      session::Pose3 p = *scan.odometry;
+      p.translation().z() += 1.0;
+      patch.poses[session::PoseSet::Odometry][scan.id] = p;
+    }
+    pipeline::StepResult result;
+    result.command = session::makePatchCommand("odometry", std::move(patch));
+    result.summary.text = "slow test step";
+    return result;
+  }
+};
+
+pipeline::StepRegistry slowRegistry() {
+  pipeline::StepRegistry registry(pipeline::canonicalStepNames());
+  registry.implement("odometry", [](const nlohmann::json&) { return std::make_unique<SlowStep>(); });
+  return registry;
+}
+
+TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {
+  const auto dir = test::freshTempDir("gui_job");
+  test::makeGuiTestSession(dir, 3, 0);
+  Driver d(guiPipeline(slowRegistry()));
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  // Steps without an implementation say so instead of offering Run.
+  EXPECT_FALSE(d.app->jobs().pipeline().registry().isImplemented("posegraph"));
+  EXPECT_EQ(d.app->jobs().start("posegraph", d.app->session()), "step posegraph is not implemented yet");
+
+  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
+  std::vector<double> fractions;
+  int frames_while_running = 0;
+  for (int i = 0; i < 2000 && d.app->jobs().running(); ++i) {
+    d.app->frame();
+    ++frames_while_running;
+    fractions.push_back(d.app->jobs().progress().fraction);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  d.frames(2);  // the UI thread takes the result and pushes its command
+  EXPECT_GT(frames_while_running, 5);
+  ASSERT_GE(fractions.size(), 2u);
+  EXPECT_GT(fractions.back(), fractions.front());
+  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 1.5, 1e-12);
+  EXPECT_EQ(d.app->stack().undoLabel(), "odometry");
+  d.key(GLFW_KEY_Z, true);
+  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
+}
+
+TEST(GuiInteraction, CancelAndStaleResultsAreNotApplied) {
+  const auto dir = test::freshTempDir("gui_job_cancel");
+  test::makeGuiTestSession(dir, 3, 1);
+  Driver d(guiPipeline(slowRegistry()));
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
+  d.frames(2);
+  d.click("job/cancel");
+  d.app->jobs().wait();
+  d.frames(2);
+  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
+  EXPECT_FALSE(d.app->stack().canUndo());
+
+  // An edit while the job runs makes its result stale: refused, logged.
+  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
+  d.app->frame();
+  d.click("loops/row/1");
+  d.click("loops/accept");
+  d.app->jobs().wait();
+  d.frames(2);
+  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
+  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Accepted);
+  bool refused = false;
+  for (const auto& line : d.app->state().log) refused |= line.text.find("changed while odometry ran") != std::string::npos;
+  EXPECT_TRUE(refused);
+}
+
+TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {
+  const auto dir = test::freshTempDir("gui_align");
+  // Every scan sees the same room in its own frame, so the true T_from_to between any two scan
+  // clouds is the identity; the loop starts 20 cm and a few degrees off.
+  auto s = test::makeGuiTestSession(dir, 3, 1);
+  session::Pose3 guess = session::Pose3::Identity();
+  guess.translation() = Eigen::Vector3d(0.2, -0.1, 0.05);
+  guess.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  s.loop_closures[0].measurement = guess;
+  session::saveSession(s, dir);
+  Driver d(guiPipeline());
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.click("loops/row/1");
+  d.click("loops/align");
+  for (int i = 0; i < 3000 && d.app->session().findLoop(1)->measurement.isApprox(guess); ++i) {
+    d.app->frame();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const auto& m = d.app->session().findLoop(1)->measurement;
+  EXPECT_LT(m.translation().norm(), 0.01);
+  EXPECT_LT(Eigen::AngleAxisd(m.linear()).angle(), 0.005);
+  EXPECT_EQ(d.app->stack().undoLabel(), "align loop 1");
+  d.key(GLFW_KEY_Z, true);
+  EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(guess));
+}
+
+TEST(GuiInteraction, ParameterEditsAreUndoable) {
+  const auto dir = test::freshTempDir("gui_params");
+  test::makeGuiTestSession(dir, 2, 0);
+  Driver d(guiPipeline());
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.frames(1);
+  // The loops section is open by default; its parameters apply through a patch command.
+  d.app->state().options_text["loops"] = "{\"not_an_option_of_any_step\": 1}";
+  d.click("loops/apply");
+  if (d.app->jobs().pipeline().registry().isImplemented("loops")) {
+    // A real loops step refuses the unknown key: nothing is pushed.
+    EXPECT_TRUE(d.app->state().options_error.count("loops"));
+    EXPECT_FALSE(d.app->stack().canUndo());
+  } else {
+    EXPECT_EQ(d.app->session().settings["loops"]["not_an_option_of_any_step"], 1);
+    d.key(GLFW_KEY_Z, true);
+    EXPECT_FALSE(d.app->session().settings.contains("loops"));
+  }
+}
+
+}  // namespace
+}  // namespace mapstation::gui

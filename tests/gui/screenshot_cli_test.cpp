@@ -1,0 +1,71 @@
+// `mapstation --screenshot` end to end: a PNG for a view with something in it, a clear error and
+// exit 1 for a bad session or an empty view, exit 2 for bad usage.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "gui_test_session.hpp"
+#include "run_mapstation.hpp"
+#include "test_data.hpp"
+
+namespace mapstation {
+namespace {
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+// Width and height from the PNG's IHDR chunk.
+std::pair<int, int> pngSize(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char header[24] = {0};
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  const unsigned char signature[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
+  if (!in || !std::equal(signature, signature + 8, header)) return {0, 0};
+  auto be32 = [&](int at) { return (header[at] << 24) | (header[at + 1] << 16) | (header[at + 2] << 8) | header[at + 3]; };
+  return {be32(16), be32(20)};
+}
+
+TEST(ScreenshotCli, WritesAPngForEachViewWithContent) {
+  const auto dir = test::freshTempDir("screenshot_cli");
+  test::makeGuiTestSession(dir / "session", 4, 2);
+  for (const std::string view : {"map", "graph", "loops"}) {
+    const auto png = dir / (view + ".png");
+    const auto run = test::runMapstation({"--screenshot", png.string(), (dir / "session").string(), "--view", view, "--size", "320x200"});
+    EXPECT_EQ(run.exit_code, 0) << view << ": " << run.err;
+    EXPECT_TRUE(contains(run.out, "wrote")) << run.out;
+    EXPECT_EQ(pngSize(png), std::make_pair(320, 200)) << view;
+  }
+}
+
+TEST(ScreenshotCli, EmptyViewsAndBadSessionsFailClearly) {
+  const auto dir = test::freshTempDir("screenshot_cli_errors");
+  test::makeGuiTestSession(dir / "session", 2, 0);
+  auto run = test::runMapstation({"--screenshot", (dir / "g.png").string(), (dir / "session").string(), "--view", "grid"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(contains(run.err, "no grid map yet")) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "g.png"));
+  run = test::runMapstation({"--screenshot", (dir / "l.png").string(), (dir / "session").string(), "--view", "loops"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(contains(run.err, "no loop closures")) << run.err;
+  run = test::runMapstation({"--screenshot", (dir / "x.png").string(), (dir / "missing").string()});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(contains(run.err, "missing")) << run.err;
+  run = test::runMapstation({"--screenshot", (dir / "x.png").string(), (dir / "session").string(), "--view", "sideways"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_TRUE(contains(run.err, "unknown view")) << run.err;
+  run = test::runMapstation({"--screenshot", (dir / "x.png").string(), (dir / "session").string(), "--size", "big"});
+  EXPECT_EQ(run.exit_code, 2);
+}
+
+TEST(GuiCli, WithoutADisplayTheGuiSaysSo) {
+  // runMapstation keeps the environment; the ctest environment below clears DISPLAY.
+  if (std::getenv("DISPLAY") && *std::getenv("DISPLAY")) GTEST_SKIP() << "a display is set; the no-display path is not reachable";
+  const auto run = test::runMapstation({});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(contains(run.err, "no display")) << run.err;
+  const auto demo = test::runMapstation({"--demo"});
+  EXPECT_EQ(demo.exit_code, 1);
+  EXPECT_TRUE(contains(demo.err, "no display")) << demo.err;
+}
+
+}  // namespace
+}  // namespace mapstation

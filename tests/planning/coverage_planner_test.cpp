@@ -1,0 +1,225 @@
+// End-to-end coverage plans on tiny hand-made maps (known plans), the coverage and collision
+// checks, determinism for a seed, bad inputs and the written outputs; one real map.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/planning/cell_sweeps.hpp"
+#include "mapstation/planning/coverage_check.hpp"
+#include "mapstation/planning/coverage_planner.hpp"
+#include "mapstation/planning/plan_output.hpp"
+#include "planning_test_maps.hpp"
+#include "test_data.hpp"
+
+namespace mapstation::planning {
+namespace {
+
+using geometry::Occupancy;
+using test::blankGrid;
+using test::fillRect;
+
+CoveragePlanOptions quick(PlannerVariant v = PlannerVariant::Full) {
+  CoveragePlanOptions o;
+  o.variant = v;
+  o.time_budget_s = 5.0;
+  return o;
+}
+
+TEST(CoveragePlanner, NarrowCorridorIsOneStraightLane) {
+  // A 4 m x 0.9 m corridor: the configuration space is narrower than one lane spacing, so the
+  // optimal plan is one straight lane along it, driven rest to rest.
+  auto g = blankGrid(100, 30);
+  fillRect(g, 10, 6, 90, 24, Occupancy::Free);
+  const CoveragePlan plan = planCoverage(g, {}, quick());
+  EXPECT_EQ(plan.decomposition.cell_count, 1);
+  EXPECT_EQ(plan.turns, 0);
+  EXPECT_EQ(plan.fill_in_runs, 0);
+  EXPECT_EQ(plan.collisions, 0u);
+  EXPECT_GE(plan.covered_fraction, 0.999);
+  ASSERT_GE(plan.path.size(), 2u);
+  const Eigen::Vector2d d = plan.path.back() - plan.path.front();
+  EXPECT_NEAR(std::abs(d.y()), 0.0, 1e-6);  // along x
+  EXPECT_NEAR(plan.length_m, std::abs(d.x()), 1e-9);
+  // The lane spans the configuration space: the 80 free cells minus 5 cells on either side (the
+  // 6th cell from a wall centre is 5.5 cells = radius + 0.5 cell < radius + 0.75 cell of margin).
+  EXPECT_NEAR(plan.length_m, (80 - 10) * 0.05, 0.01);
+  EXPECT_NEAR(plan.coverage_time_s, restToRestTime(plan.length_m, {}), 1e-9);
+}
+
+TEST(CoveragePlanner, RectangleIsSweptAlongItsLongSide) {
+  // 6 m x 2 m room: lanes along the 6 m side need 2-3 lanes; along the 2 m side about 10.
+  auto g = blankGrid(140, 60);
+  fillRect(g, 10, 10, 130, 50, Occupancy::Free);
+  const CoveragePlan plan = planCoverage(g, {}, quick());
+  ASSERT_EQ(plan.cell_sweeps.size(), 1u);
+  EXPECT_NEAR(std::sin(plan.cell_sweeps[0].angle), 0.0, 1e-9);  // along x
+  EXPECT_EQ(plan.collisions, 0u);
+  EXPECT_GE(plan.covered_fraction, 0.995);
+  // Known plan: the configuration space is 110 x 30 cells (5 cells off each wall), its cell
+  // centres span 5.45 m x 1.45 m; (1.45 - 0.5) / 0.5 rounds up to 2 gaps, so 3 lanes of 5.5 m
+  // (to the cells' outer edges) 0.4775 m apart (the lanes keep a tenth of a cell of slack), joined
+  // by 2 links; all rest to rest, 4 stops between them.
+  const double lane = 5.5, link = (1.45 - 0.495) / 2.0;
+  const double expected = 3 * restToRestTime(lane, {}) + 2 * restToRestTime(link, {});
+  EXPECT_NEAR(plan.coverage_time_s, expected, 0.1);
+  EXPECT_EQ(plan.turns, 4);
+}
+
+TEST(CoveragePlanner, PillarRoomFullCoverageNoCollision) {
+  auto g = blankGrid(100, 80);
+  fillRect(g, 5, 5, 95, 75, Occupancy::Free);
+  fillRect(g, 40, 30, 60, 50, Occupancy::Occupied);
+  for (PlannerVariant v : {PlannerVariant::Full, PlannerVariant::OneDirection, PlannerVariant::GlobalGreedy,
+                           PlannerVariant::NaiveLanes}) {
+    const CoveragePlan plan = planCoverage(g, {}, quick(v));
+    EXPECT_EQ(plan.collisions, 0u) << plan.variant;
+    EXPECT_GE(plan.covered_fraction, 0.995) << plan.variant;
+    EXPECT_GT(plan.coverage_time_s, 0.0);
+    ASSERT_EQ(plan.t.size(), plan.path.size());
+    for (std::size_t i = 1; i < plan.t.size(); ++i) EXPECT_GE(plan.t[i], plan.t[i - 1]);
+    // The independent check agrees: nothing of the path gets within the radius of an obstacle.
+    EXPECT_GE(plan.min_clearance_m, 0.25) << plan.variant;
+  }
+}
+
+TEST(CoveragePlanner, CheckerCatchesACollisionAndMissingCoverage) {
+  auto g = blankGrid(100, 80);
+  fillRect(g, 5, 5, 95, 75, Occupancy::Free);
+  fillRect(g, 40, 30, 60, 50, Occupancy::Occupied);
+  const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, std::nullopt);
+  // Straight through the pillar.
+  const PathCheck through = checkPath(cs, {{1.0, 2.0}, {4.0, 2.0}});
+  EXPECT_EQ(through.collisions, 1u);
+  // One short segment covers a little.
+  const PathCheck little = checkPath(cs, {{1.0, 1.0}, {1.5, 1.0}});
+  EXPECT_EQ(little.collisions, 0u);
+  EXPECT_GT(little.covered_fraction, 0.0);
+  EXPECT_LT(little.covered_fraction, 0.2);
+  // The swept disc of a 1 m segment with radius 0.25 m: 1 m x 0.5 m + a 0.25 m disc = 0.696 m².
+  SweptDisc disc(100, 80, 0.05, 0.25);
+  Mask all(100, 80, 1);
+  const std::size_t n = disc.addSegment({1.0, 1.0}, {2.0, 1.0}, all);
+  EXPECT_NEAR(n * 0.0025, 1.0 * 0.5 + M_PI * 0.25 * 0.25, 0.03);
+}
+
+TEST(CoveragePlanner, StartIsHonouredAndNoGoAvoided) {
+  auto g = blankGrid(120, 60);
+  fillRect(g, 5, 5, 115, 55, Occupancy::Free);
+  std::vector<std::uint8_t> nogo(g.cells.size(), 0);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 70; x < 80; ++x) nogo[y * 120 + x] = 1;  // a no-go band cuts the room in two
+  CoveragePlanOptions o = quick();
+  o.start = Eigen::Vector2d(1.0, 1.0);
+  const CoveragePlan plan = planCoverage(g, nogo, o);
+  ASSERT_FALSE(plan.path.empty());
+  EXPECT_NEAR((plan.path.front() - *o.start).norm(), 0.0, 1e-9);
+  EXPECT_EQ(plan.collisions, 0u);
+  for (const auto& p : plan.path) EXPECT_LT(p.x(), 70 * 0.05 - 0.25) << "entered the no-go band";
+  // Only the start's side (x < 3.5 m) is reachable.
+  EXPECT_LT(plan.reachable_area_m2, plan.cspace_area_m2 - 1.0);
+}
+
+TEST(CoveragePlanner, SameSeedSamePlan) {
+  auto g = blankGrid(160, 120);
+  fillRect(g, 5, 5, 155, 115, Occupancy::Free);
+  fillRect(g, 40, 30, 60, 50, Occupancy::Occupied);
+  fillRect(g, 100, 60, 120, 90, Occupancy::Occupied);
+  fillRect(g, 60, 80, 70, 115, Occupancy::Occupied);
+  CoveragePlanOptions o = quick();
+  o.seed = 7;
+  o.time_budget_s = 60.0;  // stopped by its generation limits, not the clock
+  const CoveragePlan a = planCoverage(g, {}, o);
+  const CoveragePlan b = planCoverage(g, {}, o);
+  EXPECT_NE(a.tour.termination, "time budget");
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+  EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
+}
+
+TEST(CoveragePlanner, FullIsNoSlowerThanItsBaselinesOnARoomWithPillars) {
+  auto g = blankGrid(200, 120);
+  fillRect(g, 5, 5, 195, 115, Occupancy::Free);
+  fillRect(g, 40, 30, 60, 50, Occupancy::Occupied);
+  fillRect(g, 120, 60, 140, 100, Occupancy::Occupied);
+  const double full = planCoverage(g, {}, quick(PlannerVariant::Full)).coverage_time_s;
+  const double naive = planCoverage(g, {}, quick(PlannerVariant::NaiveLanes)).coverage_time_s;
+  EXPECT_LT(full, naive);
+}
+
+TEST(CoveragePlanner, BadOptionsNameTheField) {
+  auto g = blankGrid(40, 40);
+  fillRect(g, 5, 5, 35, 35, Occupancy::Free);
+  CoveragePlanOptions o;
+  o.radius = -1;
+  try {
+    planCoverage(g, {}, o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("radius"), std::string::npos);
+  }
+  o = {};
+  o.overlap = 1.5;
+  EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
+  o = {};
+  o.start = Eigen::Vector2d(0.1, 0.1);  // cell (2, 2): occupied border
+  EXPECT_THROW(planCoverage(g, {}, o), PlanningError);
+}
+
+TEST(CoveragePlanner, OutputsCsvJsonAndPng) {
+  auto g = blankGrid(100, 80);
+  fillRect(g, 5, 5, 95, 75, Occupancy::Free);
+  g.origin_x = -2.0;
+  g.origin_y = 3.0;
+  const CoveragePlanOptions o = quick();
+  const CoveragePlan plan = planCoverage(g, {}, o);
+  // The path is in the map frame: inside [origin, origin + size].
+  for (const auto& p : plan.path) {
+    EXPECT_GT(p.x(), -2.0);
+    EXPECT_LT(p.x(), -2.0 + 5.0);
+    EXPECT_GT(p.y(), 3.0);
+    EXPECT_LT(p.y(), 3.0 + 4.0);
+  }
+  const std::string csv = planCsv(plan);
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "x,y,t");
+  std::size_t rows = 0;
+  double last_t = -1.0;
+  while (std::getline(lines, line)) {
+    double x, y, t;
+    char c1, c2;
+    std::istringstream row(line);
+    ASSERT_TRUE(row >> x >> c1 >> y >> c2 >> t) << line;
+    EXPECT_GE(t, last_t);
+    last_t = t;
+    ++rows;
+  }
+  EXPECT_EQ(rows, plan.path.size());
+  EXPECT_NEAR(last_t, plan.coverage_time_s, 1e-3);
+  const nlohmann::json j = planReport(plan, o);
+  for (const char* key : {"coverage_time_s", "length_m", "turns", "covered_fraction", "collisions", "runtime_s"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["collisions"], 0);
+  const auto dir = mapstation::test::freshTempDir("planning_outputs");
+  writePlanImage(dir / "plan.png", g, {}, plan);
+  EXPECT_GT(std::filesystem::file_size(dir / "plan.png"), 1000u);
+  EXPECT_THROW(writePlanImage(dir / "missing" / "plan.png", g, {}, plan), std::runtime_error);
+}
+
+TEST(CoveragePlanner, RealHomeMap) {
+  MAPSTATION_SHARED_DATA_OR_SKIP(yaml, "gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml");
+  const geometry::OccupancyGrid g = io::readGridMap(yaml);
+  const CoveragePlan plan = planCoverage(g, {}, quick());
+  EXPECT_EQ(plan.collisions, 0u);
+  EXPECT_GE(plan.covered_fraction, 0.99);
+  EXPECT_GT(plan.decomposition.cell_count, 3);
+  EXPECT_GT(plan.reachable_area_m2, 10.0);
+}
+
+}  // namespace
+}  // namespace mapstation::planning

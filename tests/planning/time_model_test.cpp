@@ -1,0 +1,93 @@
+// The rest-to-rest time model against hand-computed values (a_max 0.3 m/s², v_max 1 m/s).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mapstation/planning/time_model.hpp"
+
+namespace mapstation::planning {
+namespace {
+
+TEST(TimeModel, ShortSegmentNeverReachesVmax) {
+  // 1 m < v²/a = 3.33 m: triangular profile, t = 2·sqrt(L / a).
+  EXPECT_NEAR(restToRestTime(1.0, {}), 2.0 * std::sqrt(1.0 / 0.3), 1e-12);
+  EXPECT_NEAR(restToRestTime(1.0, {}), 3.6514837167, 1e-9);
+}
+
+TEST(TimeModel, LongSegmentCruises) {
+  // t = L / v + v / a: 10 m in 10 + 3.333 s.
+  EXPECT_NEAR(restToRestTime(10.0, {}), 10.0 + 1.0 / 0.3, 1e-12);
+  // Exactly v²/a: both formulas agree.
+  EXPECT_NEAR(restToRestTime(1.0 / 0.3, {}), 2.0 / 0.3, 1e-9);
+  EXPECT_EQ(restToRestTime(0.0, {}), 0.0);
+}
+
+TEST(TimeModel, SegmentWithEntryAndExitSpeeds) {
+  KinematicLimits lim;
+  // At v_max on both ends: pure cruise.
+  EXPECT_NEAR(segmentTime(5.0, 1.0, 1.0, lim), 5.0, 1e-12);
+  // From rest to v_max over exactly v²/2a = 1.667 m: t = v / a.
+  EXPECT_NEAR(segmentTime(1.0 / 0.6, 0.0, 1.0, lim), 1.0 / 0.3, 1e-9);
+}
+
+TEST(TimeModel, SharpTurnIsAFullStop) {
+  // Two 10 m legs at a right angle: two rest-to-rest segments.
+  const PathTiming t = timePath({{0, 0}, {10, 0}, {10, 10}}, {});
+  EXPECT_NEAR(t.total_time, 2.0 * (10.0 + 1.0 / 0.3), 1e-9);
+  EXPECT_NEAR(t.length, 20.0, 1e-12);
+  EXPECT_EQ(t.sharp_turns, 1);
+  ASSERT_EQ(t.t.size(), 3u);
+  EXPECT_NEAR(t.t[1], 10.0 + 1.0 / 0.3, 1e-9);
+}
+
+TEST(TimeModel, CollinearAndGentleVerticesDoNotStop) {
+  // A straight 20 m run split in two: one segment of 20 m.
+  EXPECT_NEAR(timePath({{0, 0}, {10, 0}, {20, 0}}, {}).total_time, 20.0 + 1.0 / 0.3, 1e-9);
+  // A 10° bend between 10 m legs: curvature 2 sin(5°)/10 allows sqrt(0.3/0.0174) = 4.1 m/s > v_max,
+  // so it is driven at full speed.
+  const double a = 10.0 * M_PI / 180.0;
+  const PathTiming t = timePath({{0, 0}, {10, 0}, {10 + 10 * std::cos(a), 10 * std::sin(a)}}, {});
+  EXPECT_EQ(t.sharp_turns, 0);
+  EXPECT_NEAR(t.total_time, 20.0 + 1.0 / 0.3, 1e-9);
+}
+
+TEST(TimeModel, BendSpeedLimitBindsOnAShortLeg) {
+  // 10 m, a 19° bend, 1 m, a -19° bend, 10 m (v_max 5 so only a_max and the bends limit).
+  // Each bend: curvature 2 sin(9.5°) / 1 m, so at most vb = sqrt(a / κ) = 0.953 m/s there; both bends
+  // are reachable faster (2.45 m/s after 10 m), so vb binds at both.
+  KinematicLimits lim;
+  lim.v_max = 5.0;
+  const double a = 19.0 * M_PI / 180.0;
+  const Eigen::Vector2d p1(10, 0), p2 = p1 + Eigen::Vector2d(std::cos(a), std::sin(a)), p3 = p2 + Eigen::Vector2d(10, 0);
+  const PathTiming t = timePath({{0, 0}, p1, p2, p3}, lim);
+  const double vb = std::sqrt(0.3 / (2.0 * std::sin(a / 2.0) / 1.0));
+  // Leg of 10 m from rest to vb: triangular with peak sqrt((2 a L + vb²) / 2); time (2 vp - vb) / a.
+  const double t_long = (2.0 * std::sqrt((2.0 * 0.3 * 10.0 + vb * vb) / 2.0) - vb) / 0.3;
+  // 1 m from vb to vb: peak sqrt((2 a L + 2 vb²) / 2); time (2 vp - 2 vb) / a.
+  const double t_short = (2.0 * std::sqrt((2.0 * 0.3 * 1.0 + 2.0 * vb * vb) / 2.0) - 2.0 * vb) / 0.3;
+  EXPECT_EQ(t.sharp_turns, 0);
+  EXPECT_NEAR(t.total_time, 2.0 * t_long + t_short, 1e-9);
+  // Slower than driving it straight, faster than stopping at both bends.
+  EXPECT_GT(t.total_time, restToRestTime(21.0, lim));
+  EXPECT_LT(t.total_time, 2.0 * restToRestTime(10.0, lim) + restToRestTime(1.0, lim));
+}
+
+TEST(TimeModel, RepeatedVerticesTakeNoTime) {
+  const PathTiming t = timePath({{0, 0}, {0, 0}, {1, 0}, {1, 0}}, {});
+  EXPECT_NEAR(t.total_time, 2.0 * std::sqrt(1.0 / 0.3), 1e-12);
+  EXPECT_EQ(t.t[1], 0.0);
+  EXPECT_NEAR(t.t[3], t.total_time, 1e-12);
+}
+
+TEST(TimeModel, ValidateNamesTheField) {
+  KinematicLimits lim;
+  lim.v_max = 0.0;
+  EXPECT_NE(lim.validate().find("vmax"), std::string::npos);
+  lim = {};
+  lim.a_max = -1.0;
+  EXPECT_NE(lim.validate().find("amax"), std::string::npos);
+  EXPECT_TRUE(KinematicLimits{}.validate().empty());
+}
+
+}  // namespace
+}  // namespace mapstation::planning

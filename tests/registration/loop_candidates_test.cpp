@@ -1,0 +1,115 @@
+// Loop proposal on simulated garage scans: a revisit with a drifted pose estimate is found and
+// corrected; pairs close in time, far apart in space or already known are not proposed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "garage_scan.hpp"
+#include "mapstation/registration/loop_candidates.hpp"
+
+namespace reg = mapstation::registration;
+namespace mt = mapstation::test;
+using mapstation::geometry::Pose3;
+
+namespace {
+
+struct Drive {
+  std::vector<reg::LoopScan> scans;
+  std::vector<Pose3> truth;
+  std::vector<std::vector<Eigen::Vector3d>> clouds;
+};
+
+// Scans at t = 5, 6, 25, 45, 46 s of the figure-eight drive, which crosses its own path after
+// about 45 s. The estimates of the late scans carry a drift of 0.4 m and 2 deg.
+Drive drive() {
+  Drive d;
+  const double times[] = {5.0, 6.0, 25.0, 45.0, 46.0};
+  Pose3 drift = mt::randomPose(2.0, 0.4, 3);
+  for (std::size_t i = 0; i < 5; ++i) {
+    const Pose3 truth = mt::garageSensorPose(times[i]);
+    reg::LoopScan s;
+    s.id = static_cast<std::int64_t>(10 + i);
+    s.time = times[i];
+    s.pose = times[i] > 40 ? Pose3(truth * drift) : truth;
+    d.scans.push_back(s);
+    d.truth.push_back(truth);
+    d.clouds.push_back(mt::garageScan(truth, 0.01, 100 + i, 2));
+  }
+  return d;
+}
+
+reg::LoopCandidateOptions options() {
+  reg::LoopCandidateOptions o;
+  o.search_radius = 6.0;
+  o.min_time_separation = 10.0;
+  o.registration.voxel_size = 0.15;
+  o.registration.icp.correspondence_distances = {2.0, 1.0, 0.3};
+  return o;
+}
+
+}  // namespace
+
+TEST(LoopCandidates, FindsTheRevisitAndCorrectsTheDrift) {
+  const Drive d = drive();
+  reg::LoopProposalReport report;
+  int loads = 0;
+  const auto candidates = reg::proposeLoopCandidates(
+      d.scans, [&](std::size_t i) { ++loads; return d.clouds[i]; }, {}, options(), &report);
+  EXPECT_EQ(report.proposed, candidates.size());
+  EXPECT_LE(loads, 5);  // each scan read once however many pairs use it
+  ASSERT_FALSE(candidates.empty()) << "pairs in radius " << report.pairs_in_radius << ", low overlap "
+                                   << report.low_overlap << ", failed " << report.registration_failed << ", gate "
+                                   << report.below_gate;
+  for (const auto& c : candidates) {
+    const std::size_t from = static_cast<std::size_t>(c.from - 10), to = static_cast<std::size_t>(c.to - 10);
+    EXPECT_LT(from, to);
+    EXPECT_GE(d.scans[to].time - d.scans[from].time, 10.0);  // never the neighbours in time
+    const Pose3 truth = d.truth[from].inverse() * d.truth[to];
+    EXPECT_LT(mt::translationError(c.T_from_to, truth), 0.02) << c.from << "->" << c.to;
+    EXPECT_LT(mt::rotationErrorDeg(c.T_from_to, truth), 0.2) << c.from << "->" << c.to;
+    EXPECT_GE(c.fitness, options().min_fitness);
+    EXPECT_GT(c.correction_m, 0.05);  // the drift was taken out
+    EXPECT_EQ(c.method, "plane-icp");
+    EXPECT_GT(c.information.trace(), 0.0);
+  }
+}
+
+TEST(LoopCandidates, KnownPairsAreNotProposedAgain) {
+  const Drive d = drive();
+  const auto first = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options());
+  ASSERT_FALSE(first.empty());
+  std::set<std::pair<std::int64_t, std::int64_t>> known;
+  for (const auto& c : first) known.insert({std::min(c.from, c.to), std::max(c.from, c.to)});
+  reg::LoopProposalReport report;
+  const auto again = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, known, options(), &report);
+  for (const auto& c : again) EXPECT_EQ(known.count({c.from, c.to}), 0u);
+  EXPECT_GE(report.already_known, first.size());
+}
+
+TEST(LoopCandidates, NothingWithinTheTimeGapOrOutsideTheRadius) {
+  Drive d = drive();
+  reg::LoopCandidateOptions o = options();
+  o.min_time_separation = 100.0;  // longer than the drive
+  reg::LoopProposalReport report;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, o, &report).empty());
+  EXPECT_EQ(report.pairs_in_radius, 0u);
+  // Unknown times: the sequence gap decides (indices 0 and 4 are 4 apart).
+  for (auto& s : d.scans) s.time = NAN;
+  o = options();
+  o.min_sequence_separation = 5;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, o).empty());
+  o.min_sequence_separation = 1;
+  o.search_radius = 1e-3;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, o).empty());
+}
+
+TEST(LoopCandidates, InvalidOptionsThrowNamingTheField) {
+  reg::LoopCandidateOptions o;
+  o.min_fitness = 2.0;
+  try {
+    reg::proposeLoopCandidates({}, [](std::size_t) { return std::vector<Eigen::Vector3d>{}; }, {}, o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_fitness"), std::string::npos);
+  }
+}

@@ -1,0 +1,172 @@
+// The pipeline step "loops" on a small session of simulated garage scans written as PCD files,
+// and the `mapstation register` command on two of those files.
+#include "steps/loops_step.hpp"
+
+#include <gtest/gtest.h>
+
+#include "garage_scan.hpp"
+#include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/pipeline/step_registry.hpp"
+#include "mapstation/registration/transform_file.hpp"
+#include "mapstation/session/command.hpp"
+#include "run_mapstation.hpp"
+#include "test_data.hpp"
+
+namespace mapstation::pipeline {
+namespace {
+
+namespace mt = mapstation::test;
+using geometry::Pose3;
+
+struct GarageSession {
+  session::Session session;
+  std::vector<Pose3> truth;
+};
+
+// Scans at 5, 6, 25, 45 and 46 s of the garage drive; the odometry poses of the late ones drift
+// by 0.4 m and 2 deg (what loop closure is for).
+GarageSession writeGarageSession(const std::string& name) {
+  GarageSession g;
+  g.session.folder = mt::freshTempDir(name);
+  std::filesystem::create_directories(g.session.folder / "scans");
+  const double times[] = {5.0, 6.0, 25.0, 45.0, 46.0};
+  const Pose3 drift = mt::randomPose(2.0, 0.4, 3);
+  for (int k = 0; k < 5; ++k) {
+    const Pose3 truth = mt::garageSensorPose(times[k]);
+    geometry::PointCloud cloud;
+    cloud.points = mt::garageScan(truth, 0.01, 100 + k, 2);
+    const std::string file = "scans/scan_" + std::to_string(k) + ".pcd";
+    io::writePointCloud(g.session.folder / file, cloud);
+    session::Scan scan;
+    scan.id = 200 + k;
+    scan.file = file;
+    scan.t_begin = times[k] - 0.1;
+    scan.t_end = times[k];
+    scan.odometry = times[k] > 40 ? Pose3(truth * drift) : truth;
+    g.session.scans.push_back(scan);
+    g.truth.push_back(truth);
+  }
+  return g;
+}
+
+nlohmann::json stepOptions() {
+  return {{"search_radius", 6.0}, {"voxel_size", 0.15}, {"correspondence_distances", {2.0, 1.0, 0.3}}};
+}
+
+TEST(LoopsStep, ProposesLoopsWithFitnessAndInformation) {
+  GarageSession g = writeGarageSession("loops_step_propose");
+  // An existing rejected loop between two scans is kept and that pair is not proposed again.
+  session::LoopClosure old;
+  old.id = 7;
+  old.from = 200;
+  old.to = 203;
+  old.status = session::LoopStatus::Rejected;
+  old.origin = session::LoopOrigin::Manual;
+  g.session.loop_closures.push_back(old);
+
+  auto step = StepRegistry::standard().create("loops", stepOptions());
+  Progress progress;
+  StepResult result = step->run(g.session, progress);
+  ASSERT_TRUE(result.command) << result.summary.text;
+  session::Session after = g.session;
+  result.command->apply(after);
+  ASSERT_GT(after.loop_closures.size(), 1u) << result.summary.text;
+  EXPECT_EQ(after.loop_closures.front().id, 7);
+  EXPECT_EQ(after.loop_closures.front().status, session::LoopStatus::Rejected);
+  for (std::size_t i = 1; i < after.loop_closures.size(); ++i) {
+    const auto& loop = after.loop_closures[i];
+    EXPECT_GT(loop.id, 7);
+    EXPECT_EQ(loop.status, session::LoopStatus::Proposed);
+    EXPECT_EQ(loop.origin, session::LoopOrigin::Auto);
+    EXPECT_EQ(loop.method, "plane-icp");
+    EXPECT_FALSE(loop.from == 200 && loop.to == 203) << "a pair with a loop of any status is not proposed again";
+    EXPECT_GE(loop.fitness, 0.6);
+    EXPECT_GT(loop.information.trace(), 0.0);
+    const Pose3 truth = g.truth[static_cast<std::size_t>(loop.from - 200)].inverse() *
+                        g.truth[static_cast<std::size_t>(loop.to - 200)];
+    EXPECT_LT(mt::translationError(loop.measurement, truth), 0.02);
+    EXPECT_LT(mt::rotationErrorDeg(loop.measurement, truth), 0.2);
+  }
+  EXPECT_EQ(result.summary.figures["proposed"], after.loop_closures.size() - 1);
+  EXPECT_GE(result.summary.figures["already_known"].get<int>(), 1);
+
+  // Run again on the result: every pair is known now, nothing new is proposed.
+  StepResult again = step->run(after, progress);
+  EXPECT_FALSE(again.command);
+  EXPECT_EQ(again.summary.figures["proposed"], 0);
+  // Undo gives the session back.
+  result.command->revert(after);
+  EXPECT_EQ(after.loop_closures.size(), 1u);
+}
+
+TEST(LoopsStep, BadOptionsNameTheKey) {
+  const auto expectBad = [](const nlohmann::json& options, const std::string& what) {
+    try {
+      makeLoopsStep(options);
+      ADD_FAILURE() << options.dump() << ": no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expectBad({{"serch_radius", 5.0}}, "serch_radius");
+  expectBad({{"search_radius", "far"}}, "search_radius");
+  expectBad({{"method", "gicp"}}, "method");
+  expectBad({{"min_fitness", 1.5}}, "min_fitness");
+  expectBad({{"correspondence_distances", nlohmann::json::array()}}, "correspondence_distances");
+  EXPECT_EQ(makeLoopsStep(nlohmann::json::object())->options()["method"], "plane-icp");
+}
+
+TEST(LoopsStep, NeedsPosedScans) {
+  session::Session s;
+  s.scans.push_back(session::Scan{});
+  Progress progress;
+  EXPECT_THROW(makeLoopsStep({})->run(s, progress), std::runtime_error);
+}
+
+TEST(RegisterCommand, PrintsTheTransformAndWritesItAndTheJson) {
+  GarageSession g = writeGarageSession("register_command");
+  const auto dir = g.session.folder;
+  const Pose3 truth = g.truth[0].inverse() * g.truth[1];
+  const auto run = mt::runMapstation({"register", (dir / "scans/scan_1.pcd").string(), (dir / "scans/scan_0.pcd").string(),
+                                      "--voxel", "0.15", "--threads", "2", "-o", (dir / "T.txt").string(), "--json",
+                                      (dir / "r.json").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("T_target_source"), std::string::npos);
+  EXPECT_NE(run.out.find("fitness"), std::string::npos);
+  EXPECT_NE(run.out.find("iterations"), std::string::npos);
+  const Pose3 written = registration::readTransformFile(dir / "T.txt");
+  EXPECT_LT(mt::translationError(written, truth), 0.02);
+  const auto json = nlohmann::json::parse(mt::readFileText(dir / "r.json"));
+  EXPECT_EQ(json["status"], "converged");
+  EXPECT_EQ(json["method"], "plane-icp");
+
+  // From the written result as --init, with NDT.
+  const auto ndt = mt::runMapstation({"register", (dir / "scans/scan_1.pcd").string(), (dir / "scans/scan_0.pcd").string(),
+                                      "--method", "ndt", "--init", (dir / "T.txt").string()});
+  EXPECT_EQ(ndt.exit_code, 0) << ndt.err;
+}
+
+TEST(RegisterCommand, BadInputExitsWithAClearMessage) {
+  const auto dir = mt::freshTempDir("register_command_bad");
+  auto run = mt::runMapstation({"register", "only_one.pcd"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("SOURCE and TARGET"), std::string::npos) << run.err;
+  run = mt::runMapstation({"register", "a.pcd", "b.pcd", "--method", "gicp"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("gicp"), std::string::npos);
+  run = mt::runMapstation({"register", (dir / "missing.pcd").string(), (dir / "missing2.pcd").string()});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("missing.pcd"), std::string::npos) << run.err;
+  // A single plane: the registration fails cleanly with the reason.
+  geometry::PointCloud plane;
+  for (int i = 0; i < 50; ++i) {
+    for (int j = 0; j < 50; ++j) plane.points.emplace_back(0.2 * i, 0.2 * j, 0.0);
+  }
+  io::writePointCloud(dir / "plane.pcd", plane);
+  run = mt::runMapstation({"register", (dir / "plane.pcd").string(), (dir / "plane.pcd").string()});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_NE(run.err.find("degenerate"), std::string::npos) << run.err;
+}
+
+}  // namespace
+}  // namespace mapstation::pipeline
