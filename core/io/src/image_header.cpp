@@ -47,18 +47,30 @@ struct NetpbmReader {
 
 void checkNetpbm(const std::filesystem::path& image, const std::string& head, std::uint64_t file_bytes) {
   const char kind = head[1];
+  const bool bitmap = kind == '1' || kind == '4';  // PBM: no maxval, one bit a pixel when raw
   const std::uint64_t channels = (kind == '3' || kind == '6') ? 3 : 1;
   NetpbmReader r{head};
-  std::uint64_t w = 0, h = 0, maxval = 0;
-  if (!r.number(w) || !r.number(h) || !r.number(maxval)) {
-    fail(image, std::string("malformed P") + kind + " header (expected width, height and maxval)");
+  std::uint64_t w = 0, h = 0, maxval = 1;
+  if (!r.number(w) || !r.number(h) || (!bitmap && !r.number(maxval))) {
+    fail(image, std::string("malformed P") + kind + " header (expected width, height" + (bitmap ? ")" : " and maxval)"));
   }
   if (maxval == 0 || maxval > 65535) fail(image, "maxval " + std::to_string(maxval) + " is outside 1..65535");
   checkPixelCount(image, w, h);
   const std::uint64_t values = w * h * channels;
-  const std::uint64_t data_start = r.pos + 1;  // the single whitespace byte after maxval
+  const std::uint64_t data_start = r.pos + 1;  // the single whitespace byte after the header
   const std::uint64_t available = file_bytes > data_start ? file_bytes - data_start : 0;
-  if (kind == '5' || kind == '6') {
+  if (kind == '4') {
+    const std::uint64_t bytes = (w + 7) / 8 * h;
+    if (bytes > available) {
+      fail(image, "the header claims " + sizeText(w, h) + " pixels (" + std::to_string(bytes) +
+                      " bytes) but only " + std::to_string(available) + " bytes follow it");
+    }
+  } else if (kind == '1') {
+    if (values > available) {  // P1 digits need not be separated: at least a byte a pixel
+      fail(image, "the header claims " + sizeText(w, h) + " pixels but the file holds at most " +
+                      std::to_string(available) + " values");
+    }
+  } else if (kind == '5' || kind == '6') {
     const std::uint64_t bytes = values * (maxval > 255 ? 2 : 1);
     if (bytes > available) {
       fail(image, "the header claims " + sizeText(w, h) + " pixels (" + std::to_string(bytes) +
@@ -99,7 +111,7 @@ void checkGridImageHeader(const std::filesystem::path& image) {
   std::string head(4096, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  if (head.size() >= 2 && head[0] == 'P' && (head[1] == '2' || head[1] == '3' || head[1] == '5' || head[1] == '6')) {
+  if (head.size() >= 2 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6') {
     checkNetpbm(image, head, file_bytes);
   } else if (head.size() >= 8 && head.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) {
     checkPng(image, head, file_bytes);

@@ -12,9 +12,10 @@ namespace mapstation::io::detail {
 // one byte a cell and the decoded image up to four more.
 constexpr std::uint64_t kMaxGridImagePixels = std::uint64_t(1) << 28;
 
-// Fails (IoError naming `image`) when a PGM/PPM (P2, P3, P5, P6) or PNG header is malformed,
+// Fails (IoError naming `image`) when a PBM/PGM/PPM (P1-P6) or PNG header is malformed,
 // claims zero or more than kMaxGridImagePixels pixels, or claims more pixel data than the file can
-// hold (raw PGM/PPM: width × height × bytes a pixel after the header; ASCII: two bytes a value;
+// hold (raw PGM/PPM: width × height × bytes a pixel after the header, raw PBM: a bit a pixel;
+// ASCII: two bytes a value, one for PBM;
 // PNG: at most 1032:1, deflate's largest ratio). Other formats are left to OpenCV.
 void checkGridImageHeader(const std::filesystem::path& image);
 

@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include "floor_growth.hpp"
+#include "mapstation/geometry/sweep_deskew.hpp"
 #include "ray_marking.hpp"
 #include "voxel_store.hpp"
 
@@ -90,14 +91,9 @@ void Flattener::addScan(const FlattenScan& scan) {
   const auto start = Clock::now();
   const std::vector<Eigen::Vector3d>& pts = *scan.points;
   const bool deskew = s.o.deskew && scan.fraction.size() == pts.size();
-  std::vector<geometry::Pose3> poses;
-  if (deskew) {
-    // T(s) = T_begin exp(s log(T_begin^-1 T_end)): constant velocity over the scan.
-    const geometry::Vector6d xi = geometry::se3Log(geometry::relativePose(scan.pose_begin, scan.pose_end));
-    for (int k = 0; k < kDeskewSteps; ++k) {
-      poses.push_back(scan.pose_begin * geometry::se3Exp(xi * ((k + 0.5) / kDeskewSteps)));
-    }
-  }
+  // Constant velocity over the scan (geometry/sweep_deskew.hpp).
+  const std::vector<geometry::Pose3> poses =
+      deskew ? geometry::sweepPoseSamples(scan.pose_begin, scan.pose_end, kDeskewSteps) : std::vector<geometry::Pose3>{};
   const double res = s.o.resolution;
   s.scan_records.clear();
   for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -109,8 +105,7 @@ void Flattener::addScan(const FlattenScan& scan) {
     }
     const geometry::Pose3* pose = &scan.pose_end;
     if (deskew && std::isfinite(scan.fraction[i])) {
-      const int k = std::clamp(static_cast<int>(scan.fraction[i] * kDeskewSteps), 0, kDeskewSteps - 1);
-      pose = &poses[k];
+      pose = &poses[geometry::sweepSampleIndex(scan.fraction[i], kDeskewSteps)];
     }
     const Eigen::Vector3d p = *pose * x;
     const double gx = (p.x() - s.ax) / res, gy = (p.y() - s.ay) / res;

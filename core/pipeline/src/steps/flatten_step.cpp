@@ -11,6 +11,7 @@
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/session/command.hpp"
+#include "sweep_fractions.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -144,25 +145,11 @@ class FlattenStep : public Step {
       mapping::FlattenScan input;
       input.points = &cloud.points;
       input.pose_end = poses[j];
-      // The scan starts where the previous one ended when they are consecutive in time.
-      const bool timed = std::isfinite(scan.t_begin) && std::isfinite(scan.t_end) && scan.t_end > scan.t_begin;
+      // The sweep starts at the previous scan's pose when the scans are consecutive in time.
       const session::Scan* previous = j > 0 ? &snapshot.scans[used[j - 1]] : nullptr;
-      const bool consecutive = timed && previous && std::isfinite(previous->t_end) &&
-                               std::abs(previous->t_end - scan.t_begin) <= 0.5 * (scan.t_end - scan.t_begin);
-      input.pose_begin = consecutive ? poses[j - 1] : poses[j];
-      if (consecutive && cloud.hasTime()) {
-        // Offsets from the earliest point: PCD/PLY times are offsets already, LAS times absolute.
-        double first = INFINITY;
-        for (double t : cloud.time) {
-          if (std::isfinite(t)) first = std::min(first, t);
-        }
-        const double duration = scan.t_end - scan.t_begin;
-        input.fraction.resize(cloud.time.size());
-        for (std::size_t i = 0; i < cloud.time.size(); ++i) {
-          input.fraction[i] = static_cast<float>((cloud.time[i] - first) / duration);
-        }
-        ++deskewed;
-      }
+      input.pose_begin = sweepFollows(scan, previous) ? poses[j - 1] : poses[j];
+      input.fraction = sweepFractions(scan, previous, cloud);
+      if (!input.fraction.empty()) ++deskewed;
       flattener.addScan(input);
     }
     progress.report(0.9, "classifying cells");

@@ -10,11 +10,13 @@
 #include <vector>
 
 #include "mapstation/geometry/rotation.hpp"
+#include "mapstation/geometry/sweep_deskew.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/pipeline/voxel_downsample.hpp"
 #include "mapstation/refine/map_quality.hpp"
 #include "mapstation/refine/multiview_ndt.hpp"
 #include "mapstation/session/command.hpp"
+#include "sweep_fractions.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -52,6 +54,7 @@ Field field(const char* name, Access access) {
 #define MS_FIELD(name, member) field(name, [](RefineStepOptions& o) -> auto& { return o.member; })
 const std::vector<Field>& fields() {
   static const std::vector<Field> all = {
+      MS_FIELD("deskew", deskew),
       MS_FIELD("bucket_size", refine.bucket_size),
       MS_FIELD("partition_size", refine.partition_size),
       MS_FIELD("min_points_per_bucket", refine.min_points_per_bucket),
@@ -136,7 +139,7 @@ class RefineStep : public Step {
     refine::RefineProblem problem;
     std::vector<std::size_t> index_of_id;
     const auto read_start = Clock::now();
-    std::size_t points_read = 0;
+    std::size_t points_read = 0, deskewed = 0;
     for (std::size_t i = 0; i < n; ++i) {
       throwIfCancelled(progress);
       const session::Scan& scan = snapshot.scans[i];
@@ -144,7 +147,15 @@ class RefineStep : public Step {
       geometry::PointCloud cloud = io::readPointCloud(snapshot.resolve(scan.file));
       points_read += cloud.size();
       geometry::PointCloud xyz;
-      xyz.points = std::move(cloud.points);
+      const session::Scan* previous = i > 0 ? &snapshot.scans[i - 1] : nullptr;
+      const std::vector<float> fraction =
+          options_.deskew ? sweepFractions(scan, previous, cloud) : std::vector<float>{};
+      if (!fraction.empty()) {
+        xyz.points = geometry::deskewToSweepEnd(cloud.points, fraction, *previous->pose(from), *scan.pose(from));
+        ++deskewed;
+      } else {
+        xyz.points = std::move(cloud.points);
+      }
       problem.scans.push_back(options_.scan_voxel_size > 0.0 ? voxelDownsample(xyz, options_.scan_voxel_size).points
                                                              : std::move(xyz.points));
       problem.poses.push_back(*scan.pose(from));
@@ -242,6 +253,7 @@ class RefineStep : public Step {
         {"from", session::poseSetName(from)},
         {"scans", n},
         {"points_read", points_read},
+        {"scans_deskewed", deskewed},
         {"points_used", points_used},
         {"iterations", result.iterations},
         {"converged", result.converged},

@@ -24,6 +24,10 @@ struct RefineStepOptions {
   // Each scan is voxel-downsampled (centroids) before the refinement; 0 keeps every point. Ten
   // centimetres keep about a third of BALM's points and several per 0.3 m bucket and scan.
   double scan_voxel_size = 0.1;
+  // Raw scans are motion-distorted: each point is first moved to the scan-end frame by constant
+  // velocity between the previous scan's pose and this one (when the scans are consecutive and
+  // have per-point times). Without it the refinement fits the distortion and moves good poses.
+  bool deskew = true;
   std::string from = "auto";     // auto | optimized | odometry | initial | refined
   std::string priors = "poses";  // poses | edges | none
   double prior_translation_sigma = 0.1;   // metres, for "poses"
