@@ -32,9 +32,14 @@ install_missing_packages() {
 
 # Extra cmake arguments for the first configure of $BUILD_DIR come from CMAKE_EXTRA_ARGS (an array
 # set by the caller), e.g. the sanitizer build of scripts/test --sanitize.
+# configure_and_build [TARGET...]: everything, or only the targets named.
 configure_and_build() {
   if [ ! -f "$BUILD_DIR/build.ninja" ]; then
     cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_EXTRA_ARGS[@]+"${CMAKE_EXTRA_ARGS[@]}"}
   fi
-  cmake --build "$BUILD_DIR" -j "$JOBS"
+  if [ $# -gt 0 ]; then
+    cmake --build "$BUILD_DIR" -j "$JOBS" --target "$@"
+  else
+    cmake --build "$BUILD_DIR" -j "$JOBS"
+  fi
 }
