@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <stdexcept>
 
 #include "mapstation/gui/map_view.hpp"
 #include "mapstation/gui/panels.hpp"
@@ -178,7 +179,11 @@ void GuiApp::startAlign(session::LoopId id) {
   const session::LoopClosure start = *loop;
   aligner_.start("align loop " + std::to_string(id), [this, snapshot, start](pipeline::Progress& progress) {
     progress.report(0.1, "reading the two scans");
-    auto read = [&](session::ScanId scan) { return io::readPointCloud(snapshot->resolve(snapshot->findScan(scan)->file)).points; };
+    auto read = [&](session::ScanId scan) {
+      const session::Scan* found = snapshot->findScan(scan);
+      if (!found) throw std::runtime_error("loop " + std::to_string(start.id) + " names unknown scan " + std::to_string(scan));
+      return io::readPointCloud(snapshot->resolve(found->file)).points;
+    };
     const auto target = read(start.from), source = read(start.to);
     pipeline::throwIfCancelled(progress);
     progress.report(0.4, "point-to-plane ICP");
@@ -215,8 +220,12 @@ void GuiApp::pollAlign() {
       for (auto& l : *patch.loop_closures) {
         if (l.id == aligned_->id) l = *aligned_;
       }
-      stack_.push(session_, session::makePatchCommand("align loop " + std::to_string(aligned_->id), std::move(patch)));
-      state_.addLog(LogLevel::Info, "aligned loop " + std::to_string(aligned_->id) + ": " + align_message_);
+      try {
+        stack_.push(session_, session::makePatchCommand("align loop " + std::to_string(aligned_->id), std::move(patch)));
+        state_.addLog(LogLevel::Info, "aligned loop " + std::to_string(aligned_->id) + ": " + align_message_);
+      } catch (const std::exception& e) {
+        state_.addLog(LogLevel::Error, "align loop " + std::to_string(aligned_->id) + ": " + e.what());
+      }
     }
   } else if (!align_message_.empty()) {
     state_.addLog(LogLevel::Warning, align_message_);

@@ -83,9 +83,11 @@ class JobRunner {
 
  private:
   pipeline::Pipeline pipeline_;
-  BackgroundTask task_;
   std::mutex mutex_;
   std::optional<FinishedStep> result_;
+  // Last, so it is destroyed first: ~BackgroundTask joins a worker that still locks mutex_ and
+  // writes result_.
+  BackgroundTask task_;
 };
 
 // Pushes a finished step's Command on the UI thread. Returns "" when applied (or when there was
