@@ -1,7 +1,12 @@
 # app/ only parses the command line and turns flags into Options; the work is in core/ (and gui/).
 # Each subcommand is one cmd_*.cpp that registers itself (see command.hpp).
 file(GLOB MAPSTATION_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
-add_executable(mapstation main.cpp command.cpp ${MAPSTATION_COMMAND_SOURCES})
+# The command registry and the flag parser, a library of their own so tests/app can test them.
+add_library(mapstation_app_cli STATIC command.cpp flags.cpp)
+target_include_directories(mapstation_app_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(mapstation_app_cli PRIVATE ${MAPSTATION_WARNINGS})
+add_executable(mapstation main.cpp ${MAPSTATION_COMMAND_SOURCES})
+target_link_libraries(mapstation PRIVATE mapstation_app_cli)
 target_link_libraries(mapstation PRIVATE mapstation_pipeline mapstation_simulation mapstation_evaluation mapstation_session mapstation_io mapstation_geometry)
 target_compile_definitions(mapstation PRIVATE MAPSTATION_VERSION="${PROJECT_VERSION}")
 target_compile_options(mapstation PRIVATE ${MAPSTATION_WARNINGS})

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/pipeline/console_progress.hpp"
@@ -39,51 +40,48 @@ struct BatchArgs {
   std::optional<fs::path> json_report;
 };
 
+// The flags, writing into `out` (declared once for parsing and the usage text).
+Flags batchFlags(BatchArgs& out, std::string& session) {
+  Flags f;
+  f.positional("SESSION", &session);
+  f.text("--steps", "LIST",
+         "comma-separated steps to run, always in this order (default: all):\n" +
+             pipeline::StepRegistry::standard().namesText(),
+         &out.steps)
+      .onlyOnce();
+  f.path("--config", "FILE",
+         "JSON object of options by step name, e.g. {\"odometry\": {...}};\n"
+         "merged over the session's own settings for that step",
+         &out.config)
+      .onlyOnce();
+  f.path("--json", "REPORT",
+         "also write the outcome of every step (name, status, seconds, message,\n"
+         "figures) as JSON",
+         &out.json_report)
+      .onlyOnce();
+  return f;
+}
+
+std::string batchUsage() {
+  BatchArgs unused;
+  std::string session;
+  return "usage: mapstation --batch SESSION [--steps LIST] [--config FILE] [--json REPORT]\n"
+         "\n"
+         "Runs the processing steps on SESSION (a session folder or its session.json), one after\n"
+         "another, saving the session after each step. Stops at the first step that fails; the\n"
+         "session then keeps the results of the steps before it. Ctrl-C cancels the running step.\n"
+         "\n" +
+         batchFlags(unused, session).help() +
+         "\n\n"
+         "exit status: 0 all steps succeeded, 1 a step failed or was cancelled, 2 bad usage";
+}
+
 // Returns the usage problem, empty when the arguments are fine.
 std::string parseArgs(const std::vector<std::string>& args, BatchArgs& out) {
-  bool have_session = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string arg = args[i];
-    std::optional<std::string> inline_value;
-    if (arg.rfind("--", 0) == 0) {
-      if (const auto eq = arg.find('='); eq != std::string::npos) {
-        inline_value = arg.substr(eq + 1);
-        arg = arg.substr(0, eq);
-      }
-    }
-    const auto value = [&](std::string& into) -> std::string {
-      if (inline_value) {
-        into = *inline_value;
-      } else if (i + 1 < args.size()) {
-        into = args[++i];
-      } else {
-        return arg + " needs a value";
-      }
-      if (into.empty()) return arg + " needs a non-empty value";
-      return {};
-    };
-    std::string v;
-    if (arg == "--steps" || arg == "--config" || arg == "--json") {
-      if (std::string problem = value(v); !problem.empty()) return problem;
-      if (arg == "--steps") {
-        if (out.steps) return "--steps is given twice";
-        out.steps = v;
-      } else if (arg == "--config") {
-        if (out.config) return "--config is given twice";
-        out.config = v;
-      } else {
-        if (out.json_report) return "--json is given twice";
-        out.json_report = v;
-      }
-    } else if (!arg.empty() && arg[0] == '-') {
-      return "unknown option '" + args[i] + "'";
-    } else {
-      if (have_session) return "more than one SESSION given ('" + out.session.string() + "', '" + arg + "')";
-      out.session = arg;
-      have_session = true;
-    }
-  }
-  if (!have_session) return "missing SESSION (a session folder or its session.json)";
+  std::string session;
+  if (std::string problem = batchFlags(out, session).parse(args); !problem.empty()) return problem;
+  if (session.empty()) return "missing SESSION (a session folder or its session.json)";
+  out.session = session;
   return {};
 }
 
@@ -160,24 +158,8 @@ int runBatch(const std::vector<std::string>& args) {
 }
 
 const Command& batchCommand() {
-  static const Command command{
-      "--batch",
-      "run processing steps on a session without the GUI",
-      "usage: mapstation --batch SESSION [--steps LIST] [--config FILE] [--json REPORT]\n"
-      "\n"
-      "Runs the processing steps on SESSION (a session folder or its session.json), one after\n"
-      "another, saving the session after each step. Stops at the first step that fails; the\n"
-      "session then keeps the results of the steps before it. Ctrl-C cancels the running step.\n"
-      "\n"
-      "  --steps LIST    comma-separated steps to run, always in this order (default: all):\n"
-      "                  " + pipeline::StepRegistry::standard().namesText() + "\n"
-      "  --config FILE   JSON object of options by step name, e.g. {\"odometry\": {...}};\n"
-      "                  merged over the session's own settings for that step\n"
-      "  --json REPORT   also write the outcome of every step (name, status, seconds, message,\n"
-      "                  figures) as JSON\n"
-      "\n"
-      "exit status: 0 all steps succeeded, 1 a step failed or was cancelled, 2 bad usage",
-      runBatch};
+  static const Command command{"--batch", "run processing steps on a session without the GUI", batchUsage(),
+                               runBatch};
   return command;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/evaluation/evaluation_report.hpp"
 #include "mapstation/evaluation/evaluation_error.hpp"
 #include "mapstation/evaluation/trajectory_evaluation.hpp"
@@ -18,19 +19,12 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation eval --gt GT --est EST [--format tum|kitti] [--align se3|sim3|none]\n"
     "                       [--delta 10] [--delta-unit m|frames] [--max-dt 0.01] [--json FILE]\n"
     "\n"
-    "Scores the estimated trajectory EST against the ground truth GT.\n"
-    "  --gt, --est     trajectory files; the format is detected from the first data line\n"
-    "  --format        force the format of both files (tum, kitti, hdmapping-lio, balm)\n"
-    "                  KITTI files are paired by line index (counts must match), others by\n"
-    "                  timestamp (nearest within --max-dt seconds, default 0.01, like evo)\n"
-    "  --align         alignment of EST onto GT before the metrics (Umeyama), default se3;\n"
-    "                  sim3 also fits the scale (monocular), none compares as given\n"
-    "  --delta         RPE pair distance, default 10, in --delta-unit (m or frames, default m)\n"
-    "  --json FILE     also write the numbers as JSON (ate_rmse_m, rpe, kitti, ...)\n"
+    "Scores the estimated trajectory EST against the ground truth GT.\n";
+const char* const kFooter =
     "\n"
     "Prints ATE (evo_ape -a translation), RPE (evo_rpe, pairs on the GT path) and the KITTI devkit\n"
     "drift (t_rel %, r_rel deg/100m over 100..800 m segments, when GT is long enough).\n"
@@ -44,58 +38,46 @@ struct EvalArguments {
   evaluation::EvaluationOptions options;
 };
 
+// The flags, writing into `out` (declared once for parsing and the usage text).
+Flags evalFlags(EvalArguments& out) {
+  Flags f;
+  f.path("--gt", "GT", "the ground-truth trajectory; the format is detected from the first data line", &out.gt);
+  f.path("--est", "EST", "the estimated trajectory, likewise", &out.est);
+  f.choice("--format", "NAME",
+           "force the format of both files (tum, kitti, hdmapping-lio, balm)\n"
+           "KITTI files are paired by line index (counts must match), others by\n"
+           "timestamp (nearest within --max-dt seconds, default 0.01, like evo)",
+           "tum, kitti, hdmapping-lio, balm", io::trajectoryFormatFromName, &out.format, "format");
+  f.choice("--align", "MODE",
+           "alignment of EST onto GT before the metrics (Umeyama), default se3;\n"
+           "sim3 also fits the scale (monocular), none compares as given",
+           "se3, sim3, none", evaluation::alignmentModeFromName, &out.options.alignment, "alignment");
+  f.number("--delta", "D", "RPE pair distance, default 10, in --delta-unit", &out.options.rpe.delta);
+  f.custom("--delta-unit", FlagKind::String, "UNIT", "m or frames (default m)",
+           [&out](const std::string& v) -> std::string {
+             if (v == "m") {
+               out.options.rpe.unit = evaluation::DeltaUnit::Metres;
+             } else if (v == "frames" || v == "f") {
+               out.options.rpe.unit = evaluation::DeltaUnit::Frames;
+             } else {
+               return "unknown delta unit '" + v + "' (m, frames)";
+             }
+             return {};
+           });
+  f.number("--max-dt", "S", "timestamp pairing tolerance in seconds, default 0.01",
+           &out.options.association.max_time_difference_s);
+  f.path("--json", "FILE", "also write the numbers as JSON (ate_rmse_m, rpe, kitti, ...)", &out.json);
+  return f;
+}
+
+std::string evalUsage() {
+  EvalArguments unused;
+  return kSynopsis + evalFlags(unused).help() + "\n" + kFooter;
+}
+
 // Returns an error message for bad usage, empty on success.
 std::string parseArguments(const std::vector<std::string>& args, EvalArguments& out) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    const auto take = [&]() -> std::optional<std::string> {
-      if (value) return value;
-      if (i + 1 >= args.size()) return std::nullopt;
-      return args[++i];
-    };
-    const bool known = flag == "--gt" || flag == "--est" || flag == "--format" || flag == "--align" ||
-                       flag == "--delta" || flag == "--delta-unit" || flag == "--max-dt" ||
-                       flag == "--json";
-    if (!known) return "unknown argument '" + args[i] + "'";
-    const std::optional<std::string> v = take();
-    if (!v || v->empty()) return flag + " needs a value";
-
-    if (flag == "--gt") {
-      out.gt = *v;
-    } else if (flag == "--est") {
-      out.est = *v;
-    } else if (flag == "--json") {
-      out.json = *v;
-    } else if (flag == "--format") {
-      out.format = io::trajectoryFormatFromName(*v);
-      if (!out.format) return "unknown format '" + *v + "' (tum, kitti, hdmapping-lio, balm)";
-    } else if (flag == "--align") {
-      const auto mode = evaluation::alignmentModeFromName(*v);
-      if (!mode) return "unknown alignment '" + *v + "' (se3, sim3, none)";
-      out.options.alignment = *mode;
-    } else if (flag == "--delta") {
-      const auto number = parseNumber(*v);
-      if (!number) return "--delta needs a number, got '" + *v + "'";
-      out.options.rpe.delta = *number;
-    } else if (flag == "--delta-unit") {
-      if (*v == "m") {
-        out.options.rpe.unit = evaluation::DeltaUnit::Metres;
-      } else if (*v == "frames" || *v == "f") {
-        out.options.rpe.unit = evaluation::DeltaUnit::Frames;
-      } else {
-        return "unknown delta unit '" + *v + "' (m, frames)";
-      }
-    } else if (flag == "--max-dt") {
-      const auto number = parseNumber(*v);
-      if (!number) return "--max-dt needs a number, got '" + *v + "'";
-      out.options.association.max_time_difference_s = *number;
-    }
-  }
+  if (std::string problem = evalFlags(out).parse(args); !problem.empty()) return problem;
   if (out.gt.empty()) return "--gt is required";
   if (out.est.empty()) return "--est is required";
   if (const std::string problem = out.options.validate(); !problem.empty()) return problem;
@@ -147,7 +129,7 @@ int runEval(const std::vector<std::string>& args) {
 
 const Command& evalCommand() {
   static const Command command{"eval", "score a trajectory against ground truth (ATE, RPE, KITTI drift)",
-                               kUsage, runEval};
+                               evalUsage(), runEval};
   return command;
 }
 

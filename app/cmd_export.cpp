@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/pipeline/console_progress.hpp"
 #include "mapstation/pipeline/map_export.hpp"
 #include "mapstation/pipeline/pose_export.hpp"
@@ -34,15 +35,14 @@ struct ExportArgs {
   std::optional<fs::path> output;
 };
 
-// Returns the usage problem, empty when the arguments are fine.
-std::string parseArgs(const std::vector<std::string>& args, ExportArgs& out) {
-  bool have_session = false;
-  const auto setWhat = [&](What what, const std::string& flag) -> std::string {
+// The flags, writing into `out` (declared once for parsing and the usage text).
+Flags exportFlags(ExportArgs& out, std::string& session) {
+  const auto setWhat = [&out](What what, const std::string& flag) -> std::string {
     if (out.what) return "give only one of --poses, --map, --grid, --plan (" + flag + " is one too many)";
     out.what = what;
     return {};
   };
-  const auto setOutput = [&](const std::string& file) -> std::string {
+  const auto setOutput = [&out](const std::string& file) -> std::string {
     if (file.empty()) return "the output file name is empty";
     if (out.output && *out.output != fs::path(file)) {
       return "two output files given ('" + out.output->string() + "', '" + file + "')";
@@ -50,44 +50,67 @@ std::string parseArgs(const std::vector<std::string>& args, ExportArgs& out) {
     out.output = file;
     return {};
   };
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    const bool has_next = i + 1 < args.size();
-    // --map, --grid and --plan take the output file either right after them or through -o.
-    const bool next_is_value = has_next && !args[i + 1].empty() && args[i + 1][0] != '-';
-    std::string problem;
-    if (arg == "--poses") {
-      if (!has_next) return "--poses needs a pose set: initial, odometry, optimized or refined";
-      problem = setWhat(What::Poses, arg);
-      out.pose_set = session::poseSetFromName(args[++i]);
-      if (problem.empty() && !out.pose_set) {
-        problem = "unknown pose set '" + args[i] + "'; use initial, odometry, optimized or refined";
-      }
-    } else if (arg == "--format") {
-      if (!has_next) return "--format needs tum, kitti or g2o";
-      if (out.format) return "--format is given twice";
-      out.format = pipeline::poseExportFormatFromName(args[++i]);
-      if (!out.format) problem = "unknown format '" + args[i] + "'; use tum, kitti or g2o";
-    } else if (arg == "--map" || arg == "--grid" || arg == "--plan") {
-      problem = setWhat(arg == "--map" ? What::Map : arg == "--grid" ? What::Grid : What::Plan, arg);
-      if (problem.empty() && next_is_value) problem = setOutput(args[++i]);
-    } else if (arg == "--voxel") {
-      if (!has_next) return "--voxel needs a size in metres";
-      if (out.voxel) return "--voxel is given twice";
-      out.voxel = parseNumber(args[++i]);
-      if (!out.voxel || *out.voxel <= 0.0) problem = "--voxel needs a positive size in metres, got '" + args[i] + "'";
-    } else if (arg == "-o" || arg == "--output") {
-      if (!has_next) return arg + " needs a file name";
-      problem = setOutput(args[++i]);
-    } else if (!arg.empty() && arg[0] == '-') {
-      problem = "unknown option '" + arg + "'";
-    } else {
-      if (have_session) return "more than one SESSION given ('" + out.session.string() + "', '" + arg + "')";
-      out.session = arg;
-      have_session = true;
-    }
-    if (!problem.empty()) return problem;
-  }
+  // --map, --grid and --plan take the output file either right after them or through -o.
+  const auto what = [=](What w, const std::string& flag) {
+    return [=](const std::string& file) -> std::string {
+      if (std::string problem = setWhat(w, flag); !problem.empty()) return problem;
+      return file.empty() ? std::string() : setOutput(file);
+    };
+  };
+  Flags f;
+  f.positional("SESSION", &session);
+  f.custom("--poses", FlagKind::String, "SET", "initial, odometry, optimized or refined",
+           [&out, setWhat](const std::string& v) -> std::string {
+             if (std::string problem = setWhat(What::Poses, "--poses"); !problem.empty()) return problem;
+             out.pose_set = session::poseSetFromName(v);
+             if (!out.pose_set) return "unknown pose set '" + v + "'; use initial, odometry, optimized or refined";
+             return {};
+           });
+  f.custom("--format", FlagKind::String, "FORMAT",
+           "tum   (t x y z qx qy qz qw; t = the scan's end time, or its index)\n"
+           "kitti (12 numbers a line, one line per scan in scan order)\n"
+           "g2o   (VERTEX_SE3:QUAT per scan and the session's edges as EDGE_SE3:QUAT)",
+           [&out](const std::string& v) -> std::string {
+             out.format = pipeline::poseExportFormatFromName(v);
+             if (!out.format) return "unknown format '" + v + "'; use tum, kitti or g2o";
+             return {};
+           })
+      .onlyOnce();
+  f.custom("--map", FlagKind::Path, "FILE",
+           "every scan moved by its best pose (refined > optimized > odometry >\n"
+           "initial) into one cloud, written by the file's extension",
+           what(What::Map, "--map"))
+      .optionalValue();
+  f.number("--voxel", "M", "keep one point per M-metre voxel (the centroid)", [&out](double m) { out.voxel = m; },
+           FlagBounds::positive(), "a positive size in metres")
+      .onlyOnce();
+  f.custom("--grid", FlagKind::Path, "FILE", "the grid map's YAML, with its image copied beside it",
+           what(What::Grid, "--grid"))
+      .optionalValue();
+  f.custom("--plan", FlagKind::Path, "FILE", "the coverage plan's CSV", what(What::Plan, "--plan")).optionalValue();
+  f.custom("-o", FlagKind::Path, "FILE", "the output file (or give it right after --map, --grid or --plan)", setOutput)
+      .alias("--output")
+      .allowEmpty();
+  return f;
+}
+
+std::string exportUsage() {
+  ExportArgs unused;
+  std::string session;
+  return "usage: mapstation export SESSION --poses SET --format FORMAT -o FILE\n"
+         "       mapstation export SESSION --map [FILE.pcd|.ply|.las] [--voxel M] [-o FILE]\n"
+         "       mapstation export SESSION --grid [FILE.yaml] [-o FILE]\n"
+         "       mapstation export SESSION --plan [FILE.csv] [-o FILE]\n"
+         "\n" +
+         exportFlags(unused, session).help();
+}
+
+// Returns the usage problem, empty when the arguments are fine.
+std::string parseArgs(const std::vector<std::string>& args, ExportArgs& out) {
+  std::string session;
+  if (std::string problem = exportFlags(out, session).parse(args); !problem.empty()) return problem;
+  const bool have_session = !session.empty();
+  out.session = session;
   if (!have_session) return "missing SESSION (a session folder or its session.json)";
   if (!out.what) return "say what to export: --poses, --map, --grid or --plan";
   if (!out.output) return "missing the output file (-o FILE)";
@@ -144,25 +167,8 @@ int runExport(const std::vector<std::string>& args) {
 }
 
 const Command& exportCommand() {
-  static const Command command{
-      "export",
-      "write a session's poses, merged map, grid map or plan in standard formats",
-      "usage: mapstation export SESSION --poses SET --format FORMAT -o FILE\n"
-      "       mapstation export SESSION --map [FILE.pcd|.ply|.las] [--voxel M] [-o FILE]\n"
-      "       mapstation export SESSION --grid [FILE.yaml] [-o FILE]\n"
-      "       mapstation export SESSION --plan [FILE.csv] [-o FILE]\n"
-      "\n"
-      "  --poses SET      initial, odometry, optimized or refined\n"
-      "  --format FORMAT  tum   (t x y z qx qy qz qw; t = the scan's end time, or its index)\n"
-      "                   kitti (12 numbers a line, one line per scan in scan order)\n"
-      "                   g2o   (VERTEX_SE3:QUAT per scan and the session's edges as EDGE_SE3:QUAT)\n"
-      "  --map            every scan moved by its best pose (refined > optimized > odometry >\n"
-      "                   initial) into one cloud, written by the file's extension\n"
-      "  --voxel M        keep one point per M-metre voxel (the centroid)\n"
-      "  --grid           the grid map's YAML, with its image copied beside it\n"
-      "  --plan           the coverage plan's CSV\n"
-      "  -o FILE          the output file (or give it right after --map, --grid or --plan)",
-      runExport};
+  static const Command command{"export", "write a session's poses, merged map, grid map or plan in standard formats",
+                               exportUsage(), runExport};
   return command;
 }
 

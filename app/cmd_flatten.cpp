@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/pipeline/console_progress.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/session.hpp"
@@ -13,53 +14,57 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation flatten SESSION -o MAP.yaml [--resolution 0.05] [--band 0.1,1.8] [--poses best]\n"
     "\n"
     "Flattens the session's scans, each placed by its best pose (or --poses initial|odometry|\n"
-    "optimized|refined), into a 2D occupancy grid written as MAP.yaml + MAP.pgm (ROS map_server).\n"
-    "  --resolution  cell size in metres, default 0.05\n"
-    "  --band LO,HI  heights above the floor that block the robot, default 0.1,1.8 m\n"
+    "optimized|refined), into a 2D occupancy grid written as MAP.yaml + MAP.pgm (ROS map_server).\n";
+const char* const kFooter =
     "The session's own settings.flatten are the base the flags override; the session itself is\n"
     "not changed (`mapstation --batch SESSION --steps flatten` stores the grid in it).\n"
     "Exit codes: 0 done, 1 bad input or no floor found, 2 bad usage.";
+
+// The flags: the session, the output and the step options they set (declared once for parsing
+// and the usage text).
+Flags flattenFlags(std::string& session_path, std::string& output, nlohmann::json& flags) {
+  Flags f;
+  f.positional("SESSION", &session_path);
+  f.path("-o", "MAP.yaml", "the grid map's YAML (the image is written beside it)", &output)
+      .alias("--output")
+      .allowEmpty();
+  f.number("--resolution", "M", "cell size in metres, default 0.05", [&flags](double m) { flags["resolution"] = m; });
+  f.custom("--band", FlagKind::String, "LO,HI", "heights above the floor that block the robot, default 0.1,1.8 m",
+           [&flags](const std::string& v) -> std::string {
+             const std::size_t comma = v.find(',');
+             const auto lo = comma != std::string::npos ? parseNumber(v.substr(0, comma)) : std::nullopt;
+             const auto hi = comma != std::string::npos ? parseNumber(v.substr(comma + 1)) : std::nullopt;
+             if (!lo || !hi) return "--band needs two numbers LO,HI, got '" + v + "'";
+             flags["min_height"] = *lo;
+             flags["max_height"] = *hi;
+             return {};
+           });
+  f.custom("--poses", FlagKind::String, "SET", "best (default), initial, odometry, optimized or refined",
+           [&flags](const std::string& v) {
+             flags["poses"] = v;
+             return std::string();
+           })
+      .allowEmpty();
+  return f;
+}
+
+std::string flattenUsage() {
+  std::string session, output;
+  nlohmann::json flags;
+  return kSynopsis + flattenFlags(session, output, flags).help() + "\n" + kFooter;
+}
 
 const Command& flattenCommand();
 
 int runFlatten(const std::vector<std::string>& args) {
   std::string session_path, output;
   nlohmann::json flags = nlohmann::json::object();
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
-    if (a == "-o" || a == "--output") {
-      const std::string* v = value();
-      if (!v) return usageError(flattenCommand(), a + " needs a file");
-      output = *v;
-    } else if (a == "--resolution") {
-      const std::string* v = value();
-      const auto number = v ? parseNumber(*v) : std::nullopt;
-      if (!number) return usageError(flattenCommand(), "--resolution needs a number");
-      flags["resolution"] = *number;
-    } else if (a == "--band") {
-      const std::string* v = value();
-      const std::size_t comma = v ? v->find(',') : std::string::npos;
-      const auto lo = comma != std::string::npos ? parseNumber(v->substr(0, comma)) : std::nullopt;
-      const auto hi = comma != std::string::npos ? parseNumber(v->substr(comma + 1)) : std::nullopt;
-      if (!lo || !hi) return usageError(flattenCommand(), "--band needs two numbers LO,HI");
-      flags["min_height"] = *lo;
-      flags["max_height"] = *hi;
-    } else if (a == "--poses") {
-      const std::string* v = value();
-      if (!v) return usageError(flattenCommand(), "--poses needs a pose set");
-      flags["poses"] = *v;
-    } else if (!a.empty() && a[0] == '-') {
-      return usageError(flattenCommand(), "unknown argument '" + a + "'");
-    } else if (session_path.empty()) {
-      session_path = a;
-    } else {
-      return usageError(flattenCommand(), "one SESSION only (got '" + a + "' too)");
-    }
+  if (const std::string problem = flattenFlags(session_path, output, flags).parse(args); !problem.empty()) {
+    return usageError(flattenCommand(), problem);
   }
   if (session_path.empty()) return usageError(flattenCommand(), "SESSION is required");
   if (output.empty()) return usageError(flattenCommand(), "-o MAP.yaml is required");
@@ -84,7 +89,7 @@ int runFlatten(const std::vector<std::string>& args) {
 }
 
 const Command& flattenCommand() {
-  static const Command command{"flatten", "flatten a session's scans into a 2D grid map (PGM + YAML)", kUsage,
+  static const Command command{"flatten", "flatten a session's scans into a 2D grid map (PGM + YAML)", flattenUsage(),
                                runFlatten};
   return command;
 }

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/imu_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
@@ -248,29 +249,37 @@ void describe(const fs::path& file, const io::CloudReadOptions& cloud_options) {
 
 int run(const std::vector<std::string>& args);
 
-const Command kInfo{
-    "info", "what a file holds (clouds, trajectories, IMU, pose graphs, grid maps, sessions)",
-    "usage: mapstation info [--bin-layout xyzi|xyz] FILE...\n"
-    "  Prints the type, counts, bounds, time span and fields of each file; a session folder (or its\n"
-    "  session.json) shows scans, pose sets, edges and loop closures by status.\n"
-    "  --bin-layout   KITTI .bin records: xyzi (16 bytes, default) or xyz (12 bytes)",
-    run};
+// The flags, writing into `cloud_options` and `files` (declared once for parsing and the usage text).
+Flags infoFlags(io::CloudReadOptions& cloud_options, std::vector<fs::path>& files) {
+  Flags f;
+  f.positionals(&files);
+  f.custom("--bin-layout", FlagKind::String, "L", "KITTI .bin records: xyzi (16 bytes, default) or xyz (12 bytes)",
+           [&cloud_options](const std::string& v) -> std::string {
+             if (v == "xyzi") cloud_options.kitti_layout = io::KittiBinLayout::XyzIntensity;
+             else if (v == "xyz") cloud_options.kitti_layout = io::KittiBinLayout::Xyz;
+             else return "--bin-layout must be xyzi or xyz, not '" + v + "'";
+             return {};
+           });
+  return f;
+}
+
+std::string infoUsage() {
+  io::CloudReadOptions unused;
+  std::vector<fs::path> files;
+  return "usage: mapstation info [--bin-layout xyzi|xyz] FILE...\n"
+         "  Prints the type, counts, bounds, time span and fields of each file; a session folder (or its\n"
+         "  session.json) shows scans, pose sets, edges and loop closures by status.\n" +
+         infoFlags(unused, files).help();
+}
+
+const Command kInfo{"info", "what a file holds (clouds, trajectories, IMU, pose graphs, grid maps, sessions)",
+                    infoUsage(), run};
 
 int run(const std::vector<std::string>& args) {
   io::CloudReadOptions cloud_options;
   std::vector<fs::path> files;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--bin-layout") {
-      if (i + 1 >= args.size()) return usageError(kInfo, "--bin-layout needs a value");
-      const std::string v = args[++i];
-      if (v == "xyzi") cloud_options.kitti_layout = io::KittiBinLayout::XyzIntensity;
-      else if (v == "xyz") cloud_options.kitti_layout = io::KittiBinLayout::Xyz;
-      else return usageError(kInfo, "--bin-layout must be xyzi or xyz, not '" + v + "'");
-    } else if (args[i].rfind("--", 0) == 0) {
-      return usageError(kInfo, "unknown option '" + args[i] + "'");
-    } else {
-      files.emplace_back(args[i]);
-    }
+  if (const std::string problem = infoFlags(cloud_options, files).parse(args); !problem.empty()) {
+    return usageError(kInfo, problem);
   }
   if (files.empty()) return usageError(kInfo, "no FILE given");
   int status = 0;

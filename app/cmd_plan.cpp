@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/mapping/nogo_mask.hpp"
@@ -15,7 +16,7 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation plan MAP.yaml [--radius 0.25] [--vmax 1] [--amax 0.3] [--overlap 0]\n"
     "                       [--start x,y] [--seed N] -o PATH.csv [--json FILE] [--png FILE]\n"
     "                       [--budget 10] [--planner full|one-direction|global-greedy|naive-lanes]\n"
@@ -24,19 +25,9 @@ const char* const kUsage =
     "Plans a path that covers the free space of the ROS map_server map MAP.yaml with a disc of\n"
     "--radius metres, minimising the coverage time of a robot with --vmax (m/s) and --amax (m/s²)\n"
     "that stops at sharp turns. Unknown cells and the no-go zones of <MAP stem>.nogo.png (when it\n"
-    "exists) are obstacles.\n"
-    "  --overlap        fraction of the coverage diameter neighbouring lanes share, default 0\n"
-    "  --start x,y      start position in the map frame (m); default: where the plan likes\n"
-    "  --seed N         seed of the tour solver (same seed, same plan), default 1\n"
-    "  --budget S       time budget of the tour solver in seconds, default 10\n"
-    "  -o PATH.csv      the path as x,y,t (m, m, s)\n"
-    "  --json FILE      the report: coverage_time_s, length_m, turns, covered_fraction, collisions, ...\n"
-    "  --png FILE       a picture of the map with the cells and the path\n"
-    "  --keep-thresholds  use the YAML's thresholds even when they make the unknown gray 205 free\n"
-    "                   (by default such gray counts as unknown, so the robot stays out of unmapped space)\n"
+    "exists) are obstacles.\n";
+const char* const kExitCodes =
     "Exit codes: 0 done, 1 unreadable map or nothing to plan (no free space, start in an obstacle), 2 bad usage.";
-
-const Command& planCommand();
 
 struct PlanArguments {
   std::string map, out, json, png;
@@ -44,67 +35,57 @@ struct PlanArguments {
   planning::CoveragePlanOptions options;
 };
 
+// The flags, writing into `a` (declared once for parsing and the usage text).
+Flags planFlags(PlanArguments& a) {
+  Flags f;
+  f.positional("map", &a.map);
+  f.number("--radius", "R", "coverage (and robot) radius in metres, default 0.25", &a.options.radius);
+  f.number("--vmax", "V", "top speed in m/s, default 1", &a.options.limits.v_max);
+  f.number("--amax", "A", "acceleration in m/s², default 0.3", &a.options.limits.a_max);
+  f.number("--overlap", "F", "fraction of the coverage diameter neighbouring lanes share, default 0",
+           &a.options.overlap);
+  f.custom("--start", FlagKind::String, "x,y", "start position in the map frame (m); default: where the plan likes",
+           [&a](const std::string& v) -> std::string {
+             const auto comma = v.find(',');
+             const auto x = comma == std::string::npos ? std::nullopt : parseNumber(v.substr(0, comma));
+             const auto y = comma == std::string::npos ? std::nullopt : parseNumber(v.substr(comma + 1));
+             if (!x || !y) return "--start needs x,y in metres, got '" + v + "'";
+             a.options.start = Eigen::Vector2d(*x, *y);
+             return {};
+           });
+  f.integer<std::uint64_t>("--seed", "N", "seed of the tour solver (same seed, same plan), default 1", &a.options.seed,
+                           {}, "a non-negative integer");
+  f.number("--budget", "S", "time budget of the tour solver in seconds, default 10", &a.options.time_budget_s);
+  f.custom("--planner", FlagKind::String, "NAME",
+           "full (default), one-direction, global-greedy or naive-lanes\n"
+           "(the simpler variants, for comparison)",
+           [&a](const std::string& v) -> std::string {
+             if (v == "full") a.options.variant = planning::PlannerVariant::Full;
+             else if (v == "one-direction") a.options.variant = planning::PlannerVariant::OneDirection;
+             else if (v == "global-greedy") a.options.variant = planning::PlannerVariant::GlobalGreedy;
+             else if (v == "naive-lanes") a.options.variant = planning::PlannerVariant::NaiveLanes;
+             else return "unknown planner '" + v + "' (full, one-direction, global-greedy, naive-lanes)";
+             return {};
+           });
+  f.path("-o", "PATH.csv", "the path as x,y,t (m, m, s)", &a.out);
+  f.path("--json", "FILE", "the report: coverage_time_s, length_m, turns, covered_fraction, collisions, ...", &a.json);
+  f.path("--png", "FILE", "a picture of the map with the cells and the path", &a.png);
+  f.toggle("--keep-thresholds",
+           "use the YAML's thresholds even when they make the unknown gray 205 free\n"
+           "(by default such gray counts as unknown, so the robot stays out of unmapped space)",
+           &a.keep_thresholds);
+  return f;
+}
+
+std::string planUsage() {
+  PlanArguments unused;
+  return kSynopsis + planFlags(unused).help() + "\n" + kExitCodes;
+}
+
+const Command& planCommand();
+
 std::string parseArguments(const std::vector<std::string>& args, PlanArguments& a) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    if (flag.empty() || flag[0] != '-') {
-      if (!a.map.empty()) return "more than one map given ('" + a.map + "' and '" + flag + "')";
-      a.map = flag;
-      continue;
-    }
-    if (flag == "--keep-thresholds") {
-      a.keep_thresholds = true;
-      continue;
-    }
-    const bool known = flag == "--radius" || flag == "--vmax" || flag == "--amax" || flag == "--overlap" ||
-                       flag == "--start" || flag == "--seed" || flag == "-o" || flag == "--json" ||
-                       flag == "--png" || flag == "--budget" || flag == "--planner";
-    if (!known) return "unknown argument '" + args[i] + "'";
-    if (!value) {
-      if (i + 1 >= args.size()) return flag + " needs a value";
-      value = args[++i];
-    }
-    const std::string& v = *value;
-    if (v.empty()) return flag + " needs a value";
-    const auto number = [&](double& target) -> std::string {
-      const auto n = parseNumber(v);
-      if (!n) return flag + " needs a number, got '" + v + "'";
-      target = *n;
-      return {};
-    };
-    std::string problem;
-    if (flag == "--radius") problem = number(a.options.radius);
-    else if (flag == "--vmax") problem = number(a.options.limits.v_max);
-    else if (flag == "--amax") problem = number(a.options.limits.a_max);
-    else if (flag == "--overlap") problem = number(a.options.overlap);
-    else if (flag == "--budget") problem = number(a.options.time_budget_s);
-    else if (flag == "-o") a.out = v;
-    else if (flag == "--json") a.json = v;
-    else if (flag == "--png") a.png = v;
-    else if (flag == "--seed") {
-      const auto s = parseInteger<std::uint64_t>(v);
-      if (!s) return "--seed needs a non-negative integer, got '" + v + "'";
-      a.options.seed = *s;
-    } else if (flag == "--start") {
-      const auto comma = v.find(',');
-      const auto x = comma == std::string::npos ? std::nullopt : parseNumber(v.substr(0, comma));
-      const auto y = comma == std::string::npos ? std::nullopt : parseNumber(v.substr(comma + 1));
-      if (!x || !y) return "--start needs x,y in metres, got '" + v + "'";
-      a.options.start = Eigen::Vector2d(*x, *y);
-    } else if (flag == "--planner") {
-      if (v == "full") a.options.variant = planning::PlannerVariant::Full;
-      else if (v == "one-direction") a.options.variant = planning::PlannerVariant::OneDirection;
-      else if (v == "global-greedy") a.options.variant = planning::PlannerVariant::GlobalGreedy;
-      else if (v == "naive-lanes") a.options.variant = planning::PlannerVariant::NaiveLanes;
-      else return "unknown planner '" + v + "' (full, one-direction, global-greedy, naive-lanes)";
-    }
-    if (!problem.empty()) return problem;
-  }
+  if (std::string problem = planFlags(a).parse(args); !problem.empty()) return problem;
   if (a.map.empty()) return "MAP.yaml is required";
   if (a.out.empty()) return "-o PATH.csv is required";
   if (const std::string problem = a.options.validate(); !problem.empty()) return "--" + problem;
@@ -154,7 +135,8 @@ int runPlan(const std::vector<std::string>& args) {
 }
 
 const Command& planCommand() {
-  static const Command command{"plan", "plan a full-coverage path on a grid map (BCD + E-GTSP)", kUsage, runPlan};
+  static const Command command{"plan", "plan a full-coverage path on a grid map (BCD + E-GTSP)", planUsage(),
+                               runPlan};
   return command;
 }
 

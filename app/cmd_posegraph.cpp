@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/posegraph_io.hpp"
@@ -18,7 +19,7 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation posegraph IN.g2o -o OUT.g2o [--param tait-bryan|quaternion|rodrigues]\n"
     "                            [--init file|odometry|chordal] [--robust none|huber|cauchy]\n"
     "                            [--robust-scale S] [--solver auto|cholmod|eigen-ldlt] [--max-iterations N]\n"
@@ -26,16 +27,8 @@ const char* const kUsage =
     "\n"
     "Optimizes the pose graph IN (g2o VERTEX_SE2/EDGE_SE2, VERTEX_SE3:QUAT/EDGE_SE3:QUAT, FIX, or TORO)\n"
     "with Levenberg-Marquardt, minimizing g2o's chi2, and writes OUT (g2o): the optimized VERTEX lines\n"
-    "and the original edges and FIX lines.\n"
-    "  --param          rotation parameterization, default quaternion\n"
-    "  --init           start: the file's VERTEX lines, the odometry chain / spanning tree, or the\n"
-    "                   chordal relaxation (default; reaches the global optimum where odometry starts fail)\n"
-    "  --robust         kernel on every edge, default none; --robust-scale in sigmas, default 3\n"
-    "  --solver         sparse Cholesky: auto (default: CHOLMOD supernodal when the factor is dense,\n"
-    "                   else Eigen's simplicial LDL'), cholmod, eigen-ldlt\n"
-    "  --max-iterations default 100\n"
-    "  --threads        0 = all cores (default)\n"
-    "  --json FILE      also write the summary (costs, per-iteration log, timings, suspects) as JSON\n"
+    "and the original edges and FIX lines.\n";
+const char* const kFooter =
     "Without a FIX line the first vertex is fixed. Prints the summary and the suspect edges (chi2 above\n"
     "the 99.9 % quantile at the solution).\n"
     "Exit codes: 0 done, 1 unreadable input or failed optimization, 2 bad usage.";
@@ -48,64 +41,39 @@ struct Arguments {
   posegraph::OptimizerOptions options;
 };
 
+// The flags, writing into `out` (declared once for parsing and the usage text).
+Flags posegraphFlags(Arguments& out) {
+  Flags f;
+  f.positional("input file", &out.input);
+  f.path("-o", "OUT.g2o", "the optimized graph (g2o)", &out.output).alias("--output");
+  f.choice("--param", "NAME", "rotation parameterization, default quaternion", "tait-bryan, quaternion, rodrigues",
+           posegraph::parameterizationFromName, &out.options.parameterization);
+  f.choice("--init", "NAME",
+           "start: the file's VERTEX lines, the odometry chain / spanning tree, or the\n"
+           "chordal relaxation (default; reaches the global optimum where odometry starts fail)",
+           "file, odometry, chordal", posegraph::initializationFromName, &out.init);
+  f.choice("--robust", "NAME", "kernel on every edge: none (default), huber or cauchy", "none, huber, cauchy",
+           posegraph::robustKernelFromName, &out.options.robust.type);
+  f.number("--robust-scale", "S", "the kernel's scale in sigmas, default 3", &out.options.robust.scale,
+           FlagBounds::positive());
+  f.choice("--solver", "NAME",
+           "sparse Cholesky: auto (default: CHOLMOD supernodal when the factor is dense,\n"
+           "else Eigen's simplicial LDL'), cholmod, eigen-ldlt",
+           "auto, cholmod, eigen-ldlt", posegraph::linearSolverFromName, &out.options.linear_solver);
+  f.integer<int>("--max-iterations", "N", "default 100", &out.options.max_iterations, FlagBounds::atLeast(0.0));
+  f.integer<int>("--threads", "N", "0 = all cores (default)", &out.options.threads, FlagBounds::atLeast(0.0));
+  f.path("--json", "FILE", "also write the summary (costs, per-iteration log, timings, suspects) as JSON", &out.json);
+  return f;
+}
+
+std::string posegraphUsage() {
+  Arguments unused;
+  return kSynopsis + posegraphFlags(unused).help() + "\n" + kFooter;
+}
+
 std::string parseArguments(const std::vector<std::string>& args, Arguments& out) {
   out.options.robust.scale = 3.0;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    if (flag.empty() || flag[0] != '-') {
-      if (!out.input.empty()) return "more than one input file ('" + out.input + "', '" + flag + "')";
-      out.input = flag;
-      continue;
-    }
-    const bool known = flag == "-o" || flag == "--output" || flag == "--param" || flag == "--init" ||
-                       flag == "--robust" || flag == "--robust-scale" || flag == "--solver" ||
-                       flag == "--max-iterations" || flag == "--threads" || flag == "--json";
-    if (!known) return "unknown argument '" + args[i] + "'";
-    if (!value) {
-      if (i + 1 >= args.size()) return flag + " needs a value";
-      value = args[++i];
-    }
-    const std::string& v = *value;
-    if (v.empty()) return flag + " needs a value";
-    if (flag == "-o" || flag == "--output") {
-      out.output = v;
-    } else if (flag == "--json") {
-      out.json = v;
-    } else if (flag == "--param") {
-      const auto p = posegraph::parameterizationFromName(v);
-      if (!p) return "unknown --param '" + v + "' (tait-bryan, quaternion, rodrigues)";
-      out.options.parameterization = *p;
-    } else if (flag == "--init") {
-      const auto init = posegraph::initializationFromName(v);
-      if (!init) return "unknown --init '" + v + "' (file, odometry, chordal)";
-      out.init = *init;
-    } else if (flag == "--robust") {
-      const auto kernel = posegraph::robustKernelFromName(v);
-      if (!kernel) return "unknown --robust '" + v + "' (none, huber, cauchy)";
-      out.options.robust.type = *kernel;
-    } else if (flag == "--robust-scale") {
-      const auto number = parseNumber(v);
-      if (!number || *number <= 0.0) return "--robust-scale needs a positive number, got '" + v + "'";
-      out.options.robust.scale = *number;
-    } else if (flag == "--solver") {
-      const auto solver = posegraph::linearSolverFromName(v);
-      if (!solver) return "unknown --solver '" + v + "' (auto, cholmod, eigen-ldlt)";
-      out.options.linear_solver = *solver;
-    } else if (flag == "--max-iterations") {
-      const auto n = parseInteger<int>(v);
-      if (!n || *n < 0) return "--max-iterations needs an integer >= 0, got '" + v + "'";
-      out.options.max_iterations = *n;
-    } else if (flag == "--threads") {
-      const auto n = parseInteger<int>(v);
-      if (!n || *n < 0) return "--threads needs an integer >= 0, got '" + v + "'";
-      out.options.threads = *n;
-    }
-  }
+  if (std::string problem = posegraphFlags(out).parse(args); !problem.empty()) return problem;
   if (out.input.empty()) return "missing IN (a g2o or TORO pose graph file)";
   if (out.output.empty()) return "-o OUT.g2o is required";
   if (const std::string problem = out.options.validate(); !problem.empty()) return problem;
@@ -164,7 +132,8 @@ int runPosegraph(const std::vector<std::string>& args) {
 }
 
 const Command& posegraphCommand() {
-  static const Command command{"posegraph", "optimize a g2o / TORO pose graph (LM, chordal initialization)", kUsage,
+  static const Command command{"posegraph", "optimize a g2o / TORO pose graph (LM, chordal initialization)",
+                               posegraphUsage(),
                                runPosegraph};
   return command;
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/pipeline/console_progress.hpp"
 #include "mapstation/pipeline/pipeline.hpp"
@@ -20,16 +21,13 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation refine SESSION [--iterations N] [--bucket M] [--threads N] [--json FILE]\n"
     "\n"
     "Refines every scan pose of SESSION jointly with multiview NDT and writes them as its refined\n"
     "poses (the optimized, odometry and initial poses stay). Starts from the optimized poses, else\n"
-    "the odometry, else the initial ones. Other settings come from the session's \"refine\" settings.\n"
-    "  --iterations N   outer iterations (bucket rebuilds), default 30\n"
-    "  --bucket M       bucket edge in metres, default 0.3\n"
-    "  --threads N      0 = all cores (default)\n"
-    "  --json FILE      also write the step report (figures, timings) as JSON\n"
+    "the odometry, else the initial ones. Other settings come from the session's \"refine\" settings.\n";
+const char* const kFooter =
     "Prints the map sharpness before and after (mean map entropy, plane thickness) and the pose change.\n"
     "Exit codes: 0 done, 1 an unreadable session or a failed refinement, 2 bad usage.";
 
@@ -43,42 +41,27 @@ struct Arguments {
   nlohmann::json options = nlohmann::json::object();
 };
 
+// The flags, writing into `out` (declared once for parsing and the usage text).
+Flags refineFlags(Arguments& out) {
+  Flags f;
+  f.positional("SESSION", &out.session);
+  f.integer<int>("--iterations", "N", "outer iterations (bucket rebuilds), default 30",
+                 [&out](int n) { out.options["max_iterations"] = n; }, FlagBounds::atLeast(1.0));
+  f.number("--bucket", "M", "bucket edge in metres, default 0.3", [&out](double m) { out.options["bucket_size"] = m; },
+           FlagBounds::positive(), "a positive number of metres");
+  f.integer<int>("--threads", "N", "0 = all cores (default)", [&out](int n) { out.options["threads"] = n; },
+                 FlagBounds::atLeast(0.0));
+  f.path("--json", "FILE", "also write the step report (figures, timings) as JSON", &out.json);
+  return f;
+}
+
+std::string refineUsage() {
+  Arguments unused;
+  return kSynopsis + refineFlags(unused).help() + "\n" + kFooter;
+}
+
 std::string parseArguments(const std::vector<std::string>& args, Arguments& out) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    if (flag.empty() || flag[0] != '-') {
-      if (!out.session.empty()) return "more than one SESSION ('" + out.session + "', '" + flag + "')";
-      out.session = flag;
-      continue;
-    }
-    if (flag != "--iterations" && flag != "--bucket" && flag != "--threads" && flag != "--json") {
-      return "unknown argument '" + args[i] + "'";
-    }
-    if (!value) {
-      if (i + 1 >= args.size()) return flag + " needs a value";
-      value = args[++i];
-    }
-    const std::string& v = *value;
-    if (flag == "--json") {
-      if (v.empty()) return "--json needs a file name";
-      out.json = v;
-    } else if (flag == "--bucket") {
-      const auto number = parseNumber(v);
-      if (!number || *number <= 0.0) return "--bucket needs a positive number of metres, got '" + v + "'";
-      out.options["bucket_size"] = *number;
-    } else {
-      const auto n = parseInteger<int>(v);
-      if (!n || *n < (flag == "--threads" ? 0 : 1)) {
-        return flag + " needs an integer >= " + (flag == "--threads" ? "0" : "1") + ", got '" + v + "'";
-      }
-      out.options[flag == "--threads" ? "threads" : "max_iterations"] = *n;
-    }
-  }
+  if (std::string problem = refineFlags(out).parse(args); !problem.empty()) return problem;
   if (out.session.empty()) return "missing SESSION (a session folder or its session.json)";
   return {};
 }
@@ -118,7 +101,8 @@ int runRefine(const std::vector<std::string>& args) {
 }
 
 const Command& refineCommand() {
-  static const Command command{"refine", "refine all scan poses of a session jointly (multiview NDT)", kUsage, runRefine};
+  static const Command command{"refine", "refine all scan poses of a session jointly (multiview NDT)",
+                               refineUsage(), runRefine};
   return command;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
@@ -17,21 +18,15 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation register SOURCE TARGET [--method icp|plane-icp|ndt] [--init T.txt] [--voxel 0.25]\n"
     "                           [--threads N] [-o T.txt] [--json F]\n"
     "\n"
     "Registers the SOURCE cloud onto the TARGET cloud (PCD, PLY, LAS or KITTI .bin) and prints\n"
     "T_target_source, the 4x4 matrix that maps source points into the target frame, with the\n"
     "fitness (share of source points within the final correspondence distance), the inlier RMSE,\n"
-    "the iterations and the time.\n"
-    "  --method    icp (point-to-point), plane-icp (point-to-plane, default) or ndt\n"
-    "  --init      initial guess of T_target_source: a text file of 16 numbers (4x4, row by row);\n"
-    "              default identity\n"
-    "  --voxel     voxel size of the downsampling in metres, default 0.25 (0 keeps every point)\n"
-    "  --threads   worker threads, default 1 (0 = all cores); results do not depend on it\n"
-    "  -o FILE     also write T_target_source to FILE (same 16-number format as --init)\n"
-    "  --json F    also write the result as JSON (T_target_source, status, fitness, ...)\n"
+    "the iterations and the time.\n";
+const char* const kExitCodes =
     "Exit codes: 0 registered, 1 unreadable input or a failed registration (the reason is printed),\n"
     "2 bad usage.";
 
@@ -43,47 +38,32 @@ struct RegisterArguments {
   registration::RegistrationOptions options;
 };
 
+// The flags, writing into `out` (declared once for parsing and the usage text).
+Flags registerFlags(RegisterArguments& out) {
+  Flags f;
+  f.positionals(&out.clouds);
+  f.choice("--method", "NAME", "icp (point-to-point), plane-icp (point-to-plane, default) or ndt",
+           "icp, plane-icp, ndt", registration::registrationMethodFromName, &out.options.method, "method");
+  f.path("--init", "T.txt",
+         "initial guess of T_target_source: a text file of 16 numbers (4x4, row by row);\n"
+         "default identity",
+         &out.init);
+  f.number("--voxel", "M", "voxel size of the downsampling in metres, default 0.25 (0 keeps every point)",
+           &out.options.voxel_size, FlagBounds::atLeast(0.0));
+  f.integer<int>("--threads", "N", "worker threads, default 1 (0 = all cores); results do not depend on it",
+                 &out.options.threads, FlagBounds::atLeast(0.0));
+  f.path("-o", "FILE", "also write T_target_source to FILE (same 16-number format as --init)", &out.output);
+  f.path("--json", "F", "also write the result as JSON (T_target_source, status, fitness, ...)", &out.json);
+  return f;
+}
+
+std::string registerUsage() {
+  RegisterArguments unused;
+  return kSynopsis + registerFlags(unused).help() + "\n" + kExitCodes;
+}
+
 std::string parseArguments(const std::vector<std::string>& args, RegisterArguments& out) {
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i];
-    std::optional<std::string> value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    if (flag.empty() || flag[0] != '-' || flag == "-") {
-      out.clouds.push_back(args[i]);
-      continue;
-    }
-    const bool known = flag == "--method" || flag == "--init" || flag == "--voxel" || flag == "--threads" ||
-                       flag == "-o" || flag == "--json";
-    if (!known) return "unknown argument '" + args[i] + "'";
-    if (!value) {
-      if (i + 1 >= args.size()) return flag + " needs a value";
-      value = args[++i];
-    }
-    if (value->empty()) return flag + " needs a value";
-    const std::string& v = *value;
-    if (flag == "--method") {
-      const auto m = registration::registrationMethodFromName(v);
-      if (!m) return "unknown method '" + v + "' (icp, plane-icp, ndt)";
-      out.options.method = *m;
-    } else if (flag == "--init") {
-      out.init = v;
-    } else if (flag == "--voxel") {
-      const auto number = parseNumber(v);
-      if (!number || *number < 0.0) return "--voxel needs a number >= 0, got '" + v + "'";
-      out.options.voxel_size = *number;
-    } else if (flag == "--threads") {
-      const auto n = parseInteger<int>(v);
-      if (!n || *n < 0) return "--threads needs an integer >= 0, got '" + v + "'";
-      out.options.threads = *n;
-    } else if (flag == "-o") {
-      out.output = v;
-    } else if (flag == "--json") {
-      out.json = v;
-    }
-  }
+  if (std::string problem = registerFlags(out).parse(args); !problem.empty()) return problem;
   if (out.clouds.size() != 2) {
     return "expected SOURCE and TARGET, got " + std::to_string(out.clouds.size()) + " cloud file" +
            (out.clouds.size() == 1 ? "" : "s");
@@ -166,7 +146,7 @@ int runRegister(const std::vector<std::string>& args) {
 
 const Command& registerCommand_() {
   static const Command command{"register", "register one point cloud onto another (ICP, point-to-plane ICP, NDT)",
-                               kUsage, runRegister};
+                               registerUsage(), runRegister};
   return command;
 }
 

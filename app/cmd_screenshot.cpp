@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/session/session.hpp"
 #ifdef MAPSTATION_HAVE_GUI
 #include "mapstation/gui/gl_context.hpp"
@@ -15,66 +16,75 @@
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation --screenshot OUT.png SESSION [--view map|graph|loops|grid|plan] [--size 1600x900]\n"
     "                               [--color height|intensity|scan|correction] [--voxel M] [--point-size PX]\n"
     "\n"
     "Renders SESSION (a session folder or its session.json) with the GUI's renderer into an offscreen\n"
-    "OSMesa buffer (no display needed) and writes OUT.png.\n"
-    "  --view        map (points by height + trajectory, default), graph (pose-graph edges by kind),\n"
-    "                loops (loop closures by status), grid (the occupancy grid), plan (grid + path)\n"
-    "  --size        image size in pixels, default 1600x900\n"
-    "  --color       point colouring in the map view, default height\n"
-    "  --voxel       display voxel in metres; default 0 draws every point at full resolution\n"
-    "  --point-size  pixels per point, default 1\n"
+    "OSMesa buffer (no display needed) and writes OUT.png.\n";
+const char* const kExitCodes =
     "Exit codes: 0 written, 1 unreadable session, a view with nothing to show, or no OSMesa; 2 bad usage.";
 
 const Command& screenshotCommand();
 
+#ifdef MAPSTATION_HAVE_GUI
+// The flags, writing into `options` and `positional` (declared once for parsing and the usage text).
+Flags screenshotFlags(gui::ScreenshotOptions& options, std::vector<std::string>& positional) {
+  Flags f;
+  f.positionals(&positional);
+  f.choice("--view", "VIEW",
+           "map (points by height + trajectory, default), graph (pose-graph edges by kind),\n"
+           "loops (loop closures by status), grid (the occupancy grid), plan (grid + path)",
+           "map, graph, loops, grid, plan", gui::viewFromName, &options.view, "view");
+  f.custom("--size", FlagKind::String, "WxH", "image size in pixels, default 1600x900",
+           [&options](const std::string& v) -> std::string {
+             const auto x = v.find('x');
+             const auto w = x == std::string::npos ? std::nullopt : parseInteger<int>(v.substr(0, x));
+             const auto h = x == std::string::npos ? std::nullopt : parseInteger<int>(v.substr(x + 1));
+             if (!w || !h) return "--size wants WIDTHxHEIGHT, e.g. 1600x900, not '" + v + "'";
+             options.width = *w;
+             options.height = *h;
+             return {};
+           });
+  f.custom("--color", FlagKind::String, "NAME", "point colouring in the map view, default height",
+           [&options](const std::string& v) -> std::string {
+             for (auto c : {gui::PointColoring::Height, gui::PointColoring::Intensity, gui::PointColoring::Scan,
+                            gui::PointColoring::Correction}) {
+               if (v == gui::pointColoringName(c)) {
+                 options.coloring = c;
+                 return {};
+               }
+             }
+             return "unknown colouring '" + v + "' (height, intensity, scan, correction)";
+           });
+  f.number("--voxel", "M", "display voxel in metres; default 0 draws every point at full resolution",
+           [&options](double m) { options.voxel_size = m; }, {}, "metres");
+  f.number("--point-size", "PX", "pixels per point, default 1",
+           [&options](double px) { options.point_size = static_cast<float>(px); }, {}, "pixels");
+  return f;
+}
+#endif
+
+std::string screenshotUsage() {
+#ifdef MAPSTATION_HAVE_GUI
+  gui::ScreenshotOptions unused;
+  std::vector<std::string> positional;
+  return kSynopsis + screenshotFlags(unused, positional).help() + "\n" + kExitCodes;
+#else
+  return std::string(kSynopsis) + kExitCodes;
+#endif
+}
+
 int runScreenshot(const std::vector<std::string>& args) {
 #ifndef MAPSTATION_HAVE_GUI
+  (void)args;
   std::cerr << "mapstation --screenshot: this build has no GUI renderer (GLFW/ImGui/OSMesa were missing at build time)\n";
   return 1;
 #else
   std::vector<std::string> positional;
   gui::ScreenshotOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool takes_value = a == "--view" || a == "--size" || a == "--color" || a == "--voxel" || a == "--point-size";
-    if (!takes_value) {
-      if (a.rfind("--", 0) == 0) return usageError(screenshotCommand(), "unknown option '" + a + "'");
-      positional.push_back(a);
-      continue;
-    }
-    if (i + 1 >= args.size()) return usageError(screenshotCommand(), a + " needs a value");
-    const std::string v = args[++i];
-    if (a == "--view") {
-      const auto view = gui::viewFromName(v);
-      if (!view) return usageError(screenshotCommand(), "unknown view '" + v + "' (map, graph, loops, grid, plan)");
-      options.view = *view;
-    } else if (a == "--size") {
-      const auto x = v.find('x');
-      const auto w = x == std::string::npos ? std::nullopt : parseInteger<int>(v.substr(0, x));
-      const auto h = x == std::string::npos ? std::nullopt : parseInteger<int>(v.substr(x + 1));
-      if (!w || !h) return usageError(screenshotCommand(), "--size wants WIDTHxHEIGHT, e.g. 1600x900, not '" + v + "'");
-      options.width = *w;
-      options.height = *h;
-    } else if (a == "--color") {
-      bool found = false;
-      for (auto c : {gui::PointColoring::Height, gui::PointColoring::Intensity, gui::PointColoring::Scan,
-                     gui::PointColoring::Correction}) {
-        if (v == gui::pointColoringName(c)) options.coloring = c, found = true;
-      }
-      if (!found) return usageError(screenshotCommand(), "unknown colouring '" + v + "' (height, intensity, scan, correction)");
-    } else if (a == "--voxel") {
-      const auto m = parseNumber(v);
-      if (!m) return usageError(screenshotCommand(), "--voxel wants metres, not '" + v + "'");
-      options.voxel_size = *m;
-    } else if (a == "--point-size") {
-      const auto px = parseNumber(v);
-      if (!px) return usageError(screenshotCommand(), "--point-size wants pixels, not '" + v + "'");
-      options.point_size = static_cast<float>(*px);
-    }
+  if (const std::string problem = screenshotFlags(options, positional).parse(args); !problem.empty()) {
+    return usageError(screenshotCommand(), problem);
   }
   if (positional.size() != 2) return usageError(screenshotCommand(), "expected OUT.png and SESSION");
   const std::string problem = options.validate();
@@ -95,7 +105,8 @@ int runScreenshot(const std::vector<std::string>& args) {
 }
 
 const Command& screenshotCommand() {
-  static const Command command{"--screenshot", "render a session to a PNG without a display (OSMesa)", kUsage, runScreenshot};
+  static const Command command{"--screenshot", "render a session to a PNG without a display (OSMesa)",
+                               screenshotUsage(), runScreenshot};
   return command;
 }
 

@@ -7,13 +7,14 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "flags.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/simulation/session_simulator.hpp"
 
 namespace mapstation::app {
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: mapstation simulate --out DIR [--scenario garage|warehouse|FILE.json] [--duration 60]\n"
     "                           [--sensor avia|mid360|spinning32] [--imu-rate 200] [--seed N]\n"
     "                           [--no-imu] [--format pcd|las] [--threads N] [--assets DIR] [--force]\n"
@@ -22,75 +23,60 @@ const char* const kUsage =
     "session.json, scans/scan_NNNNNN.pcd (sensor frame, per-point time from the scan start; LAS:\n"
     "absolute gps_time), imu.csv, and the ground truth under ground_truth/ (trajectory.tum at the\n"
     "IMU rate, scan_poses.tum at each scan end; LiDAR frame). session.json holds no pose.\n"
-    "\n"
-    "  --out DIR        output folder (created)\n"
-    "  --scenario NAME  a scenario under the assets folder (default garage), or a scenario file\n"
-    "  --duration S     seconds to simulate, 10 scans per second (default 60)\n"
-    "  --sensor MODEL   avia (Livox Avia-like rosette, 70x77 deg, 240k pts/s; default),\n"
-    "                   mid360 (Livox Mid-360-like, 360x59 deg, 200k pts/s),\n"
-    "                   spinning32 (32 beams, 360 deg, 576k pts/s)\n"
-    "  --imu-rate HZ    IMU and ground-truth trajectory rate (default 200)\n"
-    "  --seed N         noise seed (default 1); the same seed gives identical files\n"
-    "  --no-imu         write no IMU stream\n"
-    "  --format F       scan files: pcd (binary, default) or las (1.2, point format 1)\n"
-    "  --threads N      worker threads (default: all cores); the output does not depend on it\n"
-    "  --assets DIR     worlds and scenarios folder (default: $MAPSTATION_ASSETS, else the\n"
-    "                   source tree's assets/)\n"
-    "  --force          replace a session already in DIR";
+    "\n";
 
-// Stores a parsed flag value; false when it did not parse.
-template <class T>
-bool assign(const std::optional<T>& parsed, T& out) {
-  if (!parsed) return false;
-  out = *parsed;
-  return true;
+// The flags, writing into `options` (declared once for parsing and the usage text).
+Flags simulateFlags(simulation::SimulationOptions& options) {
+  Flags f;
+  f.path("--out", "DIR", "output folder (created)", &options.output_dir).allowEmpty();
+  f.text("--scenario", "NAME", "a scenario under the assets folder (default garage), or a scenario file",
+         &options.scenario)
+      .allowEmpty();
+  f.number("--duration", "S", "seconds to simulate, 10 scans per second (default 60)", &options.duration, {},
+           "seconds");
+  f.choice("--sensor", "MODEL",
+           "avia (Livox Avia-like rosette, 70x77 deg, 240k pts/s; default),\n"
+           "mid360 (Livox Mid-360-like, 360x59 deg, 200k pts/s),\n"
+           "spinning32 (32 beams, 360 deg, 576k pts/s)",
+           "avia, mid360 or spinning32", simulation::lidarModelFromName, &options.sensor, "sensor")
+      .allowEmpty();
+  f.number("--imu-rate", "HZ", "IMU and ground-truth trajectory rate (default 200)", &options.imu_rate, {}, "Hz");
+  f.integer<decltype(options.seed)>("--seed", "N", "noise seed (default 1); the same seed gives identical files",
+                                    &options.seed, {}, "a non-negative integer");
+  f.toggle("--no-imu", "write no IMU stream", [&options] { options.write_imu = false; });
+  f.custom("--format", FlagKind::String, "F", "scan files: pcd (binary, default) or las (1.2, point format 1)",
+           [&options](const std::string& v) -> std::string {
+             if (v == "pcd") options.format = simulation::ScanFileFormat::Pcd;
+             else if (v == "las") options.format = simulation::ScanFileFormat::Las;
+             else return "unknown format '" + v + "' (pcd or las)";
+             return {};
+           })
+      .allowEmpty();
+  f.integer<decltype(options.threads)>("--threads", "N",
+                                       "worker threads (default: all cores); the output does not depend on it",
+                                       &options.threads, {}, "a count");
+  f.path("--assets", "DIR",
+         "worlds and scenarios folder (default: $MAPSTATION_ASSETS, else the\n"
+         "source tree's assets/)",
+         &options.assets_dir)
+      .allowEmpty();
+  f.toggle("--force", "replace a session already in DIR", &options.overwrite);
+  return f;
+}
+
+std::string simulateUsage() {
+  simulation::SimulationOptions unused;
+  return kSynopsis + simulateFlags(unused).help();
 }
 
 const Command kCommand{
     "simulate",
     "write a simulated LiDAR + IMU session with ground truth",
-    kUsage,
+    simulateUsage(),
     [](const std::vector<std::string>& args) -> int {
       simulation::SimulationOptions options;
-      for (std::size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        if (a == "--no-imu") {
-          options.write_imu = false;
-          continue;
-        }
-        if (a == "--force") {
-          options.overwrite = true;
-          continue;
-        }
-        const bool takes_value = a == "--out" || a == "--scenario" || a == "--duration" || a == "--sensor" ||
-                                 a == "--imu-rate" || a == "--seed" || a == "--format" || a == "--threads" ||
-                                 a == "--assets";
-        if (!takes_value) return usageError(kCommand, "unknown argument '" + a + "'");
-        if (i + 1 >= args.size()) return usageError(kCommand, a + " needs a value");
-        const std::string& v = args[++i];
-        if (a == "--out") {
-          options.output_dir = v;
-        } else if (a == "--scenario") {
-          options.scenario = v;
-        } else if (a == "--assets") {
-          options.assets_dir = v;
-        } else if (a == "--duration") {
-          if (!assign(parseNumber(v), options.duration)) return usageError(kCommand, "--duration needs seconds, got '" + v + "'");
-        } else if (a == "--imu-rate") {
-          if (!assign(parseNumber(v), options.imu_rate)) return usageError(kCommand, "--imu-rate needs Hz, got '" + v + "'");
-        } else if (a == "--seed") {
-          if (!assign(parseInteger<decltype(options.seed)>(v), options.seed)) return usageError(kCommand, "--seed needs a non-negative integer, got '" + v + "'");
-        } else if (a == "--threads") {
-          if (!assign(parseInteger<decltype(options.threads)>(v), options.threads)) return usageError(kCommand, "--threads needs a count, got '" + v + "'");
-        } else if (a == "--sensor") {
-          const auto model = simulation::lidarModelFromName(v);
-          if (!model) return usageError(kCommand, "unknown sensor '" + v + "' (avia, mid360 or spinning32)");
-          options.sensor = *model;
-        } else if (a == "--format") {
-          if (v == "pcd") options.format = simulation::ScanFileFormat::Pcd;
-          else if (v == "las") options.format = simulation::ScanFileFormat::Las;
-          else return usageError(kCommand, "unknown format '" + v + "' (pcd or las)");
-        }
+      if (const std::string problem = simulateFlags(options).parse(args); !problem.empty()) {
+        return usageError(kCommand, problem);
       }
       if (options.output_dir.empty()) return usageError(kCommand, "--out is required");
       if (const std::string problem = options.validate(); !problem.empty()) return usageError(kCommand, problem);

@@ -52,7 +52,11 @@ add_library(mapstation_gui STATIC
   src/job_runner.cpp
   src/panel_state.cpp
   src/panels.cpp
+  src/posegraph_panel.cpp
+  src/plan_panel.cpp
   src/map_view.cpp
+  src/map_editor.cpp
+  src/map_editor_panel.cpp
   src/gui_app.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -61,7 +65,13 @@ target_link_libraries(mapstation_gui
   PUBLIC mapstation_pipeline mapstation_session mapstation_io mapstation_geometry Eigen3::Eigen Threads::Threads
   PRIVATE mapstation_imgui_backends ${CMAKE_DL_LIBS})
 target_compile_options(mapstation_gui PRIVATE ${MAPSTATION_WARNINGS})
+# The grid editor: core/mapping's edits as session Commands (public: map_editor.hpp uses them).
+target_link_libraries(mapstation_gui PUBLIC mapstation_mapping_commands)
 # The edit operations the map editor offers, and registration for "Align" (once they exist).
+# The Plan panel times the path with core/planning's time model.
+if(TARGET mapstation_planning)
+  target_link_libraries(mapstation_gui PUBLIC mapstation_planning)
+endif()
 foreach(lib registration mapping)
   if(TARGET mapstation_${lib})
     target_link_libraries(mapstation_gui PRIVATE mapstation_${lib})

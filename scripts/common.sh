@@ -12,8 +12,19 @@ MAPSTATION_PACKAGES=(
   libeigen3-dev libpcl-dev libopencv-dev libtbb-dev libnanoflann-dev nlohmann-json3-dev
   libsuitesparse-dev libgtest-dev
   libglfw3-dev libimgui-dev libstb-dev libosmesa6-dev
-  libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev
+  libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev ccache
 )
+
+# ccache, with paths taken relative to the repository, so a fresh clone anywhere (CI) reuses what
+# an earlier build of the same sources compiled. It only ever saves time: a cold cache builds as
+# fast as no cache (the figures in the README are cold builds).
+# MAPSTATION_NO_CCACHE=1 turns it off (for measuring cold builds).
+export CCACHE_BASEDIR="$REPO_ROOT" CCACHE_NOHASHDIR=1
+compiler_launcher_args() {
+  if command -v ccache >/dev/null 2>&1 && [ "${MAPSTATION_NO_CCACHE:-0}" != 1 ]; then
+    echo "-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache"
+  fi
+}
 
 install_missing_packages() {
   local missing=()
@@ -35,7 +46,9 @@ install_missing_packages() {
 # configure_and_build [TARGET...]: everything, or only the targets named.
 configure_and_build() {
   if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-    cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release ${CMAKE_EXTRA_ARGS[@]+"${CMAKE_EXTRA_ARGS[@]}"}
+    # shellcheck disable=SC2046  # the launcher arguments are words on purpose
+    cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release $(compiler_launcher_args) \
+      ${CMAKE_EXTRA_ARGS[@]+"${CMAKE_EXTRA_ARGS[@]}"}
   fi
   if [ $# -gt 0 ]; then
     cmake --build "$BUILD_DIR" -j "$JOBS" --target "$@"

@@ -1,5 +1,6 @@
 # core/io: readers and writers for every file format MapStation touches.
-# PCL is used only inside src/pcl_clouds.cpp (PCD/PLY); its headers never reach our public ones.
+# PCL is used only inside src/pcl_clouds.cpp (PLY reading, PCD/PLY writing); its headers never reach
+# our public ones. PCD files are read by our own code (pcd_header.cpp, pcd_body.cpp).
 find_package(PCL 1.12 REQUIRED COMPONENTS common io)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
@@ -12,6 +13,7 @@ add_library(mapstation_io STATIC
   src/cloud_file_info.cpp
   src/header_scanner.cpp
   src/pcd_header.cpp
+  src/pcd_body.cpp
   src/ply_header.cpp
   src/pcl_clouds.cpp
   src/ply_writer.cpp

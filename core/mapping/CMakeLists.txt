@@ -21,3 +21,10 @@ target_include_directories(mapstation_mapping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(mapstation_mapping PUBLIC mapstation_geometry mapstation_io)
 target_compile_options(mapstation_mapping PRIVATE ${MAPSTATION_WARNINGS})
 target_link_libraries(mapstation_mapping PRIVATE opencv_core opencv_imgcodecs opencv_imgproc TBB::tbb)
+
+# Grid edits as session Commands (one undo history with the rest of the session), apart so the
+# mapping library itself stays free of the session model.
+add_library(mapstation_mapping_commands STATIC src/grid_command.cpp)
+target_include_directories(mapstation_mapping_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(mapstation_mapping_commands PUBLIC mapstation_mapping mapstation_session)
+target_compile_options(mapstation_mapping_commands PRIVATE ${MAPSTATION_WARNINGS})

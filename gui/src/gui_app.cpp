@@ -11,13 +11,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <iostream>
 #include <stdexcept>
+#include <utility>
 
+#include "mapstation/gui/map_editor.hpp"
 #include "mapstation/gui/map_view.hpp"
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/png_image.hpp"
+#include "mapstation/gui/step_panels.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/session/autosave.hpp"
 #ifdef MAPSTATION_HAVE_REGISTRATION
 #include "mapstation/registration/register_clouds.hpp"
 #endif
@@ -53,6 +58,31 @@ void mapKeysLikeGlfw(ImGuiIO& io) {
   io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
 }
 
+// The grid's autosave beside the map: <map stem>.autosave.yaml (+ .autosave.pgm, .autosave.nogo.png);
+// core/session's autosave holds session.json's content only, not the grid it names.
+std::filesystem::path gridAutosaveYaml(const session::Session& s) {
+  if (s.grid_map.empty() || s.folder.empty()) return {};
+  const std::filesystem::path yaml = s.resolve(s.grid_map);
+  return yaml.parent_path() / (yaml.stem().string() + ".autosave.yaml");
+}
+
+void removeGridAutosave(const std::filesystem::path& yaml) {
+  if (yaml.empty()) return;
+  std::error_code ec;
+  std::filesystem::remove(yaml, ec);
+  std::filesystem::remove(yaml.parent_path() / (yaml.stem().string() + ".pgm"), ec);
+  std::filesystem::remove(mapping::noGoMaskPathFor(yaml), ec);
+}
+
+std::string localTime(std::int64_t unix_ms) {
+  const std::time_t t = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char text[64];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S", &tm);
+  return text;
+}
+
 pipeline::Pipeline guiPipeline() {
   pipeline::PipelineOptions options;
   options.save_after_each_step = false;  // the operator saves (Ctrl+S)
@@ -64,7 +94,8 @@ pipeline::Pipeline guiPipeline() {
 GuiApp::GuiApp(GlContext& context, GuiPlatform platform) : GuiApp(context, platform, guiPipeline()) {}
 
 GuiApp::GuiApp(GlContext& context, GuiPlatform platform, pipeline::Pipeline pipeline)
-    : context_(context), platform_(platform), jobs_(std::make_unique<JobRunner>(std::move(pipeline))) {
+    : context_(context), platform_(platform), jobs_(std::make_unique<JobRunner>(std::move(pipeline))),
+      editor_(std::make_unique<MapEditor>()) {
   context_.makeCurrent();
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -92,6 +123,7 @@ GuiApp::GuiApp(GlContext& context, GuiPlatform platform, pipeline::Pipeline pipe
 }
 
 GuiApp::~GuiApp() {
+  autosaver_.wait();  // a torn autosave is impossible (atomic rename), but finish it anyway
   aligner_.cancel();
   aligner_.wait();
   jobs_->cancel();
@@ -106,17 +138,37 @@ GuiApp::~GuiApp() {
 }
 
 bool GuiApp::openSession(const std::filesystem::path& folder) {
+  session::Session loaded;
   try {
-    session::Session loaded = session::loadSession(folder);
-    setSession(std::move(loaded));
-    rememberRecent(state_, session_.folder.string());
-    state_.open_path = session_.folder.string();
-    state_.addLog(LogLevel::Info, "opened " + session_.folder.string() + " (" + std::to_string(session_.scans.size()) + " scans)");
-    return true;
+    loaded = session::loadSession(folder);
   } catch (const std::exception& e) {
     state_.addLog(LogLevel::Error, std::string("cannot open the session: ") + e.what());
     return false;
   }
+  adoptOpened(std::move(loaded));
+  return true;
+}
+
+void GuiApp::adoptOpened(session::Session loaded) {
+  setSession(std::move(loaded));
+  rememberRecent(state_, session_.folder.string());
+  state_.open_path = session_.folder.string();
+  state_.addLog(LogLevel::Info, "opened " + session_.folder.string() + " (" + std::to_string(session_.scans.size()) + " scans)");
+  try {
+    offerRecovery();
+  } catch (const std::exception& e) {
+    state_.addLog(LogLevel::Warning, std::string("cannot look at the autosave: ") + e.what());
+  }
+}
+
+void GuiApp::requestOpen(const std::filesystem::path& folder) {
+  if (!hasUnsavedChanges()) {
+    openSession(folder);
+    return;
+  }
+  state_.open_after_prompt = folder.string();
+  state_.addLog(LogLevel::Warning, "unsaved changes: save, discard or cancel before opening " + folder.string());
+  state_.close_prompt = true;
 }
 
 void GuiApp::setSession(session::Session session) {
@@ -135,7 +187,262 @@ void GuiApp::setSession(session::Session session) {
   state_.options_text.clear();
   state_.request_frame = true;
   clouds_.clear();
+  // Revisions and layer keys start again at 0: nothing cached for the old session may match.
+  scene_cache_.clear();
+  renderer_->clearCaches();
+  editor_->reset();
+  shown_grid_ = ~0ull;
+  decorated_ = Scene();
+  decorated_points_ = ~0ull;
+  recovered_unsaved_ = false;
+  recover_session_ = recover_grid_ = false;
+  state_.close_prompt = state_.recover_prompt = false;
+  state_.grid_step_prompt.clear();
+  state_.open_after_prompt.clear();
+  dirty_timing_ = false;
+  autosaved_serial_ = changeSerial();
   startLoadingClouds();
+}
+
+bool GuiApp::hasUnsavedChanges() const {
+  return has_session_ && (!stack_.isClean() || recovered_unsaved_ || editor_->stroking());
+}
+
+bool GuiApp::gridHasUnsavedEdits() const {
+  const auto& doc = editor_->document();
+  return has_session_ && doc && (doc->modified || editor_->stroking());
+}
+
+void GuiApp::requestClose() {
+  if (!hasUnsavedChanges()) {
+    quit_ = true;
+    return;
+  }
+  if (!state_.close_prompt || !state_.open_after_prompt.empty()) {
+    state_.addLog(LogLevel::Warning, "unsaved changes: save, discard or cancel closing");
+  }
+  state_.open_after_prompt.clear();  // closing wins over an open still asked about
+  state_.close_prompt = true;
+}
+
+void GuiApp::answerClosePrompt(PromptChoice choice) {
+  if (choice == PromptChoice::None) return;
+  const std::string next = std::exchange(state_.open_after_prompt, std::string());
+  switch (choice) {
+    case PromptChoice::Save:
+      if (!saveTo(std::nullopt)) break;  // the error is logged; nothing is closed
+      if (next.empty()) {
+        quit_ = true;
+      } else {
+        openSession(next);
+      }
+      break;
+    case PromptChoice::Discard: {
+      if (next.empty()) {
+        state_.addLog(LogLevel::Info, "closing without saving: the unsaved changes are dropped");
+        discardAutosaves(session_.folder);
+        quit_ = true;
+        break;
+      }
+      // Read the other session first: when it cannot be opened the current one stays, edits and all.
+      session::Session loaded;
+      try {
+        loaded = session::loadSession(next);
+      } catch (const std::exception& e) {
+        state_.addLog(LogLevel::Error, std::string("cannot open the session: ") + e.what() + " (the current one stays open, unsaved)");
+        break;
+      }
+      state_.addLog(LogLevel::Info, "opening " + next + " without saving: the unsaved changes are dropped");
+      discardAutosaves(session_.folder);
+      adoptOpened(std::move(loaded));
+      break;
+    }
+    case PromptChoice::Cancel:
+      state_.addLog(LogLevel::Info, next.empty() ? "close cancelled" : "open cancelled: " + session_.folder.string() + " stays open");
+      break;
+    default: break;
+  }
+}
+
+void GuiApp::startStep(const std::string& step) {
+  const std::string why = jobs_->start(step, session_);
+  state_.addLog(why.empty() ? LogLevel::Info : LogLevel::Error, why.empty() ? "started " + step : why);
+}
+
+void GuiApp::answerGridStepPrompt(PromptChoice choice) {
+  if (choice == PromptChoice::None) return;
+  const std::string step = std::exchange(state_.grid_step_prompt, std::string());
+  if (step.empty()) return;
+  switch (choice) {
+    case PromptChoice::Save:
+      if (saveTo(std::nullopt)) startStep(step);  // else the error is logged and nothing runs
+      break;
+    case PromptChoice::Discard:
+      state_.addLog(LogLevel::Warning, step == "flatten"
+                                           ? "flatten runs: the unsaved grid edits are dropped when its map replaces the edited one"
+                                           : step + " runs on the saved map: the unsaved grid edits are kept but not used");
+      startStep(step);
+      break;
+    case PromptChoice::Cancel: state_.addLog(LogLevel::Info, step + " not started: the grid edits are kept"); break;
+    default: break;
+  }
+}
+
+std::uint64_t GuiApp::changeSerial() const {
+  const auto& r = session_.revisions;
+  return r.scans + r.poses + r.edges + r.loops + r.grid + r.plan + r.settings;  // each only grows
+}
+
+bool GuiApp::saveTo(const std::optional<std::filesystem::path>& folder) {
+  if (!has_session_) return false;
+  const std::filesystem::path before = session_.folder;
+  try {
+    editor_->cancelStroke();
+    const std::filesystem::path target = folder ? *folder : session_.folder;
+    if (target.empty()) throw std::runtime_error("the session has no folder yet (use Save as)");
+    std::string grid_note;
+    const auto& doc = editor_->document();
+    if (doc && !session_.grid_map.empty() && (doc->modified || folder)) {
+      // The map first: a session.json naming a map that is not written yet must never exist.
+      const std::filesystem::path rel(session_.grid_map);
+      const std::filesystem::path yaml = rel.is_absolute() ? rel : target / rel;
+      std::filesystem::create_directories(yaml.parent_path());
+      mapping::writeGridDocument(*doc, yaml);
+      grid_note = " and its grid map " + session_.grid_map + " (" + std::to_string(doc->layers.nogo.count()) + " no-go cells)";
+    }
+    if (folder) {
+      std::filesystem::create_directories(*folder);
+      session::saveSession(session_, *folder);
+    } else {
+      session::saveSession(session_);
+    }
+    stack_.markClean();
+    recovered_unsaved_ = false;
+    // The autosave is obsolete now; one still being written is waited for, then removed too.
+    autosaver_.wait();
+    autosaver_.takeFinished();
+    discardAutosaves(session_.folder);
+    if (!before.empty() && before != session_.folder) discardAutosaves(before);
+    autosaved_serial_ = changeSerial();
+    dirty_timing_ = false;
+    if (folder) rememberRecent(state_, session_.folder.string());
+    state_.addLog(LogLevel::Info, std::string(folder ? "saved as " : "saved ") + session_.folder.string() + grid_note);
+    return true;
+  } catch (const std::exception& e) {
+    state_.addLog(LogLevel::Error, std::string("save failed: ") + e.what());
+    return false;
+  }
+}
+
+void GuiApp::discardAutosaves(const std::filesystem::path& folder) {
+  autosaver_.wait();  // one being written would come back after the removal
+  if (autosaver_.takeFinished()) autosave_result_.reset();
+  try {
+    session::discardAutosave(folder);
+  } catch (const std::exception& e) {
+    state_.addLog(LogLevel::Warning, std::string("cannot remove the autosave: ") + e.what());
+  }
+  if (folder == session_.folder) removeGridAutosave(gridAutosaveYaml(session_));
+}
+
+void GuiApp::autosaveTick() {
+  if (autosaver_.takeFinished()) {
+    autosaver_.wait();
+    if (!autosaver_.error().empty()) {
+      state_.addLog(LogLevel::Error, "autosave failed: " + autosaver_.error());
+    } else if (autosave_result_) {
+      state_.addLog(LogLevel::Info, "autosaved the unsaved changes to " + *autosave_result_ + " (session.json untouched)");
+    }
+  }
+  if (!has_session_ || !state_.autosave || session_.folder.empty() || !hasUnsavedChanges() || editor_->stroking()) {
+    if (!hasUnsavedChanges()) dirty_timing_ = false;
+    return;
+  }
+  const std::uint64_t serial = changeSerial();
+  if (serial == autosaved_serial_) return;  // nothing new since the last autosave
+  const auto now = clock_();
+  if (!dirty_timing_) {
+    dirty_timing_ = true;
+    dirty_since_ = now;
+  }
+  const auto due = std::chrono::duration<double>(std::max(0.f, state_.autosave_seconds));
+  if (now - dirty_since_ < due || autosaver_.running()) return;
+  // The worker writes copies: the operator goes on editing meanwhile.
+  auto snapshot = std::make_shared<const session::Session>(session_);
+  std::shared_ptr<mapping::GridDocument> grid;
+  std::filesystem::path grid_yaml;
+  if (const auto& doc = editor_->document(); doc && doc->modified) {
+    grid = std::make_shared<mapping::GridDocument>(*doc);
+    grid_yaml = gridAutosaveYaml(session_);
+  }
+  auto result = std::make_shared<std::string>();
+  autosave_result_ = result;
+  autosaver_.start("autosave", [snapshot, grid, grid_yaml, result](pipeline::Progress&) {
+    session::writeAutosave(*snapshot);
+    *result = (snapshot->folder / session::kAutosaveFileName).string();
+    if (grid && !grid_yaml.empty()) {
+      mapping::writeGridDocument(*grid, grid_yaml, /*keep_modified=*/true);
+      *result += " and " + grid_yaml.string();
+    }
+  });
+  autosaved_serial_ = serial;
+  dirty_timing_ = false;
+}
+
+void GuiApp::offerRecovery() {
+  const session::AutosaveInfo info = session::inspectAutosave(session_.folder);
+  const std::filesystem::path grid_yaml = gridAutosaveYaml(session_);
+  std::error_code ec;
+  recover_grid_ = !grid_yaml.empty() && std::filesystem::exists(grid_yaml, ec);
+  recover_session_ = info.state == session::AutosaveState::Recoverable || info.state == session::AutosaveState::Stale;
+  std::string text;
+  if (recover_session_) {
+    text = "Unsaved changes of this session were autosaved at " + localTime(info.written_unix_ms) + " (" +
+           std::to_string(info.scan_count) + " scans, " + std::to_string(info.loop_count) + " loops).";
+    if (info.state == session::AutosaveState::Stale) text += "\nsession.json was saved again after them.";
+  } else if (info.state == session::AutosaveState::Unreadable) {
+    text = "The autosave cannot be read: " + info.problem;
+    state_.addLog(LogLevel::Warning, text);
+  }
+  if (recover_grid_) {
+    const auto grid_time = std::filesystem::last_write_time(grid_yaml, ec);
+    const auto map_time = std::filesystem::last_write_time(session_.resolve(session_.grid_map), ec);
+    text += std::string(text.empty() ? "" : "\n") + "Unsaved grid edits were autosaved to " + grid_yaml.filename().string() +
+            (!ec && grid_time < map_time ? " (the map was saved again after them)." : ".");
+  }
+  if (text.empty()) return;
+  state_.recover_possible = recover_session_ || recover_grid_;
+  state_.recover_text = text + (state_.recover_possible ? "\nRecover them?" : "");
+  state_.recover_prompt = true;
+  state_.addLog(LogLevel::Info, std::string(recover_session_ ? "autosave of the session found" : "") +
+                                    (recover_session_ && recover_grid_ ? " and " : "") +
+                                    (recover_grid_ ? "grid autosave found (" + grid_yaml.filename().string() + ")" : "") +
+                                    (state_.recover_possible ? ": Recover, Discard or Later" : ": Discard or Later"));
+}
+
+void GuiApp::recover() {
+  const bool with_session = recover_session_, with_grid = recover_grid_;
+  const std::filesystem::path folder = session_.folder;
+  try {
+    if (with_session) setSession(session::loadAutosave(folder));
+    std::string what = with_session ? "the session's edits" : "";
+    if (with_grid) {
+      editor_->sync(session_, state_);
+      const auto& doc = editor_->document();
+      if (!doc) throw std::runtime_error("the grid map cannot be read, so its autosaved edits cannot be applied");
+      const auto saved = mapping::loadGridDocument(gridAutosaveYaml(session_), session_.grid_map);
+      mapping::GridDiff diff = mapping::diffLayers(doc->layers, saved->layers, "recover autosaved grid edits");
+      const std::size_t n = diff.size();
+      if (!diff.empty()) stack_.push(session_, mapping::makeGridEditCommand(doc, std::move(diff)));
+      what += std::string(what.empty() ? "" : " and ") + std::to_string(n) + " grid cells";
+    }
+    recovered_unsaved_ = true;  // unsaved until the operator saves, even after an undo
+    autosaved_serial_ = changeSerial();
+    state_.addLog(LogLevel::Info, "recovered " + what + " from the autosave: save (Ctrl+S) to keep them");
+  } catch (const std::exception& e) {
+    state_.addLog(LogLevel::Error, std::string("recovery failed: ") + e.what());
+  }
+  recover_session_ = recover_grid_ = false;
 }
 
 void GuiApp::startLoadingClouds() {
@@ -149,6 +456,7 @@ void GuiApp::startLoadingClouds() {
 
 void GuiApp::pollJobs() {
   pollAlign();
+  collectIterationCosts(*jobs_, state_);  // every cost of a running posegraph, before its result is taken
   if (loader_.takeFinished()) {
     for (const auto& e : clouds_.errors()) state_.addLog(LogLevel::Warning, e);
     if (!loader_.error().empty() && loader_.error() != "cancelled") state_.addLog(LogLevel::Error, "loading scans: " + loader_.error());
@@ -159,7 +467,14 @@ void GuiApp::pollJobs() {
     const auto& o = finished->outcome;
     state_.last_summary[o.name] = o.status == pipeline::StepStatus::Succeeded ? o.summary.text : o.message;
     state_.last_figures[o.name] = o.summary.figures;
+    // Before/after: the trajectory an optimisation is about to replace.
+    const bool moves_poses = (o.name == "posegraph" || o.name == "refine") && finished->command;
+    auto before = moves_poses ? trajectoryPositions(session_) : nullptr;
     const std::string refused = applyFinishedStep(session_, stack_, *finished);
+    if (refused.empty() && before) {
+      state_.before_positions = std::move(before);
+      state_.before_step = o.name;
+    }
     if (refused.empty()) {
       char seconds[32];
       std::snprintf(seconds, sizeof seconds, "%.1f s", o.seconds);
@@ -245,38 +560,49 @@ void GuiApp::apply(UiCommands& commands) {
       state_.addLog(LogLevel::Error, label + ": " + e.what());
     }
   }
-  if (commands.undo && stack_.canUndo()) {
-    state_.addLog(LogLevel::Info, "undo " + stack_.undoLabel());
-    stack_.undo(session_);
-  }
-  if (commands.redo && stack_.canRedo()) {
-    state_.addLog(LogLevel::Info, "redo " + stack_.redoLabel());
-    stack_.redo(session_);
+  if (commands.undo || commands.redo) editor_->cancelStroke();  // its live cells are not a command yet
+  try {
+    if (commands.undo && stack_.canUndo()) {
+      state_.addLog(LogLevel::Info, "undo " + stack_.undoLabel());
+      stack_.undo(session_);
+    }
+    if (commands.redo && stack_.canRedo()) {
+      state_.addLog(LogLevel::Info, "redo " + stack_.redoLabel());
+      stack_.redo(session_);
+    }
+  } catch (const std::exception& e) {
+    state_.addLog(LogLevel::Error, std::string(commands.undo ? "undo" : "redo") + " refused: " + e.what());
   }
   if (commands.undo || commands.redo || !commands.edits.empty()) state_.options_text.clear();  // show the settings in force
   if (commands.cancel_job) jobs_->cancel();
   for (const auto& step : commands.run_steps) {
-    const std::string why = jobs_->start(step, session_);
-    state_.addLog(why.empty() ? LogLevel::Info : LogLevel::Error, why.empty() ? "started " + step : why);
-  }
-  try {
-    if (commands.save && has_session_) {
-      session::saveSession(session_);
-      stack_.markClean();
-      state_.addLog(LogLevel::Info, "saved " + session_.folder.string());
+    // Flatten and plan read the map from disk (the job runs on a copy of the session): the
+    // flatten result replaces the edited map, the plan would ignore the unsaved obstacles and
+    // no-go zones. Ask first. (A running job refuses the start anyway, so no question then.)
+    if ((step == "flatten" || step == "plan") && gridHasUnsavedEdits() && !jobs_->running()) {
+      if (state_.grid_step_prompt != step) {
+        state_.addLog(LogLevel::Warning, "the grid has unsaved edits, which " + step + " would not see: save them first, run without them or cancel");
+      }
+      state_.grid_step_prompt = step;
+      continue;
     }
-    if (commands.save_as && has_session_) {
-      std::filesystem::create_directories(*commands.save_as);
-      session::saveSession(session_, *commands.save_as);
-      stack_.markClean();
-      rememberRecent(state_, session_.folder.string());
-      state_.addLog(LogLevel::Info, "saved as " + session_.folder.string());
-    }
-  } catch (const std::exception& e) {
-    state_.addLog(LogLevel::Error, std::string("save failed: ") + e.what());
+    startStep(step);
   }
-  if (commands.open) openSession(*commands.open);
-  if (commands.quit) quit_ = true;
+  answerGridStepPrompt(commands.grid_step_choice);
+  if (commands.save && has_session_) saveTo(std::nullopt);
+  if (commands.save_as && has_session_) saveTo(*commands.save_as);
+  switch (commands.recover_choice) {
+    case PromptChoice::Recover: recover(); break;
+    case PromptChoice::Discard:
+      discardAutosaves(session_.folder);
+      state_.addLog(LogLevel::Info, "autosave discarded");
+      break;
+    case PromptChoice::Later: state_.addLog(LogLevel::Info, "autosave kept; it is offered again when the session is opened"); break;
+    default: break;
+  }
+  answerClosePrompt(commands.close_choice);
+  if (commands.open) requestOpen(*commands.open);
+  if (commands.quit) requestClose();
 }
 
 void GuiApp::captureWindow(int w, int h) {
@@ -314,6 +640,8 @@ void GuiApp::frame() {
   ImGui_ImplOpenGL3_NewFrame();
   if (platform_ == GuiPlatform::Glfw) ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();
+  if (has_session_) editor_->sync(session_, state_);
+  editor_->report(state_.editor);
 
   UiCommands commands;
   {
@@ -331,15 +659,37 @@ void GuiApp::frame() {
     ctx.can_align = true;
 #endif
     ctx.align = aligner_.progress();
+    ctx.files = has_session_ ? &files_ : nullptr;
     handleShortcuts(ctx, state_, commands);
     drawMainPanel(ctx, state_, commands);
-    if (has_session_ && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
+    // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
+    const bool editing = has_session_ && editor_->document() && state_.editor.tool != GridTool::Navigate;
+    if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
+    if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   }
   ImGui::Render();
 
-  Scene scene;
+  static const Scene kNoScene;
+  const Scene* scene = &kNoScene;
   if (has_session_) {
+    // The grid shown is the editor's document (edits not saved yet included), not the file. The
+    // scene cache gets the document's grid once per read (layout, bounds, height); the cells drawn
+    // are the editor's view layer, updated in place, so a frame that changes nothing copies nothing
+    // and a painting frame recolours only the stroke's cells.
+    const auto& doc = editor_->document();
+    if (doc) {
+      files_.grid_revision = session_.revisions.grid;  // refresh() must not re-read the file
+      files_.grid_file = session_.grid_map;
+    }
     files_.refresh(session_);
+    if (doc) {
+      if (editor_->loads() != shown_grid_ || !files_.grid) {
+        files_.grid = doc->layers.grid;
+        files_.grid_error.clear();
+        shown_grid_ = editor_->loads();
+      }
+      files_.grid_revision = (1ull << 62) | shown_grid_;  // apart from the session's grid revisions
+    }
     SceneOptions options;
     options.view = state_.view;
     options.coloring = state_.coloring;
@@ -349,23 +699,72 @@ void GuiApp::frame() {
     options.point_budget = static_cast<std::size_t>(std::max(0, state_.point_budget));
     options.point_size = state_.point_size;
     options.clip_above_track = state_.clip_above_track;
-    scene = buildScene(session_, clouds_, files_, options);
+    applyStepViewOptions(state_, options);  // ghost trajectory, correction reference, robot
+    scene = &scene_cache_.update(session_, clouds_, files_, options);  // rebuilt only when something moved
+    editor_->observe(*scene);
+    if (doc && (scene->grid || editor_->decorates(state_))) {
+      // The cached scene with the editor's grid layer and overlays (polygon, brush ring). The
+      // points are copied when the cache rebuilt them; the lines (animation, overlays) every frame.
+      if (decorated_points_ != scene_cache_.builds()) decorated_.points = scene->points;
+      decorated_points_ = scene_cache_.builds();
+      decorated_.lines = scene->lines;
+      if (scene->grid) {
+        if (!decorated_.grid) decorated_.grid.emplace();
+        if (!editor_->updateViewLayer(*decorated_.grid, *scene->grid, state_.view == View::Map)) decorated_.grid = scene->grid;
+      } else {
+        decorated_.grid.reset();
+      }
+      decorated_.coloring = scene->coloring;
+      decorated_.height_range = scene->height_range;
+      decorated_.intensity_range = scene->intensity_range;
+      decorated_.value_range = scene->value_range;
+      decorated_.background = scene->background;
+      decorated_.clip_above = scene->clip_above;
+      decorated_.point_budget = scene->point_budget;
+      editor_->decorate(decorated_, state_);
+      scene = &decorated_;
+    }
   }
   if (state_.request_top_view) {
     camera_.topView();
     state_.request_top_view = false;
     state_.request_frame = true;
   }
-  if (state_.request_frame && !scene.bounds().isEmpty()) {
-    camera_ = defaultCamera(state_.view, scene, w, h);
+  if (state_.request_frame && !scene->bounds().isEmpty()) {
+    camera_ = defaultCamera(state_.view, *scene, w, h);
     state_.request_frame = false;
   }
-  stats_ = renderer_->render(scene, camera_, w, h);
+  // The 3D view on demand: kept when nothing that changes its picture moved (the renderer
+  // compares a signature of the scene, camera, size and budget). While the camera moves the
+  // budget adapts to keep the render under state_.move_target_ms; the first frame at rest has
+  // no cap: it adds the points the moving frames left out (progressively, see refine_step).
+  const Eigen::Matrix4f vp = camera_.viewProjection(std::max(1, w), std::max(1, h));
+  std::array<float, 16> view;
+  std::copy_n(vp.data(), 16, view.begin());
+  const bool moving = last_view_ && *last_view_ != view;
+  last_view_ = view;
+  if (!state_.adaptive_budget) moving_budget_.reset();
+  RenderOptions render_options;
+  render_options.reuse_unchanged = state_.render_on_demand;
+  if (moving && state_.adaptive_budget) render_options.max_points = moving_budget_.cap();
+  // At rest after a capped move, the rest of the budget is added over the next frames, a moving
+  // frame's worth at a time (each such frame draws only the added points).
+  if (!moving && state_.adaptive_budget && state_.render_on_demand) render_options.refine_step = moving_budget_.cap();
+  const auto render_start = std::chrono::steady_clock::now();
+  stats_ = renderer_->render(*scene, camera_, w, h, render_options);
+  if (moving && state_.adaptive_budget && !stats_.reused && stats_.layers_uploaded == 0 && stats_.points_drawn > 0) {
+    glFinish();  // the render's real cost (llvmpipe rasterises on its threads until here)
+    render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - render_start).count();
+    const std::size_t full = scene->point_budget > 0 ? std::min(scene->point_budget, stats_.points_total) : stats_.points_total;
+    moving_budget_.update(stats_.points_drawn, render_ms_, std::max(5.0, static_cast<double>(state_.move_target_ms)), full);
+  }
+  state_.moving_budget = moving_budget_.cap();
   renderer_->blitToDefaultFramebuffer(w, h);
   glViewport(0, 0, w, h);
   ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   if (commands.capture) captureWindow(w, h);
   apply(commands);
+  autosaveTick();
   frame_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -382,8 +781,14 @@ int runGuiWindow(const std::optional<std::filesystem::path>& session_folder) {
   if (session_folder && !app.openSession(*session_folder)) {
     std::cerr << "mapstation: " << app.state().log.back().text << "\n";
   }
-  while (!glfwWindowShouldClose(window->window()) && !app.wantsQuit()) {
+  while (!app.wantsQuit()) {
     glfwPollEvents();
+    if (glfwWindowShouldClose(window->window())) {
+      // The close button asks first when there are unsaved changes ("Save changes?").
+      glfwSetWindowShouldClose(window->window(), GLFW_FALSE);
+      app.requestClose();
+      if (app.wantsQuit()) break;
+    }
     app.frame();
     glfwSwapBuffers(window->window());
   }

@@ -1,6 +1,9 @@
 #include "mapstation/gui/job_runner.hpp"
 
 namespace mapstation::gui {
+namespace {
+constexpr std::size_t kMaxTexts = 100000;  // progress texts kept per task (a few MB at most)
+}  // namespace
 
 // The Progress the work reports into: guarded text, atomic cancel.
 class BackgroundTask::Reporter : public pipeline::Progress {
@@ -11,6 +14,7 @@ class BackgroundTask::Reporter : public pipeline::Progress {
     task_.fraction_ = fraction < 0 ? 0 : (fraction > 1 ? 1 : fraction);
     task_.text_ = text;
     ++task_.reports_;
+    if (task_.texts_.size() < kMaxTexts) task_.texts_.push_back(text);
   }
   bool cancelled() const override { return task_.cancel_.load(); }
 
@@ -33,6 +37,8 @@ bool BackgroundTask::start(std::string name, std::function<void(pipeline::Progre
     error_.clear();
     fraction_ = 0.0;
     reports_ = 0;
+    ++run_;
+    texts_.clear();
     started_ = std::chrono::steady_clock::now();
   }
   cancel_.store(false);
@@ -74,9 +80,16 @@ TaskProgress BackgroundTask::progress() const {
   p.running = running_.load();
   p.cancel_requested = cancel_.load();
   p.reports = reports_;
+  p.run = run_;
   p.elapsed_seconds = p.running ? std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count()
                                 : elapsed_at_end_;
   return p;
+}
+
+std::vector<std::string> BackgroundTask::reportsSince(std::size_t first) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (first >= texts_.size()) return {};
+  return std::vector<std::string>(texts_.begin() + static_cast<std::ptrdiff_t>(first), texts_.end());
 }
 
 std::string BackgroundTask::error() const {

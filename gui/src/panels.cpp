@@ -1,11 +1,15 @@
 #include "mapstation/gui/panels.hpp"
+#include "mapstation/gui/map_editor_ui.hpp"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key codes only (the headless platform uses the same numbers)
+#include <algorithm>
 #include <cstdio>
+
+#include "mapstation/gui/step_panels.hpp"
 
 namespace mapstation::gui {
 namespace {
@@ -81,6 +85,9 @@ const std::vector<Shortcut>& shortcuts() {
       {"right or middle drag, Shift+left drag", "pan"},
       {"wheel", "zoom"},
       {"click", "pick a scan, vertex, edge or loop"},
+      {"left drag (Map panel: a brush tool)", "paint the grid; one stroke is one undo"},
+      {"click / double-click (no-go polygon)", "add a vertex / add the last one and close"},
+      {"Enter / Esc (no-go polygon)", "close the polygon as no-go / cancel it"},
   };
   return all;
 }
@@ -182,6 +189,12 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   }
   const auto& s = c.session;
   ImGui::Text("%s  %s", s.name.empty() ? "(unnamed)" : s.name.c_str(), c.stack.isClean() ? "" : "(unsaved changes)");
+  ImGui::Checkbox("autosave every", &state.autosave);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(90.f);
+  ImGui::InputFloat("s##autosave", &state.autosave_seconds, 0.f, 0.f, "%.0f");
+  state.autosave_seconds = std::max(0.f, state.autosave_seconds);
+  tooltip("unsaved edits go to session.autosave.json beside session.json (never over it)");
   ImGui::TextWrapped("%s", s.folder.string().c_str());
   ImGui::Text("%zu scans (%zu shown), %zu edges, %zu loops", s.scans.size(), c.clouds_loaded, s.edges.size(), s.loop_closures.size());
   ImGui::BeginDisabled(!c.stack.canUndo());
@@ -229,11 +242,19 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   if (ImGui::Button("Top view")) state.request_top_view = true;
   ImGui::SameLine();
   if (ImGui::Button("Frame all")) state.request_frame = true;
-  ImGui::Text("%.1f ms/frame, %zu of %zu points", c.frame_ms, c.points_drawn, c.points_total);
+  ImGui::SameLine();  // on the buttons' line: the panels below keep their place
+  ImGui::Checkbox("adaptive", &state.adaptive_budget);
+  tooltip("while the camera moves, fewer points so the 3D view stays under the moving target "
+          "(PanelState::move_target_ms, 35 ms); at rest the points left out are added over the next frames");
+  if (state.adaptive_budget && state.moving_budget > 0) {
+    ImGui::Text("%.1f ms/frame, %zu of %zu points (moving: %zu)", c.frame_ms, c.points_drawn, c.points_total, state.moving_budget);
+  } else {
+    ImGui::Text("%.1f ms/frame, %zu of %zu points", c.frame_ms, c.points_drawn, c.points_total);
+  }
   ImGui::TextDisabled("%s", c.gl_description.c_str());
 }
 
-void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& state, UiCommands& commands) {
+void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& state, UiCommands& commands, bool figures) {
   ImGui::PushID(step.c_str());
   std::string why;
   const bool runnable = stepRunnable(c, step, why);
@@ -244,8 +265,14 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
   // Parameters: the session's settings for the step as JSON; applying them is an undoable edit.
   if (c.has_session) {
     auto& text = state.options_text[step];
-    const auto it = c.session.settings.find(step);
-    const std::string current = it == c.session.settings.end() ? "{}" : it->dump(2);
+    // The settings as text, dumped once per settings revision (not every frame).
+    auto& dumped = state.settings_dump[step];
+    const std::string revision = c.session.folder.string() + "#" + std::to_string(c.session.revisions.settings);
+    if (dumped.first != revision || dumped.second.empty()) {
+      const auto it = c.session.settings.find(step);
+      dumped = {revision, it == c.session.settings.end() ? "{}" : it->dump(2)};
+    }
+    const std::string& current = dumped.second;
     if (text.empty()) text = current;
     ImGui::InputTextMultiline("parameters", &text, ImVec2(-1, ImGui::GetTextLineHeight() * 5));
     if (ImGui::Button("Apply parameters")) {
@@ -273,7 +300,7 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
   record(state, step + "/run");
   ImGui::EndDisabled();
   if (!runnable) tooltip(why.c_str());
-  if (state.last_summary.count(step)) {
+  if (figures && state.last_summary.count(step)) {
     ImGui::TextWrapped("last run: %s", state.last_summary[step].c_str());
     drawFigures(state.last_figures[step]);
   }
@@ -404,7 +431,110 @@ void drawHelpPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::Separator();
   ImGui::TextWrapped("Colours: odometry edges blue, accepted loops green, proposed yellow, rejected red, suspect magenta; "
                      "the selected loop's scans magenta and cyan; the plan orange.");
+  ImGui::Separator();
+  ImGui::TextWrapped("Grid editor (Map panel): obstacle / free / unknown paint those values. The eraser puts cells back to the "
+                     "map as it was opened (what the flatten produced, or the last save), so it removes your paint without "
+                     "guessing; 'unknown' marks cells as not observed. No-go zones are a separate layer (red), never walls: "
+                     "the no-go eraser clears only them. With a tool picked the left button edits (right/middle or Shift+left drag "
+                     "pans, the wheel zooms; pick 'navigate' to orbit and pick again). Ctrl+S writes the map (YAML + PGM) and "
+                     "<map>.nogo.png with the session.");
+  ImGui::TextWrapped("Unsaved edits are autosaved every %.0f s to session.autosave.json (and <map>.autosave.yaml for the "
+                     "grid), never over session.json; opening the session offers to recover them.",
+                     state.autosave_seconds);
 }
+
+namespace {
+
+// "Save changes?" when closing, or opening another session (state.open_after_prompt), with
+// unsaved edits. Hit boxes close/save, close/discard, close/cancel.
+void drawClosePrompt(const PanelContext& c, PanelState& state, UiCommands& commands) {
+  const char* title = "Unsaved changes";
+  if (state.close_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  const char* name = c.session.name.empty() ? "the session" : c.session.name.c_str();
+  if (state.open_after_prompt.empty()) {
+    ImGui::Text("Save the changes to %s before closing?", name);
+  } else {
+    ImGui::Text("Save the changes to %s before opening %s?", name, state.open_after_prompt.c_str());
+  }
+  if (c.stack.canUndo()) ImGui::TextDisabled("last edit: %s", c.stack.undoLabel().c_str());
+  auto choose = [&](PromptChoice choice) {
+    commands.close_choice = choice;
+    state.close_prompt = false;
+    ImGui::CloseCurrentPopup();
+  };
+  if (ImGui::Button("Save")) choose(PromptChoice::Save);
+  record(state, "close/save");
+  ImGui::SameLine();
+  if (ImGui::Button("Discard")) choose(PromptChoice::Discard);
+  record(state, "close/discard");
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
+  record(state, "close/cancel");
+  if (state.close_prompt && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+  ImGui::EndPopup();
+}
+
+// Run flatten or plan while the grid has unsaved edits. Both read the map from disk: flatten's
+// result is a new map file, read in place of the edited one; the plan would ignore the unsaved
+// obstacles and no-go zones. Hit boxes <step>/save, <step>/discard, <step>/cancel.
+void drawGridStepPrompt(PanelState& state, UiCommands& commands) {
+  for (const char* step : {"flatten", "plan"}) {
+    const bool flatten = std::string(step) == "flatten";
+    const char* title = flatten ? "Flattening replaces the edited map" : "The plan reads the saved map";
+    const bool wanted = state.grid_step_prompt == step;
+    if (wanted && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+    if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
+    ImGui::TextUnformatted(flatten ? "The grid map has unsaved edits. Flatten writes a new map and the session then shows it,\n"
+                                     "so edits not saved are lost (saved ones stay in the old map file)."
+                                   : "The grid map has unsaved edits (obstacles, free space, no-go zones). The plan is made\n"
+                                     "from the map on disk, so without saving it would not see them.");
+    auto choose = [&](PromptChoice choice) {
+      commands.grid_step_choice = choice;
+      ImGui::CloseCurrentPopup();
+    };
+    const std::string id(step);
+    if (ImGui::Button(flatten ? "Save edits first and run" : "Save edits first and plan")) choose(PromptChoice::Save);
+    record(state, id + "/save");
+    ImGui::SameLine();
+    if (ImGui::Button(flatten ? "Run and discard edits" : "Plan the saved map")) choose(PromptChoice::Discard);
+    record(state, id + "/discard");
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
+    record(state, id + "/cancel");
+    if (wanted && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+    ImGui::EndPopup();
+  }
+}
+
+// "Recover unsaved changes?" when the opened session has an autosave. Hit boxes recover/recover,
+// recover/discard, recover/later.
+void drawRecoverPrompt(PanelState& state, UiCommands& commands) {
+  const char* title = "Recover unsaved changes";
+  if (state.recover_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::TextUnformatted(state.recover_text.c_str());
+  auto choose = [&](PromptChoice choice) {
+    commands.recover_choice = choice;
+    state.recover_prompt = false;
+    ImGui::CloseCurrentPopup();
+  };
+  ImGui::BeginDisabled(!state.recover_possible);
+  if (ImGui::Button("Recover")) choose(PromptChoice::Recover);
+  record(state, "recover/recover");
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Discard")) choose(PromptChoice::Discard);
+  record(state, "recover/discard");
+  tooltip("deletes the autosave");
+  ImGui::SameLine();
+  if (ImGui::Button("Later")) choose(PromptChoice::Later);
+  record(state, "recover/later");
+  tooltip("keeps the autosave and asks again the next time the session is opened");
+  ImGui::EndPopup();
+}
+
+}  // namespace
 
 void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
   const ImGuiIO& io = ImGui::GetIO();
@@ -414,13 +544,26 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::SetNextWindowSize(ImVec2(width, io.DisplaySize.y - log_height));
   ImGui::Begin("MapStation", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   drawJobBar(c, state, commands);
+  updatePlanAnimation(c, state, io.DeltaTime);  // plays on with the Plan section closed
   ImGui::Separator();
   if (ImGui::CollapsingHeader("Session", ImGuiTreeNodeFlags_DefaultOpen)) drawSessionPanel(c, state, commands);
   if (ImGui::CollapsingHeader("Loop closures", ImGuiTreeNodeFlags_DefaultOpen)) drawLoopPanel(c, state, commands);
   if (ImGui::CollapsingHeader("View")) drawViewPanel(c, state, commands);
   if (ImGui::CollapsingHeader("Odometry")) drawStepPanel("odometry", c, state, commands);
   for (const char* step : {"posegraph", "refine", "flatten", "plan"}) {
-    if (ImGui::CollapsingHeader(stepTitle(step))) drawStepPanel(step, c, state, commands);
+    if (std::string(step) == "flatten" && state.editor.open_map_panel) {
+      ImGui::SetNextItemOpen(true, ImGuiCond_Always);  // once (tests, screenshots)
+      state.editor.open_map_panel = false;
+      state.editor.scroll_into_view = true;
+    }
+    const bool open = ImGui::CollapsingHeader(stepTitle(step));
+    record(state, std::string("header/") + step);
+    if (!open) continue;
+    if (std::string(step) == "posegraph") drawPosegraphPanel(c, state, commands);
+    else if (std::string(step) == "refine") drawRefinePanel(c, state, commands);
+    else if (std::string(step) == "plan") drawPlanPanel(c, state, commands);
+    else drawStepPanel(step, c, state, commands);
+    if (std::string(step) == "flatten" && c.has_session) drawGridEditorPanel(state);
   }
   // Any further step a newer core registers gets a generic panel too.
   for (const auto& step : c.registry.names()) {
@@ -439,6 +582,9 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
     drawLogPanel(c, state, commands);
     ImGui::End();
   }
+  drawClosePrompt(c, state, commands);
+  drawRecoverPrompt(state, commands);
+  drawGridStepPrompt(state, commands);
   if (state.show_help) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);

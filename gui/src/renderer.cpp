@@ -1,7 +1,10 @@
 #include "mapstation/gui/renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -74,6 +77,94 @@ struct GpuBuffer {
   bool used = false;
 };
 
+// The picture's signature: a 64-bit mix of everything render() reads, so an unchanged frame can
+// be kept (render on demand). Plain data only; the line vertices are hashed whole (they are few
+// and carry the animation), point data and grid cells by their revision and identity (the
+// renderer uploads on those too, so data changed under the same revision would not be drawn
+// anyway).
+struct Signature {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  void word(std::uint64_t v) {
+    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+    h *= 0x100000001b3ull;
+  }
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t v;
+      std::memcpy(&v, p + i, 8);
+      word(v);
+    }
+    std::uint64_t tail = 0;
+    std::memcpy(&tail, p + i, n - i);
+    word(tail ^ (static_cast<std::uint64_t>(n) << 56));
+  }
+  template <typename T>
+  void value(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    bytes(&v, sizeof(T));
+  }
+};
+
+// Everything but the budget (a refinement adds points to a frame of the same base).
+std::uint64_t signatureOf(const Scene& scene, const Eigen::Matrix4f& vp, int width, int height, bool ids) {
+  Signature s;
+  s.value(width);
+  s.value(height);
+  s.bytes(vp.data(), 16 * sizeof(float));
+  s.value(ids);
+  s.value(scene.coloring);
+  s.bytes(scene.height_range.data(), 2 * sizeof(float));
+  s.bytes(scene.intensity_range.data(), 2 * sizeof(float));
+  s.bytes(scene.value_range.data(), 2 * sizeof(float));
+  s.value(scene.background);
+  s.value(scene.clip_above);
+  s.value(scene.points.size());
+  for (const auto& l : scene.points) {
+    s.value(l.key);
+    s.value(l.revision);
+    s.value(reinterpret_cast<std::uintptr_t>(l.points.get()));
+    s.value(l.points ? l.points->size() : std::size_t{0});
+    s.bytes(l.model.data(), 16 * sizeof(float));
+    s.value(l.color);
+    s.value(l.override_color);
+    s.value(l.value);
+    s.value(l.point_size);
+    s.value(l.pick_id);
+  }
+  s.value(scene.lines.size());
+  for (const auto& l : scene.lines) {
+    s.value(l.key);
+    s.value(l.revision);
+    s.value(l.primitive);
+    s.value(l.width);
+    s.value(l.on_top);
+    s.value(l.vertices.size());
+    for (const auto& v : l.vertices) {
+      s.bytes(v.position.data(), 3 * sizeof(float));
+      s.value(v.color);
+      s.value(v.pick_id);
+    }
+  }
+  s.value(scene.grid.has_value());
+  if (scene.grid) {
+    const GridLayer& g = *scene.grid;
+    s.value(g.revision);
+    s.value(g.width);
+    s.value(g.height);
+    s.value(g.cells.size());
+    s.value(reinterpret_cast<std::uintptr_t>(g.cells.data()));
+    s.value(g.resolution);
+    s.value(g.origin_x);
+    s.value(g.origin_y);
+    s.value(g.origin_yaw);
+    s.value(g.z);
+    s.value(g.pick_id);
+  }
+  return s.h;
+}
+
 void release(GpuBuffer& b) {
   if (b.vbo) glDeleteBuffers(1, &b.vbo);
   if (b.vao) glDeleteVertexArrays(1, &b.vao);
@@ -86,10 +177,30 @@ struct Renderer::Impl {
   Program points, lines, grid;
   GLuint fbo = 0, color_tex = 0, id_rb = 0, depth_rb = 0;
   int width = 0, height = 0;
+  // Render on demand: the last drawn frame's signature and stats (valid while has_last).
+  bool has_last = false;
+  std::uint64_t last_signature = 0;  // without the budget
+  std::size_t last_budget = 0;
+  double last_keep = 0.0;  // the fraction of every layer drawn
+  FrameStats last_stats;
+  std::uint64_t renders = 0;
   std::unordered_map<std::uint64_t, GpuBuffer> point_buffers, line_buffers;
   GpuBuffer grid_quad;
   GLuint grid_tex = 0;
+  // What the grid texture and quad were made from. The revision is the key of the cells (the
+  // producers move it whenever a cell changes: the session scene per grid revision and view, the
+  // grid editor per stroke step), so no cell is compared; the placement differs per view (the
+  // quad's height) under one revision and is compared too.
   std::uint64_t grid_revision = ~0ull;
+  int tex_width = 0, tex_height = 0;       // the texture's storage
+  std::array<double, 7> grid_placement{};  // width, height, resolution, origin x/y/yaw, z
+
+  static std::array<double, 7> placementOf(const GridLayer& g) {
+    return {static_cast<double>(g.width), static_cast<double>(g.height), g.resolution, g.origin_x, g.origin_y, g.origin_yaw, g.z};
+  }
+  bool cellsChanged(const GridLayer& g) const { return !grid_tex || grid_revision != g.revision || tex_width != g.width || tex_height != g.height; }
+  bool placementChanged(const GridLayer& g) const { return !grid_quad.vao || grid_placement != placementOf(g); }
+  void releaseCaches();
 
   void resize(int w, int h) {
     if (w == width && h == height && fbo) return;
@@ -155,7 +266,8 @@ struct Renderer::Impl {
     b.count = v.size();
   }
 
-  void uploadGrid(const GridLayer& g) {
+  // The cells into the texture (the whole grid: the layer says which revision, not which cells).
+  void uploadCells(const GridLayer& g) {
     if (!grid_tex) glGenTextures(1, &grid_tex);
     glBindTexture(GL_TEXTURE_2D, grid_tex);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
@@ -164,6 +276,12 @@ struct Renderer::Impl {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    grid_revision = g.revision;
+    tex_width = g.width;
+    tex_height = g.height;
+  }
+
+  void placeGrid(const GridLayer& g) {
     // The quad: the cells' corners rotated by origin_yaw about the origin (map_server's pose).
     const float c = static_cast<float>(std::cos(g.origin_yaw)), s = static_cast<float>(std::sin(g.origin_yaw));
     const float w = static_cast<float>(g.width * g.resolution), h = static_cast<float>(g.height * g.resolution);
@@ -186,9 +304,23 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
     grid_quad.count = 6;
-    grid_revision = g.revision;
+    grid_placement = placementOf(g);
   }
 };
+
+void Renderer::Impl::releaseCaches() {
+  has_last = false;
+  for (auto& [key, b] : point_buffers) release(b);
+  for (auto& [key, b] : line_buffers) release(b);
+  point_buffers.clear();
+  line_buffers.clear();
+  release(grid_quad);
+  if (grid_tex) glDeleteTextures(1, &grid_tex);
+  grid_tex = 0;
+  grid_revision = ~0ull;
+  tex_width = tex_height = 0;
+  grid_placement = {};
+}
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   impl_->points.build("points.vert", "points.frag");
@@ -213,12 +345,45 @@ Renderer::~Renderer() {
 }
 
 FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int width, int height) {
+  return render(scene, camera, width, height, RenderOptions{});
+}
+
+FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int width, int height, const RenderOptions& options) {
   Impl& d = *impl_;
   FrameStats stats;
-  d.resize(std::max(1, width), std::max(1, height));
+  const int w = std::max(1, width), h = std::max(1, height);
+  std::size_t budget = scene.point_budget;
+  if (options.max_points > 0 && (budget == 0 || options.max_points < budget)) budget = options.max_points;
+  const std::uint64_t signature = signatureOf(scene, camera.viewProjection(w, h), w, h, options.write_pick_ids);
+  const std::size_t total = scene.totalPoints();
+  double keep = (budget > 0 && total > budget) ? static_cast<double>(budget) / static_cast<double>(total) : 1.0;
+  const bool same_base = d.has_last && d.fbo && d.width == w && d.height == h && signature == d.last_signature;
+  if (options.reuse_unchanged && same_base && keep == d.last_keep) {
+    stats = d.last_stats;
+    stats.layers_uploaded = 0;
+    stats.grid_uploaded = false;
+    stats.refined = false;
+    stats.reused = true;
+    return stats;
+  }
+  // A refinement: the same picture with more of every layer's points, drawn on top of the last
+  // frame (no clear, no grid, no depth-tested lines), then the on-top lines again over them.
+  bool refine = false;
+  if (options.refine_step > 0 && same_base && keep > d.last_keep && total > 0) {
+    const double points = d.last_keep * static_cast<double>(total) + static_cast<double>(options.refine_step);
+    if (points < keep * static_cast<double>(total)) {  // else the step reaches the budget: exactly it
+      keep = points / static_cast<double>(total);
+      budget = static_cast<std::size_t>(points);
+    }
+    refine = true;
+  }
+  ++d.renders;
+  stats.budget = budget;
+  stats.refined = refine;
+  d.resize(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, d.fbo);
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glDrawBuffers(2, buffers);
+  glDrawBuffers(options.write_pick_ids ? 2 : 1, buffers);
   glViewport(0, 0, d.width, d.height);
   glDisable(GL_SCISSOR_TEST);
   glDisable(GL_CULL_FACE);
@@ -227,20 +392,29 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
   glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_TRUE);
   glEnable(GL_PROGRAM_POINT_SIZE);
-  const Eigen::Vector4f bg = toFloatColor(scene.background);
-  glClearBufferfv(GL_COLOR, 0, bg.data());
-  const GLint no_id[4] = {0, 0, 0, 0};
-  glClearBufferiv(GL_COLOR, 1, no_id);
-  const float one = 1.f;
-  glClearBufferfv(GL_DEPTH, 0, &one);
+  if (!refine) {
+    const Eigen::Vector4f bg = toFloatColor(scene.background);
+    glClearBufferfv(GL_COLOR, 0, bg.data());
+    const GLint no_id[4] = {0, 0, 0, 0};
+    if (options.write_pick_ids) glClearBufferiv(GL_COLOR, 1, no_id);
+    const float one = 1.f;
+    glClearBufferfv(GL_DEPTH, 0, &one);
+  }
   const Eigen::Matrix4f vp = camera.viewProjection(d.width, d.height);
 
   for (auto& [key, b] : d.point_buffers) b.used = false;
   for (auto& [key, b] : d.line_buffers) b.used = false;
 
   // Grid first: the points stand on it.
-  if (scene.grid && scene.grid->width > 0 && scene.grid->height > 0) {
-    if (d.grid_revision != scene.grid->revision || !d.grid_tex) d.uploadGrid(*scene.grid);
+  // (A layer whose cells do not fill width x height is not drawn: the upload would read past them.)
+  if (!refine && scene.grid && scene.grid->width > 0 && scene.grid->height > 0 &&
+      scene.grid->cells.size() == static_cast<std::size_t>(scene.grid->width) * static_cast<std::size_t>(scene.grid->height)) {
+    if (d.cellsChanged(*scene.grid)) {
+      d.uploadCells(*scene.grid);
+      ++stats.layers_uploaded;
+      stats.grid_uploaded = true;
+    }
+    if (d.placementChanged(*scene.grid)) d.placeGrid(*scene.grid);
     glUseProgram(d.grid.id);
     glUniformMatrix4fv(d.grid.at("u_view_projection"), 1, GL_FALSE, vp.data());
     glUniform1i(d.grid.at("u_pick_id"), scene.grid->pick_id);
@@ -252,10 +426,7 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
   }
 
   // Points, thinned to the budget: every layer draws the same fraction of its (shuffled) points.
-  stats.points_total = scene.totalPoints();
-  const double keep = (scene.point_budget > 0 && stats.points_total > scene.point_budget)
-                          ? static_cast<double>(scene.point_budget) / static_cast<double>(stats.points_total)
-                          : 1.0;
+  stats.points_total = total;
   glUseProgram(d.points.id);
   glUniformMatrix4fv(d.points.at("u_view_projection"), 1, GL_FALSE, vp.data());
   const Eigen::Vector2f* range = &scene.height_range;
@@ -282,7 +453,9 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
     glUniform1i(d.points.at("u_pick_id"), layer.pick_id);
     glUniformMatrix4fv(d.points.at("u_model"), 1, GL_FALSE, layer.model.data());
     glBindVertexArray(b.vao);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(std::min(n, b.count)));
+    const std::size_t first = refine ? std::min(b.count, static_cast<std::size_t>(std::ceil(d.last_keep * static_cast<double>(b.count)))) : 0;
+    const std::size_t last = std::min(n, b.count);
+    if (last > first) glDrawArrays(GL_POINTS, static_cast<GLint>(first), static_cast<GLsizei>(last - first));
     stats.points_drawn += std::min(n, b.count);
   }
 
@@ -300,6 +473,7 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
         ++stats.layers_uploaded;
       }
       b.used = true;
+      if (refine && pass == 0) continue;  // under the new points already
       glUniform1f(d.lines.at("u_point_size"), layer.width);
       glLineWidth(layer.width);
       glBindVertexArray(b.vao);
@@ -325,8 +499,25 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
     }
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  // Reuse is only safe when this frame wrote the pick ids too (a pick on a kept frame reads them).
+  d.has_last = options.write_pick_ids;
+  d.last_signature = signature;
+  d.last_budget = budget;
+  d.last_keep = keep;
+  d.last_stats = stats;
   return stats;
 }
+
+void MovingBudget::update(std::size_t points_drawn, double render_ms, double target_ms, std::size_t full) {
+  if (points_drawn == 0 || (render_ms <= target_ms && cap_ == 0)) return;
+  const double ratio = std::clamp(target_ms / std::max(render_ms, 0.1), 0.5, 1.25);
+  const double next = std::max(static_cast<double>(kMinPoints), static_cast<double>(points_drawn) * ratio);
+  cap_ = next >= static_cast<double>(full) ? 0 : static_cast<std::size_t>(next);
+}
+
+std::uint64_t Renderer::renders() const { return impl_->renders; }
+
+void Renderer::invalidate() { impl_->has_last = false; }
 
 int Renderer::width() const { return impl_->width; }
 int Renderer::height() const { return impl_->height; }
@@ -402,6 +593,8 @@ void Renderer::blitToDefaultFramebuffer(int width, int height) const {
 }
 
 unsigned Renderer::colorTexture() const { return impl_->color_tex; }
+
+void Renderer::clearCaches() { impl_->releaseCaches(); }
 
 std::size_t Renderer::cachedLayers() const { return impl_->point_buffers.size() + impl_->line_buffers.size(); }
 

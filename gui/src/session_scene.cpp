@@ -1,8 +1,10 @@
 #include "mapstation/gui/session_scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/grid_map_io.hpp"
@@ -80,9 +82,14 @@ Rgba loopStatusColor(LoopStatus status) {
   return palette::kProposedLoop;
 }
 
-double correctionSize(const session::Scan& scan) {
+double correctionSize(const session::Scan& scan, const std::map<session::ScanId, Eigen::Vector3d>* before) {
   const auto best = scan.bestPose();
-  if (!best || !scan.odometry) return 0.0;
+  if (!best) return 0.0;
+  if (before) {
+    const auto it = before->find(scan.id);
+    if (it != before->end()) return (best->translation() - it->second).norm();
+  }
+  if (!scan.odometry) return 0.0;
   return (best->translation() - scan.odometry->translation()).norm();
 }
 
@@ -140,12 +147,17 @@ void SessionFiles::refresh(const Session& session) {
     plan_file = session.plan;
     plan.clear();
     plan_error.clear();
+    plan_report = nullptr;
     if (!session.plan.empty()) {
       try {
         plan = readPlanCsv(session.resolve(session.plan));
       } catch (const std::exception& e) {
         plan_error = e.what();
       }
+      plan_report = nullptr;
+      std::ifstream report(std::filesystem::path(session.resolve(session.plan)).replace_extension(".json"));
+      if (report) plan_report = nlohmann::json::parse(report, nullptr, /*allow_exceptions=*/false);
+      if (plan_report.is_discarded()) plan_report = nullptr;
     }
   }
 }
@@ -177,8 +189,95 @@ std::string emptyViewReason(const Session& session, const SessionFiles& files, V
   return {};
 }
 
-Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
-                 const SceneOptions& options) {
+namespace {
+
+// The grid's cells as RGBA (the costly part of a grid view: rebuilt only when the grid moves).
+GridLayer makeGridLayer(const geometry::OccupancyGrid& g, std::uint64_t revision, bool map_view) {
+  GridLayer layer;
+  layer.revision = revision * 2 + (map_view ? 1 : 0);  // the Map view's cells differ (unknown see-through)
+  layer.width = g.width;
+  layer.height = g.height;
+  layer.resolution = g.resolution;
+  layer.origin_x = g.origin_x;
+  layer.origin_y = g.origin_y;
+  layer.origin_yaw = g.origin_yaw;
+  layer.pick_id = encodePick(PickKind::Grid, 0);
+  layer.cells.resize(g.cells.size());
+  for (std::size_t i = 0; i < g.cells.size(); ++i) {
+    Rgba c = g.cells[i] == geometry::Occupancy::Occupied ? palette::kOccupied
+             : g.cells[i] == geometry::Occupancy::Free   ? palette::kFree
+                                                         : palette::kUnknown;
+    if (map_view && g.cells[i] == geometry::Occupancy::Unknown) c[3] = 0;  // points show through
+    layer.cells[i] = c;
+  }
+  return layer;
+}
+
+bool planShown(View view, const SessionFiles& files) {
+  return (view == View::Plan || view == View::Grid || view == View::Map) && files.plan.size() >= 2;
+}
+
+float planHeight(const Scene& scene) { return scene.grid ? static_cast<float>(scene.grid->z) + 0.05f : 0.0f; }
+
+Eigen::Vector3f planVertex(const Eigen::Vector3d& p, float z) {
+  return Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()), p.z() != 0.0 ? static_cast<float>(p.z()) : z);
+}
+
+// The animated plan: driven part bright, the rest dim, and the robot (disc, heading triangle,
+// coverage footprint) at its position. Keys 20-23; `revision` moves with the robot.
+void addPlanAnimation(Scene& scene, const SessionFiles& files, const SceneOptions& options, std::uint64_t revision) {
+  if (!options.robot || !planShown(options.view, files)) return;
+  const SceneOptions::Robot& r = *options.robot;
+  const float z = planHeight(scene);
+  const std::int32_t id = encodePick(PickKind::Plan, 0);
+  const std::size_t seg = std::min(r.segment, files.plan.size() - 2);
+  const Eigen::Vector3f here(static_cast<float>(r.position.x()), static_cast<float>(r.position.y()),
+                             files.plan[seg].z() != 0.0 ? static_cast<float>(files.plan[seg].z()) : z);
+  auto strip = [&](std::uint64_t key, float width) {
+    LineLayer l;
+    l.key = key;
+    l.revision = revision;
+    l.primitive = Primitive::LineStrip;
+    l.width = width;
+    l.on_top = true;
+    return l;
+  };
+  LineLayer ahead = strip(20, 1.0f);
+  ahead.vertices.push_back({here, palette::kPlanAhead, id});
+  for (std::size_t i = seg + 1; i < files.plan.size(); ++i) ahead.vertices.push_back({planVertex(files.plan[i], z), palette::kPlanAhead, id});
+  LineLayer done = strip(21, 3.0f);
+  for (std::size_t i = 0; i <= seg; ++i) done.vertices.push_back({planVertex(files.plan[i], z), palette::kPlan, id});
+  done.vertices.push_back({here, palette::kPlan, id});
+  // The footprint circle and the heading triangle (nose at the radius, heading up the path).
+  LineLayer outline = strip(22, 2.0f);
+  outline.primitive = Primitive::Lines;
+  const float rad = static_cast<float>(std::max(0.05, r.radius));
+  auto at = [&](double angle, float dist) {
+    return Eigen::Vector3f(here.x() + dist * static_cast<float>(std::cos(angle)), here.y() + dist * static_cast<float>(std::sin(angle)), here.z());
+  };
+  const int n = 32;
+  for (int k = 0; k < n; ++k) {
+    outline.vertices.push_back({at(2 * M_PI * k / n, rad), palette::kRobot, id});
+    outline.vertices.push_back({at(2 * M_PI * (k + 1) / n, rad), palette::kRobot, id});
+  }
+  const Eigen::Vector3f tri[3] = {at(r.heading, rad), at(r.heading + 2.5, 0.6f * rad), at(r.heading - 2.5, 0.6f * rad)};
+  for (int k = 0; k < 3; ++k) {
+    outline.vertices.push_back({tri[k], palette::kRobot, id});
+    outline.vertices.push_back({tri[(k + 1) % 3], palette::kRobot, id});
+  }
+  LineLayer disc = strip(23, 9.0f);  // visible however far the camera is
+  disc.primitive = Primitive::Points;
+  disc.vertices.push_back({here, palette::kRobot, id});
+  if (ahead.vertices.size() >= 2) scene.lines.push_back(std::move(ahead));
+  if (done.vertices.size() >= 2) scene.lines.push_back(std::move(done));
+  scene.lines.push_back(std::move(outline));
+  scene.lines.push_back(std::move(disc));
+}
+
+// Everything but the animation. `cached_grid`: the grid layer already made for these files
+// (null: make it here).
+Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
+                       const SceneOptions& options, const GridLayer* cached_grid) {
   Scene scene;
   scene.coloring = options.coloring;
   scene.point_budget = options.point_budget;
@@ -201,7 +300,7 @@ Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const 
       layer.model = pose->matrix().cast<float>();
       layer.pick_id = encodePick(PickKind::Scan, scan.id);
       layer.point_size = options.point_size;
-      layer.value = static_cast<float>(correctionSize(scan));
+      layer.value = static_cast<float>(correctionSize(scan, options.before.get()));
       max_correction = std::max(max_correction, static_cast<double>(layer.value));
       layer.color = options.coloring == PointColoring::Scan ? scanColor(i) : palette::kDimmedPoints;
       if (view != View::Map) layer.override_color = true, layer.color = palette::kDimmedPoints;
@@ -232,9 +331,15 @@ Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const 
   scene.value_range = Eigen::Vector2f(0.f, static_cast<float>(std::max(0.05, max_correction)));
 
   const std::uint64_t pose_rev = session.revisions.poses;
+  // Best poses by scan id, looked up once (edges and loops name their scans by id).
+  std::unordered_map<session::ScanId, std::optional<session::Pose3>> best;
+  if (view == View::Graph || view == View::Loops || selected) {
+    best.reserve(session.scans.size());
+    for (const auto& scan : session.scans) best.emplace(scan.id, scan.bestPose());
+  }
   auto poseOf = [&](session::ScanId id) -> std::optional<session::Pose3> {
-    const session::Scan* s = session.findScan(id);
-    return s ? s->bestPose() : std::nullopt;
+    const auto it = best.find(id);
+    return it == best.end() ? std::nullopt : it->second;
   };
 
   // The trajectory (map view) as one strip through the best poses.
@@ -248,6 +353,23 @@ Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const 
     }
     if (view == View::Plan) traj.width = 1.0f;
     if (traj.vertices.size() >= 2) scene.lines.push_back(std::move(traj));
+  }
+
+  // The trajectory before the last optimisation, as a ghost over the points.
+  if (options.show_before && options.before && !options.before->empty() &&
+      (view == View::Map || view == View::Graph || view == View::Loops)) {
+    LineLayer ghost;
+    ghost.key = 7;
+    // A new "before" comes with the pose change that replaced it: the pose revision moves too.
+    ghost.revision = pose_rev * 1000003ull + reinterpret_cast<std::uintptr_t>(options.before.get());
+    ghost.primitive = Primitive::LineStrip;
+    ghost.width = 2.0f;
+    ghost.on_top = true;
+    for (const auto& scan : session.scans) {
+      const auto it = options.before->find(scan.id);
+      if (it != options.before->end()) ghost.vertices.push_back({it->second.cast<float>(), palette::kBeforeTrajectory, encodePick(PickKind::Vertex, scan.id)});
+    }
+    if (ghost.vertices.size() >= 2) scene.lines.push_back(std::move(ghost));
   }
 
   // Pose-graph edges by kind, vertices as markers.
@@ -310,28 +432,10 @@ Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const 
 
   // The grid as a textured quad under everything, and the plan over it.
   if ((view == View::Grid || view == View::Plan || view == View::Map) && files.grid) {
-    const geometry::OccupancyGrid& g = *files.grid;
-    GridLayer layer;
-    layer.revision = session.revisions.grid;
-    layer.width = g.width;
-    layer.height = g.height;
-    layer.resolution = g.resolution;
-    layer.origin_x = g.origin_x;
-    layer.origin_y = g.origin_y;
-    layer.origin_yaw = g.origin_yaw;
-    layer.z = z_min <= z_max ? z_min - 1.0 : 0.0;
-    layer.pick_id = encodePick(PickKind::Grid, 0);
-    layer.cells.resize(g.cells.size());
-    for (std::size_t i = 0; i < g.cells.size(); ++i) {
-      Rgba c = g.cells[i] == geometry::Occupancy::Occupied ? palette::kOccupied
-               : g.cells[i] == geometry::Occupancy::Free   ? palette::kFree
-                                                           : palette::kUnknown;
-      if (view == View::Map && g.cells[i] == geometry::Occupancy::Unknown) c[3] = 0;  // points show through
-      layer.cells[i] = c;
-    }
-    scene.grid = std::move(layer);
+    scene.grid = cached_grid ? *cached_grid : makeGridLayer(*files.grid, session.revisions.grid, view == View::Map);
+    scene.grid->z = z_min <= z_max ? z_min - 1.0 : 0.0;
   }
-  if ((view == View::Plan || view == View::Grid || view == View::Map) && files.plan.size() >= 2) {
+  if (planShown(view, files) && !options.robot) {
     LineLayer plan;
     plan.key = 6;
     plan.revision = session.revisions.plan;
@@ -347,6 +451,97 @@ Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const 
     scene.lines.push_back(std::move(plan));
   }
   return scene;
+}
+
+}  // namespace
+
+Scene buildScene(const Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
+                 const SceneOptions& options) {
+  Scene scene = buildStaticScene(session, clouds, files, options, nullptr);
+  addPlanAnimation(scene, files, options, 0);
+  return scene;
+}
+
+struct SceneCache::Key {
+  std::string folder;
+  session::Revisions revisions;
+  std::uint64_t clouds = 0, grid_revision = 0, plan_revision = 0;
+  std::string grid_file, plan_file;
+  bool has_grid = false;
+  std::size_t plan_size = 0;
+  View view = View::Map;
+  PointColoring coloring = PointColoring::Height;
+  std::optional<session::LoopId> selected_loop;
+  std::vector<session::ScanId> marked_scans;
+  std::optional<session::ScanId> selected_scan;
+  std::size_t point_budget = 0;
+  float point_size = 0, clip_above_track = 0;
+  bool show_points = true, show_before = false, animated = false;
+  const void* before = nullptr;
+
+  Key(const Session& s, const DisplayCloudCache& c, const SessionFiles& f, const SceneOptions& o)
+      : folder(s.folder.string()), revisions(s.revisions), clouds(c.generation()), grid_revision(f.grid_revision),
+        plan_revision(f.plan_revision), grid_file(f.grid_file), plan_file(f.plan_file), has_grid(f.grid.has_value()),
+        plan_size(f.plan.size()), view(o.view), coloring(o.coloring), selected_loop(o.selected_loop),
+        marked_scans(o.marked_scans), selected_scan(o.selected_scan), point_budget(o.point_budget),
+        point_size(o.point_size), clip_above_track(o.clip_above_track), show_points(o.show_points),
+        show_before(o.show_before), animated(o.robot.has_value()), before(o.before.get()) {}
+
+  bool operator==(const Key& k) const {
+    const auto& a = revisions;
+    const auto& b = k.revisions;
+    return folder == k.folder && a.scans == b.scans && a.poses == b.poses && a.edges == b.edges && a.loops == b.loops &&
+           a.grid == b.grid && a.plan == b.plan && a.settings == b.settings && clouds == k.clouds &&
+           grid_revision == k.grid_revision && plan_revision == k.plan_revision && grid_file == k.grid_file &&
+           plan_file == k.plan_file && has_grid == k.has_grid && plan_size == k.plan_size && view == k.view &&
+           coloring == k.coloring && selected_loop == k.selected_loop && marked_scans == k.marked_scans &&
+           selected_scan == k.selected_scan && point_budget == k.point_budget && point_size == k.point_size &&
+           clip_above_track == k.clip_above_track && show_points == k.show_points && show_before == k.show_before &&
+           animated == k.animated && before == k.before;
+  }
+};
+
+void SceneCache::clear() {
+  key_.reset();
+  grid_.reset();
+  grid_revision_ = ~0ull;
+  scene_ = Scene();
+  static_lines_ = 0;
+}
+
+const Scene& SceneCache::update(const Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
+                                const SceneOptions& options) {
+  auto key = std::make_shared<Key>(session, clouds, files, options);
+  if (!key_ || !(*key_ == *key)) {
+    const bool map_view = options.view == View::Map;
+    if (!files.grid) {
+      grid_.reset();
+      grid_revision_ = ~0ull;
+    } else if (!grid_ || grid_revision_ != files.grid_revision || grid_file_ != files.grid_file || grid_map_view_ != map_view) {
+      grid_ = makeGridLayer(*files.grid, session.revisions.grid, map_view);
+      grid_revision_ = files.grid_revision;
+      grid_file_ = files.grid_file;
+      grid_map_view_ = map_view;
+      ++grid_builds_;
+    }
+    scene_ = buildStaticScene(session, clouds, files, options, grid_ ? &*grid_ : nullptr);
+    static_lines_ = scene_.lines.size();
+    key_ = std::move(key);
+    ++builds_;
+  }
+  // The animation: replaced every frame, re-uploaded only when the robot moved.
+  scene_.lines.erase(scene_.lines.begin() + static_cast<std::ptrdiff_t>(static_lines_), scene_.lines.end());
+  if (options.robot) {
+    const auto& r = *options.robot;
+    if (!last_robot_ || last_robot_->position != r.position || last_robot_->heading != r.heading ||
+        last_robot_->segment != r.segment || last_robot_->radius != r.radius || builds_ != last_robot_build_) {
+      ++overlay_revision_;
+      last_robot_ = r;
+      last_robot_build_ = builds_;
+    }
+    addPlanAnimation(scene_, files, options, overlay_revision_);
+  }
+  return scene_;
 }
 
 }  // namespace mapstation::gui

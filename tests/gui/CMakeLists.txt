@@ -12,6 +12,15 @@ target_compile_options(mapstation_gui_test_session PRIVATE ${MAPSTATION_WARNINGS
 mapstation_add_test(gui_render_tests SOURCES render_pixel_test.cpp LIBS mapstation_gui)
 mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp
   LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
+mapstation_add_test(gui_step_views_tests SOURCES step_views_test.cpp
+  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends mapstation_planning)
+mapstation_add_test(gui_map_editor_tests SOURCES map_editor_test.cpp
+  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
+# The operator workflow on the real BALM keyframes (../shared/data; skipped when missing).
+mapstation_add_test(gui_balm_workflow_tests SOURCES balm_workflow_test.cpp
+  LIBS mapstation_gui mapstation_imgui_backends)
+mapstation_add_test(gui_render_on_demand_tests SOURCES render_on_demand_test.cpp
+  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
 mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)
 add_dependencies(gui_screenshot_cli_tests mapstation)
 

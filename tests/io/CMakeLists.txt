@@ -7,5 +7,12 @@ mapstation_add_test(io_cloud_tests
   SOURCES point_cloud_roundtrip_test.cpp point_cloud_formats_test.cpp point_cloud_bad_input_test.cpp
           point_cloud_corruption_test.cpp point_cloud_real_data_test.cpp point_cloud_describe_test.cpp
   LIBS mapstation_io)
+# our PCD decoder (core/io/src/pcd_body.cpp): hand-written files and corrupt LZF streams, and
+# PCL as the reference (files its writer makes, every real PCD file read by pcl::PCDReader).
+find_package(PCL 1.12 REQUIRED COMPONENTS common io)
+mapstation_add_test(io_pcd_tests
+  SOURCES point_cloud_pcd_decoder_test.cpp point_cloud_pcd_pcl_oracle_test.cpp
+  LIBS mapstation_io ${PCL_LIBRARIES})
+target_include_directories(io_pcd_tests PRIVATE ${PCL_INCLUDE_DIRS})
 # grid maps: ROS map_server YAML + image, the real maps of shared/data/gridmaps
 mapstation_add_test(io_grid_tests SOURCES grid_map_test.cpp LIBS mapstation_io)

@@ -8,6 +8,9 @@ mapstation_add_test(mapping_tests
     grid_edits_real_maps_test.cpp
   LIBS mapstation_mapping opencv_core opencv_imgcodecs)
 
+# Grid edits as session Commands (core/mapping/src/grid_command.cpp).
+mapstation_add_test(grid_command_tests SOURCES grid_command_test.cpp LIBS mapstation_mapping_commands)
+
 # The pipeline step adapter (core/pipeline/src/steps/flatten_step.cpp, in mapstation_pipeline).
 mapstation_add_test(flatten_step_tests SOURCES flatten_step_test.cpp
   LIBS mapstation_pipeline mapstation_mapping mapstation_session mapstation_io)

@@ -10,6 +10,7 @@ mapstation_add_test(odometry_tests
     degenerate_scans_test.cpp
     lidar_odometry_test.cpp
     imu_propagation_test.cpp
+    lio_imu_buffer_test.cpp
     newer_college_deskew_test.cpp
   LIBS mapstation_odometry mapstation_io mapstation_evaluation)
 

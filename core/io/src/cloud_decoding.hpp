@@ -1,6 +1,8 @@
 #pragma once
 // Inside io: a cloud as decoded from a file together with what `describePointCloud` reports about
-// the file itself. The PCL-backed functions live in pcl_clouds.cpp, the only PCL translation unit.
+// the file itself. PCD is read by our own code (pcd_header.cpp, pcd_body.cpp); the PCL-backed
+// functions (PLY reading, PCD and binary PLY writing) live in pcl_clouds.cpp, the only PCL
+// translation unit.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,9 +23,10 @@ struct DecodedCloud {
 DecodedCloud decodeCloudFile(const std::filesystem::path& file, const CloudReadOptions& options,
                              ReadReport* report);
 
-// pcl_clouds.cpp: the header is validated by our own code first, then PCL decodes the data.
-// These leave non-finite points in the cloud.
-DecodedCloud readPcdWithPcl(const std::filesystem::path& file);
+// Both readers validate the header with our own code first and leave non-finite points in the
+// cloud. PCD (pcd_body.cpp): our decoder reads the data, from the header we validated.
+DecodedCloud readPcdFile(const std::filesystem::path& file);
+// PLY (pcl_clouds.cpp): PCL decodes the data.
 DecodedCloud readPlyWithPcl(const std::filesystem::path& file);
 void writePcdWithPcl(const std::filesystem::path& file, const geometry::PointCloud& cloud,
                      PcdEncoding encoding, bool double_coordinates);

@@ -1,7 +1,7 @@
 #pragma once
-// Our own check of a PCD file before PCL reads it. PCL's reader trusts the header (it allocates
-// POINTS × point size up front and maps the binary block), so a header that lies about the data
-// must be caught here, with an error naming the line or byte.
+// Our own check of a PCD file before its body is decoded (pcd_body.hpp). Every size the decoder
+// allocates comes from this header, so a header that lies about the data must be caught here,
+// with an error naming the line or byte.
 #include <cstdint>
 #include <filesystem>
 #include <string>

@@ -1,6 +1,7 @@
-// PCD and PLY through PCL: the only translation unit that includes PCL (each one costs ~30 s to
-// compile). Our validators (pcd_header.cpp, ply_header.cpp) run first, because PCL's readers
-// trust the header; PCL's console output is silenced so our IoError is the one message.
+// PLY reading and PCD/PLY writing through PCL: the only translation unit that includes PCL (each
+// one costs ~30 s to compile). PCD files are read without PCL (pcd_header.cpp, pcd_body.cpp). Our
+// PLY validator (ply_header.cpp) runs before PCL's reader, because that reader trusts the header;
+// PCL's console output is silenced so our IoError is the one message.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -12,7 +13,6 @@
 #include "cloud_decoding.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
-#include "pcd_header.hpp"
 #include "ply_header.hpp"
 
 namespace mapstation::io::detail {
@@ -172,27 +172,6 @@ void writeViaTemporary(const std::filesystem::path& file, const char* what, Writ
 }
 
 }  // namespace
-
-DecodedCloud readPcdWithPcl(const std::filesystem::path& file) {
-  const PcdHeader header = validatePcdFile(file);
-  pcl::PCLPointCloud2 blob;
-  silencePcl();
-  int rc = -1;
-  std::string why;
-  try {
-    pcl::PCDReader reader;
-    Eigen::Vector4f origin;
-    Eigen::Quaternionf orientation;
-    int version = 0;
-    rc = reader.read(file.string(), blob, origin, orientation, version);
-  } catch (const std::exception& e) {
-    why = std::string(": ") + e.what();
-  }
-  if (rc < 0) {
-    fail(file, "PCL could not decode the " + header.encodingName() + " data (corrupt file?)" + why);
-  }
-  return {extract(file, blob, header.points), header.encodingName(), header.fieldNames()};
-}
 
 DecodedCloud readPlyWithPcl(const std::filesystem::path& file) {
   const PlyHeader header = validatePlyFile(file);

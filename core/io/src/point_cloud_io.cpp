@@ -62,7 +62,7 @@ DecodedCloud decodeCloudFile(const std::filesystem::path& file, const CloudReadO
   DecodedCloud decoded;
   switch (format) {
     case CloudFormat::Pcd:
-      decoded = readPcdWithPcl(file);
+      decoded = readPcdFile(file);
       dropNonFinitePoints(decoded.cloud, report);
       break;
     case CloudFormat::Ply:

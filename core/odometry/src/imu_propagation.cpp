@@ -4,23 +4,13 @@
 #include <cmath>
 
 #include "mapstation/geometry/rotation.hpp"
+#include "mapstation/geometry/so3_jacobians.hpp"
 
 namespace mapstation::odometry {
-namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-// Right Jacobian of SO(3): Exp(phi + d) ~ Exp(phi) Exp(Jr(phi) d).
-Matrix3d rightJacobian(const Vector3d& phi) {
-  const double theta = phi.norm();
-  const Matrix3d W = geometry::hat(phi);
-  if (theta < 1e-6) return Matrix3d::Identity() - 0.5 * W;
-  const double t2 = theta * theta;
-  return Matrix3d::Identity() - (1.0 - std::cos(theta)) / t2 * W + (theta - std::sin(theta)) / (t2 * theta) * W * W;
-}
-
-}  // namespace
+using geometry::so3RightJacobian;
 
 ImuState boxPlus(const ImuState& x, const StateVector& dx) {
   ImuState y = x;
@@ -55,11 +45,11 @@ StateCovariance imuTransition(const ImuState& x, const Vector3d& gyro, const Vec
   const Matrix3d M = R_mid * geometry::hat(a);
   // d(world acceleration) = -M half^T dtheta + (dt/2) M Jr(w dt/2) dbg - R_mid dba + dg
   const Matrix3d acc_rot = -M * half.transpose();
-  const Matrix3d acc_bg = 0.5 * dt * M * rightJacobian(0.5 * dt * w);
+  const Matrix3d acc_bg = 0.5 * dt * M * so3RightJacobian(0.5 * dt * w);
   StateCovariance F = StateCovariance::Identity();
   // dtheta+ = Exp(w dt)^T dtheta - Jr(w dt) dt dbg
   F.block<3, 3>(kRot, kRot) = geometry::rotationFromRodrigues(w * dt).transpose();
-  F.block<3, 3>(kRot, kBiasGyro) = -rightJacobian(w * dt) * dt;
+  F.block<3, 3>(kRot, kBiasGyro) = -so3RightJacobian(w * dt) * dt;
   // dp+ = dp + dt dv + dt^2/2 d(world acceleration)
   const double h = 0.5 * dt * dt;
   F.block<3, 3>(kPos, kVel) = Matrix3d::Identity() * dt;
@@ -75,16 +65,22 @@ StateCovariance imuTransition(const ImuState& x, const Vector3d& gyro, const Vec
   return F;
 }
 
+ImuStepMotion imuStepMotion(const ImuState& x, const Vector3d& gyro, const Vector3d& acc, double dt) {
+  ImuStepMotion m;
+  m.rate = gyro - x.bg;
+  m.world_acc = x.R * geometry::rotationFromRodrigues(0.5 * dt * m.rate) * (acc - x.ba) + x.g;
+  return m;
+}
+
 ImuState propagateImu(const ImuState& x, const Vector3d& gyro, const Vector3d& acc, double dt,
                       StateCovariance* covariance, const ImuNoiseDensities& noise) {
   ImuState y = x;
   y.t = x.t + dt;
   if (dt <= 0.0) return y;
-  const Vector3d w = gyro - x.bg;
-  const Vector3d world_acc = x.R * geometry::rotationFromRodrigues(0.5 * dt * w) * (acc - x.ba) + x.g;
-  y.R = x.R * geometry::rotationFromRodrigues(w * dt);
-  y.p = x.p + x.v * dt + 0.5 * world_acc * dt * dt;
-  y.v = x.v + world_acc * dt;
+  const ImuStepMotion m = imuStepMotion(x, gyro, acc, dt);
+  y.R = x.R * geometry::rotationFromRodrigues(m.rate * dt);
+  y.p = x.p + x.v * dt + 0.5 * m.world_acc * dt * dt;
+  y.v = x.v + m.world_acc * dt;
   if (covariance) {
     const StateCovariance F = imuTransition(x, gyro, acc, dt);
     StateCovariance& P = *covariance;
@@ -122,7 +118,9 @@ geometry::ImuSample interpolateImu(const geometry::ImuStream& samples, double t)
   return out;
 }
 
-std::vector<ImuState> integrateImuWindow(const ImuState& start, const geometry::ImuStream& samples, double end_time) {
+std::vector<ImuState> integrateImuWindow(const ImuState& start, const geometry::ImuStream& samples, double end_time,
+                                         StateCovariance* covariance, const ImuNoiseDensities& noise,
+                                         std::vector<ImuStepMotion>* motion) {
   std::vector<ImuState> states{start};
   if (samples.empty() || !(end_time > start.t)) return states;
   auto first = std::upper_bound(samples.begin(), samples.end(), start.t,
@@ -130,7 +128,10 @@ std::vector<ImuState> integrateImuWindow(const ImuState& start, const geometry::
   geometry::ImuSample previous = interpolateImu(samples, start.t);
   auto step_to = [&](const geometry::ImuSample& next) {
     const ImuState& x = states.back();
-    states.push_back(propagateImu(x, 0.5 * (previous.gyro + next.gyro), 0.5 * (previous.acc + next.acc), next.t - x.t));
+    const Vector3d gyro = 0.5 * (previous.gyro + next.gyro), acc = 0.5 * (previous.acc + next.acc);
+    const double dt = next.t - x.t;
+    if (motion) motion->push_back(imuStepMotion(x, gyro, acc, dt));
+    states.push_back(propagateImu(x, gyro, acc, dt, covariance, noise));
     states.back().t = next.t;
     previous = next;
   };

@@ -72,50 +72,53 @@ struct LidarInertialOdometry::State {
 
   Pose3 lidarPose(const ImuState& s) const { return s.pose() * imu_from_lidar; }
 
-  // Forward propagation from the current state to `end_time` through the buffered samples.
+  // Forward propagation from the current state to `end_time` through the buffered samples
+  // (integrateImuWindow, which also carries the covariance); the knots keep each step's motion.
   std::vector<Knot> propagate(double end_time, StateCovariance& P_out, int& samples_used, double& longest_gap,
                               bool& missing_end) const {
-    std::vector<Knot> knots;
-    knots.push_back({x, Vector3d::Zero(), Vector3d::Zero()});
     P_out = P;
     samples_used = 0;
     longest_gap = 0.0;
     missing_end = imu.empty() || imu.back().t < end_time;
-    if (imu.empty()) {
-      longest_gap = end_time - x.t;
+    std::vector<ImuStepMotion> motion;
+    const std::vector<ImuState> states = imu.empty() ? std::vector<ImuState>{x}
+                                                     : integrateImuWindow(x, imu, end_time, &P_out,
+                                                                          options.imu_noise, &motion);
+    std::vector<Knot> knots;
+    if (states.size() < 2) {
+      // No measurement at all (or the state is already past end_time): the state is held (and flagged).
+      if (imu.empty()) longest_gap = end_time - x.t;
       knots.push_back({x, Vector3d::Zero(), Vector3d::Zero()});
-      knots.back().x.t = end_time;  // no measurement at all: the state is held (and flagged)
+      knots.push_back({x, Vector3d::Zero(), Vector3d::Zero()});
+      knots.back().x.t = end_time;
       return knots;
     }
-    geometry::ImuSample previous = interpolateImu(imu, x.t);
-    double last_sample_time = x.t;
-    auto step_to = [&](const geometry::ImuSample& next) {
-      Knot& from = knots.back();
-      const Vector3d gyro = 0.5 * (previous.gyro + next.gyro), acc = 0.5 * (previous.acc + next.acc);
-      from.w = gyro - from.x.bg;
-      const double dt = next.t - from.x.t;
-      from.a_world = from.x.R * geometry::rotationFromRodrigues(0.5 * dt * from.w) * (acc - from.x.ba) + from.x.g;
-      Knot to;
-      to.x = propagateImu(from.x, gyro, acc, dt, &P_out, options.imu_noise);
-      to.x.t = next.t;
-      to.w = from.w;
-      to.a_world = from.a_world;
-      knots.push_back(to);
-      previous = next;
-    };
-    auto first = std::upper_bound(imu.begin(), imu.end(), x.t,
-                                  [](double time, const geometry::ImuSample& s) { return time < s.t; });
-    for (auto it = first; it != imu.end() && it->t < end_time; ++it) {
-      longest_gap = std::max(longest_gap, it->t - last_sample_time);
-      last_sample_time = it->t;
-      ++samples_used;
-      step_to(*it);
+    knots.reserve(states.size());
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      // Knot i holds the motion of the step that starts there; the last repeats the last step's.
+      const ImuStepMotion& m = motion[std::min(i, motion.size() - 1)];
+      knots.push_back({states[i], m.rate, m.world_acc});
     }
-    // The end: interpolated from the samples around it, or held from the last one when the IMU
-    // stops before the scan ends (then flagged as missing_end).
+    // The states between the first and the last are at the sample times inside the window. The
+    // end is interpolated from the samples around it, or held from the last one when the IMU stops
+    // before the scan ends (then flagged as missing_end).
+    samples_used = static_cast<int>(states.size()) - 2;
+    double last_sample_time = x.t;
+    for (std::size_t i = 1; i + 1 < states.size(); ++i) {
+      longest_gap = std::max(longest_gap, states[i].t - last_sample_time);
+      last_sample_time = states[i].t;
+    }
     longest_gap = std::max(longest_gap, end_time - last_sample_time);
-    step_to(interpolateImu(imu, end_time));
     return knots;
+  }
+
+  // Samples older than a second before the scan that ended at `scan_end_time` are no longer
+  // needed; erased in batches of more than 1000, after every scan, registered or failed, so a
+  // long stretch of failing scans keeps the buffer bounded too.
+  void pruneImu(double scan_end_time) {
+    const auto keep = std::lower_bound(imu.begin(), imu.end(), scan_end_time - 1.0,
+                                       [](const geometry::ImuSample& a, double t) { return a.t < t; });
+    if (keep - imu.begin() > 1000) imu.erase(imu.begin(), keep);
   }
 };
 
@@ -139,6 +142,7 @@ const ImuState& LidarInertialOdometry::state() const { return state_->x; }
 const StateCovariance& LidarInertialOdometry::covariance() const { return state_->P; }
 const geometry::Trajectory& LidarInertialOdometry::trajectory() const { return state_->trajectory; }
 const geometry::Trajectory& LidarInertialOdometry::imuRateTrajectory() const { return state_->imu_trajectory; }
+std::size_t LidarInertialOdometry::bufferedImuSamples() const { return state_->imu.size(); }
 
 void LidarInertialOdometry::addImu(const geometry::ImuSample& sample) {
   State& s = *state_;
@@ -254,6 +258,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
     s.P = P_prior;
     s.trajectory.push_back({scan_end_time, result.pose});
     for (std::size_t k = 1; k < knots.size(); ++k) s.imu_trajectory.push_back({knots[k].x.t, s.lidarPose(knots[k].x)});
+    s.pruneImu(scan_end_time);
     return finish(status, std::move(message) + "; pose is the IMU prediction");
   };
   if (in_range.size() < kMinScanPoints) {
@@ -408,10 +413,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
   s.x.t = scan_end_time;
   s.P = 0.5 * (P_post + P_post.transpose());
   s.trajectory.push_back({scan_end_time, pose});
-  // Samples older than a second before this scan are no longer needed.
-  const auto keep = std::lower_bound(s.imu.begin(), s.imu.end(), scan_end_time - 1.0,
-                                     [](const geometry::ImuSample& a, double t) { return a.t < t; });
-  if (keep - s.imu.begin() > 1000) s.imu.erase(s.imu.begin(), keep);
+  s.pruneImu(scan_end_time);
 
   result.pose = pose;
   result.state = s.x;

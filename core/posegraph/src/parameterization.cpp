@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "mapstation/geometry/so3_jacobians.hpp"
+
 namespace mapstation::posegraph {
 
 const char* parameterizationName(Parameterization p) {
@@ -92,13 +94,7 @@ Eigen::Matrix3d rotationParameterJacobian(const ParameterizedPose& x, Parameteri
     }
     case Parameterization::Rodrigues: {
       // The right Jacobian of SO(3): Exp(r + dr) = Exp(r) Exp(Jr(r) dr).
-      const Eigen::Vector3d& r = x.angles;
-      const double theta2 = r.squaredNorm();
-      const Eigen::Matrix3d K = geometry::hat(r);
-      if (theta2 < 1e-10) return Eigen::Matrix3d::Identity() - 0.5 * K + (1.0 / 6.0) * K * K;
-      const double theta = std::sqrt(theta2);
-      return Eigen::Matrix3d::Identity() - (1.0 - std::cos(theta)) / theta2 * K +
-             (theta - std::sin(theta)) / (theta2 * theta) * K * K;
+      return geometry::so3RightJacobian(x.angles);
     }
   }
   return Eigen::Matrix3d::Identity();

@@ -257,6 +257,14 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
   }
   T = geometry::orthonormalized(T);
   last = linearize(source, storage.levels.back(), T, options.kernel, options.neighbour_cells, parallel);
+  // The last step moved the pose after its checks: the solution must pass them too, or a pose
+  // that slid off the overlap would be reported as converged.
+  if (last.matched < needed) {
+    result.status = RegistrationStatus::TooFewCorrespondences;
+    result.message = "only " + std::to_string(last.matched) + " source points fall near an NDT cell at the solution";
+    result.T_target_source = initial_guess;
+    return finish(result);
+  }
   result.final_cost = last.residuals ? last.cost / static_cast<double>(last.residuals) : 0.0;
   // Sigma^-1 already weighs each residual in m^-2: J^T W J is the information as it stands.
   result.information = last.H;

@@ -4,7 +4,10 @@
 // applies what the panels asked for. With GuiPlatform::Headless it runs on an OSMesa buffer with
 // input set by the caller (ImGui 1.86: io.MousePos, io.MouseDown[], io.KeysDown[]), which is how
 // the interaction tests drive it.
+#include <array>
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -23,6 +26,8 @@ namespace mapstation::gui {
 
 enum class GuiPlatform { Glfw, Headless };
 
+class MapEditor;
+
 class GuiApp {
  public:
   // `context` must be current and outlive the app; for Glfw it must be a GlfwWindowContext.
@@ -34,11 +39,30 @@ class GuiApp {
 
   // Loads a session folder (errors go to the log and leave the current session open).
   bool openSession(const std::filesystem::path& folder);
+  // What the Session panel's Open and recent list do: opens at once when everything is saved,
+  // else asks first with the "Save changes?" prompt (Save then open, Discard then open, Cancel).
+  void requestOpen(const std::filesystem::path& folder);
   // Takes a session already in memory (tests); clears undo history and display clouds.
   void setSession(session::Session session);
 
   void frame();  // one frame: panels, 3D view, commands
   bool wantsQuit() const { return quit_; }
+  // The window's close button, Ctrl+Q and the menu: quits at once when everything is saved,
+  // else opens the "Save changes?" prompt (Save / Discard / Cancel).
+  void requestClose();
+  // The CommandStack is not at its saved position, a recovered autosave is not saved yet, or a
+  // brush stroke is in progress.
+  bool hasUnsavedChanges() const;
+  // The grid editor's document was changed since it was read or written (or a stroke is in
+  // progress): running flatten asks first ("Flattening replaces the edited map").
+  bool gridHasUnsavedEdits() const;
+  // The grid editor (Map panel) and its document.
+  MapEditor& mapEditor() { return *editor_; }
+  // Autosave: every state().autosave_seconds of unsaved edits the session goes to
+  // session.autosave.json (and an edited grid to <map>.autosave.yaml) on a worker thread.
+  BackgroundTask& autosaver() { return autosaver_; }
+  using Clock = std::function<std::chrono::steady_clock::time_point()>;
+  void setClock(Clock clock) { clock_ = std::move(clock); }  // tests
 
   bool hasSession() const { return has_session_; }
   session::Session& session() { return session_; }
@@ -51,6 +75,11 @@ class GuiApp {
   BackgroundTask& cloudLoader() { return loader_; }
   const FrameStats& lastFrame() const { return stats_; }
   double lastFrameMs() const { return frame_ms_; }
+  // The 3D render of the last frame that moved the camera, waited for (ms), and the budget it
+  // adapted to (0: full).
+  double lastMovingRenderMs() const { return render_ms_; }
+  std::size_t movingBudget() const { return moving_budget_.cap(); }
+  const SceneCache& sceneCache() const { return scene_cache_; }
 
  private:
   void pollJobs();
@@ -59,6 +88,16 @@ class GuiApp {
   void captureWindow(int width, int height);
   void startAlign(session::LoopId id);
   void pollAlign();
+  bool saveTo(const std::optional<std::filesystem::path>& folder);  // grid first, then session.json
+  void adoptOpened(session::Session loaded);  // openSession after the read
+  void startStep(const std::string& step);
+  void answerClosePrompt(PromptChoice choice);
+  void answerGridStepPrompt(PromptChoice choice);
+  void autosaveTick();
+  void discardAutosaves(const std::filesystem::path& folder);
+  void offerRecovery();
+  void recover();
+  std::uint64_t changeSerial() const;
 
   GlContext& context_;
   GuiPlatform platform_;
@@ -74,13 +113,32 @@ class GuiApp {
   session::Revisions align_inputs_;
   std::string align_message_;
   SessionFiles files_;
+  SceneCache scene_cache_;
   PanelState state_;
   OrbitCamera camera_;
   std::unique_ptr<Renderer> renderer_;
   FrameStats stats_;
   double frame_ms_ = 0.0;
+  // The camera of the last frame (the view moved when this frame's differs) and the adaptive
+  // point budget while it moves (0: the full budget).
+  // (Plain floats, not an Eigen matrix: GuiApp's layout must not depend on a TU's alignment flags.)
+  std::optional<std::array<float, 16>> last_view_;
+  MovingBudget moving_budget_;
+  double render_ms_ = 0.0;  // the last measured 3D render while moving (glFinish'ed)
   bool quit_ = false;
   std::string gl_description_;
+  std::unique_ptr<MapEditor> editor_;
+  std::uint64_t shown_grid_ = ~0ull;  // editor document read (loads()) copied into files_.grid
+  Scene decorated_;  // the cached scene with the editor's grid layer (edits, no-go tint) and overlays
+  std::uint64_t decorated_points_ = ~0ull;  // scene_cache_.builds() its points were copied at
+  BackgroundTask autosaver_;
+  std::shared_ptr<std::string> autosave_result_;
+  Clock clock_ = [] { return std::chrono::steady_clock::now(); };
+  bool dirty_timing_ = false;
+  std::chrono::steady_clock::time_point dirty_since_{};
+  std::uint64_t autosaved_serial_ = 0;
+  bool recovered_unsaved_ = false;
+  bool recover_session_ = false, recover_grid_ = false;  // what the open prompt would recover
 };
 
 // The window: GLFW + ImGui until closed. Returns the exit code (1 when no window could be opened,

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "mapstation/pipeline/pipeline.hpp"
 #include "mapstation/pipeline/progress.hpp"
@@ -28,6 +29,7 @@ struct TaskProgress {
   bool running = false;
   bool cancel_requested = false;
   std::uint64_t reports = 0;  // how many times the work reported (tests watch it advance)
+  std::uint64_t run = 0;      // bumped by every start, so a reader knows a new task began
 };
 
 class BackgroundTask {
@@ -46,6 +48,9 @@ class BackgroundTask {
   void wait();
   TaskProgress progress() const;
   std::string error() const;  // "" when the last task ended normally
+  // Every text the current (or last) task reported, from index `first` on: a panel that polls
+  // once a frame still sees each iteration of a fast solver (the pose-graph cost plot).
+  std::vector<std::string> reportsSince(std::size_t first) const;
 
  private:
   class Reporter;
@@ -54,7 +59,8 @@ class BackgroundTask {
   std::atomic<bool> running_{false}, cancel_{false}, finished_{false};
   std::string name_, text_, error_;
   double fraction_ = 0.0;
-  std::uint64_t reports_ = 0;
+  std::uint64_t reports_ = 0, run_ = 0;
+  std::vector<std::string> texts_;  // at most kMaxTexts per task
   std::chrono::steady_clock::time_point started_{};
   double elapsed_at_end_ = 0.0;
 };
@@ -76,6 +82,7 @@ class JobRunner {
   std::string start(const std::string& step, const session::Session& session);
   bool running() const { return task_.running(); }
   TaskProgress progress() const { return task_.progress(); }
+  std::vector<std::string> reportsSince(std::size_t first) const { return task_.reportsSince(first); }
   void cancel() { task_.cancel(); }
   void wait() { task_.wait(); }
   // The finished step, once; nullopt while running or when nothing finished since.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/gui/map_editor_ui.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/command.hpp"
@@ -25,6 +26,10 @@ struct LogLine {
   std::string text;
 };
 
+// An answer to one of the prompts ("Save changes?" on close or open, "Recover unsaved changes?",
+// "Flattening replaces the edited map").
+enum class PromptChoice { None, Save, Discard, Cancel, Recover, Later };
+
 struct UiCommands {
   std::vector<std::unique_ptr<session::Command>> edits;  // pushed onto the CommandStack in order
   std::vector<std::string> run_steps;                     // started on the JobRunner (one at a time)
@@ -33,11 +38,19 @@ struct UiCommands {
   std::optional<std::filesystem::path> open;              // a session folder
   std::optional<std::filesystem::path> save_as;
   std::optional<session::LoopId> align_loop;  // re-register the pair (ICP) in the background
+  PromptChoice close_choice = PromptChoice::None;    // Save / Discard / Cancel
+  PromptChoice recover_choice = PromptChoice::None;  // Recover / Discard / Later
+  // The answer to the grid-step prompt (flatten, plan): Save (the edits, then run) / Discard (run
+  // without them) / Cancel.
+  PromptChoice grid_step_choice = PromptChoice::None;
 
   bool empty() const {
-    return edits.empty() && run_steps.empty() && !undo && !redo && !save && !cancel_job && !quit && !capture && !align_loop && !open && !save_as;
+    return edits.empty() && run_steps.empty() && !undo && !redo && !save && !cancel_job && !quit && !capture && !align_loop && !open && !save_as &&
+           close_choice == PromptChoice::None && recover_choice == PromptChoice::None && grid_step_choice == PromptChoice::None;
   }
 };
+
+struct PlanMotion;  // step_panels.hpp
 
 struct PanelState {
   // The 3D view.
@@ -48,6 +61,14 @@ struct PanelState {
   // stays above 10 fps; raise it (View panel) on a real GPU.
   int point_budget = 150000;
   float point_size = 2.0f;
+  // Render on demand: a frame whose picture would not change (camera, size, scene, budget) keeps
+  // the last 3D frame and only redraws the panels.
+  bool render_on_demand = true;
+  // While the camera moves the budget is scaled so the 3D render stays under move_target_ms
+  // (never below 20k points); at rest the next frames add the points left out (refinement).
+  bool adaptive_budget = true;
+  float move_target_ms = 35.0f;
+  std::size_t moving_budget = 0;  // the adaptive budget now (0: the full one), shown in the View panel
   bool request_top_view = false, request_frame = true;
 
   // Selections and the two-pick "Add loop" mode.
@@ -68,8 +89,39 @@ struct PanelState {
   std::map<std::string, std::string> last_summary;
   std::map<std::string, nlohmann::json> last_figures;
 
+  // Pose graph and Plan panels (step_panels.hpp).
+  std::vector<std::pair<int, double>> cost_history;  // (iteration, chi2) of the last posegraph run, live while it runs
+  std::uint64_t cost_run = 0;                        // the job run they came from
+  std::size_t cost_reports_seen = 0;
+  // Scan positions before the last posegraph/refine result was applied: the ghost trajectory
+  // (show_before) and the "correction size" colouring.
+  std::shared_ptr<const std::map<session::ScanId, Eigen::Vector3d>> before_positions;
+  std::string before_step;
+  bool show_before = false;
+  bool cost_log_scale = true;
+  // The settings text of each step panel, dumped once per settings revision, not every frame.
+  std::map<std::string, std::pair<std::string, std::string>> settings_dump;  // step -> (folder#revision, JSON)
+  bool plan_animate = false, plan_playing = false;  // animate: robot marker and split path shown
+  double plan_time = 0.0;                           // s along the plan (time model)
+  float plan_speed = 1.0f;                          // multiplier of real time
+  std::shared_ptr<const PlanMotion> plan_motion;  // timing of files.plan, rebuilt when the plan moves
+  std::uint64_t plan_motion_revision = ~0ull;
+
   // Windows shown.
   bool show_help = false, show_log = true;
+
+  // The grid editor (Map panel), autosave, and the prompts.
+  GridEditorUi editor;
+  bool autosave = true;
+  float autosave_seconds = 60.f;  // of unsaved edits before the side file is written (0: at once)
+  bool close_prompt = false;      // "Save changes?" is open
+  std::string open_after_prompt;  // it asks before opening this session ("": before closing)
+  // The step (flatten or plan) asked to run while the grid has unsaved edits; "" when no such
+  // prompt is open. Both read the map from disk: see drawGridStepPrompt.
+  std::string grid_step_prompt;
+  bool recover_prompt = false;    // "Recover unsaved changes?" is open
+  std::string recover_text;       // what the autosave holds and when it was written
+  bool recover_possible = true;   // false for an unreadable autosave (Discard / Later only)
 
   // Where named widgets were drawn in the last frame (x0, y0, x1, y1 in pixels), e.g.
   // "loops/accept", "loops/row/3": the synthetic-input tests and the window smoke test click them.

@@ -27,6 +27,7 @@ struct PanelContext {
   std::size_t points_drawn = 0, points_total = 0;
   bool can_align = false;  // core/registration is built in
   TaskProgress align;      // the Align job
+  const SessionFiles* files = nullptr;  // the grid and plan files (Plan panel); null without a session
 };
 
 // The left column: job bar, then one collapsing section per panel.
@@ -37,7 +38,9 @@ void drawSessionPanel(const PanelContext& context, PanelState& state, UiCommands
 void drawViewPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 // Odometry, Pose graph, Refine, Map (flatten), Plan: parameters (session.settings[step], an
 // undoable edit), Run (or "not built yet"), the last summary and its figures.
-void drawStepPanel(const std::string& step, const PanelContext& context, PanelState& state, UiCommands& commands);
+// `figures`: also the last summary and its figures (false: the step's own panel shows them).
+void drawStepPanel(const std::string& step, const PanelContext& context, PanelState& state, UiCommands& commands,
+                   bool figures = true);
 void drawLoopPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 void drawLogPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 void drawHelpPanel(const PanelContext& context, PanelState& state, UiCommands& commands);

@@ -16,6 +16,44 @@ struct FrameStats {
   std::size_t points_total = 0;  // over every layer
   std::size_t points_drawn = 0;  // after the budget
   std::size_t layers_uploaded = 0;  // GPU uploads this frame (revision changes, new keys)
+  bool grid_uploaded = false;       // the grid texture among them
+  bool reused = false;  // nothing changed (RenderOptions::reuse_unchanged): the last frame was kept
+  std::size_t budget = 0;  // the point budget drawn with (0: every point)
+  bool refined = false;    // RenderOptions::refine_step: only points added to the last frame were drawn
+};
+
+struct RenderOptions {
+  // Caps scene.point_budget (0: no cap): the GUI's adaptive budget while the camera moves.
+  std::size_t max_points = 0;
+  // Render on demand: when the picture's signature (camera, size, budget, every layer's key,
+  // revision, data pointer, model and colours, the line vertices themselves, the grid's revision
+  // and placement, the scene's colouring, ranges, background and cut) equals the last render's,
+  // keep the framebuffer (colour and pick ids) and return the last stats with reused set.
+  bool reuse_unchanged = false;
+  // Off: only the colour attachment is drawn (the pick ids keep the last frame that wrote them).
+  bool write_pick_ids = true;
+  // Progressive refinement (0: off): when only the budget grew since the last frame (same
+  // signature otherwise), draw at most this many more points on top of the last frame (no clear,
+  // no grid, no depth-tested lines), then the on-top lines again over them; the following calls
+  // add the next step until the budget is reached. The result equals a full render up to depth
+  // ties between layers. A changed picture is always drawn whole.
+  std::size_t refine_step = 0;
+};
+
+// The point budget while the camera moves: after each moving frame (its render waited for) the
+// cap is scaled by target / measured time, bounded to x0.5 .. x1.25 per frame so one slow frame
+// (another process on the cores) does not empty the picture at once, never below kMinPoints;
+// once the full budget fits the target again the cap is lifted (0).
+class MovingBudget {
+ public:
+  static constexpr std::size_t kMinPoints = 20000;
+  std::size_t cap() const { return cap_; }  // RenderOptions::max_points for a moving frame
+  // `full`: the points drawn at rest (the scene's budget, at most its points).
+  void update(std::size_t points_drawn, double render_ms, double target_ms, std::size_t full);
+  void reset() { cap_ = 0; }
+
+ private:
+  std::size_t cap_ = 0;
 };
 
 class Renderer {
@@ -26,8 +64,15 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Renders into the internal framebuffer, resized to width x height.
+  // Renders into the internal framebuffer, resized to width x height. The grid texture is
+  // uploaded again only when scene.grid's revision or size changes (its cells are never compared,
+  // so a producer must move the revision with every cell change); a new placement only moves the quad.
   FrameStats render(const Scene& scene, const OrbitCamera& camera, int width, int height);
+  FrameStats render(const Scene& scene, const OrbitCamera& camera, int width, int height, const RenderOptions& options);
+  // Frames really drawn (not reused) since construction.
+  std::uint64_t renders() const;
+  // The next render draws even when nothing changed (e.g. after drawing into the FBO by other means).
+  void invalidate();
 
   int width() const;
   int height() const;
@@ -41,6 +86,9 @@ class Renderer {
   void blitToDefaultFramebuffer(int width, int height) const;
   unsigned colorTexture() const;  // GL name, for ImGui::Image
   std::size_t cachedLayers() const;  // GPU buffers alive (points + lines)
+  // Drops every GPU buffer and the grid texture (a new session: its keys and revisions start
+  // again at 0 and would match the old session's buffers).
+  void clearCaches();
 
  private:
   struct Impl;

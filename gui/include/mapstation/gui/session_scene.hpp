@@ -3,6 +3,8 @@
 // of the views. Pure data work, no GL: the same scene feeds the window, --screenshot and tests.
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +37,9 @@ constexpr Rgba kDimmedPoints = {110, 110, 115, 255};
 constexpr Rgba kOccupied = {20, 20, 24, 255};
 constexpr Rgba kFree = {235, 235, 235, 255};
 constexpr Rgba kUnknown = {120, 120, 128, 255};
+constexpr Rgba kBeforeTrajectory = {170, 110, 255, 255};  // ghost: the poses before the last optimisation
+constexpr Rgba kPlanAhead = {140, 80, 30, 255};           // the plan still to drive (animation)
+constexpr Rgba kRobot = {0, 255, 170, 255};               // the animated robot and its footprint
 }  // namespace palette
 
 Rgba edgeKindColor(const std::string& kind);  // odometry, suspect, anything else = accepted loop
@@ -48,6 +53,9 @@ struct SessionFiles {
   std::string plan_error;
   std::uint64_t grid_revision = ~0ull, plan_revision = ~0ull;
   std::string grid_file, plan_file;  // as last read
+  // The plan's report (the .json the plan step writes beside the CSV; null when absent): its
+  // options give the kinematic limits and radius the plan was timed with.
+  nlohmann::json plan_report;
 
   void refresh(const session::Session& session);
 };
@@ -67,16 +75,55 @@ struct SceneOptions {
   bool show_points = true;
   // Cut points higher than this above the highest scan pose (the ceiling); <= 0 keeps them all.
   float clip_above_track = 1.2f;
+  // Scan positions before the last pose-graph/refine run: drawn as a ghost trajectory when
+  // show_before is set, and used as the reference of PointColoring::Correction.
+  std::shared_ptr<const std::map<session::ScanId, Eigen::Vector3d>> before;
+  bool show_before = false;
+  // The animated plan: the robot marker (disc, heading triangle, footprint), the plan driven so
+  // far bright and the rest dim.
+  struct Robot {
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();
+    double heading = 0.0;   // rad
+    double radius = 0.25;   // coverage footprint, m
+    std::size_t segment = 0;  // between plan vertices segment and segment + 1
+  };
+  std::optional<Robot> robot;
 };
 
 Scene buildScene(const session::Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
                  const SceneOptions& options);
 
+// buildScene behind a cache: the scene is rebuilt only when a session revision, the display
+// clouds, the grid/plan files or the options move (the grid's RGBA cells only when the grid
+// does); the animated robot and plan split are replaced every frame without touching the rest.
+class SceneCache {
+ public:
+  const Scene& update(const session::Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
+                      const SceneOptions& options);
+  std::uint64_t builds() const { return builds_; }        // full rebuilds so far
+  std::uint64_t gridBuilds() const { return grid_builds_; }
+  void clear();
+
+ private:
+  struct Key;
+  std::shared_ptr<Key> key_;
+  Scene scene_;
+  std::size_t static_lines_ = 0;
+  std::optional<GridLayer> grid_;
+  std::uint64_t grid_revision_ = ~0ull, overlay_revision_ = 0, last_robot_build_ = 0;
+  std::optional<SceneOptions::Robot> last_robot_;
+  std::string grid_file_;
+  bool grid_map_view_ = false;
+  std::uint64_t builds_ = 0, grid_builds_ = 0;
+};
+
 // "" when the view has something to draw, else why not ("the session has no grid map yet (run
 // the flatten step)").
 std::string emptyViewReason(const session::Session& session, const SessionFiles& files, View view);
 
-// Size of each scan's last correction: |translation(best pose) - translation(odometry)|.
-double correctionSize(const session::Scan& scan);
+// Size of each scan's last correction: |translation(best pose) - translation(odometry)|, or
+// against `before` (the positions before the last optimisation) when it has the scan.
+double correctionSize(const session::Scan& scan,
+                      const std::map<session::ScanId, Eigen::Vector3d>* before = nullptr);
 
 }  // namespace mapstation::gui

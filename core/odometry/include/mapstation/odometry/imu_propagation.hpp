@@ -47,6 +47,15 @@ struct ImuNoiseDensities {
   double accel_bias_walk = 1e-3;   // m/s^3/sqrt(Hz)
 };
 
+// What one propagation step holds constant: the bias-corrected rate w = gyro - b_g and the world
+// acceleration R Exp(w dt / 2) (acc - b_a) + g (the specific force turned with the attitude at the
+// middle of the step, see imuTransition). Poses inside the step follow from them.
+struct ImuStepMotion {
+  Eigen::Vector3d rate = Eigen::Vector3d::Zero();       // rad/s, body frame
+  Eigen::Vector3d world_acc = Eigen::Vector3d::Zero();  // m/s^2, world frame, gravity included
+};
+ImuStepMotion imuStepMotion(const ImuState& x, const Eigen::Vector3d& gyro, const Eigen::Vector3d& acc, double dt);
+
 // One propagation step of length dt >= 0 with the measurements held constant over it (the caller
 // passes the mean of the samples at both ends, FAST-LIO's midpoint choice). With `covariance`
 // non-null it is propagated as well: P <- F P F^T + Q, F the error-state transition (first order).
@@ -62,7 +71,11 @@ geometry::ImuSample interpolateImu(const geometry::ImuStream& samples, double t)
 
 // Dead reckoning over a window: starting at `start`, integrates to `end_time` through every
 // sample time in between; returns the state at the start, at each sample time inside the window
-// and at end_time (times strictly increasing).
-std::vector<ImuState> integrateImuWindow(const ImuState& start, const geometry::ImuStream& samples, double end_time);
+// and at end_time (times strictly increasing). The filter's forward propagation: with `covariance`
+// non-null it is propagated over every step (see propagateImu), and with `motion` non-null it
+// receives each step's ImuStepMotion (one fewer than the states).
+std::vector<ImuState> integrateImuWindow(const ImuState& start, const geometry::ImuStream& samples, double end_time,
+                                         StateCovariance* covariance = nullptr, const ImuNoiseDensities& noise = {},
+                                         std::vector<ImuStepMotion>* motion = nullptr);
 
 }  // namespace mapstation::odometry

@@ -66,6 +66,9 @@ class LidarInertialOdometry {
   // T_world_lidar at every IMU sample time between the first and the last scan end, the
   // propagated poses with each scan's correction spread linearly over its interval.
   const geometry::Trajectory& imuRateTrajectory() const;
+  // IMU samples held for the coming scans (those older than about a second before the last scan
+  // end, registered or failed, are dropped in batches of more than 1000).
+  std::size_t bufferedImuSamples() const;
 
  private:
   struct State;

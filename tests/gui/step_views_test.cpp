@@ -1,0 +1,466 @@
+// The Pose graph and Plan panels driven through the headless GUI (synthetic ImGui 1.86 input),
+// their pixels, and the scene cache.
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <thread>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
+
+#include "gui_test_session.hpp"
+#include "mapstation/gui/gl_context.hpp"
+#include "mapstation/gui/gui_app.hpp"
+#include "mapstation/gui/step_panels.hpp"
+#include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/planning/time_model.hpp"
+#include "test_data.hpp"
+
+namespace mapstation::gui {
+namespace {
+
+constexpr int kW = 1280, kH = 900;
+
+struct Driver {
+  std::unique_ptr<GlContext> context = makeOsMesaContext(kW, kH);
+  std::unique_ptr<GuiApp> app;
+
+  Driver() {
+    pipeline::PipelineOptions options;
+    options.save_after_each_step = false;
+    app = std::make_unique<GuiApp>(*context, GuiPlatform::Headless,
+                                   pipeline::Pipeline(pipeline::StepRegistry::standard(), options));
+  }
+  void frames(int n) {
+    for (int i = 0; i < n; ++i) app->frame();
+  }
+  bool has(const std::string& name) { return app->state().hit_boxes.count(name) > 0; }
+  std::array<float, 4> box(const std::string& name) {
+    const auto& boxes = app->state().hit_boxes;
+    const auto it = boxes.find(name);
+    if (it == boxes.end()) {
+      ADD_FAILURE() << "no widget '" << name << "' was drawn";
+      return {-1, -1, -1, -1};
+    }
+    return it->second;
+  }
+  void clickAt(ImVec2 p) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = p;
+    app->frame();
+    io.MouseDown[0] = true;
+    app->frame();
+    io.MouseDown[0] = false;
+    app->frame();
+  }
+  // Scrolls the main panel (400 px wide, 750 px tall here) until the widget is inside it.
+  void scrollTo(const std::string& name) {
+    ImGuiIO& io = ImGui::GetIO();
+    for (int i = 0; i < 60; ++i) {
+      if (has(name)) {
+        const auto b = box(name);
+        if (b[1] > 30 && b[3] < kH - 150 - 10) break;
+        io.MouseWheel = b[3] >= kH - 160 ? -1.0f : 1.0f;
+      } else {
+        io.MouseWheel = -1.0f;
+      }
+      io.MousePos = ImVec2(200, 300);
+      app->frame();
+      io.MouseWheel = 0;
+      app->frame();
+    }
+  }
+  void click(const std::string& name) {
+    scrollTo(name);
+    const auto b = box(name);
+    if (std::getenv("MAPSTATION_GUI_TEST_VERBOSE")) std::printf("click %s at %.0f,%.0f\n", name.c_str(), b[0], b[1]);
+    clickAt(ImVec2(0.5f * (b[0] + b[2]), 0.5f * (b[1] + b[3])));
+  }
+  void openHeader(const std::string& step) {
+    if (!has(step + "/run")) click("header/" + step);
+  }
+  void waitForClouds() {
+    for (int i = 0; i < 400 && (app->cloudLoader().running() || app->clouds().size() == 0); ++i) {
+      app->frame();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    app->frame();
+  }
+  void waitForJob() {
+    for (int i = 0; i < 6000 && app->jobs().running(); ++i) {
+      app->frame();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    frames(3);  // the UI thread takes the result and pushes its command
+  }
+  void capture(const std::string& file) {
+    const char* dir = std::getenv("MAPSTATION_STEP_VIEWS_SCREENSHOTS");
+    if (!dir) return;
+    setenv("MAPSTATION_CAPTURE", (std::string(dir) + "/" + file).c_str(), 1);
+    ImGuiIO& io = ImGui::GetIO();
+    io.KeysDown[GLFW_KEY_F12] = true;  // F12 saves the window
+    app->frame();
+    io.KeysDown[GLFW_KEY_F12] = false;
+    app->frame();
+  }
+};
+
+Rgba pixel(const std::vector<std::uint8_t>& image, int x, int y) {
+  const std::size_t i = (static_cast<std::size_t>(y) * kW + x) * 4;
+  return {image[i], image[i + 1], image[i + 2], image[i + 3]};
+}
+
+std::pair<int, int> project(const OrbitCamera& c, const Eigen::Vector3f& p) {
+  const Eigen::Vector4f q = c.viewProjection(kW, kH) * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
+  const float nx = q.x() / q.w(), ny = q.y() / q.w();
+  return {static_cast<int>((nx * 0.5f + 0.5f) * kW), static_cast<int>((1.f - (ny * 0.5f + 0.5f)) * kH)};
+}
+
+std::size_t countNear(const std::vector<std::uint8_t>& image, std::pair<int, int> at, int radius, Rgba colour) {
+  std::size_t n = 0;
+  for (int y = std::max(0, at.second - radius); y <= std::min(kH - 1, at.second + radius); ++y) {
+    for (int x = std::max(0, at.first - radius); x <= std::min(kW - 1, at.first + radius); ++x) n += pixel(image, x, y) == colour;
+  }
+  return n;
+}
+
+std::size_t countAll(const std::vector<std::uint8_t>& image, Rgba colour) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i + 3 < image.size(); i += 4) n += Rgba{image[i], image[i + 1], image[i + 2], image[i + 3]} == colour;
+  return n;
+}
+
+// A straight track whose odometry poses wander sideways: the edges (2 m along x each) pull them
+// back, so the optimised trajectory differs clearly from the one before.
+std::filesystem::path wanderingSession(const std::string& name) {
+  const auto dir = test::freshTempDir(name);
+  session::Session s = test::makeGuiTestSession(dir, 5, 0);
+  for (auto& scan : s.scans) scan.odometry->translation().y() = scan.id % 2 ? 0.8 : 0.0;
+  s.settings["posegraph"] = {{"init", "poses"}};
+  session::saveSession(s, dir);
+  return dir;
+}
+
+TEST(StepViews, PosegraphPlotsEveryIterationAndKeepsTheTrajectoryBefore) {
+  const auto dir = wanderingSession("step_views_posegraph");
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.openHeader("posegraph");
+  d.click("posegraph/run");
+  d.waitForJob();
+  const PanelState& state = d.app->state();
+  ASSERT_TRUE(state.last_figures.count("posegraph"));
+  const nlohmann::json& figures = state.last_figures.at("posegraph");
+  ASSERT_TRUE(figures.contains("iterations")) << figures.dump();
+  const int iterations = figures["iterations"].get<int>();
+  ASSERT_GT(iterations, 0);
+  // One value per iteration, in order, from the solver's progress reports.
+  ASSERT_EQ(state.cost_history.size(), static_cast<std::size_t>(iterations));
+  for (std::size_t i = 0; i < state.cost_history.size(); ++i) EXPECT_EQ(state.cost_history[i].first, static_cast<int>(i) + 1);
+  EXPECT_EQ(costPlotValues(state.cost_history, true).size(), static_cast<std::size_t>(iterations));
+  EXPECT_TRUE(d.has("posegraph/plot"));
+  EXPECT_LE(state.cost_history.back().second, figures["initial_chi2"].get<double>() + 1e-9);
+
+  // Before/after: the trajectory before is kept and differs from the optimised one.
+  ASSERT_TRUE(state.before_positions);
+  EXPECT_EQ(state.before_step, "posegraph");
+  ASSERT_EQ(state.before_positions->size(), 5u);
+  double moved = 0;
+  for (const auto& scan : d.app->session().scans) {
+    moved = std::max(moved, (scan.bestPose()->translation() - state.before_positions->at(scan.id)).norm());
+  }
+  EXPECT_GT(moved, 0.3);
+  EXPECT_NEAR(state.before_positions->at(1).y(), 0.8, 1e-9);
+
+  // Correction colouring measures against the trajectory before.
+  const session::Scan& scan1 = *d.app->session().findScan(1);
+  EXPECT_NEAR(correctionSize(scan1, state.before_positions.get()),
+              (scan1.bestPose()->translation() - state.before_positions->at(1)).norm(), 1e-12);
+
+  // The ghost: off, no violet; toggled on, violet along the old track (its first segment's middle).
+  d.app->state().view = View::Map;
+  d.frames(2);
+  auto top = [&] {
+    OrbitCamera& c = d.app->camera();
+    c.topView();
+    c.target = Eigen::Vector3f(4.f, 0.4f, 0.5f);
+    c.distance = 12.f / std::tan(c.fov_y * 0.5f);
+    d.app->state().request_frame = false;
+  };
+  top();
+  d.frames(1);
+  EXPECT_EQ(countAll(d.app->renderer().readColor(), palette::kBeforeTrajectory), 0u);
+  d.openHeader("posegraph");
+  d.click("posegraph/ghost");
+  EXPECT_TRUE(d.app->state().show_before);
+  top();
+  d.frames(1);
+  const auto image = d.app->renderer().readColor();
+  const Eigen::Vector3f mid = (0.5 * (state.before_positions->at(0) + state.before_positions->at(1))).cast<float>();
+  EXPECT_GT(countNear(image, project(d.app->camera(), mid), 3, palette::kBeforeTrajectory), 0u);
+  // ... and not where the optimised track runs (y = 0, halfway between scans 0 and 1 is 0.4 m away).
+  const Eigen::Vector3f after_mid = (0.5 * (d.app->session().scans[0].bestPose()->translation() +
+                                           d.app->session().scans[1].bestPose()->translation())).cast<float>();
+  EXPECT_EQ(countNear(image, project(d.app->camera(), after_mid), 2, palette::kBeforeTrajectory), 0u);
+  d.capture("gui-posegraph.png");
+}
+
+TEST(StepViews, CostProgressTextParses) {
+  const auto c = parseIterationCost("iteration 12, chi2 3.250000");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->first, 12);
+  EXPECT_DOUBLE_EQ(c->second, 3.25);
+  EXPECT_FALSE(parseIterationCost("iteration 3 of 10"));
+  EXPECT_FALSE(parseIterationCost("initializing (chordal)"));
+  const auto ys = costPlotValues({{1, 100.0}, {2, 1.0}, {3, 0.0}}, true);
+  ASSERT_EQ(ys.size(), 3u);
+  EXPECT_FLOAT_EQ(ys[0], 2.f);
+  EXPECT_FLOAT_EQ(ys[1], 0.f);
+  EXPECT_FLOAT_EQ(ys[2], 0.f);  // zero clamps to the smallest positive cost
+}
+
+TEST(StepViews, PlanMotionFollowsTheTimeModel) {
+  // An L with a sharp corner (full stop), a long leg reaching v_max, and a repeated vertex.
+  const std::vector<Eigen::Vector3d> plan = {{0, 0, 0}, {6, 0, 0}, {6, 0, 0}, {6, 0.5, 0}, {6, 4, 0}};
+  planning::KinematicLimits lim;
+  const PlanMotion m = makePlanMotion(plan, lim, 0.25);
+  std::vector<Eigen::Vector2d> xy;
+  for (const auto& p : plan) xy.emplace_back(p.x(), p.y());
+  const planning::PathTiming timing = planning::timePath(xy, lim);
+  EXPECT_DOUBLE_EQ(m.total_time, timing.total_time);
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    EXPECT_LT((robotAt(m, timing.t[k]).position - xy[k]).norm(), 1e-6) << "vertex " << k;
+  }
+  // From rest the robot accelerates at a_max: s = a t² / 2 until v_max.
+  const double t = 0.5 * lim.v_max / lim.a_max;
+  EXPECT_NEAR(robotAt(m, t).position.x(), 0.5 * lim.a_max * t * t, 1e-9);
+  EXPECT_NEAR(robotAt(m, t).speed, lim.a_max * t, 1e-9);
+  // The first leg (6 m) reaches v_max = 1 m/s (needs 2 x 1.67 m): cruising in the middle.
+  const double t_mid = 0.5 * timing.t[1];
+  EXPECT_NEAR(robotAt(m, t_mid).speed, lim.v_max, 1e-9);
+  EXPECT_NEAR(robotAt(m, t_mid).position.x(), 3.0, 1e-6);
+  // Stopped at the corner; the end is the end.
+  EXPECT_NEAR(m.v[1], 0.0, 1e-6);
+  EXPECT_LT((robotAt(m, 1e9).position - xy.back()).norm(), 1e-12);
+  EXPECT_NEAR(robotAt(m, timing.total_time).heading, M_PI / 2, 1e-12);
+}
+
+std::filesystem::path plannedSession(const std::string& name) {
+  const auto dir = test::freshTempDir(name);
+  session::Session s = test::makeGuiTestSession(dir, 3, 0);
+  geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);  // 8 x 5 m room, walls around
+  for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
+  for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
+  grid.origin_x = -1.0;
+  grid.origin_y = -2.5;
+  io::writeGridMap(dir / "map.yaml", grid);
+  s.grid_map = "map.yaml";
+  s.settings["plan"] = {{"budget", 0.5}, {"radius", 0.3}};
+  session::saveSession(s, dir);
+  return dir;
+}
+
+TEST(StepViews, PlanAnimationMovesTheRobotAtTheModelledSpeed) {
+  const auto dir = plannedSession("step_views_plan");
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.openHeader("plan");
+  d.click("plan/run");
+  d.waitForJob();
+  ASSERT_FALSE(d.app->session().plan.empty()) << d.app->state().last_summary["plan"];
+  d.frames(2);
+  ASSERT_TRUE(d.app->state().plan_motion);
+  // The plan as written, timed by core/planning directly with the limits the plan step used.
+  const std::vector<Eigen::Vector3d> plan = readPlanCsv(d.app->session().resolve(d.app->session().plan));
+  ASSERT_GE(plan.size(), 4u);
+  std::vector<Eigen::Vector2d> xy;
+  for (const auto& p : plan) xy.emplace_back(p.x(), p.y());
+  std::ifstream report_file(std::filesystem::path(d.app->session().resolve(d.app->session().plan)).replace_extension(".json"));
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+  planning::KinematicLimits lim;
+  lim.v_max = report["options"]["vmax"].get<double>();
+  lim.a_max = report["options"]["amax"].get<double>();
+  lim.sharp_turn_deg = report["options"]["sharp_turn_deg"].get<double>();
+  const planning::PathTiming timing = planning::timePath(xy, lim);
+  EXPECT_NEAR(d.app->state().plan_motion->total_time, timing.total_time, 1e-9);
+  EXPECT_NEAR(timing.total_time, report["coverage_time_s"].get<double>(), 1e-6);
+
+  // Play at a speed that lands on vertex k after N frames of the fixed headless DeltaTime.
+  const std::size_t k = plan.size() / 2;
+  const int frames = 30;
+  const float dt = 1.0f / 30.0f;  // GuiApp's headless io.DeltaTime
+  d.app->state().view = View::Plan;
+  d.app->state().request_frame = true;
+  d.app->state().plan_speed = static_cast<float>(timing.t[k] / (frames * static_cast<double>(dt)));
+  d.click("plan/play");
+  ASSERT_TRUE(d.app->state().plan_playing);
+  EXPECT_DOUBLE_EQ(d.app->state().plan_time, 0.0);
+  d.frames(frames);
+  const double played = frames * static_cast<double>(dt) * static_cast<double>(d.app->state().plan_speed);
+  EXPECT_NEAR(d.app->state().plan_time, played, 1e-9);
+  const auto robot = animatedRobot(d.app->state());
+  ASSERT_TRUE(robot);
+  EXPECT_LT((robot->position - xy[k]).norm(), 1e-3) << "robot at " << robot->position.transpose() << ", vertex " << k << " at "
+                                                    << xy[k].transpose();
+  EXPECT_NEAR(robot->radius, 0.3, 1e-12);
+
+  // Paused mid-way, its colour is drawn where it is, with the driven path bright and the rest dim.
+  d.click("plan/play");
+  EXPECT_FALSE(d.app->state().plan_playing);
+  const double paused_at = d.app->state().plan_time;
+  d.frames(3);
+  EXPECT_DOUBLE_EQ(d.app->state().plan_time, paused_at);
+  const auto now = animatedRobot(d.app->state());
+  ASSERT_TRUE(now);
+  const auto image = d.app->renderer().readColor();
+  // The plan lies just above the grid quad (z 0.05 in the plan view).
+  const Eigen::Vector3f at(static_cast<float>(now->position.x()), static_cast<float>(now->position.y()), 0.05f);
+  EXPECT_GT(countNear(image, project(d.app->camera(), at), 6, palette::kRobot), 0u);
+  EXPECT_GT(countAll(image, palette::kRobot), 20u);
+  EXPECT_GT(countAll(image, palette::kPlan), 10u);
+  EXPECT_GT(countAll(image, palette::kPlanAhead), 10u);
+  // For the screenshot: the room right of the panels, robot included.
+  OrbitCamera& c = d.app->camera();
+  c.topView();
+  c.target = Eigen::Vector3f(1.2f, -0.6f, 0.f);
+  c.distance = 4.2f / std::tan(c.fov_y * 0.5f);
+  d.app->state().request_frame = false;
+  d.frames(1);
+  d.capture("gui-plan-animation.png");
+}
+
+TEST(StepViews, SceneCacheRebuildsOnlyWhenSomethingMoved) {
+  const auto dir = plannedSession("step_views_cache");
+  session::Session s = session::loadSession(dir);
+  DisplayCloudCache clouds;
+  auto pts = std::make_shared<DisplayPoints>(DisplayPoints{Eigen::Vector4f(0, 0, 0, 1), Eigen::Vector4f(1, 0, 0, 1)});
+  for (const auto& scan : s.scans) clouds.put(scan.id, pts);
+  SessionFiles files;
+  files.refresh(s);
+  ASSERT_TRUE(files.grid);
+  SceneCache cache;
+  SceneOptions options;
+  options.view = View::Map;
+  const Scene* first = &cache.update(s, clouds, files, options);
+  EXPECT_EQ(cache.builds(), 1u);
+  EXPECT_EQ(cache.gridBuilds(), 1u);
+  const std::size_t lines = first->lines.size(), layers = first->points.size();
+  const auto grid_cells = first->grid->cells;
+  const Scene* again = &cache.update(s, clouds, files, options);
+  EXPECT_EQ(again, first);
+  EXPECT_EQ(cache.builds(), 1u);  // nothing changed: the same scene, not rebuilt
+  EXPECT_EQ(again->lines.size(), lines);
+  EXPECT_EQ(again->points.size(), layers);
+  // The same content as an uncached build.
+  const Scene fresh = buildScene(s, clouds, files, options);
+  ASSERT_EQ(fresh.lines.size(), again->lines.size());
+  for (std::size_t i = 0; i < fresh.lines.size(); ++i) {
+    ASSERT_EQ(fresh.lines[i].vertices.size(), again->lines[i].vertices.size());
+    for (std::size_t j = 0; j < fresh.lines[i].vertices.size(); ++j) {
+      EXPECT_EQ(fresh.lines[i].vertices[j].position, again->lines[i].vertices[j].position);
+    }
+  }
+  EXPECT_EQ(fresh.grid->cells, again->grid->cells);
+
+  // A pose revision bump rebuilds (a moved scan moves its layer and the trajectory), the grid stays.
+  s.scans[1].odometry->translation().y() += 1.0;
+  ++s.revisions.poses;
+  const Scene& moved = cache.update(s, clouds, files, options);
+  EXPECT_EQ(cache.builds(), 2u);
+  EXPECT_EQ(cache.gridBuilds(), 1u);
+  EXPECT_NEAR(moved.points[1].model(1, 3), s.scans[1].odometry->translation().y(), 1e-6);
+  EXPECT_EQ(moved.grid->cells, grid_cells);
+  // An option change rebuilds too; a grid revision rebuilds the cells.
+  options.selected_scan = 2;
+  cache.update(s, clouds, files, options);
+  EXPECT_EQ(cache.builds(), 3u);
+  ++s.revisions.grid;
+  files.refresh(s);
+  cache.update(s, clouds, files, options);
+  EXPECT_EQ(cache.builds(), 4u);
+  EXPECT_EQ(cache.gridBuilds(), 2u);
+
+  // The animated robot is replaced every frame without a rebuild.
+  {
+    std::ofstream csv(dir / "plan.csv");
+    csv << "x,y,t\n0,0,0\n3,0,4\n3,2,8\n";
+  }
+  s.plan = "plan.csv";
+  ++s.revisions.plan;
+  files.refresh(s);
+  ASSERT_EQ(files.plan.size(), 3u);
+  const Scene& planned = cache.update(s, clouds, files, options);
+  const std::size_t static_lines = planned.lines.size();
+  const std::uint64_t builds = cache.builds();
+  SceneOptions::Robot robot;
+  robot.position = Eigen::Vector2d(1.0, 0.0);
+  options.robot = robot;
+  cache.update(s, clouds, files, options);  // the plan leaves the static part: one rebuild
+  EXPECT_EQ(cache.builds(), builds + 1);
+  const Scene& a = cache.update(s, clouds, files, options);
+  EXPECT_EQ(a.lines.size(), static_lines - 1 + 4);  // plan split in two, robot outline and disc
+  const std::uint64_t revision = a.lines.back().revision;
+  options.robot->position = Eigen::Vector2d(2.0, 0.0);
+  const Scene& b = cache.update(s, clouds, files, options);
+  EXPECT_EQ(cache.builds(), builds + 1);
+  EXPECT_EQ(b.lines.size(), static_lines - 1 + 4);
+  EXPECT_NE(b.lines.back().revision, revision);
+  EXPECT_FLOAT_EQ(b.lines.back().vertices[0].position.x(), 2.0f);
+}
+
+}  // namespace
+}  // namespace mapstation::gui
+
+namespace mapstation::gui {
+namespace {
+
+// Screenshots on a real session: MAPSTATION_STEP_VIEWS_DEMO=<a copy of demo-out/garage> and
+// MAPSTATION_STEP_VIEWS_SCREENSHOTS=folder. Runs flatten and plan when the session has no plan;
+// those steps (and the GUI's autosave) write into the session folder, so give it a copy.
+TEST(StepViews, DemoScreenshots) {
+  const char* demo = std::getenv("MAPSTATION_STEP_VIEWS_DEMO");
+  if (!demo || !std::getenv("MAPSTATION_STEP_VIEWS_SCREENSHOTS")) GTEST_SKIP() << "set MAPSTATION_STEP_VIEWS_DEMO and _SCREENSHOTS";
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(demo));
+  for (int i = 0; i < 20000 && d.app->cloudLoader().running(); ++i) {
+    d.app->frame();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  d.frames(2);
+  d.openHeader("posegraph");
+  d.click("posegraph/run");
+  d.waitForJob();
+  ASSERT_TRUE(d.app->state().before_positions);
+  d.click("posegraph/ghost");
+  d.app->state().coloring = PointColoring::Correction;
+  d.app->state().view = View::Map;
+  d.app->state().request_top_view = true;
+  d.frames(3);
+  d.capture("gui-posegraph.png");
+  d.click("header/posegraph");  // close it again
+  for (const char* step : {"flatten", "plan"}) {  // a grid map and a plan when the session has none
+    if (!d.app->session().plan.empty()) break;
+    if (std::string(step) == "flatten" && !d.app->session().grid_map.empty()) continue;
+    ASSERT_EQ(d.app->jobs().start(step, d.app->session()), "");
+    d.waitForJob();
+  }
+  d.frames(3);
+  d.openHeader("plan");
+  ASSERT_TRUE(d.app->state().plan_motion);
+  d.app->state().view = View::Plan;
+  d.app->state().request_frame = true;
+  d.click("plan/play");
+  d.app->state().plan_time = 0.45 * d.app->state().plan_motion->total_time;
+  d.frames(5);
+  d.capture("gui-plan-animation.png");
+}
+
+}  // namespace
+}  // namespace mapstation::gui
