@@ -131,6 +131,11 @@ TEST(BadPly, HeaderAndAsciiProblems) {
       {"ply\nformat ascii 1.0\nelement vertex 2\n" + props + "end_header\n1 2 3 4\n4 5 6\n", "expected 3 values"},
       {"ply\nformat ascii 1.0\nelement vertex 3\n" + props + "end_header\n1 2 3\n4 5 6\n", "ends after 2 of 3 'vertex'"},
       {"ply\nformat ascii 1.0\nelement vertex 1\n" + props + "end_header\n1 two 3\n", "expected a number for property 'y'"},
+      // PCL sizes its cloud from obj_info columns x rows and overran it (fuzz_ply).
+      {"ply\nformat ascii 1.0\nobj_info num_cols 1\nobj_info num_rows 1\nelement vertex 2\n" + props + "end_header\n1 2 3\n4 5 6\n",
+       "obj_info num_cols 1 x num_rows 1 does not match the 2 vertices"},
+      {"ply\nformat ascii 1.0\nobj_info num_rows 0\nelement vertex 2\n" + props + "end_header\n1 2 3\n4 5 6\n",
+       "does not match the 2 vertices"},
   };
   int i = 0;
   for (const auto& c : cases) {
@@ -139,6 +144,15 @@ TEST(BadPly, HeaderAndAsciiProblems) {
     SCOPED_TRACE(c.content);
     expectReadError(file, c.problem);
   }
+}
+
+// An organized scan (Cyberware obj_info columns x rows equal to the vertex count) is read.
+TEST(BadPly, ObjInfoColumnsTimesRowsMatchingTheVerticesIsRead) {
+  const auto dir = test::freshTempDir("ply_obj_info");
+  writeBytes(dir / "grid.ply", "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 2\nelement vertex 4\n"
+                               "property float x\nproperty float y\nproperty float z\nend_header\n"
+                               "0 0 1\n1 0 1\n0 1 1\n1 1 1\n");
+  EXPECT_EQ(io::readPointCloud(dir / "grid.ply").size(), 4u);
 }
 
 TEST(BadPly, TruncatedBinary) {

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <limits>
+#include <optional>
 
 #include "header_scanner.hpp"
 #include "mapstation/io/error.hpp"
@@ -151,10 +152,18 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
     failAtByte(file, 0, "not a PLY file: the first line must be 'ply'");
   }
   bool have_format = false, have_end = false;
+  // PCL sizes the cloud from `obj_info num_cols` / `num_rows` (Cyberware scans), in any order
+  // against the vertex element, and then writes every vertex into it: columns × rows must be the
+  // vertex count, or its reader overruns the buffer (found by fuzz_ply).
+  std::optional<std::uint64_t> num_cols, num_rows;
   while (!have_end && scan.next(line)) {
     const auto tokens = splitTokens(line, " \t");
     if (tokens.empty()) continue;
     const std::string_view keyword = tokens[0];
+    if (keyword == "obj_info" && tokens.size() >= 3 && (tokens[1] == "num_cols" || tokens[1] == "num_rows")) {
+      (tokens[1] == "num_cols" ? num_cols : num_rows) = parseCount(scan, tokens[2]);
+      continue;
+    }
     if (keyword == "comment" || keyword == "obj_info") continue;
     if (keyword == "format") {
       if (have_format) scan.failHere("format given twice");
@@ -205,6 +214,14 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
   }
   const PlyElement* vertex = header.vertex();
   if (!vertex) fail(file, "PLY file has no vertex element");
+  if (num_cols || num_rows) {
+    const std::uint64_t cols = num_cols.value_or(vertex->count), rows = num_rows.value_or(1);
+    if (rows == 0 || cols != vertex->count / rows || cols * rows != vertex->count) {
+      failAtLine(file, header.header_lines,
+                 "obj_info num_cols " + std::to_string(cols) + " x num_rows " + std::to_string(rows) +
+                     " does not match the " + std::to_string(vertex->count) + " vertices");
+    }
+  }
   for (const char* axis : {"x", "y", "z"}) {
     bool found = false;
     for (const auto& p : vertex->properties) found = found || (p.name == axis && !p.is_list);
