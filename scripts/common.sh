@@ -12,7 +12,7 @@ MAPSTATION_PACKAGES=(
   libeigen3-dev libpcl-dev libopencv-dev libtbb-dev libnanoflann-dev nlohmann-json3-dev
   libsuitesparse-dev libgtest-dev
   libglfw3-dev libimgui-dev libstb-dev libosmesa6-dev
-  libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev ccache
+  libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev ccache time
 )
 
 # ccache, with paths taken relative to the repository, so a fresh clone anywhere (CI) reuses what

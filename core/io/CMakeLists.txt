@@ -1,6 +1,6 @@
 # core/io: readers and writers for every file format MapStation touches.
-# PCL is used only inside src/pcl_clouds.cpp (PLY reading, PCD/PLY writing); its headers never reach
-# our public ones. PCD files are read by our own code (pcd_header.cpp, pcd_body.cpp).
+# PCL is used only inside src/pcl_clouds.cpp (PCD and binary PLY writing); its headers never reach
+# our public ones. PCD and PLY files are read by our own code (pcd_*.cpp, ply_*.cpp).
 find_package(PCL 1.12 REQUIRED COMPONENTS common io)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
@@ -15,6 +15,7 @@ add_library(mapstation_io STATIC
   src/pcd_header.cpp
   src/pcd_body.cpp
   src/ply_header.cpp
+  src/ply_body.cpp
   src/pcl_clouds.cpp
   src/ply_writer.cpp
   src/las_header.cpp

@@ -14,5 +14,11 @@ mapstation_add_test(io_pcd_tests
   SOURCES point_cloud_pcd_decoder_test.cpp point_cloud_pcd_pcl_oracle_test.cpp
   LIBS mapstation_io ${PCL_LIBRARIES})
 target_include_directories(io_pcd_tests PRIVATE ${PCL_INCLUDE_DIRS})
+# our PLY decoder (core/io/src/ply_body.cpp): hand-made files of every type, byte order and list
+# layout, their failures, and an oracle test against PCL's PLY reader (PCL-written and real files)
+mapstation_add_test(io_ply_tests
+  SOURCES point_cloud_ply_decoder_test.cpp point_cloud_ply_pcl_oracle_test.cpp
+  LIBS mapstation_io ${PCL_LIBRARIES})
+target_include_directories(io_ply_tests PRIVATE ${PCL_INCLUDE_DIRS})
 # grid maps: ROS map_server YAML + image, the real maps of shared/data/gridmaps
 mapstation_add_test(io_grid_tests SOURCES grid_map_test.cpp LIBS mapstation_io)

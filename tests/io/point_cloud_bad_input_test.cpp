@@ -131,11 +131,15 @@ TEST(BadPly, HeaderAndAsciiProblems) {
       {"ply\nformat ascii 1.0\nelement vertex 2\n" + props + "end_header\n1 2 3 4\n4 5 6\n", "expected 3 values"},
       {"ply\nformat ascii 1.0\nelement vertex 3\n" + props + "end_header\n1 2 3\n4 5 6\n", "ends after 2 of 3 'vertex'"},
       {"ply\nformat ascii 1.0\nelement vertex 1\n" + props + "end_header\n1 two 3\n", "expected a number for property 'y'"},
-      // PCL sizes its cloud from obj_info columns x rows and overran it (fuzz_ply).
+      // A grid (obj_info columns x rows) other than the vertex count: a corrupt header (PCL overran
+      // its buffer on it, found by fuzz_ply).
       {"ply\nformat ascii 1.0\nobj_info num_cols 1\nobj_info num_rows 1\nelement vertex 2\n" + props + "end_header\n1 2 3\n4 5 6\n",
        "obj_info num_cols 1 x num_rows 1 does not match the 2 vertices"},
       {"ply\nformat ascii 1.0\nobj_info num_rows 0\nelement vertex 2\n" + props + "end_header\n1 2 3\n4 5 6\n",
        "does not match the 2 vertices"},
+      // An indented header line (PCL's reader aborted on an indented obj_info line, fuzz_ply).
+      {"ply\nformat ascii 1.0\n obj_info echo 1\nelement vertex 1\n" + props + "end_header\n1 2 3\n",
+       "header line starts with whitespace"},
   };
   int i = 0;
   for (const auto& c : cases) {

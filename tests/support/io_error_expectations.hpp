@@ -29,7 +29,9 @@ inline void expectIoErrorWhere(const std::function<void()>& action, const std::f
     } else {
       EXPECT_EQ(e.location().rfind(location, 0), 0u) << "location '" << e.location() << "' in " << what;
     }
-    if (!location.empty()) EXPECT_NE(what.find(location), std::string::npos) << what;
+    if (!location.empty()) {
+      EXPECT_NE(what.find(location), std::string::npos) << what;
+    }
   }
 }
 

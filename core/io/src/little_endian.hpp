@@ -1,6 +1,7 @@
 #pragma once
-// Little-endian loads and stores for the binary formats we parse ourselves (LAS, KITTI .bin).
-// Byte shifts instead of casting buffers, so the code is alignment-safe and host-independent.
+// Little-endian loads and stores for the binary formats we parse ourselves (LAS, KITTI .bin, PCD,
+// PLY), and big-endian loads for PLY's binary_big_endian. Byte shifts instead of casting buffers,
+// so the code is alignment-safe and host-independent.
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -22,6 +23,13 @@ T loadLittleEndian(const unsigned char* p) {
     for (std::size_t i = 0; i < sizeof(T); ++i) value |= static_cast<U>(U(p[i]) << (8 * i));
     return static_cast<T>(value);
   }
+}
+
+template <typename T>
+T loadBigEndian(const unsigned char* p) {
+  unsigned char reversed[sizeof(T)];
+  for (std::size_t i = 0; i < sizeof(T); ++i) reversed[i] = p[sizeof(T) - 1 - i];
+  return loadLittleEndian<T>(reversed);
 }
 
 template <typename T>

@@ -32,12 +32,6 @@ constexpr std::uint64_t kBinaryChunkBytes = 1 << 22;
 
 using Loader = double (*)(const unsigned char*);
 
-// double → float without the undefined behaviour of an out-of-range cast: ±inf beyond the range.
-float narrowToFloat(double d) {
-  if (std::fabs(d) > std::numeric_limits<float>::max()) return static_cast<float>(std::copysign(HUGE_VAL, d));
-  return static_cast<float>(d);
-}
-
 template <typename T>
 double loadAs(const unsigned char* p) {
   return static_cast<double>(loadLittleEndian<T>(p));
@@ -71,7 +65,8 @@ struct Columns {
 };
 
 // The first field named like one of `names`, in their order of preference.
-std::optional<Column> findColumn(const PcdHeader& header, std::initializer_list<const char*> names) {
+template <typename Names>
+std::optional<Column> findColumn(const PcdHeader& header, const Names& names) {
   for (const char* name : names) {
     std::uint64_t offset = 0;
     std::size_t value = 0;
@@ -84,12 +79,12 @@ std::optional<Column> findColumn(const PcdHeader& header, std::initializer_list<
   return std::nullopt;
 }
 
-// The same choice of fields as for PLY (extract in pcl_clouds.cpp); "_" (padding) never matches.
+// The same choice of fields as for PLY (ply_body.cpp); "_" (padding) never matches.
 Columns selectColumns(const std::filesystem::path& file, const PcdHeader& header) {
-  const auto x = findColumn(header, {"x"}), y = findColumn(header, {"y"}), z = findColumn(header, {"z"});
+  using One = std::initializer_list<const char*>;
+  const auto x = findColumn(header, One{"x"}), y = findColumn(header, One{"y"}), z = findColumn(header, One{"z"});
   if (!x || !y || !z) fail(file, "the cloud has no x, y, z fields");
-  Columns columns{*x, *y, *z, findColumn(header, {"intensity", "i", "scalar_intensity", "reflectivity"}),
-                  findColumn(header, {"time", "t", "timestamp", "offset_time"})};
+  Columns columns{*x, *y, *z, findColumn(header, kIntensityFieldNames), findColumn(header, kTimeFieldNames)};
   for (const Column* c : {&columns.x, &columns.y, &columns.z, columns.intensity ? &*columns.intensity : nullptr,
                           columns.time ? &*columns.time : nullptr}) {
     if (c && !c->load) {
@@ -98,14 +93,6 @@ Columns selectColumns(const std::filesystem::path& file, const PcdHeader& header
     }
   }
   return columns;
-}
-
-geometry::PointCloud allocateCloud(const Columns& columns, std::size_t n) {
-  geometry::PointCloud cloud;
-  cloud.points.resize(n);
-  if (columns.intensity) cloud.intensity.resize(n);
-  if (columns.time) cloud.time.resize(n);
-  return cloud;
 }
 
 // Fills points [first, first + count) of `cloud`; `at(column, i)` is where the column's value of
@@ -190,7 +177,7 @@ geometry::PointCloud decodeAscii(const std::filesystem::path& file, const PcdHea
   }
   const std::size_t n = static_cast<std::size_t>(header.points);
   const std::size_t values = header.valuesPerPoint();
-  geometry::PointCloud cloud = allocateCloud(columns, n);
+  geometry::PointCloud cloud = cloudWithFields(n, columns.intensity.has_value(), columns.time.has_value());
   TextReader reader(file);
   std::string line;
   for (std::size_t i = headerLines(file, header.data_offset); i > 0; --i) reader.next(line);
@@ -231,7 +218,7 @@ geometry::PointCloud decodeBinary(const std::filesystem::path& file, const PcdHe
                    " bytes after the header (file truncated?)");
   }
   const std::size_t n = static_cast<std::size_t>(header.points);
-  geometry::PointCloud cloud = allocateCloud(columns, n);
+  geometry::PointCloud cloud = cloudWithFields(n, columns.intensity.has_value(), columns.time.has_value());
   std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, "cannot open for reading");
   in.seekg(static_cast<std::streamoff>(header.data_offset));
@@ -296,7 +283,7 @@ geometry::PointCloud decodeCompressed(const std::filesystem::path& file, const P
   const std::vector<unsigned char> data =
       lzfDecompress(file, at + 8, stream.data(), stream.size(), static_cast<std::size_t>(uncompressed));
   const std::size_t n = static_cast<std::size_t>(header.points);
-  geometry::PointCloud cloud = allocateCloud(columns, n);
+  geometry::PointCloud cloud = cloudWithFields(n, columns.intensity.has_value(), columns.time.has_value());
   // Field f's block starts after n × (Σ size × count of the fields before it) bytes.
   fillPoints(cloud, columns, 0, n, [&](const Column& c, std::size_t i) {
     const std::size_t width = static_cast<std::size_t>(c.field->size) * static_cast<std::size_t>(c.field->count);

@@ -1,19 +1,15 @@
-// PLY reading and PCD/PLY writing through PCL: the only translation unit that includes PCL (each
-// one costs ~30 s to compile). PCD files are read without PCL (pcd_header.cpp, pcd_body.cpp). Our
-// PLY validator (ply_header.cpp) runs before PCL's reader, because that reader trusts the header;
-// PCL's console output is silenced so our IoError is the one message.
+// PCD writing through PCL: the only translation unit that includes PCL (each one
+// costs ~30 s to compile). Reading is our own code (pcd_body.cpp, ply_body.cpp). PCL's console
+// output is silenced so our IoError is the one message.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
 
 #include <cstring>
-#include <initializer_list>
 
 #include "cloud_decoding.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
-#include "ply_header.hpp"
 
 namespace mapstation::io::detail {
 namespace {
@@ -36,73 +32,6 @@ std::size_t datatypeSize(std::uint8_t datatype) {
     case PCLPointField::FLOAT64: return 8;
     default: return 0;
   }
-}
-
-template <typename T>
-double load(const std::uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);  // PCL hands us host-order values
-  return static_cast<double>(v);
-}
-
-double loadValue(const std::uint8_t* p, std::uint8_t datatype) {
-  switch (datatype) {
-    case PCLPointField::INT8: return load<std::int8_t>(p);
-    case PCLPointField::UINT8: return load<std::uint8_t>(p);
-    case PCLPointField::INT16: return load<std::int16_t>(p);
-    case PCLPointField::UINT16: return load<std::uint16_t>(p);
-    case PCLPointField::INT32: return load<std::int32_t>(p);
-    case PCLPointField::UINT32: return load<std::uint32_t>(p);
-    case PCLPointField::INT64: return load<std::int64_t>(p);
-    case PCLPointField::UINT64: return load<std::uint64_t>(p);
-    case PCLPointField::FLOAT32: return load<float>(p);
-    default: return load<double>(p);
-  }
-}
-
-const PCLPointField* findField(const pcl::PCLPointCloud2& blob, std::initializer_list<const char*> names) {
-  for (const char* name : names) {  // in order of preference
-    for (const auto& f : blob.fields) {
-      if (f.name == name) return &f;
-    }
-  }
-  return nullptr;
-}
-
-// Checks what PCL produced against the header we validated, then pulls the fields we use.
-geometry::PointCloud extract(const std::filesystem::path& file, const pcl::PCLPointCloud2& blob,
-                             std::uint64_t expected_points) {
-  const std::uint64_t n = std::uint64_t(blob.width) * blob.height;
-  if (n != expected_points) {
-    fail(file, "PCL decoded " + std::to_string(n) + " points but the header declares " +
-                   std::to_string(expected_points));
-  }
-  if (blob.data.size() < n * blob.point_step) fail(file, "PCL returned less data than the points need");
-  auto checked = [&](const PCLPointField* f) {
-    if (f && (datatypeSize(f->datatype) == 0 || f->offset + datatypeSize(f->datatype) > blob.point_step)) {
-      fail(file, "field '" + f->name + "' has an unknown type or lies outside the point");
-    }
-    return f;
-  };
-  const PCLPointField* fx = checked(findField(blob, {"x"}));
-  const PCLPointField* fy = checked(findField(blob, {"y"}));
-  const PCLPointField* fz = checked(findField(blob, {"z"}));
-  if (!fx || !fy || !fz) fail(file, "the cloud has no x, y, z fields");
-  const PCLPointField* fi = checked(findField(blob, {"intensity", "i", "scalar_intensity", "reflectivity"}));
-  const PCLPointField* ft = checked(findField(blob, {"time", "t", "timestamp", "offset_time"}));
-
-  geometry::PointCloud cloud;
-  cloud.points.resize(n);
-  if (fi) cloud.intensity.resize(n);
-  if (ft) cloud.time.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint8_t* p = blob.data.data() + i * blob.point_step;
-    cloud.points[i] = Eigen::Vector3d(loadValue(p + fx->offset, fx->datatype), loadValue(p + fy->offset, fy->datatype),
-                                      loadValue(p + fz->offset, fz->datatype));
-    if (fi) cloud.intensity[i] = static_cast<float>(loadValue(p + fi->offset, fi->datatype));
-    if (ft) cloud.time[i] = loadValue(p + ft->offset, ft->datatype);
-  }
-  return cloud;
 }
 
 void addField(pcl::PCLPointCloud2& blob, const char* name, std::uint8_t datatype) {
@@ -173,24 +102,6 @@ void writeViaTemporary(const std::filesystem::path& file, const char* what, Writ
 
 }  // namespace
 
-DecodedCloud readPlyWithPcl(const std::filesystem::path& file) {
-  const PlyHeader header = validatePlyFile(file);
-  pcl::PCLPointCloud2 blob;
-  silencePcl();
-  int rc = -1;
-  std::string why;
-  try {
-    pcl::PLYReader reader;
-    rc = reader.read(file.string(), blob);
-  } catch (const std::exception& e) {
-    why = std::string(": ") + e.what();
-  }
-  if (rc < 0) {
-    fail(file, "PCL could not decode the " + header.encodingName() + " data (corrupt file?)" + why);
-  }
-  return {extract(file, blob, header.vertex()->count), header.encodingName(), header.vertexPropertyNames()};
-}
-
 void writePcdWithPcl(const std::filesystem::path& file, const geometry::PointCloud& cloud,
                      PcdEncoding encoding, bool double_coordinates) {
   const pcl::PCLPointCloud2 blob = toBlob(file, cloud, double_coordinates);
@@ -204,22 +115,6 @@ void writePcdWithPcl(const std::filesystem::path& file, const geometry::PointClo
       case PcdEncoding::Binary: return writer.writeBinary(path, blob, origin, orientation);
       default: return writer.writeBinaryCompressed(path, blob, origin, orientation);
     }
-  });
-}
-
-void writePlyWithPcl(const std::filesystem::path& file, const geometry::PointCloud& cloud, bool binary,
-                     bool double_coordinates) {
-  if (!binary || cloud.empty()) {
-    writePlyAsciiOrEmpty(file, cloud, binary, double_coordinates);
-    return;
-  }
-  const pcl::PCLPointCloud2 blob = toBlob(file, cloud, double_coordinates);
-  writeViaTemporary(file, "PLY", [&](const std::string& path) {
-    pcl::PLYWriter writer;
-    const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
-    const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
-    // use_camera=false: no camera element, just the vertices.
-    return writer.writeBinary(path, blob, origin, orientation, false);
   });
 }
 

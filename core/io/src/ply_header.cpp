@@ -1,9 +1,11 @@
 #include "ply_header.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <limits>
 #include <optional>
 
+#include "cloud_decoding.hpp"
 #include "header_scanner.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/text_reader.hpp"
@@ -11,18 +13,14 @@
 namespace mapstation::io::detail {
 namespace {
 
-struct PlyType {
-  const char* name;
-  int size;
-  bool is_float;
-};
-
 // Both the classic names and the sized ones that newer writers use.
 constexpr PlyType kTypes[] = {
-    {"char", 1, false},   {"int8", 1, false},   {"uchar", 1, false},   {"uint8", 1, false},
-    {"short", 2, false},  {"int16", 2, false},  {"ushort", 2, false},  {"uint16", 2, false},
-    {"int", 4, false},    {"int32", 4, false},  {"uint", 4, false},    {"uint32", 4, false},
-    {"float", 4, true},   {"float32", 4, true}, {"double", 8, true},   {"float64", 8, true},
+    {"char", 1, false, true},    {"int8", 1, false, true},     {"uchar", 1, false, false},
+    {"uint8", 1, false, false},  {"short", 2, false, true},    {"int16", 2, false, true},
+    {"ushort", 2, false, false}, {"uint16", 2, false, false},  {"int", 4, false, true},
+    {"int32", 4, false, true},   {"uint", 4, false, false},    {"uint32", 4, false, false},
+    {"float", 4, true, true},    {"float32", 4, true, true},   {"double", 8, true, true},
+    {"float64", 8, true, true},
 };
 
 const PlyType& typeOrFail(const HeaderScanner& scan, std::string_view name) {
@@ -41,32 +39,55 @@ std::uint64_t parseCount(const HeaderScanner& scan, std::string_view token) {
   return value;
 }
 
-// Parses an ASCII value; integers must be whole numbers. nan/inf are accepted for float
-// properties (PCL reads them; non-finite points are dropped later and counted).
-void checkAsciiValue(const TextReader& reader, std::string_view token, bool is_float,
-                     const std::string& what) {
+bool fitsInteger(std::int64_t v, const PlyType& type) {
+  if (!type.is_signed && v < 0) return false;
+  const int bits = 8 * type.size - (type.is_signed ? 1 : 0);
+  const std::int64_t hi = (std::int64_t(1) << bits) - 1;  // sizes are 1, 2 or 4 bytes
+  const std::int64_t lo = type.is_signed ? -hi - 1 : 0;
+  return v >= lo && v <= hi;
+}
+
+// An ASCII value as its type holds it. nan/inf are accepted for float types (non-finite points
+// are dropped and counted later); integers must be whole and within their type.
+double parseAsciiValue(const TextReader& reader, std::string_view token, const PlyType& type,
+                       const std::string& what) {
+  const std::string_view original = token;
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   const char* end = token.data() + token.size();
-  if (is_float) {
+  if (type.is_float) {
+    if (type.size == 4) {
+      float f = 0.0f;
+      const auto [ptr, ec] = std::from_chars(token.data(), end, f);
+      if (!token.empty() && ec == std::errc() && ptr == end) return f;
+    }
     double d = 0.0;
     const auto [ptr, ec] = std::from_chars(token.data(), end, d);
     if (token.empty() || ec != std::errc() || ptr != end) {
-      reader.fail("expected a number for " + what + ", got '" + std::string(token) + "'");
+      reader.fail("expected a number for " + what + ", got '" + std::string(original) + "'");
     }
-  } else {
-    std::int64_t i = 0;
-    const auto [ptr, ec] = std::from_chars(token.data(), end, i);
-    if (token.empty() || ec != std::errc() || ptr != end) {
-      reader.fail("expected an integer for " + what + ", got '" + std::string(token) + "'");
-    }
+    return type.size == 4 ? narrowToFloat(d) : d;
   }
+  std::int64_t i = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), end, i);
+  if (token.empty() || (ec != std::errc() && ec != std::errc::result_out_of_range) || ptr != end) {
+    reader.fail("expected an integer for " + what + ", got '" + std::string(original) + "'");
+  }
+  if (ec != std::errc() || !fitsInteger(i, type)) {
+    reader.fail("value " + std::string(original) + " for " + what + " is out of range of type " + type.name);
+  }
+  return static_cast<double>(i);
 }
 
-void checkAsciiBody(const std::filesystem::path& file, const PlyHeader& header) {
+}  // namespace
+
+void walkPlyAsciiData(const std::filesystem::path& file, const PlyHeader& header, const PlyAsciiVisitor& visit) {
   TextReader reader(file);
   std::string line;
   for (std::size_t i = 0; i < header.header_lines; ++i) reader.next(line);
-  for (const auto& element : header.elements) {
+  std::vector<double> values;
+  for (std::size_t e = 0; e < header.elements.size(); ++e) {
+    const PlyElement& element = header.elements[e];
+    values.resize(element.properties.size());
     for (std::uint64_t item = 0; item < element.count; ++item) {
       if (!reader.next(line)) {
         fail(file, "ASCII data ends after " + std::to_string(item) + " of " +
@@ -74,33 +95,39 @@ void checkAsciiBody(const std::filesystem::path& file, const PlyHeader& header) 
       }
       const auto tokens = splitTokens(line, " \t");
       std::size_t k = 0;
-      for (const auto& p : element.properties) {
+      for (std::size_t j = 0; j < element.properties.size(); ++j) {
+        const PlyProperty& p = element.properties[j];
         if (k >= tokens.size()) {
           reader.fail("too few values: '" + element.name + "' property '" + p.name + "' is missing");
         }
         if (p.is_list) {
-          checkAsciiValue(reader, tokens[k], false, "the length of list '" + p.name + "'");
-          const long long n = std::stoll(std::string(tokens[k++]));
-          if (n < 0 || static_cast<unsigned long long>(n) > tokens.size() - k) {
-            reader.fail("list '" + p.name + "' claims " + std::to_string(n) + " values, the line has " +
-                        std::to_string(tokens.size() - k) + " left");
+          const double n = parseAsciiValue(reader, tokens[k++], p.list_count_type, "the length of list '" + p.name + "'");
+          if (n < 0 || n > static_cast<double>(tokens.size() - k)) {
+            reader.fail("list '" + p.name + "' claims " + std::to_string(static_cast<long long>(n)) +
+                        " values, the line has " + std::to_string(tokens.size() - k) + " left");
           }
-          for (long long j = 0; j < n; ++j) checkAsciiValue(reader, tokens[k++], p.is_float, "'" + p.name + "'");
+          for (long long m = static_cast<long long>(n); m > 0; --m) {
+            parseAsciiValue(reader, tokens[k++], p.type, "'" + p.name + "'");
+          }
+          values[j] = n;
         } else {
-          checkAsciiValue(reader, tokens[k++], p.is_float, "property '" + p.name + "'");
+          values[j] = parseAsciiValue(reader, tokens[k++], p.type, "property '" + p.name + "'");
         }
       }
       if (k != tokens.size()) {
         reader.fail("expected " + std::to_string(k) + " values for a '" + element.name +
                     "' item, found " + std::to_string(tokens.size()));
       }
+      if (visit) visit(PlyAsciiItem{e, item, &values});
     }
   }
 }
 
 // Binary: each element's items take at least `minimum` bytes each; walking the elements in
 // order keeps the sum from overflowing.
-void checkBinaryFits(const std::filesystem::path& file, const PlyHeader& header, std::uint64_t available) {
+void checkPlyBinaryFits(const std::filesystem::path& file, const PlyHeader& header) {
+  const std::uint64_t size = fileSizeOrFail(file);
+  std::uint64_t available = size > header.data_offset ? size - header.data_offset : 0;
   for (const auto& element : header.elements) {
     const std::uint64_t minimum = element.minBinarySize();
     if (minimum == 0) continue;
@@ -116,11 +143,9 @@ void checkBinaryFits(const std::filesystem::path& file, const PlyHeader& header,
   }
 }
 
-}  // namespace
-
 std::uint64_t PlyElement::minBinarySize() const {
   std::uint64_t total = 0;
-  for (const auto& p : properties) total += p.is_list ? p.list_count_size : p.size;
+  for (const auto& p : properties) total += p.is_list ? p.list_count_type.size : p.type.size;
   return total;
 }
 
@@ -144,7 +169,7 @@ std::vector<std::string> PlyHeader::vertexPropertyNames() const {
   return names;
 }
 
-PlyHeader validatePlyFile(const std::filesystem::path& file) {
+PlyHeader readPlyHeader(const std::filesystem::path& file) {
   HeaderScanner scan(file);
   PlyHeader header;
   std::string_view line;
@@ -152,13 +177,16 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
     failAtByte(file, 0, "not a PLY file: the first line must be 'ply'");
   }
   bool have_format = false, have_end = false;
-  // PCL sizes the cloud from `obj_info num_cols` / `num_rows` (Cyberware scans), in any order
-  // against the vertex element, and then writes every vertex into it: columns × rows must be the
-  // vertex count, or its reader overruns the buffer (found by fuzz_ply).
+  // `obj_info num_cols` / `num_rows` (Cyberware scans) give the vertices' grid: a grid other than
+  // the vertex count means a corrupt header (PCL's reader, which MapStation used before,
+  // overran its buffer on such a file: found by fuzz_ply).
   std::optional<std::uint64_t> num_cols, num_rows;
   while (!have_end && scan.next(line)) {
     const auto tokens = splitTokens(line, " \t");
     if (tokens.empty()) continue;
+    // PLY puts each keyword at the start of its line; an indented one is a damaged header (PCL's
+    // reader aborted on an indented obj_info line: found by fuzz_ply).
+    if (line.front() == ' ' || line.front() == '\t') scan.failHere("header line starts with whitespace");
     const std::string_view keyword = tokens[0];
     if (keyword == "obj_info" && tokens.size() >= 3 && (tokens[1] == "num_cols" || tokens[1] == "num_rows")) {
       (tokens[1] == "num_cols" ? num_cols : num_rows) = parseCount(scan, tokens[2]);
@@ -185,10 +213,10 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
         const PlyType& count_type = typeOrFail(scan, tokens[2]);
         const PlyType& value_type = typeOrFail(scan, tokens[3]);
         if (count_type.is_float) scan.failHere("a list count must have an integer type");
-        p = {std::string(tokens[4]), value_type.size, value_type.is_float, true, count_type.size};
+        p = {std::string(tokens[4]), value_type, true, count_type};
       } else if (tokens.size() == 3) {
         const PlyType& type = typeOrFail(scan, tokens[1]);
-        p = {std::string(tokens[2]), type.size, type.is_float, false, 0};
+        p = {std::string(tokens[2]), type, false, {}};
       } else {
         scan.failHere("malformed property line");
       }
@@ -204,8 +232,8 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
   header.data_offset = scan.offset();
   header.header_lines = scan.lineNumber();
 
-  // An element without properties takes no bytes, so no size check can bound its count, and
-  // PCL's parser loops over every item: 10^12 of them hang the reader (found by fuzz_ply).
+  // An element without properties takes no bytes, so no size check can bound its count, and a
+  // reader loops over every item: 10^12 of them hang it (found by fuzz_ply in PCL's reader).
   for (const auto& element : header.elements) {
     if (element.properties.empty() && element.count > 0) {
       failAtLine(file, header.header_lines,
@@ -228,13 +256,6 @@ PlyHeader validatePlyFile(const std::filesystem::path& file) {
     if (!found) fail(file, std::string("PLY vertex element has no '") + axis + "' property");
   }
 
-  // ASCII is scanned line by line (bounded by the file itself, nothing is allocated from the
-  // counts); binary must have room for every element's fixed part.
-  if (header.encoding == PlyEncoding::Ascii) {
-    checkAsciiBody(file, header);
-  } else {
-    checkBinaryFits(file, header, scan.fileSize() - header.data_offset);
-  }
   return header;
 }
 

@@ -66,7 +66,7 @@ DecodedCloud decodeCloudFile(const std::filesystem::path& file, const CloudReadO
       dropNonFinitePoints(decoded.cloud, report);
       break;
     case CloudFormat::Ply:
-      decoded = readPlyWithPcl(file);
+      decoded = readPlyFile(file);
       dropNonFinitePoints(decoded.cloud, report);
       break;
     case CloudFormat::Las: {
@@ -104,7 +104,7 @@ void writePointCloud(const std::filesystem::path& file, const geometry::PointClo
       detail::writePcdWithPcl(file, cloud, options.pcd_encoding, options.pcd_ply_double_coordinates);
       break;
     case CloudFormat::Ply:
-      detail::writePlyWithPcl(file, cloud, options.ply_binary, options.pcd_ply_double_coordinates);
+      detail::writePlyFile(file, cloud, options.ply_binary, options.pcd_ply_double_coordinates);
       break;
     case CloudFormat::Las: {
       LasWriteOptions las;

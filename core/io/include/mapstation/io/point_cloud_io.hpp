@@ -1,6 +1,7 @@
 #pragma once
-// Reading and writing scans by file extension: .pcd, .ply (via PCL, kept out of this header),
-// .las (our own reader/writer), .bin (KITTI float32 x y z intensity). .laz is refused clearly.
+// Reading and writing scans by file extension: .pcd, .ply, .las, .bin (KITTI float32 x y z
+// intensity), all decoded by our own code; PCL only writes PCD (kept out of this header). .laz is
+// refused clearly.
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
