@@ -58,6 +58,8 @@ add_library(mapstation_gui STATIC
   src/map_editor.cpp
   src/map_editor_panel.cpp
   src/gui_app.cpp
+  src/gui_app_prompts.cpp
+  src/gui_app_autosave.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})

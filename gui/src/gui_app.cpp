@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <ctime>
 #include <iostream>
 #include <stdexcept>
 #include <utility>
@@ -22,7 +21,6 @@
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/step_panels.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
-#include "mapstation/session/autosave.hpp"
 #ifdef MAPSTATION_HAVE_REGISTRATION
 #include "mapstation/registration/register_clouds.hpp"
 #endif
@@ -56,31 +54,6 @@ void mapKeysLikeGlfw(ImGuiIO& io) {
   io.KeyMap[ImGuiKey_X] = GLFW_KEY_X;
   io.KeyMap[ImGuiKey_Y] = GLFW_KEY_Y;
   io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
-}
-
-// The grid's autosave beside the map: <map stem>.autosave.yaml (+ .autosave.pgm, .autosave.nogo.png);
-// core/session's autosave holds session.json's content only, not the grid it names.
-std::filesystem::path gridAutosaveYaml(const session::Session& s) {
-  if (s.grid_map.empty() || s.folder.empty()) return {};
-  const std::filesystem::path yaml = s.resolve(s.grid_map);
-  return yaml.parent_path() / (yaml.stem().string() + ".autosave.yaml");
-}
-
-void removeGridAutosave(const std::filesystem::path& yaml) {
-  if (yaml.empty()) return;
-  std::error_code ec;
-  std::filesystem::remove(yaml, ec);
-  std::filesystem::remove(yaml.parent_path() / (yaml.stem().string() + ".pgm"), ec);
-  std::filesystem::remove(mapping::noGoMaskPathFor(yaml), ec);
-}
-
-std::string localTime(std::int64_t unix_ms) {
-  const std::time_t t = static_cast<std::time_t>(unix_ms / 1000);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char text[64];
-  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S", &tm);
-  return text;
 }
 
 pipeline::Pipeline guiPipeline() {
@@ -161,16 +134,6 @@ void GuiApp::adoptOpened(session::Session loaded) {
   }
 }
 
-void GuiApp::requestOpen(const std::filesystem::path& folder) {
-  if (!hasUnsavedChanges()) {
-    openSession(folder);
-    return;
-  }
-  state_.open_after_prompt = folder.string();
-  state_.addLog(LogLevel::Warning, "unsaved changes: save, discard or cancel before opening " + folder.string());
-  state_.close_prompt = true;
-}
-
 void GuiApp::setSession(session::Session session) {
   loader_.cancel();
   loader_.wait();
@@ -213,84 +176,9 @@ bool GuiApp::gridHasUnsavedEdits() const {
   return has_session_ && doc && (doc->modified || editor_->stroking());
 }
 
-void GuiApp::requestClose() {
-  if (!hasUnsavedChanges()) {
-    quit_ = true;
-    return;
-  }
-  if (!state_.close_prompt || !state_.open_after_prompt.empty()) {
-    state_.addLog(LogLevel::Warning, "unsaved changes: save, discard or cancel closing");
-  }
-  state_.open_after_prompt.clear();  // closing wins over an open still asked about
-  state_.close_prompt = true;
-}
-
-void GuiApp::answerClosePrompt(PromptChoice choice) {
-  if (choice == PromptChoice::None) return;
-  const std::string next = std::exchange(state_.open_after_prompt, std::string());
-  switch (choice) {
-    case PromptChoice::Save:
-      if (!saveTo(std::nullopt)) break;  // the error is logged; nothing is closed
-      if (next.empty()) {
-        quit_ = true;
-      } else {
-        openSession(next);
-      }
-      break;
-    case PromptChoice::Discard: {
-      if (next.empty()) {
-        state_.addLog(LogLevel::Info, "closing without saving: the unsaved changes are dropped");
-        discardAutosaves(session_.folder);
-        quit_ = true;
-        break;
-      }
-      // Read the other session first: when it cannot be opened the current one stays, edits and all.
-      session::Session loaded;
-      try {
-        loaded = session::loadSession(next);
-      } catch (const std::exception& e) {
-        state_.addLog(LogLevel::Error, std::string("cannot open the session: ") + e.what() + " (the current one stays open, unsaved)");
-        break;
-      }
-      state_.addLog(LogLevel::Info, "opening " + next + " without saving: the unsaved changes are dropped");
-      discardAutosaves(session_.folder);
-      adoptOpened(std::move(loaded));
-      break;
-    }
-    case PromptChoice::Cancel:
-      state_.addLog(LogLevel::Info, next.empty() ? "close cancelled" : "open cancelled: " + session_.folder.string() + " stays open");
-      break;
-    default: break;
-  }
-}
-
 void GuiApp::startStep(const std::string& step) {
   const std::string why = jobs_->start(step, session_);
   state_.addLog(why.empty() ? LogLevel::Info : LogLevel::Error, why.empty() ? "started " + step : why);
-}
-
-void GuiApp::answerGridStepPrompt(PromptChoice choice) {
-  if (choice == PromptChoice::None) return;
-  const std::string step = std::exchange(state_.grid_step_prompt, std::string());
-  if (step.empty()) return;
-  switch (choice) {
-    case PromptChoice::Save:
-      if (saveTo(std::nullopt)) startStep(step);  // else the error is logged and nothing runs
-      break;
-    case PromptChoice::Discard:
-      state_.addLog(LogLevel::Warning, step == "flatten"
-                                           ? "flatten runs: the unsaved grid edits are dropped when its map replaces the edited one"
-                                           : step + " runs on the saved map: the unsaved grid edits are kept but not used");
-      startStep(step);
-      break;
-    case PromptChoice::Cancel: state_.addLog(LogLevel::Info, step + " not started: the grid edits are kept"); break;
-    default: break;
-  }
-}
-
-std::uint64_t GuiApp::changeSerial() const {
-  const auto& r = session_.revisions;
-  return r.scans + r.poses + r.edges + r.loops + r.grid + r.plan + r.settings;  // each only grows
 }
 
 bool GuiApp::saveTo(const std::optional<std::filesystem::path>& folder) {
@@ -332,117 +220,6 @@ bool GuiApp::saveTo(const std::optional<std::filesystem::path>& folder) {
     state_.addLog(LogLevel::Error, std::string("save failed: ") + e.what());
     return false;
   }
-}
-
-void GuiApp::discardAutosaves(const std::filesystem::path& folder) {
-  autosaver_.wait();  // one being written would come back after the removal
-  if (autosaver_.takeFinished()) autosave_result_.reset();
-  try {
-    session::discardAutosave(folder);
-  } catch (const std::exception& e) {
-    state_.addLog(LogLevel::Warning, std::string("cannot remove the autosave: ") + e.what());
-  }
-  if (folder == session_.folder) removeGridAutosave(gridAutosaveYaml(session_));
-}
-
-void GuiApp::autosaveTick() {
-  if (autosaver_.takeFinished()) {
-    autosaver_.wait();
-    if (!autosaver_.error().empty()) {
-      state_.addLog(LogLevel::Error, "autosave failed: " + autosaver_.error());
-    } else if (autosave_result_) {
-      state_.addLog(LogLevel::Info, "autosaved the unsaved changes to " + *autosave_result_ + " (session.json untouched)");
-    }
-  }
-  if (!has_session_ || !state_.autosave || session_.folder.empty() || !hasUnsavedChanges() || editor_->stroking()) {
-    if (!hasUnsavedChanges()) dirty_timing_ = false;
-    return;
-  }
-  const std::uint64_t serial = changeSerial();
-  if (serial == autosaved_serial_) return;  // nothing new since the last autosave
-  const auto now = clock_();
-  if (!dirty_timing_) {
-    dirty_timing_ = true;
-    dirty_since_ = now;
-  }
-  const auto due = std::chrono::duration<double>(std::max(0.f, state_.autosave_seconds));
-  if (now - dirty_since_ < due || autosaver_.running()) return;
-  // The worker writes copies: the operator goes on editing meanwhile.
-  auto snapshot = std::make_shared<const session::Session>(session_);
-  std::shared_ptr<mapping::GridDocument> grid;
-  std::filesystem::path grid_yaml;
-  if (const auto& doc = editor_->document(); doc && doc->modified) {
-    grid = std::make_shared<mapping::GridDocument>(*doc);
-    grid_yaml = gridAutosaveYaml(session_);
-  }
-  auto result = std::make_shared<std::string>();
-  autosave_result_ = result;
-  autosaver_.start("autosave", [snapshot, grid, grid_yaml, result](pipeline::Progress&) {
-    session::writeAutosave(*snapshot);
-    *result = (snapshot->folder / session::kAutosaveFileName).string();
-    if (grid && !grid_yaml.empty()) {
-      mapping::writeGridDocument(*grid, grid_yaml, /*keep_modified=*/true);
-      *result += " and " + grid_yaml.string();
-    }
-  });
-  autosaved_serial_ = serial;
-  dirty_timing_ = false;
-}
-
-void GuiApp::offerRecovery() {
-  const session::AutosaveInfo info = session::inspectAutosave(session_.folder);
-  const std::filesystem::path grid_yaml = gridAutosaveYaml(session_);
-  std::error_code ec;
-  recover_grid_ = !grid_yaml.empty() && std::filesystem::exists(grid_yaml, ec);
-  recover_session_ = info.state == session::AutosaveState::Recoverable || info.state == session::AutosaveState::Stale;
-  std::string text;
-  if (recover_session_) {
-    text = "Unsaved changes of this session were autosaved at " + localTime(info.written_unix_ms) + " (" +
-           std::to_string(info.scan_count) + " scans, " + std::to_string(info.loop_count) + " loops).";
-    if (info.state == session::AutosaveState::Stale) text += "\nsession.json was saved again after them.";
-  } else if (info.state == session::AutosaveState::Unreadable) {
-    text = "The autosave cannot be read: " + info.problem;
-    state_.addLog(LogLevel::Warning, text);
-  }
-  if (recover_grid_) {
-    const auto grid_time = std::filesystem::last_write_time(grid_yaml, ec);
-    const auto map_time = std::filesystem::last_write_time(session_.resolve(session_.grid_map), ec);
-    text += std::string(text.empty() ? "" : "\n") + "Unsaved grid edits were autosaved to " + grid_yaml.filename().string() +
-            (!ec && grid_time < map_time ? " (the map was saved again after them)." : ".");
-  }
-  if (text.empty()) return;
-  state_.recover_possible = recover_session_ || recover_grid_;
-  state_.recover_text = text + (state_.recover_possible ? "\nRecover them?" : "");
-  state_.recover_prompt = true;
-  state_.addLog(LogLevel::Info, std::string(recover_session_ ? "autosave of the session found" : "") +
-                                    (recover_session_ && recover_grid_ ? " and " : "") +
-                                    (recover_grid_ ? "grid autosave found (" + grid_yaml.filename().string() + ")" : "") +
-                                    (state_.recover_possible ? ": Recover, Discard or Later" : ": Discard or Later"));
-}
-
-void GuiApp::recover() {
-  const bool with_session = recover_session_, with_grid = recover_grid_;
-  const std::filesystem::path folder = session_.folder;
-  try {
-    if (with_session) setSession(session::loadAutosave(folder));
-    std::string what = with_session ? "the session's edits" : "";
-    if (with_grid) {
-      editor_->sync(session_, state_);
-      const auto& doc = editor_->document();
-      if (!doc) throw std::runtime_error("the grid map cannot be read, so its autosaved edits cannot be applied");
-      const auto saved = mapping::loadGridDocument(gridAutosaveYaml(session_), session_.grid_map);
-      mapping::GridDiff diff = mapping::diffLayers(doc->layers, saved->layers, "recover autosaved grid edits");
-      const std::size_t n = diff.size();
-      if (!diff.empty()) stack_.push(session_, mapping::makeGridEditCommand(doc, std::move(diff)));
-      what += std::string(what.empty() ? "" : " and ") + std::to_string(n) + " grid cells";
-    }
-    recovered_unsaved_ = true;  // unsaved until the operator saves, even after an undo
-    autosaved_serial_ = changeSerial();
-    state_.addLog(LogLevel::Info, "recovered " + what + " from the autosave: save (Ctrl+S) to keep them");
-  } catch (const std::exception& e) {
-    state_.addLog(LogLevel::Error, std::string("recovery failed: ") + e.what());
-  }
-  recover_session_ = recover_grid_ = false;
 }
 
 void GuiApp::startLoadingClouds() {

@@ -8,17 +8,19 @@ endif()
 add_library(mapstation_gui_test_session STATIC gui_test_session.cpp)
 target_link_libraries(mapstation_gui_test_session PUBLIC mapstation_session mapstation_io)
 target_compile_options(mapstation_gui_test_session PRIVATE ${MAPSTATION_WARNINGS})
+# The headless GUI test driver: a GuiApp on OSMesa with synthetic ImGui input (gui_test_driver.hpp).
+add_library(mapstation_gui_test_driver STATIC gui_test_driver.cpp)
+target_link_libraries(mapstation_gui_test_driver PUBLIC mapstation_gui mapstation_gui_test_session
+  mapstation_imgui_backends GTest::gtest)
+target_compile_options(mapstation_gui_test_driver PRIVATE ${MAPSTATION_WARNINGS})
 
 mapstation_add_test(gui_render_tests SOURCES render_pixel_test.cpp LIBS mapstation_gui)
-mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp
-  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
+mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp LIBS mapstation_gui_test_driver)
 mapstation_add_test(gui_step_views_tests SOURCES step_views_test.cpp
-  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends mapstation_planning)
-mapstation_add_test(gui_map_editor_tests SOURCES map_editor_test.cpp
-  LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
+  LIBS mapstation_gui_test_driver mapstation_planning)
+mapstation_add_test(gui_map_editor_tests SOURCES map_editor_test.cpp LIBS mapstation_gui_test_driver)
 # The operator workflow on the real BALM keyframes (../shared/data; skipped when missing).
-mapstation_add_test(gui_balm_workflow_tests SOURCES balm_workflow_test.cpp
-  LIBS mapstation_gui mapstation_imgui_backends)
+mapstation_add_test(gui_balm_workflow_tests SOURCES balm_workflow_test.cpp LIBS mapstation_gui_test_driver)
 mapstation_add_test(gui_render_on_demand_tests SOURCES render_on_demand_test.cpp
   LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
 mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)

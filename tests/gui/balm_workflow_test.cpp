@@ -7,7 +7,6 @@
 // MAPSTATION_BALM_SCREENSHOT=file.png writes the final window.
 #include <gtest/gtest.h>
 #include <imgui.h>
-#include <imgui_internal.h>  // only to open the Odometry header, which records no hit box
 
 #include <algorithm>
 #include <chrono>
@@ -19,8 +18,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
 
-#include "mapstation/gui/gl_context.hpp"
-#include "mapstation/gui/gui_app.hpp"
+#include "gui_test_driver.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/gui/pick_id.hpp"
 #include "mapstation/io/grid_map_io.hpp"
@@ -35,8 +33,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using session::LoopStatus;
 
-constexpr int kW = 1280, kH = 900;
-constexpr float kPanelW = 400.f, kLogH = 150.f;
+constexpr float kPanelW = 400.f, kLogH = test::GuiTestDriver::kLogHeight;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -49,98 +46,18 @@ struct StepRow {
   std::string note;
 };
 
-struct Driver {
-  std::unique_ptr<GlContext> context = makeOsMesaContext(kW, kH);
-  std::unique_ptr<GuiApp> app;
+// The shared driver (a click scrolls the main panel to its widget first, as the operator does)
+// plus what the workflow records: the errors logged since the last look and a row of timings per
+// step.
+struct Driver : test::GuiTestDriver {
   std::size_t log_checked = 0;
   std::vector<StepRow> rows;
 
-  Driver() {
-    pipeline::PipelineOptions options;
-    options.save_after_each_step = false;
-    app = std::make_unique<GuiApp>(*context, GuiPlatform::Headless,
-                                   pipeline::Pipeline(pipeline::StepRegistry::standard(), options));
-  }
-  // One frame, timed (wall clock of frame()).
-  double frame() {
-    const auto t0 = Clock::now();
-    app->frame();
-    return 1e3 * secondsSince(t0);
-  }
-  void frames(int n) {
-    for (int i = 0; i < n; ++i) frame();
-  }
-  bool has(const std::string& name) { return app->state().hit_boxes.count(name) > 0; }
-  std::array<float, 4> box(const std::string& name) {
-    const auto& boxes = app->state().hit_boxes;
-    const auto it = boxes.find(name);
-    if (it == boxes.end()) {
-      ADD_FAILURE() << "no widget '" << name << "' was drawn";
-      return {-1, -1, -1, -1};
-    }
-    return it->second;
-  }
-  void clickAt(ImVec2 p) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = p;
-    frame();
-    io.MouseDown[0] = true;
-    frame();
-    io.MouseDown[0] = false;
-    frame();
-  }
-  // Scrolls the main panel until the widget is inside it (as an operator would with the wheel).
-  void scrollTo(const std::string& name) {
-    ImGuiIO& io = ImGui::GetIO();
-    for (int i = 0; i < 80; ++i) {
-      if (has(name)) {
-        const auto b = box(name);
-        if (b[1] > 30 && b[3] < kH - kLogH - 10) break;
-        io.MouseWheel = b[3] >= kH - kLogH - 10 ? -1.0f : 1.0f;
-      } else {
-        io.MouseWheel = -1.0f;
-      }
-      io.MousePos = ImVec2(200, 300);
-      frame();
-      io.MouseWheel = 0;
-      frame();
-    }
-  }
-  bool click(const std::string& name) {
-    scrollTo(name);
-    if (!has(name)) return false;
-    const auto b = box(name);
-    if (std::getenv("MAPSTATION_GUI_TEST_VERBOSE")) std::printf("click %s at %.0f,%.0f\n", name.c_str(), b[0], b[1]);
-    clickAt(ImVec2(0.5f * (b[0] + b[2]), 0.5f * (b[1] + b[3])));
-    return true;
-  }
-  void key(int code, bool ctrl = false) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.KeyCtrl = ctrl;
-    io.KeysDown[code] = true;
-    frame();
-    io.KeysDown[code] = false;
-    frame();
-    io.KeyCtrl = false;
-  }
-  // Opens a step's section of the main panel. posegraph ... plan record "header/<step>"; the
-  // Odometry header records none, so its open flag is set in the window's ImGui state (what a
-  // click on it would do).
-  void openSection(const std::string& step) {
-    if (has(step + "/run")) return;
-    if (step == "odometry") {
-      ImGuiWindow* window = ImGui::FindWindowByName("MapStation");
-      ASSERT_NE(window, nullptr);
-      window->StateStorage.SetInt(window->GetID("Odometry"), 1);
-      frames(2);
-    } else {
-      click("header/" + step);
-    }
-    ASSERT_TRUE(has(step + "/run")) << "the " << step << " section did not open";
-  }
+  Driver() : GuiTestDriver(test::guiTestPipeline(), test::ClickScroll::IntoPanel) {}
+
   // Types the parameters into the step's text field and presses "Apply parameters".
   void applyParameters(const std::string& step, const nlohmann::json& parameters) {
-    openSection(step);
+    ASSERT_TRUE(openSection(step));
     app->state().options_text[step] = parameters.dump();
     const std::size_t undo_before = app->stack().size();
     ASSERT_TRUE(click(step + "/apply"));
@@ -166,7 +83,9 @@ struct Driver {
   // Presses "<step>/run" and keeps drawing frames until the job ends: progress must advance and
   // frames keep coming while it runs.
   void runStep(const std::string& step, double timeout_s) {
-    if (step != "loops") openSection(step);
+    if (step != "loops") {
+      ASSERT_TRUE(openSection(step));
+    }
     StepRow row;
     row.step = step;
     const std::uint64_t run_before = app->jobs().progress().run;
@@ -222,44 +141,16 @@ struct Driver {
                 row.max_frame_ms, row.note.c_str());
     rows.push_back(row);
   }
-  void waitForClouds(double timeout_s) {
+  void loadClouds(double timeout_s) {
     const auto t0 = Clock::now();
     StepRow row;
     row.step = "load clouds";
-    while ((app->cloudLoader().running() || app->clouds().size() == 0) && secondsSince(t0) < timeout_s) {
-      const double ms = frame();
-      ++row.frames;
-      row.max_frame_ms = std::max(row.max_frame_ms, ms);
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    frames(2);
+    const test::FramesDrawn waited = waitForClouds(timeout_s);
+    frames(1);
+    row.frames = waited.frames;
+    row.max_frame_ms = waited.max_frame_ms;
     row.seconds = secondsSince(t0);
     rows.push_back(row);
-  }
-  int stroke(const std::vector<Eigen::Vector2d>& path, double* max_ms) {
-    ImGuiIO& io = ImGui::GetIO();
-    auto pixel = [&](const Eigen::Vector2d& p) {
-      const Eigen::Vector2f px = worldToPixels(app->camera(), kW, kH,
-                                               Eigen::Vector3f(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                                               static_cast<float>(app->mapEditor().gridZ())));
-      return ImVec2(px.x(), px.y());
-    };
-    int n = 0;
-    auto timed = [&] {
-      *max_ms = std::max(*max_ms, frame());
-      ++n;
-    };
-    io.MousePos = pixel(path.front());
-    timed();
-    io.MouseDown[0] = true;
-    timed();
-    for (const auto& p : path) {
-      io.MousePos = pixel(p);
-      timed();
-    }
-    io.MouseDown[0] = false;
-    timed();
-    return n;
   }
   void printTable() const {
     std::printf("\n%-12s %8s %8s %14s %14s\n", "step", "wall s", "frames", "max frame ms", "median ms");
@@ -306,7 +197,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   Driver d;
   // 2. Open it.
   ASSERT_TRUE(d.app->openSession(dir)) << d.logTail();
-  d.waitForClouds(120);
+  d.loadClouds(120);
   ASSERT_EQ(d.app->clouds().size(), 30u) << d.logTail();
   EXPECT_GT(d.app->lastFrame().points_drawn, 0u);
   EXPECT_EQ(d.newErrors(), "");
@@ -502,8 +393,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   d.app->state().request_frame = true;
   d.frames(4);
   if (const char* shot = std::getenv("MAPSTATION_BALM_SCREENSHOT")) {
-    setenv("MAPSTATION_CAPTURE", shot, 1);
-    d.key(GLFW_KEY_F12);
+    d.captureWindow(shot);
     EXPECT_TRUE(fs::exists(shot)) << d.logTail();
   }
 

@@ -4,16 +4,13 @@
 #include <imgui.h>
 
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <thread>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
 
+#include "gui_test_driver.hpp"
 #include "gui_test_session.hpp"
-#include "mapstation/gui/gl_context.hpp"
-#include "mapstation/gui/gui_app.hpp"
 #include "mapstation/gui/pick_id.hpp"
 #include "test_data.hpp"
 
@@ -22,69 +19,12 @@ namespace {
 
 using session::LoopStatus;
 
-struct Driver {
-  std::unique_ptr<GlContext> context = makeOsMesaContext(1280, 900);
-  std::unique_ptr<GuiApp> app;
-
-  explicit Driver(pipeline::Pipeline pipeline) {
-    app = std::make_unique<GuiApp>(*context, GuiPlatform::Headless, std::move(pipeline));
-  }
-  void frames(int n) {
-    for (int i = 0; i < n; ++i) app->frame();
-  }
-  ImVec2 centre(const std::string& name) {
-    const auto& boxes = app->state().hit_boxes;
-    const auto it = boxes.find(name);
-    if (it == boxes.end()) {
-      ADD_FAILURE() << "no widget '" << name << "' was drawn";
-      return ImVec2(-1, -1);
-    }
-    return ImVec2(0.5f * (it->second[0] + it->second[2]), 0.5f * (it->second[1] + it->second[3]));
-  }
-  // A click takes three frames: move there, press, release.
-  void clickAt(ImVec2 p) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = p;
-    app->frame();
-    io.MouseDown[0] = true;
-    app->frame();
-    io.MouseDown[0] = false;
-    app->frame();
-  }
-  void click(const std::string& widget) {
-    const ImVec2 c = centre(widget);
-    if (std::getenv("MAPSTATION_GUI_TEST_VERBOSE")) std::printf("click %s at %.0f,%.0f\n", widget.c_str(), c.x, c.y);
-    clickAt(c);
-  }
-  void key(int code, bool ctrl = false, bool shift = false) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.KeyCtrl = ctrl;
-    io.KeyShift = shift;
-    io.KeysDown[code] = true;
-    app->frame();
-    io.KeysDown[code] = false;
-    app->frame();
-    io.KeyCtrl = io.KeyShift = false;
-  }
-  void waitForClouds() {
-    for (int i = 0; i < 400 && (app->cloudLoader().running() || app->clouds().size() == 0); ++i) {
-      app->frame();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    app->frame();
-  }
-};
-
-pipeline::Pipeline guiPipeline(pipeline::StepRegistry registry = pipeline::StepRegistry::standard()) {
-  pipeline::PipelineOptions options;
-  options.save_after_each_step = false;
-  return pipeline::Pipeline(std::move(registry), options);
-}
+using Driver = test::GuiTestDriver;
 
 TEST(GuiInteraction, SelectAcceptUndoRedoALoop) {
   const auto dir = test::freshTempDir("gui_accept");
   test::makeGuiTestSession(dir, 4, 2);
-  Driver d(guiPipeline());
+  Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
   EXPECT_EQ(d.app->clouds().size(), 4u);
@@ -115,7 +55,7 @@ TEST(GuiInteraction, SelectAcceptUndoRedoALoop) {
 TEST(GuiInteraction, SelectingALoopColoursItsTwoScans) {
   const auto dir = test::freshTempDir("gui_select_colours");
   test::makeGuiTestSession(dir, 4, 1);
-  Driver d(guiPipeline());
+  Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
   d.click("loops/row/1");
@@ -134,7 +74,7 @@ TEST(GuiInteraction, SelectingALoopColoursItsTwoScans) {
 TEST(GuiInteraction, AddLoopByPickingTwoScans) {
   const auto dir = test::freshTempDir("gui_add_loop");
   test::makeGuiTestSession(dir, 4, 0);
-  Driver d(guiPipeline());
+  Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.app->state().view = View::Graph;  // vertices as markers: easy targets
   d.app->state().request_frame = true;
@@ -201,7 +141,7 @@ pipeline::StepRegistry slowRegistry() {
 TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {
   const auto dir = test::freshTempDir("gui_job");
   test::makeGuiTestSession(dir, 3, 0);
-  Driver d(guiPipeline(slowRegistry()));
+  Driver d(test::guiTestPipeline(slowRegistry()));
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
   // Steps without an implementation say so instead of offering Run.
@@ -230,7 +170,7 @@ TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {
 TEST(GuiInteraction, CancelAndStaleResultsAreNotApplied) {
   const auto dir = test::freshTempDir("gui_job_cancel");
   test::makeGuiTestSession(dir, 3, 1);
-  Driver d(guiPipeline(slowRegistry()));
+  Driver d(test::guiTestPipeline(slowRegistry()));
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
   ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
@@ -259,13 +199,11 @@ TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {
   const auto dir = test::freshTempDir("gui_align");
   // Every scan sees the same room in its own frame, so the true T_from_to between any two scan
   // clouds is the identity; the loop starts 20 cm and a few degrees off.
-  auto s = test::makeGuiTestSession(dir, 3, 1);
   session::Pose3 guess = session::Pose3::Identity();
   guess.translation() = Eigen::Vector3d(0.2, -0.1, 0.05);
   guess.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  s.loop_closures[0].measurement = guess;
-  session::saveSession(s, dir);
-  Driver d(guiPipeline());
+  test::makeGuiTestSession(dir, 3, 1, [&guess](session::Session& s) { s.loop_closures[0].measurement = guess; });
+  Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
   d.click("loops/row/1");
@@ -285,7 +223,7 @@ TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {
 TEST(GuiInteraction, ParameterEditsAreUndoable) {
   const auto dir = test::freshTempDir("gui_params");
   test::makeGuiTestSession(dir, 2, 0);
-  Driver d(guiPipeline());
+  Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.frames(1);
   // The loops section is open by default; its parameters apply through a patch command.

@@ -56,4 +56,12 @@ session::Session makeGuiTestSession(const std::filesystem::path& folder, int sca
   return session::loadSession(folder);
 }
 
+session::Session makeGuiTestSession(const std::filesystem::path& folder, int scans, int loops,
+                                    const std::function<void(session::Session&)>& change) {
+  session::Session s = makeGuiTestSession(folder, scans, loops);
+  change(s);
+  session::saveSession(s, folder);
+  return s;
+}
+
 }  // namespace mapstation::test

@@ -2,6 +2,7 @@
 // A small session on disk for the GUI tests: a few scans of a synthetic room (PCD files), their
 // odometry poses along x, odometry edges, and proposed loop closures.
 #include <filesystem>
+#include <functional>
 
 #include "mapstation/session/session.hpp"
 
@@ -10,5 +11,9 @@ namespace mapstation::test {
 // Writes scans/ and session.json into `folder` and returns the loaded session. `loops` proposed
 // loops are added between scan 0 and the last scans.
 session::Session makeGuiTestSession(const std::filesystem::path& folder, int scans = 4, int loops = 2);
+// The same, then `change` applied (a test's own variant: moved poses, settings, a grid map
+// written beside it) and saved again. Returns the saved session.
+session::Session makeGuiTestSession(const std::filesystem::path& folder, int scans, int loops,
+                                    const std::function<void(session::Session&)>& change);
 
 }  // namespace mapstation::test

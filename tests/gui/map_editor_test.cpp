@@ -7,14 +7,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
 
+#include "gui_test_driver.hpp"
 #include "gui_test_session.hpp"
-#include "mapstation/gui/gl_context.hpp"
-#include "mapstation/gui/gui_app.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/session/autosave.hpp"
@@ -24,12 +22,6 @@ namespace mapstation::gui {
 namespace {
 
 using geometry::Occupancy;
-
-pipeline::Pipeline quietPipeline() {
-  pipeline::PipelineOptions options;
-  options.save_after_each_step = false;
-  return pipeline::Pipeline(pipeline::StepRegistry::standard(), options);
-}
 
 std::string readText(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -41,108 +33,71 @@ std::string readText(const std::filesystem::path& file) {
 // The GUI test session plus a 16 x 12 m grid at 0.1 m: free, a wall along y = -4.
 std::filesystem::path makeSessionWithGrid(const std::string& name) {
   const auto dir = test::freshTempDir(name);
-  test::makeGuiTestSession(dir, 4, 1);
-  geometry::OccupancyGrid grid(160, 120, 0.1, Occupancy::Free);
-  grid.origin_x = -4.0;
-  grid.origin_y = -6.0;
-  for (int x = 0; x < grid.width; ++x) grid.at(x, 20) = Occupancy::Occupied;
-  std::filesystem::create_directories(dir / "map");
-  io::writeGridMap(dir / "map" / "grid.yaml", grid);
-  session::Session s = session::loadSession(dir);
-  s.grid_map = "map/grid.yaml";
-  session::saveSession(s);
+  test::makeGuiTestSession(dir, 4, 1, [&dir](session::Session& s) {
+    geometry::OccupancyGrid grid(160, 120, 0.1, Occupancy::Free);
+    grid.origin_x = -4.0;
+    grid.origin_y = -6.0;
+    for (int x = 0; x < grid.width; ++x) grid.at(x, 20) = Occupancy::Occupied;
+    std::filesystem::create_directories(dir / "map");
+    io::writeGridMap(dir / "map" / "grid.yaml", grid);
+    s.grid_map = "map/grid.yaml";
+  });
   return dir;
 }
 
-struct Driver {
-  std::unique_ptr<GlContext> context = makeOsMesaContext(1280, 900);
-  std::unique_ptr<GuiApp> app = std::make_unique<GuiApp>(*context, GuiPlatform::Headless, quietPipeline());
-
-  void frames(int n) {
-    for (int i = 0; i < n; ++i) app->frame();
-  }
+// The shared driver, opening sessions in the grid view with the grid loaded for editing.
+struct Driver : test::GuiTestDriver {
   void open(const std::filesystem::path& dir) {
     ASSERT_TRUE(app->openSession(dir));
     app->state().view = View::Grid;
     app->state().request_frame = true;
-    for (int i = 0; i < 400 && (app->cloudLoader().running() || app->clouds().size() == 0); ++i) {
-      app->frame();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    frames(3);
+    waitForClouds();
+    frames(2);
     ASSERT_TRUE(app->mapEditor().document()) << "the grid was not opened for editing";
-  }
-  // The window pixel a map point is drawn at (the grid quad's plane).
-  ImVec2 pixelOf(double x, double y) {
-    const Eigen::Vector2f p = worldToPixels(app->camera(), context->width(), context->height(),
-                                            Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y),
-                                                            static_cast<float>(app->mapEditor().gridZ())));
-    return ImVec2(p.x(), p.y());
-  }
-  ImVec2 centre(const std::string& name) {
-    const auto& boxes = app->state().hit_boxes;
-    const auto it = boxes.find(name);
-    if (it == boxes.end()) {
-      ADD_FAILURE() << "no widget '" << name << "' was drawn";
-      return ImVec2(-1, -1);
-    }
-    return ImVec2(0.5f * (it->second[0] + it->second[2]), 0.5f * (it->second[1] + it->second[3]));
-  }
-  void clickAt(ImVec2 p) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = p;
-    app->frame();
-    io.MouseDown[0] = true;
-    app->frame();
-    io.MouseDown[0] = false;
-    app->frame();
-  }
-  void click(const std::string& widget) { clickAt(centre(widget)); }
-  // Scrolls the main panel (mouse wheel over it) until the widget lies inside the window.
-  void scrollTo(const std::string& widget) {
-    ImGuiIO& io = ImGui::GetIO();
-    const float bottom = static_cast<float>(context->height()) - 160.f;  // above the log
-    for (int i = 0; i < 80; ++i) {
-      const auto& boxes = app->state().hit_boxes;
-      const auto it = boxes.find(widget);
-      if (it != boxes.end() && it->second[1] > 30 && it->second[3] < bottom) break;
-      io.MouseWheel = it == boxes.end() || it->second[3] >= bottom ? -1.0f : 1.0f;
-      io.MousePos = ImVec2(200, 300);
-      app->frame();
-      io.MouseWheel = 0;
-      app->frame();
-    }
-  }
-  void key(int code, bool ctrl = false, bool shift = false) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.KeyCtrl = ctrl;
-    io.KeyShift = shift;
-    io.KeysDown[code] = true;
-    app->frame();
-    io.KeysDown[code] = false;
-    app->frame();
-    io.KeyCtrl = io.KeyShift = false;
-  }
-  // Press at the first map point, drag through the others, release: one stroke.
-  void stroke(const std::vector<Eigen::Vector2d>& path) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = pixelOf(path.front().x(), path.front().y());
-    app->frame();
-    io.MouseDown[0] = true;
-    app->frame();
-    for (const auto& p : path) {
-      io.MousePos = pixelOf(p.x(), p.y());
-      app->frame();
-    }
-    io.MouseDown[0] = false;
-    app->frame();
   }
   const mapping::GridLayers& layers() { return app->mapEditor().document()->layers; }
   Occupancy cellAt(double x, double y) {
     const Eigen::Vector2i c = mapping::cellOf(layers().grid, {x, y});
     return layers().grid.at(c.x(), c.y());
   }
+  // One obstacle stroke across free cells (y = 2 m, x = 5 to 7 m); returns the cells with it.
+  std::vector<Occupancy> paintAnObstacle() {
+    app->state().editor.tool = GridTool::Obstacle;
+    stroke({{5.0, 2.0}, {7.0, 2.0}});
+    return layers().grid.cells;
+  }
+  // One stroke of the Free brush over the wall (y = -4 m, x = 5 to 7 m).
+  void freeSomeOfTheWall() {
+    app->state().editor.tool = GridTool::Free;
+    stroke({{5.0, -4.0}, {7.0, -4.0}});
+  }
+  // The Session panel's Open for `folder`, and two frames for a prompt to show.
+  void pressOpen(const std::filesystem::path& folder) {
+    app->state().open_path = folder.string();
+    frames(1);
+    click("session/open");
+    frames(2);
+  }
+  // Presses "<step>/run" and draws two frames; returns the step the grid prompt then asks about
+  // ("" when it asks nothing).
+  std::string pressRun(const std::string& step) {
+    scrollTo(step + "/run");
+    click(step + "/run");
+    frames(2);
+    return app->state().grid_step_prompt;
+  }
+  // A frame for a due autosave to start, its worker waited for, a frame to take its result.
+  void finishAutosave() {
+    frames(1);
+    app->autosaver().wait();
+    frames(1);
+  }
 };
+
+// The cells of a grid map as they are on disk.
+std::vector<Occupancy> cellsOnDisk(const std::filesystem::path& yaml, const std::string& grid_map = "map/grid.yaml") {
+  return mapping::loadGridDocument(yaml, grid_map)->layers.grid.cells;
+}
 
 std::size_t countColor(const std::vector<std::uint8_t>& image, const Rgba& color) {
   std::size_t n = 0;
@@ -343,38 +298,35 @@ TEST(MapEditor, ClosingWithUnsavedEditsAsksSaveDiscardCancel) {
     EXPECT_TRUE(d.app->wantsQuit());
   }
   {
-  Driver e;
-  e.open(dir);
-  e.app->state().editor.tool = GridTool::Free;
-  e.stroke({{5.0, -4.0}, {7.0, -4.0}});
-  ASSERT_TRUE(e.app->hasUnsavedChanges());
-  e.app->requestClose();  // the window's close button
-  e.frames(3);
-  EXPECT_TRUE(e.app->state().close_prompt);
-  EXPECT_FALSE(e.app->wantsQuit());
-  e.click("close/cancel");
-  EXPECT_FALSE(e.app->wantsQuit());
-  EXPECT_FALSE(e.app->state().close_prompt);
-  EXPECT_TRUE(e.app->hasUnsavedChanges());
+    Driver e;
+    e.open(dir);
+    e.freeSomeOfTheWall();
+    ASSERT_TRUE(e.app->hasUnsavedChanges());
+    e.app->requestClose();  // the window's close button
+    e.frames(3);
+    EXPECT_TRUE(e.app->state().close_prompt);
+    EXPECT_FALSE(e.app->wantsQuit());
+    e.click("close/cancel");
+    EXPECT_FALSE(e.app->wantsQuit());
+    EXPECT_FALSE(e.app->state().close_prompt);
+    EXPECT_TRUE(e.app->hasUnsavedChanges());
 
-  e.key(GLFW_KEY_Q, /*ctrl=*/true);  // the quit shortcut asks too
-  e.frames(2);
-  EXPECT_TRUE(e.app->state().close_prompt);
-  EXPECT_FALSE(e.app->wantsQuit());
-  e.click("close/discard");
-  EXPECT_TRUE(e.app->wantsQuit());
-  EXPECT_NE(mapping::loadGridDocument(dir / "map" / "grid.yaml", "map/grid.yaml")->layers.grid.cells, e.layers().grid.cells)
-      << "Discard must not write the map";
+    e.key(GLFW_KEY_Q, /*ctrl=*/true);  // the quit shortcut asks too
+    e.frames(2);
+    EXPECT_TRUE(e.app->state().close_prompt);
+    EXPECT_FALSE(e.app->wantsQuit());
+    e.click("close/discard");
+    EXPECT_TRUE(e.app->wantsQuit());
+    EXPECT_NE(cellsOnDisk(dir / "map" / "grid.yaml"), e.layers().grid.cells) << "Discard must not write the map";
   }
   Driver f;
   f.open(dir);
-  f.app->state().editor.tool = GridTool::Free;
-  f.stroke({{5.0, -4.0}, {7.0, -4.0}});
+  f.freeSomeOfTheWall();
   f.app->requestClose();
   f.frames(3);
   f.click("close/save");
   EXPECT_TRUE(f.app->wantsQuit());
-  EXPECT_EQ(mapping::loadGridDocument(dir / "map" / "grid.yaml", "map/grid.yaml")->layers.grid.cells, f.layers().grid.cells);
+  EXPECT_EQ(cellsOnDisk(dir / "map" / "grid.yaml"), f.layers().grid.cells);
 }
 
 TEST(MapEditor, AutosaveAfterTheIntervalThenRecoverOnReopen) {
@@ -403,9 +355,7 @@ TEST(MapEditor, AutosaveAfterTheIntervalThenRecoverOnReopen) {
     d.frames(3);
     EXPECT_FALSE(std::filesystem::exists(autosave_file)) << "autosaved before the interval";
     now += std::chrono::seconds(31);
-    d.frames(1);
-    d.app->autosaver().wait();
-    d.frames(1);
+    d.finishAutosave();
     EXPECT_TRUE(std::filesystem::exists(autosave_file));
     EXPECT_TRUE(std::filesystem::exists(grid_autosave));
     EXPECT_EQ(readText(dir / "session.json"), session_json) << "autosave must never touch session.json";
@@ -445,9 +395,7 @@ TEST(MapEditor, DiscardingTheRecoveryRemovesTheAutosave) {
     d.app->state().autosave_seconds = 0.f;  // at once
     d.app->state().editor.tool = GridTool::Obstacle;
     d.stroke({{5.0, 2.0}, {7.0, 3.0}});
-    d.frames(1);
-    d.app->autosaver().wait();
-    d.frames(1);
+    d.finishAutosave();
     ASSERT_TRUE(std::filesystem::exists(dir / "map" / "grid.autosave.yaml"));
   }
   Driver r;
@@ -467,21 +415,16 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   const auto a = makeSessionWithGrid("map_editor_open_a");
   const auto b = makeSessionWithGrid("map_editor_open_b");
   const auto a_map = a / "map" / "grid.yaml";
-  const auto on_disk = mapping::loadGridDocument(a_map, "map/grid.yaml")->layers.grid.cells;
+  const auto on_disk = cellsOnDisk(a_map);
   Driver d;
   d.open(a);
-  d.app->state().editor.tool = GridTool::Obstacle;
-  d.stroke({{5.0, 2.0}, {7.0, 2.0}});
-  const auto painted = d.layers().grid.cells;
+  const auto painted = d.paintAnObstacle();
   ASSERT_NE(painted, on_disk);
   d.app->state().editor.tool = GridTool::Navigate;
   d.frames(1);
 
   // Open (the Session panel's button) with unsaved edits: the prompt, nothing opened yet.
-  d.app->state().open_path = b.string();
-  d.frames(1);
-  d.click("session/open");
-  d.frames(2);
+  d.pressOpen(b);
   EXPECT_TRUE(d.app->state().close_prompt);
   EXPECT_EQ(d.app->state().open_after_prompt, b.string());
   EXPECT_EQ(d.app->session().folder, a);
@@ -496,16 +439,13 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   EXPECT_TRUE(d.app->hasUnsavedChanges());
 
   // Save: the map is written, then the other session opens.
-  d.app->state().open_path = b.string();
-  d.frames(1);
-  d.click("session/open");
-  d.frames(2);
+  d.pressOpen(b);
   ASSERT_TRUE(d.app->state().close_prompt);
   d.click("close/save");
   EXPECT_EQ(d.app->session().folder, b);
   EXPECT_FALSE(d.app->wantsQuit()) << "the prompt before opening must not quit";
   EXPECT_FALSE(d.app->hasUnsavedChanges());
-  EXPECT_EQ(mapping::loadGridDocument(a_map, "map/grid.yaml")->layers.grid.cells, painted);
+  EXPECT_EQ(cellsOnDisk(a_map), painted);
   ASSERT_FALSE(d.app->state().recent.empty());
   EXPECT_EQ(d.app->state().recent.front(), b.string());
 
@@ -517,30 +457,23 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   // Discard: the other session opens and the edits are gone, from memory and from the autosave.
   d.frames(2);
   d.app->state().autosave_seconds = 0.f;
-  d.app->state().editor.tool = GridTool::Free;
-  d.stroke({{5.0, -4.0}, {7.0, -4.0}});
-  d.frames(1);
-  d.app->autosaver().wait();
-  d.frames(1);
+  d.freeSomeOfTheWall();
+  d.finishAutosave();
   ASSERT_TRUE(std::filesystem::exists(a / "map" / "grid.autosave.yaml"));
   d.app->state().editor.tool = GridTool::Navigate;
-  d.app->state().open_path = b.string();
-  d.frames(1);
-  d.click("session/open");
-  d.frames(2);
+  d.pressOpen(b);
   ASSERT_TRUE(d.app->state().close_prompt);
   d.click("close/discard");
   EXPECT_EQ(d.app->session().folder, b);
   EXPECT_FALSE(d.app->wantsQuit());
   EXPECT_FALSE(d.app->hasUnsavedChanges());
-  EXPECT_EQ(mapping::loadGridDocument(a_map, "map/grid.yaml")->layers.grid.cells, painted) << "Discard must not write the map";
+  EXPECT_EQ(cellsOnDisk(a_map), painted) << "Discard must not write the map";
   EXPECT_FALSE(std::filesystem::exists(a / "map" / "grid.autosave.yaml"));
   EXPECT_FALSE(std::filesystem::exists(a / session::kAutosaveFileName));
 
   // A folder that cannot be opened after Discard: the current session stays, unsaved edits too.
   d.frames(2);
-  d.app->state().editor.tool = GridTool::Obstacle;
-  d.stroke({{5.0, 2.0}, {7.0, 2.0}});
+  d.paintAnObstacle();
   d.app->requestOpen(b / "no-such-session");
   d.frames(2);
   d.click("close/discard");
@@ -548,44 +481,33 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   EXPECT_TRUE(d.app->hasUnsavedChanges());
 }
 
-// Waits for the running step and lets the app apply its result.
-void finishJob(Driver& d) {
-  for (int i = 0; i < 2000 && d.app->jobs().running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  d.frames(3);
-}
-
 TEST(MapEditor, FlatteningAfterPaintingAsksFirst) {
   const auto dir = makeSessionWithGrid("map_editor_flatten");
   const auto old_map = dir / "map" / "grid.yaml";
-  const auto on_disk = mapping::loadGridDocument(old_map, "map/grid.yaml")->layers.grid.cells;
+  const auto on_disk = cellsOnDisk(old_map);
   Driver d;
   d.open(dir);
-  d.app->state().editor.tool = GridTool::Obstacle;
-  d.stroke({{5.0, 2.0}, {7.0, 2.0}});
-  const auto painted = d.layers().grid.cells;
+  const auto painted = d.paintAnObstacle();
   ASSERT_TRUE(d.app->gridHasUnsavedEdits());
   d.app->state().editor.tool = GridTool::Navigate;
   d.app->state().editor.open_map_panel = true;  // the Map (flatten) section with its Run button
   d.frames(3);
 
-  d.click("flatten/run");
-  d.frames(2);
-  EXPECT_TRUE((d.app->state().grid_step_prompt == "flatten"));
+  EXPECT_EQ(d.pressRun("flatten"), "flatten");
   EXPECT_FALSE(d.app->jobs().running()) << "flatten must not start before the answer";
   d.click("flatten/cancel");
   EXPECT_FALSE((d.app->state().grid_step_prompt == "flatten"));
   EXPECT_FALSE(d.app->jobs().running());
   EXPECT_EQ(d.app->session().grid_map, "map/grid.yaml");
   EXPECT_EQ(d.layers().grid.cells, painted) << "Cancel keeps the edits";
+  EXPECT_EQ(cellsOnDisk(old_map), on_disk) << "Cancel writes nothing";
 
   // Save edits first and run: the edited map is written, then the flatten result replaces it.
-  d.click("flatten/run");
-  d.frames(2);
-  ASSERT_TRUE((d.app->state().grid_step_prompt == "flatten"));
+  ASSERT_EQ(d.pressRun("flatten"), "flatten");
   d.click("flatten/save");
   EXPECT_FALSE((d.app->state().grid_step_prompt == "flatten"));
-  EXPECT_EQ(mapping::loadGridDocument(old_map, "map/grid.yaml")->layers.grid.cells, painted);
-  finishJob(d);
+  EXPECT_EQ(cellsOnDisk(old_map), painted);
+  d.waitForJob();
   const std::string first = d.app->session().grid_map;
   EXPECT_NE(first, "map/grid.yaml") << "the flatten result did not arrive";
   ASSERT_TRUE(d.app->mapEditor().document());
@@ -596,28 +518,26 @@ TEST(MapEditor, FlatteningAfterPaintingAsksFirst) {
   d.frames(2);
   d.click("flatten/run");
   EXPECT_FALSE((d.app->state().grid_step_prompt == "flatten"));
-  finishJob(d);
+  d.waitForJob();
   const std::string second = d.app->session().grid_map;
   EXPECT_NE(second, first);
 
   // Run and discard edits: the new map replaces the paint, which is written nowhere.
   d.app->state().editor.tool = GridTool::Obstacle;
   d.frames(2);
-  d.stroke({{5.0, 2.0}, {7.0, 2.0}});
+  d.paintAnObstacle();
   ASSERT_TRUE(d.app->gridHasUnsavedEdits());
-  const auto second_on_disk = mapping::loadGridDocument(dir / second, second)->layers.grid.cells;
+  const auto second_on_disk = cellsOnDisk(dir / second, second);
   d.app->state().editor.tool = GridTool::Navigate;
   d.frames(2);
-  d.click("flatten/run");
-  d.frames(2);
-  ASSERT_TRUE((d.app->state().grid_step_prompt == "flatten"));
+  ASSERT_EQ(d.pressRun("flatten"), "flatten");
   d.click("flatten/discard");
-  finishJob(d);
+  d.waitForJob();
   const std::string third = d.app->session().grid_map;
   EXPECT_NE(third, second);
-  EXPECT_EQ(mapping::loadGridDocument(dir / second, second)->layers.grid.cells, second_on_disk) << "Discard must not write the map";
+  EXPECT_EQ(cellsOnDisk(dir / second, second), second_on_disk) << "Discard must not write the map";
   EXPECT_FALSE(d.app->gridHasUnsavedEdits());
-  EXPECT_EQ(d.layers().grid.cells, mapping::loadGridDocument(dir / third, third)->layers.grid.cells);
+  EXPECT_EQ(d.layers().grid.cells, cellsOnDisk(dir / third, third));
 }
 
 // The plan step reads the map and its no-go mask from disk: run after painting, it would ignore the
@@ -633,9 +553,7 @@ TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
   const auto map = dir / "map" / "grid.yaml";
   Driver d;
   d.open(dir);
-  d.app->state().editor.tool = GridTool::Obstacle;
-  d.stroke({{5.0, 2.0}, {7.0, 2.0}});
-  const auto painted = d.layers().grid.cells;
+  const auto painted = d.paintAnObstacle();
   ASSERT_TRUE(d.app->gridHasUnsavedEdits());
   d.app->state().editor.tool = GridTool::Navigate;
   d.frames(3);
@@ -643,10 +561,7 @@ TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
   d.click("header/plan");
   d.frames(3);
 
-  d.scrollTo("plan/run");
-  d.click("plan/run");
-  d.frames(2);
-  EXPECT_EQ(d.app->state().grid_step_prompt, "plan");
+  EXPECT_EQ(d.pressRun("plan"), "plan");
   EXPECT_FALSE(d.app->jobs().running()) << "the plan must not start before the answer";
   d.click("plan/cancel");
   EXPECT_EQ(d.app->state().grid_step_prompt, "");
@@ -655,15 +570,12 @@ TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
   EXPECT_TRUE(d.app->session().plan.empty());
 
   // Save edits first and plan: the painted map is on disk before the job reads it.
-  d.scrollTo("plan/run");
-  d.click("plan/run");
-  d.frames(2);
-  ASSERT_EQ(d.app->state().grid_step_prompt, "plan");
+  ASSERT_EQ(d.pressRun("plan"), "plan");
   d.click("plan/save");
   EXPECT_EQ(d.app->state().grid_step_prompt, "");
   EXPECT_FALSE(d.app->gridHasUnsavedEdits());
-  EXPECT_EQ(mapping::loadGridDocument(map, "map/grid.yaml")->layers.grid.cells, painted);
-  finishJob(d);
+  EXPECT_EQ(cellsOnDisk(map), painted);
+  d.waitForJob();
   EXPECT_FALSE(d.app->session().plan.empty()) << d.app->state().last_summary["plan"];
 }
 
@@ -772,8 +684,7 @@ TEST(MapEditor, Screenshot) {
   ImGui::GetIO().MousePos = d.pixelOf(2.5, 5.0);
   ui.open_map_panel = true;
   d.frames(3);
-  setenv("MAPSTATION_CAPTURE", out, 1);
-  d.key(GLFW_KEY_F12);
+  d.captureWindow(out);
   EXPECT_TRUE(std::filesystem::exists(out));
 }
 

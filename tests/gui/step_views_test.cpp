@@ -5,17 +5,12 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <thread>
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
-
+#include "gui_test_driver.hpp"
 #include "gui_test_session.hpp"
-#include "mapstation/gui/gl_context.hpp"
-#include "mapstation/gui/gui_app.hpp"
 #include "mapstation/gui/step_panels.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/planning/time_model.hpp"
@@ -24,91 +19,24 @@
 namespace mapstation::gui {
 namespace {
 
-constexpr int kW = 1280, kH = 900;
+constexpr int kW = test::GuiTestDriver::kWidth, kH = test::GuiTestDriver::kHeight;
 
-struct Driver {
-  std::unique_ptr<GlContext> context = makeOsMesaContext(kW, kH);
-  std::unique_ptr<GuiApp> app;
-
-  Driver() {
-    pipeline::PipelineOptions options;
-    options.save_after_each_step = false;
-    app = std::make_unique<GuiApp>(*context, GuiPlatform::Headless,
-                                   pipeline::Pipeline(pipeline::StepRegistry::standard(), options));
-  }
-  void frames(int n) {
-    for (int i = 0; i < n; ++i) app->frame();
-  }
-  bool has(const std::string& name) { return app->state().hit_boxes.count(name) > 0; }
-  std::array<float, 4> box(const std::string& name) {
-    const auto& boxes = app->state().hit_boxes;
-    const auto it = boxes.find(name);
-    if (it == boxes.end()) {
-      ADD_FAILURE() << "no widget '" << name << "' was drawn";
-      return {-1, -1, -1, -1};
-    }
-    return it->second;
-  }
-  void clickAt(ImVec2 p) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = p;
-    app->frame();
-    io.MouseDown[0] = true;
-    app->frame();
-    io.MouseDown[0] = false;
-    app->frame();
-  }
-  // Scrolls the main panel (400 px wide, 750 px tall here) until the widget is inside it.
-  void scrollTo(const std::string& name) {
-    ImGuiIO& io = ImGui::GetIO();
-    for (int i = 0; i < 60; ++i) {
-      if (has(name)) {
-        const auto b = box(name);
-        if (b[1] > 30 && b[3] < kH - 150 - 10) break;
-        io.MouseWheel = b[3] >= kH - 160 ? -1.0f : 1.0f;
-      } else {
-        io.MouseWheel = -1.0f;
-      }
-      io.MousePos = ImVec2(200, 300);
-      app->frame();
-      io.MouseWheel = 0;
-      app->frame();
-    }
-  }
-  void click(const std::string& name) {
-    scrollTo(name);
-    const auto b = box(name);
-    if (std::getenv("MAPSTATION_GUI_TEST_VERBOSE")) std::printf("click %s at %.0f,%.0f\n", name.c_str(), b[0], b[1]);
-    clickAt(ImVec2(0.5f * (b[0] + b[2]), 0.5f * (b[1] + b[3])));
-  }
-  void openHeader(const std::string& step) {
-    if (!has(step + "/run")) click("header/" + step);
-  }
-  void waitForClouds() {
-    for (int i = 0; i < 400 && (app->cloudLoader().running() || app->clouds().size() == 0); ++i) {
-      app->frame();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    app->frame();
-  }
-  void waitForJob() {
-    for (int i = 0; i < 6000 && app->jobs().running(); ++i) {
-      app->frame();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    frames(3);  // the UI thread takes the result and pushes its command
-  }
-  void capture(const std::string& file) {
-    const char* dir = std::getenv("MAPSTATION_STEP_VIEWS_SCREENSHOTS");
-    if (!dir) return;
-    setenv("MAPSTATION_CAPTURE", (std::string(dir) + "/" + file).c_str(), 1);
-    ImGuiIO& io = ImGui::GetIO();
-    io.KeysDown[GLFW_KEY_F12] = true;  // F12 saves the window
-    app->frame();
-    io.KeysDown[GLFW_KEY_F12] = false;
-    app->frame();
-  }
+// The shared driver; a click scrolls the main panel to its widget first (the step sections are long).
+struct Driver : test::GuiTestDriver {
+  Driver() : GuiTestDriver(test::guiTestPipeline(), test::ClickScroll::IntoPanel) {}
 };
+
+// The window for the README ($MAPSTATION_STEP_VIEWS_SCREENSHOTS=folder; nothing otherwise).
+void capture(Driver& d, const std::string& file) {
+  if (const char* dir = std::getenv("MAPSTATION_STEP_VIEWS_SCREENSHOTS")) d.captureWindow(std::string(dir) + "/" + file);
+}
+
+// Presses Run in the step's section, waits for the job and lets the app take its result.
+void runFromItsSection(Driver& d, const std::string& step) {
+  d.openSection(step);
+  d.click(step + "/run");
+  d.waitForJob();
+}
 
 Rgba pixel(const std::vector<std::uint8_t>& image, int x, int y) {
   const std::size_t i = (static_cast<std::size_t>(y) * kW + x) * 4;
@@ -139,10 +67,10 @@ std::size_t countAll(const std::vector<std::uint8_t>& image, Rgba colour) {
 // back, so the optimised trajectory differs clearly from the one before.
 std::filesystem::path wanderingSession(const std::string& name) {
   const auto dir = test::freshTempDir(name);
-  session::Session s = test::makeGuiTestSession(dir, 5, 0);
-  for (auto& scan : s.scans) scan.odometry->translation().y() = scan.id % 2 ? 0.8 : 0.0;
-  s.settings["posegraph"] = {{"init", "poses"}};
-  session::saveSession(s, dir);
+  test::makeGuiTestSession(dir, 5, 0, [](session::Session& s) {
+    for (auto& scan : s.scans) scan.odometry->translation().y() = scan.id % 2 ? 0.8 : 0.0;
+    s.settings["posegraph"] = {{"init", "poses"}};
+  });
   return dir;
 }
 
@@ -151,9 +79,7 @@ TEST(StepViews, PosegraphPlotsEveryIterationAndKeepsTheTrajectoryBefore) {
   Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
-  d.openHeader("posegraph");
-  d.click("posegraph/run");
-  d.waitForJob();
+  runFromItsSection(d, "posegraph");
   const PanelState& state = d.app->state();
   ASSERT_TRUE(state.last_figures.count("posegraph"));
   const nlohmann::json& figures = state.last_figures.at("posegraph");
@@ -196,7 +122,7 @@ TEST(StepViews, PosegraphPlotsEveryIterationAndKeepsTheTrajectoryBefore) {
   top();
   d.frames(1);
   EXPECT_EQ(countAll(d.app->renderer().readColor(), palette::kBeforeTrajectory), 0u);
-  d.openHeader("posegraph");
+  d.openSection("posegraph");
   d.click("posegraph/ghost");
   EXPECT_TRUE(d.app->state().show_before);
   top();
@@ -208,7 +134,7 @@ TEST(StepViews, PosegraphPlotsEveryIterationAndKeepsTheTrajectoryBefore) {
   const Eigen::Vector3f after_mid = (0.5 * (d.app->session().scans[0].bestPose()->translation() +
                                            d.app->session().scans[1].bestPose()->translation())).cast<float>();
   EXPECT_EQ(countNear(image, project(d.app->camera(), after_mid), 2, palette::kBeforeTrajectory), 0u);
-  d.capture("gui-posegraph.png");
+  capture(d, "gui-posegraph.png");
 }
 
 TEST(StepViews, CostProgressTextParses) {
@@ -251,18 +177,19 @@ TEST(StepViews, PlanMotionFollowsTheTimeModel) {
   EXPECT_NEAR(robotAt(m, timing.total_time).heading, M_PI / 2, 1e-12);
 }
 
+// Three scans in an 8 x 5 m room with walls around (map.yaml) and a quick plan setting.
 std::filesystem::path plannedSession(const std::string& name) {
   const auto dir = test::freshTempDir(name);
-  session::Session s = test::makeGuiTestSession(dir, 3, 0);
-  geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);  // 8 x 5 m room, walls around
-  for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
-  for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
-  grid.origin_x = -1.0;
-  grid.origin_y = -2.5;
-  io::writeGridMap(dir / "map.yaml", grid);
-  s.grid_map = "map.yaml";
-  s.settings["plan"] = {{"budget", 0.5}, {"radius", 0.3}};
-  session::saveSession(s, dir);
+  test::makeGuiTestSession(dir, 3, 0, [&dir](session::Session& s) {
+    geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);
+    for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
+    for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
+    grid.origin_x = -1.0;
+    grid.origin_y = -2.5;
+    io::writeGridMap(dir / "map.yaml", grid);
+    s.grid_map = "map.yaml";
+    s.settings["plan"] = {{"budget", 0.5}, {"radius", 0.3}};
+  });
   return dir;
 }
 
@@ -271,9 +198,7 @@ TEST(StepViews, PlanAnimationMovesTheRobotAtTheModelledSpeed) {
   Driver d;
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
-  d.openHeader("plan");
-  d.click("plan/run");
-  d.waitForJob();
+  runFromItsSection(d, "plan");
   ASSERT_FALSE(d.app->session().plan.empty()) << d.app->state().last_summary["plan"];
   d.frames(2);
   ASSERT_TRUE(d.app->state().plan_motion);
@@ -333,7 +258,7 @@ TEST(StepViews, PlanAnimationMovesTheRobotAtTheModelledSpeed) {
   c.distance = 4.2f / std::tan(c.fov_y * 0.5f);
   d.app->state().request_frame = false;
   d.frames(1);
-  d.capture("gui-plan-animation.png");
+  capture(d, "gui-plan-animation.png");
 }
 
 TEST(StepViews, SceneCacheRebuildsOnlyWhenSomethingMoved) {
@@ -434,16 +359,14 @@ TEST(StepViews, DemoScreenshots) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   d.frames(2);
-  d.openHeader("posegraph");
-  d.click("posegraph/run");
-  d.waitForJob();
+  runFromItsSection(d, "posegraph");
   ASSERT_TRUE(d.app->state().before_positions);
   d.click("posegraph/ghost");
   d.app->state().coloring = PointColoring::Correction;
   d.app->state().view = View::Map;
   d.app->state().request_top_view = true;
   d.frames(3);
-  d.capture("gui-posegraph.png");
+  capture(d, "gui-posegraph.png");
   d.click("header/posegraph");  // close it again
   for (const char* step : {"flatten", "plan"}) {  // a grid map and a plan when the session has none
     if (!d.app->session().plan.empty()) break;
@@ -452,14 +375,14 @@ TEST(StepViews, DemoScreenshots) {
     d.waitForJob();
   }
   d.frames(3);
-  d.openHeader("plan");
+  d.openSection("plan");
   ASSERT_TRUE(d.app->state().plan_motion);
   d.app->state().view = View::Plan;
   d.app->state().request_frame = true;
   d.click("plan/play");
   d.app->state().plan_time = 0.45 * d.app->state().plan_motion->total_time;
   d.frames(5);
-  d.capture("gui-plan-animation.png");
+  capture(d, "gui-plan-animation.png");
 }
 
 }  // namespace

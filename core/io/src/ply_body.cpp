@@ -185,7 +185,8 @@ void readItem(ByteReader& in, const PlyElement& element, const std::vector<Binar
     if (p.is_list) {
       if (v < 0) {
         failAtByte(in.path(), in.offset() - p.size,
-                   "list '" + element.properties[j].name + "' has a negative length " + std::to_string(v));
+                   "list '" + element.properties[j].name + "' has a negative length " +
+                       std::to_string(static_cast<long long>(v)));
       }
       in.skip(static_cast<std::uint64_t>(v) * p.list_value_size, "a list");
     } else if (value) {
