@@ -74,3 +74,24 @@ TEST(BucketGrid, PartitionSizeChangesNothingButTheBookkeeping) {
     for (int k = 0; k < 4; ++k) EXPECT_NEAR(one[i][k], many[i][k], 1e-9 * std::max(1.0, std::abs(one[i][k])));
   }
 }
+
+// The scan-frame version (what the refinement uses, no world copy) is the world-frame one.
+TEST(BucketGrid, ScansMovedByTheirPosesGiveTheWorldFrameGrid) {
+  const auto room = mapstation::test::roomScans(4, 5000, 0.01, 5);
+  std::vector<std::vector<Eigen::Vector3d>> world(room.scans.size());
+  for (std::size_t s = 0; s < world.size(); ++s) {
+    for (const auto& p : room.scans[s]) world[s].push_back(room.truth[s] * p);
+  }
+  const mr::RefineOptions o;
+  const mr::BucketGrid expected = mr::buildBucketGrid(world, o);
+  const mr::BucketGrid moved = mr::buildBucketGrid(room.scans, room.truth, o);
+  ASSERT_GT(expected.gaussians.size(), 100u);
+  ASSERT_EQ(moved.gaussians.size(), expected.gaussians.size());
+  for (std::size_t g = 0; g < expected.gaussians.size(); ++g) {
+    ASSERT_EQ(moved.gaussians[g].mean, expected.gaussians[g].mean) << g;
+    ASSERT_EQ(moved.gaussians[g].information, expected.gaussians[g].information) << g;
+  }
+  EXPECT_EQ(moved.assignment, expected.assignment);
+  EXPECT_EQ(moved.partitions, expected.partitions);
+  EXPECT_THROW(mr::buildBucketGrid(room.scans, {}, o), std::invalid_argument);
+}

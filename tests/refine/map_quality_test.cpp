@@ -24,6 +24,23 @@ TEST(MapQuality, AlignedMapIsThinnerAndHasLowerEntropy) {
   EXPECT_NE(good.summary().find("MME"), std::string::npos);
 }
 
+// The map is kept as float offsets from the first scan's position, its grids anchored there: a
+// georeferenced session (UTM-sized coordinates, where a float itself has half-metre steps and the
+// grid keys would overflow) measures as it does at the origin.
+TEST(MapQuality, GeoreferencedCoordinatesMeasureAsAtTheOrigin) {
+  const auto room = mapstation::test::roomScans(3, 10000, 0.005, 9);
+  mr::MapQualityOptions o;
+  o.threads = 1;
+  const mr::MapQuality here = mr::measureMapQuality(room.scans, room.truth, o);
+  auto far = room.truth;
+  for (auto& pose : far) pose.pretranslate(Eigen::Vector3d(399999.87, 5400000.31, 102.4));
+  const mr::MapQuality there = mr::measureMapQuality(room.scans, far, o);
+  EXPECT_EQ(there.points, here.points);
+  EXPECT_NEAR(there.planar_buckets, here.planar_buckets, 0.01 * here.planar_buckets);
+  EXPECT_NEAR(there.mean_plane_thickness, here.mean_plane_thickness, 0.01 * here.mean_plane_thickness);
+  EXPECT_NEAR(there.mean_map_entropy, here.mean_map_entropy, 1e-3 * std::abs(here.mean_map_entropy));
+}
+
 TEST(MapQuality, EntropyQueriesAreSpreadAndCapped) {
   const auto room = mapstation::test::roomScans(2, 10000, 0.005, 6);
   mr::MapQualityOptions o;

@@ -76,17 +76,20 @@ bool regularizedInformation(const Eigen::Matrix3d& covariance, double eigenvalue
   return information.allFinite();
 }
 
-BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& world, const RefineOptions& options) {
+namespace {
+
+// `world(s, k)`: point k of scan s in the world frame; `size(s)`: the points of scan s.
+template <typename World, typename Size>
+BucketGrid buildBucketGridOf(std::size_t n_scans, World world, Size size, const RefineOptions& options) {
   const double bs = options.bucket_size;
   const auto m = std::max<std::int64_t>(1, std::llround(options.partition_size / bs));
-  const std::size_t n_scans = world.size();
 
   // 1. The partition of every point (parallel over scans), then the points of each partition in
   //    scan order (serial, in a fixed order, so partition numbers are reproducible).
   std::vector<std::vector<std::uint64_t>> keys(n_scans);
   tbb::parallel_for(std::size_t{0}, n_scans, [&](std::size_t s) {
-    keys[s].resize(world[s].size());
-    for (std::size_t k = 0; k < world[s].size(); ++k) keys[s][k] = cellOf(world[s][k], bs, m).partition;
+    keys[s].resize(size(s));
+    for (std::size_t k = 0; k < keys[s].size(); ++k) keys[s][k] = cellOf(world(s, k), bs, m).partition;
   });
   std::unordered_map<std::uint64_t, std::uint32_t> partition_of;
   std::vector<std::vector<std::uint64_t>> refs;  // (scan << 32) | point
@@ -117,7 +120,7 @@ BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& worl
     std::vector<std::int32_t> bucket_of(refs[part].size());
     for (std::size_t r = 0; r < refs[part].size(); ++r) {
       const auto s = static_cast<std::uint32_t>(refs[part][r] >> 32);
-      const Eigen::Vector3d& p = world[s][refs[part][r] & 0xffffffffu];
+      const Eigen::Vector3d p = world(s, refs[part][r] & 0xffffffffu);
       const Cell c = cellOf(p, bs, m);
       const std::size_t cell = (static_cast<std::size_t>(c.bucket[0]) * m + c.bucket[1]) * m + c.bucket[2];
       if (slot[cell] < 0) {
@@ -163,7 +166,7 @@ BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& worl
   BucketGrid grid;
   grid.partitions = refs.size();
   grid.assignment.resize(n_scans);
-  for (std::size_t s = 0; s < n_scans; ++s) grid.assignment[s].assign(world[s].size(), -1);
+  for (std::size_t s = 0; s < n_scans; ++s) grid.assignment[s].assign(size(s), -1);
   std::vector<std::size_t> offset(out.size() + 1, 0);
   for (std::size_t p = 0; p < out.size(); ++p) {
     offset[p + 1] = offset[p] + out[p].gaussians.size();
@@ -179,6 +182,22 @@ BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& worl
     }
   }
   return grid;
+}
+
+}  // namespace
+
+BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& world, const RefineOptions& options) {
+  return buildBucketGridOf(
+      world.size(), [&](std::size_t s, std::size_t k) { return world[s][k]; },
+      [&](std::size_t s) { return world[s].size(); }, options);
+}
+
+BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& scans,
+                           const std::vector<geometry::Pose3>& poses, const RefineOptions& options) {
+  if (poses.size() != scans.size()) throw std::invalid_argument("buildBucketGrid: one pose per scan");
+  return buildBucketGridOf(
+      scans.size(), [&](std::size_t s, std::size_t k) { return Eigen::Vector3d(poses[s] * scans[s][k]); },
+      [&](std::size_t s) { return scans[s].size(); }, options);
 }
 
 }  // namespace mapstation::refine

@@ -23,7 +23,7 @@ std::uint64_t packKey(const Eigen::Vector3d& p, double cell, Eigen::Vector3i* in
   for (int a = 0; a < 3; ++a) {
     const double c = std::floor(p[a] / cell);
     if (!(std::abs(c) < static_cast<double>(kKeyOffset - 1))) {
-      throw std::invalid_argument("map quality: a point lies too far from the origin for the grid");
+      throw std::invalid_argument("map quality: a point lies too far from the first scan for the grid");
     }
     if (index) (*index)[a] = static_cast<int>(c);
     key = (key << 21) | static_cast<std::uint64_t>(static_cast<std::int64_t>(c) + kKeyOffset);
@@ -44,12 +44,23 @@ struct Cells {
   std::vector<std::uint32_t> order;
 };
 
-Cells groupByCell(const std::vector<Eigen::Vector3d>& points, double cell) {
+// The map's points as float offsets from one origin (the first scan's position), and the grids
+// anchored there too: half the memory of doubles (a 10-minute session has ~6·10^7 points), within
+// micrometres of the double values for points within kilometres of the origin, and the same
+// figures for a georeferenced session (UTM-sized coordinates) as for one near (0, 0, 0).
+struct MapPoints {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3f> offsets;
+  std::size_t size() const { return offsets.size(); }
+  Eigen::Vector3d at(std::size_t i) const { return offsets[i].cast<double>(); }  // relative to origin
+};
+
+Cells groupByCell(const MapPoints& points, double cell) {
   Cells cells;
   std::vector<std::uint32_t> cell_of(points.size());
   std::vector<std::size_t> count;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto [it, added] = cells.index.emplace(packKey(points[i], cell), static_cast<std::uint32_t>(count.size()));
+    const auto [it, added] = cells.index.emplace(packKey(points.at(i), cell), static_cast<std::uint32_t>(count.size()));
     if (added) count.push_back(0);
     cell_of[i] = it->second;
     ++count[it->second];
@@ -108,11 +119,15 @@ MapQuality measureMapQuality(const std::vector<std::vector<Eigen::Vector3d>>& sc
   }
   if (scans.size() != poses.size()) throw std::invalid_argument("map quality: scans and poses differ in number");
   const auto start = std::chrono::steady_clock::now();
-  std::vector<Eigen::Vector3d> map;
+  std::size_t total = 0;
+  for (const auto& scan : scans) total += scan.size();
+  if (total >= (std::size_t{1} << 32)) throw std::invalid_argument("map quality: more than 2^32 points");
+  MapPoints map;
+  if (!poses.empty()) map.origin = poses.front().translation();
+  map.offsets.reserve(total);
   for (std::size_t s = 0; s < scans.size(); ++s) {
-    for (const auto& p : scans[s]) map.push_back(poses[s] * p);
+    for (const auto& p : scans[s]) map.offsets.push_back((poses[s] * p - map.origin).cast<float>());
   }
-  if (map.size() >= (std::size_t{1} << 32)) throw std::invalid_argument("map quality: more than 2^32 points");
   MapQuality q;
   q.points = map.size();
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::info::default_concurrency());
@@ -126,8 +141,8 @@ MapQuality measureMapQuality(const std::vector<std::vector<Eigen::Vector3d>>& sc
       if (e - b < static_cast<std::size_t>(options.min_points_per_plane)) continue;
       ++q.buckets;
       Moments m;
-      const Eigen::Vector3d ref = map[cells.order[b]];
-      for (std::size_t k = b; k < e; ++k) m.add(map[cells.order[k]] - ref);
+      const Eigen::Vector3d ref = map.at(cells.order[b]);
+      for (std::size_t k = b; k < e; ++k) m.add(map.at(cells.order[k]) - ref);
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.covariance(), Eigen::EigenvaluesOnly);
       const Eigen::Vector3d l = eig.eigenvalues();
       if (!(l[1] > 0.0) || l[0] > options.planarity_ratio * l[1]) continue;
@@ -152,7 +167,7 @@ MapQuality measureMapQuality(const std::vector<std::vector<Eigen::Vector3d>>& sc
     const double log_2pie = std::log(2.0 * M_PI * M_E);
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, queries, [&](std::size_t qi) {
-        const Eigen::Vector3d& p = map[qi * stride];
+        const Eigen::Vector3d p = map.at(qi * stride);
         Eigen::Vector3i centre;
         packKey(p, r, &centre);
         Moments m;
@@ -162,7 +177,7 @@ MapQuality measureMapQuality(const std::vector<std::vector<Eigen::Vector3d>>& sc
               const auto it = cells.index.find(packIndex(centre + Eigen::Vector3i(dx, dy, dz)));
               if (it == cells.index.end()) continue;
               for (std::size_t k = cells.begin[it->second]; k < cells.begin[it->second + 1]; ++k) {
-                const Eigen::Vector3d d = map[cells.order[k]] - p;
+                const Eigen::Vector3d d = map.at(cells.order[k]) - p;
                 if (d.squaredNorm() <= r2) m.add(d);
               }
             }

@@ -209,7 +209,6 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
   }
   const Kernel kernel{options.cauchy_scale * options.cauchy_scale};
   tbb::task_arena arena(result.threads_used);
-  std::vector<std::vector<Eigen::Vector3d>> world(n);
   double lambda = options.initial_lambda;
   result.termination = RefineTermination::MaxIterations;
   result.message = "stopped at max_iterations";
@@ -223,11 +222,7 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
 
       // 1. Buckets from the current poses.
       auto phase = Clock::now();
-      tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
-        world[s].resize(problem.scans[s].size());
-        for (std::size_t k = 0; k < problem.scans[s].size(); ++k) world[s][k] = result.poses[s] * problem.scans[s][k];
-      });
-      const BucketGrid grid = buildBucketGrid(world, options);
+      const BucketGrid grid = buildBucketGrid(problem.scans, result.poses, options);
       result.partitions = grid.partitions;
       report.buckets = grid.gaussians.size();
       result.seconds_buckets += secondsSince(phase);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "mapstation/geometry/se3.hpp"
 #include "mapstation/refine/refine_options.hpp"
 
 namespace mapstation::refine {
@@ -36,5 +37,11 @@ struct BucketGrid {
 // bucket_size, partition_size, min_points_per_bucket, min_scans_per_bucket, eigenvalue_ratio,
 // min_variance. Run inside the caller's TBB arena.
 BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& world, const RefineOptions& options);
+
+// The same for `scans[scan][point]` in each scan's own frame, moved by `poses[scan]` (T_world_scan)
+// as they are read: no world-frame copy of the points is kept (a 10-minute session has ~10^8 of
+// them). Gives exactly what the world-frame version gives for the moved points.
+BucketGrid buildBucketGrid(const std::vector<std::vector<Eigen::Vector3d>>& scans,
+                           const std::vector<geometry::Pose3>& poses, const RefineOptions& options);
 
 }  // namespace mapstation::refine
