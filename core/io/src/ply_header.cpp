@@ -47,10 +47,17 @@ bool fitsInteger(std::int64_t v, const PlyType& type) {
   return v >= lo && v <= hi;
 }
 
+// What a value is, for messages: "property 'x'", "the length of list 'vertex_indices'", "'n'"
+// (a list's value). Built only for an error: this runs for every value of the file.
+struct ValueRole {
+  const char* prefix;
+  const std::string& name;
+  std::string describe() const { return prefix + ("'" + name + "'"); }
+};
+
 // An ASCII value as its type holds it. nan/inf are accepted for float types (non-finite points
 // are dropped and counted later); integers must be whole and within their type.
-double parseAsciiValue(const TextReader& reader, std::string_view token, const PlyType& type,
-                       const std::string& what) {
+double parseAsciiValue(const TextReader& reader, std::string_view token, const PlyType& type, const ValueRole& role) {
   const std::string_view original = token;
   if (!token.empty() && token.front() == '+') token.remove_prefix(1);
   const char* end = token.data() + token.size();
@@ -63,17 +70,18 @@ double parseAsciiValue(const TextReader& reader, std::string_view token, const P
     double d = 0.0;
     const auto [ptr, ec] = std::from_chars(token.data(), end, d);
     if (token.empty() || ec != std::errc() || ptr != end) {
-      reader.fail("expected a number for " + what + ", got '" + std::string(original) + "'");
+      reader.fail("expected a number for " + role.describe() + ", got '" + std::string(original) + "'");
     }
     return type.size == 4 ? narrowToFloat(d) : d;
   }
   std::int64_t i = 0;
   const auto [ptr, ec] = std::from_chars(token.data(), end, i);
   if (token.empty() || (ec != std::errc() && ec != std::errc::result_out_of_range) || ptr != end) {
-    reader.fail("expected an integer for " + what + ", got '" + std::string(original) + "'");
+    reader.fail("expected an integer for " + role.describe() + ", got '" + std::string(original) + "'");
   }
   if (ec != std::errc() || !fitsInteger(i, type)) {
-    reader.fail("value " + std::string(original) + " for " + what + " is out of range of type " + type.name);
+    reader.fail("value " + std::string(original) + " for " + role.describe() + " is out of range of type " +
+                type.name);
   }
   return static_cast<double>(i);
 }
@@ -101,17 +109,17 @@ void walkPlyAsciiData(const std::filesystem::path& file, const PlyHeader& header
           reader.fail("too few values: '" + element.name + "' property '" + p.name + "' is missing");
         }
         if (p.is_list) {
-          const double n = parseAsciiValue(reader, tokens[k++], p.list_count_type, "the length of list '" + p.name + "'");
+          const double n = parseAsciiValue(reader, tokens[k++], p.list_count_type, {"the length of list ", p.name});
           if (n < 0 || n > static_cast<double>(tokens.size() - k)) {
             reader.fail("list '" + p.name + "' claims " + std::to_string(static_cast<long long>(n)) +
                         " values, the line has " + std::to_string(tokens.size() - k) + " left");
           }
           for (long long m = static_cast<long long>(n); m > 0; --m) {
-            parseAsciiValue(reader, tokens[k++], p.type, "'" + p.name + "'");
+            parseAsciiValue(reader, tokens[k++], p.type, {"", p.name});
           }
           values[j] = n;
         } else {
-          values[j] = parseAsciiValue(reader, tokens[k++], p.type, "property '" + p.name + "'");
+          values[j] = parseAsciiValue(reader, tokens[k++], p.type, {"property ", p.name});
         }
       }
       if (k != tokens.size()) {
