@@ -20,6 +20,12 @@ target_link_libraries(mapstation_balm_keyframes PUBLIC mapstation_odometry mapst
 target_compile_options(mapstation_balm_keyframes PRIVATE ${MAPSTATION_WARNINGS})
 mapstation_add_test(odometry_balm_tests SOURCES balm_odometry_test.cpp LIBS mapstation_balm_keyframes)
 
+# Real keyframe sequences as SLAM systems export them (Scans/*.pcd, times.txt, KITTI poses).
+add_library(mapstation_keyframe_sequence STATIC keyframe_sequence.cpp)
+target_link_libraries(mapstation_keyframe_sequence PUBLIC mapstation_odometry mapstation_io mapstation_evaluation
+  mapstation_registration mapstation_session)
+target_compile_options(mapstation_keyframe_sequence PRIVATE ${MAPSTATION_WARNINGS})
+
 # Runs either mode over a session written by `mapstation simulate` and scores it (tests + bench).
 add_library(mapstation_simulated_session_run STATIC simulated_session_run.cpp)
 target_link_libraries(mapstation_simulated_session_run PUBLIC mapstation_odometry mapstation_io mapstation_session
@@ -40,6 +46,12 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   target_compile_options(odometry_bench PRIVATE ${MAPSTATION_WARNINGS})
   target_compile_definitions(odometry_bench PRIVATE
     MAPSTATION_BALM_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lidar/balm_realworld_30_59")
+  add_executable(odometry_keyframes_bench keyframes_bench.cpp)
+  target_link_libraries(odometry_keyframes_bench PRIVATE mapstation_keyframe_sequence mapstation_pipeline)
+  target_include_directories(odometry_keyframes_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)
+  target_compile_options(odometry_keyframes_bench PRIVATE ${MAPSTATION_WARNINGS})
+  target_compile_definitions(odometry_keyframes_bench PRIVATE
+    MAPSTATION_HKU_DIR="${PROJECT_SOURCE_DIR}/../shared/data/lidar/hku_mb_keyframes")
   add_executable(odometry_balm_bench balm_odometry_bench.cpp)
   target_link_libraries(odometry_balm_bench PRIVATE mapstation_balm_keyframes)
   target_compile_options(odometry_balm_bench PRIVATE ${MAPSTATION_WARNINGS})

@@ -36,9 +36,12 @@ std::string ScanResult::summary() const {
     const double planes = correspondences ? 100.0 * plane_correspondences / correspondences : 0.0;
     std::snprintf(line, sizeof line,
                   "ok: %zu points -> %zu registered, %zu matched (%.0f%% planes) within %.2f m, %d iterations%s, "
-                  "rmse %.3f m, %.1f ms",
+                  "rmse %.3f m, eigenvalue ratio %.2g%s, %.1f ms",
                   used_points, source_points, correspondences, planes, threshold, iterations,
-                  converged ? "" : " (not converged)", rmse, milliseconds);
+                  converged ? "" : " (not converged)", rmse, min_eigenvalue_ratio,
+                  degenerate_directions ? (", " + std::to_string(degenerate_directions) + " degenerate directions").c_str()
+                                        : "",
+                  milliseconds);
   }
   return line;
 }
@@ -138,7 +141,8 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
   const Vector6d velocity = s.velocity();
   const double dt = has_previous ? scan_end_time - s.trajectory.back().t : 0.0;
   const Pose3 previous = has_previous ? s.trajectory.back().pose : s.initial_pose;
-  const Pose3 prediction = has_previous ? previous * geometry::se3Exp(dt * velocity) : s.initial_pose;
+  const double predicted_dt = std::min(dt, o.max_prediction_interval);
+  const Pose3 prediction = has_previous ? previous * geometry::se3Exp(predicted_dt * velocity) : s.initial_pose;
   result.pose = prediction;
   // A failed scan still advances the trajectory with the prediction (dead reckoning) once a map
   // exists, so one bad scan does not break the velocity model for the next.
@@ -187,6 +191,7 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
     icp.planarity_ratio = o.planarity_ratio;
     icp.max_point_to_point_distance = o.point_to_point_reach * o.map_voxel_size;
     icp.min_correspondences = kMinScanPoints;
+    icp.degeneracy_ratio = o.degeneracy_ratio;
     icp.threads = o.threads;
     result.threshold = icp.max_correspondence_distance;
 
@@ -227,6 +232,8 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
     result.converged = aligned.converged;
     result.fitness = aligned.fitness;
     result.rmse = aligned.rmse;
+    result.degenerate_directions = aligned.degenerate_directions;
+    result.min_eigenvalue_ratio = aligned.min_eigenvalue_ratio;
     result.hessian = aligned.hessian;
     result.information = aligned.information;
   }

@@ -36,6 +36,10 @@ std::string LidarOdometryOptions::validate() const {
   if (!std::isfinite(point_to_point_reach) || point_to_point_reach < 0.0 || point_to_point_reach > 3.0) {
     return "point_to_point_reach must be in [0, 3] map voxels";
   }
+  if (!std::isfinite(degeneracy_ratio) || degeneracy_ratio < 0.0 || degeneracy_ratio >= 1.0) {
+    return "degeneracy_ratio must be in [0, 1)";
+  }
+  if (!positive(max_prediction_interval)) return "max_prediction_interval must be positive";
   if (deskew_refinements < 0 || deskew_refinements > 10) return "deskew_refinements must be in [0, 10]";
   if (threads < 0) return "threads must be >= 0 (0 = all hardware threads)";
   return {};

@@ -7,8 +7,10 @@
 #include <tbb/task_arena.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -169,7 +171,49 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const std:
   return total;
 }
 
+double meanRange(const std::vector<Eigen::Vector3d>& points) {
+  double sum = 0.0;
+  for (const Eigen::Vector3d& p : points) sum += p.norm();
+  return points.empty() ? 1.0 : std::max(1.0, sum / static_cast<double>(points.size()));
+}
+
 }  // namespace
+
+Vector6d constrainedStep(const Matrix6d& H, const Vector6d& g, double lever, double ratio, int* degenerate,
+                         double* min_ratio) {
+  if (degenerate) *degenerate = 0;
+  if (min_ratio) *min_ratio = 1.0;
+  const Vector6d nan = Vector6d::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (!H.allFinite() || !g.allFinite()) return nan;
+  // Scaled unknowns y = D^-1 x, D = diag(1, 1, 1, 1/L, 1/L, 1/L): y's rotation part is the
+  // displacement at the lever L, so translation and rotation eigenvalues compare in one unit.
+  Vector6d d;
+  d << 1.0, 1.0, 1.0, 1.0 / lever, 1.0 / lever, 1.0 / lever;
+  const Matrix6d Hy = d.asDiagonal() * H * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eigen(Hy);
+  if (eigen.info() != Eigen::Success) return nan;
+  const Vector6d lambda = eigen.eigenvalues();  // ascending
+  const double largest = lambda(5);
+  if (!(largest > 0.0)) return nan;
+  int left_out = 0;
+  for (int i = 0; i < 6; ++i) left_out += lambda(i) < ratio * largest ? 1 : 0;
+  if (min_ratio) *min_ratio = std::max(0.0, lambda(0) / largest);
+  if (degenerate) *degenerate = left_out;
+  if (left_out == 0) {
+    // Well constrained: the plain solve (identical to the unconstrained Gauss-Newton step).
+    const Eigen::LDLT<Matrix6d> ldlt(H);
+    const Vector6d delta = -ldlt.solve(g);
+    return ldlt.info() == Eigen::Success ? delta : nan;
+  }
+  if (left_out == 6) return nan;
+  const Vector6d gy = d.asDiagonal() * g;
+  Vector6d y = Vector6d::Zero();
+  for (int i = left_out; i < 6; ++i) {
+    const Vector6d v = eigen.eigenvectors().col(i);
+    y -= v * (v.dot(gy) / lambda(i));
+  }
+  return d.asDiagonal() * y;
+}
 
 MapNeighbourhood lookupNeighbourhood(const VoxelHashMap& map, const Eigen::Vector3d& q, int k, double support,
                                      double planarity_ratio) {
@@ -217,8 +261,9 @@ ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, co
   std::vector<Eigen::Vector3d> coarse;
   for (std::size_t i = 0; i < source.size(); i += stride) coarse.push_back(source[i]);
 
+  const double lever = meanRange(source);
   bool used_full = false;
-  int small_rounds = 0;
+  int small_rounds = 0, rounds_at_scale = 0;
   for (int round = 0; round < options.max_iterations; ++round) {
     const bool final_scale = scale <= options.kernel_scale;
     const std::vector<Eigen::Vector3d>& points = final_scale ? source : coarse;
@@ -239,9 +284,8 @@ ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, co
     const Pose3 round_start = T;
     for (int inner = 0; inner < options.steps_per_association; ++inner) {
       ne = linearize(points, matches, T, scale, pool);
-      const Eigen::LDLT<Matrix6d> ldlt(ne.H);
-      const Vector6d delta = -ldlt.solve(ne.g);
-      if (ldlt.info() != Eigen::Success || !delta.allFinite()) {
+      const Vector6d delta = constrainedStep(ne.H, ne.g, lever, options.degeneracy_ratio);
+      if (!delta.allFinite()) {
         result.message = "singular normal equations (the scan does not constrain all six degrees of freedom)";
         result.correspondences = matches.size();
         return result;
@@ -259,9 +303,12 @@ ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, co
         result.converged = true;
         break;
       }
-    } else if (moved < 10.0 * options.convergence) {
-      // Intermediate scales only need to bring the pose into the next one's basin.
+    } else if (moved < 10.0 * options.convergence || ++rounds_at_scale >= options.max_rounds_per_scale) {
+      // Intermediate scales only need to bring the pose into the next one's basin; on sparse
+      // scans the pose can keep wandering there (the association flips between far matches), so
+      // a scale also ends after a few rounds instead of spending the whole budget on it.
       scale = std::max(options.kernel_scale, scale / 3.0);
+      rounds_at_scale = 0;
     }
   }
   if (!used_full) {
@@ -294,6 +341,8 @@ ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, co
   result.fitness = source.empty() ? 0.0 : static_cast<double>(matches.size()) / source.size();
   result.rmse = final_ne.dimensions ? std::sqrt(final_ne.squares / final_ne.dimensions) : 0.0;
   result.hessian = final_ne.H;
+  constrainedStep(final_ne.H, final_ne.g, lever, options.degeneracy_ratio, &result.degenerate_directions,
+                  &result.min_eigenvalue_ratio);
   constexpr double kMinVariance = 1e-6;  // (1 mm)^2: noise below this is not credible for LiDAR
   const double variance =
       final_ne.weighted_dimensions > 0.0 ? final_ne.weighted_squares / final_ne.weighted_dimensions : 0.0;

@@ -66,6 +66,8 @@ const std::vector<Field>& fields() {
       field("planarity_ratio", &LidarOdometryOptions::planarity_ratio),
       field("point_to_point_reach", &LidarOdometryOptions::point_to_point_reach),
       field("retry_from_previous_pose", &LidarOdometryOptions::retry_from_previous_pose),
+      field("degeneracy_ratio", &LidarOdometryOptions::degeneracy_ratio),
+      field("max_prediction_interval", &LidarOdometryOptions::max_prediction_interval),
       field("deskew", &LidarOdometryOptions::deskew),
       field("deskew_refinements", &LidarOdometryOptions::deskew_refinements),
       field("threads", &LidarOdometryOptions::threads),

@@ -55,6 +55,11 @@ struct ScanResult {
   double fitness = 0.0;  // correspondences / source points
   double rmse = 0.0;     // metres
   double threshold = 0.0;  // correspondence distance used (metres)
+  // Directions of the pose (of six) that the scan's geometry does not constrain (a corridor's
+  // axis, a floor-only view): they keep the motion model's prediction instead of the ICP's
+  // drifting estimate. 0 for a well-constrained scan.
+  int degenerate_directions = 0;
+  double min_eigenvalue_ratio = 1.0;  // smallest / largest eigenvalue of the final J^T W J (scaled)
   // J^T W J of the final ICP over the right perturbation of T_world_scan (x, y, z, rx, ry, rz),
   // and that divided by the residual variance: the information of the edge T_prev^-1 T_this.
   geometry::Matrix6d hessian = geometry::Matrix6d::Zero();

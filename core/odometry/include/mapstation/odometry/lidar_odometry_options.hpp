@@ -63,6 +63,16 @@ struct LidarOdometryOptions {
   // When ICP from the constant-velocity prediction does not converge, also start from the previous
   // pose and keep the better fit: hand-held sensors and sparse keyframes turn erratically.
   bool retry_from_previous_pose = true;
+  // See ScanToMapIcpOptions::degeneracy_ratio: directions the scan leaves unconstrained keep the
+  // motion model's prediction; the scan result counts them. 0 turns the check off.
+  double degeneracy_ratio = 2e-3;
+
+  // --- Motion model -------------------------------------------------------------------------
+  // The constant-velocity prediction extrapolates at most this long (seconds). Keyframe
+  // sequences have gaps of many seconds where the platform stood or crept (hku_mb: 0.5 s median,
+  // 13.5 s longest); extrapolating the last interval's velocity over such a gap predicts tens of
+  // metres of motion that never happened.
+  double max_prediction_interval = 1.0;
 
   // --- Motion compensation ------------------------------------------------------------------
   // Deskew points with the per-point times and the constant-velocity model (ignored when a scan

@@ -22,6 +22,9 @@ struct ScanToMapIcpOptions {
   // steps on the fixed matches, which cost far less than a search.
   int max_iterations = 50;
   int steps_per_association = 3;
+  // Association rounds at most at each kernel scale above the final one (the graduated kernel
+  // moves on when the pose settles or after this many rounds).
+  int max_rounds_per_scale = 1000;
   // Converged when a round at the final kernel scale moves the pose by less than this
   // (|log(T_before^-1 T_after)|, metres and radians together).
   double convergence = 1e-4;
@@ -32,6 +35,12 @@ struct ScanToMapIcpOptions {
   double max_point_to_point_distance = 0.5;
   // Fewer correspondences than this and the problem is not trusted (6 unknowns need margin).
   std::size_t min_correspondences = 10;
+  // Degeneracy (Zhang, Kaess & Singh, ICRA 2016): the eigenvalues of J^T W J, with rotations
+  // counted as the motion they cause at the scan's mean range, are compared with the largest; a
+  // direction below this fraction of it is not constrained by the scan (a corridor's axis, a
+  // view of the floor alone) and the Gauss-Newton step leaves the pose unchanged along it, so the
+  // guess (the motion model) holds there instead of noise. 0 turns the check off.
+  double degeneracy_ratio = 2e-3;
   // 1: serial reference path; 0: all hardware threads; n: a TBB arena of n threads for this call.
   int threads = 1;
 };
@@ -57,6 +66,10 @@ struct ScanToMapIcpResult {
   // 1/rad^2 units. Optimistic (residuals are treated as independent), like every ICP estimate.
   geometry::Matrix6d information = geometry::Matrix6d::Zero();
   double residual_variance = 0.0;  // weighted mean squared residual, floored at (1 mm)^2
+  // Directions found unconstrained at the final pose (see degeneracy_ratio), and the smallest
+  // eigenvalue ratio seen there (1 for an isotropically constrained scan).
+  int degenerate_directions = 0;
+  double min_eigenvalue_ratio = 1.0;
   int threads_used = 1;
 };
 
@@ -72,6 +85,13 @@ struct MapNeighbourhood {
 };
 MapNeighbourhood lookupNeighbourhood(const VoxelHashMap& map, const Eigen::Vector3d& q, int k, double support,
                                      double planarity_ratio);
+
+// The Gauss-Newton step -H^-1 g restricted to the directions H constrains (see degeneracy_ratio);
+// `lever` (metres) converts rotations to displacements for the comparison. Sets `degenerate`
+// (directions left out) and `min_ratio` when non-null; an empty vector (NaN) when H is singular in
+// every direction or not finite.
+geometry::Vector6d constrainedStep(const geometry::Matrix6d& H, const geometry::Vector6d& g, double lever, double ratio,
+                                   int* degenerate = nullptr, double* min_ratio = nullptr);
 
 ScanToMapIcpResult alignScanToMap(const std::vector<Eigen::Vector3d>& source, const VoxelHashMap& map,
                                   const geometry::Pose3& initial_guess, const ScanToMapIcpOptions& options);
