@@ -1,5 +1,6 @@
 // `mapstation new`: creates a session folder from scan files (flags -> NewSessionOptions).
 #include <charconv>
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 
@@ -14,11 +15,21 @@ namespace {
 const char* const kSynopsis =
     "usage: mapstation new SESSION_DIR --scans 'DIR/*.pcd' [--imu FILE]\n"
     "                      [--poses FILE [--first-pose N | --pose-index-from-name]]\n"
-    "                      [--trajectory FILE --timestamps FILE] [--timestamps FILE] [--force]\n"
+    "                      [--trajectory FILE --timestamps FILE] [--timestamps FILE]\n"
+    "                      [--odometry FILE | --odometry-trajectory FILE --timestamps FILE]\n"
+    "                      [--drift-translation-per-metre F ...] [--force]\n"
     "\n"
     "Creates SESSION_DIR/session.json. The scans are referenced by paths relative to the session\n"
-    "folder, not copied.\n"
+    "folder, not copied. An odometry from another tool (FAST-LIO2, GLIM, HDMapping, ...) becomes\n"
+    "the odometry pose set and a chain of odometry edges, weighted by a drift model, so that\n"
+    "`--batch SESSION --steps loops,posegraph,refine` can run without the odometry step.\n"
     "\n";
+
+std::string shortNumber(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
 
 // The flags, writing into `options` and `positional` (declared once for parsing and the usage text).
 Flags newFlags(session::NewSessionOptions& options, std::vector<std::string>& positional) {
@@ -53,6 +64,41 @@ Flags newFlags(session::NewSessionOptions& options, std::vector<std::string>& po
   f.path("--timestamps", "FILE", "one time (seconds) per scan, one a line; sets the scans' times",
          &options.timestamps)
       .allowEmpty();
+  f.path("--odometry", "FILE",
+         "odometry poses, one per scan, in any --poses format and paired the same way\n"
+         "(--first-pose / --pose-index-from-name apply to it too); becomes the odometry\n"
+         "pose set and one odometry edge between consecutive scans",
+         &options.odometry)
+      .allowEmpty();
+  f.path("--odometry-trajectory", "FILE",
+         "timestamped odometry (TUM, HDMapping LIO, BALM) interpolated at the scan times\n"
+         "given by --timestamps, like --trajectory; then as --odometry",
+         &options.odometry_trajectory)
+      .allowEmpty();
+  const auto drift = [&f](const char* name, const char* value_name, const std::string& help, double* target) {
+    f.number(name, value_name, help, target, FlagBounds::atLeast(0.0), "a number >= 0");
+  };
+  session::OdometryDriftModel defaults;
+  drift("--drift-translation-per-metre", "F",
+        "odometry edge sigma: metres of translation error per metre travelled\n(default " +
+            shortNumber(defaults.translation_per_metre) + ", i.e. 1 % of the distance)",
+        &options.drift.translation_per_metre);
+  drift("--drift-rotation-per-metre", "RAD",
+        "radians of rotation error per metre travelled (default " +
+            shortNumber(defaults.rotation_per_metre) + ")",
+        &options.drift.rotation_per_metre);
+  drift("--drift-rotation-per-radian", "F",
+        "radians of rotation error per radian turned (default " +
+            shortNumber(defaults.rotation_per_radian) + ")",
+        &options.drift.rotation_per_radian);
+  drift("--drift-translation-floor", "M",
+        "smallest translation sigma of an edge, metres (default " +
+            shortNumber(defaults.translation_floor) + "; must be > 0)",
+        &options.drift.translation_floor);
+  drift("--drift-rotation-floor", "RAD",
+        "smallest rotation sigma of an edge, radians (default " +
+            shortNumber(defaults.rotation_floor) + "; must be > 0)",
+        &options.drift.rotation_floor);
   f.toggle("--force", "replace an existing session.json (the old one is kept as session.json.bak)", &options.force);
   return f;
 }
@@ -65,7 +111,7 @@ std::string newUsage() {
 
 const Command kCommand{
     "new",
-    "create a session from scan files (+ IMU, initial poses)",
+    "create a session from scan files (+ IMU, initial poses, odometry)",
     newUsage(),
     [](const std::vector<std::string>& args) -> int {
       session::NewSessionOptions options;

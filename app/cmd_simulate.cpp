@@ -18,11 +18,14 @@ const char* const kSynopsis =
     "usage: mapstation simulate --out DIR [--scenario garage|warehouse|FILE.json] [--duration 60]\n"
     "                           [--sensor avia|mid360|spinning32] [--imu-rate 200] [--seed N]\n"
     "                           [--no-imu] [--format pcd|las] [--threads N] [--assets DIR] [--force]\n"
+    "                           [--drifted-odometry [--drift-scale 1]]\n"
     "\n"
     "Simulates a LiDAR + IMU mapping session in a built-in world and writes it as a session folder:\n"
     "session.json, scans/scan_NNNNNN.pcd (sensor frame, per-point time from the scan start; LAS:\n"
     "absolute gps_time), imu.csv, and the ground truth under ground_truth/ (trajectory.tum at the\n"
     "IMU rate, scan_poses.tum at each scan end; LiDAR frame). session.json holds no pose.\n"
+    "--drifted-odometry also writes ground_truth/drifted_odometry.tum, the scan poses made to drift\n"
+    "(not ground truth), for `mapstation new --odometry`.\n"
     "\n";
 
 // The flags, writing into `options` (declared once for parsing and the usage text).
@@ -60,6 +63,12 @@ Flags simulateFlags(simulation::SimulationOptions& options) {
          "source tree's assets/)",
          &options.assets_dir)
       .allowEmpty();
+  f.toggle("--drifted-odometry",
+           "also write ground_truth/drifted_odometry.tum: scan_poses.tum with a seeded\n"
+           "random-walk drift (heading, tilt, position), about 1 m ATE for 60..180 s",
+           &options.write_drifted_odometry);
+  f.number("--drift-scale", "S", "multiplies that drift (default 1; 0: no drift)", &options.drift_scale,
+           FlagBounds::atLeast(0.0), "a number >= 0");
   f.toggle("--force", "replace a session already in DIR", &options.overwrite);
   return f;
 }
@@ -95,6 +104,9 @@ const Command kCommand{
                   << result.limits.max_acceleration << " m/s^2, max yaw rate "
                   << result.limits.max_yaw_rate * 180.0 / M_PI << " deg/s, clearance " << result.min_clearance << " m\n"
                   << "  wrote " << options.output_dir.string() << "/session.json\n";
+        if (!result.drifted_odometry.empty()) {
+          std::cout << "  drifted odometry: " << (options.output_dir / result.drifted_odometry).string() << "\n";
+        }
         return 0;
       } catch (const io::IoError& e) {
         std::cerr << "mapstation simulate: " << e.what() << "\n";

@@ -12,6 +12,7 @@ add_library(mapstation_session STATIC
   src/scan_files.cpp
   src/initial_poses.cpp
   src/new_session.cpp
+  src/odometry_edges.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_session PUBLIC mapstation_io nlohmann_json::nlohmann_json)

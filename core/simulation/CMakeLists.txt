@@ -15,6 +15,7 @@ add_library(mapstation_simulation STATIC
   src/lidar_simulator.cpp
   src/scenario.cpp
   src/session_simulator.cpp
+  src/drifted_odometry.cpp
 )
 target_include_directories(mapstation_simulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_simulation

@@ -123,6 +123,9 @@ TEST(OdometryStep, SetsOdometryPosesAndConsecutiveEdges) {
     EXPECT_TRUE(e.measurement.isApprox(geometry::relativePose(from, to), 1e-9));
     const Eigen::SelfAdjointEigenSolver<geometry::Matrix6d> eigen(e.information);
     EXPECT_GT(eigen.eigenvalues().minCoeff(), 0.0);
+    // Weighted by the drift model, not the registration's JᵀJ: a few millimetres, not microns.
+    EXPECT_TRUE(e.information.isApprox(session::odometryInformation(e.measurement, session::OdometryDriftModel{}), 1e-12));
+    EXPECT_LE(eigen.eigenvalues().maxCoeff(), 1.0 / (0.002 * 0.002) + 1e-6);
   }
   EXPECT_EQ(odometry_edges, 9u);
   EXPECT_EQ(std::count_if(applied.edges.begin(), applied.edges.end(), [](const auto& e) { return e.kind == "loop"; }), 1);
@@ -269,6 +272,22 @@ TEST(OdometryStep, ModeAndLioOptionsAreCheckedByName) {
   EXPECT_NE(message({{"lio", {{"sigma", 1.0}}}}).find("unknown odometry option 'lio.sigma'"), std::string::npos);
   EXPECT_NE(message({{"lio", {{"max_iterations", 2.5}}}}).find("lio.max_iterations must be an integer"), std::string::npos);
   EXPECT_NE(message({{"lio", {{"point_sigma", -1.0}}}}).find("point_sigma must be positive"), std::string::npos);
+}
+
+TEST(OdometryStep, DriftOptionsAreReadWrittenAndChecked) {
+  const auto step = makeOdometryStep({{"drift_translation_per_metre", 0.02}, {"drift_rotation_floor", 0.004}});
+  const nlohmann::json used = step->options();
+  EXPECT_DOUBLE_EQ(used["drift_translation_per_metre"].get<double>(), 0.02);
+  EXPECT_DOUBLE_EQ(used["drift_rotation_floor"].get<double>(), 0.004);
+  EXPECT_DOUBLE_EQ(used["drift_rotation_per_metre"].get<double>(), session::OdometryDriftModel{}.rotation_per_metre);
+  EXPECT_EQ(makeOdometryStep(used)->options(), used);
+  const OdometryStepOptions parsed = odometryStepOptionsFromJson(used);
+  EXPECT_DOUBLE_EQ(parsed.drift.translation_per_metre, 0.02);
+  EXPECT_NE(message({{"drift_translation_per_metre", "1%"}}).find("drift_translation_per_metre must be a number"),
+            std::string::npos);
+  EXPECT_NE(message({{"drift_translation_floor", 0.0}}).find("translation_floor must be a finite number > 0"),
+            std::string::npos);
+  EXPECT_NE(message({{"drift_rotation_per_radian", -1.0}}).find("rotation_per_radian"), std::string::npos);
 }
 
 TEST(OdometryStep, ExtrinsicIsReadFromTheSettings) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "mapstation/io/trajectory_io.hpp"
@@ -111,6 +112,77 @@ TEST(CmdNew, BadInputsExitOneNamingTheFileAndBadUsageExitsTwo) {
   EXPECT_EQ(runMapstation({"new", (dir / "s").string()}).exit_code, 2);  // --scans missing
   EXPECT_EQ(runMapstation({"new", (dir / "s").string(), "--scans", "x", "--bogus"}).exit_code, 2);
   EXPECT_EQ(runMapstation({"new", (dir / "s").string(), "--scans", "x", "--first-pose", "-1", "--poses", "p"}).exit_code, 2);
+}
+
+TEST(CmdNew, HkuFastLio2OdometryWithTimesAndTheLoopClosedPosesAsInitial) {
+  MAPSTATION_SHARED_DATA_OR_SKIP(hku, "lidar/hku_mb_keyframes");
+  const auto dir = mapstation::test::freshTempDir("cmd_new_hku_odometry");
+  const CliRun run = runMapstation({"new", (dir / "s").string(), "--scans", (hku / "Scans" / "*.pcd").string(),
+                                    "--odometry", (hku / "odom_poses.txt").string(), "--timestamps",
+                                    (hku / "times.txt").string(), "--poses", (hku / "optimized_poses.txt").string()});
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("odometry: 457 of 457 in the file, in order (kitti); 456 odometry edges"), std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find("initial poses: 457 of 457"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("scan times: 457"), std::string::npos) << run.out;
+
+  const Session s = loadSession(dir / "s");
+  const geometry::Trajectory odom = io::readTrajectory(hku / "odom_poses.txt", io::TrajectoryFormat::Kitti);
+  const geometry::Trajectory optimized = io::readTrajectory(hku / "optimized_poses.txt", io::TrajectoryFormat::Kitti);
+  ASSERT_EQ(s.scans.size(), 457u);
+  ASSERT_EQ(s.edges.size(), 456u);
+  for (std::size_t i : {std::size_t{0}, std::size_t{200}, std::size_t{456}}) {
+    EXPECT_TRUE(s.scans[i].odometry->isApprox(odom[i].pose, 1e-9)) << i;
+    EXPECT_TRUE(s.scans[i].initial->isApprox(optimized[i].pose, 1e-9)) << i;
+  }
+  EXPECT_TRUE(std::isfinite(s.scans[0].t_end));
+  // Keyframe steps of about 0.2 m: the edges are a few millimetres certain (the floor plus
+  // 1 % of the step), not the sub-millimetre of a registration's JᵀJ.
+  const double sigma = 1.0 / std::sqrt(s.edges[100].information(0, 0));
+  EXPECT_GT(sigma, 0.005);
+  EXPECT_LT(sigma, 0.02);
+
+  // The pose graph runs on it without the odometry step.
+  const CliRun graph = runMapstation({"--batch", (dir / "s").string(), "--steps", "posegraph"});
+  EXPECT_EQ(graph.exit_code, 0) << graph.out << graph.err;
+  EXPECT_TRUE(loadSession(dir / "s").scans[456].optimized.has_value());
+}
+
+TEST(CmdNew, BadOdometryExitsOneNamingTheFileAndWritesNothing) {
+  const auto dir = mapstation::test::freshTempDir("cmd_new_odometry_errors");
+  fs::create_directories(dir / "scans");
+  for (int i = 0; i < 3; ++i) std::ofstream(dir / "scans" / ("s" + std::to_string(i) + ".pcd")) << "x";
+  std::ofstream(dir / "short.tum") << "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n";
+  std::ofstream(dir / "nan.tum") << "0 0 0 0 0 0 0 1\n1 nan 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n";
+  const auto runWith = [&](const std::string& file) {
+    return runMapstation({"new", (dir / "s").string(), "--scans", (dir / "scans" / "*.pcd").string(), "--odometry",
+                          (dir / file).string()});
+  };
+  for (const auto& [file, problem] : {std::pair<std::string, std::string>{"short.tum", "2 poses for 3 scans"},
+                                      {"missing.tum", "missing.tum"},
+                                      {"nan.tum", "nan.tum"}}) {
+    const CliRun run = runWith(file);
+    EXPECT_EQ(run.exit_code, 1) << file << ": " << run.out << run.err;
+    EXPECT_EQ(run.out, "") << file;
+    EXPECT_EQ(lineCount(run.err), 1u) << run.err;
+    EXPECT_NE(run.err.find(file), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find(problem), std::string::npos) << run.err;
+    EXPECT_FALSE(fs::exists(dir / "s")) << file;
+  }
+  // Usage errors: both odometry forms, a trajectory without times, a zero floor.
+  const std::vector<std::string> base = {"new", (dir / "s").string(), "--scans", (dir / "scans" / "*.pcd").string()};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runMapstation(args);
+  };
+  EXPECT_EQ(with({"--odometry", "a.tum", "--odometry-trajectory", "b.tum", "--timestamps", "t.txt"}).exit_code, 2);
+  EXPECT_EQ(with({"--odometry-trajectory", "b.tum"}).exit_code, 2);
+  EXPECT_EQ(with({"--odometry", "a.tum", "--drift-translation-floor", "0"}).exit_code, 2);
+  EXPECT_EQ(with({"--odometry", "a.tum", "--drift-translation-per-metre", "-0.1"}).exit_code, 2);
+  const CliRun help = runMapstation({"new", "--help"});
+  EXPECT_NE(help.out.find("--odometry FILE"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--drift-rotation-per-radian"), std::string::npos) << help.out;
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/io/trajectory_io.hpp"
 #include "mapstation/session/session.hpp"
+#include "mapstation/simulation/drifted_odometry.hpp"
 #include "mapstation/simulation/imu_simulator.hpp"
 #include "mapstation/simulation/lidar_simulator.hpp"
 #include "mapstation/simulation/ray_caster.hpp"
@@ -107,6 +108,9 @@ const char* kGroundTruthReadme =
     "trajectory.tum   T_world_lidar at every IMU sample time (t x y z qx qy qz qw)\n"
     "scan_poses.tum   T_world_lidar at each scan's t_end, one line per scan in scan order:\n"
     "                 the frame a LiDAR odometry reports after deskewing to the scan end\n"
+    "drifted_odometry.tum  (only with --drifted-odometry) NOT ground truth: scan_poses.tum made\n"
+    "                 to drift by a seeded random walk in heading, tilt and position, to import\n"
+    "                 as an odometry with `mapstation new --odometry`\n"
     "\n"
     "World frame: the scenario's (z up, gravity along -z). The first pose is not the identity;\n"
     "align (e.g. on the first pose or by a rigid fit) before comparing with odometry.\n"
@@ -121,6 +125,7 @@ std::string SimulationOptions::validate() const {
   if (!(imu_rate >= 1.0 && imu_rate <= 10000.0)) return "IMU rate must be in [1, 10000] Hz";
   if (threads < 0) return "threads must not be negative";
   if (scenario.empty()) return "no scenario given";
+  if (!std::isfinite(drift_scale) || drift_scale < 0.0) return "drift scale must be a finite number >= 0";
   return {};
 }
 
@@ -237,6 +242,14 @@ SimulationResult simulateSession(const SimulationOptions& options, const Simulat
   scan_truth.reserve(scan_count);
   for (const auto& scan : scans) scan_truth.push_back({scan.t_end, lidar.worldFromLidar(scan.t_end)});
   io::writeTrajectory(options.output_dir / "ground_truth" / "scan_poses.tum", scan_truth, io::TrajectoryFormat::Tum);
+  if (options.write_drifted_odometry) {
+    DriftedOdometryOptions drift;
+    drift.seed = options.seed;
+    drift.scale = options.drift_scale;
+    result.drifted_odometry = "ground_truth/drifted_odometry.tum";
+    io::writeTrajectory(options.output_dir / result.drifted_odometry, driftedTrajectory(scan_truth, drift),
+                        io::TrajectoryFormat::Tum);
+  }
   io::writeFileAtomically(options.output_dir / "ground_truth" / "README.txt", std::string(kGroundTruthReadme));
 
   // 4. The session itself, last, so a folder with a session.json is always complete.

@@ -73,6 +73,34 @@ const std::vector<Field>& fields() {
   return all;
 }
 
+// The drift model of the edges, as flat "drift_*" keys.
+struct DriftField {
+  const char* name;
+  double session::OdometryDriftModel::*member;
+};
+
+const std::vector<DriftField>& driftFields() {
+  using D = session::OdometryDriftModel;
+  static const std::vector<DriftField> all = {
+      {"drift_translation_per_metre", &D::translation_per_metre},
+      {"drift_rotation_per_metre", &D::rotation_per_metre},
+      {"drift_rotation_per_radian", &D::rotation_per_radian},
+      {"drift_translation_floor", &D::translation_floor},
+      {"drift_rotation_floor", &D::rotation_floor},
+  };
+  return all;
+}
+
+// True when `key` is a drift field (then read into `drift`).
+bool readDriftField(const std::string& key, const nlohmann::json& value, session::OdometryDriftModel& drift) {
+  const auto& all = driftFields();
+  const auto it = std::find_if(all.begin(), all.end(), [&](const DriftField& f) { return key == f.name; });
+  if (it == all.end()) return false;
+  if (!value.is_number()) throw std::invalid_argument("odometry option " + key + " must be a number");
+  drift.*(it->member) = value.get<double>();
+  return true;
+}
+
 // The "lio" object: fields of LioOptions that have no LiDAR-only counterpart.
 struct LioField {
   const char* name;
@@ -317,7 +345,7 @@ class OdometryStep : public Step {
         edge.from = snapshot.scans[i - 1].id;
         edge.to = scan.id;
         edge.measurement = geometry::relativePose(*previous_pose, result.pose);
-        edge.information = result.information;
+        edge.information = session::odometryInformation(edge.measurement, options_.drift);
         edge.kind = "odometry";
         edges.push_back(edge);
         ++tally.edges;
@@ -404,6 +432,7 @@ OdometryStepOptions odometryStepOptionsFromJson(const nlohmann::json& options) {
   if (options.is_object()) {
     for (const auto& [key, value] : options.items()) {
       if (key == "preset" || key == "mode" || key == "lio") continue;
+      if (readDriftField(key, value, out.drift)) continue;
       const auto& all = fields();
       const auto it = std::find_if(all.begin(), all.end(), [&](const Field& f) { return key == f.name; });
       if (it == all.end()) throw std::invalid_argument("unknown odometry option '" + key + "'");
@@ -411,6 +440,9 @@ OdometryStepOptions odometryStepOptionsFromJson(const nlohmann::json& options) {
     }
   }
   if (const std::string problem = o.validate(); !problem.empty()) {
+    throw std::invalid_argument("odometry options: " + problem);
+  }
+  if (const std::string problem = out.drift.validate(); !problem.empty()) {
     throw std::invalid_argument("odometry options: " + problem);
   }
   out.lio = odometry::LioOptions::fromLidarOptions(o);
@@ -431,6 +463,7 @@ nlohmann::json odometryStepOptionsToJson(const OdometryStepOptions& options) {
   json["mode"] = modeName(options.mode);
   for (const Field& f : fields()) json[f.name] = f.write(options.lidar);
   json["lio"] = lioObject(options.lio);
+  for (const DriftField& f : driftFields()) json[f.name] = options.drift.*(f.member);
   return json;
 }
 

@@ -3,7 +3,9 @@
 // an IMU (session.imu_file) it runs the LiDAR-inertial odometry (odometry::LidarInertialOdometry,
 // FAST-LIO style), otherwise the LiDAR-only one (odometry::LidarOdometry); option "mode" forces
 // either. It returns a patch setting the Odometry pose of every scan and the edges between
-// consecutive scans (kind "odometry", T_i^-1 T_i+1, information from the registration). The LIO
+// consecutive scans (kind "odometry", T_i^-1 T_i+1, information from the drift model
+// session::OdometryDriftModel, not from the registration's JᵀJ, which claims millimetres and
+// keeps loop closures from pulling a drifting chain). The LIO
 // also writes its IMU-rate trajectory (T_world_lidar at every IMU sample) as the TUM file
 // kImuRateTrajectoryFile in the session folder, named in the summary figures.
 #include <memory>
@@ -14,6 +16,7 @@
 #include "mapstation/odometry/lidar_odometry_options.hpp"
 #include "mapstation/odometry/lio_options.hpp"
 #include "mapstation/pipeline/step.hpp"
+#include "mapstation/session/odometry_edges.hpp"
 
 namespace mapstation::pipeline {
 
@@ -26,7 +29,10 @@ constexpr const char* kImuRateTrajectoryFile = "odometry_lio_imu_rate.tum";
 // (min_range, max_range, voxel_size, map_voxel_size, max_points_per_voxel, map_radius,
 // initial_threshold, min_motion, min_threshold, icp_max_iterations, icp_convergence,
 // plane_neighbours, planarity_ratio, point_to_point_reach, retry_from_previous_pose, deskew,
-// deskew_refinements, threads), plus
+// deskew_refinements, threads); the edges' drift model as drift_translation_per_metre,
+// drift_rotation_per_metre, drift_rotation_per_radian, drift_translation_floor,
+// drift_rotation_floor (session::OdometryDriftModel's fields, same names as `mapstation new`'s
+// --drift-* flags); plus
 // "preset": "default" | "indoor-walking" | "outdoor-vehicle", the base the fields override. The
 // preprocessing and map fields (ranges, voxels, map radius, plane fit, deskew) apply to both modes.
 // Unknown keys, wrong types and invalid values throw std::invalid_argument naming the key.
@@ -38,6 +44,8 @@ struct OdometryStepOptions {
   // The preprocessing and map fields copied from `lidar`, the "lio" object applied; the
   // extrinsic and gravity are filled in from the session when the step runs.
   odometry::LioOptions lio;
+  // The information of the edges between consecutive scans.
+  session::OdometryDriftModel drift;
 };
 OdometryStepOptions odometryStepOptionsFromJson(const nlohmann::json& options);
 nlohmann::json odometryStepOptionsToJson(const OdometryStepOptions& options);

@@ -29,5 +29,6 @@ class Random {
 // Stream ids for streamSeed.
 constexpr std::uint64_t kStreamLidar = 1;
 constexpr std::uint64_t kStreamImu = 2;
+constexpr std::uint64_t kStreamDrift = 3;  // driftedTrajectory
 
 }  // namespace mapstation::simulation

@@ -9,6 +9,9 @@
 //   imu.csv                       HDMapping IMU CSV at the IMU rate (unless no IMU)
 //   ground_truth/trajectory.tum   T_world_lidar at every IMU sample time
 //   ground_truth/scan_poses.tum   T_world_lidar at each scan's t_end (what odometry reports)
+//   ground_truth/drifted_odometry.tum  with write_drifted_odometry: scan_poses.tum made to drift
+//                                 (driftedTrajectory), an odometry to import with
+//                                 `mapstation new --odometry`; not ground truth
 //   ground_truth/README.txt       the conventions above, for whoever scores a run
 // The same options and seed give bit-identical files whatever the thread count.
 #include <cstdint>
@@ -35,6 +38,10 @@ struct SimulationOptions {
   ScanFileFormat format = ScanFileFormat::Pcd;
   int threads = 0;         // worker threads for the scans; 0 = all cores
   bool overwrite = false;  // replace a session already in output_dir (stale scans are removed)
+  // Also write ground_truth/drifted_odometry.tum, seeded with `seed`; drift_scale multiplies the
+  // drift (1: about 1 m ATE for a 60..180 s drive, see DriftedOdometryOptions).
+  bool write_drifted_odometry = false;
+  double drift_scale = 1.0;
 
   std::string validate() const;  // empty when valid
 };
@@ -54,6 +61,7 @@ struct SimulationResult {
   double seconds_total = 0.0;
   int threads_used = 0;
   std::uint64_t output_bytes = 0;  // everything written under output_dir
+  std::string drifted_odometry;    // relative path of the drifted odometry, "" when not written
 
   std::string summary() const;  // one line
 };
