@@ -64,6 +64,8 @@ TEST(DriftedOdometry, ScaleZeroIsTheTruthAndScaleScalesTheDrift) {
 }
 
 TEST(DriftedOdometry, AboutOneMetreAteForOneToThreeMinutes) {
+  // Measured with the defaults: 0.44 m, 1.05 m and 1.72 m (means of seeds 1..10).
+  double previous = 0.0;
   for (const double duration : {60.0, 120.0, 180.0}) {
     const Trajectory truth = garageScanPoses(duration);
     double sum = 0.0;
@@ -77,8 +79,13 @@ TEST(DriftedOdometry, AboutOneMetreAteForOneToThreeMinutes) {
       sum += ate;
     }
     std::printf("  %.0f s garage drive: mean ATE %.2f m over %d seeds\n", duration, sum / seeds, seeds);
-    EXPECT_GT(sum / seeds, 0.4) << duration << " s";
-    EXPECT_LT(sum / seeds, 2.0) << duration << " s";
+    EXPECT_GT(sum / seeds, 0.3) << duration << " s";
+    EXPECT_LT(sum / seeds, 2.5) << duration << " s";
+    if (duration == 120.0) {
+      EXPECT_NEAR(sum / seeds, 1.0, 0.3);
+    }
+    EXPECT_GT(sum / seeds, previous) << "the drift grows with the distance";
+    previous = sum / seeds;
   }
 }
 
