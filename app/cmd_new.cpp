@@ -49,7 +49,7 @@ Flags newFlags(session::NewSessionOptions& options, std::vector<std::string>& po
          "the counts must match unless a rule below is given)",
          &options.poses)
       .allowEmpty();
-  f.integer<std::size_t>("--first-pose", "N", "scan i takes pose N + i of the --poses list (0-based)",
+  f.integer<std::size_t>("--first-pose", "N", "scan i takes pose N + i of the --poses / --odometry list (0-based)",
                          [&options](std::size_t n) { options.pose_matching.first_pose = n; }, {},
                          "a pose index (0, 1, ...)");
   f.toggle("--pose-index-from-name",

@@ -125,7 +125,7 @@ TEST(OdometryStep, SetsOdometryPosesAndConsecutiveEdges) {
     EXPECT_GT(eigen.eigenvalues().minCoeff(), 0.0);
     // Weighted by the drift model, not the registration's JᵀJ: a few millimetres, not microns.
     EXPECT_TRUE(e.information.isApprox(session::odometryInformation(e.measurement, session::OdometryDriftModel{}), 1e-12));
-    EXPECT_LE(eigen.eigenvalues().maxCoeff(), 1.0 / (0.002 * 0.002) + 1e-6);
+    EXPECT_LE(eigen.eigenvalues().maxCoeff(), 1.0 / (0.001 * 0.001) + 1e-3);
   }
   EXPECT_EQ(odometry_edges, 9u);
   EXPECT_EQ(std::count_if(applied.edges.begin(), applied.edges.end(), [](const auto& e) { return e.kind == "loop"; }), 1);

@@ -38,9 +38,9 @@ TEST(OdometryDriftModel, StandingStillGivesTheFloors) {
   const OdometryDriftModel m;
   expectDiagonal(odometryInformation(Pose3::Identity(), m), m.translation_floor * m.translation_floor,
                  m.rotation_floor * m.rotation_floor);
-  // 5 mm and 0.002 rad: 40000 and 250000, not the 1e8 a registration's JᵀJ claims.
+  // 5 mm and 0.001 rad: 40000 and 1e6, far below what a registration's JᵀJ claims.
   EXPECT_NEAR(odometryInformation(Pose3::Identity(), m)(0, 0), 40000.0, 1e-6);
-  EXPECT_NEAR(odometryInformation(Pose3::Identity(), m)(5, 5), 250000.0, 1e-6);
+  EXPECT_NEAR(odometryInformation(Pose3::Identity(), m)(5, 5), 1e6, 1e-4);
 }
 
 TEST(OdometryDriftModel, TranslationGrowsWithTheDistanceTravelled) {

@@ -8,13 +8,22 @@
 
 namespace mapstation::session {
 
-// Where the defaults come from (measured on this machine, see the README's "Measured figures"):
-//  - FAST-LIO2 on hku_mb (457 Livox keyframes, shared/data): its odometry against the loop-closed
-//    optimized poses drifts by about 1 % of the distance (KITTI-style segments).
-//  - Our odometry step on a simulated 60 s garage drive against the ground truth: a fraction of
-//    a percent per metre and hundredths of a degree per metre.
-// 1 % and 0.0002 rad/m are the honest round figures for typical LiDAR odometry; a registration's
-// JᵀJ would claim sub-millimetre edges instead.
+// Where the defaults come from (RPE = relative pose error over a distance, RMSE, `mapstation eval
+// --delta`):
+//  - Our odometry step (LIO) on a simulated 120 s garage drive (116 m) against the ground truth:
+//    per 0.1 m scan step 3.8 mm and 0.020 deg; over 1 m 6.5 mm (0.65 %) and 0.035 deg; over
+//    10 m 1.5 cm (0.15 %) and 0.071 deg; KITTI drift 0.013 %, 0.12 deg per 100 m.
+//  - FAST-LIO2 on hku_mb (457 keyframes, 95 m) against SC-PGO's loop-closed poses (built from
+//    the same odometry, so a lower bound): over 1 m 1.2 mm, over 10 m 6.9 mm (0.07 %) and
+//    0.015 deg; 1.9 cm ATE.
+// A chain of N independent edges of d metres accumulates only k d √N = k L / √N, so 1 % per
+// edge (the short-span error above) stays well under 1 % over long spans, as measured. Real
+// sensors are noisier than the simulator, so the figures are rounded up, not down: the point
+// is millimetres to centimetres where a registration's JᵀJ claims 0.5 mm and 0.002 deg per edge
+// (information 5e6 and 1e9, measured on a simulated session), so that accepted loops can bend
+// the chain. On a drifted 120 s garage drive (0.90 m ATE,
+// `simulate --drifted-odometry`) with its 562 true loops accepted, the pose graph brings it to
+// 0.16 m with these defaults, 0.25 m with edges claiming 0.3 mm / 0.002 deg.
 
 std::string OdometryDriftModel::validate() const {
   const auto bad = [](double v) { return !std::isfinite(v) || v < 0.0; };

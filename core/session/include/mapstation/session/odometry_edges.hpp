@@ -16,28 +16,29 @@
 namespace mapstation::session {
 
 // Standard deviations of the odometry error accumulated over one edge, each growing with the
-// motion of the edge; the terms add in quadrature (independent sources). The defaults are
-// measured (see the README's "Measured figures" and odometry_edges.cpp): about 1 % of the
-// distance, as KITTI-style drift figures of FAST-LIO2 and of our own odometry step show.
+// motion of the edge; the terms add in quadrature (independent sources). Where the defaults come
+// from is in odometry_edges.cpp (measured: our odometry step against the simulator's truth,
+// FAST-LIO2 on hku_mb against its loop-closed poses).
 struct OdometryDriftModel {
-  // Metres of translation error per metre travelled (0.01 = 1 % of the distance). The headline
-  // drift of a LiDAR odometry; our odometry step and FAST-LIO2 measure 0.3 % .. 1.2 %.
+  // Metres of translation error per metre travelled (0.01 = 1 % of the distance): the order of
+  // LiDAR odometry errors over short spans (ours: 0.65 % over 1 m on the simulated garage).
   double translation_per_metre = 0.01;
-  // Radians of rotation error per metre travelled: the heading drift that builds up while
-  // driving straight (0.0002 rad/m = 1.1 deg per 100 m, the order the same runs show).
+  // Radians of rotation error per metre travelled: heading drift while driving straight
+  // (0.0002 rad/m = 0.011 deg/m; ours: 0.007 deg/m over 10 m, 0.035 deg over 1 m).
   double rotation_per_metre = 0.0002;
-  // Radians of rotation error per radian turned: scale error of the turn rate (0.01 = 1 %),
-  // where ICP degenerates in corridors and the rotation is least constrained.
+  // Radians of rotation error per radian turned: scale error of the turn (0.01 = 1 %), for
+  // fast turns where scan-to-map registration is least constrained. A judgement, not measured.
   double rotation_per_radian = 0.01;
   // Floors (added in quadrature) so that a robot standing still is not infinitely certain: the
-  // noise of registering one scan against the map, a few millimetres and a tenth of a degree.
+  // noise of registering one scan (ours: 3.8 mm and 0.020 deg per 0.1 m scan step; the rotation
+  // floor leaves a margin of 3 for real sensors).
   double translation_floor = 0.005;  // metres
-  double rotation_floor = 0.002;     // radians (0.11 deg)
+  double rotation_floor = 0.001;     // radians (0.057 deg)
 
   // "" when usable; otherwise which field is wrong (every field finite and >= 0, floors > 0 so
   // the information stays finite).
   std::string validate() const;
-  // "1 %/m, 0.0115 deg/m, 1 %/rad, floors 5 mm, 0.115 deg": for summaries.
+  // "1 %/m, 0.0115 deg/m, 1 %/rad, floors 5 mm, 0.0573 deg": for summaries.
   std::string summary() const;
 };
 
