@@ -141,6 +141,7 @@ TEST(OdometryStep, SetsOdometryPosesAndConsecutiveEdges) {
   EXPECT_EQ(figures["scans"], 10);
   EXPECT_EQ(figures["failures"], 0);
   EXPECT_EQ(figures["edges"], 9);
+  EXPECT_EQ(figures["edge_drift_model"], session::OdometryDriftModel{}.summary());
   EXPECT_EQ(figures["deskewed_scans"], 9);  // all but the first, which has no velocity yet
   EXPECT_GT(figures["mean_ms_per_scan"].get<double>(), 0.0);
   EXPECT_NE(result.summary.text.find("lidar-only"), std::string::npos);

@@ -401,6 +401,7 @@ class OdometryStep : public Step {
         {"scans_without_point_times", tally.without_times},
         {"scan_times_known", real_times},
         {"dropped_non_finite_points", tally.dropped},
+        {"edge_drift_model", options_.drift.summary()},
     };
     if (lio_odometry) {
       const odometry::ImuInitialization& init = lio_odometry->initialization();
