@@ -1,10 +1,10 @@
 #pragma once
 // Odometry edges of the pose graph, weighted by a drift model instead of a registration's JᵀJ.
 //
-// A scan-to-map registration's JᵀJ says how well one scan sits in the local map (sub-millimetre
-// for thousands of points), not how far the odometry drifts: the error of a LiDAR odometry is a
-// slow, correlated drift of about 1 % of the distance travelled. Edges that claim millimetres
-// cannot be bent by accepted loop closures, so the chain keeps its drift. The model below gives
+// A scan-to-map registration's JᵀJ says how well one scan sits in the local map (0.5 mm and
+// 0.002 deg for thousands of points), not how far the odometry drifts: the error of a LiDAR
+// odometry is a slow, correlated drift of up to about 1 % of the distance travelled. Edges that
+// claim sub-millimetres cannot be bent by accepted loop closures, so the chain keeps its drift. The model below gives
 // each edge the uncertainty of the drift it accumulates over its own motion, so loops can
 // distribute the end-point error along the chain. Used by `mapstation new --odometry` (imported
 // trajectories) and by the pipeline's odometry step alike.
