@@ -58,10 +58,15 @@ inline Session fullSession() {
   b.status = LoopStatus::Rejected;
   b.origin = LoopOrigin::Auto;
   b.method = "ndt";
+  b.score = 0.6875;
+  b.reason = "inconsistent with 2 of 3 loops";
   LoopClosure c = a;
   c.id = 8;
   c.to = 12;
   c.status = LoopStatus::Proposed;
+  c.score = 0.71875;
+  c.verified = true;
+  c.reason = "consistent with 2 loops";
   s.loop_closures = {a, b, c};
   s.settings = {{"odometry", {{"voxel_size", 0.5}, {"max_iterations", 30}, {"robust", "huber"}}},
                 {"posegraph", {{"fixed", {10}}, {"nested", {{"deep", {1, 2, 3}}}}}}};

@@ -61,6 +61,9 @@ void expectSameSession(const Session& a, const Session& b) {
     EXPECT_EQ(x.fitness, y.fitness);
     EXPECT_EQ(x.inlier_rmse, y.inlier_rmse);
     EXPECT_EQ(x.method, y.method);
+    EXPECT_EQ(x.score, y.score);
+    EXPECT_EQ(x.verified, y.verified);
+    EXPECT_EQ(x.reason, y.reason);
   }
   EXPECT_EQ(a.settings, b.settings);
 }
@@ -98,6 +101,10 @@ TEST(SessionJson, ReadsTheCraftedValidFileWithDefaultsForOptionalKeys) {
   EXPECT_DOUBLE_EQ(s.scans[1].initial->linear()(1, 0), 1.0);
   EXPECT_EQ(s.edges[0].information(3, 3), 400.0);
   EXPECT_EQ(s.loop_closures[0].method, "icp");
+  // A file from before loop verification: no score, not verified, no reason.
+  EXPECT_EQ(s.loop_closures[0].score, 0.0);
+  EXPECT_FALSE(s.loop_closures[0].verified);
+  EXPECT_TRUE(s.loop_closures[0].reason.empty());
   EXPECT_EQ(s.settings["odometry"]["voxel"], 0.5);
   EXPECT_EQ(s.folder, mapstation::test::testDataFile("session"));
 }
@@ -191,6 +198,8 @@ const BadFile kBadFiles[] = {
     {"loop_bad_origin.json", "loop_closures[0].origin", "unknown origin 'robot'"},
     {"loop_fitness_out_of_range.json", "loop_closures[0].fitness", "[0, 1]"},
     {"loop_negative_rmse.json", "loop_closures[0].inlier_rmse", ">= 0"},
+    {"loop_score_out_of_range.json", "loop_closures[0].score", "[0, 1]"},
+    {"loop_verified_not_bool.json", "loop_closures[0].verified", "true or false"},
     {"information_20_numbers.json", "edges[0].information", "21 numbers"},
     {"information_not_psd.json", "edges[0].information", "not positive semi-definite"},
     {"information_asymmetric.json", "loop_closures[0].information", "not symmetric"},

@@ -73,7 +73,7 @@ LoopClosure loopFromJson(const JsonFields& f, const json& j, const std::string& 
                          const std::set<ScanId>& scan_ids) {
   f.expectObject(j, path);
   f.rejectUnknownKeys(j, {"id", "from", "to", "measurement", "information", "status", "origin", "fitness",
-                          "inlier_rmse", "method"},
+                          "inlier_rmse", "method", "score", "verified", "reason"},
                       path);
   LoopClosure l;
   l.id = f.integer(f.require(j, "id", path), childPath(path, "id"));
@@ -96,6 +96,14 @@ LoopClosure loopFromJson(const JsonFields& f, const json& j, const std::string& 
   l.inlier_rmse = f.numberOr(j, "inlier_rmse", 0.0, path);
   if (l.inlier_rmse < 0.0) f.fail(childPath(path, "inlier_rmse"), "inlier_rmse must be >= 0");
   l.method = f.stringOr(j, "method", "", path);
+  // Optional (written by the verifying loops step; older files have none of them).
+  l.score = f.numberOr(j, "score", 0.0, path);
+  if (!(l.score >= 0.0 && l.score <= 1.0)) f.fail(childPath(path, "score"), "score must lie in [0, 1]");
+  if (const json* v = f.find(j, "verified")) {
+    if (!v->is_boolean()) f.fail(childPath(path, "verified"), "verified must be true or false");
+    l.verified = v->get<bool>();
+  }
+  l.reason = f.stringOr(j, "reason", "", path);
   return l;
 }
 
@@ -141,6 +149,10 @@ json toJson(const Session& session) {
                      {"fitness", l.fitness},
                      {"inlier_rmse", l.inlier_rmse},
                      {"method", l.method}});
+    // Only when set, so sessions without verification keep their files byte for byte.
+    if (l.score != 0.0) loops.back()["score"] = l.score;
+    if (l.verified) loops.back()["verified"] = true;
+    if (!l.reason.empty()) loops.back()["reason"] = l.reason;
   }
   j["loop_closures"] = std::move(loops);
   j["settings"] = session.settings.is_object() ? session.settings : json::object();

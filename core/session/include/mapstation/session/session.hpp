@@ -69,6 +69,13 @@ struct LoopClosure {
   double fitness = 0.0;      // inlier ratio in [0, 1]
   double inlier_rmse = 0.0;  // metres
   std::string method;        // e.g. "icp", "plane-icp", "ndt", "hdmapping"
+  // The loops step's ranking score in [0, 1] (fitness weighted by the inlier RMSE; 0 for loops
+  // added by hand or by older versions).
+  double score = 0.0;
+  // True when the automatic verification (gates, consistency with the other loops and the
+  // odometry) passed; `reason` says why it passed or failed, or why the pose graph flagged it.
+  bool verified = false;
+  std::string reason;
 };
 
 // Bumped by Commands whenever a part changes, so views re-upload only what moved.
