@@ -16,6 +16,9 @@ add_library(mapstation_registration STATIC
   src/ndt.cpp
   src/register_clouds.cpp
   src/loop_candidates.cpp
+  src/loop_consistency.cpp
+  src/loop_ranking.cpp
+  src/loop_submap.cpp
   src/transform_file.cpp
 )
 target_include_directories(mapstation_registration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -324,13 +324,14 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::RadioButton("accepted", &state.loop_filter, 2);
   ImGui::SameLine();
   ImGui::RadioButton("rejected", &state.loop_filter, 3);
-  if (ImGui::BeginTable("loop_table", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
+  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
                         ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 8))) {
     ImGui::TableSetupColumn("id");
     ImGui::TableSetupColumn("scans");
     ImGui::TableSetupColumn("status");
     ImGui::TableSetupColumn("fitness");
     ImGui::TableSetupColumn("rmse");
+    ImGui::TableSetupColumn("score");
     ImGui::TableHeadersRow();
     for (const auto& loop : s.loop_closures) {
       if (state.loop_filter != 0 && static_cast<int>(loop.status) != state.loop_filter - 1) continue;
@@ -349,15 +350,21 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
       ImGui::TableNextColumn();
       const Rgba col = loopStatusColor(loop.status);
       ImGui::TextColored(ImVec4(col[0] / 255.f, col[1] / 255.f, col[2] / 255.f, 1), "%s%s", session::loopStatusName(loop.status),
-                         loop.origin == session::LoopOrigin::Manual ? " (manual)" : "");
+                         loop.origin == session::LoopOrigin::Manual    ? " (manual)"
+                         : loop.status == LoopStatus::Accepted ? " (auto)"
+                                                               : "");
+      if (!loop.reason.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", loop.reason.c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.2f", loop.fitness);
       ImGui::TableNextColumn();
       ImGui::Text("%.3f", loop.inlier_rmse);
+      ImGui::TableNextColumn();
+      ImGui::Text("%.2f%s", loop.score, loop.verified ? " verified" : "");
     }
     ImGui::EndTable();
   }
   const session::LoopClosure* sel = state.selected_loop ? s.findLoop(*state.selected_loop) : nullptr;
+  if (sel && !sel->reason.empty()) ImGui::TextWrapped("loop %lld: %s", static_cast<long long>(sel->id), sel->reason.c_str());
   ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Accepted);
   if (ImGui::Button("Accept")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Accepted));
   record(state, "loops/accept");

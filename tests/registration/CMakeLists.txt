@@ -10,6 +10,7 @@ mapstation_add_test(registration_tests
     degenerate_input_test.cpp
     determinism_test.cpp
     loop_candidates_test.cpp
+    loop_verification_test.cpp
     transform_file_test.cpp
   LIBS mapstation_registration mapstation_simulation mapstation_io)
 

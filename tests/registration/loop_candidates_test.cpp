@@ -1,5 +1,7 @@
 // Loop proposal on simulated garage scans: a revisit with a drifted pose estimate is found and
-// corrected; pairs close in time, far apart in space or already known are not proposed.
+// corrected; pairs close in time, far apart in space, already known or the same revisit as a known
+// (rejected) loop are not proposed; the session cap holds; extra pairs with their own guesses
+// (place recognition) go the same way.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -56,7 +58,10 @@ TEST(LoopCandidates, FindsTheRevisitAndCorrectsTheDrift) {
   const auto candidates = reg::proposeLoopCandidates(
       d.scans, [&](std::size_t i) { ++loads; return d.clouds[i]; }, {}, options(), &report);
   EXPECT_EQ(report.proposed, candidates.size());
-  EXPECT_LE(loads, 5);  // each scan read once however many pairs use it
+  EXPECT_LE(loads, 5);  // each scan read once however many pairs use it (submaps included)
+  // 10/11 -> 13/14 is one revisit: one loop for it, the other tries suppressed or outranked.
+  EXPECT_EQ(candidates.size(), 1u);
+  EXPECT_GE(report.suppressed + report.same_revisit, 1u);
   ASSERT_FALSE(candidates.empty()) << "pairs in radius " << report.pairs_in_radius << ", low overlap "
                                    << report.low_overlap << ", failed " << report.registration_failed << ", gate "
                                    << report.below_gate;
@@ -70,7 +75,11 @@ TEST(LoopCandidates, FindsTheRevisitAndCorrectsTheDrift) {
     EXPECT_GE(c.fitness, options().min_fitness);
     EXPECT_GT(c.correction_m, 0.05);  // the drift was taken out
     EXPECT_EQ(c.method, "plane-icp");
+    EXPECT_EQ(c.source, "radius");
     EXPECT_GT(c.information.trace(), 0.0);
+    EXPECT_GT(c.score, 0.5);
+    EXPECT_LE(c.score, c.fitness);
+    EXPECT_EQ(c.submap_scans, 2u);  // the scans at 5 and 6 s
   }
 }
 
@@ -78,12 +87,68 @@ TEST(LoopCandidates, KnownPairsAreNotProposedAgain) {
   const Drive d = drive();
   const auto first = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options());
   ASSERT_FALSE(first.empty());
-  std::set<std::pair<std::int64_t, std::int64_t>> known;
-  for (const auto& c : first) known.insert({std::min(c.from, c.to), std::max(c.from, c.to)});
+  std::vector<reg::KnownLoop> known;
+  for (const auto& c : first) known.push_back({c.to, c.from, false});  // either order
   reg::LoopProposalReport report;
   const auto again = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, known, options(), &report);
-  for (const auto& c : again) EXPECT_EQ(known.count({c.from, c.to}), 0u);
+  EXPECT_TRUE(again.empty());
   EXPECT_GE(report.already_known, first.size());
+  EXPECT_GE(report.near_known, 1u);  // the other pairs of that revisit
+}
+
+TEST(LoopCandidates, NearDuplicatesOfARejectedPairAreNeverProposed) {
+  const Drive d = drive();
+  // The operator rejected 10 -> 13 (5 s -> 45 s): 11 -> 14 (6 s -> 46 s) is the same revisit.
+  reg::LoopProposalReport report;
+  const auto c = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {{10, 13, true}},
+                                            options(), &report);
+  EXPECT_TRUE(c.empty());
+  EXPECT_EQ(report.already_known, 1u);
+  EXPECT_GE(report.near_rejected, 1u);
+  EXPECT_EQ(report.registered, 0u);  // not even registered
+  // A rejected loop elsewhere (5 s -> 25 s is no revisit of 45 s) does not hide it.
+  const auto other = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {{10, 12, true}}, options());
+  EXPECT_EQ(other.size(), 1u);
+}
+
+TEST(LoopCandidates, TheCapCountsTheSessionsLoops) {
+  const Drive d = drive();
+  reg::LoopCandidateOptions o = options();
+  o.max_loops = 1;
+  // One accepted/proposed loop elsewhere fills the cap...
+  reg::LoopProposalReport report;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {{10, 12, false}}, o, &report)
+                  .empty());
+  EXPECT_EQ(report.over_cap, 1u);
+  // ... a rejected one does not count.
+  EXPECT_EQ(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {{10, 12, true}}, o).size(), 1u);
+  o.max_loops = 0;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, o).empty());
+}
+
+TEST(LoopCandidates, GuessedPairsBeyondTheRadiusGoTheSameWay) {
+  Drive d = drive();
+  // The late scans' estimates are 20 m off: no radius pair, but a place-recognition match with
+  // a rough guess (0.5 m, 3 deg from the truth) is registered, gated and ranked like one.
+  for (std::size_t i = 3; i < 5; ++i) d.scans[i].pose.translation() += Eigen::Vector3d(20.0, 0.0, 0.0);
+  reg::LoopProposalReport report;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options(), &report).empty());
+  EXPECT_EQ(report.pairs_in_radius, 0u);
+  const Pose3 truth = d.truth[0].inverse() * d.truth[4];
+  std::vector<reg::GuessedPair> guessed{{0, 4, Pose3(truth * mt::randomPose(3.0, 0.5, 9)), "scan-context"},
+                                        {1, 4, Pose3(d.truth[1].inverse() * d.truth[4]), "scan-context"}};
+  const auto c = reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options(), &report, {}, guessed);
+  EXPECT_EQ(report.guessed_pairs, 2u);
+  ASSERT_EQ(c.size(), 1u);  // one revisit
+  EXPECT_EQ(c[0].source, "scan-context");
+  EXPECT_EQ(c[0].to, 14);
+  const Pose3 t = d.truth[static_cast<std::size_t>(c[0].from - 10)].inverse() * d.truth[4];
+  EXPECT_LT(mt::translationError(c[0].T_from_to, t), 0.02);
+  EXPECT_LT(mt::rotationErrorDeg(c[0].T_from_to, t), 0.2);
+  // Bad indices are refused.
+  EXPECT_THROW(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options(), nullptr, {},
+                                          {{4, 0, Pose3::Identity(), "x"}}),
+               std::invalid_argument);
 }
 
 TEST(LoopCandidates, NothingWithinTheTimeGapOrOutsideTheRadius) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "garage_scan.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
@@ -53,14 +55,16 @@ nlohmann::json stepOptions() {
   return {{"search_radius", 6.0}, {"voxel_size", 0.15}, {"correspondence_distances", {2.0, 1.0, 0.3}}};
 }
 
-TEST(LoopsStep, ProposesLoopsWithFitnessAndInformation) {
+TEST(LoopsStep, AcceptsTheVerifiedLoopWithScoreAndReason) {
   GarageSession g = writeGarageSession("loops_step_propose");
-  // An existing rejected loop between two scans is kept and that pair is not proposed again.
+  // An existing loop elsewhere (5 s -> 25 s) is kept; it is accepted, so it takes part in the
+  // consistency check with the new loop.
   session::LoopClosure old;
   old.id = 7;
   old.from = 200;
-  old.to = 203;
-  old.status = session::LoopStatus::Rejected;
+  old.to = 202;
+  old.measurement = g.truth[0].inverse() * g.truth[2];
+  old.status = session::LoopStatus::Accepted;
   old.origin = session::LoopOrigin::Manual;
   g.session.loop_closures.push_back(old);
 
@@ -70,33 +74,138 @@ TEST(LoopsStep, ProposesLoopsWithFitnessAndInformation) {
   ASSERT_TRUE(result.command) << result.summary.text;
   session::Session after = g.session;
   result.command->apply(after);
-  ASSERT_GT(after.loop_closures.size(), 1u) << result.summary.text;
+  // One revisit (5/6 s -> 45/46 s): one loop.
+  ASSERT_EQ(after.loop_closures.size(), 2u) << result.summary.text;
   EXPECT_EQ(after.loop_closures.front().id, 7);
-  EXPECT_EQ(after.loop_closures.front().status, session::LoopStatus::Rejected);
-  for (std::size_t i = 1; i < after.loop_closures.size(); ++i) {
-    const auto& loop = after.loop_closures[i];
-    EXPECT_GT(loop.id, 7);
-    EXPECT_EQ(loop.status, session::LoopStatus::Proposed);
-    EXPECT_EQ(loop.origin, session::LoopOrigin::Auto);
-    EXPECT_EQ(loop.method, "plane-icp");
-    EXPECT_FALSE(loop.from == 200 && loop.to == 203) << "a pair with a loop of any status is not proposed again";
-    EXPECT_GE(loop.fitness, 0.6);
-    EXPECT_GT(loop.information.trace(), 0.0);
-    const Pose3 truth = g.truth[static_cast<std::size_t>(loop.from - 200)].inverse() *
-                        g.truth[static_cast<std::size_t>(loop.to - 200)];
-    EXPECT_LT(mt::translationError(loop.measurement, truth), 0.02);
-    EXPECT_LT(mt::rotationErrorDeg(loop.measurement, truth), 0.2);
-  }
-  EXPECT_EQ(result.summary.figures["proposed"], after.loop_closures.size() - 1);
-  EXPECT_GE(result.summary.figures["already_known"].get<int>(), 1);
+  const auto& loop = after.loop_closures[1];
+  EXPECT_GT(loop.id, 7);
+  EXPECT_EQ(loop.status, session::LoopStatus::Accepted) << loop.reason;
+  EXPECT_EQ(loop.origin, session::LoopOrigin::Auto);
+  EXPECT_TRUE(loop.verified);
+  EXPECT_NE(loop.reason.find("consistent with 1 other loops"), std::string::npos) << loop.reason;
+  EXPECT_EQ(loop.method, "plane-icp");
+  EXPECT_GE(loop.fitness, 0.7);
+  EXPECT_GT(loop.score, 0.5);
+  EXPECT_GT(loop.information.trace(), 0.0);
+  const Pose3 truth = g.truth[static_cast<std::size_t>(loop.from - 200)].inverse() *
+                      g.truth[static_cast<std::size_t>(loop.to - 200)];
+  EXPECT_LT(mt::translationError(loop.measurement, truth), 0.02);
+  EXPECT_LT(mt::rotationErrorDeg(loop.measurement, truth), 0.2);
+  EXPECT_EQ(result.summary.figures["proposed"], 1);
+  EXPECT_EQ(result.summary.figures["accepted"], 1);
+  EXPECT_EQ(result.summary.figures["kept_proposed"], 0);
+  EXPECT_NE(result.summary.text.find("1 accepted"), std::string::npos) << result.summary.text;
 
-  // Run again on the result: every pair is known now, nothing new is proposed.
+  // Run again on the result: the revisit is known now, nothing new is proposed.
   StepResult again = step->run(after, progress);
   EXPECT_FALSE(again.command);
   EXPECT_EQ(again.summary.figures["proposed"], 0);
+  EXPECT_GE(again.summary.figures["already_known"].get<int>() + again.summary.figures["near_known"].get<int>(), 1);
   // Undo gives the session back.
   result.command->revert(after);
   EXPECT_EQ(after.loop_closures.size(), 1u);
+}
+
+TEST(LoopsStep, WithoutAutoAcceptTheVerifiedLoopStaysProposed) {
+  GarageSession g = writeGarageSession("loops_step_no_auto");
+  nlohmann::json o = stepOptions();
+  o["auto_accept"] = false;
+  auto step = makeLoopsStep(o);
+  EXPECT_EQ(step->options()["auto_accept"], false);
+  Progress progress;
+  StepResult result = step->run(g.session, progress);
+  ASSERT_TRUE(result.command) << result.summary.text;
+  session::Session after = g.session;
+  result.command->apply(after);
+  ASSERT_EQ(after.loop_closures.size(), 1u);
+  const auto& loop = after.loop_closures[0];
+  EXPECT_EQ(loop.status, session::LoopStatus::Proposed);
+  EXPECT_TRUE(loop.verified);
+  // The only loop: checked against the odometry alone (drift 0.4 m, 2 deg).
+  EXPECT_NE(loop.reason.find("the only loop: agrees with the odometry"), std::string::npos) << loop.reason;
+  EXPECT_EQ(result.summary.figures["accepted"], 0);
+  EXPECT_EQ(result.summary.figures["kept_proposed_reasons"]["auto_accept off"], 1);
+}
+
+TEST(LoopsStep, ARejectedRevisitIsNotProposedAgainAndBadLoopsStayProposed) {
+  GarageSession g = writeGarageSession("loops_step_rejected");
+  session::LoopClosure old;
+  old.id = 7;
+  old.from = 200;
+  old.to = 203;
+  old.status = session::LoopStatus::Rejected;
+  old.origin = session::LoopOrigin::Manual;
+  g.session.loop_closures.push_back(old);
+  Progress progress;
+  StepResult result = makeLoopsStep(stepOptions())->run(g.session, progress);
+  EXPECT_FALSE(result.command) << result.summary.text;
+  EXPECT_EQ(result.summary.figures["already_known"], 1);
+  EXPECT_GE(result.summary.figures["near_rejected"].get<int>(), 1);
+
+  // An accepted loop that is wrong by 3 m disagrees with the new one: the new one stays proposed
+  // with the reason (neither can be told right by the odometry).
+  g.session.loop_closures[0].status = session::LoopStatus::Accepted;
+  g.session.loop_closures[0].from = 200;
+  g.session.loop_closures[0].to = 202;
+  Pose3 bad = g.truth[0].inverse() * g.truth[2];
+  bad.translation() += Eigen::Vector3d(3.0, 0.0, 0.0);
+  g.session.loop_closures[0].measurement = bad;
+  result = makeLoopsStep(stepOptions())->run(g.session, progress);
+  ASSERT_TRUE(result.command) << result.summary.text;
+  session::Session after = g.session;
+  result.command->apply(after);
+  ASSERT_EQ(after.loop_closures.size(), 2u);
+  EXPECT_EQ(after.loop_closures[1].status, session::LoopStatus::Proposed);
+  EXPECT_FALSE(after.loop_closures[1].verified);
+  EXPECT_NE(after.loop_closures[1].reason.find("no other loop agrees"), std::string::npos) << after.loop_closures[1].reason;
+  EXPECT_EQ(result.summary.figures["kept_proposed_reasons"]["no-partner"], 1);
+  EXPECT_EQ(after.loop_closures[0].measurement.matrix(), bad.matrix());  // accepted loops are not touched
+}
+
+TEST(LoopsStep, TheGarageFigureEightClosesWithinTwentyCentimetres) {
+  // The demo garage drive, one scan a second for 60 s, odometry drifting in the world frame by
+  // 0.03 deg/s of yaw and 1 cm/s: after ~45 s the drive crosses its own path.
+  GarageSession g;
+  g.session.folder = mt::freshTempDir("loops_step_figure_eight");
+  std::filesystem::create_directories(g.session.folder / "scans");
+  for (int k = 0; k <= 60; ++k) {
+    const double t = k;
+    const Pose3 truth = mt::garageSensorPose(t);
+    geometry::PointCloud cloud;
+    cloud.points = mt::garageScan(truth, 0.01, 500 + k, 3);
+    const std::string file = "scans/scan_" + std::to_string(k) + ".pcd";
+    io::writePointCloud(g.session.folder / file, cloud);
+    Pose3 drift = Pose3::Identity();
+    drift.linear() = Eigen::AngleAxisd(0.03 * t * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    drift.translation() = Eigen::Vector3d(0.01 * t, 0.0, 0.0);
+    session::Scan scan;
+    scan.id = k;
+    scan.file = file;
+    scan.t_begin = t - 0.1;
+    scan.t_end = t;
+    scan.odometry = Pose3(drift * truth);
+    g.session.scans.push_back(scan);
+    g.truth.push_back(truth);
+  }
+  Progress progress;
+  StepResult result = makeLoopsStep(nlohmann::json::object())->run(g.session, progress);
+  ASSERT_TRUE(result.command) << result.summary.text;
+  session::Session after = g.session;
+  result.command->apply(after);
+  std::printf("[figure eight] %s\n", result.summary.text.c_str());
+  std::size_t accepted = 0;
+  for (const auto& loop : after.loop_closures) {
+    const Pose3 truth = g.truth[static_cast<std::size_t>(loop.from)].inverse() * g.truth[static_cast<std::size_t>(loop.to)];
+    const double dt = mt::translationError(loop.measurement, truth), dr = mt::rotationErrorDeg(loop.measurement, truth);
+    std::printf("[figure eight] loop %lld -> %lld %s: %.3f m, %.3f deg off the truth; %s\n", static_cast<long long>(loop.from),
+                static_cast<long long>(loop.to), session::loopStatusName(loop.status), dt, dr, loop.reason.c_str());
+    if (loop.status != session::LoopStatus::Accepted) continue;
+    ++accepted;
+    EXPECT_LT(dt, 0.2);
+    EXPECT_LT(dr, 1.0);
+  }
+  EXPECT_GE(accepted, 1u) << result.summary.text;
+  EXPECT_LE(after.loop_closures.size(), 100u);
 }
 
 TEST(LoopsStep, BadOptionsNameTheKey) {

@@ -1,25 +1,54 @@
 #pragma once
-// The pipeline step "loops": proposes loop-closure candidates (registration::proposeLoopCandidates)
-// from the scans' current best poses and adds them to the session as `proposed` loops with their
-// fitness, information and method, for the operator to accept or reject. Pairs that already have a
-// loop of any status (proposed, accepted, rejected; auto or manual) are never proposed again.
+// The pipeline step "loops": proposes loop-closure candidates (registration::proposeLoopCandidates:
+// radius search on the scans' current best poses plus any extra guessed pairs, one per revisit,
+// registered against a local submap, capped per session), verifies them (a stricter fitness gate,
+// then registration::verifyLoopConsistency against each other, the accepted loops and the
+// odometry) and adds them to the session: verified ones `accepted` (origin auto) when auto_accept
+// is on, the others `proposed` with the reason, for the operator. Pairs that already have a loop
+// of any status, or are the same revisit as one, are never proposed again.
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "mapstation/pipeline/step.hpp"
 #include "mapstation/registration/loop_candidates.hpp"
+#include "mapstation/registration/loop_consistency.hpp"
 
 namespace mapstation::pipeline {
 
+struct LoopsStepOptions {
+  registration::LoopCandidateOptions candidates;
+  registration::LoopConsistencyOptions consistency;
+  // Verified loops become `accepted` (origin auto) so `--batch` closes loops; off, everything
+  // stays `proposed` (with its verdict in `reason`) for the operator.
+  bool auto_accept = true;
+  // Acceptance needs more than proposal (candidates.min_fitness): a loop between the two stays
+  // proposed for a look.
+  double accept_min_fitness = 0.7;
+  std::string validate() const;  // "" when valid, else names the field
+};
+
 // Options: search_radius, min_time_separation, min_sequence_separation, max_candidates_per_scan,
-// min_overlap, overlap_distance, min_fitness, max_inlier_rmse (LoopCandidateOptions), and for the
-// registration: method ("icp" | "plane-icp" | "ndt"), voxel_size, min_range, max_range,
-// correspondence_distances (array, coarse to fine), ndt_resolutions (array), threads.
+// nms_seconds, nms_path_metres, tries_per_revisit, max_loops, submap_path_metres, submap_seconds,
+// submap_max_scans, min_overlap, overlap_distance, min_fitness, max_inlier_rmse
+// (LoopCandidateOptions); drift_fraction, drift_deg_per_m, floor_m, floor_deg
+// (LoopConsistencyOptions); auto_accept, accept_min_fitness; and for the registration: method
+// ("icp" | "plane-icp" | "ndt"), voxel_size, min_range, max_range, correspondence_distances
+// (array, coarse to fine), ndt_resolutions (array), threads.
 // Unknown keys, wrong types and invalid values throw std::invalid_argument naming the key.
-registration::LoopCandidateOptions loopsOptionsFromJson(const nlohmann::json& options);
-nlohmann::json loopsOptionsToJson(const registration::LoopCandidateOptions& options);
+LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options);
+nlohmann::json loopsOptionsToJson(const LoopsStepOptions& options);
 
 // The StepFactory of "loops" (throws std::invalid_argument for bad options).
 std::unique_ptr<Step> makeLoopsStep(const nlohmann::json& options);
+
+// For place recognition: the step calls `guess(scans, load)` with the scans it works on (those with
+// a pose, in session order; `load(i)` reads scans[i] in its own frame) and registers, gates, ranks
+// and verifies the pairs returned (indices into `scans`) like the radius-search pairs.
+using GuessedPairSource = std::function<std::vector<registration::GuessedPair>(
+    const std::vector<registration::LoopScan>& scans, const registration::LoopCloudLoader& load)>;
+std::unique_ptr<Step> makeLoopsStep(const LoopsStepOptions& options, GuessedPairSource guess);
 
 }  // namespace mapstation::pipeline

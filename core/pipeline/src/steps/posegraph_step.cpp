@@ -1,6 +1,8 @@
 #include "posegraph_step.hpp"
 
 #include <cstdio>
+#include <map>
+#include <vector>
 #include <stdexcept>
 #include <string>
 
@@ -91,19 +93,22 @@ class PosegraphStep : public Step {
     }
     if (poses.poses3.empty()) throw std::runtime_error("no scan has an odometry or initial pose (run the odometry step)");
     std::size_t skipped = 0, loops = 0;
+    std::map<std::size_t, std::size_t> loop_of_edge;  // graph edge index -> index into loop_closures
     const auto add = [&](session::ScanId from, session::ScanId to, const geometry::Pose3& z,
                          const geometry::Matrix6d& info, const std::string& kind) {
       if (!poses.poses3.count(from) || !poses.poses3.count(to) || from == to) {
         ++skipped;
-        return;
+        return false;
       }
       graph.addEdge(posegraph::Edge3{from, to, z, g2oInformationFromTangent(info), std::nullopt, kind});
+      return true;
     };
     for (const auto& e : snapshot.edges) add(e.from, e.to, e.measurement, e.information, e.kind);
-    for (const auto& l : snapshot.loop_closures) {
+    for (std::size_t k = 0; k < snapshot.loop_closures.size(); ++k) {
+      const auto& l = snapshot.loop_closures[k];
       if (l.status != session::LoopStatus::Accepted) continue;
       ++loops;
-      add(l.from, l.to, l.measurement, l.information, "loop");
+      if (add(l.from, l.to, l.measurement, l.information, "loop")) loop_of_edge[graph.edges3.size() - 1] = k;
     }
     if (graph.edges3.empty()) throw std::runtime_error("the session has no pose-graph edges (run the odometry step)");
     progress.report(0.0, "initializing (" + options_.init + ")");
@@ -126,6 +131,22 @@ class PosegraphStep : public Step {
     session::SessionPatch patch;
     auto& optimized = patch.poses[PoseSet::Optimized];
     for (const auto& [id, pose] : result.values.poses3) optimized[id] = pose;
+    // Accepted loops the solution disagrees with (suspects: chi2 beyond the 99.9 % quantile, where
+    // the robust kernel down-weights them) are flagged for the operator: not verified any more,
+    // the reason says why. Their status stays; rejecting is the operator's call.
+    std::size_t flagged = 0;
+    std::vector<session::LoopClosure> flagged_loops = snapshot.loop_closures;
+    for (const posegraph::Suspect& suspect : s.suspects) {
+      const auto it = loop_of_edge.find(suspect.edge);
+      if (it == loop_of_edge.end()) continue;
+      session::LoopClosure& loop = flagged_loops[it->second];
+      char note[160];
+      std::snprintf(note, sizeof note, "suspect after the pose graph (chi2 %.1f, down-weighted by the robust kernel)", suspect.chi2);
+      loop.reason = loop.reason.empty() ? std::string(note) : std::string(note) + "; " + loop.reason;
+      loop.verified = false;
+      ++flagged;
+    }
+    if (flagged) patch.loop_closures = std::move(flagged_loops);
     StepResult out;
     out.command = session::makePatchCommand("posegraph", std::move(patch));
     char text[256];
@@ -134,11 +155,13 @@ class PosegraphStep : public Step {
                   posegraph::terminationName(s.termination));
     out.summary.text = text;
     if (!s.suspects.empty()) out.summary.text += "; " + std::to_string(s.suspects.size()) + " suspect edges";
+    if (flagged) out.summary.text += " (" + std::to_string(flagged) + " accepted loops flagged)";
     if (skipped) out.summary.text += "; " + std::to_string(skipped) + " edges without poses at both ends skipped";
     for (const std::string& w : s.warnings) out.summary.text += "; " + w;
     out.summary.figures = posegraph::summaryJson(s, false, 50);
     out.summary.figures["init"] = options_.init;
     out.summary.figures["accepted_loops"] = loops;
+    out.summary.figures["flagged_loops"] = flagged;
     out.summary.figures["skipped_edges"] = skipped;
     out.summary.timings = {{"preprocess", s.preprocess_seconds}, {"linearize", s.linearize_seconds + s.assemble_seconds},
                            {"factorize", s.factorize_seconds},   {"evaluate", s.evaluate_seconds}};
