@@ -77,6 +77,32 @@ TEST(PosegraphStep, WritesOptimizedPosesCloserToTheTruth) {
   EXPECT_NE(result.summary.text.find("chi2"), std::string::npos);
 }
 
+TEST(PosegraphStep, FlagsAcceptedLoopsTheSolutionDisagreesWith) {
+  const SyntheticGraph s = posegraph::test::makeLoopGraph(3, 3, 40, 0.03, 0.01, 0.0, 5);
+  session::Session session = sessionFrom(s);
+  // The 30 m outlier loop, accepted as if verified: the robust kernel down-weights it.
+  session::LoopClosure& bad = session.loop_closures.back();
+  bad.status = session::LoopStatus::Accepted;
+  bad.verified = true;
+  bad.reason = "consistent with 2 other loops";
+  const session::LoopId bad_id = bad.id;
+  pipeline::Progress progress;
+  pipeline::StepResult result = pipeline::makePosegraphStep(nlohmann::json::object())->run(session, progress);
+  ASSERT_TRUE(result.command);
+  result.command->apply(session);
+  const session::LoopClosure* flagged = session.findLoop(bad_id);
+  ASSERT_NE(flagged, nullptr);
+  EXPECT_EQ(flagged->status, session::LoopStatus::Accepted);  // the operator decides
+  EXPECT_FALSE(flagged->verified);
+  EXPECT_EQ(flagged->reason.rfind("suspect after the pose graph", 0), 0u) << flagged->reason;
+  EXPECT_NE(flagged->reason.find("consistent with 2 other loops"), std::string::npos);
+  EXPECT_GE(result.summary.figures["flagged_loops"].get<int>(), 1);
+  EXPECT_NE(result.summary.text.find("accepted loops flagged"), std::string::npos) << result.summary.text;
+  // One command: undo takes the flag back with the poses.
+  result.command->revert(session);
+  EXPECT_TRUE(session.findLoop(bad_id)->verified);
+}
+
 TEST(PosegraphStep, RefusesBadOptionsNamingTheKey) {
   try {
     pipeline::makePosegraphStep({{"robsut", "cauchy"}});

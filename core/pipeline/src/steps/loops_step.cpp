@@ -161,7 +161,7 @@ std::unique_ptr<Step> makeLoopsStep(const nlohmann::json& options) {
   return std::make_unique<LoopsStep>(loopsOptionsFromJson(options), GuessedPairSource{});
 }
 
-std::unique_ptr<Step> makeLoopsStep(const LoopsStepOptions& options, GuessedPairSource guess) {
+std::unique_ptr<Step> makeLoopsStepWithGuesses(const LoopsStepOptions& options, GuessedPairSource guess) {
   if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument("loops options: " + problem);
   return std::make_unique<LoopsStep>(options, std::move(guess));
 }

@@ -49,6 +49,6 @@ std::unique_ptr<Step> makeLoopsStep(const nlohmann::json& options);
 // and verifies the pairs returned (indices into `scans`) like the radius-search pairs.
 using GuessedPairSource = std::function<std::vector<registration::GuessedPair>(
     const std::vector<registration::LoopScan>& scans, const registration::LoopCloudLoader& load)>;
-std::unique_ptr<Step> makeLoopsStep(const LoopsStepOptions& options, GuessedPairSource guess);
+std::unique_ptr<Step> makeLoopsStepWithGuesses(const LoopsStepOptions& options, GuessedPairSource guess);
 
 }  // namespace mapstation::pipeline
