@@ -23,7 +23,7 @@ struct Try {
   TrackPair pair;
   geometry::Pose3 guess = geometry::Pose3::Identity();
   std::string source;
-  double offset = 0.0;  // guessed distance between the scans: nearer guesses are tried first
+  double offset = 0.0;  // guessed distance between the scans: per later scan the nearest are kept
 };
 
 bool farApart(const LoopScan& a, const LoopScan& b, std::size_t ia, std::size_t ib, const LoopCandidateOptions& o) {
@@ -148,29 +148,43 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
     const TrackPair p{g.earlier, g.later};
     if (filter.keep(p)) tries.push_back({p, g.T_from_to_guess, g.source.empty() ? "guessed" : g.source, g.T_from_to_guess.translation().norm()});
   }
-  // 2. A few tries per revisit, the nearest guesses first.
-  std::vector<double> nearness;
-  for (const Try& t : tries) nearness.push_back(-t.offset);
-  const std::vector<std::size_t> order = suppressSameRevisit(pairsOf(tries), nearness, track, options.nms_seconds,
-                                                             options.nms_path_metres, options.tries_per_revisit);
-  report.suppressed = tries.size() - order.size();
-
-  // 3. Overlap at the guess, registration against the earlier scan's submap, gate.
+  // 2. Overlap at the guess (cheap next to registering): too little and the pair is dropped; it
+  // also ranks the tries, since the nearest pair is not the one that sees the most in common
+  // when the sensor's field of view is narrow and the place is revisited from another direction.
   detail::LoopClouds clouds(load_points, options.registration,
                             {options.submap_path_metres, options.submap_seconds, options.submap_max_scans}, poses, track);
-  std::vector<LoopCandidate> passed;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (progress) progress(static_cast<double>(k) / static_cast<double>(order.size()));
-    const Try& t = tries[order[k]];
-    const std::size_t from = t.pair.earlier, to = t.pair.later;
-    // The later scan (source) onto the earlier one's submap (target): T_target_source = T_from_to.
-    const auto& source = clouds.source(to);
+  // The later end as a submap too (same neighbours, in its frame) when source_submap is on.
+  const auto sourceOf = [&](std::size_t i) -> const std::vector<Eigen::Vector3d>& {
+    return options.source_submap ? clouds.submapPoints(i) : clouds.source(i);
+  };
+  std::vector<Try> seen;
+  std::vector<double> overlaps;
+  for (std::size_t k = 0; k < tries.size(); ++k) {
+    if (progress) progress(0.5 * static_cast<double>(k) / static_cast<double>(tries.size()));
+    const Try& t = tries[k];
     RegistrationResult overlap;
-    evaluateFitness(source, clouds.tree(from), t.guess, options.overlap_distance, options.registration.threads, overlap);
+    evaluateFitness(sourceOf(t.pair.later), clouds.tree(t.pair.earlier), t.guess, options.overlap_distance,
+                    options.registration.threads, overlap);
     if (overlap.fitness < options.min_overlap) {
       ++report.low_overlap;
       continue;
     }
+    seen.push_back(t);
+    overlaps.push_back(overlap.fitness);
+  }
+  // 3. A few tries per revisit, the largest overlap first.
+  const std::vector<std::size_t> order = suppressSameRevisit(pairsOf(seen), overlaps, track, options.nms_seconds,
+                                                             options.nms_path_metres, options.tries_per_revisit);
+  report.suppressed = seen.size() - order.size();
+
+  // 4. Registration against the earlier scan's submap, gate.
+  std::vector<LoopCandidate> passed;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (progress) progress(0.5 + 0.5 * static_cast<double>(k) / static_cast<double>(order.size()));
+    const Try& t = seen[order[k]];
+    const std::size_t from = t.pair.earlier, to = t.pair.later;
+    // The later scan (source) onto the earlier one's submap (target): T_target_source = T_from_to.
+    const auto& source = sourceOf(to);
     const auto start = Clock::now();
     const RegistrationResult r = registerPreprocessed(source, clouds.target(from), t.guess, options.registration);
     report.registration_seconds += secondsSince(start);
@@ -193,7 +207,7 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
     c.fitness = r.fitness;
     c.inlier_rmse = r.inlier_rmse;
     c.score = std::clamp(r.fitness * (1.0 - 0.5 * r.inlier_rmse / options.max_inlier_rmse), 0.0, 1.0);
-    c.overlap = overlap.fitness;
+    c.overlap = overlaps[order[k]];
     const geometry::Pose3 correction = geometry::relativePose(t.guess, r.T_target_source);
     c.correction_m = correction.translation().norm();
     c.correction_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180.0 / M_PI;
@@ -205,7 +219,7 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
   report.loading_seconds = clouds.loading_seconds;
   report.submap_seconds = clouds.submap_seconds;
 
-  // 4. The best-scored pair of each revisit, then the best up to the session's cap.
+  // 5. The best-scored pair of each revisit, then the best up to the session's cap.
   std::vector<TrackPair> passed_pairs;
   std::vector<double> scores;
   for (const LoopCandidate& c : passed) {

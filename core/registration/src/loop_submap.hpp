@@ -38,6 +38,8 @@ class LoopClouds {
   // The submap of scan i in its frame: as a registration target, and for the overlap check.
   const std::vector<Eigen::Vector3d>& target(std::size_t i) { return submap(i).target; }
   const KdTree& tree(std::size_t i) { return *submap(i).tree; }
+  // The submap as a source (downsampled at voxel_size, whatever the method).
+  const std::vector<Eigen::Vector3d>& submapPoints(std::size_t i) { return submap(i).points; }
   std::size_t members(std::size_t i) { return submap(i).members; }
 
   double loading_seconds = 0.0, submap_seconds = 0.0;

@@ -59,6 +59,7 @@ LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
       else if (key == "submap_path_metres") o.submap_path_metres = numberOption(key, value);
       else if (key == "submap_seconds") o.submap_seconds = numberOption(key, value);
       else if (key == "submap_max_scans") o.submap_max_scans = countOption(key, value);
+      else if (key == "source_submap") o.source_submap = boolOption(key, value);
       else if (key == "min_overlap") o.min_overlap = numberOption(key, value);
       else if (key == "overlap_distance") o.overlap_distance = numberOption(key, value);
       else if (key == "min_fitness") o.min_fitness = numberOption(key, value);
@@ -68,6 +69,7 @@ LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
       else if (key == "floor_m") v.floor_m = numberOption(key, value);
       else if (key == "floor_deg") v.floor_deg = numberOption(key, value);
       else if (key == "auto_accept") step.auto_accept = boolOption(key, value);
+      else if (key == "deskew") step.deskew = boolOption(key, value);
       else if (key == "accept_min_fitness") step.accept_min_fitness = numberOption(key, value);
       else if (key == "voxel_size") r.voxel_size = numberOption(key, value);
       else if (key == "min_range") r.min_range = numberOption(key, value);
@@ -106,6 +108,7 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
       {"submap_path_metres", o.submap_path_metres},
       {"submap_seconds", o.submap_seconds},
       {"submap_max_scans", o.submap_max_scans},
+      {"source_submap", o.source_submap},
       {"min_overlap", o.min_overlap},
       {"overlap_distance", o.overlap_distance},
       {"min_fitness", o.min_fitness},
@@ -116,6 +119,7 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
       {"floor_deg", v.floor_deg},
       {"auto_accept", step.auto_accept},
       {"accept_min_fitness", step.accept_min_fitness},
+      {"deskew", step.deskew},
       {"method", registration::registrationMethodName(r.method)},
       {"voxel_size", r.voxel_size},
       {"min_range", r.min_range},

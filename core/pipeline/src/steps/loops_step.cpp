@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "loops_verdicts.hpp"
+#include "sweep_fractions.hpp"
+#include "mapstation/geometry/sweep_deskew.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/session/command.hpp"
 
@@ -28,8 +30,11 @@ class LoopsStep : public Step {
   StepResult run(const Session& snapshot, Progress& progress) override {
     // Scans with a pose, in session order; the time is the scan end when known.
     std::vector<registration::LoopScan> scans;
-    std::vector<const session::Scan*> sources;
+    std::vector<const session::Scan*> sources, previous;
+    const session::Scan* last = nullptr;
     for (const auto& scan : snapshot.scans) {
+      const session::Scan* before = last;
+      last = &scan;
       const auto pose = scan.bestPose();
       if (!pose) continue;
       registration::LoopScan s;
@@ -38,6 +43,7 @@ class LoopsStep : public Step {
       s.time = std::isfinite(scan.t_end) ? scan.t_end : scan.t_begin;
       scans.push_back(s);
       sources.push_back(&scan);
+      previous.push_back(before);
     }
     if (scans.size() < 2) {
       throw std::runtime_error("the session has " + std::to_string(scans.size()) +
@@ -48,12 +54,22 @@ class LoopsStep : public Step {
       known.push_back({loop.from, loop.to, loop.status == session::LoopStatus::Rejected});
     }
 
-    std::size_t dropped = 0;
+    std::size_t dropped = 0, deskewed = 0;
     const registration::LoopCloudLoader load = [&](std::size_t i) {
       throwIfCancelled(progress);
       io::ReadReport report;
       auto cloud = io::readPointCloud(snapshot.resolve(sources[i]->file), &report);
       dropped += report.dropped_non_finite;
+      // Raw sweeps are deskewed with the poses of consecutive scans (a turning robot smears a
+      // sweep by metres at 20 m: the same place seen twice would not match).
+      const session::Scan* before = previous[i];
+      const auto before_pose = before ? before->bestPose() : std::nullopt;
+      const std::vector<float> fraction =
+          options_.deskew && before_pose ? sweepFractions(*sources[i], before, cloud) : std::vector<float>{};
+      if (!fraction.empty()) {
+        ++deskewed;
+        return geometry::deskewToSweepEnd(cloud.points, fraction, *before_pose, scans[i].pose);
+      }
       return std::move(cloud.points);
     };
     const auto report_progress = [&](double fraction) {
@@ -142,6 +158,7 @@ class LoopsStep : public Step {
         {"mean_fitness", candidates.empty() ? 0.0 : fitness_sum / static_cast<double>(candidates.size())},
         {"method", registration::registrationMethodName(options_.candidates.registration.method)},
         {"dropped_non_finite_points", dropped},
+        {"scans_deskewed", deskewed},
     };
     out.summary.timings = {{"read scans", report.loading_seconds},
                            {"submaps", report.submap_seconds},

@@ -27,14 +27,17 @@ struct LoopsStepOptions {
   // Acceptance needs more than proposal (candidates.min_fitness): a loop between the two stays
   // proposed for a look.
   double accept_min_fitness = 0.7;
+  // Raw sweeps with per-point times are deskewed with the poses of consecutive scans before
+  // registration (as refine and flatten do).
+  bool deskew = true;
   std::string validate() const;  // "" when valid, else names the field
 };
 
 // Options: search_radius, min_time_separation, min_sequence_separation, max_candidates_per_scan,
 // nms_seconds, nms_path_metres, tries_per_revisit, max_loops, submap_path_metres, submap_seconds,
-// submap_max_scans, min_overlap, overlap_distance, min_fitness, max_inlier_rmse
+// submap_max_scans, source_submap, min_overlap, overlap_distance, min_fitness, max_inlier_rmse
 // (LoopCandidateOptions); drift_fraction, drift_deg_per_m, floor_m, floor_deg
-// (LoopConsistencyOptions); auto_accept, accept_min_fitness; and for the registration: method
+// (LoopConsistencyOptions); auto_accept, accept_min_fitness, deskew; and for the registration: method
 // ("icp" | "plane-icp" | "ndt"), voxel_size, min_range, max_range, correspondence_distances
 // (array, coarse to fine), ndt_resolutions (array), threads.
 // Unknown keys, wrong types and invalid values throw std::invalid_argument naming the key.

@@ -4,11 +4,12 @@
 // initial guesses (place recognition, see GuessedPair). All of them go the same way:
 //   1. pairs of a loop that exists already, or of the same revisit as one (see loop_ranking.hpp),
 //      are dropped: a rejected pair is never proposed again, nor a near-duplicate of it;
-//   2. non-maximum suppression before registering: per revisit of a place only the
-//      `tries_per_revisit` pairs with the smallest guessed offset are registered;
-//   3. the later scan is registered against a local submap of the earlier one (loop_submap.hpp),
-//      after an overlap check at the guess; then the fitness / RMSE gate;
-//   4. ranked by score, one pair per revisit is kept, and at most `max_loops` loops per session
+//   2. overlap check at the guess against a local submap of the earlier scan (loop_submap.hpp);
+//   3. non-maximum suppression before registering: per revisit of a place only the
+//      `tries_per_revisit` pairs with the largest overlap are registered (the nearest pair is not
+//      the one that sees most in common when a narrow field of view revisits from elsewhere);
+//   4. the later scan is registered against that submap; then the fitness / RMSE gate;
+//   5. ranked by score, one pair per revisit is kept, and at most `max_loops` loops per session
 //      (the existing accepted and proposed ones count).
 // Verification (consistency across loops and odometry) is loop_consistency.hpp's.
 #include <Eigen/Core>
@@ -56,7 +57,7 @@ struct LoopCandidateOptions {
   // revisit is enough for the pose graph, more only cost the operator time.
   double nms_seconds = 5.0;
   double nms_path_metres = 3.0;
-  // Registrations tried per revisit (the nearest guesses first) before the revisit is given up.
+  // Registrations tried per revisit (the largest overlaps first) before the revisit is given up.
   std::size_t tries_per_revisit = 3;
   // At most this many loops per session, accepted and proposed ones already there included; the
   // best-scored new ones are kept.
@@ -66,6 +67,10 @@ struct LoopCandidateOptions {
   double submap_path_metres = 3.0;
   double submap_seconds = 5.0;
   std::size_t submap_max_scans = 7;
+  // The later scan is registered as a submap too (its neighbours, the same way). Off: on the
+  // simulated garage with a Livox Avia (70 deg field of view) crossing its path at 76 deg it lowered
+  // the overlap share (0.14 -> 0.10) and registration failed; it may help 360 deg sensors.
+  bool source_submap = false;
   // Overlap check before registering: the share of the later scan's points that have a point of
   // the earlier scan's submap within overlap_distance at the guess.
   double min_overlap = 0.3;
