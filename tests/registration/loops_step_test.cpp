@@ -208,6 +208,40 @@ TEST(LoopsStep, TheGarageFigureEightClosesWithinTwentyCentimetres) {
   EXPECT_LE(after.loop_closures.size(), 100u);
 }
 
+TEST(LoopsStep, GuessedPairsFromPlaceRecognitionGoThroughTheStep) {
+  GarageSession g = writeGarageSession("loops_step_guessed");
+  // The late scans' odometry is 20 m off: beyond the search radius, only a guess finds them.
+  for (int k = 3; k < 5; ++k) g.session.scans[static_cast<std::size_t>(k)].odometry->translation() += Eigen::Vector3d(20, 0, 0);
+  std::size_t calls = 0;
+  const GuessedPairSource guess = [&](const std::vector<registration::LoopScan>& scans, const registration::LoopCloudLoader& load) {
+    ++calls;
+    EXPECT_EQ(scans.size(), 5u);
+    EXPECT_FALSE(load(0).empty());
+    return std::vector<registration::GuessedPair>{{0, 4, Pose3(g.truth[0].inverse() * g.truth[4]), "scan-context"}};
+  };
+  LoopsStepOptions options = loopsOptionsFromJson(stepOptions());
+  Progress progress;
+  StepResult result = makeLoopsStepWithGuesses(options, guess)->run(g.session, progress);
+  EXPECT_EQ(calls, 1u);
+  ASSERT_TRUE(result.command) << result.summary.text;
+  EXPECT_EQ(result.summary.figures["guessed_pairs"], 1);
+  session::Session after = g.session;
+  result.command->apply(after);
+  ASSERT_EQ(after.loop_closures.size(), 1u);
+  const auto& loop = after.loop_closures[0];
+  EXPECT_EQ(loop.method, "plane-icp (scan-context)");
+  const Pose3 truth = g.truth[0].inverse() * g.truth[4];
+  EXPECT_LT(mt::translationError(loop.measurement, truth), 0.02);
+  // Alone, it is checked against the odometry, which is 20 m off: it stays proposed for the
+  // operator (two consistent place-recognition loops would verify each other).
+  EXPECT_EQ(loop.status, session::LoopStatus::Proposed);
+  EXPECT_NE(loop.reason.find("disagrees with the odometry"), std::string::npos) << loop.reason;
+  EXPECT_EQ(result.summary.figures["kept_proposed_reasons"]["odometry-disagrees"], 1);
+  EXPECT_NO_THROW(makeLoopsStepWithGuesses(LoopsStepOptions{}, {}));
+  options.accept_min_fitness = 2.0;
+  EXPECT_THROW(makeLoopsStepWithGuesses(options, {}), std::invalid_argument);
+}
+
 TEST(LoopsStep, BadOptionsNameTheKey) {
   const auto expectBad = [](const nlohmann::json& options, const std::string& what) {
     try {
@@ -222,7 +256,16 @@ TEST(LoopsStep, BadOptionsNameTheKey) {
   expectBad({{"method", "gicp"}}, "method");
   expectBad({{"min_fitness", 1.5}}, "min_fitness");
   expectBad({{"correspondence_distances", nlohmann::json::array()}}, "correspondence_distances");
+  expectBad({{"auto_accept", 1}}, "auto_accept");
+  expectBad({{"max_loops", -1}}, "max_loops");
+  expectBad({{"drift_fraction", -0.1}}, "drift_fraction");
+  expectBad({{"tries_per_revisit", 0}}, "tries_per_revisit");
   EXPECT_EQ(makeLoopsStep(nlohmann::json::object())->options()["method"], "plane-icp");
+  // Every option round-trips through its JSON.
+  const nlohmann::json defaults = makeLoopsStep(nlohmann::json::object())->options();
+  EXPECT_EQ(defaults["auto_accept"], true);
+  EXPECT_EQ(defaults["max_loops"], 100);
+  EXPECT_EQ(makeLoopsStep(defaults)->options(), defaults);
 }
 
 TEST(LoopsStep, NeedsPosedScans) {
