@@ -158,6 +158,11 @@ TEST(LoopCandidates, NothingWithinTheTimeGapOrOutsideTheRadius) {
   reg::LoopProposalReport report;
   EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, o, &report).empty());
   EXPECT_EQ(report.pairs_in_radius, 0u);
+  // Far apart in time but not in driven path (a slow walker): no loop.
+  o = options();
+  o.min_path_separation = 1000.0;
+  EXPECT_TRUE(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, o, &report).empty());
+  EXPECT_EQ(report.pairs_in_radius, 0u);
   // Unknown times: the sequence gap decides (indices 0 and 4 are 4 apart).
   for (auto& s : d.scans) s.time = NAN;
   o = options();

@@ -73,14 +73,15 @@ class KnownFilter {
   std::vector<std::pair<TrackPair, bool>> known_;
 };
 
-std::vector<Try> radiusTries(const std::vector<LoopScan>& scans, const LoopCandidateOptions& o, KnownFilter& filter,
-                             LoopProposalReport& report) {
+std::vector<Try> radiusTries(const std::vector<LoopScan>& scans, const std::vector<TrackPosition>& track,
+                             const LoopCandidateOptions& o, KnownFilter& filter, LoopProposalReport& report) {
   std::vector<Try> out;
   for (std::size_t j = 0; j < scans.size(); ++j) {
     std::vector<Try> near;
     for (std::size_t i = 0; i < j; ++i) {
       const double d = (scans[j].pose.translation() - scans[i].pose.translation()).norm();
       if (d > o.search_radius || !farApart(scans[i], scans[j], i, j, o)) continue;
+      if (track[j].path - track[i].path < o.min_path_separation) continue;
       ++report.pairs_in_radius;
       const TrackPair p{i, j};
       if (!filter.keep(p)) continue;
@@ -105,6 +106,7 @@ std::string LoopCandidateOptions::validate() const {
   if (!(search_radius > 0.0) || !std::isfinite(search_radius)) return "search_radius must be positive";
   if (!(min_time_separation >= 0.0)) return "min_time_separation must be 0 or positive";
   if (min_sequence_separation < 1) return "min_sequence_separation must be at least 1";
+  if (!(min_path_separation >= 0.0) || !std::isfinite(min_path_separation)) return "min_path_separation must be 0 or positive";
   if (max_candidates_per_scan < 1) return "max_candidates_per_scan must be at least 1";
   if (!(nms_seconds >= 0.0) || !std::isfinite(nms_seconds)) return "nms_seconds must be 0 or positive";
   if (!(nms_path_metres >= 0.0) || !std::isfinite(nms_path_metres)) return "nms_path_metres must be 0 or positive";
@@ -142,7 +144,7 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
   KnownFilter filter(scans, known, track, options, report);
 
   // 1. Pairs from the current poses alone (cheap) and the guessed ones, known revisits dropped.
-  std::vector<Try> tries = radiusTries(scans, options, filter, report);
+  std::vector<Try> tries = radiusTries(scans, track, options, filter, report);
   report.guessed_pairs = guessed.size();
   for (const GuessedPair& g : guessed) {
     const TrackPair p{g.earlier, g.later};
@@ -161,6 +163,7 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
   std::vector<double> overlaps;
   for (std::size_t k = 0; k < tries.size(); ++k) {
     if (progress) progress(0.5 * static_cast<double>(k) / static_cast<double>(tries.size()));
+    clouds.trim();
     const Try& t = tries[k];
     RegistrationResult overlap;
     evaluateFitness(sourceOf(t.pair.later), clouds.tree(t.pair.earlier), t.guess, options.overlap_distance,
@@ -181,6 +184,7 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
   std::vector<LoopCandidate> passed;
   for (std::size_t k = 0; k < order.size(); ++k) {
     if (progress) progress(0.5 + 0.5 * static_cast<double>(k) / static_cast<double>(order.size()));
+    clouds.trim();
     const Try& t = seen[order[k]];
     const std::size_t from = t.pair.earlier, to = t.pair.later;
     // The later scan (source) onto the earlier one's submap (target): T_target_source = T_from_to.

@@ -54,7 +54,27 @@ LoopClouds::LoopClouds(Loader load, const RegistrationOptions& registration, Sub
                        const std::vector<geometry::Pose3>& poses, const std::vector<TrackPosition>& track)
     : load_(std::move(load)), registration_(registration), submap_options_(submap), poses_(poses), track_(track) {}
 
+namespace {
+template <typename Cache>
+void dropOldest(Cache& cache, std::map<std::size_t, std::uint64_t>& use, std::size_t limit) {
+  if (cache.size() <= limit) return;
+  std::vector<std::pair<std::uint64_t, std::size_t>> by_age;
+  for (const auto& [index, when] : use) by_age.push_back({when, index});
+  std::sort(by_age.begin(), by_age.end());
+  for (std::size_t k = 0; k < by_age.size() && cache.size() > limit; ++k) {
+    cache.erase(by_age[k].second);
+    use.erase(by_age[k].second);
+  }
+}
+}  // namespace
+
+void LoopClouds::trim(std::size_t max_scans, std::size_t max_submaps) {
+  dropOldest(scans_, scan_use_, max_scans);
+  dropOldest(submaps_, submap_use_, max_submaps);
+}
+
 const LoopClouds::Scan& LoopClouds::scan(std::size_t i) {
+  scan_use_[i] = ++clock_;
   auto it = scans_.find(i);
   if (it != scans_.end()) return it->second;
   const auto start = Clock::now();
@@ -70,6 +90,7 @@ const LoopClouds::Scan& LoopClouds::scan(std::size_t i) {
 const std::vector<Eigen::Vector3d>& LoopClouds::source(std::size_t i) { return scan(i).source; }
 
 const LoopClouds::Submap& LoopClouds::submap(std::size_t i) {
+  submap_use_[i] = ++clock_;
   auto it = submaps_.find(i);
   if (it != submaps_.end()) return it->second;
   const std::vector<std::size_t> members = submapMembers(i, track_, submap_options_);

@@ -4,6 +4,7 @@
 // current poses, merged and voxel-downsampled), so a revisit from another direction or with
 // another field of view still finds the structure the single scan did not see.
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -42,6 +43,11 @@ class LoopClouds {
   const std::vector<Eigen::Vector3d>& submapPoints(std::size_t i) { return submap(i).points; }
   std::size_t members(std::size_t i) { return submap(i).members; }
 
+  // Drops the least recently used clouds beyond the limits (scans, submaps). Call it only between
+  // uses: references returned earlier are invalidated. A long session touches every scan; without
+  // this the cache would hold all of them with their submaps and trees.
+  void trim(std::size_t max_scans = 1500, std::size_t max_submaps = 300);
+
   double loading_seconds = 0.0, submap_seconds = 0.0;
   std::size_t scans_read = 0;
 
@@ -64,6 +70,8 @@ class LoopClouds {
   const std::vector<TrackPosition>& track_;
   std::map<std::size_t, Scan> scans_;
   std::map<std::size_t, Submap> submaps_;
+  std::map<std::size_t, std::uint64_t> scan_use_, submap_use_;  // last use, by index
+  std::uint64_t clock_ = 0;
 };
 
 }  // namespace mapstation::registration::detail

@@ -51,6 +51,7 @@ LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
       if (key == "search_radius") o.search_radius = numberOption(key, value);
       else if (key == "min_time_separation") o.min_time_separation = numberOption(key, value);
       else if (key == "min_sequence_separation") o.min_sequence_separation = countOption(key, value);
+      else if (key == "min_path_separation") o.min_path_separation = numberOption(key, value);
       else if (key == "max_candidates_per_scan") o.max_candidates_per_scan = countOption(key, value);
       else if (key == "nms_seconds") o.nms_seconds = numberOption(key, value);
       else if (key == "nms_path_metres") o.nms_path_metres = numberOption(key, value);
@@ -100,6 +101,7 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
       {"search_radius", o.search_radius},
       {"min_time_separation", o.min_time_separation},
       {"min_sequence_separation", o.min_sequence_separation},
+      {"min_path_separation", o.min_path_separation},
       {"max_candidates_per_scan", o.max_candidates_per_scan},
       {"nms_seconds", o.nms_seconds},
       {"nms_path_metres", o.nms_path_metres},

@@ -33,7 +33,8 @@ struct LoopsStepOptions {
   std::string validate() const;  // "" when valid, else names the field
 };
 
-// Options: search_radius, min_time_separation, min_sequence_separation, max_candidates_per_scan,
+// Options: search_radius, min_time_separation, min_sequence_separation, min_path_separation,
+// max_candidates_per_scan,
 // nms_seconds, nms_path_metres, tries_per_revisit, max_loops, submap_path_metres, submap_seconds,
 // submap_max_scans, source_submap, min_overlap, overlap_distance, min_fitness, max_inlier_rmse
 // (LoopCandidateOptions); drift_fraction, drift_deg_per_m, floor_m, floor_deg

@@ -50,6 +50,10 @@ struct LoopCandidateOptions {
   double min_time_separation = 10.0;
   // ... or in the scan sequence (when a time is unknown).
   std::size_t min_sequence_separation = 50;
+  // ... and at least this much driven path (metres) apart: a slow walker is within the radius of
+  // where it was 10 s ago without closing any loop (hku_mb_keyframes: 16 such "loops", 0.2-5.9 m
+  // of path apart). 0 turns it off.
+  double min_path_separation = 10.0;
   // Per later scan, only the nearest few earlier scans are considered (bounds the work).
   std::size_t max_candidates_per_scan = 2;
   // Two pairs are the same revisit of a place when both their earlier scans and both their later
@@ -98,7 +102,7 @@ struct LoopCandidate {
 };
 
 struct LoopProposalReport {
-  std::size_t pairs_in_radius = 0;      // near and far enough apart in time
+  std::size_t pairs_in_radius = 0;      // near, and far enough apart in time and path
   std::size_t guessed_pairs = 0;        // extra pairs given
   std::size_t already_known = 0;        // skipped: a loop of any status exists for the pair
   std::size_t near_known = 0;           // skipped: same revisit as an existing loop
