@@ -121,7 +121,7 @@ class LoopsStep : public Step {
       patch.loop_closures = std::move(loops);
       out.command = session::makePatchCommand("loops", std::move(patch));
     }
-    char text[400];
+    char text[512];
     std::snprintf(text, sizeof text,
                   "%zu new loops: %zu accepted, %zu kept proposed (%zu pairs within %.1f m, %zu guessed; %zu already "
                   "known, %zu same revisit as a known loop, %zu not tried, %zu low overlap, %zu registrations failed, "
