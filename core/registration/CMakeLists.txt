@@ -1,6 +1,7 @@
 # core/registration: pairwise registration (ICP point-to-point, point-to-plane ICP, NDT), its
 # preprocessing (voxel downsampling, range filter, k-NN normals and covariances) and the
-# loop-closure candidate proposal. Plain Eigen/std types in the API; nanoflann and TBB only inside.
+# loop-closure candidate proposal, and Scan Context place recognition for revisits beyond its
+# radius. Plain Eigen/std types in the API; nanoflann and TBB only inside.
 find_package(TBB REQUIRED)
 
 add_library(mapstation_registration STATIC
@@ -16,6 +17,9 @@ add_library(mapstation_registration STATIC
   src/ndt.cpp
   src/register_clouds.cpp
   src/loop_candidates.cpp
+  src/scan_context.cpp
+  src/place_recognition.cpp
+  src/bev_overlap.cpp
   src/transform_file.cpp
 )
 target_include_directories(mapstation_registration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

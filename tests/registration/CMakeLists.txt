@@ -17,6 +17,17 @@ mapstation_add_test(registration_tests
 mapstation_add_test(registration_real_data_tests SOURCES real_pair_test.cpp
   LIBS mapstation_registration mapstation_io)
 
+# Scan Context place recognition: descriptor invariances and the query on simulated garage scans;
+# on the real Livox keyframes of hku_mb_keyframes (skipped without shared/data), precision and
+# recall against the SC-PGO poses from offset odometry.
+mapstation_add_test(place_recognition_tests
+  SOURCES
+    garage_scan.cpp
+    scan_context_test.cpp
+    place_recognition_test.cpp
+    place_recognition_real_data_test.cpp
+  LIBS mapstation_registration mapstation_simulation mapstation_io)
+
 # The pipeline step adapter (core/pipeline/src/steps/loops_step.cpp) and `mapstation register`.
 mapstation_add_test(loops_step_tests SOURCES loops_step_test.cpp garage_scan.cpp
   LIBS mapstation_pipeline mapstation_registration mapstation_simulation mapstation_session mapstation_io)
