@@ -3,12 +3,21 @@
 // radius: every scan gets a Scan Context descriptor (scan_context.hpp) of its levelled cloud, and
 // each later scan is compared with the earlier scans whose ring keys are nearest, whatever their
 // positions. A match carries the yaw between the two scans, from which a guess T_earlier_later is
-// built for the registration that must follow (the descriptor alone does not prove a loop).
+// built; a bird's-eye overlap search adds its translation, and (by default) a plane-ICP
+// registration of the two scans from that guess must pass a fitness gate: with a narrow field of
+// view the descriptor alone does not tell a revisit from a look-alike place.
 //
 // The poses are used only for what drift does not spoil: their roll and pitch (gravity) level each
 // cloud, and the relative poses of consecutive scans move a few previous scans into the current
 // scan's frame when accumulation is on (narrow field-of-view sensors see a much fuller
 // neighbourhood that way). Positions and headings in the world frame are never compared.
+//
+// Limitations: a symmetric scene (a regular garage, a straight corridor) can match turned by
+// 180 deg or shifted along the corridor, and the registration may converge there with a good
+// fitness. Two narrow scans whose headings differ by more than ~40 deg rarely register, which
+// bounds the recall. The query is a linear ring-key scan (quadratic in the scan count; fine for a
+// few thousand scans), and the downsampled scans and structure cells of every scan are kept for
+// the run (~50 KB a scan with the default options). Serial.
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -60,7 +69,7 @@ struct PlaceRecognitionOptions {
   // scans, downsampled by registration.voxel_size and kept in memory for the run); a match stays
   // only when it converges with fitness >= min_fitness and inlier RMSE <= max_inlier_rmse, and
   // its guess becomes the registered pose. Measured on hku_mb_keyframes, this is the check that
-  // separates revisits from look-alike places (see BENCHMARK.md). At most
+  // separates revisits from look-alike places (tests/registration/PLACE_RECOGNITION.md). At most
   // max_registrations_per_scan candidates (best descriptor distance first) are registered per
   // later scan, which bounds the cost.
   bool verify_registration = true;
@@ -112,7 +121,8 @@ struct PlaceRecognitionReport {
 };
 
 // `load_points(i)` gives the points of scans[i] in its own frame (it may throw io errors); each
-// scan is loaded once. `progress(fraction)` is called after each scan is described and queried; it
+// scan is loaded once, in order. The scans must be in acquisition order (accumulation uses the
+// previous ones). `progress(fraction)` is called after each scan is described and queried; it
 // may throw to cancel. Serial and deterministic. Matches come out ordered by later scan, then best
 // (lowest descriptor distance) first.
 // Throws std::invalid_argument when the options are invalid.
