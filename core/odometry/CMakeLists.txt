@@ -17,6 +17,6 @@ add_library(mapstation_odometry STATIC
   src/continuous_scan_alignment.cpp
 )
 target_include_directories(mapstation_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapstation_odometry PUBLIC mapstation_geometry PRIVATE TBB::tbb)
+target_link_libraries(mapstation_odometry PUBLIC mapstation_geometry PRIVATE mapstation_registration TBB::tbb)
 target_compile_options(mapstation_odometry PRIVATE ${MAPSTATION_WARNINGS})
 

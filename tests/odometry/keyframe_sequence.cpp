@@ -76,6 +76,8 @@ KeyframeRun runOdometryOnKeyframes(const KeyframeSequence& data, const odometry:
     run.estimate.push_back({data.times[i], result.pose});
     run.summaries.push_back(result.summary());
   }
+  run.map_voxel = odometry.mapVoxelSize();
+  run.source_voxel = odometry.sourceVoxelSize();
   scoreKeyframeRun(data, run);
   return run;
 }

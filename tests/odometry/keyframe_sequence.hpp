@@ -32,6 +32,7 @@ struct KeyframeRun {
   double ate_se3_rmse_m = 0.0, ate_se3_max_m = 0.0, rotation_rmse_deg = 0.0;
   // Consecutive steps whose relative motion is off the reference's by > 0.2 m or > 3 degrees.
   int bad_steps = 0;
+  double map_voxel = 0.0, source_voxel = 0.0;  // in use at the end (our odometry only)
   std::vector<std::string> summaries;  // per scan (our odometry only)
 };
 

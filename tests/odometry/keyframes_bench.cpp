@@ -22,7 +22,7 @@ double mean(const std::vector<double>& v) {
 }
 
 void printRow(const char* name, const mapstation::test::KeyframeRun& r) {
-  std::printf("| %-34s | %8.1f | %8.1f | %8.3f | %8.3f | %7.2f | %5d | %4d | %4d |\n", name, mean(r.milliseconds),
+  std::printf("| %-40s | %8.1f | %8.1f | %8.3f | %8.3f | %7.2f | %5d | %4d | %4d |\n", name, mean(r.milliseconds),
               mean(r.cpu_milliseconds), r.ate_se3_rmse_m, r.ate_se3_max_m, r.rotation_rmse_deg, r.bad_steps,
               r.failures, r.degenerate);
 }
@@ -58,11 +58,13 @@ int main(int argc, char** argv) {
   const auto sequence = mapstation::test::loadKeyframeSequence(data, reference);
   std::printf("data=%s\nreference=%s\nscans=%zu\nconfig=%s\nthreads=1\n", data.c_str(), reference.c_str(),
               sequence.scans.size(), config.c_str());
-  std::printf("| %-34s | %8s | %8s | %8s | %8s | %7s | %5s | %4s | %4s |\n", "method", "wall ms", "CPU ms", "ATE m",
+  std::printf("| %-40s | %8s | %8s | %8s | %8s | %7s | %5s | %4s | %4s |\n", "method", "wall ms", "CPU ms", "ATE m",
               "max m", "rot deg", "bad", "fail", "degn");
-  std::printf("|%s|\n", std::string(118, '-').c_str());
+  std::printf("|%s|\n", std::string(124, '-').c_str());
   const auto ours = mapstation::test::runOdometryOnKeyframes(sequence, options);
-  printRow("ours, LiDAR-only", ours);
+  char ours_name[64];
+  std::snprintf(ours_name, sizeof ours_name, "ours, LiDAR-only (voxels %.2f/%.2f m)", ours.source_voxel, ours.map_voxel);
+  printRow(ours_name, ours);
   if (trace) {
     // Every step whose motion is off the reference's by more than 0.2 m / 3 degrees.
     for (std::size_t i = 1; i < ours.estimate.size(); ++i) {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "mapstation/odometry/adaptive_threshold.hpp"
+#include "mapstation/registration/kdtree.hpp"
+#include "mapstation/registration/register_clouds.hpp"
 #include "mapstation/odometry/scan_preprocessing.hpp"
 #include "mapstation/odometry/scan_to_map_icp.hpp"
 
@@ -46,29 +48,52 @@ std::string ScanResult::summary() const {
   return line;
 }
 
+// A stand-in edge until the first scan has been seen (automatic sizing replaces the map then).
+constexpr double kUnsizedVoxel = 1.0;
+constexpr double kSourceToMapVoxel = 2.0 / 3.0;
+
 struct LidarOdometry::State {
   explicit State(const LidarOdometryOptions& o, const Pose3& initial)
       : options(o),
         initial_pose(initial),
-        map(o.map_voxel_size, o.max_points_per_voxel),
-        threshold(thresholdOptions(o)) {}
+        map_voxel(o.map_voxel_size > 0.0 ? o.map_voxel_size : kUnsizedVoxel),
+        voxel(o.voxel_size > 0.0 ? o.voxel_size : map_voxel),
+        map(map_voxel, o.max_points_per_voxel),
+        threshold(thresholdOptions(o, map_voxel)) {}
 
-  static AdaptiveThresholdOptions thresholdOptions(const LidarOdometryOptions& o) {
+  static AdaptiveThresholdOptions thresholdOptions(const LidarOdometryOptions& o, double map_voxel) {
     AdaptiveThresholdOptions t;
     t.initial_threshold = o.initial_threshold;
     t.min_motion = o.min_motion;
-    t.min_threshold = o.min_threshold;
+    t.min_threshold = std::min(o.min_threshold, map_voxel);
     // The 27 voxels around a point hold everything within one map voxel of it: the search reach.
-    t.max_threshold = o.map_voxel_size;
+    t.max_threshold = map_voxel;
     t.max_range = o.max_range;
     return t;
   }
 
+  bool automatic() const { return options.map_voxel_size == 0.0; }
+  // Sizes the map for the data (automatic mode): at the first scan from its point spacing, at the
+  // second again with the interval known; the map then holds the first scan only and is rebuilt.
+  void size(double interval) {
+    map_voxel = options.autoMapVoxelSize(spacing, interval);
+    // The scan thinned finer than the map: every map voxel then meets a few source points
+    // (thinning both to one edge lost 0.6 m ATE on the hku_mb keyframes).
+    voxel = options.voxel_size > 0.0 ? options.voxel_size : kSourceToMapVoxel * map_voxel;
+    map = VoxelHashMap(map_voxel, options.max_points_per_voxel);
+    threshold = AdaptiveThreshold(thresholdOptions(options, map_voxel));
+  }
+
   LidarOdometryOptions options;
   Pose3 initial_pose;
+  double map_voxel, voxel;  // in use (the options' values, or chosen from the data)
+  double spacing = 0.0;     // median nearest-neighbour spacing of the first scan (automatic mode)
+  std::vector<Eigen::Vector3d> first_scan;  // its points, to rebuild the map once resized
   VoxelHashMap map;
   AdaptiveThreshold threshold;
   geometry::Trajectory trajectory;
+  // The last registered scan's map points in its own frame: the target of the scan-to-scan retry.
+  std::vector<Eigen::Vector3d> previous_frame;
 
   // v = log(T_{k-2}^-1 T_{k-1}) / (t_{k-1} - t_{k-2}): the body-frame twist of the last interval.
   Vector6d velocity() const {
@@ -93,6 +118,8 @@ LidarOdometry& LidarOdometry::operator=(LidarOdometry&&) noexcept = default;
 
 const LidarOdometryOptions& LidarOdometry::options() const { return state_->options; }
 const VoxelHashMap& LidarOdometry::map() const { return state_->map; }
+double LidarOdometry::mapVoxelSize() const { return state_->map_voxel; }
+double LidarOdometry::sourceVoxelSize() const { return state_->voxel; }
 const geometry::Trajectory& LidarOdometry::trajectory() const { return state_->trajectory; }
 Vector6d LidarOdometry::velocity() const { return state_->velocity(); }
 
@@ -100,11 +127,37 @@ namespace {
 
 constexpr double kRetryMargin = 0.8;
 
+std::vector<std::size_t> indexRange(std::size_t n) {
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  return all;
+}
+
 std::vector<Eigen::Vector3d> gather(const std::vector<Eigen::Vector3d>& points, const std::vector<std::size_t>& indices) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(indices.size());
   for (std::size_t i : indices) out.push_back(points[i]);
   return out;
+}
+
+// Median distance from a point to its nearest neighbour, over an even sample of the scan.
+double medianSpacing(const std::vector<Eigen::Vector3d>& points, const std::vector<std::size_t>& indices) {
+  if (indices.size() < 2) return 0.0;
+  std::vector<Eigen::Vector3d> cloud;
+  cloud.reserve(indices.size());
+  for (std::size_t i : indices) cloud.push_back(points[i]);
+  const registration::KdTree tree(cloud);
+  constexpr std::size_t kSamples = 1000;
+  const std::size_t stride = std::max<std::size_t>(1, cloud.size() / kSamples);
+  std::vector<double> spacing;
+  for (std::size_t i = 0; i < cloud.size(); i += stride) {
+    std::uint32_t index[2];
+    double squared[2];
+    if (tree.knn(cloud[i], 2, index, squared) == 2) spacing.push_back(std::sqrt(squared[1]));
+  }
+  if (spacing.empty()) return 0.0;
+  std::nth_element(spacing.begin(), spacing.begin() + spacing.size() / 2, spacing.end());
+  return spacing[spacing.size() / 2];
 }
 
 double sweepDuration(const std::vector<double>& times) {
@@ -160,14 +213,31 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
                                                             std::to_string(o.max_range) + " m (need " +
                                                             std::to_string(kMinScanPoints) + ")");
   }
+  if (s.automatic() && s.trajectory.size() <= 1) {
+    if (s.trajectory.empty()) {
+      s.spacing = medianSpacing(points, in_range);
+      s.size(0.0);
+      s.first_scan = gather(points, in_range);
+    } else {
+      // The first interval, capped like the prediction: a long first gap says nothing about speed.
+      s.size(std::min(dt, o.max_prediction_interval));
+      std::vector<Eigen::Vector3d> first;
+      for (std::size_t i : voxelDownsample(s.first_scan, indexRange(s.first_scan.size()), 0.5 * s.map_voxel)) {
+        first.push_back(s.trajectory.front().pose * s.first_scan[i]);
+      }
+      s.map.insert(first);
+      s.first_scan.clear();
+      s.first_scan.shrink_to_fit();
+    }
+  }
   // Two thinnings (as in KISS-ICP): a coarse one for registration speed and a finer one (half a map
   // voxel, so several points land in each voxel) to feed the map.
-  const std::vector<std::size_t> source_idx = voxelDownsample(points, in_range, o.voxel_size);
-  const std::vector<std::size_t> frame_idx = voxelDownsample(points, in_range, 0.5 * o.map_voxel_size);
+  const std::vector<std::size_t> source_idx = voxelDownsample(points, in_range, s.voxel);
+  const std::vector<std::size_t> frame_idx = voxelDownsample(points, in_range, 0.5 * s.map_voxel);
   result.source_points = source_idx.size();
   if (source_idx.size() < kMinScanPoints) {
     return failWithPrediction(ScanStatus::TooFewPoints, "only " + std::to_string(source_idx.size()) +
-                                                            " voxels of " + std::to_string(o.voxel_size) +
+                                                            " voxels of " + std::to_string(s.voxel) +
                                                             " m occupied (need " + std::to_string(kMinScanPoints) + ")");
   }
 
@@ -189,7 +259,7 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
     icp.convergence = o.icp_convergence;
     icp.plane_neighbours = o.plane_neighbours;
     icp.planarity_ratio = o.planarity_ratio;
-    icp.max_point_to_point_distance = o.point_to_point_reach * o.map_voxel_size;
+    icp.max_point_to_point_distance = o.point_to_point_reach * s.map_voxel;
     icp.min_correspondences = kMinScanPoints;
     icp.degeneracy_ratio = o.degeneracy_ratio;
     icp.threads = o.threads;
@@ -208,6 +278,21 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
         // The motion model is the prior: another solution must explain the scan clearly better
         // (in a corridor the walls fit any shift along it equally well).
         if (retry.ok && (!aligned.ok || retry.score < kRetryMargin * aligned.score)) aligned = retry;
+      }
+      if (pass == 0 && o.scan_to_scan_retry && !aligned.converged && !s.previous_frame.empty()) {
+        // T_prev_this from the prediction; the map alignment then starts from where it lands.
+        registration::RegistrationOptions r;
+        r.method = registration::RegistrationMethod::PlaneIcp;
+        r.voxel_size = 0.0;  // both clouds are thinned already
+        r.icp.correspondence_distances = {2.0, 1.0, 0.5};
+        r.threads = o.threads;
+        const auto step = registration::registerPreprocessed(source, s.previous_frame,
+                                                             geometry::relativePose(previous, pose), r);
+        if (step.usable()) {
+          const ScanToMapIcpResult retry = alignScanToMap(source, s.map, previous * step.T_target_source, icp);
+          result.iterations += retry.iterations;
+          if (retry.ok && (!aligned.ok || retry.score < kRetryMargin * aligned.score)) aligned = retry;
+        }
       }
       result.iterations += aligned.iterations;
       if (!aligned.ok) {
@@ -240,6 +325,7 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
 
   // Map update with the final pose, then forget what lies beyond the map radius.
   std::vector<Eigen::Vector3d> frame = prepared(frame_idx);
+  if (o.scan_to_scan_retry) s.previous_frame = frame;
   for (Eigen::Vector3d& p : frame) p = pose * p;
   s.map.insert(frame);
   s.map.removeFarFrom(pose.translation(), o.map_radius);

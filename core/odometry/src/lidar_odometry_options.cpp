@@ -1,5 +1,6 @@
 #include "mapstation/odometry/lidar_odometry_options.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "mapstation/odometry/voxel_hash_map.hpp"
@@ -15,12 +16,15 @@ std::string LidarOdometryOptions::validate() const {
   if (!std::isfinite(min_range) || min_range < 0.0) return "min_range must be finite and >= 0";
   if (!positive(max_range)) return "max_range must be positive";
   if (!(max_range > min_range)) return "max_range must be larger than min_range";
-  if (!positive(voxel_size)) return "voxel_size must be positive";
-  if (!positive(map_voxel_size)) return "map_voxel_size must be positive";
+  const auto automatic = [](double v) { return v == 0.0; };
+  if (!automatic(voxel_size) && !positive(voxel_size)) return "voxel_size must be positive (or 0: automatic)";
+  if (!automatic(map_voxel_size) && !positive(map_voxel_size)) return "map_voxel_size must be positive (or 0: automatic)";
   if (voxel_size > max_range) return "voxel_size must be smaller than max_range";
+  if (!positive(reach_speed)) return "reach_speed must be positive";
+  if (!positive(density_factor)) return "density_factor must be positive";
   if (max_points_per_voxel < 1 || max_points_per_voxel > 1000) return "max_points_per_voxel must be in [1, 1000]";
   if (!positive(map_radius)) return "map_radius must be positive";
-  if (map_radius < map_voxel_size) return "map_radius must be at least one map voxel";
+  if (map_radius < std::max(map_voxel_size, 3.0)) return "map_radius must be at least one map voxel";
   if (!positive(initial_threshold)) return "initial_threshold must be positive";
   if (!std::isfinite(min_motion) || min_motion < 0.0) return "min_motion must be finite and >= 0";
   if (!positive(min_threshold)) return "min_threshold must be positive";
@@ -43,6 +47,13 @@ std::string LidarOdometryOptions::validate() const {
   if (deskew_refinements < 0 || deskew_refinements > 10) return "deskew_refinements must be in [0, 10]";
   if (threads < 0) return "threads must be >= 0 (0 = all hardware threads)";
   return {};
+}
+
+double LidarOdometryOptions::autoMapVoxelSize(double median_spacing, double median_interval) const {
+  constexpr double kMin = 0.2, kMax = 3.0;
+  double size = density_factor * std::max(0.0, median_spacing);
+  if (median_interval > 0.0) size = std::max(size, reach_speed * median_interval);
+  return std::clamp(size, kMin, kMax);
 }
 
 LidarOdometryOptions LidarOdometryOptions::indoorWalking() {

@@ -43,8 +43,9 @@ LioOptions LioOptions::fromLidarOptions(const LidarOdometryOptions& lidar) {
   LioOptions o;
   o.min_range = lidar.min_range;
   o.max_range = lidar.max_range;
-  o.voxel_size = lidar.voxel_size;
-  o.map_voxel_size = lidar.map_voxel_size;
+  // 0 asks the LiDAR-only odometry to size its voxels from the data; the filter keeps its own.
+  if (lidar.voxel_size > 0.0) o.voxel_size = lidar.voxel_size;
+  if (lidar.map_voxel_size > 0.0) o.map_voxel_size = lidar.map_voxel_size;
   o.max_points_per_voxel = lidar.max_points_per_voxel;
   o.map_radius = lidar.map_radius;
   o.plane_neighbours = lidar.plane_neighbours;

@@ -66,6 +66,7 @@ const std::vector<Field>& fields() {
       field("planarity_ratio", &LidarOdometryOptions::planarity_ratio),
       field("point_to_point_reach", &LidarOdometryOptions::point_to_point_reach),
       field("retry_from_previous_pose", &LidarOdometryOptions::retry_from_previous_pose),
+      field("scan_to_scan_retry", &LidarOdometryOptions::scan_to_scan_retry),
       field("degeneracy_ratio", &LidarOdometryOptions::degeneracy_ratio),
       field("max_prediction_interval", &LidarOdometryOptions::max_prediction_interval),
       field("deskew", &LidarOdometryOptions::deskew),

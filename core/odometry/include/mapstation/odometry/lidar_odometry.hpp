@@ -89,6 +89,9 @@ class LidarOdometry {
 
   const LidarOdometryOptions& options() const;
   const VoxelHashMap& map() const;
+  // The voxel edges in use (the options', or those chosen from the data when they are 0).
+  double mapVoxelSize() const;
+  double sourceVoxelSize() const;
   // Poses at the scan ends of every scan accepted so far (Ok, or a failure's prediction).
   const geometry::Trajectory& trajectory() const;
   // Body-frame velocity (twist per second) of the constant-velocity model; zero before two poses.

@@ -17,15 +17,26 @@ struct LidarOdometryOptions {
   double min_range = 0.5;
   double max_range = 100.0;
   // Edge of the voxel grid the scan is thinned with before ICP (one point per voxel). Larger is
-  // faster; it should stay below the size of the structures that constrain the pose.
-  double voxel_size = 1.0;
+  // faster; it should stay below the size of the structures that constrain the pose. 0: the map
+  // voxel (chosen automatically when map_voxel_size is 0 too).
+  double voxel_size = 0.0;
 
   // --- Local map --------------------------------------------------------------------------
   // Edge of the map's hash voxels. Neighbours are searched in the 27 voxels around a point, so
   // this is also the correspondence search reach: with sparse keyframes and erratic motion it must
   // cover the prediction error (1 m handles ~20 degree surprises in 0.5 s on BALM; 0.6 m does not).
   // The scan is added to the map thinned to half this edge.
-  double map_voxel_size = 1.0;
+  // 0 (the default): chosen from the data (see autoMapVoxelSize), so one setting serves dense
+  // 10 Hz sweeps indoors and sparse keyframes outdoors alike.
+  double map_voxel_size = 0.0;
+  // The automatic map voxel is the larger of two needs, within [0.2, 3] m:
+  //  - reach: the search must cover the motion model's error, which grows with the time between
+  //    scans: reach_speed times the median scan interval (1 m for keyframes 0.5 s apart, 0.2 m
+  //    at 10 Hz);
+  //  - density: a plane fit needs several map points within reach, so density_factor times the
+  //    scan's median nearest-neighbour spacing (1.5 m for keyframes already thinned to ~0.5 m).
+  double reach_speed = 2.0;
+  double density_factor = 3.0;
   // Points kept per map voxel, at least map_voxel_size / sqrt(N) apart. Enough for plane fits,
   // few enough that the search stays cheap.
   int max_points_per_voxel = 20;
@@ -63,6 +74,12 @@ struct LidarOdometryOptions {
   // When ICP from the constant-velocity prediction does not converge, also start from the previous
   // pose and keep the better fit: hand-held sensors and sparse keyframes turn erratically.
   bool retry_from_previous_pose = true;
+  // When ICP from the prediction does not converge, also register the scan onto the previous
+  // one (kd-tree point-to-plane ICP with a wide 2 -> 1 -> 0.5 m schedule, not limited by the map
+  // voxels' search reach) and align to the map from there as a further hypothesis. Sparse
+  // keyframes turn 5-10 degrees between scans, which moves far points metres beyond the map's
+  // reach from a constant-velocity guess; two consecutive scans still share most of their view.
+  bool scan_to_scan_retry = true;
   // See ScanToMapIcpOptions::degeneracy_ratio: directions the scan leaves unconstrained keep the
   // motion model's prediction; the scan result counts them. 0 turns the check off.
   double degeneracy_ratio = 2e-3;
@@ -91,6 +108,10 @@ struct LidarOdometryOptions {
 
   // Empty when the options are usable, else a sentence naming the first bad field.
   std::string validate() const;
+
+  // The map voxel for scans whose points lie `median_spacing` apart (nearest neighbours) and
+  // arrive `median_interval` seconds apart (<= 0: unknown, the reach term is left out).
+  double autoMapVoxelSize(double median_spacing, double median_interval) const;
 
   // Walking speed (about 1 m/s) in rooms and corridors: short ranges, fine voxels.
   static LidarOdometryOptions indoorWalking();
