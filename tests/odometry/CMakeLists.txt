@@ -25,6 +25,9 @@ add_library(mapstation_keyframe_sequence STATIC keyframe_sequence.cpp)
 target_link_libraries(mapstation_keyframe_sequence PUBLIC mapstation_odometry mapstation_io mapstation_evaluation
   mapstation_registration mapstation_session)
 target_compile_options(mapstation_keyframe_sequence PRIVATE ${MAPSTATION_WARNINGS})
+mapstation_add_test(odometry_keyframes_tests SOURCES keyframes_odometry_test.cpp
+  LIBS mapstation_keyframe_sequence mapstation_pipeline)
+target_include_directories(odometry_keyframes_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)
 
 # Runs either mode over a session written by `mapstation simulate` and scores it (tests + bench).
 add_library(mapstation_simulated_session_run STATIC simulated_session_run.cpp)

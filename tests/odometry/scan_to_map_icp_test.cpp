@@ -144,3 +144,80 @@ TEST_F(ScanToMapIcpTest, FailsCleanlyWithoutOverlap) {
 
 }  // namespace
 }  // namespace mapstation::odometry
+
+namespace mapstation::odometry {
+namespace {
+
+// A straight corridor along x (two walls, floor, ceiling, nothing across it): nothing in the
+// scan constrains the motion along the axis.
+std::vector<Eigen::Vector3d> corridorPoints(double spacing) {
+  std::vector<Eigen::Vector3d> points;
+  for (double x = -15.0; x <= 15.0; x += spacing) {
+    for (double s = -2.0; s <= 2.0; s += spacing) {
+      points.emplace_back(x, s, 0.0);   // floor
+      points.emplace_back(x, s, 3.0);   // ceiling
+    }
+    for (double z = 0.0; z <= 3.0; z += spacing) {
+      points.emplace_back(x, -2.0, z);  // walls
+      points.emplace_back(x, 2.0, z);
+    }
+  }
+  return points;
+}
+
+TEST(ScanToMapIcpDegeneracy, CorridorAxisKeepsTheGuessWhileTheRestIsCorrected) {
+  VoxelHashMap map(0.5, 20);
+  map.insert(corridorPoints(0.1));
+  const std::vector<Eigen::Vector3d> source = corridorPoints(0.25);
+  // The guess is 0.4 m off along the corridor and 0.15 m across it, 2 degrees in yaw.
+  Pose3 guess = geometry::poseFromRodrigues(Eigen::Vector3d(0.4, 0.15, 0.0), Eigen::Vector3d(0.0, 0.0, 0.035));
+  ScanToMapIcpOptions o;
+  o.max_correspondence_distance = 0.5;
+  o.kernel_scale = 0.05;
+  // Point-to-point matches on this regular grid would snap the axis to the sampling pattern.
+  o.max_point_to_point_distance = 0.0;
+  const ScanToMapIcpResult r = alignScanToMap(source, map, guess, o);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_GE(r.degenerate_directions, 1);
+  EXPECT_LT(r.min_eigenvalue_ratio, o.degeneracy_ratio);
+  // Across the corridor and in yaw the walls pull the pose back; along it nothing moves it.
+  EXPECT_NEAR(r.pose.translation().y(), 0.0, 0.01);
+  EXPECT_NEAR(r.pose.translation().x(), 0.4, 0.01);
+  EXPECT_LT(Eigen::AngleAxisd(r.pose.linear()).angle(), 0.2 * M_PI / 180.0);
+
+  // A room (a wall across the corridor too) is constrained everywhere.
+  std::vector<Eigen::Vector3d> room = corridorPoints(0.1);
+  for (double s = -2.0; s <= 2.0; s += 0.1) {
+    for (double z = 0.0; z <= 3.0; z += 0.1) room.emplace_back(15.0, s, z);
+  }
+  VoxelHashMap room_map(0.5, 20);
+  room_map.insert(room);
+  std::vector<Eigen::Vector3d> room_source;
+  for (std::size_t i = 0; i < room.size(); i += 6) room_source.push_back(room[i]);
+  guess.translation().x() = 0.1;
+  const ScanToMapIcpResult constrained = alignScanToMap(room_source, room_map, guess, o);
+  ASSERT_TRUE(constrained.ok) << constrained.message;
+  EXPECT_EQ(constrained.degenerate_directions, 0);
+  EXPECT_GT(constrained.min_eigenvalue_ratio, o.degeneracy_ratio);
+  EXPECT_NEAR(constrained.pose.translation().x(), 0.0, 0.02);
+}
+
+TEST(ScanToMapIcpDegeneracy, ConstrainedStepEqualsTheFullSolveWhenNothingIsDegenerate) {
+  geometry::Matrix6d H = geometry::Matrix6d::Identity() * 10.0;
+  H(0, 1) = H(1, 0) = 2.0;
+  const Vector6d g = (Vector6d() << 1, -2, 3, 0.1, -0.2, 0.3).finished();
+  int degenerate = -1;
+  const Vector6d step = constrainedStep(H, g, 10.0, 1e-3, &degenerate);
+  EXPECT_EQ(degenerate, 0);
+  EXPECT_LT((step + H.ldlt().solve(g)).norm(), 1e-12);
+  // A zero row: that direction is left out and the step has no component along it.
+  H.row(2).setZero();
+  H.col(2).setZero();
+  const Vector6d partial = constrainedStep(H, g, 10.0, 1e-3, &degenerate);
+  EXPECT_EQ(degenerate, 1);
+  EXPECT_NEAR(partial(2), 0.0, 1e-12);
+  EXPECT_TRUE(partial.allFinite());
+}
+
+}  // namespace
+}  // namespace mapstation::odometry

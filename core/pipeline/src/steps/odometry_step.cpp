@@ -226,7 +226,38 @@ struct RunTally {
   std::size_t failures = 0, edges = 0, deskewed = 0, dropped = 0, imu_gaps = 0, without_times = 0;
   double read_seconds = 0.0, register_ms = 0.0, fitness_sum = 0.0;
   std::string first_failure, first_warning;
+  // Per-scan quality, in session order: the share of the scan's points matched to the map (0 for
+  // a failed scan) and the directions the scan left unconstrained.
+  std::vector<double> fitness;
+  std::vector<int> degenerate;
+  std::size_t degenerate_scans = 0;
 };
+
+// Scans whose fitness falls below this are named in the summary: most of their points found no
+// map surface, so the pose rests on a minority of the scan.
+constexpr double kLowFitness = 0.5;
+
+std::string qualitySentence(const RunTally& tally, const std::vector<session::Scan>& scans) {
+  std::vector<std::size_t> low;
+  for (std::size_t i = 1; i < tally.fitness.size(); ++i) {
+    if (tally.fitness[i] < kLowFitness) low.push_back(i);
+  }
+  std::sort(low.begin(), low.end(), [&](std::size_t a, std::size_t b) { return tally.fitness[a] < tally.fitness[b]; });
+  std::vector<double> sorted(tally.fitness.begin() + (tally.fitness.empty() ? 0 : 1), tally.fitness.end());
+  std::sort(sorted.begin(), sorted.end());
+  char text[200];
+  std::snprintf(text, sizeof text, "quality: median fitness %.2f, %zu scans below %.1f", sorted.empty() ? 0.0 : sorted[sorted.size() / 2],
+                low.size(), kLowFitness);
+  std::string out = text;
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, low.size()); ++k) {
+    std::snprintf(text, sizeof text, "%s scan %lld (%.2f)", k == 0 ? " (worst:" : ",",
+                  static_cast<long long>(scans[low[k]].id), tally.fitness[low[k]]);
+    out += text;
+  }
+  if (!low.empty()) out += ")";
+  out += ", " + std::to_string(tally.degenerate_scans) + " scans with unconstrained directions (kept on the motion model)";
+  return out;
+}
 
 class OdometryStep : public Step {
  public:
@@ -342,6 +373,9 @@ class OdometryStep : public Step {
         tally.fitness_sum += result.fitness;
         tally.deskewed += result.deskewed ? 1 : 0;
       }
+      tally.fitness.push_back(result.ok() ? result.fitness : 0.0);
+      tally.degenerate.push_back(result.degenerate_directions);
+      tally.degenerate_scans += result.degenerate_directions > 0 ? 1 : 0;
       // An edge needs a measurement at both ends: a failed scan's pose is only a prediction.
       if (previous_pose && previous_ok && result.ok() && !result.first_scan) {
         session::PoseGraphEdge edge;
@@ -383,10 +417,17 @@ class OdometryStep : public Step {
     } else {
       out.summary.text = std::string("lidar-only odometry: ") + counts +
                          (has_imu ? "; the session's IMU " + snapshot.imu_file + " is not used" : std::string()) +
-                         mode_note + (real_times ? "" : "; scan times unknown, so one second per scan and no deskew");
+                         mode_note + (real_times ? "" : "; scan times unknown: the motion model predicts per scan, no deskew");
     }
     if (tally.without_times && real_times) {
       out.summary.text += "; " + std::to_string(tally.without_times) + " scans without per-point times were not undistorted";
+    }
+    out.summary.text += "; " + qualitySentence(tally, snapshot.scans);
+    if (lidar_odometry) {
+      char sizes[120];
+      std::snprintf(sizes, sizeof sizes, "; voxels %.2f m (scan) / %.2f m (map)%s", lidar_odometry->sourceVoxelSize(),
+                    lidar_odometry->mapVoxelSize(), run_options.map_voxel_size == 0.0 ? ", chosen from the data" : "");
+      out.summary.text += sizes;
     }
     if (!tally.first_failure.empty()) out.summary.text += "; first failure: " + tally.first_failure;
     if (!tally.first_warning.empty()) out.summary.text += "; first warning: " + tally.first_warning;
@@ -401,11 +442,18 @@ class OdometryStep : public Step {
         {"mean_ms_per_scan", mean_ms},
         {"mean_fitness", registered ? tally.fitness_sum / registered : 0.0},
         {"deskewed_scans", tally.deskewed},
+        {"degenerate_scans", tally.degenerate_scans},
+        {"scan_fitness", tally.fitness},
+        {"scan_degenerate_directions", tally.degenerate},
         {"scans_without_point_times", tally.without_times},
         {"scan_times_known", real_times},
         {"dropped_non_finite_points", tally.dropped},
         {"edge_drift_model", options_.drift.summary()},
     };
+    if (lidar_odometry) {
+      out.summary.figures["map_voxel_size"] = lidar_odometry->mapVoxelSize();
+      out.summary.figures["source_voxel_size"] = lidar_odometry->sourceVoxelSize();
+    }
     if (lio_odometry) {
       const odometry::ImuInitialization& init = lio_odometry->initialization();
       out.summary.figures["imu_samples"] = imu.size();
