@@ -65,7 +65,7 @@ Flags simulateFlags(simulation::SimulationOptions& options) {
       .allowEmpty();
   f.toggle("--drifted-odometry",
            "also write ground_truth/drifted_odometry.tum: scan_poses.tum with a seeded\n"
-           "random-walk drift (heading, tilt, position), about 1 m ATE for 60..180 s",
+           "smooth drift (heading/tilt-rate biases, scale error), ~0.75 m ATE after 180 s",
            &options.write_drifted_odometry);
   f.number("--drift-scale", "S", "multiplies that drift (default 1; 0: no drift)", &options.drift_scale,
            FlagBounds::atLeast(0.0), "a number >= 0");

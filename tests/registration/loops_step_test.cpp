@@ -83,7 +83,8 @@ TEST(LoopsStep, AcceptsTheVerifiedLoopWithScoreAndReason) {
   EXPECT_EQ(loop.origin, session::LoopOrigin::Auto);
   EXPECT_TRUE(loop.verified);
   EXPECT_NE(loop.reason.find("consistent with 1 other loops"), std::string::npos) << loop.reason;
-  EXPECT_EQ(loop.method, "plane-icp");
+  // The radius search and place recognition both find this revisit; either may win it.
+  EXPECT_EQ(loop.method.rfind("plane-icp", 0), 0u) << loop.method;
   EXPECT_GE(loop.fitness, 0.7);
   EXPECT_GT(loop.score, 0.5);
   EXPECT_GT(loop.information.trace(), 0.0);
@@ -220,6 +221,7 @@ TEST(LoopsStep, GuessedPairsFromPlaceRecognitionGoThroughTheStep) {
     return std::vector<registration::GuessedPair>{{0, 4, Pose3(g.truth[0].inverse() * g.truth[4]), "scan-context"}};
   };
   LoopsStepOptions options = loopsOptionsFromJson(stepOptions());
+  options.place_recognition = false;  // only the guess given here
   Progress progress;
   StepResult result = makeLoopsStepWithGuesses(options, guess)->run(g.session, progress);
   EXPECT_EQ(calls, 1u);
@@ -242,6 +244,54 @@ TEST(LoopsStep, GuessedPairsFromPlaceRecognitionGoThroughTheStep) {
   EXPECT_THROW(makeLoopsStepWithGuesses(options, {}), std::invalid_argument);
 }
 
+TEST(LoopsStep, PlaceRecognitionClosesARevisitBeyondTheSearchRadius) {
+  GarageSession g = writeGarageSession("loops_step_place_recognition");
+  // The late scans' odometry is 20 m and 30 deg off: the radius search cannot pair them.
+  Pose3 offset = Pose3::Identity();
+  offset.linear() = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  offset.translation() = Eigen::Vector3d(20, -5, 0);
+  for (int k = 3; k < 5; ++k) {
+    auto& odometry = *g.session.scans[static_cast<std::size_t>(k)].odometry;
+    odometry = offset * odometry;
+  }
+  nlohmann::json options = stepOptions();
+  options["place_recognition_options"] = {{"min_time_separation", 10.0}};
+  Progress progress;
+
+  // Off: nothing within the radius, nothing found.
+  options["place_recognition"] = false;
+  StepResult off = makeLoopsStep(options)->run(g.session, progress);
+  EXPECT_FALSE(off.command) << off.summary.text;
+  EXPECT_EQ(off.summary.figures["place_recognition_matches"], 0);
+  EXPECT_EQ(off.summary.text.find("place recognition"), std::string::npos) << off.summary.text;
+
+  // On (the default): Scan Context finds the revisit, the step registers it to the truth.
+  options.erase("place_recognition");
+  StepResult on = makeLoopsStep(options)->run(g.session, progress);
+  std::printf("[place recognition] %s\n", on.summary.text.c_str());
+  ASSERT_TRUE(on.command) << on.summary.text;
+  EXPECT_GE(on.summary.figures["place_recognition_matches"].get<int>(), 1);
+  EXPECT_GE(on.summary.figures["place_recognition_loops"].get<int>(), 1);
+  EXPECT_NE(on.summary.text.find("place recognition: "), std::string::npos) << on.summary.text;
+  session::Session after = g.session;
+  on.command->apply(after);
+  ASSERT_FALSE(after.loop_closures.empty());
+  // The revisit is among them, registered to the truth. The garage is nearly symmetric, so a
+  // look-alike match may come too: it agrees with no other loop, and nothing is accepted (a lone
+  // loop 20 m away from the odometry stays for the operator; see place_recognition.hpp).
+  std::size_t revisits = 0;
+  for (const auto& loop : after.loop_closures) {
+    EXPECT_EQ(loop.method, "plane-icp (scan-context)");
+    const auto index = [&](std::int64_t id) { return static_cast<std::size_t>(id - 200); };
+    const Pose3 truth = g.truth[index(loop.from)].inverse() * g.truth[index(loop.to)];
+    const bool right = mt::translationError(loop.measurement, truth) < 0.05 && mt::rotationErrorDeg(loop.measurement, truth) < 0.5;
+    revisits += right && index(loop.from) < 2 && index(loop.to) >= 3 ? 1 : 0;
+    EXPECT_TRUE(right || loop.status != session::LoopStatus::Accepted) << loop.from << " -> " << loop.to;
+    EXPECT_FALSE(loop.reason.empty());
+  }
+  EXPECT_EQ(revisits, 1u) << on.summary.text;
+}
+
 TEST(LoopsStep, BadOptionsNameTheKey) {
   const auto expectBad = [](const nlohmann::json& options, const std::string& what) {
     try {
@@ -260,12 +310,33 @@ TEST(LoopsStep, BadOptionsNameTheKey) {
   expectBad({{"max_loops", -1}}, "max_loops");
   expectBad({{"drift_fraction", -0.1}}, "drift_fraction");
   expectBad({{"tries_per_revisit", 0}}, "tries_per_revisit");
+  expectBad({{"place_recognition", "yes"}}, "place_recognition");
+  expectBad({{"place_recognition_options", 3}}, "place_recognition_options");
+  expectBad({{"place_recognition_options", {{"max_distnce", 0.2}}}}, "place_recognition_options.max_distnce");
+  expectBad({{"place_recognition_options", {{"max_distance", 2.0}}}}, "max_distance");
+  expectBad({{"place_recognition_options", {{"accumulate_scans", -1}}}}, "place_recognition_options.accumulate_scans");
+  // Off, its options are not checked (nothing uses them).
+  EXPECT_NO_THROW(makeLoopsStep({{"place_recognition", false}, {"place_recognition_options", {{"max_distance", 2.0}}}}));
   EXPECT_EQ(makeLoopsStep(nlohmann::json::object())->options()["method"], "plane-icp");
   // Every option round-trips through its JSON.
   const nlohmann::json defaults = makeLoopsStep(nlohmann::json::object())->options();
   EXPECT_EQ(defaults["auto_accept"], true);
   EXPECT_EQ(defaults["max_loops"], 100);
   EXPECT_EQ(makeLoopsStep(defaults)->options(), defaults);
+  EXPECT_EQ(defaults["place_recognition"], true);
+  EXPECT_EQ(defaults["place_recognition_options"]["accumulate_scans"], 10);
+  nlohmann::json changed = defaults;
+  changed["place_recognition"] = false;
+  changed["place_recognition_options"] = {{"max_distance", 0.2},   {"min_time_separation", 12.0},
+                                          {"accumulate_scans", 4}, {"verify_overlap", false},
+                                          {"min_fitness", 0.65},   {"max_registrations_per_scan", 3}};
+  const nlohmann::json back = makeLoopsStep(changed)->options();
+  EXPECT_EQ(back["place_recognition"], false);
+  for (const auto& [key, value] : changed["place_recognition_options"].items()) {
+    EXPECT_EQ(back["place_recognition_options"][key], value) << key;
+  }
+  EXPECT_EQ(back["place_recognition_options"].size(), defaults["place_recognition_options"].size());
+  EXPECT_EQ(makeLoopsStep(back)->options(), back);
 }
 
 TEST(LoopsStep, NeedsPosedScans) {

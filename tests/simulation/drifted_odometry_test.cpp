@@ -1,12 +1,15 @@
 // The drifted odometry of `mapstation simulate --drifted-odometry`: deterministic for a seed,
-// truth at scale 0, and about 1 m ATE (SE(3)-aligned) for 60..180 s of the garage drive.
+// truth at scale 0, about 1 m ATE (SE(3)-aligned) after 180 s of the garage drive, and smooth:
+// over any 10 m the error stays within 2 % and 1 deg, as a real odometry's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
 #include "mapstation/evaluation/absolute_error.hpp"
 #include "mapstation/evaluation/alignment.hpp"
+#include "mapstation/evaluation/relative_error.hpp"
 #include "mapstation/simulation/drifted_odometry.hpp"
 #include "mapstation/simulation/scenario.hpp"
 #include "mapstation/simulation/trajectory.hpp"
@@ -63,26 +66,41 @@ TEST(DriftedOdometry, ScaleZeroIsTheTruthAndScaleScalesTheDrift) {
   EXPECT_TRUE(ms::driftedTrajectory({}, o).empty());
 }
 
-TEST(DriftedOdometry, AboutOneMetreAteForOneToThreeMinutes) {
-  // Measured with the defaults: 0.44 m, 1.05 m and 1.72 m (means of seeds 1..10).
+TEST(DriftedOdometry, AboutOneMetreAteAfterThreeMinutesWithAccurateLocalMotion) {
+  // The error grows with the drive (heading-rate bias) while every 10 m of it stays accurate.
+  ev::RelativeErrorOptions ten_metres;
+  ten_metres.delta = 10.0;
+  ten_metres.pairs = ev::PairSelection::AllPairs;
   double previous = 0.0;
   for (const double duration : {60.0, 120.0, 180.0}) {
     const Trajectory truth = garageScanPoses(duration);
-    double sum = 0.0;
+    double sum = 0.0, worst_t = 0.0, worst_r = 0.0, seed1 = 0.0;
     const int seeds = 10;
     for (int seed = 1; seed <= seeds; ++seed) {
       ms::DriftedOdometryOptions o;
       o.seed = static_cast<std::uint64_t>(seed);
-      const double ate = ateRmse(truth, ms::driftedTrajectory(truth, o));
-      EXPECT_GT(ate, 0.1) << duration << " s, seed " << seed;
+      const Trajectory drifted = ms::driftedTrajectory(truth, o);
+      const double ate = ateRmse(truth, drifted);
       EXPECT_LT(ate, 4.0) << duration << " s, seed " << seed;
       sum += ate;
+      if (seed == 1) seed1 = ate;
+      const ev::RelativeErrorResult rpe = ev::relativeError(truth, drifted, ten_metres);
+      ASSERT_TRUE(rpe.available());
+      worst_t = std::max(worst_t, rpe.translation_m.max);
+      worst_r = std::max(worst_r, rpe.rotation_deg.max);
     }
-    std::printf("  %.0f s garage drive: mean ATE %.2f m over %d seeds\n", duration, sum / seeds, seeds);
-    EXPECT_GT(sum / seeds, 0.3) << duration << " s";
-    EXPECT_LT(sum / seeds, 2.5) << duration << " s";
-    if (duration == 120.0) {
-      EXPECT_NEAR(sum / seeds, 1.0, 0.3);
+    std::printf("  %.0f s garage drive: mean ATE %.2f m over %d seeds (seed 1: %.2f m); over 10 m at worst %.3f m "
+                "(%.1f %%), %.2f deg\n",
+                duration, sum / seeds, seeds, seed1, worst_t, 100.0 * worst_t / 10.0, worst_r);
+    EXPECT_LE(worst_t, 0.2) << duration << " s: 2 % of 10 m";
+    // The heading-rate bias gives ~0.9 deg over 10 m and ~0.7 m ATE after 180 m of laps: on a
+    // drive that goes round the same laps, an SE(3) alignment takes up half of any steady
+    // heading drift, so ~1 m of ATE would need more than 1 deg over 10 m.
+    EXPECT_LE(worst_r, 1.2) << duration << " s";
+    if (duration == 180.0) {
+      EXPECT_GT(sum / seeds, 0.55);
+      EXPECT_LT(sum / seeds, 1.2);
+      EXPECT_GT(seed1, 0.45);  // the benchmark's drive (scripts/bench loops) has a clear drift to remove
     }
     EXPECT_GT(sum / seeds, previous) << "the drift grows with the distance";
     previous = sum / seeds;
@@ -96,7 +114,7 @@ TEST(DriftedOdometry, ValidateRefusesBadSigmas) {
   EXPECT_NE(o.validate().find("scale"), std::string::npos);
   EXPECT_THROW(ms::driftedTrajectory({}, o), std::invalid_argument);
   o.scale = 1.0;
-  o.heading_per_sqrt_metre = std::nan("");
+  o.heading_rate = std::nan("");
   EXPECT_NE(o.validate().find("heading"), std::string::npos);
 }
 

@@ -109,7 +109,7 @@ const char* kGroundTruthReadme =
     "scan_poses.tum   T_world_lidar at each scan's t_end, one line per scan in scan order:\n"
     "                 the frame a LiDAR odometry reports after deskewing to the scan end\n"
     "drifted_odometry.tum  (only with --drifted-odometry) NOT ground truth: scan_poses.tum made\n"
-    "                 to drift by a seeded random walk in heading, tilt and position, to import\n"
+    "                 to drift smoothly (seeded heading/tilt-rate biases, scale error), to import\n"
     "                 as an odometry with `mapstation new --odometry`\n"
     "\n"
     "World frame: the scenario's (z up, gravity along -z). The first pose is not the identity;\n"

@@ -32,11 +32,61 @@ bool boolOption(const std::string& key, const nlohmann::json& value) {
   return value.get<bool>();
 }
 
+registration::PlaceRecognitionOptions placeRecognitionFromJson(const nlohmann::json& options) {
+  if (!options.is_object()) throw std::invalid_argument("loops option place_recognition_options must be a JSON object");
+  registration::PlaceRecognitionOptions p;
+  for (const auto& [name, value] : options.items()) {
+    const std::string key = "place_recognition_options." + name;
+    if (name == "max_distance") p.max_distance = numberOption(key, value);
+    else if (name == "min_time_separation") p.min_time_separation = numberOption(key, value);
+    else if (name == "min_sequence_separation") p.min_sequence_separation = countOption(key, value);
+    else if (name == "ring_key_candidates") p.ring_key_candidates = countOption(key, value);
+    else if (name == "max_matches_per_scan") p.max_matches_per_scan = countOption(key, value);
+    else if (name == "accumulate_scans") p.accumulate_scans = countOption(key, value);
+    else if (name == "accumulate_distance") p.accumulate_distance = numberOption(key, value);
+    else if (name == "level_with_pose") p.level_with_pose = boolOption(key, value);
+    else if (name == "verify_overlap") p.verify_overlap = boolOption(key, value);
+    else if (name == "min_overlap") p.min_overlap = numberOption(key, value);
+    else if (name == "overlap_search_radius") p.overlap_search_radius = numberOption(key, value);
+    else if (name == "verify_registration") p.verify_registration = boolOption(key, value);
+    else if (name == "min_fitness") p.min_fitness = numberOption(key, value);
+    else if (name == "max_inlier_rmse") p.max_inlier_rmse = numberOption(key, value);
+    else if (name == "max_registrations_per_scan") p.max_registrations_per_scan = countOption(key, value);
+    else throw std::invalid_argument("unknown loops option '" + key + "'");
+  }
+  return p;
+}
+
+nlohmann::json placeRecognitionToJson(const registration::PlaceRecognitionOptions& p) {
+  return {
+      {"max_distance", p.max_distance},
+      {"min_time_separation", p.min_time_separation},
+      {"min_sequence_separation", p.min_sequence_separation},
+      {"ring_key_candidates", p.ring_key_candidates},
+      {"max_matches_per_scan", p.max_matches_per_scan},
+      {"accumulate_scans", p.accumulate_scans},
+      {"accumulate_distance", p.accumulate_distance},
+      {"level_with_pose", p.level_with_pose},
+      {"verify_overlap", p.verify_overlap},
+      {"min_overlap", p.min_overlap},
+      {"overlap_search_radius", p.overlap_search_radius},
+      {"verify_registration", p.verify_registration},
+      {"min_fitness", p.min_fitness},
+      {"max_inlier_rmse", p.max_inlier_rmse},
+      {"max_registrations_per_scan", p.max_registrations_per_scan},
+  };
+}
+
 }  // namespace
 
 std::string LoopsStepOptions::validate() const {
   if (!(accept_min_fitness >= 0.0 && accept_min_fitness <= 1.0)) return "accept_min_fitness must lie in [0, 1]";
   if (std::string problem = consistency.validate(); !problem.empty()) return problem;
+  if (place_recognition) {
+    if (std::string problem = place_recognition_options.validate(); !problem.empty()) {
+      return "place_recognition_options." + problem;
+    }
+  }
   return candidates.validate();
 }
 
@@ -72,6 +122,8 @@ LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
       else if (key == "auto_accept") step.auto_accept = boolOption(key, value);
       else if (key == "deskew") step.deskew = boolOption(key, value);
       else if (key == "accept_min_fitness") step.accept_min_fitness = numberOption(key, value);
+      else if (key == "place_recognition") step.place_recognition = boolOption(key, value);
+      else if (key == "place_recognition_options") step.place_recognition_options = placeRecognitionFromJson(value);
       else if (key == "voxel_size") r.voxel_size = numberOption(key, value);
       else if (key == "min_range") r.min_range = numberOption(key, value);
       else if (key == "max_range") r.max_range = numberOption(key, value);
@@ -122,6 +174,8 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
       {"auto_accept", step.auto_accept},
       {"accept_min_fitness", step.accept_min_fitness},
       {"deskew", step.deskew},
+      {"place_recognition", step.place_recognition},
+      {"place_recognition_options", placeRecognitionToJson(step.place_recognition_options)},
       {"method", registration::registrationMethodName(r.method)},
       {"voxel_size", r.voxel_size},
       {"min_range", r.min_range},

@@ -20,6 +20,8 @@ namespace {
 
 using session::Session;
 
+constexpr const char* kScanContext = "scan-context";  // the source tag of place-recognition pairs
+
 class LoopsStep : public Step {
  public:
   LoopsStep(LoopsStepOptions options, GuessedPairSource guess) : options_(std::move(options)), guess_(std::move(guess)) {}
@@ -74,9 +76,22 @@ class LoopsStep : public Step {
     };
     const auto report_progress = [&](double fraction) {
       throwIfCancelled(progress);
-      progress.report(fraction, "registering loop candidates");
+      progress.report(options_.place_recognition ? 0.3 + 0.7 * fraction : fraction, "registering loop candidates");
     };
-    const std::vector<registration::GuessedPair> guessed = guess_ ? guess_(scans, load) : std::vector<registration::GuessedPair>{};
+    std::vector<registration::GuessedPair> guessed = guess_ ? guess_(scans, load) : std::vector<registration::GuessedPair>{};
+    // Place recognition: revisits whatever the drift of the positions and headings.
+    registration::PlaceRecognitionReport recognition;
+    std::size_t recognized = 0;
+    if (options_.place_recognition) {
+      const auto matches = registration::recognizePlaces(scans, load, options_.place_recognition_options, &recognition,
+                                                         [&](double fraction) {
+                                                           throwIfCancelled(progress);
+                                                           progress.report(0.3 * fraction, "recognizing places");
+                                                         });
+      recognized = matches.size();
+      dropped = deskewed = 0;  // the figures count the proposal's loads, as without place recognition
+      for (const auto& m : matches) guessed.push_back({m.earlier, m.later, m.T_from_to_guess, kScanContext});
+    }
     registration::LoopProposalReport report;
     const auto candidates =
         registration::proposeLoopCandidates(scans, load, known, options_.candidates, &report, report_progress, guessed);
@@ -87,7 +102,7 @@ class LoopsStep : public Step {
     std::vector<session::LoopClosure> loops = snapshot.loop_closures;
     session::LoopId next = snapshot.nextLoopId();
     double fitness_sum = 0.0;
-    std::size_t accepted = 0;
+    std::size_t accepted = 0, recognized_proposed = 0, recognized_accepted = 0;
     std::map<std::string, std::size_t> kept_proposed;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       const auto& c = candidates[k];
@@ -106,8 +121,11 @@ class LoopsStep : public Step {
       loop.method = c.source == "radius" ? c.method : c.method + " (" + c.source + ")";
       loop.score = c.score;
       loop.reason = d.reason;
+      const bool from_recognition = c.source == kScanContext;
+      recognized_proposed += from_recognition ? 1 : 0;
       if (loop.status == session::LoopStatus::Accepted) {
         ++accepted;
+        recognized_accepted += from_recognition ? 1 : 0;
       } else {
         ++kept_proposed[d.verified ? "auto_accept off" : d.kind];
       }
@@ -130,6 +148,11 @@ class LoopsStep : public Step {
                   report.guessed_pairs, report.already_known, report.near_known, report.suppressed, report.low_overlap,
                   report.registration_failed, report.below_gate, report.same_revisit, report.over_cap);
     out.summary.text = text;
+    if (options_.place_recognition) {
+      std::snprintf(text, sizeof text, "; place recognition: %zu matches, %zu became loops (%zu accepted)", recognized,
+                    recognized_proposed, recognized_accepted);
+      out.summary.text += text;
+    }
     if (!kept_proposed.empty()) {
       out.summary.text += "; kept proposed:";
       for (const auto& [why, n] : kept_proposed) out.summary.text += " " + std::to_string(n) + " " + why;
@@ -155,12 +178,19 @@ class LoopsStep : public Step {
         {"kept_proposed", candidates.size() - accepted},
         {"kept_proposed_reasons", reasons},
         {"auto_accept", options_.auto_accept},
+        {"place_recognition", options_.place_recognition},
+        {"place_recognition_matches", recognized},
+        {"place_recognition_loops", recognized_proposed},
+        {"place_recognition_accepted", recognized_accepted},
+        {"place_recognition_registrations", recognition.registrations},
         {"mean_fitness", candidates.empty() ? 0.0 : fitness_sum / static_cast<double>(candidates.size())},
         {"method", registration::registrationMethodName(options_.candidates.registration.method)},
         {"dropped_non_finite_points", dropped},
         {"scans_deskewed", deskewed},
     };
-    out.summary.timings = {{"read scans", report.loading_seconds},
+    out.summary.timings = {{"place recognition", recognition.loading_seconds + recognition.describe_seconds +
+                                                     recognition.query_seconds},
+                           {"read scans", report.loading_seconds},
                            {"submaps", report.submap_seconds},
                            {"registration", report.registration_seconds},
                            {"verification", verify_seconds}};

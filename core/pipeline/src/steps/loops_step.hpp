@@ -15,6 +15,7 @@
 #include "mapstation/pipeline/step.hpp"
 #include "mapstation/registration/loop_candidates.hpp"
 #include "mapstation/registration/loop_consistency.hpp"
+#include "mapstation/registration/place_recognition.hpp"
 
 namespace mapstation::pipeline {
 
@@ -30,6 +31,12 @@ struct LoopsStepOptions {
   // Raw sweeps with per-point times are deskewed with the poses of consecutive scans before
   // registration (as refine and flatten do).
   bool deskew = true;
+  // Scan Context place recognition (registration::recognizePlaces) adds its matches as guessed
+  // pairs (source "scan-context"): revisits the radius search cannot see because the poses have
+  // drifted beyond search_radius. They go through the same submap registration, gates, ranking
+  // and consistency check as the radius-search pairs.
+  bool place_recognition = true;
+  registration::PlaceRecognitionOptions place_recognition_options;
   std::string validate() const;  // "" when valid, else names the field
 };
 
@@ -38,7 +45,11 @@ struct LoopsStepOptions {
 // nms_seconds, nms_path_metres, tries_per_revisit, max_loops, submap_path_metres, submap_seconds,
 // submap_max_scans, source_submap, min_overlap, overlap_distance, min_fitness, max_inlier_rmse
 // (LoopCandidateOptions); drift_fraction, drift_deg_per_m, floor_m, floor_deg
-// (LoopConsistencyOptions); auto_accept, accept_min_fitness, deskew; and for the registration: method
+// (LoopConsistencyOptions); auto_accept, accept_min_fitness, deskew; place_recognition (bool) and
+// place_recognition_options (an object: max_distance, min_time_separation, min_sequence_separation,
+// ring_key_candidates, max_matches_per_scan, accumulate_scans, accumulate_distance, level_with_pose,
+// verify_overlap, min_overlap, overlap_search_radius, verify_registration, min_fitness,
+// max_inlier_rmse, max_registrations_per_scan; PlaceRecognitionOptions); and for the registration: method
 // ("icp" | "plane-icp" | "ndt"), voxel_size, min_range, max_range, correspondence_distances
 // (array, coarse to fine), ndt_resolutions (array), threads.
 // Unknown keys, wrong types and invalid values throw std::invalid_argument naming the key.
@@ -48,7 +59,7 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& options);
 // The StepFactory of "loops" (throws std::invalid_argument for bad options).
 std::unique_ptr<Step> makeLoopsStep(const nlohmann::json& options);
 
-// For place recognition: the step calls `guess(scans, load)` with the scans it works on (those with
+// Extra guessed pairs (besides place recognition, when it is on): the step calls `guess(scans, load)` with the scans it works on (those with
 // a pose, in session order; `load(i)` reads scans[i] in its own frame) and registers, gates, ranks
 // and verifies the pairs returned (indices into `scans`) like the radius-search pairs.
 using GuessedPairSource = std::function<std::vector<registration::GuessedPair>(
