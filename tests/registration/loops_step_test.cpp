@@ -315,6 +315,7 @@ TEST(LoopsStep, BadOptionsNameTheKey) {
   expectBad({{"place_recognition_options", {{"max_distnce", 0.2}}}}, "place_recognition_options.max_distnce");
   expectBad({{"place_recognition_options", {{"max_distance", 2.0}}}}, "max_distance");
   expectBad({{"place_recognition_options", {{"accumulate_scans", -1}}}}, "place_recognition_options.accumulate_scans");
+  expectBad({{"place_recognition_options", {{"scan_spacing", -1.0}}}}, "place_recognition_options.scan_spacing");
   // Off, its options are not checked (nothing uses them).
   EXPECT_NO_THROW(makeLoopsStep({{"place_recognition", false}, {"place_recognition_options", {{"max_distance", 2.0}}}}));
   EXPECT_EQ(makeLoopsStep(nlohmann::json::object())->options()["method"], "plane-icp");
@@ -329,7 +330,8 @@ TEST(LoopsStep, BadOptionsNameTheKey) {
   changed["place_recognition"] = false;
   changed["place_recognition_options"] = {{"max_distance", 0.2},   {"min_time_separation", 12.0},
                                           {"accumulate_scans", 4}, {"verify_overlap", false},
-                                          {"min_fitness", 0.65},   {"max_registrations_per_scan", 3}};
+                                          {"min_fitness", 0.65},   {"max_registrations_per_scan", 3},
+                                          {"scan_spacing", 2.0}};
   const nlohmann::json back = makeLoopsStep(changed)->options();
   EXPECT_EQ(back["place_recognition"], false);
   for (const auto& [key, value] : changed["place_recognition_options"].items()) {

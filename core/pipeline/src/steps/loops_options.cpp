@@ -1,4 +1,5 @@
 // The loops step's options from and to JSON (loopsOptionsFromJson / loopsOptionsToJson).
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,12 +33,13 @@ bool boolOption(const std::string& key, const nlohmann::json& value) {
   return value.get<bool>();
 }
 
-registration::PlaceRecognitionOptions placeRecognitionFromJson(const nlohmann::json& options) {
+void placeRecognitionFromJson(const nlohmann::json& options, LoopsStepOptions& step) {
   if (!options.is_object()) throw std::invalid_argument("loops option place_recognition_options must be a JSON object");
-  registration::PlaceRecognitionOptions p;
+  registration::PlaceRecognitionOptions& p = step.place_recognition_options;
   for (const auto& [name, value] : options.items()) {
     const std::string key = "place_recognition_options." + name;
-    if (name == "max_distance") p.max_distance = numberOption(key, value);
+    if (name == "scan_spacing") step.place_recognition_spacing = numberOption(key, value);
+    else if (name == "max_distance") p.max_distance = numberOption(key, value);
     else if (name == "min_time_separation") p.min_time_separation = numberOption(key, value);
     else if (name == "min_sequence_separation") p.min_sequence_separation = countOption(key, value);
     else if (name == "ring_key_candidates") p.ring_key_candidates = countOption(key, value);
@@ -54,11 +56,12 @@ registration::PlaceRecognitionOptions placeRecognitionFromJson(const nlohmann::j
     else if (name == "max_registrations_per_scan") p.max_registrations_per_scan = countOption(key, value);
     else throw std::invalid_argument("unknown loops option '" + key + "'");
   }
-  return p;
 }
 
-nlohmann::json placeRecognitionToJson(const registration::PlaceRecognitionOptions& p) {
+nlohmann::json placeRecognitionToJson(const LoopsStepOptions& step) {
+  const registration::PlaceRecognitionOptions& p = step.place_recognition_options;
   return {
+      {"scan_spacing", step.place_recognition_spacing},
       {"max_distance", p.max_distance},
       {"min_time_separation", p.min_time_separation},
       {"min_sequence_separation", p.min_sequence_separation},
@@ -83,6 +86,9 @@ std::string LoopsStepOptions::validate() const {
   if (!(accept_min_fitness >= 0.0 && accept_min_fitness <= 1.0)) return "accept_min_fitness must lie in [0, 1]";
   if (std::string problem = consistency.validate(); !problem.empty()) return problem;
   if (place_recognition) {
+    if (!(place_recognition_spacing >= 0.0) || !std::isfinite(place_recognition_spacing)) {
+      return "place_recognition_options.scan_spacing must be a finite number >= 0";
+    }
     if (std::string problem = place_recognition_options.validate(); !problem.empty()) {
       return "place_recognition_options." + problem;
     }
@@ -123,7 +129,7 @@ LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
       else if (key == "deskew") step.deskew = boolOption(key, value);
       else if (key == "accept_min_fitness") step.accept_min_fitness = numberOption(key, value);
       else if (key == "place_recognition") step.place_recognition = boolOption(key, value);
-      else if (key == "place_recognition_options") step.place_recognition_options = placeRecognitionFromJson(value);
+      else if (key == "place_recognition_options") placeRecognitionFromJson(value, step);
       else if (key == "voxel_size") r.voxel_size = numberOption(key, value);
       else if (key == "min_range") r.min_range = numberOption(key, value);
       else if (key == "max_range") r.max_range = numberOption(key, value);
@@ -175,7 +181,7 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
       {"accept_min_fitness", step.accept_min_fitness},
       {"deskew", step.deskew},
       {"place_recognition", step.place_recognition},
-      {"place_recognition_options", placeRecognitionToJson(step.place_recognition_options)},
+      {"place_recognition_options", placeRecognitionToJson(step)},
       {"method", registration::registrationMethodName(r.method)},
       {"voxel_size", r.voxel_size},
       {"min_range", r.min_range},

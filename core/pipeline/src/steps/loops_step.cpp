@@ -83,14 +83,28 @@ class LoopsStep : public Step {
     registration::PlaceRecognitionReport recognition;
     std::size_t recognized = 0;
     if (options_.place_recognition) {
-      const auto matches = registration::recognizePlaces(scans, load, options_.place_recognition_options, &recognition,
-                                                         [&](double fraction) {
-                                                           throwIfCancelled(progress);
-                                                           progress.report(0.3 * fraction, "recognizing places");
-                                                         });
+      // The scans described: one every place_recognition_spacing metres of path.
+      std::vector<std::size_t> described;
+      std::vector<registration::LoopScan> described_scans;
+      double path = 0.0;
+      for (std::size_t i = 0; i < scans.size(); ++i) {
+        if (i > 0) path += (scans[i].pose.translation() - scans[i - 1].pose.translation()).norm();
+        if (i > 0 && path < options_.place_recognition_spacing) continue;
+        described.push_back(i);
+        described_scans.push_back(scans[i]);
+        path = 0.0;
+      }
+      const auto matches = registration::recognizePlaces(
+          described_scans, [&](std::size_t k) { return load(described[k]); }, options_.place_recognition_options,
+          &recognition, [&](double fraction) {
+            throwIfCancelled(progress);
+            progress.report(0.3 * fraction, "recognizing places");
+          });
       recognized = matches.size();
       dropped = deskewed = 0;  // the figures count the proposal's loads, as without place recognition
-      for (const auto& m : matches) guessed.push_back({m.earlier, m.later, m.T_from_to_guess, kScanContext});
+      for (const auto& m : matches) {
+        guessed.push_back({described[m.earlier], described[m.later], m.T_from_to_guess, kScanContext});
+      }
     }
     registration::LoopProposalReport report;
     const auto candidates =
@@ -149,7 +163,7 @@ class LoopsStep : public Step {
                   report.registration_failed, report.below_gate, report.same_revisit, report.over_cap);
     out.summary.text = text;
     if (options_.place_recognition) {
-      std::snprintf(text, sizeof text, "; place recognition: %zu matches, %zu became loops (%zu accepted)", recognized,
+      std::snprintf(text, sizeof text, "; place recognition: %zu matches in %zu scans, %zu became loops (%zu accepted)", recognized, recognition.scans,
                     recognized_proposed, recognized_accepted);
       out.summary.text += text;
     }
@@ -182,6 +196,7 @@ class LoopsStep : public Step {
         {"place_recognition_matches", recognized},
         {"place_recognition_loops", recognized_proposed},
         {"place_recognition_accepted", recognized_accepted},
+        {"place_recognition_scans", recognition.scans},
         {"place_recognition_registrations", recognition.registrations},
         {"mean_fitness", candidates.empty() ? 0.0 : fitness_sum / static_cast<double>(candidates.size())},
         {"method", registration::registrationMethodName(options_.candidates.registration.method)},

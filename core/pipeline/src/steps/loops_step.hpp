@@ -37,6 +37,10 @@ struct LoopsStepOptions {
   // and consistency check as the radius-search pairs.
   bool place_recognition = true;
   registration::PlaceRecognitionOptions place_recognition_options;
+  // Only scans at least this far apart along the path (metres) are described and queried (the
+  // first always): at 10 scans a second every scan costs ~85 ms (describing with accumulation,
+  // registration checks) for revisits that neighbouring scans see as well. 0: every scan.
+  double place_recognition_spacing = 0.5;
   std::string validate() const;  // "" when valid, else names the field
 };
 
@@ -46,7 +50,7 @@ struct LoopsStepOptions {
 // submap_max_scans, source_submap, min_overlap, overlap_distance, min_fitness, max_inlier_rmse
 // (LoopCandidateOptions); drift_fraction, drift_deg_per_m, floor_m, floor_deg
 // (LoopConsistencyOptions); auto_accept, accept_min_fitness, deskew; place_recognition (bool) and
-// place_recognition_options (an object: max_distance, min_time_separation, min_sequence_separation,
+// place_recognition_options (an object: scan_spacing (place_recognition_spacing), max_distance, min_time_separation, min_sequence_separation,
 // ring_key_candidates, max_matches_per_scan, accumulate_scans, accumulate_distance, level_with_pose,
 // verify_overlap, min_overlap, overlap_search_radius, verify_registration, min_fitness,
 // max_inlier_rmse, max_registrations_per_scan; PlaceRecognitionOptions); and for the registration: method
