@@ -31,10 +31,9 @@ double ateRmse(const fs::path& truth, const fs::path& estimate, const fs::path& 
 TEST(LoopClosureClaim, DriftedGarageDriveClosesWithTrueLoopsAndAClearAteDrop) {
   const auto dir = test::freshTempDir("loop_closure_claim");
   const auto sim_dir = dir / "sim";
-  // 100 s with the 360 deg Mid-360: the lap (85 m) closes after ~85 s and the revisit lasts a
-  // few seconds; the Avia's 70 deg would need the 180 s drive of the benchmark.
+  // 100 s with the default Avia (as the benchmark): the lap (85 m) closes after ~87 s.
   const auto sim = runMapstation({"simulate", "--out", sim_dir.string(), "--duration", "100", "--seed", "1",
-                                  "--sensor", "mid360", "--drifted-odometry"});
+                                  "--drifted-odometry"});
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const fs::path truth_file = sim_dir / "ground_truth" / "scan_poses.tum";
   const fs::path drifted = sim_dir / "ground_truth" / "drifted_odometry.tum";
