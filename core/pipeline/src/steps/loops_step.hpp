@@ -1,6 +1,7 @@
 #pragma once
 // The pipeline step "loops": proposes loop-closure candidates (registration::proposeLoopCandidates:
-// radius search on the scans' current best poses plus any extra guessed pairs, one per revisit,
+// radius search on the scans' current best poses plus Scan Context place-recognition matches
+// (registration::recognizePlaces, when place_recognition is on) and any extra guessed pairs, one per revisit,
 // registered against a local submap, capped per session), verifies them (a stricter fitness gate,
 // then registration::verifyLoopConsistency against each other, the accepted loops and the
 // odometry) and adds them to the session: verified ones `accepted` (origin auto) when auto_accept
