@@ -129,6 +129,29 @@ TEST(LoopConsistency, ALoneLoopIsCheckedAgainstTheOdometry) {
   EXPECT_TRUE(reg::verifyLoopConsistency({}, l.odometry, l.track, {}).empty());
 }
 
+TEST(LoopConsistency, LookAlikesOfASymmetricPlaceAgreeWithEachOtherButNotWithTheOdometry) {
+  const Laps l = laps();
+  // A building symmetric under a half turn about the circle's centre: each look-alike match maps
+  // the later scan onto the place opposite its true revisit, turned by 180 degrees. Two such
+  // matches agree with each other (the symmetry is global), each claims a 20 m, 180 degree drift.
+  Pose3 half_turn = Pose3::Identity();
+  half_turn.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  half_turn.translation() = Eigen::Vector3d(0.0, 20.0, 0.0);  // about (0, 10), the centre
+  const auto lookAlike = [&](std::size_t i, std::size_t j) {
+    return reg::LoopToCheck{i, j, l.truth[i].inverse() * half_turn * l.truth[j], 0.9};
+  };
+  const std::vector<reg::LoopToCheck> loops = {lookAlike(10, 110), lookAlike(40, 140), trueLoop(l, 70, 170),
+                                               trueLoop(l, 20, 120)};
+  EXPECT_TRUE(reg::checkLoopPair(loops[0], loops[1], l.odometry, l.track, {}).consistent());
+  const auto verdicts = reg::verifyLoopConsistency(loops, l.odometry, l.track, {});
+  EXPECT_FALSE(verdicts[0].consistent);
+  EXPECT_FALSE(verdicts[1].consistent);
+  EXPECT_EQ(verdicts[0].kind, "odometry-disagrees");
+  EXPECT_NE(verdicts[0].reason.find("implausible"), std::string::npos) << verdicts[0].reason;
+  EXPECT_TRUE(verdicts[2].consistent) << verdicts[2].reason;
+  EXPECT_TRUE(verdicts[3].consistent) << verdicts[3].reason;
+}
+
 TEST(LoopConsistency, BadInputThrows) {
   const Laps l = laps();
   reg::LoopConsistencyOptions o;

@@ -123,7 +123,7 @@ TEST(LoopsStep, WithoutAutoAcceptTheVerifiedLoopStaysProposed) {
   EXPECT_EQ(loop.status, session::LoopStatus::Proposed);
   EXPECT_TRUE(loop.verified);
   // The only loop: checked against the odometry alone (drift 0.4 m, 2 deg).
-  EXPECT_NE(loop.reason.find("the only loop: agrees with the odometry"), std::string::npos) << loop.reason;
+  EXPECT_NE(loop.reason.find("agrees with the odometry"), std::string::npos) << loop.reason;
   EXPECT_EQ(result.summary.figures["accepted"], 0);
   EXPECT_EQ(result.summary.figures["kept_proposed_reasons"]["auto_accept off"], 1);
 }

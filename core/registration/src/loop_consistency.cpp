@@ -66,6 +66,12 @@ std::vector<std::size_t> largestClique(const std::vector<std::vector<bool>>& adj
 std::string LoopConsistencyOptions::validate() const {
   if (!(drift_fraction >= 0.0) || !std::isfinite(drift_fraction)) return "drift_fraction must be 0 or positive";
   if (!(drift_deg_per_m >= 0.0) || !std::isfinite(drift_deg_per_m)) return "drift_deg_per_m must be 0 or positive";
+  if (!(max_drift_fraction >= drift_fraction) || !std::isfinite(max_drift_fraction)) {
+    return "max_drift_fraction must be at least drift_fraction";
+  }
+  if (!(max_drift_deg_per_m >= drift_deg_per_m) || !std::isfinite(max_drift_deg_per_m)) {
+    return "max_drift_deg_per_m must be at least drift_deg_per_m";
+  }
   if (!(floor_m > 0.0) || !std::isfinite(floor_m)) return "floor_m must be positive";
   if (!(floor_deg > 0.0) || !std::isfinite(floor_deg)) return "floor_deg must be positive";
   return "";
@@ -98,21 +104,45 @@ std::vector<LoopVerdict> verifyLoopConsistency(const std::vector<LoopToCheck>& l
     if (l.earlier >= poses.size() || l.later >= poses.size()) throw std::invalid_argument("verifyLoopConsistency: scan index out of range");
   }
   std::vector<LoopVerdict> out(loops.size());
-  if (loops.size() == 1) {
-    const CycleCheck c = checkLoopAgainstOdometry(loops[0], poses, track, options);
-    out[0].consistent = c.consistent();
-    out[0].kind = c.consistent() ? "odometry" : "odometry-disagrees";
-    out[0].reason = format(c.consistent() ? "the only loop: agrees with the odometry (%.2f m, %.2f deg; bound %.2f m, %.2f deg)"
-                                          : "the only loop: disagrees with the odometry (%.2f m, %.2f deg; bound %.2f m, %.2f deg)",
-                           c.error_m, c.error_deg, c.bound_m, c.bound_deg);
+  const std::size_t n = loops.size();
+  // The plausibility check of every loop against the odometry (see max_drift_fraction).
+  LoopConsistencyOptions loose = options;
+  loose.drift_fraction = options.max_drift_fraction;
+  loose.drift_deg_per_m = options.max_drift_deg_per_m;
+  std::vector<CycleCheck> plausibility(n);
+  std::size_t plausible = 0, only = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    plausibility[a] = checkLoopAgainstOdometry(loops[a], poses, track, loose);
+    if (plausibility[a].consistent()) {
+      ++plausible;
+      only = a;
+    }
+  }
+  if (plausible <= 1) {
+    // One loop, or one plausible loop among look-alikes: only the odometry can judge it, at the
+    // strict bound.
+    for (std::size_t a = 0; a < n; ++a) {
+      const bool judged = plausible == 1 && a == only;
+      const CycleCheck c = judged || n == 1 ? checkLoopAgainstOdometry(loops[a], poses, track, options) : plausibility[a];
+      out[a].consistent = (judged || n == 1) && c.consistent();
+      out[a].kind = out[a].consistent ? "odometry" : "odometry-disagrees";
+      const char* pattern = out[a].consistent
+                                ? "the only plausible loop: agrees with the odometry (%.2f m, %.2f deg; bound %.2f m, %.2f deg)"
+                            : judged || n == 1
+                                ? "the only plausible loop: disagrees with the odometry (%.2f m, %.2f deg; bound %.2f m, %.2f deg)"
+                                : "implausible against the odometry (%.2f m, %.2f deg off; the most it can have drifted there: "
+                                  "%.2f m, %.2f deg)";
+      out[a].reason = format(pattern, c.error_m, c.error_deg, c.bound_m, c.bound_deg);
+    }
     return out;
   }
-  const std::size_t n = loops.size();
   std::vector<std::vector<bool>> adjacent(n, std::vector<bool>(n, false));
   std::vector<double> score(n);
   for (std::size_t a = 0; a < n; ++a) {
     score[a] = loops[a].score;
+    if (!plausibility[a].consistent()) continue;
     for (std::size_t b = a + 1; b < n; ++b) {
+      if (!plausibility[b].consistent()) continue;
       adjacent[a][b] = adjacent[b][a] = checkLoopPair(loops[a], loops[b], poses, track, options).consistent();
     }
   }
@@ -125,7 +155,13 @@ std::vector<LoopVerdict> verifyLoopConsistency(const std::vector<LoopToCheck>& l
     std::size_t agree = 0;
     for (std::size_t b = 0; b < n; ++b) agree += adjacent[a][b] ? 1 : 0;
     LoopVerdict& v = out[a];
-    if (in_clique[a]) {
+    if (!plausibility[a].consistent()) {
+      const CycleCheck& c = plausibility[a];
+      v.kind = "odometry-disagrees";
+      v.reason = format("implausible against the odometry (%.2f m, %.2f deg off; the most it can have drifted there: "
+                        "%.2f m, %.2f deg)",
+                        c.error_m, c.error_deg, c.bound_m, c.bound_deg);
+    } else if (in_clique[a]) {
       v.consistent = true;
       v.partners = clique.size() - 1;
       v.kind = "consistent";

@@ -123,6 +123,8 @@ LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
       else if (key == "max_inlier_rmse") o.max_inlier_rmse = numberOption(key, value);
       else if (key == "drift_fraction") v.drift_fraction = numberOption(key, value);
       else if (key == "drift_deg_per_m") v.drift_deg_per_m = numberOption(key, value);
+      else if (key == "max_drift_fraction") v.max_drift_fraction = numberOption(key, value);
+      else if (key == "max_drift_deg_per_m") v.max_drift_deg_per_m = numberOption(key, value);
       else if (key == "floor_m") v.floor_m = numberOption(key, value);
       else if (key == "floor_deg") v.floor_deg = numberOption(key, value);
       else if (key == "auto_accept") step.auto_accept = boolOption(key, value);
@@ -175,6 +177,8 @@ nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
       {"max_inlier_rmse", o.max_inlier_rmse},
       {"drift_fraction", v.drift_fraction},
       {"drift_deg_per_m", v.drift_deg_per_m},
+      {"max_drift_fraction", v.max_drift_fraction},
+      {"max_drift_deg_per_m", v.max_drift_deg_per_m},
       {"floor_m", v.floor_m},
       {"floor_deg", v.floor_deg},
       {"auto_accept", step.auto_accept},

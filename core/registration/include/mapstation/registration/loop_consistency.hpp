@@ -15,6 +15,10 @@
 // L = |s(j) - s(i)|), which is weak: a long loop allows a large error. That check is used only
 // when there is no other loop at all (no other candidate and no accepted loop). With several
 // loops of which none agrees with another, odometry cannot tell which is right: none is verified.
+// Every loop must also be plausible against the odometry under a looser bound (max_drift_*): in
+// a symmetric building two look-alike matches turned by 180 degrees agree with each other (the
+// symmetry is global) while each claims the odometry drifted tens of metres over a short path.
+// A loop that is the only plausible one is judged like a lone loop, by the odometry alone.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -33,6 +37,12 @@ struct LoopConsistencyOptions {
   // Allowed on any cycle however short: two registrations' errors (metres, degrees).
   double floor_m = 0.3;
   double floor_deg = 1.5;
+  // The plausibility bound every loop is held to against the odometry alone, whatever the other
+  // loops say: the most the odometry can have drifted per metre of path between the loop's ends
+  // (5 % and 0.2 deg/m, plus the floors). Looser than the pairwise bound, which compares loops
+  // with each other; a loop beyond it would need a drift no LiDAR odometry has.
+  double max_drift_fraction = 0.05;
+  double max_drift_deg_per_m = 0.2;
   std::string validate() const;  // "" when valid, else names the field
 };
 
@@ -58,7 +68,8 @@ CycleCheck checkLoopAgainstOdometry(const LoopToCheck& loop, const std::vector<g
 struct LoopVerdict {
   bool consistent = false;
   std::size_t partners = 0;  // other loops it agrees with in the kept set
-  // "consistent", "odometry" (the only loop, agrees with it), "odometry-disagrees",
+  // "consistent", "odometry" (the only loop, agrees with it), "odometry-disagrees" (the only
+  // loop and off the odometry, or any loop beyond the plausibility bound),
   // "inconsistent" (outside the largest consistent set), "no-partner" (no two loops agree).
   std::string kind;
   std::string reason;  // why it is kept or not, for the operator
