@@ -68,6 +68,12 @@ bool stepRunnable(const PanelContext& c, const std::string& step, std::string& w
 
 }  // namespace
 
+std::string loopStatusLabel(const session::LoopClosure& loop) {
+  std::string label = session::loopStatusName(loop.status);
+  if (loop.origin == session::LoopOrigin::Manual) return label + " (manual)";
+  return loop.status == LoopStatus::Accepted ? label + " (auto)" : label;
+}
+
 const std::vector<Shortcut>& shortcuts() {
   static const std::vector<Shortcut> all = {
       {"Ctrl+Z", "undo the last edit or step"},
@@ -349,10 +355,8 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
       ImGui::Text("%lld - %lld", static_cast<long long>(loop.from), static_cast<long long>(loop.to));
       ImGui::TableNextColumn();
       const Rgba col = loopStatusColor(loop.status);
-      ImGui::TextColored(ImVec4(col[0] / 255.f, col[1] / 255.f, col[2] / 255.f, 1), "%s%s", session::loopStatusName(loop.status),
-                         loop.origin == session::LoopOrigin::Manual    ? " (manual)"
-                         : loop.status == LoopStatus::Accepted ? " (auto)"
-                                                               : "");
+      ImGui::TextColored(ImVec4(col[0] / 255.f, col[1] / 255.f, col[2] / 255.f, 1), "%s", loopStatusLabel(loop).c_str());
+      record(state, "loops/status/" + std::to_string(loop.id));
       if (!loop.reason.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", loop.reason.c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.2f", loop.fitness);

@@ -21,6 +21,10 @@ mapstation_add_test(gui_step_views_tests SOURCES step_views_test.cpp
 mapstation_add_test(gui_map_editor_tests SOURCES map_editor_test.cpp LIBS mapstation_gui_test_driver)
 # The operator workflow on the real BALM keyframes (../shared/data; skipped when missing).
 mapstation_add_test(gui_balm_workflow_tests SOURCES balm_workflow_test.cpp LIBS mapstation_gui_test_driver)
+# A session with odometry imported from another system (simulated drive, drifted odometry): loops,
+# their automatic acceptance in the loop table, pose graph, reject and undo.
+mapstation_add_test(gui_imported_odometry_tests SOURCES imported_odometry_test.cpp
+  LIBS mapstation_gui_test_driver mapstation_simulation)
 mapstation_add_test(gui_render_on_demand_tests SOURCES render_on_demand_test.cpp
   LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
 mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)

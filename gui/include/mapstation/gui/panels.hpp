@@ -55,6 +55,10 @@ struct Shortcut {
 };
 const std::vector<Shortcut>& shortcuts();
 
+// A loop's status as the loop table shows it: "accepted (auto)" for one the loops step accepted,
+// "... (manual)" for one added by hand, the plain status otherwise.
+std::string loopStatusLabel(const session::LoopClosure& loop);
+
 // The loop measured at the current estimate, T_from_to = T_world_from^-1 T_world_to: what "Add
 // loop" proposes for two picked scans. nullopt when either scan has no pose.
 std::optional<session::LoopClosure> loopFromCurrentEstimate(const session::Session& session, session::ScanId from,
