@@ -330,7 +330,8 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::RadioButton("accepted", &state.loop_filter, 2);
   ImGui::SameLine();
   ImGui::RadioButton("rejected", &state.loop_filter, 3);
-  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
+  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV |
+                                                     ImGuiTableFlags_SizingFixedFit,
                         ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 8))) {
     ImGui::TableSetupColumn("id");
     ImGui::TableSetupColumn("scans");
@@ -363,12 +364,22 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
       ImGui::TableNextColumn();
       ImGui::Text("%.3f", loop.inlier_rmse);
       ImGui::TableNextColumn();
-      ImGui::Text("%.2f%s", loop.score, loop.verified ? " verified" : "");
+      // The score alone fits the 400 px panel; whether it was verified, and why, on hover and in
+      // the selected loop's line below.
+      ImGui::Text("%.2f", loop.score);
+      if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("%s%s%s", loop.verified ? "verified" : "not verified", loop.reason.empty() ? "" : ": ",
+                          loop.reason.c_str());
+      }
     }
     ImGui::EndTable();
   }
   const session::LoopClosure* sel = state.selected_loop ? s.findLoop(*state.selected_loop) : nullptr;
-  if (sel && !sel->reason.empty()) ImGui::TextWrapped("loop %lld: %s", static_cast<long long>(sel->id), sel->reason.c_str());
+  if (sel) {
+    ImGui::TextWrapped("loop %lld: %s, score %.2f, %s%s%s", static_cast<long long>(sel->id), loopStatusLabel(*sel).c_str(),
+                       sel->score, sel->verified ? "verified" : "not verified", sel->reason.empty() ? "" : ": ",
+                       sel->reason.c_str());
+  }
   ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Accepted);
   if (ImGui::Button("Accept")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Accepted));
   record(state, "loops/accept");

@@ -128,6 +128,8 @@ TEST(ImportedOdometry, LoopsAndPoseGraphFromThePanelsWithAutoAcceptedLoops) {
   d.app->state().request_top_view = true;
   d.app->state().request_frame = true;
   d.frames(4);
+  d.scrollTo("loops/delete");  // the table, the selected loop's line and its buttons in the panel
+  d.frames(1);
   if (const char* shots = std::getenv("MAPSTATION_SCREENSHOTS")) {
     const std::string file = std::string(shots) + "/gui-imported-odometry-loops.png";
     d.captureWindow(file);
