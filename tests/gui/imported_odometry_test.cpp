@@ -77,7 +77,15 @@ std::string errorsLogged(GuiApp& app) {
 
 TEST(ImportedOdometry, LoopsAndPoseGraphFromThePanelsWithAutoAcceptedLoops) {
   const auto t_all = Clock::now();
-  const fs::path dir = importedOdometrySession(test::freshTempDir("gui_imported_odometry"));
+  // The drive is ~280 MB of scans: removed when the test ends, whichever way.
+  struct RemovedAtEnd {
+    fs::path dir;
+    ~RemovedAtEnd() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } temp{test::freshTempDir("gui_imported_odometry")};
+  const fs::path dir = importedOdometrySession(temp.dir);
   const double t_made = secondsSince(t_all);
 
   test::GuiTestDriver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
