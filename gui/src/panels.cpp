@@ -68,6 +68,12 @@ bool stepRunnable(const PanelContext& c, const std::string& step, std::string& w
 
 }  // namespace
 
+std::string loopStatusLabel(const session::LoopClosure& loop) {
+  std::string label = session::loopStatusName(loop.status);
+  if (loop.origin == session::LoopOrigin::Manual) return label + " (manual)";
+  return loop.status == LoopStatus::Accepted ? label + " (auto)" : label;
+}
+
 const std::vector<Shortcut>& shortcuts() {
   static const std::vector<Shortcut> all = {
       {"Ctrl+Z", "undo the last edit or step"},
@@ -324,7 +330,8 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::RadioButton("accepted", &state.loop_filter, 2);
   ImGui::SameLine();
   ImGui::RadioButton("rejected", &state.loop_filter, 3);
-  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV,
+  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV |
+                                                     ImGuiTableFlags_SizingFixedFit,
                         ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 8))) {
     ImGui::TableSetupColumn("id");
     ImGui::TableSetupColumn("scans");
@@ -349,22 +356,30 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
       ImGui::Text("%lld - %lld", static_cast<long long>(loop.from), static_cast<long long>(loop.to));
       ImGui::TableNextColumn();
       const Rgba col = loopStatusColor(loop.status);
-      ImGui::TextColored(ImVec4(col[0] / 255.f, col[1] / 255.f, col[2] / 255.f, 1), "%s%s", session::loopStatusName(loop.status),
-                         loop.origin == session::LoopOrigin::Manual    ? " (manual)"
-                         : loop.status == LoopStatus::Accepted ? " (auto)"
-                                                               : "");
+      ImGui::TextColored(ImVec4(col[0] / 255.f, col[1] / 255.f, col[2] / 255.f, 1), "%s", loopStatusLabel(loop).c_str());
+      record(state, "loops/status/" + std::to_string(loop.id));
       if (!loop.reason.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", loop.reason.c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.2f", loop.fitness);
       ImGui::TableNextColumn();
       ImGui::Text("%.3f", loop.inlier_rmse);
       ImGui::TableNextColumn();
-      ImGui::Text("%.2f%s", loop.score, loop.verified ? " verified" : "");
+      // The score alone fits the 400 px panel; whether it was verified, and why, on hover and in
+      // the selected loop's line below.
+      ImGui::Text("%.2f", loop.score);
+      if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("%s%s%s", loop.verified ? "verified" : "not verified", loop.reason.empty() ? "" : ": ",
+                          loop.reason.c_str());
+      }
     }
     ImGui::EndTable();
   }
   const session::LoopClosure* sel = state.selected_loop ? s.findLoop(*state.selected_loop) : nullptr;
-  if (sel && !sel->reason.empty()) ImGui::TextWrapped("loop %lld: %s", static_cast<long long>(sel->id), sel->reason.c_str());
+  if (sel) {
+    ImGui::TextWrapped("loop %lld: %s, score %.2f, %s%s%s", static_cast<long long>(sel->id), loopStatusLabel(*sel).c_str(),
+                       sel->score, sel->verified ? "verified" : "not verified", sel->reason.empty() ? "" : ": ",
+                       sel->reason.c_str());
+  }
   ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Accepted);
   if (ImGui::Button("Accept")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Accepted));
   record(state, "loops/accept");
