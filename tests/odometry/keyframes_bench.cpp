@@ -4,7 +4,7 @@
 // one row per method: wall and CPU ms per keyframe (1 thread), ATE RMSE and max, rotation, steps
 // off by more than 0.2 m / 3 degrees, failed and degenerate scans.
 //   odometry_keyframes_bench [--data DIR] [--reference optimized_poses.txt] [--config JSON]
-//                            [--naive-voxel 0.2] [--no-naive]
+//                            [--naive-voxel 0.2] [--no-naive] [--no-ours] [--trace]
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -32,7 +32,7 @@ void printRow(const char* name, const mapstation::test::KeyframeRun& r) {
 int main(int argc, char** argv) {
   std::string data = MAPSTATION_HKU_DIR, reference = "optimized_poses.txt", config = "{}";
   double naive_voxel = 0.2;
-  bool naive = true, trace = false;
+  bool naive = true, trace = false, ours_row = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -48,9 +48,10 @@ int main(int argc, char** argv) {
     else if (a == "--naive-voxel") naive_voxel = std::stod(next());
     else if (a == "--no-naive") naive = false;
     else if (a == "--trace") trace = true;
+    else if (a == "--no-ours") ours_row = false;
     else {
       std::fprintf(stderr, "usage: odometry_keyframes_bench [--data DIR] [--reference FILE] [--config JSON] "
-                           "[--naive-voxel M] [--no-naive]\n");
+                           "[--naive-voxel M] [--no-naive] [--no-ours] [--trace]\n");
       return 2;
     }
   }
@@ -61,10 +62,10 @@ int main(int argc, char** argv) {
   std::printf("| %-40s | %8s | %8s | %8s | %8s | %7s | %5s | %4s | %4s |\n", "method", "wall ms", "CPU ms", "ATE m",
               "max m", "rot deg", "bad", "fail", "degn");
   std::printf("|%s|\n", std::string(124, '-').c_str());
-  const auto ours = mapstation::test::runOdometryOnKeyframes(sequence, options);
+  const auto ours = ours_row ? mapstation::test::runOdometryOnKeyframes(sequence, options) : mapstation::test::KeyframeRun{};
   char ours_name[64];
   std::snprintf(ours_name, sizeof ours_name, "ours, LiDAR-only (voxels %.2f/%.2f m)", ours.source_voxel, ours.map_voxel);
-  printRow(ours_name, ours);
+  if (ours_row) printRow(ours_name, ours);
   if (trace) {
     // Every step whose motion is off the reference's by more than 0.2 m / 3 degrees.
     for (std::size_t i = 1; i < ours.estimate.size(); ++i) {

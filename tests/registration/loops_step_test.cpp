@@ -143,8 +143,9 @@ TEST(LoopsStep, ARejectedRevisitIsNotProposedAgainAndBadLoopsStayProposed) {
   EXPECT_EQ(result.summary.figures["already_known"], 1);
   EXPECT_GE(result.summary.figures["near_rejected"].get<int>(), 1);
 
-  // An accepted loop that is wrong by 3 m disagrees with the new one: the new one stays proposed
-  // with the reason (neither can be told right by the odometry).
+  // An accepted loop that is wrong by 3 m over a few metres of path is implausible against the
+  // odometry: it is left as it is (accepted loops are never changed) but does not outvote the new
+  // one, which is then judged by the odometry alone and accepted.
   g.session.loop_closures[0].status = session::LoopStatus::Accepted;
   g.session.loop_closures[0].from = 200;
   g.session.loop_closures[0].to = 202;
@@ -156,10 +157,10 @@ TEST(LoopsStep, ARejectedRevisitIsNotProposedAgainAndBadLoopsStayProposed) {
   session::Session after = g.session;
   result.command->apply(after);
   ASSERT_EQ(after.loop_closures.size(), 2u);
-  EXPECT_EQ(after.loop_closures[1].status, session::LoopStatus::Proposed);
-  EXPECT_FALSE(after.loop_closures[1].verified);
-  EXPECT_NE(after.loop_closures[1].reason.find("no other loop agrees"), std::string::npos) << after.loop_closures[1].reason;
-  EXPECT_EQ(result.summary.figures["kept_proposed_reasons"]["no-partner"], 1);
+  EXPECT_EQ(after.loop_closures[1].status, session::LoopStatus::Accepted);
+  EXPECT_TRUE(after.loop_closures[1].verified);
+  EXPECT_NE(after.loop_closures[1].reason.find("the only plausible loop: agrees with the odometry"), std::string::npos)
+      << after.loop_closures[1].reason;
   EXPECT_EQ(after.loop_closures[0].measurement.matrix(), bad.matrix());  // accepted loops are not touched
 }
 
