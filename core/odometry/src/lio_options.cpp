@@ -43,9 +43,11 @@ LioOptions LioOptions::fromLidarOptions(const LidarOdometryOptions& lidar) {
   LioOptions o;
   o.min_range = lidar.min_range;
   o.max_range = lidar.max_range;
-  // 0 asks the LiDAR-only odometry to size its voxels from the data; the filter keeps its own.
-  if (lidar.voxel_size > 0.0) o.voxel_size = lidar.voxel_size;
-  if (lidar.map_voxel_size > 0.0) o.map_voxel_size = lidar.map_voxel_size;
+  // 0 asks the LiDAR-only odometry to size its voxels from the data; the filter keeps the 1 m the
+  // LiDAR-only default was before that (what its IMU-driven updates were measured with).
+  constexpr double kFormerDefault = 1.0;
+  o.voxel_size = lidar.voxel_size > 0.0 ? lidar.voxel_size : kFormerDefault;
+  o.map_voxel_size = lidar.map_voxel_size > 0.0 ? lidar.map_voxel_size : kFormerDefault;
   o.max_points_per_voxel = lidar.max_points_per_voxel;
   o.map_radius = lidar.map_radius;
   o.plane_neighbours = lidar.plane_neighbours;
