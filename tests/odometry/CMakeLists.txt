@@ -18,6 +18,7 @@ mapstation_add_test(odometry_tests
 add_library(mapstation_balm_keyframes STATIC balm_keyframes.cpp)
 target_link_libraries(mapstation_balm_keyframes PUBLIC mapstation_odometry mapstation_io mapstation_evaluation)
 target_compile_options(mapstation_balm_keyframes PRIVATE ${MAPSTATION_WARNINGS})
+target_include_directories(mapstation_balm_keyframes PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 mapstation_add_test(odometry_balm_tests SOURCES balm_odometry_test.cpp LIBS mapstation_balm_keyframes)
 
 # Real keyframe sequences as SLAM systems export them (Scans/*.pcd, times.txt, KITTI poses).
@@ -25,6 +26,7 @@ add_library(mapstation_keyframe_sequence STATIC keyframe_sequence.cpp)
 target_link_libraries(mapstation_keyframe_sequence PUBLIC mapstation_odometry mapstation_io mapstation_evaluation
   mapstation_registration mapstation_session)
 target_compile_options(mapstation_keyframe_sequence PRIVATE ${MAPSTATION_WARNINGS})
+target_include_directories(mapstation_keyframe_sequence PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 mapstation_add_test(odometry_keyframes_tests SOURCES keyframes_odometry_test.cpp
   LIBS mapstation_keyframe_sequence mapstation_pipeline)
 target_include_directories(odometry_keyframes_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)
@@ -35,6 +37,7 @@ target_link_libraries(mapstation_simulated_session_run PUBLIC mapstation_odometr
   mapstation_evaluation mapstation_pipeline)
 target_include_directories(mapstation_simulated_session_run PUBLIC ${PROJECT_SOURCE_DIR}/core/pipeline/src)
 target_compile_options(mapstation_simulated_session_run PRIVATE ${MAPSTATION_WARNINGS})
+target_include_directories(mapstation_simulated_session_run PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # The LiDAR-inertial odometry (and the LiDAR-only mode) on short sessions simulated in-process.
 mapstation_add_test(odometry_lio_tests SOURCES lidar_inertial_odometry_test.cpp

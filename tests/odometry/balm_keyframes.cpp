@@ -1,6 +1,6 @@
 #include "balm_keyframes.hpp"
+#include "cpu_time.hpp"
 
-#include <time.h>
 
 #include <algorithm>
 #include <regex>
@@ -12,16 +12,6 @@
 #include "mapstation/io/trajectory_io.hpp"
 
 namespace mapstation::test {
-namespace {
-
-// CPU time of the whole process: on a shared machine wall time also counts other jobs' turns.
-double processCpuMilliseconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
-
-}  // namespace
 
 BalmKeyframes loadBalmKeyframes(const std::filesystem::path& folder) {
   const geometry::Trajectory all = io::readBalmPoses(folder / "alidarPose.csv");

@@ -1,6 +1,6 @@
 #include "keyframe_sequence.hpp"
+#include "cpu_time.hpp"
 
-#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -16,12 +16,6 @@
 
 namespace mapstation::test {
 namespace {
-
-double processCpuMilliseconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
 
 double angleDeg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI; }
 

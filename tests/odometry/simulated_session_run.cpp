@@ -1,6 +1,6 @@
 #include "simulated_session_run.hpp"
+#include "cpu_time.hpp"
 
-#include <time.h>
 
 #include <cmath>
 #include <fstream>
@@ -20,12 +20,6 @@
 
 namespace mapstation::test {
 namespace {
-
-double processCpuMilliseconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
-}
 
 std::vector<double> offsets(const std::vector<double>& times) {
   double first = INFINITY;

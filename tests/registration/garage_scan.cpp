@@ -75,4 +75,21 @@ geometry::Pose3 randomPose(double degrees, double metres, std::uint64_t seed) {
   return T;
 }
 
+GarageRevisitDrive garageRevisitDrive(const std::function<geometry::Pose3(const geometry::Pose3&)>& late_estimate,
+                                      std::size_t every) {
+  GarageRevisitDrive d;
+  const double times[] = {5.0, 6.0, 25.0, 45.0, 46.0};
+  for (std::size_t i = 0; i < 5; ++i) {
+    const geometry::Pose3 truth = garageSensorPose(times[i]);
+    registration::LoopScan s;
+    s.id = static_cast<std::int64_t>(10 + i);
+    s.time = times[i];
+    s.pose = times[i] > 40 ? late_estimate(truth) : truth;
+    d.scans.push_back(s);
+    d.truth.push_back(truth);
+    d.clouds.push_back(garageScan(truth, 0.01, 100 + i, every));
+  }
+  return d;
+}
+
 }  // namespace mapstation::test

@@ -4,9 +4,11 @@
 // tests get real structure (pillars, cars, walls) with an exactly known geometry.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "mapstation/geometry/se3.hpp"
+#include "mapstation/registration/loop_candidates.hpp"
 
 namespace mapstation::test {
 
@@ -28,5 +30,16 @@ double rotationErrorDeg(const geometry::Pose3& estimate, const geometry::Pose3& 
 // A random pose with rotation angle `degrees` about a random axis and translation `metres` in a
 // random direction.
 geometry::Pose3 randomPose(double degrees, double metres, std::uint64_t seed);
+
+// Scans (ids 10..14) at t = 5, 6, 25, 45, 46 s of the garage's figure-eight drive, which crosses
+// its own path after about 45 s: the estimate of each late scan (t > 40 s) is
+// `late_estimate(truth)`, the others are the truth; `every` thins the rays as garageScan does.
+struct GarageRevisitDrive {
+  std::vector<registration::LoopScan> scans;
+  std::vector<geometry::Pose3> truth;
+  std::vector<std::vector<Eigen::Vector3d>> clouds;
+};
+GarageRevisitDrive garageRevisitDrive(const std::function<geometry::Pose3(const geometry::Pose3&)>& late_estimate,
+                                      std::size_t every);
 
 }  // namespace mapstation::test

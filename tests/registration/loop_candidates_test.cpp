@@ -15,29 +15,12 @@ using mapstation::geometry::Pose3;
 
 namespace {
 
-struct Drive {
-  std::vector<reg::LoopScan> scans;
-  std::vector<Pose3> truth;
-  std::vector<std::vector<Eigen::Vector3d>> clouds;
-};
+using Drive = mt::GarageRevisitDrive;
 
-// Scans at t = 5, 6, 25, 45, 46 s of the figure-eight drive, which crosses its own path after
-// about 45 s. The estimates of the late scans carry a drift of 0.4 m and 2 deg.
+// The late scans' estimates carry a drift of 0.4 m and 2 deg.
 Drive drive() {
-  Drive d;
-  const double times[] = {5.0, 6.0, 25.0, 45.0, 46.0};
-  Pose3 drift = mt::randomPose(2.0, 0.4, 3);
-  for (std::size_t i = 0; i < 5; ++i) {
-    const Pose3 truth = mt::garageSensorPose(times[i]);
-    reg::LoopScan s;
-    s.id = static_cast<std::int64_t>(10 + i);
-    s.time = times[i];
-    s.pose = times[i] > 40 ? Pose3(truth * drift) : truth;
-    d.scans.push_back(s);
-    d.truth.push_back(truth);
-    d.clouds.push_back(mt::garageScan(truth, 0.01, 100 + i, 2));
-  }
-  return d;
+  const Pose3 drift = mt::randomPose(2.0, 0.4, 3);
+  return mt::garageRevisitDrive([&](const Pose3& truth) { return Pose3(truth * drift); }, 2);
 }
 
 reg::LoopCandidateOptions options() {

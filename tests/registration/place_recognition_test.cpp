@@ -15,31 +15,14 @@ using mapstation::geometry::Pose3;
 
 namespace {
 
-struct Drive {
-  std::vector<reg::LoopScan> scans;
-  std::vector<Pose3> truth;
-  std::vector<std::vector<Eigen::Vector3d>> clouds;
-};
+using Drive = mt::GarageRevisitDrive;
 
-// Scans at t = 5, 6, 25, 45, 46 s of the figure-eight drive, which crosses its own path after
-// about 45 s; the estimates of the late scans are far off (30 m, 90 deg about z, 1 deg tilt).
+// The estimates of the late scans are far off (30 m, 90 deg about z, 0.5 m up).
 Drive drive() {
-  Drive d;
-  const double times[] = {5.0, 6.0, 25.0, 45.0, 46.0};
   Pose3 offset = Pose3::Identity();
   offset.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   offset.translation() = Eigen::Vector3d(30.0, -10.0, 0.5);
-  for (std::size_t i = 0; i < 5; ++i) {
-    const Pose3 truth = mt::garageSensorPose(times[i]);
-    reg::LoopScan s;
-    s.id = static_cast<std::int64_t>(10 + i);
-    s.time = times[i];
-    s.pose = times[i] > 40 ? Pose3(offset * truth) : truth;
-    d.scans.push_back(s);
-    d.truth.push_back(truth);
-    d.clouds.push_back(mt::garageScan(truth, 0.01, 100 + i, 4));
-  }
-  return d;
+  return mt::garageRevisitDrive([&](const Pose3& truth) { return Pose3(offset * truth); }, 4);
 }
 
 reg::PlaceRecognitionOptions options() {
