@@ -50,7 +50,7 @@ def simulated(work):
     accepted, total = loop_figures(load(work, "sim_loops.json"))
     print("## Simulated garage drive (180 s, seed 1, Avia, drifted odometry)")
     print()
-    print("`simulate --duration 180 --seed 1 --drifted-odometry`, `new --odometry drifted_odometry.tum`, "
+    print("`simulate --duration 180 --seed 1 --drifted-odometry --drift-scale 1.5`, `new --odometry drifted_odometry.tum`, "
           "`--batch --steps loops,posegraph`; truth = `ground_truth/scan_poses.tum`.")
     print()
     print("| figure | value | target | |")

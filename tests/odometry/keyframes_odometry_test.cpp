@@ -30,6 +30,11 @@ TEST(KeyframesOdometry, StepWithDefaultOptionsTracksTheHkuMainBuildingKeyframes)
   result.command->apply(s);
   EXPECT_EQ(result.summary.figures.at("failures").get<int>(), 0) << result.summary.text;
   EXPECT_EQ(result.summary.figures.at("edges").get<int>(), 456);
+  // Chosen from the data: keyframes thinned to ~0.5 m need a map voxel well above the 0.2-0.3 m of
+  // dense sweeps (3 x the spacing, or the reach of a 1 s prediction at 2 m/s).
+  EXPECT_GE(result.summary.figures.at("map_voxel_size").get<double>(), 1.4);
+  EXPECT_LE(result.summary.figures.at("map_voxel_size").get<double>(), 2.0);
+  EXPECT_EQ(result.summary.figures.at("scan_fitness").size(), 457u);
 
   const test::KeyframeSequence reference = test::loadKeyframeSequence(folder, "optimized_poses.txt");
   test::KeyframeRun run;

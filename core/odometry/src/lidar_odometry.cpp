@@ -6,10 +6,10 @@
 #include <stdexcept>
 
 #include "mapstation/odometry/adaptive_threshold.hpp"
-#include "mapstation/registration/kdtree.hpp"
-#include "mapstation/registration/register_clouds.hpp"
 #include "mapstation/odometry/scan_preprocessing.hpp"
 #include "mapstation/odometry/scan_to_map_icp.hpp"
+#include "mapstation/registration/kdtree.hpp"
+#include "mapstation/registration/register_clouds.hpp"
 
 namespace mapstation::odometry {
 
@@ -48,9 +48,13 @@ std::string ScanResult::summary() const {
   return line;
 }
 
+namespace {
 // A stand-in edge until the first scan has been seen (automatic sizing replaces the map then).
 constexpr double kUnsizedVoxel = 1.0;
+// Automatic mode thins the scan finer than the map: every map voxel then meets a few source
+// points (thinning both to one edge lost 0.6 m ATE on the hku_mb keyframes).
 constexpr double kSourceToMapVoxel = 2.0 / 3.0;
+}  // namespace
 
 struct LidarOdometry::State {
   explicit State(const LidarOdometryOptions& o, const Pose3& initial)
@@ -77,8 +81,6 @@ struct LidarOdometry::State {
   // second again with the interval known; the map then holds the first scan only and is rebuilt.
   void size(double interval) {
     map_voxel = options.autoMapVoxelSize(spacing, interval);
-    // The scan thinned finer than the map: every map voxel then meets a few source points
-    // (thinning both to one edge lost 0.6 m ATE on the hku_mb keyframes).
     voxel = options.voxel_size > 0.0 ? options.voxel_size : kSourceToMapVoxel * map_voxel;
     map = VoxelHashMap(map_voxel, options.max_points_per_voxel);
     threshold = AdaptiveThreshold(thresholdOptions(options, map_voxel));
@@ -88,7 +90,10 @@ struct LidarOdometry::State {
   Pose3 initial_pose;
   double map_voxel, voxel;  // in use (the options' values, or chosen from the data)
   double spacing = 0.0;     // median nearest-neighbour spacing of the first scan (automatic mode)
-  std::vector<Eigen::Vector3d> first_scan;  // its points, to rebuild the map once resized
+  // Automatic mode between the first scan and the next one that gets as far as the sizing: the
+  // first scan's points, to rebuild the map with the interval known.
+  bool awaiting_interval = false;
+  std::vector<Eigen::Vector3d> first_scan;
   VoxelHashMap map;
   AdaptiveThreshold threshold;
   geometry::Trajectory trajectory;
@@ -213,14 +218,15 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
                                                             std::to_string(o.max_range) + " m (need " +
                                                             std::to_string(kMinScanPoints) + ")");
   }
-  if (s.automatic() && s.trajectory.size() <= 1) {
+  if (s.automatic() && (s.trajectory.empty() || s.awaiting_interval)) {
     if (s.trajectory.empty()) {
       s.spacing = medianSpacing(points, in_range);
       s.size(0.0);
       s.first_scan = gather(points, in_range);
+      s.awaiting_interval = true;
     } else {
       // The first interval, capped like the prediction: a long first gap says nothing about speed.
-      s.size(std::min(dt, o.max_prediction_interval));
+      s.size(predicted_dt);
       std::vector<Eigen::Vector3d> first;
       for (std::size_t i : voxelDownsample(s.first_scan, indexRange(s.first_scan.size()), 0.5 * s.map_voxel)) {
         first.push_back(s.trajectory.front().pose * s.first_scan[i]);
@@ -228,6 +234,7 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
       s.map.insert(first);
       s.first_scan.clear();
       s.first_scan.shrink_to_fit();
+      s.awaiting_interval = false;
     }
   }
   // Two thinnings (as in KISS-ICP): a coarse one for registration speed and a finer one (half a map
