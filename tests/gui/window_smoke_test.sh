@@ -12,6 +12,12 @@ for tool in xvfb-run xdotool; do
 done
 rm -rf "$WORK"; mkdir -p "$WORK"
 "$MAKER" "$WORK/session" || { echo "FAIL: could not make the test session"; exit 1; }
+# Under the sanitizer stage, the real-window GUI runs without LeakSanitizer: with a display, the Qt
+# that VTK's Qt support (pulled in by libpcl_io) loads leaves 112 bytes whose stacks end in an
+# unloaded module ("<unknown module>"), which no suppression can match, in about half the runs.
+# MapStation's own GUI code is leak-checked by the headless GUI suites (gui_*_tests); ASan and
+# UBSan still check this run.
+if [ -n "${ASAN_OPTIONS:-}" ]; then export ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0"; fi
 cat > "$WORK/drive.sh" <<'INNER'
 #!/usr/bin/env bash
 set -u
