@@ -10,13 +10,18 @@ target_compile_definitions(mapstation_test_support PRIVATE
   MAPSTATION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MAPSTATION_BINARY="$<TARGET_FILE:mapstation>")
 
-# mapstation_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2)
+# mapstation_add_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [TIMEOUT seconds])
+# TIMEOUT (default 300 s) per test case: the end-to-end runs on real data or long simulated drives
+# take 3-5 minutes under the sanitizer stage's ASan build and get more.
 function(mapstation_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} mapstation_test_support GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${MAPSTATION_WARNINGS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 add_subdirectory(geometry)

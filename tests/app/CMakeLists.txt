@@ -1,12 +1,12 @@
 # The command line as a user runs it: the top level, `mapstation info` on every format, the
 # demo's main job end to end on a short simulated session, and an imported (drifted) odometry
 # through loops, posegraph and refine.
-mapstation_add_test(app_cli_tests SOURCES info_cli_test.cpp demo_pipeline_test.cpp imported_odometry_test.cpp LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json)
+mapstation_add_test(app_cli_tests SOURCES info_cli_test.cpp demo_pipeline_test.cpp imported_odometry_test.cpp LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 1200)
 add_dependencies(app_cli_tests mapstation)
 # The subcommands' flag parser (app/flags.hpp) on its own.
 mapstation_add_test(app_flags_tests SOURCES flags_test.cpp LIBS mapstation_app_cli)
 # The loop-closure claim of scripts/bench loops on a 100 s drive (about a minute): accepted loops
 # within 0.2 m / 1 deg of the truth, the ATE of a drifted odometry cut by more than 3x.
 mapstation_add_test(loop_closure_claim_tests SOURCES loop_closure_claim_test.cpp
-  LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json)
+  LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 1200)
 add_dependencies(loop_closure_claim_tests mapstation)

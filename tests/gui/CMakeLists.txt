@@ -24,7 +24,7 @@ mapstation_add_test(gui_balm_workflow_tests SOURCES balm_workflow_test.cpp LIBS 
 # A session with odometry imported from another system (simulated drive, drifted odometry): loops,
 # their automatic acceptance in the loop table, pose graph, reject and undo.
 mapstation_add_test(gui_imported_odometry_tests SOURCES imported_odometry_test.cpp
-  LIBS mapstation_gui_test_driver mapstation_simulation)
+  LIBS mapstation_gui_test_driver mapstation_simulation TIMEOUT 1200)
 mapstation_add_test(gui_render_on_demand_tests SOURCES render_on_demand_test.cpp
   LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
 mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)

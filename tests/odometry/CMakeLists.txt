@@ -28,7 +28,7 @@ target_link_libraries(mapstation_keyframe_sequence PUBLIC mapstation_odometry ma
 target_compile_options(mapstation_keyframe_sequence PRIVATE ${MAPSTATION_WARNINGS})
 target_include_directories(mapstation_keyframe_sequence PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 mapstation_add_test(odometry_keyframes_tests SOURCES keyframes_odometry_test.cpp
-  LIBS mapstation_keyframe_sequence mapstation_pipeline)
+  LIBS mapstation_keyframe_sequence mapstation_pipeline TIMEOUT 1200)
 target_include_directories(odometry_keyframes_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)
 
 # Runs either mode over a session written by `mapstation simulate` and scores it (tests + bench).
