@@ -2,6 +2,7 @@
 # Dependencies point downwards: pipeline -> session -> io -> geometry.
 add_subdirectory(geometry)
 add_subdirectory(io)
+add_subdirectory(recording)
 add_subdirectory(session)
 add_subdirectory(odometry)
 add_subdirectory(evaluation)

@@ -11,6 +11,8 @@ MAPSTATION_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libpcl-dev libopencv-dev libtbb-dev libnanoflann-dev nlohmann-json3-dev
   libsuitesparse-dev libgtest-dev
+  liblz4-dev libzstd-dev libbz2-dev libsqlite3-dev sqlite3
+  python3-rosbag python3-sensor-msgs python3-genpy python3-roslz4
   libglfw3-dev libimgui-dev libstb-dev libosmesa6-dev
   libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev ccache time
 )
