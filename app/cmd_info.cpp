@@ -15,6 +15,7 @@
 #include "mapstation/io/scan_poses_io.hpp"
 #include "mapstation/io/text_reader.hpp"
 #include "mapstation/io/trajectory_io.hpp"
+#include "mapstation/recording/bag.hpp"
 #include "mapstation/session/hdmapping.hpp"
 #include "mapstation/session/session.hpp"
 
@@ -216,9 +217,19 @@ void describeMatrix(const fs::path& file) {
   line("is rigid", geometry::isValidPose(T, 1e-4) ? "yes" : "no (rotation block not orthonormal)");
 }
 
+void describeRecording(const fs::path& path) {
+  const auto bag = recording::openBag(path);
+  std::istringstream lines(recording::describeBag(*bag));
+  for (std::string l; std::getline(lines, l);) std::cout << "  " << l << "\n";
+}
+
 void describe(const fs::path& file, const io::CloudReadOptions& cloud_options) {
   const std::string ext = lower(file.extension().string());
-  if (fs::is_directory(file) || file.filename() == session::kSessionFileName) {
+  const bool is_folder = fs::is_directory(file);
+  if (ext == ".bag" || ext == ".db3" || ext == ".mcap" ||
+      (is_folder && !fs::exists(file / session::kSessionFileName) && recording::looksLikeBag(file))) {
+    describeRecording(file);
+  } else if (is_folder || file.filename() == session::kSessionFileName) {
     describeSession(session::loadSession(file), "MapStation session");
   } else if (ext == ".mjs") {
     describeSession(session::importHdmappingSession(file), "HDMapping session");
@@ -242,8 +253,8 @@ void describe(const fs::path& file, const io::CloudReadOptions& cloud_options) {
     }
   } else {
     io::fail(file, "unknown file type '" + ext +
-                       "' (known: session folder, .mjs, .pcd .ply .las .bin, .g2o .graph, .reg .mri .mrp, "
-                       ".yaml, .txt .csv .tum trajectories and IMU)");
+                       "' (known: session folder, .mjs, .pcd .ply .las .laz .bin, .bag .db3 .mcap or a ROS 2 bag "
+                       "folder, .g2o .graph, .reg .mri .mrp, .yaml, .txt .csv .tum trajectories and IMU)");
   }
 }
 
@@ -268,11 +279,12 @@ std::string infoUsage() {
   std::vector<fs::path> files;
   return "usage: mapstation info [--bin-layout xyzi|xyz] FILE...\n"
          "  Prints the type, counts, bounds, time span and fields of each file; a session folder (or its\n"
-         "  session.json) shows scans, pose sets, edges and loop closures by status.\n" +
+         "  session.json) shows scans, pose sets, edges and loop closures by status; a recording (.bag,\n"
+         "  .db3, .mcap or a ROS 2 bag folder) its format, time span and topics.\n" +
          infoFlags(unused, files).help();
 }
 
-const Command kInfo{"info", "what a file holds (clouds, trajectories, IMU, pose graphs, grid maps, sessions)",
+const Command kInfo{"info", "what a file holds (clouds, recordings, trajectories, IMU, pose graphs, grid maps, sessions)",
                     infoUsage(), run};
 
 int run(const std::vector<std::string>& args) {

@@ -1,19 +1,27 @@
-// `mapstation new`: creates a session folder from scan files (flags -> NewSessionOptions).
+// `mapstation new`: creates a session folder from scan files, a robot recording or an HDMapping
+// session (flags -> NewSessionOptions / BagSessionOptions).
+#include <chrono>
 #include <charconv>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 
 #include "command.hpp"
 #include "flags.hpp"
 #include "mapstation/io/error.hpp"
+#include "mapstation/pipeline/console_progress.hpp"
+#include "mapstation/session/bag_session.hpp"
+#include "mapstation/session/hdmapping.hpp"
 #include "mapstation/session/new_session.hpp"
 
 namespace mapstation::app {
 namespace {
 
 const char* const kSynopsis =
-    "usage: mapstation new SESSION_DIR --scans 'DIR/*.pcd' [--imu FILE]\n"
+    "usage: mapstation new SESSION_DIR --bag FILE [--lidar-topic T] [--imu-topic T] [--force]\n"
+    "       mapstation new SESSION_DIR --hdmapping FILE.mjs [--force]\n"
+    "       mapstation new SESSION_DIR --scans 'DIR/*.pcd' [--imu FILE]\n"
     "                      [--poses FILE [--first-pose N | --pose-index-from-name]]\n"
     "                      [--trajectory FILE --timestamps FILE] [--timestamps FILE]\n"
     "                      [--odometry FILE | --odometry-trajectory FILE --timestamps FILE]\n"
@@ -23,7 +31,20 @@ const char* const kSynopsis =
     "folder, not copied. An odometry from another tool (FAST-LIO2, GLIM, HDMapping, ...) becomes\n"
     "the odometry pose set and a chain of odometry edges, weighted by a drift model, so that\n"
     "`--batch SESSION --steps loops,posegraph,refine` can run without the odometry step.\n"
+    "\n"
+    "--bag reads a ROS 1 bag (.bag) or a ROS 2 bag (.db3, .mcap or its folder): one scan per LiDAR\n"
+    "message (sensor_msgs/PointCloud2 or Livox CustomMsg), written as SESSION_DIR/scans/NNNNNN.pcd\n"
+    "in stamp order with per-point time from the scan start, and the sensor_msgs/Imu messages as\n"
+    "SESSION_DIR/imu.csv. Without --lidar-topic / --imu-topic the bag's only topic of that type is\n"
+    "used (no IMU topic: a session without IMU). --hdmapping imports an HDMapping session (.mjs):\n"
+    "its scans (LAZ/LAS, referenced where they are), poses and manual loop closures.\n"
     "\n";
+
+// Where the scans come from when not --scans.
+struct SourceArgs {
+  std::filesystem::path bag, hdmapping;
+  std::string lidar_topic, imu_topic;
+};
 
 std::string shortNumber(double v) {
   char text[32];
@@ -32,9 +53,18 @@ std::string shortNumber(double v) {
 }
 
 // The flags, writing into `options` and `positional` (declared once for parsing and the usage text).
-Flags newFlags(session::NewSessionOptions& options, std::vector<std::string>& positional) {
+Flags newFlags(session::NewSessionOptions& options, SourceArgs& source, std::vector<std::string>& positional) {
   Flags f;
   f.positionals(&positional);
+  f.path("--bag", "FILE", "a ROS 1 bag (.bag) or ROS 2 bag (.db3, .mcap, or the bag's folder)", &source.bag)
+      .onlyOnce()
+      .allowEmpty();
+  f.text("--lidar-topic", "T", "the LiDAR topic of --bag (PointCloud2 or Livox CustomMsg)", &source.lidar_topic)
+      .onlyOnce();
+  f.text("--imu-topic", "T", "the IMU topic of --bag (sensor_msgs/Imu)", &source.imu_topic).onlyOnce();
+  f.path("--hdmapping", "FILE.mjs", "an HDMapping session file (scans, poses, loop closures)", &source.hdmapping)
+      .onlyOnce()
+      .allowEmpty();
   f.text("--scans", "PATTERN",
          "quoted glob ('DIR/*.pcd', wildcards in the file name only), a folder or\n"
          "one file; .pcd .ply .las .bin, sorted in natural order (scan9 before scan10)",
@@ -99,29 +129,103 @@ Flags newFlags(session::NewSessionOptions& options, std::vector<std::string>& po
         "smallest rotation sigma of an edge, radians (default " +
             shortNumber(defaults.rotation_floor) + "; must be > 0)",
         &options.drift.rotation_floor);
-  f.toggle("--force", "replace an existing session.json (the old one is kept as session.json.bak)", &options.force);
+  f.toggle("--force",
+           "replace an existing session.json (the old one is kept as session.json.bak);\n"
+           "with --bag also the scans/ folder",
+           &options.force);
   return f;
 }
 
 std::string newUsage() {
   session::NewSessionOptions unused;
+  SourceArgs source;
   std::vector<std::string> positional;
-  return kSynopsis + newFlags(unused, positional).help();
+  return kSynopsis + newFlags(unused, source, positional).help();
+}
+
+// The --scans options that have no meaning with --bag / --hdmapping, by flag name.
+std::string scanOnlyFlagGiven(const session::NewSessionOptions& o) {
+  if (!o.imu.empty()) return "--imu";
+  if (!o.poses.empty()) return "--poses";
+  if (!o.trajectory.empty()) return "--trajectory";
+  if (!o.timestamps.empty()) return "--timestamps";
+  if (!o.odometry.empty()) return "--odometry";
+  if (!o.odometry_trajectory.empty()) return "--odometry-trajectory";
+  if (o.pose_matching.first_pose) return "--first-pose";
+  if (o.pose_matching.pose_index_from_name) return "--pose-index-from-name";
+  return "";
+}
+
+int runFromBag(const session::NewSessionOptions& parsed, const SourceArgs& source) {
+  session::BagSessionOptions options;
+  options.session_dir = parsed.session_dir;
+  options.bag = source.bag;
+  options.lidar_topic = source.lidar_topic;
+  options.imu_topic = source.imu_topic;
+  options.force = parsed.force;
+  pipeline::ConsoleProgress progress(std::cerr, pipeline::ConsoleProgressOptions::forStderr());
+  const auto started = std::chrono::steady_clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  bool began = false;
+  options.progress = [&](double fraction, const std::string& text) {
+    if (!began) progress.stepStarted("bag", 0, 1);
+    began = true;
+    progress.report(fraction, text);
+  };
+  try {
+    const session::BagSessionResult result = session::createSessionFromBag(options);
+    if (began) progress.stepFinished("bag", pipeline::StepStatus::Succeeded, seconds());
+    std::cout << result.summary();
+    return 0;
+  } catch (const io::IoError& e) {
+    if (began) progress.stepFinished("bag", pipeline::StepStatus::Failed, seconds());
+    std::cerr << "mapstation new: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int runFromHdmapping(const session::NewSessionOptions& parsed, const SourceArgs& source) {
+  try {
+    const session::Session s = session::createSessionFromHdmapping(source.hdmapping, parsed.session_dir, parsed.force);
+    std::size_t optimized = 0;
+    for (const auto& scan : s.scans) optimized += scan.optimized.has_value();
+    std::cout << "created " << (s.folder / session::kSessionFileName).string() << "\n"
+              << "  scans: " << s.scans.size() << " from " << source.hdmapping.string() << "\n"
+              << "  initial poses: " << s.scans.size() << ", optimized poses: " << optimized << "\n"
+              << "  loop closures: " << s.loop_closures.size() << " (manual, accepted)\n";
+    return 0;
+  } catch (const io::IoError& e) {
+    std::cerr << "mapstation new: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 const Command kCommand{
     "new",
-    "create a session from scan files (+ IMU, initial poses, odometry)",
+    "create a session from scan files (+ IMU, poses, odometry), a ROS bag or an HDMapping .mjs",
     newUsage(),
     [](const std::vector<std::string>& args) -> int {
       session::NewSessionOptions options;
+      SourceArgs source;
       std::vector<std::string> positional;
-      if (const std::string problem = newFlags(options, positional).parse(args); !problem.empty()) {
+      if (const std::string problem = newFlags(options, source, positional).parse(args); !problem.empty()) {
         return usageError(kCommand, problem);
       }
       if (positional.size() != 1) return usageError(kCommand, "expected one SESSION_DIR");
       options.session_dir = positional.front();
-      if (options.scans.empty()) return usageError(kCommand, "--scans is required");
+      const int sources = !options.scans.empty() + !source.bag.empty() + !source.hdmapping.empty();
+      if (sources == 0) return usageError(kCommand, "give the scans: --scans, --bag or --hdmapping");
+      if (sources > 1) return usageError(kCommand, "give only one of --scans, --bag and --hdmapping");
+      if (source.bag.empty() && (!source.lidar_topic.empty() || !source.imu_topic.empty())) {
+        return usageError(kCommand, std::string(source.lidar_topic.empty() ? "--imu-topic" : "--lidar-topic") +
+                                        " applies to --bag only");
+      }
+      if (options.scans.empty()) {  // --bag or --hdmapping
+        if (const std::string flag = scanOnlyFlagGiven(options); !flag.empty()) {
+          return usageError(kCommand, flag + " applies to --scans only");
+        }
+        return source.bag.empty() ? runFromHdmapping(options, source) : runFromBag(options, source);
+      }
       if (const std::string problem = options.validate(); !problem.empty()) return usageError(kCommand, problem);
       try {
         const session::NewSessionResult result = session::createNewSession(options);

@@ -21,6 +21,7 @@ add_library(mapstation_io STATIC
   src/las_header.cpp
   src/las.cpp
   src/kitti_bin.cpp
+  src/cloud_convert.cpp
   # text formats (helper B)
   src/text_format_support.cpp
   src/imu_io.cpp

@@ -1,5 +1,5 @@
 # core/session: the model (Session, its JSON form and crash-safe store), the Commands that change
-# it, HDMapping session import, and the assembly of a new session from scan files.
+# it, HDMapping session import, and the assembly of a new session from scan files or a recording.
 add_library(mapstation_session STATIC
   src/session.cpp
   src/json_fields.cpp
@@ -13,7 +13,8 @@ add_library(mapstation_session STATIC
   src/initial_poses.cpp
   src/new_session.cpp
   src/odometry_edges.cpp
+  src/bag_session.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapstation_session PUBLIC mapstation_io nlohmann_json::nlohmann_json)
+target_link_libraries(mapstation_session PUBLIC mapstation_io mapstation_recording nlohmann_json::nlohmann_json)
 target_compile_options(mapstation_session PRIVATE ${MAPSTATION_WARNINGS})

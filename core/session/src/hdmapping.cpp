@@ -206,4 +206,20 @@ Session importHdmappingSession(const std::filesystem::path& mjs_file, const Hdma
   return s;
 }
 
+Session createSessionFromHdmapping(const std::filesystem::path& mjs_file, const std::filesystem::path& session_dir,
+                                   bool force) {
+  std::error_code ec;
+  const std::filesystem::path session_file = session_dir / kSessionFileName;
+  if (!force && std::filesystem::exists(session_file, ec)) {
+    io::fail(session_file, "a session already exists here (use --force to replace it)");
+  }
+  HdmappingImportOptions options;
+  options.session_folder = session_dir;
+  Session s = importHdmappingSession(mjs_file, options);
+  std::filesystem::create_directories(session_dir, ec);
+  if (ec) io::fail(session_dir, "cannot create the session folder: " + ec.message());
+  saveSession(s, session_dir);
+  return s;
+}
+
 }  // namespace mapstation::session

@@ -20,10 +20,14 @@ std::string lowercase(std::string s) {
   return s;
 }
 
-// True for the extensions io reads; .laz goes through io so its message explains what to do.
+// True for the extensions io reads. .laz is asked of io: it is a scan once io reads LAZ, and
+// until then io's message says what to do.
 bool isCloudFile(const std::filesystem::path& file) {
   const std::string ext = lowercase(file.extension().string());
-  if (ext == ".laz") io::cloudFormatFromPath(file);  // throws "convert it to LAS"
+  if (ext == ".laz") {
+    io::cloudFormatFromPath(file);  // throws while LAZ is not read
+    return true;
+  }
   return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".bin";
 }
 

@@ -34,4 +34,11 @@ struct HdmappingImportOptions {
 // Fails with IoError naming the .mjs (or the poses file) and the JSON path of the problem.
 Session importHdmappingSession(const std::filesystem::path& mjs_file, const HdmappingImportOptions& options = {});
 
+// `mapstation new SESSION --hdmapping FILE.mjs`: imports the .mjs with SESSION as the session
+// folder (created when missing; the scans stay where they are, referenced relative to it) and
+// saves SESSION/session.json. Refuses to replace an existing session.json unless `force` (the
+// old one is then kept as session.json.bak). Nothing is written when the import fails.
+Session createSessionFromHdmapping(const std::filesystem::path& mjs_file, const std::filesystem::path& session_dir,
+                                   bool force = false);
+
 }  // namespace mapstation::session

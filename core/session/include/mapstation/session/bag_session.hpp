@@ -1,0 +1,61 @@
+#pragma once
+// A session from a robot recording (what `mapstation new SESSION --bag FILE` does): one scan per
+// LiDAR message, written into SESSION/scans/ as binary PCD, and the IMU messages as imu.csv.
+//
+// Conventions, the same as every other session (the odometry step and the sweep deskew rely on
+// them): a scan's per-point `time` is the offset in seconds from its earliest point; t_begin and
+// t_end are the absolute times (header.stamp + offset) of its earliest and latest points. A
+// message without per-point time gives a scan with t_begin = t_end = its stamp. Scans are
+// numbered in stamp order (not the order the recorder stored them).
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "mapstation/session/session.hpp"
+
+namespace mapstation::session {
+
+constexpr const char* kBagScanFolder = "scans";
+
+struct BagSessionOptions {
+  std::filesystem::path session_dir;  // created when missing
+  std::filesystem::path bag;          // .bag, .db3, .mcap or a ROS 2 bag folder
+  // Empty: the only PointCloud2 / Livox CustomMsg topic of the bag (an error lists them when
+  // there are several). Likewise for the IMU, where none at all is fine (no imu.csv).
+  std::string lidar_topic;
+  std::string imu_topic;
+  bool force = false;  // replace an existing session.json (kept as .bak) and its scans/ folder
+  // Called now and then with the share of LiDAR messages done and a line such as
+  // "scan 120 of 900"; may be empty.
+  std::function<void(double fraction, const std::string& text)> progress;
+
+  std::string validate() const;  // "" when usable
+};
+
+struct BagSessionResult {
+  Session session;
+  std::filesystem::path session_file;
+  std::string bag_format;  // recording::bagFormatName
+  std::string lidar_topic, lidar_type;
+  std::string imu_topic;   // "" without IMU
+  std::size_t scans_with_point_time = 0;
+  std::size_t points = 0;             // written, over every scan
+  std::size_t dropped_non_finite = 0;  // NaN/Inf points left out
+  std::size_t empty_messages = 0;      // LiDAR messages without a finite point (no scan written)
+  std::size_t imu_samples = 0;
+  std::size_t reordered = 0;           // messages stored out of stamp order
+  std::size_t duplicate_stamps = 0;    // scans sharing their stamp with the one before
+  bool replaced_existing = false;
+
+  std::string summary() const;  // a few lines for the terminal
+};
+
+// Everything that can be checked before writing is checked first (the bag opens, the topics
+// exist and have the right types), so such failures write nothing. Scans are written into a
+// temporary folder beside scans/ that replaces it once every message decoded; a failure part way
+// removes it. Fails with io::IoError naming the file and the problem; std::invalid_argument for
+// options that do not validate().
+BagSessionResult createSessionFromBag(const BagSessionOptions& options);
+
+}  // namespace mapstation::session

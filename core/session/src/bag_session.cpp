@@ -1,0 +1,287 @@
+// A session from a ROS 1 / ROS 2 recording (see bag_session.hpp).
+#include "mapstation/session/bag_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "mapstation/io/error.hpp"
+#include "mapstation/io/imu_io.hpp"
+#include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/recording/bag.hpp"
+#include "mapstation/recording/messages.hpp"
+#include "mapstation/session/new_session.hpp"
+
+namespace mapstation::session {
+namespace {
+
+namespace fs = std::filesystem;
+using recording::BagTopic;
+using recording::MessageKind;
+
+std::string topicLine(const BagTopic& t) {
+  return t.name + " (" + t.type + ", " + std::to_string(t.message_count) + " messages)";
+}
+
+std::string topicList(const std::vector<const BagTopic*>& topics) {
+  std::string out;
+  for (const BagTopic* t : topics) out += (out.empty() ? "" : ", ") + topicLine(*t);
+  return out;
+}
+
+bool isImuKind(MessageKind kind) { return kind == MessageKind::Imu; }
+
+// The topic named `wanted`, or the only one of the right kind. `what` is "LiDAR" or "IMU".
+const BagTopic* chooseTopic(const recording::BagReader& bag, const std::string& wanted, bool (*fits)(MessageKind),
+                            const std::string& what, const std::string& kinds, const std::string& flag,
+                            bool required) {
+  std::vector<const BagTopic*> all, candidates;
+  for (const BagTopic& t : bag.topics()) {
+    all.push_back(&t);
+    if (fits(recording::messageKind(t.type))) candidates.push_back(&t);
+  }
+  if (!wanted.empty()) {
+    const auto it = std::find_if(all.begin(), all.end(), [&](const BagTopic* t) { return t->name == wanted; });
+    if (it == all.end()) {
+      io::fail(bag.file(), "has no topic '" + wanted + "' (" + flag + "); its topics: " +
+                               (all.empty() ? std::string("none") : topicList(all)));
+    }
+    if (!fits(recording::messageKind((*it)->type))) {
+      io::fail(bag.file(), "topic '" + wanted + "' is a " + (*it)->type + ", not a " + what + " type (" + kinds +
+                               ")" + (candidates.empty() ? std::string() : "; " + what + " topics: " + topicList(candidates)));
+    }
+    return *it;
+  }
+  // Topics without messages do not count as a choice when others have some.
+  std::vector<const BagTopic*> with_messages;
+  for (const BagTopic* t : candidates) {
+    if (t->message_count > 0) with_messages.push_back(t);
+  }
+  if (!with_messages.empty()) candidates = with_messages;
+  if (candidates.empty()) {
+    if (!required) return nullptr;
+    io::fail(bag.file(), "has no " + what + " topic (" + kinds + "); its topics: " +
+                             (all.empty() ? std::string("none") : topicList(all)));
+  }
+  if (candidates.size() > 1) {
+    io::fail(bag.file(), "has " + std::to_string(candidates.size()) + " " + what + " topics: " + topicList(candidates) +
+                             "; choose one with " + flag);
+  }
+  return candidates.front();
+}
+
+std::string scanName(std::size_t index, const char* prefix = "") {
+  char name[40];
+  std::snprintf(name, sizeof name, "%s%06zu.pcd", prefix, index);
+  return name;
+}
+
+// Removes a folder of ours when the work fails, unless it was kept (committed).
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(fs::path path) : path_(std::move(path)) {}
+  ~TemporaryFolder() {
+    if (!kept_) {
+      std::error_code ignored;
+      fs::remove_all(path_, ignored);
+    }
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const fs::path& path() const { return path_; }
+  void keep() { kept_ = true; }
+
+ private:
+  fs::path path_;
+  bool kept_ = false;
+};
+
+struct WrittenScan {
+  double stamp = 0.0;
+  double t_begin = 0.0, t_end = 0.0;
+  std::string frame_id;
+  std::size_t arrival = 0;  // index of the file in the temporary folder
+};
+
+}  // namespace
+
+std::string BagSessionOptions::validate() const {
+  if (session_dir.empty()) return "no session folder given";
+  if (bag.empty()) return "no recording given";
+  return "";
+}
+
+std::string BagSessionResult::summary() const {
+  std::ostringstream s;
+  s << (replaced_existing ? "replaced " : "created ") << session_file.string() << "\n";
+  s << "  recording: " << bag_format << "\n";
+  s << "  scans: " << session.scans.size() << " from " << lidar_topic << " (" << lidar_type << "), " << points
+    << " points, written as " << kBagScanFolder << "/*.pcd";
+  if (dropped_non_finite) s << "; " << dropped_non_finite << " NaN/Inf points left out";
+  if (empty_messages) s << "; " << empty_messages << " messages without points skipped";
+  s << "\n";
+  s << "  per-point time: " << scans_with_point_time << " of " << session.scans.size() << " scans\n";
+  if (!session.scans.empty()) {
+    char span[96];
+    std::snprintf(span, sizeof span, "%.3f .. %.3f s", session.scans.front().t_begin, session.scans.back().t_end);
+    s << "  scan times: " << span;
+    if (reordered) s << " (" << reordered << " messages stored out of stamp order, sorted)";
+    if (duplicate_stamps) s << " (" << duplicate_stamps << " repeated stamps)";
+    s << "\n";
+  }
+  if (imu_topic.empty()) s << "  IMU: none\n";
+  else s << "  IMU: " << imu_samples << " samples from " << imu_topic << " written to " << session.imu_file << "\n";
+  return s.str();
+}
+
+BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
+  if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument(problem);
+  std::error_code ec;
+  BagSessionResult result;
+  result.session_file = options.session_dir / kSessionFileName;
+  result.replaced_existing = fs::exists(result.session_file, ec);
+  if (result.replaced_existing && !options.force) {
+    io::fail(result.session_file, "a session already exists here (use --force to replace it)");
+  }
+  const fs::path scan_folder = options.session_dir / kBagScanFolder;
+  if (!options.force && fs::exists(scan_folder, ec)) {
+    io::fail(scan_folder, "already exists (use --force to replace it)");
+  }
+
+  // Checked before anything is written: the recording opens, the topics exist and fit.
+  const std::unique_ptr<recording::BagReader> bag = recording::openBag(options.bag);
+  const BagTopic* lidar = chooseTopic(*bag, options.lidar_topic, recording::isLidarKind, "LiDAR",
+                                      "sensor_msgs/PointCloud2 or livox_ros_driver(2)/CustomMsg", "--lidar-topic", true);
+  const BagTopic* imu = chooseTopic(*bag, options.imu_topic, isImuKind, "IMU", "sensor_msgs/Imu", "--imu-topic", false);
+  const recording::MessageDecoder lidar_decoder(*lidar, bag->file());
+  std::optional<recording::MessageDecoder> imu_decoder;
+  if (imu) imu_decoder.emplace(*imu, bag->file());
+  result.bag_format = recording::bagFormatName(bag->format());
+  result.lidar_topic = lidar->name;
+  result.lidar_type = lidar->type;
+  if (imu) result.imu_topic = imu->name;
+
+  const bool had_folder = fs::exists(options.session_dir, ec);
+  fs::create_directories(options.session_dir, ec);
+  if (ec) io::fail(options.session_dir, "cannot create the session folder: " + ec.message());
+  // A folder we made is removed again if the work fails (fs::remove takes empty folders only).
+  struct RemoveIfEmpty {
+    fs::path folder;
+    bool active;
+    ~RemoveIfEmpty() {
+      std::error_code ignored;
+      if (active) fs::remove(folder, ignored);
+    }
+  } new_folder{options.session_dir, !had_folder};
+  TemporaryFolder incoming(options.session_dir / (std::string(kBagScanFolder) + ".partial"));
+  fs::remove_all(incoming.path(), ec);
+  fs::create_directories(incoming.path(), ec);
+  if (ec) io::fail(incoming.path(), "cannot create the folder: " + ec.message());
+
+  std::vector<WrittenScan> written;
+  geometry::ImuStream imu_samples;
+  std::size_t lidar_messages = 0;
+  std::vector<std::string> topics = {lidar->name};
+  if (imu) topics.push_back(imu->name);
+  io::CloudWriteOptions pcd;
+  pcd.pcd_encoding = io::PcdEncoding::Binary;
+  bag->readMessages(topics, [&](const recording::BagMessage& message) {
+    if (message.topic->name == lidar->name) {
+      recording::LidarScan scan = lidar_decoder.decodeLidar(message);
+      ++lidar_messages;
+      result.dropped_non_finite += scan.dropped_non_finite + scan.cloud.removeNonFinite();
+      if (scan.cloud.empty()) {
+        ++result.empty_messages;
+      } else {
+        WrittenScan w;
+        w.stamp = w.t_begin = w.t_end = scan.stamp;
+        w.frame_id = scan.frame_id;
+        w.arrival = written.size();
+        if (scan.cloud.hasTime()) {
+          // Per-point time as the offset from the earliest point; the scan spans its points.
+          double first = INFINITY, last = -INFINITY;
+          for (double t : scan.cloud.time) {
+            if (!std::isfinite(t)) continue;
+            first = std::min(first, t);
+            last = std::max(last, t);
+          }
+          if (first <= last) {
+            for (double& t : scan.cloud.time) t -= first;
+            w.t_begin = scan.stamp + first;
+            w.t_end = scan.stamp + last;
+            ++result.scans_with_point_time;
+          } else {
+            scan.cloud.time.clear();  // no finite time at all: as without
+          }
+        }
+        result.points += scan.cloud.size();
+        io::writePointCloud(incoming.path() / scanName(w.arrival, "m"), scan.cloud, pcd);
+        written.push_back(std::move(w));
+      }
+      if (options.progress && lidar->message_count > 0 &&
+          (lidar_messages % 10 == 0 || lidar_messages == lidar->message_count)) {
+        options.progress(std::min(1.0, double(lidar_messages) / double(lidar->message_count)),
+                         "scan " + std::to_string(lidar_messages) + " of " + std::to_string(lidar->message_count));
+      }
+    } else if (imu && message.topic->name == imu->name) {
+      imu_samples.push_back(imu_decoder->decodeImu(message));
+    }
+    return true;
+  });
+  if (written.empty()) io::fail(bag->file(), "topic '" + lidar->name + "' holds no message with a finite point");
+
+  // Numbered in stamp order (stable: equal stamps keep the stored order).
+  for (std::size_t i = 1; i < written.size(); ++i) result.reordered += written[i].stamp < written[i - 1].stamp;
+  std::stable_sort(written.begin(), written.end(),
+                   [](const WrittenScan& a, const WrittenScan& b) { return a.stamp < b.stamp; });
+  for (std::size_t i = 1; i < written.size(); ++i) result.duplicate_stamps += written[i].stamp == written[i - 1].stamp;
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    fs::rename(incoming.path() / scanName(written[i].arrival, "m"), incoming.path() / scanName(i), ec);
+    if (ec) io::fail(incoming.path() / scanName(written[i].arrival, "m"), "cannot rename: " + ec.message());
+  }
+  std::stable_sort(imu_samples.begin(), imu_samples.end(),
+                   [](const geometry::ImuSample& a, const geometry::ImuSample& b) { return a.t < b.t; });
+
+  Session& s = result.session;
+  s.name = fs::absolute(options.session_dir).lexically_normal().filename().string();
+  if (s.name.empty()) s.name = fs::absolute(options.session_dir).lexically_normal().parent_path().filename().string();
+  for (std::size_t i = 0; i < written.size(); ++i) {
+    Scan scan;
+    scan.id = static_cast<ScanId>(i);
+    scan.file = std::string(kBagScanFolder) + "/" + scanName(i);
+    scan.t_begin = written[i].t_begin;
+    scan.t_end = written[i].t_end;
+    scan.sensor_id = written[i].frame_id;
+    s.scans.push_back(std::move(scan));
+  }
+  nlohmann::json origin = {{"bag", fs::absolute(options.bag).lexically_normal().string()},
+                           {"bag_format", result.bag_format},
+                           {"lidar_topic", lidar->name},
+                           {"lidar_type", lidar->type},
+                           {"point_time", "offset_from_t_begin"}};
+  if (imu && !imu_samples.empty()) origin["imu_topic"] = imu->name;
+  s.settings["new"] = std::move(origin);
+
+  if (imu && imu_samples.empty()) result.imu_topic.clear();  // an IMU topic without messages: no IMU
+  // Commit: the IMU file, then scans/ (replacing the old one under --force), then session.json.
+  if (!imu_samples.empty()) {
+    io::writeImu(options.session_dir / kSessionImuFileName, imu_samples, io::ImuFormat::HdmappingCsv);
+    s.imu_file = kSessionImuFileName;
+    result.imu_samples = imu_samples.size();
+  }
+  if (fs::exists(scan_folder, ec)) {
+    fs::remove_all(scan_folder, ec);
+    if (ec) io::fail(scan_folder, "cannot remove the old scans: " + ec.message());
+  }
+  fs::rename(incoming.path(), scan_folder, ec);
+  if (ec) io::fail(scan_folder, "cannot move the scans into place: " + ec.message());
+  incoming.keep();
+  saveSession(s, options.session_dir);
+  new_folder.active = false;
+  return result;
+}
+
+}  // namespace mapstation::session
