@@ -54,7 +54,7 @@ Flags convertFlags(io::ConvertOptions& options, std::vector<std::string>& files)
       .onlyOnce();
   f.integer<int>("--point-format", "N",
                  "LAS/LAZ point data format: 0-3 (any version) or 6-8 (1.4); default:\n"
-                 "the smallest that keeps IN's fields (1 or 3; 6 or 7 with 1.4)",
+                 "the smallest that keeps IN's fields (0-3; 6 or 7 with 1.4)",
                  [&options](int n) { options.las_point_format = n; }, FlagBounds::between(0, 10),
                  "a point format (0-3, 6-8)")
       .onlyOnce();

@@ -71,7 +71,7 @@ std::string ConvertOptions::validate() const {
 std::string ConvertResult::summary() const {
   std::string s = std::to_string(points) + " points " + cloudFormatName(input_format) + " -> " + output_encoding +
                   ": kept " + joined(kept);
-  if (!dropped.empty()) s += "; dropped " + joined(dropped) + " (" + cloudFormatName(output_format) + " as written lacks them)";
+  if (!dropped.empty()) s += "; dropped " + joined(dropped) + " (not in " + output_encoding + ")";
   if (dropped_non_finite) s += "; " + std::to_string(dropped_non_finite) + " NaN/Inf points left out";
   return s;
 }
@@ -96,9 +96,9 @@ ConvertResult convertPointCloud(const std::filesystem::path& input, const std::f
   if (options.las_point_format) {
     write.las_point_format = *options.las_point_format;
   } else if (write.las_version_minor >= 4) {
-    write.las_point_format = cloud.hasRgb() ? 7 : 6;  // the LAS 1.4 formats
+    write.las_point_format = cloud.hasRgb() ? 7 : 6;  // the LAS 1.4 formats (both with time)
   } else {
-    write.las_point_format = cloud.hasRgb() ? 3 : 1;
+    write.las_point_format = cloud.hasTime() ? (cloud.hasRgb() ? 3 : 1) : (cloud.hasRgb() ? 2 : 0);
   }
   r.output_encoding = encodingOf(r.output_format, write);
 

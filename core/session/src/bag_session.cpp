@@ -50,7 +50,8 @@ const BagTopic* chooseTopic(const recording::BagReader& bag, const std::string& 
                                (all.empty() ? std::string("none") : topicList(all)));
     }
     if (!fits(recording::messageKind((*it)->type))) {
-      io::fail(bag.file(), "topic '" + wanted + "' is a " + (*it)->type + ", not a " + what + " type (" + kinds +
+      const std::string article = what == "IMU" ? "an " : "a ";
+      io::fail(bag.file(), "topic '" + wanted + "' (" + (*it)->type + ") is not " + article + what + " topic (" + kinds +
                                ")" + (candidates.empty() ? std::string() : "; " + what + " topics: " + topicList(candidates)));
     }
     return *it;

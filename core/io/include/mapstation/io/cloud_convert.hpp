@@ -15,9 +15,9 @@ namespace mapstation::io {
 struct ConvertOptions {
   CloudReadOptions read;    // the KITTI .bin layout of the input
   CloudWriteOptions write;  // encodings, LAS version and scale, KITTI layout of the output
-  // LAS/LAZ point format: unset picks the smallest that keeps the input's fields (1 = with GPS
-  // time, 3 = with time and colour; 7 when the version is 1.4 and the input has colour), so
-  // nothing is dropped unless asked for. `write.las_point_format` is ignored unless this is set.
+  // LAS/LAZ point format: unset picks the smallest that keeps the input's fields (0 plain, 1 with
+  // GPS time, 2 with colour, 3 with both; with LAS 1.4: 6, or 7 with colour), so nothing is
+  // dropped unless asked for. `write.las_point_format` is ignored (this one wins).
   std::optional<int> las_point_format;
 
   std::string validate() const;  // "" when usable (LAS version / point format / scale)
@@ -33,7 +33,7 @@ struct ConvertResult {
   std::vector<std::string> dropped;     // fields of the input that the output format cannot hold
   std::vector<std::string> warnings;    // read warnings, values changed to fit (e.g. rounding)
 
-  // One line: "12345 points PCD -> LAS 1.2 point format 1: kept xyz, intensity, time; dropped rgb".
+  // One line: "3 points LAS -> PLY binary: kept xyz, intensity, time; dropped rgb (not in PLY binary)".
   std::string summary() const;
 };
 
