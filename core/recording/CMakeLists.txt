@@ -11,6 +11,13 @@ add_library(mapstation_recording STATIC
   src/mcap_bag.cpp
   src/sqlite_bag.cpp
   src/messages.cpp
+  src/message_definition.cpp
+  src/builtin_definitions.cpp
+  src/serialized_reader.cpp
+  src/message_value.cpp
+  src/pointcloud2_converter.cpp
+  src/livox_converter.cpp
+  src/imu_converter.cpp
 )
 target_include_directories(mapstation_recording PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_recording PUBLIC mapstation_io mapstation_geometry)
