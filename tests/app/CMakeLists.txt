@@ -10,3 +10,6 @@ mapstation_add_test(app_flags_tests SOURCES flags_test.cpp LIBS mapstation_app_c
 mapstation_add_test(loop_closure_claim_tests SOURCES loop_closure_claim_test.cpp
   LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 1200)
 add_dependencies(loop_closure_claim_tests mapstation)
+# `mapstation convert` as a user runs it: the summary line, the flags, bad input.
+mapstation_add_test(convert_cli_tests SOURCES convert_cli_test.cpp LIBS mapstation_io)
+add_dependencies(convert_cli_tests mapstation)

@@ -22,3 +22,5 @@ mapstation_add_test(io_ply_tests
 target_include_directories(io_ply_tests PRIVATE ${PCL_INCLUDE_DIRS})
 # grid maps: ROS map_server YAML + image, the real maps of shared/data/gridmaps
 mapstation_add_test(io_grid_tests SOURCES grid_map_test.cpp LIBS mapstation_io)
+# `mapstation convert`'s core (cloud_convert.cpp): every pair of formats, options, bad input
+mapstation_add_test(io_convert_tests SOURCES cloud_convert_test.cpp LIBS mapstation_io)
