@@ -20,6 +20,7 @@ add_library(mapstation_io STATIC
   src/ply_writer.cpp
   src/las_header.cpp
   src/las.cpp
+  src/laz_arithmetic.cpp
   src/kitti_bin.cpp
   # text formats (helper B)
   src/text_format_support.cpp
