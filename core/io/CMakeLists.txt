@@ -21,6 +21,10 @@ add_library(mapstation_io STATIC
   src/las_header.cpp
   src/las.cpp
   src/laz_arithmetic.cpp
+  src/laz_items_v2.cpp
+  src/laz_pointwise.cpp
+  src/laz_layered.cpp
+  src/laz.cpp
   src/kitti_bin.cpp
   # text formats (helper B)
   src/text_format_support.cpp

@@ -11,6 +11,7 @@
 #include "las_layout.hpp"
 #include "little_endian.hpp"
 #include "mapstation/io/atomic_file.hpp"
+#include "mapstation/io/laz.hpp"
 
 namespace mapstation::io {
 namespace las = detail::las;
@@ -26,9 +27,46 @@ std::string writtenBy() { return "MapStation"; }
 
 }  // namespace
 
+namespace detail::las {
+
+void prepareCloud(const LasHeader& h, std::size_t n, geometry::PointCloud& cloud) {
+  const RecordLayout layout = recordLayout(h.point_format);
+  cloud.points.resize(n);
+  cloud.intensity.resize(n);
+  if (layout.gps_time >= 0) cloud.time.resize(n);
+  if (layout.rgb >= 0) cloud.rgb.resize(n);
+}
+
+void decodeRecords(const std::filesystem::path& file, const LasHeader& h, const unsigned char* records,
+                   std::size_t count, std::size_t first, std::uint64_t file_offset, geometry::PointCloud& cloud) {
+  const RecordLayout layout = recordLayout(h.point_format);
+  for (std::size_t j = 0; j < count; ++j) {
+    const unsigned char* r = records + j * h.record_length;
+    const std::size_t i = first + j;
+    for (int k = 0; k < 3; ++k) {
+      cloud.points[i][k] = h.offset[k] + h.scale[k] * loadLittleEndian<std::int32_t>(r + 4 * k);
+    }
+    cloud.intensity[i] = loadLittleEndian<std::uint16_t>(r + layout.intensity);
+    if (layout.gps_time >= 0) {
+      const double t = loadLittleEndian<double>(r + layout.gps_time);
+      if (!std::isfinite(t)) {
+        const std::string problem = "gps_time of point " + std::to_string(i + 1) + " is not finite";
+        if (file_offset == kNoOffset) fail(file, problem);
+        failAtByte(file, file_offset + j * h.record_length + static_cast<std::uint64_t>(layout.gps_time), problem);
+      }
+      cloud.time[i] = t;
+    }
+    if (layout.rgb >= 0) {
+      for (int c = 0; c < 3; ++c) cloud.rgb[i][c] = loadLittleEndian<std::uint16_t>(r + layout.rgb + 2 * c);
+    }
+  }
+}
+
+}  // namespace detail::las
+
 geometry::PointCloud readLas(const std::filesystem::path& file, ReadReport* report) {
   const LasHeader h = readLasHeader(file);
-  const las::RecordLayout layout = las::recordLayout(h.point_format);
+  if (h.compressed) return readLaz(file, report);
   std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, "cannot open for reading");
   in.seekg(static_cast<std::streamoff>(h.offset_to_points));
@@ -36,10 +74,7 @@ geometry::PointCloud readLas(const std::filesystem::path& file, ReadReport* repo
   // readLasHeader checked that count × record length fits in the file, so this is bounded.
   const auto n = static_cast<std::size_t>(h.point_count);
   geometry::PointCloud cloud;
-  cloud.points.resize(n);
-  cloud.intensity.resize(n);
-  if (layout.gps_time >= 0) cloud.time.resize(n);
-  if (layout.rgb >= 0) cloud.rgb.resize(n);
+  las::prepareCloud(h, n, cloud);
 
   // Sized by what the file holds, not by the block size alone: a header with a huge record
   // length and few points must not make us allocate gigabytes.
@@ -51,25 +86,7 @@ geometry::PointCloud readLas(const std::filesystem::path& file, ReadReport* repo
     if (static_cast<std::size_t>(in.gcount()) != count * h.record_length) {
       failAtByte(file, block_offset, "cannot read point records (file changed while reading?)");
     }
-    for (std::size_t j = 0; j < count; ++j) {
-      const unsigned char* r = block.data() + j * h.record_length;
-      const std::size_t i = first + j;
-      for (int k = 0; k < 3; ++k) {
-        cloud.points[i][k] = h.offset[k] + h.scale[k] * loadLittleEndian<std::int32_t>(r + 4 * k);
-      }
-      cloud.intensity[i] = loadLittleEndian<std::uint16_t>(r + layout.intensity);
-      if (layout.gps_time >= 0) {
-        const double t = loadLittleEndian<double>(r + layout.gps_time);
-        if (!std::isfinite(t)) {
-          failAtByte(file, block_offset + j * h.record_length + layout.gps_time,
-                     "gps_time of point " + std::to_string(i + 1) + " is not finite");
-        }
-        cloud.time[i] = t;
-      }
-      if (layout.rgb >= 0) {
-        for (int c = 0; c < 3; ++c) cloud.rgb[i][c] = loadLittleEndian<std::uint16_t>(r + layout.rgb + 2 * c);
-      }
-    }
+    las::decodeRecords(file, h, block.data(), count, first, block_offset, cloud);
   }
   (void)report;  // integer coordinates are always finite: nothing to drop
   return cloud;
@@ -85,8 +102,10 @@ std::string LasWriteOptions::validate() const {
   return {};
 }
 
-void writeLas(const std::filesystem::path& file, const geometry::PointCloud& cloud,
-              const LasWriteOptions& options) {
+namespace detail::las {
+
+EncodedCloud encodeCloud(const std::filesystem::path& file, const geometry::PointCloud& cloud,
+                         const LasWriteOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) fail(file, "cannot write: " + problem);
   if (!cloud.isConsistent()) fail(file, "cannot write: the cloud's fields differ in length");
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -100,7 +119,7 @@ void writeLas(const std::filesystem::path& file, const geometry::PointCloud& clo
   h.point_format = options.point_format;
   h.record_length = static_cast<std::uint16_t>(lasStandardRecordLength(h.point_format));
   h.point_count = cloud.size();
-  h.header_size = static_cast<std::uint16_t>(las::headerSizeForMinor(h.version_minor));
+  h.header_size = static_cast<std::uint16_t>(headerSizeForMinor(h.version_minor));
   h.offset_to_points = h.header_size;
   // LAS 1.4 requires the WKT bit for formats 6-10 (we write no CRS record at all).
   h.global_encoding = h.point_format >= 6 ? (1u << 4) : 0u;
@@ -115,7 +134,7 @@ void writeLas(const std::filesystem::path& file, const geometry::PointCloud& clo
   const Eigen::AlignedBox3d box = cloud.bounds();
   h.offset = cloud.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(box.min().array().floor());
 
-  const las::RecordLayout layout = las::recordLayout(h.point_format);
+  const las::RecordLayout layout = recordLayout(h.point_format);
   const std::size_t record = h.record_length;
   std::string points(cloud.size() * record, '\0');
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -152,7 +171,15 @@ void writeLas(const std::filesystem::path& file, const geometry::PointCloud& clo
   }
   h.min = cloud.empty() ? Eigen::Vector3d::Zero() : lo;
   h.max = cloud.empty() ? Eigen::Vector3d::Zero() : hi;
-  writeFileAtomically(file, las::encodeHeader(h) + points);
+  return {h, std::move(points)};
+}
+
+}  // namespace detail::las
+
+void writeLas(const std::filesystem::path& file, const geometry::PointCloud& cloud,
+              const LasWriteOptions& options) {
+  const las::EncodedCloud encoded = las::encodeCloud(file, cloud, options);
+  writeFileAtomically(file, las::encodeHeader(encoded.header) + encoded.records);
 }
 
 }  // namespace mapstation::io

@@ -62,7 +62,17 @@ std::string encodeHeader(const LasHeader& h) {
   const bool legacy_ok = h.point_format < 6 && h.point_count <= UINT32_MAX;
   const auto legacy = static_cast<std::uint32_t>(legacy_ok ? h.point_count : 0);
   storeLittleEndian<std::uint32_t>(b + kLegacyPointCount, legacy);
-  storeLittleEndian<std::uint32_t>(b + kLegacyPointsByReturn, legacy);
+  const bool by_return_given =
+      std::any_of(h.points_by_return.begin(), h.points_by_return.end(), [](std::uint64_t n) { return n != 0; });
+  if (by_return_given) {
+    for (int r = 0; r < 5; ++r) {
+      const std::uint64_t n = h.points_by_return[static_cast<std::size_t>(r)];
+      storeLittleEndian<std::uint32_t>(b + kLegacyPointsByReturn + 4 * r,
+                                       static_cast<std::uint32_t>(legacy_ok && n <= UINT32_MAX ? n : 0));
+    }
+  } else {
+    storeLittleEndian<std::uint32_t>(b + kLegacyPointsByReturn, legacy);
+  }
   for (int k = 0; k < 3; ++k) {
     storeLittleEndian<double>(b + kScale + 8 * k, h.scale[k]);
     storeLittleEndian<double>(b + kOffset + 8 * k, h.offset[k]);
@@ -71,7 +81,13 @@ std::string encodeHeader(const LasHeader& h) {
   }
   if (h.header_size >= kHeaderSize14) {
     storeLittleEndian<std::uint64_t>(b + kPointCount64, h.point_count);
-    storeLittleEndian<std::uint64_t>(b + kPointsByReturn64, h.point_count);
+    if (by_return_given) {
+      for (int r = 0; r < 15; ++r) {
+        storeLittleEndian<std::uint64_t>(b + kPointsByReturn64 + 8 * r, h.points_by_return[static_cast<std::size_t>(r)]);
+      }
+    } else {
+      storeLittleEndian<std::uint64_t>(b + kPointsByReturn64, h.point_count);
+    }
   }
   // Waveform start (1.3) and EVLR start/count (1.4) stay 0: we write neither.
   return out;
@@ -229,13 +245,9 @@ LasHeader readLasHeader(const std::filesystem::path& file) {
   }
 
   const unsigned format_byte = b[las::kPointFormat];
-  if (format_byte & 0xC0) {
-    // LASzip marks compressed point data by setting the top bits of the format id.
-    failAtByte(file, las::kPointFormat,
-               "the point data is LAZ-compressed (format byte " + std::to_string(format_byte) +
-                   "); LAZ (compressed LAS) is not supported yet; convert it to LAS");
-  }
-  h.point_format = static_cast<int>(format_byte);
+  // LASzip marks compressed point data by setting bit 7 of the format id (old writers bit 6).
+  h.compressed = (format_byte & 0xC0) != 0;
+  h.point_format = static_cast<int>(format_byte & 0x3F);
   std::string why;
   if (!lasFormatAllowed(h.version_minor, h.point_format, &why)) failAtByte(file, las::kPointFormat, why);
   h.record_length = loadLittleEndian<std::uint16_t>(b + las::kRecordLength);
@@ -247,6 +259,17 @@ LasHeader readLasHeader(const std::filesystem::path& file) {
   }
 
   const std::uint64_t legacy = loadLittleEndian<std::uint32_t>(b + las::kLegacyPointCount);
+  for (int r = 0; r < 5; ++r) {
+    h.points_by_return[static_cast<std::size_t>(r)] = loadLittleEndian<std::uint32_t>(b + las::kLegacyPointsByReturn + 4 * r);
+  }
+  if (h.version_minor >= 4) {
+    const std::uint64_t count64 = loadLittleEndian<std::uint64_t>(b + las::kPointCount64);
+    if (count64 != 0) {
+      for (int r = 0; r < 15; ++r) {
+        h.points_by_return[static_cast<std::size_t>(r)] = loadLittleEndian<std::uint64_t>(b + las::kPointsByReturn64 + 8 * r);
+      }
+    }
+  }
   h.point_count = legacy;
   std::size_t count_field = las::kLegacyPointCount;
   if (h.version_minor >= 4) {
@@ -275,6 +298,7 @@ LasHeader readLasHeader(const std::filesystem::path& file) {
 
   checkVlrs(file, in, h);
 
+  if (h.compressed) return h;  // the LAZ reader checks the count against its chunk table
   // Every record must be in the file. Where it is not, name the first record that is cut off.
   const std::uint64_t available = size - h.offset_to_points;
   const std::uint64_t whole = available / h.record_length;

@@ -2,6 +2,8 @@
 // Byte layout of the LAS public header block and point records (ASPRS LAS 1.4 R15, tables 3
 // and 7-15; 1.2 and 1.3 are prefixes of the 1.4 header). Shared by the header and point code.
 #include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <string>
 
 #include "mapstation/io/las.hpp"
@@ -47,5 +49,24 @@ RecordLayout recordLayout(int point_format);
 
 // The header block as written: `header_size` bytes.
 std::string encodeHeader(const LasHeader& header);
+
+// Point records <-> PointCloud, shared by the LAS and LAZ readers and writers.
+// Sizes the cloud's fields for `count` points of the header's format.
+void prepareCloud(const LasHeader& header, std::size_t count, geometry::PointCloud& cloud);
+// Fills cloud entries [first, first + count) from `count` consecutive records. A non-finite
+// gps_time fails naming its byte (`file_offset` is where the first record is in the file) or,
+// for compressed data (`file_offset` = kNoOffset), the point's number.
+constexpr std::uint64_t kNoOffset = UINT64_MAX;
+void decodeRecords(const std::filesystem::path& file, const LasHeader& header, const unsigned char* records,
+                   std::size_t count, std::size_t first, std::uint64_t file_offset, geometry::PointCloud& cloud);
+
+// A cloud as writeLas stores it: the header (version, format, scale, offset, bounds, count; no
+// VLRs yet, so offset_to_points = header_size) and the records. Fails like writeLas.
+struct EncodedCloud {
+  LasHeader header;
+  std::string records;
+};
+EncodedCloud encodeCloud(const std::filesystem::path& file, const geometry::PointCloud& cloud,
+                         const LasWriteOptions& options);
 
 }  // namespace mapstation::io::detail::las

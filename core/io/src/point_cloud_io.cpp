@@ -6,6 +6,7 @@
 
 #include "cloud_decoding.hpp"
 #include "mapstation/io/las.hpp"
+#include "mapstation/io/laz.hpp"
 
 namespace mapstation::io {
 namespace {
@@ -29,9 +30,9 @@ CloudFormat cloudFormatFromPath(const std::filesystem::path& file) {
   if (ext == ".ply") return CloudFormat::Ply;
   if (ext == ".las") return CloudFormat::Las;
   if (ext == ".bin") return CloudFormat::KittiBin;
-  if (ext == ".laz") fail(file, "LAZ (compressed LAS) is not supported yet; convert it to LAS");
+  if (ext == ".laz") return CloudFormat::Laz;
   fail(file, "unknown point cloud extension '" + file.extension().string() +
-                 "' (supported: .pcd, .ply, .las, .bin)");
+                 "' (supported: .pcd, .ply, .las, .laz, .bin)");
 }
 
 const char* cloudFormatName(CloudFormat format) {
@@ -39,6 +40,7 @@ const char* cloudFormatName(CloudFormat format) {
     case CloudFormat::Pcd: return "PCD";
     case CloudFormat::Ply: return "PLY";
     case CloudFormat::Las: return "LAS";
+    case CloudFormat::Laz: return "LAZ";
     case CloudFormat::KittiBin: return "KITTI bin";
   }
   return "?";
@@ -74,6 +76,20 @@ DecodedCloud decodeCloudFile(const std::filesystem::path& file, const CloudReadO
       decoded.encoding = lasEncoding(header);
       decoded.fields = lasFieldNames(header);
       decoded.cloud = readLas(file, report);
+      break;
+    }
+    case CloudFormat::Laz: {
+      const LasHeader header = readLasHeader(file);
+      if (!header.compressed) {
+        fail(file, "the .laz file holds uncompressed LAS point data (no compression bit in the point format byte); rename it to .las");
+      }
+      const LazFileInfo laz = describeLaz(file);
+      decoded.encoding = "LAZ " + std::to_string(header.version_major) + "." + std::to_string(header.version_minor) +
+                         " point format " + std::to_string(header.point_format) + " (" +
+                         std::to_string(header.record_length) + " B/point), " + std::to_string(laz.chunk_count) +
+                         (laz.chunk_count == 1 ? " chunk" : " chunks");
+      decoded.fields = lasFieldNames(header);
+      decoded.cloud = readLaz(file, report);
       break;
     }
     case CloudFormat::KittiBin:
@@ -112,6 +128,15 @@ void writePointCloud(const std::filesystem::path& file, const geometry::PointClo
       las.point_format = options.las_point_format;
       las.scale = options.las_scale;
       writeLas(file, cloud, las);
+      break;
+    }
+    case CloudFormat::Laz: {
+      LazWriteOptions laz;
+      laz.las.version_minor = options.las_version_minor;
+      laz.las.point_format = options.las_point_format;
+      laz.las.scale = options.las_scale;
+      laz.chunk_size = options.laz_chunk_size;
+      writeLaz(file, cloud, laz);
       break;
     }
     case CloudFormat::KittiBin:

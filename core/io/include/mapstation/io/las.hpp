@@ -3,6 +3,7 @@
 // Point data record formats 0-3 (any version) and 6-8 (LAS 1.4 only) are supported; the
 // waveform formats (4, 5, 9, 10) are refused. All values are little-endian.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -30,6 +31,12 @@ struct LasHeader {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   Eigen::Vector3d min = Eigen::Vector3d::Zero(), max = Eigen::Vector3d::Zero();
   std::string system_id, software;  // trailing NULs and blanks removed
+  // Points per return number 1..15 (the legacy header has 5). All zero when writing means "every
+  // point is return 1 of 1" (what writeLas stores).
+  std::array<std::uint64_t, 15> points_by_return{};
+  // LAZ: the point data is LASzip-compressed (the format byte had bit 7 or 6 set, which
+  // `point_format` no longer has); readLas hands such files to readLaz.
+  bool compressed = false;
 
   bool hasGpsTime() const;
   bool hasRgb() const;
@@ -47,12 +54,14 @@ std::vector<std::string> lasFieldNames(const LasHeader& header);
 
 // Reads and validates the header: signature "LASF", version, header size, offset to point data,
 // VLRs inside the gap before the points, a supported point format, record length at least the
-// format's, finite non-zero scale, and count × record length ≤ the bytes after the offset.
+// format's, finite non-zero scale, and count × record length ≤ the bytes after the offset (for
+// uncompressed files; LAZ files are checked against their chunk table by the LAZ reader).
 LasHeader readLasHeader(const std::filesystem::path& file);
 
 // Coordinates = offset + scale × stored integer; intensity; gps_time into `time` (formats
 // 1, 3, 6, 7, 8); RGB (formats 2, 3, 7, 8) into `rgb`. Reports are accepted for symmetry with
-// the other readers (LAS coordinates are integers, so they are always finite).
+// the other readers (LAS coordinates are integers, so they are always finite). A LAZ file
+// (compressed point data) is read through readLaz.
 geometry::PointCloud readLas(const std::filesystem::path& file, ReadReport* report = nullptr);
 
 struct LasWriteOptions {

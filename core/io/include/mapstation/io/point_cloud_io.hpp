@@ -1,7 +1,7 @@
 #pragma once
-// Reading and writing scans by file extension: .pcd, .ply, .las, .bin (KITTI float32 x y z
-// intensity), all decoded by our own code; PCL only writes PCD (kept out of this header). .laz is
-// refused clearly.
+// Reading and writing scans by file extension: .pcd, .ply, .las, .laz (LASzip-compressed LAS),
+// .bin (KITTI float32 x y z intensity), all decoded by our own code; PCL only writes PCD (kept
+// out of this header).
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
@@ -14,10 +14,10 @@
 
 namespace mapstation::io {
 
-enum class CloudFormat { Pcd, Ply, Las, KittiBin };
+enum class CloudFormat { Pcd, Ply, Las, Laz, KittiBin };
 
-// From the extension (case-insensitive). Fails with "LAZ (compressed LAS) is not supported yet;
-// convert it to LAS" for .laz and with the list of supported extensions for anything else.
+// From the extension (case-insensitive). Fails with the list of supported extensions for
+// anything else.
 CloudFormat cloudFormatFromPath(const std::filesystem::path& file);
 const char* cloudFormatName(CloudFormat format);
 
@@ -49,13 +49,15 @@ struct CloudWriteOptions {
   bool pcd_ply_double_coordinates = false;
   // KITTI .bin layout.
   KittiBinLayout kitti_layout = KittiBinLayout::XyzIntensity;
-  // LAS: version 1.minor (2, 3 or 4) and point data format (0-3 or 6-8). Formats without
-  // gps_time (0, 2) drop per-point time; formats without RGB drop colour.
+  // LAS and LAZ: version 1.minor (2, 3 or 4) and point data format (0-3 or 6-8). Formats
+  // without gps_time (0, 2) drop per-point time; formats without RGB drop colour.
   int las_version_minor = 2;
   int las_point_format = 1;
   // LAS stores integers: coordinate = offset + scale * integer. Scale 1 mm by default; the
   // offset defaults to the cloud's minimum corner rounded to metres.
   double las_scale = 0.001;
+  // LAZ: points per chunk (chunks are compressed independently, on all cores).
+  std::uint32_t laz_chunk_size = 50000;
 };
 
 // Writes through a temporary file renamed into place, so a failed write leaves the old file.
@@ -67,7 +69,8 @@ void writePointCloud(const std::filesystem::path& file, const geometry::PointClo
 struct CloudFileInfo {
   std::filesystem::path file;
   CloudFormat format = CloudFormat::Pcd;
-  std::string encoding;              // e.g. "PCD 0.7 binary_compressed", "LAS 1.4 point format 7"
+  std::string encoding;              // e.g. "PCD 0.7 binary_compressed", "LAS 1.4 point format 7",
+                                     // "LAZ 1.2 point format 3 (34 B/point), 3 chunks"
   std::vector<std::string> fields;   // as named in the file
   std::uint64_t file_bytes = 0;
   std::size_t point_count = 0;       // points kept (finite)
