@@ -20,6 +20,11 @@ add_library(mapstation_io STATIC
   src/ply_writer.cpp
   src/las_header.cpp
   src/las.cpp
+  src/laz_arithmetic.cpp
+  src/laz_items_v2.cpp
+  src/laz_pointwise.cpp
+  src/laz_layered.cpp
+  src/laz.cpp
   src/kitti_bin.cpp
   src/cloud_convert.cpp
   # text formats (helper B)
