@@ -1,5 +1,5 @@
 // `mapstation export`: writes what a session holds in standard formats: a pose set (TUM, KITTI,
-// g2o), the merged map (PCD, PLY, LAS), the grid map (map_server YAML + image) or the plan (CSV).
+// g2o), the merged map (PCD, PLY, LAS, LAZ, KITTI .bin), the grid map (map_server YAML + image) or the plan (CSV).
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -98,7 +98,7 @@ std::string exportUsage() {
   ExportArgs unused;
   std::string session;
   return "usage: mapstation export SESSION --poses SET --format FORMAT -o FILE\n"
-         "       mapstation export SESSION --map [FILE.pcd|.ply|.las] [--voxel M] [-o FILE]\n"
+         "       mapstation export SESSION --map [FILE.pcd|.ply|.las|.laz|.bin] [--voxel M] [-o FILE]\n"
          "       mapstation export SESSION --grid [FILE.yaml] [-o FILE]\n"
          "       mapstation export SESSION --plan [FILE.csv] [-o FILE]\n"
          "\n" +

@@ -67,7 +67,7 @@ Flags newFlags(session::NewSessionOptions& options, SourceArgs& source, std::vec
       .allowEmpty();
   f.text("--scans", "PATTERN",
          "quoted glob ('DIR/*.pcd', wildcards in the file name only), a folder or\n"
-         "one file; .pcd .ply .las .bin, sorted in natural order (scan9 before scan10)",
+         "one file; .pcd .ply .las .laz .bin, sorted in natural order (scan9 before scan10)",
          &options.scans)
       .allowEmpty();
   f.path("--imu", "FILE",

@@ -74,6 +74,17 @@ TEST(ConvertCli, SummaryLineAndFlags) {
   ASSERT_EQ(final_cloud.size(), 100u);
   EXPECT_LT((final_cloud.points[99] - smallCloud().points[99]).norm(), 1e-5);
 
+  // LAZ both ways, with every LAS field (point format 3).
+  const CliRun laz = runMapstation({"convert", (dir / "in.las").string(), (dir / "out.laz").string()});
+  ASSERT_EQ(laz.exit_code, 0) << laz.err;
+  EXPECT_NE(laz.out.find("100 points LAS -> LAZ 1.2 point format 3: kept xyz, intensity, time, rgb\n"), std::string::npos)
+      << laz.out;
+  ASSERT_EQ(runMapstation({"convert", (dir / "out.laz").string(), (dir / "unzipped.las").string()}).exit_code, 0);
+  const auto unzipped = io::readPointCloud(dir / "unzipped.las"), original = io::readPointCloud(dir / "in.las");
+  EXPECT_EQ(unzipped.points, original.points);
+  EXPECT_EQ(unzipped.time, original.time);
+  EXPECT_EQ(unzipped.rgb, original.rgb);
+
   // --help in the CLI's style: usage line first, then the flags.
   const CliRun help = runMapstation({"convert", "--help"});
   EXPECT_EQ(help.exit_code, 0);

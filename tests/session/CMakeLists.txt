@@ -17,3 +17,8 @@ mapstation_add_test(bag_session_cli_tests SOURCES bag_session_cli_test.cpp
   LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 1200)
 target_compile_definitions(bag_session_cli_tests PRIVATE MAPSTATION_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(bag_session_cli_tests mapstation)
+# An HDMapping session with LAZ scans (written by our LAZ writer) through `new --hdmapping`, the
+# whole --batch pipeline and `export --map` to .laz (about 10 s).
+mapstation_add_test(hdmapping_session_cli_tests SOURCES hdmapping_laz_cli_test.cpp
+  LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(hdmapping_session_cli_tests mapstation)

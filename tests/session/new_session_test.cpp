@@ -69,13 +69,11 @@ TEST(ScanFiles, FailsClearly) {
   EXPECT_THROW(expandScanPattern((dir / "scans" / "*.ply").string()), io::IoError);
   EXPECT_THROW(expandScanPattern((dir / "nowhere" / "*.pcd").string()), io::IoError);
   EXPECT_THROW(expandScanPattern((dir / "s*" / "*.pcd").string()), io::IoError);
+  // Only the folder is listed: the files are read later, so a .laz is a scan like the others.
   touch(dir / "scans" / "scan3.laz");
-  try {
-    expandScanPattern((dir / "scans" / "*").string());
-    FAIL() << "a .laz was accepted";
-  } catch (const io::IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("LAS"), std::string::npos) << e.what();
-  }
+  const ScanFileMatch with_laz = expandScanPattern((dir / "scans" / "*").string());
+  ASSERT_EQ(with_laz.files.size(), 3u);
+  EXPECT_EQ(with_laz.files.back().filename(), "scan3.laz");
 }
 
 TEST(InitialPoses, NumberInFileName) {

@@ -93,7 +93,7 @@ ScanFileMatch expandScanPattern(const std::string& pattern) {
     else ++match.skipped;
   }
   if (match.files.empty()) {
-    io::fail(p, match.skipped ? "no point-cloud files (.pcd .ply .las .bin) among the " + std::to_string(match.skipped) +
+    io::fail(p, match.skipped ? "no point-cloud files (.pcd .ply .las .laz .bin) among the " + std::to_string(match.skipped) +
                                     " matching files"
                               : std::string("no files match"));
   }
