@@ -8,6 +8,8 @@ find_package(BZip2 REQUIRED)
 add_library(mapstation_recording STATIC
   src/bag.cpp
   src/ros1_bag.cpp
+  src/ros1_records.cpp
+  src/ros1_chunk.cpp
   src/mcap_bag.cpp
   src/sqlite_bag.cpp
   src/messages.cpp

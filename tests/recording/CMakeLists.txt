@@ -1,5 +1,7 @@
 # core/recording: the message decoders on hand-made ROS 1 / CDR bytes, and the ROS 1 bag reader
-# on bags written by the rosbag Python package Debian ships (write_ros1_bags.py).
+# on bags written by the rosbag Python package Debian ships (write_ros1_bags.py, run with
+# /usr/bin/python3; skipped without it, failed under MAPSTATION_REQUIRE_SHARED=1).
 mapstation_add_test(recording_ros1_tests
-  SOURCES message_decoder_test.cpp
-  LIBS mapstation_recording)
+  SOURCES message_decoder_test.cpp ros1_bag_test.cpp
+  LIBS mapstation_recording nlohmann_json::nlohmann_json)
+target_compile_definitions(recording_ros1_tests PRIVATE ROS1_BAG_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/write_ros1_bags.py")

@@ -131,6 +131,7 @@ std::string describeBag(const BagReader& bag) {
     }
     out << "\n";
   }
+  for (const std::string& w : bag.warnings()) out << "warning: " << w << "\n";
   return out.str();
 }
 

@@ -51,6 +51,9 @@ class BagReader {
   // The storage file read (for a ROS 2 bag folder, the .db3 / .mcap inside it).
   virtual const std::filesystem::path& file() const = 0;
   virtual const std::vector<BagTopic>& topics() const = 0;
+  // What the reader noticed and tolerated (a ROS 1 bag without its index, so scanned; a recording
+  // cut off at the end); describeBag prints them.
+  virtual std::vector<std::string> warnings() const { return {}; }
   // Every message on `topic_names` (all topics when empty), in the order stored (recorders store
   // near log-time order; consumers that need strict order sort by stamp). `visit` returns false
   // to stop early. Fails with io::IoError naming the file and the offset / chunk / row of a

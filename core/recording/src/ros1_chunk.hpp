@@ -1,0 +1,20 @@
+#pragma once
+// Decompressing one ROS 1 bag chunk: "none", "bz2" (libbz2) or "lz4" (roslz4 writes the LZ4
+// frame format: liblz4's LZ4F API).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mapstation::recording::detail::ros1 {
+
+// A chunk larger than this is refused (rosbag's chunks are 768 KB; one very large message gets a
+// chunk of its own): the limit keeps a damaged size field from claiming the memory.
+constexpr std::size_t kMaxChunkBytes = 256u << 20;
+
+// The `uncompressed_size` bytes the chunk data decompresses to; throws RecordError (unknown
+// compression, corrupt stream, or a size other than the chunk header's).
+std::vector<std::uint8_t> decompressChunk(const std::string& compression, const std::uint8_t* data, std::size_t size,
+                                          std::size_t uncompressed_size);
+
+}  // namespace mapstation::recording::detail::ros1
