@@ -143,16 +143,15 @@ TEST_P(Compressions, TopicsCountsAndEveryValue) {
     EXPECT_EQ(t->message_count, type_count.second) << name;
     EXPECT_EQ(t->encoding, MessageEncoding::Ros1);
     EXPECT_FALSE(t->definition.empty()) << name;
-    // Times come from the chunk infos: the span of the chunks holding the topic.
+    // Exact times, from the index data records after the topic's first and last chunks.
     std::int64_t first = INT64_MAX, last = 0;
     for (const auto& m : expected) {
       if (m["topic"] != name) continue;
       first = std::min(first, m["log_time_ns"].get<std::int64_t>());
       last = std::max(last, m["log_time_ns"].get<std::int64_t>());
     }
-    EXPECT_LE(t->first_time_ns, first) << name;
-    EXPECT_GE(t->last_time_ns, last) << name;
-    EXPECT_GT(t->first_time_ns, first - 2'000'000'000) << name;
+    EXPECT_EQ(t->first_time_ns, first) << name;
+    EXPECT_EQ(t->last_time_ns, last) << name;
   }
   EXPECT_EQ(checkAllMessages(*reader), expected.size());
   const std::string info = describeBag(*reader);

@@ -5,6 +5,7 @@
 // chunks are scanned in order, and a record cut off at the end of the file ends the recording with
 // a warning. The file is read record by record, one chunk in memory at a time.
 #include <algorithm>
+#include <climits>
 #include <fstream>
 #include <map>
 #include <set>
@@ -258,6 +259,8 @@ class Ros1Bag final : public BagReader {
       return false;
     }
     std::sort(chunks_.begin(), chunks_.end(), [](const ChunkInfo& a, const ChunkInfo& b) { return a.position < b.position; });
+    // Per connection: the earliest chunk end and latest chunk start among its chunks.
+    std::map<std::uint32_t, std::pair<std::int64_t, std::int64_t>> bounds;
     for (const ChunkInfo& c : chunks_) {
       for (const auto& [conn, count] : c.counts) {
         const auto it = conn_topic_.find(conn);
@@ -267,6 +270,9 @@ class Ros1Bag final : public BagReader {
         }
         BagTopic& t = topics_[it->second];
         if (count == 0) continue;
+        auto& [earliest_end, latest_start] = bounds.try_emplace(conn, c.end_ns, c.start_ns).first->second;
+        earliest_end = std::min(earliest_end, c.end_ns);
+        latest_start = std::max(latest_start, c.start_ns);
         t.first_time_ns = t.message_count == 0 ? c.start_ns : std::min(t.first_time_ns, c.start_ns);
         t.last_time_ns = t.message_count == 0 ? c.end_ns : std::max(t.last_time_ns, c.end_ns);
         t.message_count += count;
@@ -276,7 +282,55 @@ class Ros1Bag final : public BagReader {
                                              ", outside the chunks");
       }
     }
+    exactTimes(bounds);
     return true;
+  }
+
+  // The chunk infos give each topic's span as that of its chunks, which also hold other topics'
+  // messages; the index data records after the chunks that can hold a connection's first or last
+  // message give its own times. Those are the chunks starting before the earliest end (or ending
+  // after the latest start) of its chunks: one or two per connection in a recording in time
+  // order, not every chunk. Kept as they are when those records cannot be read.
+  void exactTimes(const std::map<std::uint32_t, std::pair<std::int64_t, std::int64_t>>& bounds) {
+    std::map<std::uint64_t, std::set<std::uint32_t>> wanted;  // chunk position -> connections
+    for (const ChunkInfo& c : chunks_) {
+      for (const auto& [conn, count] : c.counts) {
+        const auto b = bounds.find(conn);
+        if (count > 0 && b != bounds.end() && (c.start_ns <= b->second.first || c.end_ns >= b->second.second)) {
+          wanted[c.position].insert(conn);
+        }
+      }
+    }
+    std::map<std::size_t, std::pair<std::int64_t, std::int64_t>> spans;  // topic -> first, last
+    std::vector<std::uint8_t> data;
+    try {
+      for (const auto& [position, conns] : wanted) {
+        std::uint64_t at = file_.record(position).end();
+        while (at < file_.size()) {
+          const FileRecord r = file_.record(at);
+          if (r.op != kIndexData) break;
+          const std::uint32_t conn = r.fields.u32("conn"), count = r.fields.u32("count");
+          file_.read(r.data_offset, r.data_size, data);
+          if (count > data.size() / 12) throw RecordError("index data count beyond its data");
+          if (conns.count(conn) && conn_topic_.count(conn)) {
+            auto& span = spans.try_emplace(conn_topic_.at(conn), INT64_MAX, INT64_MIN).first->second;
+            for (std::uint32_t i = 0; i < count; ++i) {
+              const std::int64_t t = std::int64_t(loadU32(&data[12 * i])) * 1000000000 + loadU32(&data[12 * i + 4]);
+              span.first = std::min(span.first, t);
+              span.second = std::max(span.second, t);
+            }
+          }
+          at = r.end();
+        }
+      }
+    } catch (const RecordError&) {
+      return;  // the chunk-level times stay
+    }
+    for (const auto& [topic, span] : spans) {
+      if (span.first > span.second) continue;
+      topics_[topic].first_time_ns = span.first;
+      topics_[topic].last_time_ns = span.second;
+    }
   }
 
   ChunkInfo chunkInfo(const FileRecord& r, const std::vector<std::uint8_t>& data) const {
