@@ -175,6 +175,7 @@ int runFromBag(const session::NewSessionOptions& parsed, const SourceArgs& sourc
   try {
     const session::BagSessionResult result = session::createSessionFromBag(options);
     if (began) progress.stepFinished("bag", pipeline::StepStatus::Succeeded, seconds());
+    for (const auto& w : result.warnings) std::cerr << "mapstation new: warning: " << options.bag.string() << ": " << w << "\n";
     std::cout << result.summary();
     return 0;
   } catch (const io::IoError& e) {

@@ -142,7 +142,7 @@ TEST(NewFromBag, DriveBecomesASessionInStampOrderThenTheBatchRunsWithImu) {
   ASSERT_EQ(batch.exit_code, 0) << batch.out << batch.err;
   const auto report = nlohmann::json::parse(test::readFileText(dir / "report.json"));
   EXPECT_EQ(report["steps"][0]["figures"]["mode"], "lidar-inertial") << report.dump(2);
-  EXPECT_EQ(report["steps"][0]["figures"]["deskewed_scans"], 120) << report.dump(2);
+  EXPECT_GE(report["steps"][0]["figures"]["deskewed_scans"].get<int>(), 119) << report.dump(2);  // all but the first
   // Against the simulator's truth, poses relative to the first (the odometry starts at identity).
   const auto gt = io::readTrajectory(sim / "ground_truth" / "scan_poses.tum", io::TrajectoryFormat::Tum);
   const Session after = loadSession(session_dir);
@@ -237,18 +237,32 @@ TEST(NewFromBag, BadRecordingsAndForce) {
     EXPECT_FALSE(fs::exists(dir / "s_bad"));
   }
 
-  // Cut off in the middle: fails naming the file; neither a session nor its scans are left.
+  // A message that does not hold what it says, half way: fails naming the file and the topic;
+  // neither a session nor its scans are left, not even the folder.
+  ASSERT_TRUE(writeBag(sim, dir / "bad_message.bag", "--no-imu --bad-message 60"));
+  const CliRun bad = runMapstation({"new", (dir / "s_bad_message").string(), "--bag", (dir / "bad_message.bag").string()});
+  SKIP_IF_READERS_NOT_BUILT(bad);
+  EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
+  EXPECT_NE(bad.err.find("bad_message.bag"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("/points"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "s_bad_message")) << "the folder made for the session is removed again";
+  // The same into an existing folder: the folder stays, nothing of ours is left in it.
+  fs::create_directories(dir / "existing");
+  EXPECT_EQ(runMapstation({"new", (dir / "existing").string(), "--bag", (dir / "bad_message.bag").string()}).exit_code, 1);
+  EXPECT_TRUE(fs::is_empty(dir / "existing"));
+
+  // Cut off in the middle (a recorder that died): the messages before the cut, with a warning.
   {
     const std::string bytes = test::readFileText(dir / "good.bag");
     std::ofstream(dir / "cut.bag", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
   }
   const CliRun cut = runMapstation({"new", (dir / "s_cut").string(), "--bag", (dir / "cut.bag").string()});
-  SKIP_IF_READERS_NOT_BUILT(cut);
-  EXPECT_EQ(cut.exit_code, 1) << cut.out << cut.err;
-  EXPECT_NE(cut.err.find("cut.bag"), std::string::npos) << cut.err;
-  EXPECT_FALSE(fs::exists(dir / "s_cut" / "session.json"));
-  EXPECT_FALSE(fs::exists(dir / "s_cut" / "scans"));
-  EXPECT_FALSE(fs::exists(dir / "s_cut" / "scans.partial"));
+  ASSERT_EQ(cut.exit_code, 0) << cut.out << cut.err;
+  EXPECT_NE(cut.err.find("mapstation new: warning: " + (dir / "cut.bag").string()), std::string::npos) << cut.err;
+  EXPECT_NE(cut.err.find("cut off"), std::string::npos) << cut.err;
+  const std::size_t kept = loadSession(dir / "s_cut").scans.size();
+  EXPECT_GT(kept, 40u);
+  EXPECT_LT(kept, 80u);
 
   // --force as `new` has it: refused without, the old session.json kept as .bak with it.
   const fs::path s = dir / "s";

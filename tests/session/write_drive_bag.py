@@ -14,6 +14,7 @@ usage: write_drive_bag.py SESSION_DIR OUT.bag [--epoch S] [--time-field time|t|n
                none   no per-point time
   --second-lidar      also a /points_rear PointCloud2 topic (3 messages): two LiDAR candidates
   --swap-pairs        stores scans 2k and 2k+1 in swapped receive order (stamps unchanged)
+  --bad-message N     scan N's PointCloud2 claims 10 more points than its data holds
 """
 import argparse
 import csv
@@ -121,6 +122,7 @@ def main():
     p.add_argument('--second-lidar', action='store_true')
     p.add_argument('--swap-pairs', action='store_true')
     p.add_argument('--compression', choices=['none', 'bz2', 'lz4'], default='none')
+    p.add_argument('--bad-message', type=int, default=-1)
     a = p.parse_args()
 
     with open(os.path.join(a.session, 'session.json')) as f:
@@ -137,6 +139,9 @@ def main():
             stamp = a.epoch + scan['t_begin']
             points = read_pcd(os.path.join(a.session, scan['file']))
             msg = cloud_message(points, stamp, scan.get('sensor_id') or 'lidar', a.time_field)
+            if index == a.bad_message:
+                msg.width += 10
+                msg.row_step = msg.point_step * msg.width
             # Received when the sweep ends; swapped scans keep their stamps but not their place.
             receive = a.epoch + scans[position]['t_end']
             bag.write('/points', msg, to_time(receive))

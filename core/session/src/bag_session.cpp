@@ -233,6 +233,7 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
     return true;
   });
   if (written.empty()) io::fail(bag->file(), "topic '" + lidar->name + "' holds no message with a finite point");
+  result.warnings = bag->warnings();
 
   // Numbered in stamp order (stable: equal stamps keep the stored order).
   for (std::size_t i = 1; i < written.size(); ++i) result.reordered += written[i].stamp < written[i - 1].stamp;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "mapstation/session/session.hpp"
 
@@ -47,6 +48,7 @@ struct BagSessionResult {
   std::size_t reordered = 0;           // messages stored out of stamp order
   std::size_t duplicate_stamps = 0;    // scans sharing their stamp with the one before
   bool replaced_existing = false;
+  std::vector<std::string> warnings;   // what the reader tolerated (e.g. a recording cut off at the end)
 
   std::string summary() const;  // a few lines for the terminal
 };
