@@ -9,6 +9,7 @@ add_library(mapstation_recording STATIC
   src/bag.cpp
   src/ros1_bag.cpp
   src/mcap_bag.cpp
+  src/mcap_records.cpp
   src/sqlite_bag.cpp
   src/messages.cpp
 )
