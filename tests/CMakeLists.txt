@@ -26,6 +26,7 @@ endfunction()
 
 add_subdirectory(geometry)
 add_subdirectory(io)
+add_subdirectory(recording)
 add_subdirectory(session)
 add_subdirectory(app)
 add_subdirectory(evaluation)

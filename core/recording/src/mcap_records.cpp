@@ -378,8 +378,9 @@ class Reader {
       const std::uint64_t length = readU64(prefix + 1);
       if (at == footer_at) {
         if (opcode != kFooter) fail(at, "expected the Footer record here");
+        if (!data_end) fail(at, "no DataEnd record before the Footer (the data section must end with one)");
         v_.footer(footer, at);
-        if (data_end) {
+        {
           if (footer.summary_start != summary_first) {
             fail(at, "Footer record: summary_start " + num(footer.summary_start) + " but the summary section starts at " + num(summary_first));
           }

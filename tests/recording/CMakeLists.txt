@@ -1,0 +1,9 @@
+# core/recording: ROS 2 bags (SQLite3 and MCAP) at the container level and the MCAP conformance
+# files; the bags are written by write_ros2_bags.py (/usr/bin/python3, standard library only).
+mapstation_add_test(recording_ros2_tests
+  SOURCES mcap_conformance_test.cpp ros2_bag_test.cpp
+  LIBS mapstation_recording nlohmann_json::nlohmann_json)
+# The record-level MCAP reader is private to the library; its test reaches it directly.
+target_include_directories(recording_ros2_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/recording/src)
+target_compile_definitions(recording_ros2_tests PRIVATE
+  MAPSTATION_ROS2_BAG_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/write_ros2_bags.py")
