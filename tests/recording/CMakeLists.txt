@@ -1,5 +1,12 @@
-# core/recording: ROS 2 bags (SQLite3 and MCAP) at the container level and the MCAP conformance
-# files; the bags are written by write_ros2_bags.py (/usr/bin/python3, standard library only).
+# core/recording: the message decoders on hand-made ROS 1 / CDR bytes, and the ROS 1 bag reader
+# on bags written by the rosbag Python package Debian ships (write_ros1_bags.py).
+mapstation_add_test(recording_ros1_tests
+  SOURCES message_decoder_test.cpp
+  LIBS mapstation_recording)
+
+# ROS 2 bags (SQLite3 and MCAP) at the container level and end to end through the decoders, and
+# the MCAP conformance files; the bags are written by write_ros2_bags.py (/usr/bin/python3,
+# standard library only).
 mapstation_add_test(recording_ros2_tests
   SOURCES mcap_conformance_test.cpp ros2_bag_test.cpp
   LIBS mapstation_recording nlohmann_json::nlohmann_json)
