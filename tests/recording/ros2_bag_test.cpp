@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "io_error_expectations.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/recording/bag.hpp"
+#include "mapstation/recording/messages.hpp"
 #include "test_data.hpp"
 
 namespace fs = std::filesystem;
@@ -183,5 +186,67 @@ TEST_F(Ros2Bags, CorruptMcapChunkIsRefusedWithItsOffset) {
         file, "", "byte", test::LocationMatch::Prefix);
   }
 }
+
+// End to end: MessageDecoder turns every bag's messages into the scans and IMU samples the script
+// serialized (Humble's db3 has no definitions: the decoders' built-in ones are used).
+class Ros2BagsDecoded : public Ros2Bags, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(Ros2BagsDecoded, MessagesDecodeToWhatWasWritten) {
+  const fs::path file = dir() / GetParam();
+  const auto bag = recording::openBag(file);
+  std::map<std::string, recording::MessageDecoder> decoders;
+  for (const recording::BagTopic& t : bag->topics()) decoders.emplace(t.name, recording::MessageDecoder(t, bag->file()));
+  std::size_t i = 0, scans = 0, imus = 0;
+  const json& want = expected()["messages"];
+  bag->readMessages({}, [&](const recording::BagMessage& m) {
+    const json& c = want.at(i++)["content"];
+    const recording::MessageDecoder& d = decoders.at(m.topic->name);
+    const double stamp = c["stamp_ns"].get<std::int64_t>() * 1e-9;
+    if (d.kind() == recording::MessageKind::PointCloud2) {
+      const recording::LidarScan scan = d.decodeLidar(m);
+      EXPECT_NEAR(scan.stamp, stamp, 1e-6);
+      EXPECT_EQ(scan.frame_id, c["frame_id"]);
+      const json& points = c["points"];
+      EXPECT_EQ(scan.cloud.size(), points.size());
+      EXPECT_TRUE(scan.cloud.isConsistent());
+      EXPECT_EQ(scan.cloud.intensity.size(), points.size());
+      EXPECT_EQ(scan.cloud.time.size(), points.size());
+      EXPECT_EQ(scan.ring.size(), points.size());
+      for (std::size_t k = 0; k < std::min(points.size(), scan.cloud.size()); ++k) {
+        for (int axis = 0; axis < 3; ++axis) EXPECT_DOUBLE_EQ(scan.cloud.points[k][axis], points[k][axis].get<double>());
+        if (k < scan.cloud.intensity.size()) {
+          EXPECT_FLOAT_EQ(scan.cloud.intensity[k], points[k][3].get<float>());
+        }
+        if (k < scan.cloud.time.size()) {
+          EXPECT_NEAR(scan.cloud.time[k], points[k][4].get<double>(), 1e-7);
+        }
+        if (k < scan.ring.size()) {
+          EXPECT_EQ(scan.ring[k], points[k][5].get<int>());
+        }
+      }
+      ++scans;
+    } else {
+      EXPECT_EQ(d.kind(), recording::MessageKind::Imu);
+      const geometry::ImuSample s = d.decodeImu(m);
+      EXPECT_NEAR(s.t, stamp, 1e-6);
+      for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_DOUBLE_EQ(s.gyro[axis], c["gyro"][axis].get<double>());
+        EXPECT_DOUBLE_EQ(s.acc[axis], c["acc"][axis].get<double>());
+      }
+      ++imus;
+    }
+    return true;
+  });
+  EXPECT_EQ(scans, 3u);
+  EXPECT_EQ(imus, 25u);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllStorages, Ros2BagsDecoded,
+                         ::testing::Values("humble.db3", "jazzy.db3", "zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           std::replace(name.begin(), name.end(), '.', '_');
+                           return name;
+                         });
 
 }  // namespace
