@@ -5,8 +5,9 @@
 # Every file under tests/data/fuzz/<target>/ fed to the parser of <target>: IoError, not a crash.
 mapstation_add_test(reliability_fuzz_regression_tests
   SOURCES fuzz_regression_test.cpp fuzz/fuzz_targets.cpp
-  LIBS mapstation_io mapstation_session)
-target_include_directories(reliability_fuzz_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+  LIBS mapstation_io mapstation_session mapstation_recording)
+target_include_directories(reliability_fuzz_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
+  ${PROJECT_SOURCE_DIR}/core/recording/src)
 
 # SIGKILL during saves, RLIMIT_FSIZE and read-only folders, oversized size fields and nesting.
 mapstation_add_test(reliability_tests

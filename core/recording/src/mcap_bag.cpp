@@ -56,7 +56,7 @@ class ScanVisitor : public mcap::Visitor {
 
 class McapBag final : public BagReader {
  public:
-  explicit McapBag(const fs::path& file) : file_(file), source_(file) {
+  McapBag(const fs::path& file, const mcap::ReadOptions& limits) : file_(file), source_(file), options_(limits) {
     options_.check_data_section_crc = false;  // messages are read chunk by chunk, some skipped
     const mcap::Summary summary = mcap::readSummary(source_, options_);
     if (!fromSummary(summary)) fromScan();
@@ -238,6 +238,10 @@ class McapBag final : public BagReader {
 
 }  // namespace
 
-std::unique_ptr<BagReader> openMcapBag(const std::filesystem::path& file) { return std::make_unique<McapBag>(file); }
+std::unique_ptr<BagReader> openMcapBag(const std::filesystem::path& file, const mcap::ReadOptions& limits) {
+  return std::make_unique<McapBag>(file, limits);
+}
+
+std::unique_ptr<BagReader> openMcapBag(const std::filesystem::path& file) { return openMcapBag(file, mcap::ReadOptions{}); }
 
 }  // namespace mapstation::recording::detail

@@ -8,9 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "mapstation/recording/bag.hpp"
 
 namespace mapstation::recording::mcap {
 
@@ -178,3 +181,9 @@ Summary readSummary(Source& source, const ReadOptions& options = {});
 MessageIndex readMessageIndex(Source& source, std::uint64_t offset, const ReadOptions& options = {});
 
 }  // namespace mapstation::recording::mcap
+
+namespace mapstation::recording::detail {
+// openBag's MCAP reader with other memory limits (the fuzz target lowers them; the data section
+// CRC option is ignored: the bag reader skips chunks it does not need).
+std::unique_ptr<BagReader> openMcapBag(const std::filesystem::path& file, const mcap::ReadOptions& limits);
+}  // namespace mapstation::recording::detail

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 #include "mapstation/io/error.hpp"
@@ -18,8 +19,11 @@
 #include "mapstation/io/posegraph_io.hpp"
 #include "mapstation/io/scan_poses_io.hpp"
 #include "mapstation/io/trajectory_io.hpp"
+#include "mapstation/recording/bag.hpp"
+#include "mapstation/recording/messages.hpp"
 #include "mapstation/session/hdmapping.hpp"
 #include "mapstation/session/session.hpp"
+#include "mcap_records.hpp"
 
 namespace mapstation::fuzz {
 namespace {
@@ -138,6 +142,59 @@ void fuzzGridMap(const std::uint8_t* data, std::size_t size) {
   io::readGridMap(writeInput("map.yaml", parts[0]), &report, options);
 }
 
+// Every message of every topic read, and decoded when it is a scan or an IMU sample.
+void readAndDecode(recording::BagReader& bag) {
+  std::map<std::string, recording::MessageDecoder> decoders;
+  for (const recording::BagTopic& t : bag.topics()) {
+    try {
+      decoders.emplace(t.name, recording::MessageDecoder(t, bag.file()));
+    } catch (const io::IoError&) {
+      // an unparsable definition: the topic's messages are still read below
+    }
+  }
+  bag.readMessages({}, [&](const recording::BagMessage& m) {
+    const auto it = decoders.find(m.topic->name);
+    if (it == decoders.end()) return true;
+    try {
+      if (recording::isLidarKind(it->second.kind())) (void)it->second.decodeLidar(m);
+      if (it->second.kind() == recording::MessageKind::Imu) (void)it->second.decodeImu(m);
+    } catch (const io::IoError&) {
+      // a bad message: the next one is still decoded
+    }
+    return true;
+  });
+  (void)recording::describeBag(bag);
+}
+
+// Small memory limits: libFuzzer's -malloc_limit_mb is 512.
+recording::mcap::ReadOptions fuzzLimits() {
+  recording::mcap::ReadOptions o;
+  o.max_chunk_bytes = 16u << 20;
+  o.max_record_bytes = 16u << 20;
+  return o;
+}
+
+// The record-level reader on every record (CRCs included), then the bag reader on the same bytes.
+void fuzzMcap(const std::uint8_t* data, std::size_t size) {
+  const fs::path file = writeInput("input.mcap", asText(data, size));
+  recording::mcap::MemorySource source(file, std::string(asText(data, size)));
+  class Everything : public recording::mcap::Visitor {
+    bool wantsAttachmentData() const override { return true; }
+  } everything;
+  bool rejected = false;
+  eachRejectable([&] { recording::mcap::readRecords(source, everything, fuzzLimits()); }, rejected);
+  const auto bag = recording::detail::openMcapBag(file, fuzzLimits());
+  readAndDecode(*bag);
+  if (rejected) throw io::IoError(file, "", "rejected by the record-level reader");
+}
+
+// A ROS 2 SQLite3 bag through openBag (read-only SQLite), every row read and decoded.
+void fuzzRos2Sqlite(const std::uint8_t* data, std::size_t size) {
+  const fs::path file = writeInput("input.db3", asText(data, size));
+  const auto bag = recording::openBag(file);
+  readAndDecode(*bag);
+}
+
 }  // namespace
 
 std::vector<std::string> splitParts(const std::uint8_t* data, std::size_t size, std::size_t count) {
@@ -167,6 +224,8 @@ const std::vector<Target>& targets() {
       {"session_json", fuzzSessionJson},
       {"hdmapping", fuzzHdmapping},
       {"grid_map", fuzzGridMap},
+      {"mcap", fuzzMcap},
+      {"ros2_sqlite", fuzzRos2Sqlite},
   };
   return all;
 }
