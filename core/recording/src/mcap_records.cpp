@@ -638,10 +638,16 @@ FileSource::FileSource(const std::filesystem::path& file) : Source(file) {
 
 void FileSource::read(std::uint64_t offset, void* out, std::size_t n) {
   if (offset > size_ || n > size_ - offset) io::failAtByte(name(), offset, "read past the end of the file");
-  in_.clear();
-  in_.seekg(static_cast<std::streamoff>(offset));
+  if (offset != position_) {  // sequential reads keep the stream's buffer
+    in_.clear();
+    in_.seekg(static_cast<std::streamoff>(offset));
+  }
   in_.read(static_cast<char*>(out), static_cast<std::streamsize>(n));
-  if (static_cast<std::size_t>(in_.gcount()) != n) io::failAtByte(name(), offset, "cannot read " + num(n) + " bytes (I/O error or the file shrank)");
+  if (static_cast<std::size_t>(in_.gcount()) != n) {
+    position_ = std::numeric_limits<std::uint64_t>::max();
+    io::failAtByte(name(), offset, "cannot read " + num(n) + " bytes (I/O error or the file shrank)");
+  }
+  position_ = offset + n;
 }
 
 void MemorySource::read(std::uint64_t offset, void* out, std::size_t n) {

@@ -109,6 +109,7 @@ class FileSource : public Source {
  private:
   std::ifstream in_;
   std::uint64_t size_ = 0;
+  std::uint64_t position_ = ~std::uint64_t{0};  // where the stream is, to avoid needless seeks
 };
 
 class MemorySource : public Source {
