@@ -637,6 +637,7 @@ FileSource::FileSource(const std::filesystem::path& file) : Source(file) {
 }
 
 void FileSource::read(std::uint64_t offset, void* out, std::size_t n) {
+  if (n == 0) return;  // `out` may be the null data() of an empty buffer
   if (offset > size_ || n > size_ - offset) io::failAtByte(name(), offset, "read past the end of the file");
   if (offset != position_) {  // sequential reads keep the stream's buffer
     in_.clear();
@@ -652,7 +653,7 @@ void FileSource::read(std::uint64_t offset, void* out, std::size_t n) {
 
 void MemorySource::read(std::uint64_t offset, void* out, std::size_t n) {
   if (offset > bytes_.size() || n > bytes_.size() - offset) io::failAtByte(name(), offset, "read past the end of the file");
-  std::memcpy(out, bytes_.data() + offset, n);
+  if (n > 0) std::memcpy(out, bytes_.data() + offset, n);
 }
 
 bool readRecords(Source& source, Visitor& visitor, const ReadOptions& options) {
