@@ -11,6 +11,7 @@ add_library(mapstation_recording STATIC
   src/ros1_records.cpp
   src/ros1_chunk.cpp
   src/mcap_bag.cpp
+  src/mcap_records.cpp
   src/sqlite_bag.cpp
   src/messages.cpp
   src/message_definition.cpp
