@@ -11,8 +11,8 @@ mapstation_add_test(session_cli_tests SOURCES cmd_new_test.cpp LIBS mapstation_s
 add_dependencies(session_cli_tests mapstation)
 
 # `mapstation new --bag` on ROS 1 bags written by python3-rosbag from a simulated drive
-# (write_drive_bag.py), then --batch on the result (about a minute; skips while core/recording's
-# readers are not built, and without /usr/bin/python3 with rosbag).
+# (write_drive_bag.py) and ROS 2 MCAP / SQLite3 bags (write_drive_ros2_bag.py), then --batch on
+# the result (about 70 s; the ROS 1 cases skip without /usr/bin/python3 with rosbag).
 mapstation_add_test(bag_session_cli_tests SOURCES bag_session_cli_test.cpp
   LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 1200)
 target_compile_definitions(bag_session_cli_tests PRIVATE MAPSTATION_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

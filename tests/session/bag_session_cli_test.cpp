@@ -1,13 +1,14 @@
 // `mapstation new SESSION --bag FILE` end to end on ROS 1 bags written by python3-rosbag from a
 // simulated garage drive (tests/session/write_drive_bag.py: PointCloud2 with per-point time on
 // /points, sensor_msgs/Imu on /imu, a std_msgs/String on /status), then `--batch` on the result;
-// and the errors: a bad bag, an unknown topic, a topic of the wrong type, two LiDAR topics.
+// the errors: a bad bag, an unknown topic, a topic of the wrong type, two LiDAR topics, a bad
+// message half way; and the same drive as ROS 2 MCAP / SQLite3 bags (write_drive_ros2_bag.py).
 //
-// Waits on the ROS 1 reader and the message decoders (branch wt-ros1): while core/recording
-// says "not built yet", these tests skip saying so. They also skip without /usr/bin/python3
-// with rosbag (Debian python3-rosbag; a pyenv python3 on PATH has none).
+// The ROS 1 tests skip without /usr/bin/python3 with rosbag (Debian python3-rosbag; a pyenv
+// python3 on PATH has none), and say so if core/recording's readers are ever "not built yet".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -30,6 +31,7 @@ using test::runMapstation;
 constexpr double kEpoch = 1700000000.0;  // the bags' stamps are unix times, as a robot records them
 
 const fs::path kScript = fs::path(MAPSTATION_TEST_SOURCE_DIR) / "write_drive_bag.py";
+const fs::path kRos2Script = fs::path(MAPSTATION_TEST_SOURCE_DIR) / "write_drive_ros2_bag.py";
 
 bool haveRosbag() {
   static const bool have = std::system("/usr/bin/python3 -c 'import rosbag' >/dev/null 2>&1") == 0;
@@ -280,6 +282,44 @@ TEST(NewFromBag, BadRecordingsAndForce) {
   EXPECT_EQ(runMapstation({"new", s.string(), "--bag", (dir / "good.bag").string(), "--imu", "x.csv"}).exit_code, 2);
   EXPECT_EQ(runMapstation({"new", s.string(), "--bag", (dir / "good.bag").string(), "--scans", "x"}).exit_code, 2);
   EXPECT_EQ(runMapstation({"new", s.string(), "--scans", "x", "--lidar-topic", "/points"}).exit_code, 2);
+}
+
+// ROS 2: the same drive as MCAP (zstd chunks), as a Jazzy SQLite3 file and as a Humble bag
+// folder (NAME_0.db3 + metadata.yaml), written by tests/recording/write_ros2_bags.py's writers.
+TEST(NewFromBag, Ros2BagsInEveryStorage) {
+  const fs::path& sim = simulatedDrive();
+  const Session truth = loadSession(sim);
+  const auto dir = test::freshTempDir("bag_session_ros2");
+  for (const std::string name : {"drive.mcap", "drive.db3", "drive_folder"}) {
+    SCOPED_TRACE(name);
+    const std::string command = "/usr/bin/python3 " + quoted(kRos2Script.string()) + " " + quoted(sim.string()) + " " +
+                                quoted((dir / name).string());
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    std::string folder = "session_" + name;
+    std::replace(folder.begin(), folder.end(), '.', '_');  // session_drive_mcap, ...
+    const fs::path session_dir = dir / folder;
+    const CliRun made = runMapstation({"new", session_dir.string(), "--bag", (dir / name).string()});
+    ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
+    EXPECT_NE(made.out.find(name == "drive.mcap" ? "ROS 2 bag (MCAP)" : "ROS 2 bag (SQLite3)"), std::string::npos)
+        << made.out;
+    EXPECT_NE(made.out.find("scans: 120 from /livox/points (sensor_msgs/msg/PointCloud2)"), std::string::npos) << made.out;
+    EXPECT_NE(made.out.find("IMU: 2401 samples from /imu/data"), std::string::npos) << made.out;
+    const Session s = loadSession(session_dir);
+    ASSERT_EQ(s.scans.size(), truth.scans.size());
+    for (std::size_t i = 0; i < s.scans.size(); ++i) {
+      EXPECT_NEAR(s.scans[i].t_begin, kEpoch + truth.scans[i].t_begin, 1e-3) << i;
+      EXPECT_NEAR(s.scans[i].t_end, kEpoch + truth.scans[i].t_end, 2e-3) << i;
+    }
+    const CliRun info = runMapstation({"info", (dir / name).string()});
+    EXPECT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("/imu/data  sensor_msgs/msg/Imu  2401 messages"), std::string::npos) << info.out;
+  }
+  // The MCAP one through LiDAR-inertial odometry.
+  const CliRun batch = runMapstation({"--batch", (dir / "session_drive_mcap").string(), "--steps", "odometry", "--json",
+                                      (dir / "report.json").string()});
+  ASSERT_EQ(batch.exit_code, 0) << batch.out << batch.err;
+  const auto report = nlohmann::json::parse(test::readFileText(dir / "report.json"));
+  EXPECT_EQ(report["steps"][0]["figures"]["mode"], "lidar-inertial") << report.dump(2);
 }
 
 }  // namespace

@@ -23,10 +23,13 @@ import os
 import struct
 import sys
 
-import rosbag
-import rospy
-from sensor_msgs.msg import Imu, PointCloud2, PointField
-from std_msgs.msg import String
+try:  # write_drive_ros2_bag.py borrows the PCD and CSV readers below without needing rosbag
+    import rosbag
+    import rospy
+    from sensor_msgs.msg import Imu, PointCloud2, PointField
+    from std_msgs.msg import String
+except ImportError:
+    rosbag = None
 
 GRAVITY = 9.80665  # HDMapping CSV stores acceleration in g
 
@@ -124,6 +127,8 @@ def main():
     p.add_argument('--compression', choices=['none', 'bz2', 'lz4'], default='none')
     p.add_argument('--bad-message', type=int, default=-1)
     a = p.parse_args()
+    if rosbag is None:
+        raise SystemExit('write_drive_bag.py needs python3-rosbag: run it with /usr/bin/python3')
 
     with open(os.path.join(a.session, 'session.json')) as f:
         session = json.load(f)
