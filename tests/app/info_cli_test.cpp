@@ -137,7 +137,7 @@ TEST(InfoCli, DescribesEveryFormat) {
 TEST(InfoCli, BadInputExits1WithOneLineNamingTheFile) {
   const std::vector<std::pair<fs::path, std::string>> cases = {
       {test::testDataFile("clouds/truncated_binary.pcd"), "truncated_binary.pcd"},
-      {test::testDataFile("clouds/compressed.laz"), "LAZ (compressed LAS) is not supported yet; convert it to LAS"},
+      {test::testDataFile("clouds/compressed.laz"), "holds uncompressed LAS point data"},
       {test::testDataFile("clouds/huge_count.las"), "huge_count.las"},
       {test::testDataFile("clouds/not_multiple_of_16.bin"), "not_multiple_of_16.bin"},
       {test::testDataFile("text/tum_nan.txt"), "line"},

@@ -25,6 +25,6 @@ mapstation_add_test(io_grid_tests SOURCES grid_map_test.cpp LIBS mapstation_io)
 # LAZ (compressed LAS): our range coder, chunk codecs and container, against the laz-perf/PDAL
 # files of shared/data/laz and their LAS twins, plus round trips and damaged files
 mapstation_add_test(io_laz_tests
-  SOURCES laz_arithmetic_test.cpp laz_real_data_test.cpp
+  SOURCES laz_arithmetic_test.cpp laz_real_data_test.cpp laz_roundtrip_test.cpp laz_bad_input_test.cpp
   LIBS mapstation_io)
 target_include_directories(io_laz_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/src)

@@ -194,7 +194,7 @@ TEST(BadLas, HeaderFieldsOutOfRange) {
       {25, std::string(1, '\x07'), "unsupported LAS version 1.7", "byte 24"},
       {94, std::string("\x10\x00", 2), "header size 16 is invalid for LAS 1.2", "byte 94"},
       {96, std::string("\x00\x10\x00\x00", 4), "offset to point data 4096 is outside the file", "byte 96"},
-      {104, std::string(1, '\x81'), "LAZ (compressed LAS) is not supported yet; convert it to LAS", "byte 104"},
+      {104, std::string(1, '\x81'), "marks LAZ-compressed points, but the LASzip VLR", "byte 104"},
       {104, std::string(1, '\x05'), "point format 5 carries waveforms", "byte 104"},
       {104, std::string(1, '\x06'), "point format 6 needs LAS 1.4 (not 1.2)", "byte 104"},
       {105, std::string("\x14\x00", 2), "point record length 20 is smaller than the 28 bytes of point format 1", "byte 105"},
@@ -234,17 +234,18 @@ TEST(BadKittiBin, SizeNotAMultipleOf16) {
   expectCloudError([&] { io::readKittiBin(file, io::KittiBinLayout::Xyz); }, file, "not a multiple of 12 bytes", "byte 48");
 }
 
-TEST(BadInput, LazIsRefusedWithTheAgreedMessage) {
-  const auto file = crafted("compressed.laz");
+TEST(BadInput, LazWithUncompressedPointsIsRefusedClearly) {
+  const auto file = crafted("compressed.laz");  // uncompressed LAS records behind a .laz name
+  const std::string problem =
+      "the .laz file holds uncompressed LAS point data (no compression bit in the point format byte); rename it to .las";
   try {
     io::readPointCloud(file);
-    FAIL() << "a .laz file was read";
+    FAIL() << "a .laz file with uncompressed points was read";
   } catch (const io::IoError& e) {
-    EXPECT_EQ(e.problem(), "LAZ (compressed LAS) is not supported yet; convert it to LAS");
+    EXPECT_EQ(e.problem(), problem);
     EXPECT_EQ(e.file(), file.string());
-    EXPECT_EQ(std::string(e.what()), file.string() + ": LAZ (compressed LAS) is not supported yet; convert it to LAS");
   }
-  expectCloudError([&] { io::describePointCloud(file); }, file, "LAZ (compressed LAS) is not supported yet");
+  expectCloudError([&] { io::describePointCloud(file); }, file, problem);
 }
 
 TEST(BadInput, MissingFileInEveryFormat) {

@@ -19,8 +19,8 @@ TEST(CloudFormat, FromExtensionIgnoresCase) {
   EXPECT_EQ(io::cloudFormatFromPath("survey.LAS"), io::CloudFormat::Las);
   EXPECT_EQ(io::cloudFormatFromPath("000000.bin"), io::CloudFormat::KittiBin);
   EXPECT_STREQ(io::cloudFormatName(io::CloudFormat::KittiBin), "KITTI bin");
-  expectCloudError([] { io::cloudFormatFromPath("x.LAZ"); }, "x.LAZ",
-                   "LAZ (compressed LAS) is not supported yet; convert it to LAS");
+  EXPECT_EQ(io::cloudFormatFromPath("x.LAZ"), io::CloudFormat::Laz);
+  EXPECT_STREQ(io::cloudFormatName(io::CloudFormat::Laz), "LAZ");
   expectCloudError([] { io::cloudFormatFromPath("x.e57"); }, "x.e57", "unknown point cloud extension '.e57'");
 }
 

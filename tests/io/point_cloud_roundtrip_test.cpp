@@ -266,12 +266,10 @@ TEST(EmptyCloud, WritesAndReadsInEveryFormat) {
   }
 }
 
-TEST(WritePointCloud, RefusesUnknownExtensionsAndLaz) {
+TEST(WritePointCloud, RefusesUnknownExtensions) {
   const auto dir = test::freshTempDir("write_refuse");
   const PointCloud cloud = syntheticCloud(3);
-  expectCloudError([&] { io::writePointCloud(dir / "c.xyz", cloud); }, dir / "c.xyz", "supported: .pcd, .ply, .las, .bin");
-  expectCloudError([&] { io::writePointCloud(dir / "c.laz", cloud); }, dir / "c.laz",
-                   "LAZ (compressed LAS) is not supported yet; convert it to LAS");
+  expectCloudError([&] { io::writePointCloud(dir / "c.xyz", cloud); }, dir / "c.xyz", "supported: .pcd, .ply, .las, .laz, .bin");
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 

@@ -14,6 +14,7 @@
 #include "las_layout.hpp"
 #include "laz_arithmetic.hpp"
 #include "laz_chunk_codec.hpp"
+#include "laz_pointwise.hpp"
 #include "little_endian.hpp"
 #include "mapstation/io/atomic_file.hpp"
 
@@ -144,6 +145,10 @@ struct OpenedLaz {
   LaszipVlr vlr;
   std::vector<LasVlr> other_vlrs;
   std::vector<Chunk> chunks;
+  // No chunk table (the file was cut short, or its writer never wrote one): pointwise chunks are
+  // then decoded one after another, each starting where the previous one's stream ended.
+  bool sequential = false;
+  std::string table_problem;
 };
 
 std::string trimmedText(const unsigned char* p, std::size_t width) {
@@ -242,28 +247,33 @@ LaszipVlr parseLaszipVlr(const std::filesystem::path& file, const LasHeader& h, 
 // because the writer could not seek back, the last 8 bytes of the file do). It holds version 0,
 // the chunk count, then each chunk's point count (variable chunks only) and byte size, coded as
 // differences to the previous chunk's.
-std::vector<Chunk> readChunkTable(const std::filesystem::path& file, const std::string& bytes, const LasHeader& h,
-                                  const LaszipVlr& v) {
+// Where the chunk table is, or 0 when neither pointer is valid (`problem` then says why).
+std::uint64_t findChunkTable(const std::string& bytes, const LasHeader& h, std::string& problem) {
   const std::uint64_t size = bytes.size();
   const std::uint64_t data_start = std::uint64_t(h.offset_to_points) + 8;
   if (data_start > size) {
-    failAtByte(file, h.offset_to_points, "the file ends before the chunk table offset (8 bytes at the point data offset)");
+    problem = "the file ends before the chunk table offset (8 bytes at the point data offset)";
+    return 0;
   }
   auto valid = [&](std::int64_t at) {
     return at >= static_cast<std::int64_t>(data_start) && static_cast<std::uint64_t>(at) + 8 <= size;
   };
-  std::int64_t table = loadLittleEndian<std::int64_t>(bytesOf(bytes) + h.offset_to_points);
-  std::uint64_t pointer_at = h.offset_to_points;
-  if (!valid(table) && size >= 8 && size - 8 >= data_start) {
+  const std::int64_t table = loadLittleEndian<std::int64_t>(bytesOf(bytes) + h.offset_to_points);
+  if (valid(table)) return static_cast<std::uint64_t>(table);
+  if (size >= 8 && size - 8 >= data_start) {
     const std::int64_t at_end = loadLittleEndian<std::int64_t>(bytesOf(bytes) + size - 8);
-    if (valid(at_end)) table = at_end, pointer_at = size - 8;
+    if (valid(at_end)) return static_cast<std::uint64_t>(at_end);
   }
-  if (!valid(table)) {
-    failAtByte(file, h.offset_to_points,
-               "chunk table offset " + std::to_string(table) + " is outside the compressed point data (" +
-                   std::to_string(data_start) + " .. " + std::to_string(size) + "), and the last 8 bytes of the file do not point to it either");
-  }
-  const auto table_at = static_cast<std::uint64_t>(table);
+  problem = "the chunk table offset " + std::to_string(table) + " (byte " + std::to_string(h.offset_to_points) +
+            ") is outside the compressed point data (" + std::to_string(data_start) + " .. " + std::to_string(size) +
+            "), and the last 8 bytes of the file do not point to a chunk table either";
+  return 0;
+}
+
+std::vector<Chunk> readChunkTable(const std::filesystem::path& file, const std::string& bytes, const LasHeader& h,
+                                  const LaszipVlr& v, std::uint64_t table_at) {
+  const std::uint64_t size = bytes.size();
+  const std::uint64_t data_start = std::uint64_t(h.offset_to_points) + 8;
   const auto* t = bytesOf(bytes) + table_at;
   const std::uint32_t version = loadLittleEndian<std::uint32_t>(t);
   const std::uint64_t count = loadLittleEndian<std::uint32_t>(t + 4);
@@ -271,7 +281,6 @@ std::vector<Chunk> readChunkTable(const std::filesystem::path& file, const std::
   // Every chunk starts with one raw record.
   const std::uint64_t data_bytes = table_at - data_start;
   checkCountFits(file, count, h.record_length, data_bytes, "chunk count (chunk table at byte " + std::to_string(table_at) + ")");
-  (void)pointer_at;
 
   const bool variable = v.chunk_size == kVariableChunks;
   std::vector<Chunk> chunks(static_cast<std::size_t>(count));
@@ -326,14 +335,69 @@ OpenedLaz openLaz(const std::filesystem::path& file) {
   bool found = false;
   laz.other_vlrs = readVlrs(file, laz.bytes, h, &vlr_at, &vlr_data);
   found = vlr_at != 0;
-  if (!found) fail(file, "the LASzip VLR (user id \"laszip encoded\", record 22204) is missing: the point data cannot be decoded");
+  if (!found) {
+    failAtByte(file, las::kPointFormat,
+               "the point format byte marks LAZ-compressed points, but the LASzip VLR (user id \"laszip encoded\", "
+               "record 22204) is missing: the point data cannot be decoded");
+  }
   laz.vlr = parseLaszipVlr(file, h, vlr_at, vlr_data);
   if ((h.point_format >= 6) != (laz.vlr.compressor == kLayeredChunked)) {
     failAtByte(file, vlr_at, "LASzip compressor " + std::to_string(laz.vlr.compressor) + " does not fit point format " +
                                  std::to_string(h.point_format));
   }
-  if (h.point_count > 0) laz.chunks = readChunkTable(file, laz.bytes, h, laz.vlr);
+  if (h.point_count == 0) return laz;
+  const std::uint64_t table_at = findChunkTable(laz.bytes, h, laz.table_problem);
+  if (table_at != 0) {
+    laz.chunks = readChunkTable(file, laz.bytes, h, laz.vlr, table_at);
+  } else if (laz.vlr.compressor == kPointwiseChunked && laz.vlr.chunk_size != kVariableChunks) {
+    laz.sequential = true;
+    // Every chunk starts with a raw record, which bounds the chunk count by the file size.
+    const std::uint64_t chunk_count = (h.point_count - 1) / laz.vlr.chunk_size + 1;
+    checkCountFits(file, chunk_count, h.record_length, laz.bytes.size() - h.offset_to_points,
+                   "chunk count (" + std::to_string(h.point_count) + " points in chunks of " + std::to_string(laz.vlr.chunk_size) + ")");
+    for (std::uint64_t first = 0; first < h.point_count; first += laz.vlr.chunk_size) {
+      Chunk c;
+      c.first_point = first;
+      c.points = std::min<std::uint64_t>(laz.vlr.chunk_size, h.point_count - first);
+      laz.chunks.push_back(c);
+    }
+  } else {
+    failAtByte(file, h.offset_to_points, laz.table_problem);
+  }
   return laz;
+}
+
+[[noreturn]] void failInChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i,
+                              const laz::ChunkError& e) {
+  const Chunk& c = laz.chunks[i];
+  fail(file, "chunk " + std::to_string(i + 1) + " of " + std::to_string(laz.chunks.size()) + " (byte " +
+                 std::to_string(c.offset) + "): point " + std::to_string(e.point + 1) + " of " +
+                 std::to_string(c.points) + ": " + e.what() +
+                 (laz.sequential ? " (no chunk table: " + laz.table_problem + ")" : std::string()));
+}
+
+// Without a chunk table: decodes the chunks in order, each from where the last one ended, and
+// calls `done(i, records)` for each.
+template <typename Done>
+void decodeSequentially(const std::filesystem::path& file, OpenedLaz& laz, std::vector<std::uint8_t>& records, Done&& done) {
+  std::uint64_t offset = std::uint64_t(laz.header.offset_to_points) + 8;
+  for (std::size_t i = 0; i < laz.chunks.size(); ++i) {
+    Chunk& c = laz.chunks[i];
+    c.offset = offset;
+    checkCountFits(file, c.points, 1, (laz.bytes.size() - std::min<std::uint64_t>(offset, laz.bytes.size()) + 1) * kMaxPointsPerByte,
+                   "point count of chunk " + std::to_string(i + 1));
+    records.resize(static_cast<std::size_t>(c.points) * laz.header.record_length);
+    try {
+      const std::uint64_t at = std::min<std::uint64_t>(offset, laz.bytes.size());
+      const auto* data = reinterpret_cast<const std::uint8_t*>(laz.bytes.data()) + at;
+      c.bytes = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, static_cast<std::size_t>(laz.bytes.size() - at),
+                                                  static_cast<std::size_t>(c.points), records.data());
+    } catch (const laz::ChunkError& e) {
+      failInChunk(file, laz, i, e);
+    }
+    offset += c.bytes;
+    done(i, records);
+  }
 }
 
 // Decodes chunk `i` into `out` (points × record_length bytes), naming the chunk on failure.
@@ -347,9 +411,7 @@ void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::s
       laz::decodeChunkPointwise(laz.vlr.items, data, static_cast<std::size_t>(c.bytes), static_cast<std::size_t>(c.points), out);
     }
   } catch (const laz::ChunkError& e) {
-    fail(file, "chunk " + std::to_string(i + 1) + " of " + std::to_string(laz.chunks.size()) + " (byte " +
-                   std::to_string(c.offset) + "): point " + std::to_string(e.point + 1) + " of " +
-                   std::to_string(c.points) + ": " + e.what());
+    failInChunk(file, laz, i, e);
   }
 }
 
@@ -467,10 +529,17 @@ std::string LazWriteOptions::validate() const {
 }
 
 LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOptions& options) {
-  const OpenedLaz laz = openLaz(file);
+  OpenedLaz laz = openLaz(file);
   LasRecords out;
   out.header = laz.header;
   out.vlrs = laz.other_vlrs;
+  if (laz.sequential) {
+    std::vector<std::uint8_t> chunk;
+    decodeSequentially(file, laz, chunk, [&](std::size_t, const std::vector<std::uint8_t>& records) {
+      out.records.insert(out.records.end(), records.begin(), records.end());
+    });
+    return out;
+  }
   out.records.resize(static_cast<std::size_t>(laz.header.point_count) * laz.header.record_length);
   runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
     decodeChunk(file, laz, i, out.records.data() + laz.chunks[i].first_point * laz.header.record_length);
@@ -479,9 +548,20 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
 }
 
 geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* report, const LazReadOptions& options) {
-  const OpenedLaz laz = openLaz(file);
+  OpenedLaz laz = openLaz(file);
   const LasHeader& h = laz.header;
   geometry::PointCloud cloud;
+  if (laz.sequential) {
+    if (report) report->warn("no chunk table (" + laz.table_problem + "): chunks decoded one after another");
+    // The cloud grows with what decodes, so a wrong point count cannot make it allocate.
+    std::vector<std::uint8_t> chunk;
+    decodeSequentially(file, laz, chunk, [&](std::size_t i, const std::vector<std::uint8_t>& records) {
+      las::prepareCloud(h, static_cast<std::size_t>(laz.chunks[i].first_point + laz.chunks[i].points), cloud);
+      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(laz.chunks[i].points),
+                         static_cast<std::size_t>(laz.chunks[i].first_point), las::kNoOffset, cloud);
+    });
+    return cloud;
+  }
   las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
   // Each thread decodes a chunk into its own buffer and converts it straight into the cloud.
   runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {

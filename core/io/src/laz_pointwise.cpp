@@ -1,10 +1,11 @@
 // Pointwise LAZ chunks (point formats 0-3, LASzip compressor 2): the chunk's first record is
 // stored raw, then one arithmetic stream codes every item of every following record in order.
+#include <algorithm>
 #include <cstring>
 #include <memory>
 
-#include "laz_chunk_codec.hpp"
 #include "laz_items_v2.hpp"
+#include "laz_pointwise.hpp"
 
 namespace mapstation::io::detail::laz {
 namespace {
@@ -65,21 +66,31 @@ struct ChunkCoders {
 
 }  // namespace
 
-void decodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                          std::size_t point_count, std::uint8_t* out) {
-  if (point_count == 0) return;
+std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                                         std::size_t point_count, std::uint8_t* out) {
+  if (point_count == 0) return 0;
   ChunkCoders chunk(items);
   const std::size_t record = chunk.record_length;
   if (size < record) throw ChunkError(0, "compressed data ends early (inside the first, raw record)");
   std::memcpy(out, data, record);
   for (std::size_t i = 0; i < chunk.coders.size(); ++i) chunk.coders[i]->init(out + chunk.offsets[i]);
-  if (point_count == 1) return;
+  if (point_count == 1) return record + std::min<std::size_t>(4, size - record);  // the stream of a 1-point chunk is empty
   ArithmeticDecoder dec(data + record, size - record);
   for (std::size_t p = 1; p < point_count; ++p) {
     std::uint8_t* r = out + p * record;
     for (std::size_t i = 0; i < chunk.coders.size(); ++i) chunk.coders[i]->decode(dec, r + chunk.offsets[i]);
     // The decoder reads zeros past the end, so one check per point is enough to stop in time.
     if (dec.overran()) throw ChunkError(p, "compressed data ends early");
+  }
+  return record + dec.bytesConsumed();
+}
+
+void decodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                          std::size_t point_count, std::uint8_t* out) {
+  const std::size_t used = decodeChunkPointwiseMeasured(items, data, size, point_count, out);
+  if (used != size && point_count > 1) {
+    throw ChunkError(point_count - 1, "corrupt compressed data: decoding the chunk used " + std::to_string(used) +
+                                          " of its " + std::to_string(size) + " bytes");
   }
 }
 

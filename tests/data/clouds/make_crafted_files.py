@@ -93,7 +93,7 @@ def main():
     write("extra_bytes_format1.las", bytes(data))
     # KITTI .bin: 3 whole 16-byte records and 7 stray bytes.
     write("not_multiple_of_16.bin", b"".join(struct.pack("<4f", i, i, i, i) for i in range(3)) + b"\x00" * 7)
-    # A .laz file (content irrelevant: the extension is refused).
+    # A .laz name over uncompressed LAS records (refused: no compression bit in the format byte).
     write("compressed.laz", las_file(2, 1, records))
 
 
