@@ -27,6 +27,6 @@ mapstation_add_test(io_convert_tests SOURCES cloud_convert_test.cpp LIBS mapstat
 # LAZ (compressed LAS): our range coder, chunk codecs and container, against the laz-perf/PDAL
 # files of shared/data/laz and their LAS twins, plus round trips and damaged files
 mapstation_add_test(io_laz_tests
-  SOURCES laz_arithmetic_test.cpp laz_real_data_test.cpp
+  SOURCES laz_arithmetic_test.cpp laz_real_data_test.cpp laz_roundtrip_test.cpp laz_bad_input_test.cpp
   LIBS mapstation_io)
 target_include_directories(io_laz_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/src)
