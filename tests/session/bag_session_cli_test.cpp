@@ -284,6 +284,31 @@ TEST(NewFromBag, BadRecordingsAndForce) {
   EXPECT_EQ(runMapstation({"new", s.string(), "--scans", "x", "--lidar-topic", "/points"}).exit_code, 2);
 }
 
+// Other drivers' layouts, from tests/recording/write_ros1_bags.py (wt-ros1's writer): Ouster
+// (uint32 ns `t`), x y z only, Velodyne (float `time`, ring), Livox CustomMsg (offset_time).
+TEST(NewFromBag, EveryLidarLayoutOfTheRecordingTests) {
+  SKIP_WITHOUT_ROSBAG();
+  const auto dir = test::freshTempDir("bag_session_layouts");
+  const fs::path writer = fs::path(MAPSTATION_TEST_SOURCE_DIR) / ".." / "recording" / "write_ros1_bags.py";
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + quoted(writer.string()) + " " + quoted(dir.string()) + " >/dev/null").c_str()), 0);
+  const fs::path bag = dir / "clouds_lz4.bag";
+  for (const auto& [topic, timed] : std::vector<std::pair<std::string, bool>>{
+           {"/os/points", true}, {"/points_xyz", false}, {"/velodyne_points", true}, {"/livox/lidar", true}}) {
+    SCOPED_TRACE(topic);
+    std::string folder = "s" + topic;
+    std::replace(folder.begin(), folder.end(), '/', '_');
+    const CliRun run = runMapstation({"new", (dir / folder).string(), "--bag", bag.string(), "--lidar-topic", topic});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const Session s = loadSession(dir / folder);
+    ASSERT_EQ(s.scans.size(), 6u);
+    EXPECT_EQ(s.imu_file, "imu.csv");
+    for (const Scan& scan : s.scans) {
+      EXPECT_EQ(scan.t_begin < scan.t_end, timed) << scan.id;
+      EXPECT_EQ(io::readPointCloud(s.resolve(scan.file)).hasTime(), timed) << scan.id;
+    }
+  }
+}
+
 // ROS 2: the same drive as MCAP (zstd chunks), as a Jazzy SQLite3 file and as a Humble bag
 // folder (NAME_0.db3 + metadata.yaml), written by tests/recording/write_ros2_bags.py's writers.
 TEST(NewFromBag, Ros2BagsInEveryStorage) {
