@@ -187,10 +187,12 @@ int runFromBag(const session::NewSessionOptions& parsed, const SourceArgs& sourc
 
 int runFromHdmapping(const session::NewSessionOptions& parsed, const SourceArgs& source) {
   try {
+    std::error_code ec;
+    const bool existed = std::filesystem::exists(parsed.session_dir / session::kSessionFileName, ec);
     const session::Session s = session::createSessionFromHdmapping(source.hdmapping, parsed.session_dir, parsed.force);
     std::size_t optimized = 0;
     for (const auto& scan : s.scans) optimized += scan.optimized.has_value();
-    std::cout << "created " << (s.folder / session::kSessionFileName).string() << "\n"
+    std::cout << (existed ? "replaced " : "created ") << (s.folder / session::kSessionFileName).string() << "\n"
               << "  scans: " << s.scans.size() << " from " << source.hdmapping.string() << "\n"
               << "  initial poses: " << s.scans.size() << ", optimized poses: " << optimized << "\n"
               << "  loop closures: " << s.loop_closures.size() << " (manual, accepted)\n";

@@ -274,14 +274,34 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
     s.imu_file = kSessionImuFileName;
     result.imu_samples = imu_samples.size();
   }
-  if (fs::exists(scan_folder, ec)) {
-    fs::remove_all(scan_folder, ec);
-    if (ec) io::fail(scan_folder, "cannot remove the old scans: " + ec.message());
+  // Under --force the old scans/ steps aside until the new session.json is saved, so a failed
+  // save leaves the old session whole.
+  const fs::path old_scans = options.session_dir / (std::string(kBagScanFolder) + ".old");
+  const bool had_scans = fs::exists(scan_folder, ec);
+  if (had_scans) {
+    fs::remove_all(old_scans, ec);
+    fs::rename(scan_folder, old_scans, ec);
+    if (ec) io::fail(scan_folder, "cannot move the old scans aside: " + ec.message());
   }
+  const auto restoreOldScans = [&] {
+    std::error_code ignored;
+    if (had_scans) fs::rename(old_scans, scan_folder, ignored);
+  };
   fs::rename(incoming.path(), scan_folder, ec);
-  if (ec) io::fail(scan_folder, "cannot move the scans into place: " + ec.message());
-  incoming.keep();
-  saveSession(s, options.session_dir);
+  if (ec) {
+    restoreOldScans();
+    io::fail(scan_folder, "cannot move the scans into place: " + ec.message());
+  }
+  try {
+    saveSession(s, options.session_dir);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(scan_folder, ignored);
+    restoreOldScans();
+    throw;
+  }
+  incoming.keep();  // it is scans/ now
+  if (had_scans) fs::remove_all(old_scans, ec);
   new_folder.active = false;
   return result;
 }
