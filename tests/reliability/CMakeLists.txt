@@ -5,7 +5,7 @@
 # Every file under tests/data/fuzz/<target>/ fed to the parser of <target>: IoError, not a crash.
 mapstation_add_test(reliability_fuzz_regression_tests
   SOURCES fuzz_regression_test.cpp fuzz/fuzz_targets.cpp
-  LIBS mapstation_io mapstation_session)
+  LIBS mapstation_io mapstation_session mapstation_recording)
 target_include_directories(reliability_fuzz_regression_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 
 # SIGKILL during saves, RLIMIT_FSIZE and read-only folders, oversized size fields and nesting.

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "fuzz_targets.hpp"
+#include "ros_seeds.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/imu_io.hpp"
@@ -202,6 +203,10 @@ int main(int argc, char** argv) {
     const std::size_t at = yaml.find("m.pgm");
     yaml.replace(at, 5, "map.pgm");
     put(out, "grid_map", "seed_pgm.yaml", joined({yaml, pgm}));
+
+    // ROS: hand-built bags and messages (MapStation writes none).
+    for (const auto& [name, bytes] : mapstation::fuzz::rosbag1Seeds()) put(out, "rosbag1", name, bytes);
+    for (const auto& [name, bytes] : mapstation::fuzz::rosMessageSeeds()) put(out, "ros_message", name, bytes);
   } catch (const std::exception& e) {
     std::cerr << "fuzz_seeds: " << e.what() << "\n";
     return 1;

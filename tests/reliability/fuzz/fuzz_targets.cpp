@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include "mapstation/io/error.hpp"
@@ -18,6 +19,8 @@
 #include "mapstation/io/posegraph_io.hpp"
 #include "mapstation/io/scan_poses_io.hpp"
 #include "mapstation/io/trajectory_io.hpp"
+#include "mapstation/recording/bag.hpp"
+#include "mapstation/recording/messages.hpp"
 #include "mapstation/session/hdmapping.hpp"
 #include "mapstation/session/session.hpp"
 
@@ -138,6 +141,71 @@ void fuzzGridMap(const std::uint8_t* data, std::size_t size) {
   io::readGridMap(writeInput("map.yaml", parts[0]), &report, options);
 }
 
+// One decoded message through the decoder of its topic (every IoError noted, not stopping).
+void decodeMessage(const recording::MessageDecoder& decoder, const recording::BagMessage& message, bool& rejected) {
+  eachRejectable(
+      [&] {
+        if (recording::isLidarKind(decoder.kind())) {
+          const recording::LidarScan scan = decoder.decodeLidar(message);
+          if (!scan.cloud.isConsistent() || (!scan.ring.empty() && scan.ring.size() != scan.cloud.size())) {
+            std::abort();  // a decoded scan with fields of other lengths than its points is a bug
+          }
+        } else if (decoder.kind() == recording::MessageKind::Imu) {
+          (void)decoder.decodeImu(message);
+        }
+      },
+      rejected);
+}
+
+// A ROS 1 bag: open (index or scan), `info`, then every message read and decoded.
+void fuzzRosbag1(const std::uint8_t* data, std::size_t size) {
+  const fs::path file = writeInput("input.bag", asText(data, size));
+  const auto bag = recording::openBag(file);
+  (void)recording::describeBag(*bag);
+  bool rejected = false;
+  std::vector<std::unique_ptr<recording::MessageDecoder>> decoders(bag->topics().size());
+  for (std::size_t i = 0; i < decoders.size(); ++i) {
+    eachRejectable([&] { decoders[i] = std::make_unique<recording::MessageDecoder>(bag->topics()[i], file); }, rejected);
+  }
+  bag->readMessages({}, [&](const recording::BagMessage& m) {
+    const auto index = static_cast<std::size_t>(m.topic - bag->topics().data());
+    if (index >= decoders.size()) std::abort();  // a message of a topic the reader does not list
+    if (decoders[index]) decodeMessage(*decoders[index], m, rejected);
+    return true;
+  });
+  if (rejected) throw io::IoError(file, "", "a topic or message was rejected");
+}
+
+// One message on its own: [definition text, separator,] a selector byte, the message bytes. The
+// selector picks the type (PointCloud2, CustomMsg, Imu: value % 3), the encoding (ROS 1 or CDR:
+// value / 3 % 2) and the Livox driver (value / 6 % 2); without a definition the built-in is used.
+void fuzzRosMessage(const std::uint8_t* data, std::size_t size) {
+  auto parts = splitParts(data, size, 2);
+  std::string definition, bytes = parts[0];
+  if (!parts[1].empty()) definition = parts[0], bytes = parts[1];
+  if (bytes.empty()) throw io::IoError("message", "", "empty input");
+  const auto selector = static_cast<unsigned char>(bytes[0]);
+  bytes.erase(0, 1);
+  const bool cdr = selector / 3 % 2 == 1;
+  recording::BagTopic topic;
+  topic.name = "/fuzz";
+  topic.encoding = cdr ? recording::MessageEncoding::Cdr : recording::MessageEncoding::Ros1;
+  const char* livox = selector / 6 % 2 == 0 ? "livox_ros_driver" : "livox_ros_driver2";
+  const std::string ns = cdr ? "/msg/" : "/";
+  topic.type = selector % 3 == 0 ? "sensor_msgs" + ns + "PointCloud2"
+               : selector % 3 == 1 ? livox + ns + "CustomMsg"
+                                   : "sensor_msgs" + ns + "Imu";
+  topic.definition = definition;
+  const recording::MessageDecoder decoder(topic, "message");
+  recording::BagMessage message;
+  message.topic = &topic;
+  message.data = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  message.size = bytes.size();
+  bool rejected = false;
+  decodeMessage(decoder, message, rejected);
+  if (rejected) throw io::IoError("message", "", "rejected");
+}
+
 }  // namespace
 
 std::vector<std::string> splitParts(const std::uint8_t* data, std::size_t size, std::size_t count) {
@@ -167,6 +235,8 @@ const std::vector<Target>& targets() {
       {"session_json", fuzzSessionJson},
       {"hdmapping", fuzzHdmapping},
       {"grid_map", fuzzGridMap},
+      {"rosbag1", fuzzRosbag1},
+      {"ros_message", fuzzRosMessage},
   };
   return all;
 }
