@@ -10,6 +10,8 @@ add_library(mapstation_recording STATIC
   src/ros1_bag.cpp
   src/ros1_records.cpp
   src/ros1_chunk.cpp
+  src/ros1_file.cpp
+  src/ros1_index.cpp
   src/mcap_bag.cpp
   src/sqlite_bag.cpp
   src/messages.cpp

@@ -5,7 +5,6 @@
 // chunks are scanned in order, and a record cut off at the end of the file ends the recording with
 // a warning. The file is read record by record, one chunk in memory at a time.
 #include <algorithm>
-#include <climits>
 #include <fstream>
 #include <map>
 #include <set>
@@ -13,6 +12,8 @@
 #include "bag_formats.hpp"
 #include "mapstation/io/error.hpp"
 #include "ros1_chunk.hpp"
+#include "ros1_file.hpp"
+#include "ros1_index.hpp"
 #include "ros1_records.hpp"
 
 namespace mapstation::recording::detail {
@@ -23,75 +24,6 @@ namespace fs = std::filesystem;
 
 constexpr char kMagic[] = "#ROSBAG V2.0\n";
 constexpr std::uint64_t kFirstRecord = sizeof(kMagic) - 1;
-constexpr std::uint32_t kMaxHeaderBytes = 16u << 20;  // record headers are a few hundred bytes
-
-// A record of the file itself (not inside a chunk): its header read, its data left on disk.
-struct FileRecord {
-  std::uint64_t offset = 0;
-  std::uint8_t op = 0;
-  Fields fields;
-  std::uint64_t data_offset = 0;
-  std::uint32_t data_size = 0;
-  std::uint64_t end() const { return data_offset + data_size; }
-};
-
-class BagFile {
- public:
-  explicit BagFile(const fs::path& file) : path_(file), size_(io::fileSizeOrFail(file)), in_(file, std::ios::binary) {
-    if (!in_) io::fail(file, "cannot open for reading");
-  }
-  std::uint64_t size() const { return size_; }
-
-  void read(std::uint64_t offset, std::size_t bytes, std::vector<std::uint8_t>& out) {
-    if (offset > size_ || bytes > size_ - offset) {
-      throw RecordTruncated("needs " + std::to_string(bytes) + " bytes at byte " + std::to_string(offset) +
-                            " but the file ends at byte " + std::to_string(size_));
-    }
-    out.resize(bytes);
-    in_.clear();
-    in_.seekg(static_cast<std::streamoff>(offset));
-    in_.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(bytes));
-    if (static_cast<std::size_t>(in_.gcount()) != bytes) io::failAtByte(path_, offset, "read failed");
-  }
-
-  // The record at `offset`; throws RecordTruncated when the file ends inside it, RecordError when
-  // its header is malformed or a length is absurd.
-  FileRecord record(std::uint64_t offset) {
-    FileRecord r;
-    r.offset = offset;
-    read(offset, 4, scratch_);
-    const std::uint32_t header_size = loadU32(scratch_.data());
-    if (header_size > kMaxHeaderBytes) {
-      throw RecordError("the record header length is " + std::to_string(header_size) + " bytes (a corrupt length)");
-    }
-    read(offset + 4, std::size_t(header_size) + 4, scratch_);
-    r.fields = Fields(scratch_.data(), header_size);
-    r.op = r.fields.u8("op");
-    r.data_size = loadU32(scratch_.data() + header_size);
-    r.data_offset = offset + 8 + header_size;
-    if (r.data_size > kMaxChunkBytes) {
-      throw RecordError(std::string("the ") + opName(r.op) + " record's data length is " + std::to_string(r.data_size) +
-                        " bytes (a corrupt length; at most " + std::to_string(kMaxChunkBytes >> 20) + " MiB is read)");
-    }
-    if (r.end() > size_) {
-      throw RecordTruncated(std::string("the ") + opName(r.op) + " record's " + std::to_string(r.data_size) +
-                            " bytes of data run past the end of the file at byte " + std::to_string(size_));
-    }
-    return r;
-  }
-
- private:
-  fs::path path_;
-  std::uint64_t size_;
-  std::ifstream in_;
-  std::vector<std::uint8_t> scratch_;
-};
-
-struct ChunkInfo {
-  std::uint64_t position = 0;
-  std::int64_t start_ns = 0, end_ns = 0;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> counts;  // connection, messages
-};
 
 // Called for each message: its connection, receive time, bytes and location (see BagMessage).
 using MessageVisit = std::function<bool(std::uint32_t conn, std::int64_t time_ns, const std::uint8_t* data,
@@ -242,7 +174,7 @@ class Ros1Bag final : public BagReader {
           addConnection(r.fields.u32("conn"), data.data(), data.size());
           ++connections;
         } else if (r.op == kChunkInfo) {
-          chunks_.push_back(chunkInfo(r, data));
+          chunks_.push_back(parseChunkInfo(r.fields, data));
         } else {
           throw RecordError(std::string("the index holds a ") + opName(r.op) + " record (connection and chunk info expected)");
         }
@@ -259,8 +191,13 @@ class Ros1Bag final : public BagReader {
       return false;
     }
     std::sort(chunks_.begin(), chunks_.end(), [](const ChunkInfo& a, const ChunkInfo& b) { return a.position < b.position; });
+    // One chunk named twice (a damaged index) is read once.
+    chunks_.erase(std::unique(chunks_.begin(), chunks_.end(),
+                              [](const ChunkInfo& a, const ChunkInfo& b) { return a.position == b.position; }),
+                  chunks_.end());
     // Per connection: the earliest chunk end and latest chunk start among its chunks.
     std::map<std::uint32_t, std::pair<std::int64_t, std::int64_t>> bounds;
+    std::set<std::size_t> spanned;  // topics whose exact span is known
     for (const ChunkInfo& c : chunks_) {
       for (const auto& [conn, count] : c.counts) {
         const auto it = conn_topic_.find(conn);
@@ -282,69 +219,15 @@ class Ros1Bag final : public BagReader {
                                              ", outside the chunks");
       }
     }
-    exactTimes(bounds);
+    for (const auto& [conn, span] : connectionSpans(file_, chunks_, bounds)) {
+      BagTopic& t = topics_[conn_topic_.at(conn)];
+      if (spanned.insert(conn_topic_.at(conn)).second) {
+        t.first_time_ns = span.first, t.last_time_ns = span.second;
+      } else {
+        t.first_time_ns = std::min(t.first_time_ns, span.first), t.last_time_ns = std::max(t.last_time_ns, span.second);
+      }
+    }
     return true;
-  }
-
-  // The chunk infos give each topic's span as that of its chunks, which also hold other topics'
-  // messages; the index data records after the chunks that can hold a connection's first or last
-  // message give its own times. Those are the chunks starting before the earliest end (or ending
-  // after the latest start) of its chunks: one or two per connection in a recording in time
-  // order, not every chunk. Kept as they are when those records cannot be read.
-  void exactTimes(const std::map<std::uint32_t, std::pair<std::int64_t, std::int64_t>>& bounds) {
-    std::map<std::uint64_t, std::set<std::uint32_t>> wanted;  // chunk position -> connections
-    for (const ChunkInfo& c : chunks_) {
-      for (const auto& [conn, count] : c.counts) {
-        const auto b = bounds.find(conn);
-        if (count > 0 && b != bounds.end() && (c.start_ns <= b->second.first || c.end_ns >= b->second.second)) {
-          wanted[c.position].insert(conn);
-        }
-      }
-    }
-    std::map<std::size_t, std::pair<std::int64_t, std::int64_t>> spans;  // topic -> first, last
-    std::vector<std::uint8_t> data;
-    try {
-      for (const auto& [position, conns] : wanted) {
-        std::uint64_t at = file_.record(position).end();
-        while (at < file_.size()) {
-          const FileRecord r = file_.record(at);
-          if (r.op != kIndexData) break;
-          const std::uint32_t conn = r.fields.u32("conn"), count = r.fields.u32("count");
-          file_.read(r.data_offset, r.data_size, data);
-          if (count > data.size() / 12) throw RecordError("index data count beyond its data");
-          if (conns.count(conn) && conn_topic_.count(conn)) {
-            auto& span = spans.try_emplace(conn_topic_.at(conn), INT64_MAX, INT64_MIN).first->second;
-            for (std::uint32_t i = 0; i < count; ++i) {
-              const std::int64_t t = std::int64_t(loadU32(&data[12 * i])) * 1000000000 + loadU32(&data[12 * i + 4]);
-              span.first = std::min(span.first, t);
-              span.second = std::max(span.second, t);
-            }
-          }
-          at = r.end();
-        }
-      }
-    } catch (const RecordError&) {
-      return;  // the chunk-level times stay
-    }
-    for (const auto& [topic, span] : spans) {
-      if (span.first > span.second) continue;
-      topics_[topic].first_time_ns = span.first;
-      topics_[topic].last_time_ns = span.second;
-    }
-  }
-
-  ChunkInfo chunkInfo(const FileRecord& r, const std::vector<std::uint8_t>& data) const {
-    ChunkInfo c;
-    c.position = r.fields.u64("chunk_pos");
-    c.start_ns = r.fields.timeNs("start_time");
-    c.end_ns = r.fields.timeNs("end_time");
-    const std::uint32_t count = r.fields.u32("count");
-    if (count > data.size() / 8) {
-      throw RecordError("the chunk info lists " + std::to_string(count) + " connections in " +
-                        std::to_string(data.size()) + " bytes");
-    }
-    for (std::uint32_t i = 0; i < count; ++i) c.counts.emplace_back(loadU32(&data[8 * i]), loadU32(&data[8 * i + 4]));
-    return c;
   }
 
   // A message data record (in a chunk or, in a bag never closed, in the file).
