@@ -274,7 +274,7 @@ TEST(MessageDecoder, Ros2SchemaWithBoundedTypesAndDefaults) {
   const std::string definition =
       "std_msgs/Header header\n"
       "uint32 height\nuint32 width\nsensor_msgs/PointField[] fields\nbool is_bigendian\n"
-      "uint32 point_step\nuint32 row_step\nuint8[] data\nbool is_dense true\n"
+      "uint32 point_step\nuint32 row_step\nuint8[] data\nbool is_dense true\nstring note 'a=b' # default with '='\n"
       "================================================================================\n"
       "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring<=64 frame_id\n"
       "================================================================================\n"
@@ -283,12 +283,18 @@ TEST(MessageDecoder, Ros2SchemaWithBoundedTypesAndDefaults) {
       "MSG: sensor_msgs/PointField\nuint8 INT8    = 1\nstring name\nuint32 offset\nuint8  datatype\nuint32 count\n";
   std::vector<std::uint8_t> data(12, 0);
   store(data, 0, 4.0f, false);
-  const auto bytes = pointCloud2(Mode::CdrLittle, {{"x", 0, 7}, {"y", 4, 7}, {"z", 8, 7}}, 1, 1, 12, 12, data);
+  auto bytes = pointCloud2(Mode::CdrLittle, {{"x", 0, 7}, {"y", 4, 7}, {"z", 8, 7}}, 1, 1, 12, 12, data);
+  // The string field `note` after is_dense: length 4 (aligned), "a=b" and its NUL.
+  while ((bytes.size() - 4) % 4 != 0) bytes.push_back(0);
+  bytes.insert(bytes.end(), {4, 0, 0, 0, 'a', '=', 'b', 0});
   const MessageDecoder decoder(topicOf("/p", "sensor_msgs/PointCloud2", Mode::CdrLittle, definition), "x.mcap");
   const LidarScan scan = decoder.decodeLidar(messageOf(bytes));
   ASSERT_EQ(scan.cloud.size(), 1u);
   EXPECT_DOUBLE_EQ(scan.cloud.points[0].x(), 4.0);
   EXPECT_FALSE(scan.cloud.hasTime());
+  // `note` is a field (not a constant): without its bytes the message is short.
+  bytes.resize(bytes.size() - 8);
+  EXPECT_THROW(decoder.decodeLidar(messageOf(bytes)), IoError);
 }
 
 TEST(MessageDecoder, BadDefinitionsAreIoErrorsNamingTheTopic) {

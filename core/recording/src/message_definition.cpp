@@ -140,9 +140,12 @@ MessageSpec& MessageRegistry::parseOne(const std::string& type, const std::strin
     }
     std::string field_type = line.substr(0, type_end);
     std::string rest = trim(line.substr(type_end));
+    // A constant is NAME=VALUE or NAME = VALUE (its value may hold '#'); a ROS 2 field may
+    // follow its name with a default value, which may hold '='.
+    const auto name_stop = rest.find_first_of(" \t=#");
+    const auto after_name = name_stop == std::string::npos ? std::string::npos : rest.find_first_not_of(" \t", name_stop);
+    if (after_name != std::string::npos && rest[after_name] == '=') continue;
     const auto hash = rest.find('#');
-    const auto equals = rest.find('=');
-    if (equals != std::string::npos && (hash == std::string::npos || equals < hash)) continue;  // a constant
     if (hash != std::string::npos) rest = trim(rest.substr(0, hash));
     const auto name_end = rest.find_first_of(" \t");
     FieldSpec field;
