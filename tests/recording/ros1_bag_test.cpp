@@ -19,7 +19,12 @@ using namespace mapstation::recording;
 
 namespace {
 
-const char* kPython = "/usr/bin/python3";
+// The Python with Debian's rosbag (the PATH python3 may be another one); MAPSTATION_ROS1_PYTHON
+// overrides it (e.g. to see the skip).
+std::string python() {
+  const char* env = std::getenv("MAPSTATION_ROS1_PYTHON");
+  return env && *env ? env : "/usr/bin/python3";
+}
 
 // The bags, written once per test run; empty when the writer is unavailable.
 struct Written {
@@ -31,15 +36,15 @@ struct Written {
 const Written& written() {
   static const Written w = [] {
     Written out;
-    const std::string probe = std::string(kPython) + " -c 'import rosbag, genpy.dynamic, sensor_msgs.msg, roslz4' 2>/dev/null";
+    const std::string probe = python() + " -c 'import rosbag, genpy.dynamic, sensor_msgs.msg, roslz4' 2>/dev/null";
     if (std::system(probe.c_str()) != 0) {
-      out.problem = std::string(kPython) +
+      out.problem = python() +
                     " cannot import rosbag / genpy / sensor_msgs / roslz4 (apt-get install python3-rosbag "
                     "python3-sensor-msgs python3-genpy python3-roslz4)";
       return out;
     }
     out.dir = mapstation::test::freshTempDir("recording_ros1_bags");
-    const std::string run = std::string(kPython) + " '" + ROS1_BAG_WRITER + "' '" + out.dir.string() + "'";
+    const std::string run = python() + " '" + ROS1_BAG_WRITER + "' '" + out.dir.string() + "'";
     if (std::system(run.c_str()) != 0) {
       out.problem = "the bag writer failed: " + run;
       return out;
