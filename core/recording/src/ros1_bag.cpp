@@ -242,33 +242,34 @@ class Ros1Bag final : public BagReader {
 
   // The records of one chunk. False when `visit` stopped.
   bool walkChunk(const FileRecord& chunk, bool collect_connections, const MessageVisit& visit) {
-    std::vector<std::uint8_t> bytes;
     std::string compression;
-    std::uint32_t size = 0;
+    const std::uint8_t* bytes = nullptr;
+    std::size_t size = 0;
     try {
       compression = chunk.fields.text("compression");
-      size = chunk.fields.u32("size");
+      const std::uint32_t uncompressed = chunk.fields.u32("size");
       file_.read(chunk.data_offset, chunk.data_size, compressed_);
       if (compression == "none") {
-        if (size != chunk.data_size) {
-          throw RecordError("the uncompressed chunk's size field " + std::to_string(size) + " differs from its " +
-                            std::to_string(chunk.data_size) + " bytes of data");
+        if (uncompressed != chunk.data_size) {
+          throw RecordError("the uncompressed chunk's size field " + std::to_string(uncompressed) +
+                            " differs from its " + std::to_string(chunk.data_size) + " bytes of data");
         }
-        bytes.swap(compressed_);
+        bytes = compressed_.data(), size = compressed_.size();
       } else {
-        bytes = decompressChunk(compression, compressed_.data(), compressed_.size(), size);
+        size = decompressChunk(compression, compressed_.data(), compressed_.size(), uncompressed, decompressed_);
+        bytes = decompressed_.data();
       }
     } catch (const RecordError& e) {
       throw io::IoError(path_, "chunk at byte " + std::to_string(chunk.offset), e.what());
     }
     std::size_t at = 0;
     try {
-      while (at < bytes.size()) {
-        const Record r = parseRecord(bytes.data(), bytes.size(), at);
+      while (at < size) {
+        const Record r = parseRecord(bytes, size, at);
         if (r.op == kConnection) {
-          if (collect_connections) addConnection(r.fields.u32("conn"), bytes.data() + r.data_offset, r.data_size);
+          if (collect_connections) addConnection(r.fields.u32("conn"), bytes + r.data_offset, r.data_size);
         } else if (r.op == kMessageData) {
-          if (!message(r.fields, bytes.data() + r.data_offset, r.data_size, chunk.offset, visit)) return false;
+          if (!message(r.fields, bytes + r.data_offset, r.data_size, chunk.offset, visit)) return false;
         } else {
           throw RecordError(std::string("a ") + opName(r.op) + " record (op " + std::to_string(r.op) +
                             ") inside a chunk");
@@ -277,10 +278,9 @@ class Ros1Bag final : public BagReader {
       }
     } catch (const RecordError& e) {
       throw io::IoError(path_, "chunk at byte " + std::to_string(chunk.offset) + ", byte " + std::to_string(at) +
-                                   " of its " + std::to_string(bytes.size()) + " bytes (" + compression + ")",
+                                   " of its " + std::to_string(size) + " bytes (" + compression + ")",
                         e.what());
     }
-    if (compression == "none") compressed_.swap(bytes);  // keep the buffer for the next chunk
     return true;
   }
 
@@ -344,7 +344,7 @@ class Ros1Bag final : public BagReader {
   std::map<std::uint32_t, std::size_t> conn_topic_;  // connection id -> topics_ index
   std::vector<ChunkInfo> chunks_;
   std::vector<std::string> warnings_;
-  std::vector<std::uint8_t> compressed_;
+  std::vector<std::uint8_t> compressed_, decompressed_;  // one chunk's, reused
   std::uint64_t first_record_ = 0;
   std::uint64_t scanned_end_ = 0;
   bool indexed_ = false;

@@ -23,16 +23,22 @@ bool grow(std::vector<std::uint8_t>& out, std::size_t expected) {
   return true;
 }
 
+// The first size of the output buffer: what the chunk most likely needs, at most what it claims.
+void prepare(std::vector<std::uint8_t>& out, std::size_t size, std::size_t expected) {
+  const std::size_t guess = std::min(expected + 1, std::max(kFirstGuess, 4 * size));
+  if (out.size() < guess) out.resize(guess);
+}
+
 [[noreturn]] void failSize(const char* codec, std::size_t got, std::size_t expected, bool more) {
   throw RecordError(std::string("the ") + codec + " chunk decompresses to " + (more ? "more than " : "") +
                     std::to_string(got) + " bytes, but its header says " + std::to_string(expected));
 }
 
-std::vector<std::uint8_t> bz2(const std::uint8_t* data, std::size_t size, std::size_t expected) {
+std::size_t bz2(const std::uint8_t* data, std::size_t size, std::size_t expected, std::vector<std::uint8_t>& out) {
   bz_stream s{};
   if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) throw RecordError("cannot start the bz2 decompressor");
   std::unique_ptr<bz_stream, void (*)(bz_stream*)> guard(&s, [](bz_stream* p) { BZ2_bzDecompressEnd(p); });
-  std::vector<std::uint8_t> out(std::min(expected + 1, std::max(kFirstGuess, 4 * size)));
+  prepare(out, size, expected);
   std::size_t produced = 0;
   s.next_in = const_cast<char*>(reinterpret_cast<const char*>(data));
   s.avail_in = static_cast<unsigned>(size);
@@ -51,17 +57,16 @@ std::vector<std::uint8_t> bz2(const std::uint8_t* data, std::size_t size, std::s
     }
   }
   if (produced != expected) failSize("bz2", produced, expected, produced > expected);
-  out.resize(produced);
-  return out;
+  return produced;
 }
 
-std::vector<std::uint8_t> lz4(const std::uint8_t* data, std::size_t size, std::size_t expected) {
+std::size_t lz4(const std::uint8_t* data, std::size_t size, std::size_t expected, std::vector<std::uint8_t>& out) {
   LZ4F_dctx* ctx = nullptr;
   if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) {
     throw RecordError("cannot start the LZ4 decompressor");
   }
   std::unique_ptr<LZ4F_dctx, LZ4F_errorCode_t (*)(LZ4F_dctx*)> guard(ctx, LZ4F_freeDecompressionContext);
-  std::vector<std::uint8_t> out(std::min(expected + 1, std::max(kFirstGuess, 4 * size)));
+  prepare(out, size, expected);
   std::size_t produced = 0, consumed = 0;
   bool frame_open = false;
   while (consumed < size || frame_open) {
@@ -80,24 +85,19 @@ std::vector<std::uint8_t> lz4(const std::uint8_t* data, std::size_t size, std::s
     }
   }
   if (produced != expected) failSize("lz4", produced, expected, produced > expected);
-  out.resize(produced);
-  return out;
+  return produced;
 }
 
 }  // namespace
 
-std::vector<std::uint8_t> decompressChunk(const std::string& compression, const std::uint8_t* data, std::size_t size,
-                                          std::size_t uncompressed_size) {
+std::size_t decompressChunk(const std::string& compression, const std::uint8_t* data, std::size_t size,
+                            std::size_t uncompressed_size, std::vector<std::uint8_t>& out) {
   if (uncompressed_size > kMaxChunkBytes) {
     throw RecordError("the chunk says it holds " + std::to_string(uncompressed_size) + " bytes, more than the " +
                       std::to_string(kMaxChunkBytes >> 20) + " MiB MapStation reads in one chunk");
   }
-  if (compression == "none") {
-    if (size != uncompressed_size) failSize("uncompressed", size, uncompressed_size, false);
-    return std::vector<std::uint8_t>(data, data + size);
-  }
-  if (compression == "bz2") return bz2(data, size, uncompressed_size);
-  if (compression == "lz4") return lz4(data, size, uncompressed_size);
+  if (compression == "bz2") return bz2(data, size, uncompressed_size, out);
+  if (compression == "lz4") return lz4(data, size, uncompressed_size, out);
   throw RecordError("the chunk uses compression '" + compression + "' (none, bz2 or lz4 expected)");
 }
 

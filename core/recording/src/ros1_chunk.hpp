@@ -12,9 +12,11 @@ namespace mapstation::recording::detail::ros1 {
 // chunk of its own): the limit keeps a damaged size field from claiming the memory.
 constexpr std::size_t kMaxChunkBytes = 256u << 20;
 
-// The `uncompressed_size` bytes the chunk data decompresses to; throws RecordError (unknown
-// compression, corrupt stream, or a size other than the chunk header's).
-std::vector<std::uint8_t> decompressChunk(const std::string& compression, const std::uint8_t* data, std::size_t size,
-                                          std::size_t uncompressed_size);
+// Decompresses the chunk data into the front of `out` (reused from chunk to chunk: it only grows,
+// so a long bag does not allocate and clear a buffer per chunk) and returns `uncompressed_size`;
+// throws RecordError (unknown compression, corrupt stream, or a size other than the chunk
+// header's). "none" is the caller's: its data is used as it is.
+std::size_t decompressChunk(const std::string& compression, const std::uint8_t* data, std::size_t size,
+                            std::size_t uncompressed_size, std::vector<std::uint8_t>& out);
 
 }  // namespace mapstation::recording::detail::ros1
