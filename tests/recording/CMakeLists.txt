@@ -13,4 +13,5 @@ mapstation_add_test(recording_ros2_tests
 # The record-level MCAP reader is private to the library; its test reaches it directly.
 target_include_directories(recording_ros2_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/recording/src)
 target_compile_definitions(recording_ros2_tests PRIVATE
-  MAPSTATION_ROS2_BAG_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/write_ros2_bags.py")
+  MAPSTATION_ROS2_BAG_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/write_ros2_bags.py"
+  MAPSTATION_MCAP_CONFORMANCE_REBUILDER="${CMAKE_CURRENT_SOURCE_DIR}/rebuild_mcap_conformance.py")

@@ -149,19 +149,37 @@ std::string refusal(const std::string& name, std::string bytes) {
   return "";
 }
 
-// The conformance files that hold content (in some copies of the shared data they are Git LFS
-// pointers) with their JSON.
-std::vector<fs::path> conformanceWithContent(const fs::path& root, std::size_t& lfs) {
-  std::vector<fs::path> out;
-  lfs = 0;
-  for (const fs::path& file : conformanceFiles(root)) {
-    if (isLfsPointer(slurp(file))) {
-      ++lfs;
-    } else if (fs::exists(fs::path(file).replace_extension(".json"))) {
-      out.push_back(file);
+// The conformance files to read, each with its JSON beside it: the shared file when it holds
+// content, else (some copies of the shared data hold Git LFS pointers) the file rebuilt from its
+// JSON by rebuild_mcap_conformance.py. The rebuilt bytes carry the JSON's data section and summary
+// CRCs, which the reader checks: a rebuild that is not byte-exact fails the comparison.
+struct ConformanceSet {
+  std::vector<fs::path> files;
+  std::size_t rebuilt = 0;
+};
+const ConformanceSet& conformanceSet(const fs::path& root) {
+  static const ConformanceSet set = [&] {
+    ConformanceSet s;
+    const fs::path rebuilt = test::freshTempDir("mcap_conformance_rebuilt");
+    bool rebuilt_done = false;
+    for (const fs::path& file : conformanceFiles(root)) {
+      if (!fs::exists(fs::path(file).replace_extension(".json"))) continue;
+      if (!isLfsPointer(slurp(file))) {
+        s.files.push_back(file);
+        continue;
+      }
+      if (!rebuilt_done) {
+        const std::string command = "/usr/bin/python3 " + std::string(MAPSTATION_MCAP_CONFORMANCE_REBUILDER) + " " +
+                                    root.string() + " " + rebuilt.string() + " > /dev/null";
+        if (std::system(command.c_str()) != 0) throw std::runtime_error("rebuild_mcap_conformance.py failed");
+        rebuilt_done = true;
+      }
+      s.files.push_back(rebuilt / fs::relative(file, root));
+      ++s.rebuilt;
     }
-  }
-  return out;
+    return s;
+  }();
+  return set;
 }
 
 // What the robustness tests cut and flip: the MCAP files write_ros2_bags.py writes (zstd, lz4 and
@@ -178,8 +196,7 @@ const std::vector<std::pair<std::string, std::string>>& robustnessCorpus() {
       c.emplace_back((dir / name).string(), slurp(dir / name));
     }
     if (const auto root = test::sharedDataRoot(); root && fs::exists(*root / "mcap_conformance")) {
-      std::size_t lfs = 0;
-      for (const fs::path& f : conformanceWithContent(*root / "mcap_conformance", lfs)) c.emplace_back(f.string(), slurp(f));
+      for (const fs::path& f : conformanceSet(*root / "mcap_conformance").files) c.emplace_back(f.string(), slurp(f));
     }
     return c;
   }();
@@ -190,13 +207,9 @@ const std::vector<std::pair<std::string, std::string>>& robustnessCorpus() {
 
 TEST(McapConformance, EveryFileReadsAsItsJsonSays) {
   MAPSTATION_SHARED_DATA_OR_SKIP(root, "mcap_conformance");
-  std::size_t lfs = 0;
-  const std::vector<fs::path> files = conformanceWithContent(root, lfs);
-  if (files.empty()) {
-    GTEST_SKIP() << root << " holds " << lfs << " Git LFS pointer files instead of the MCAP conformance files "
-                 << "(the JSON is there, the .mcap content is not): fetch the LFS objects to run this test";
-  }
-  for (const fs::path& file : files) {
+  const ConformanceSet& set = conformanceSet(root);
+  ASSERT_GE(set.files.size(), 400u);
+  for (const fs::path& file : set.files) {
     SCOPED_TRACE(file.string());
     const json expected = json::parse(slurp(fs::path(file).replace_extension(".json")))["records"];
     mcap::FileSource source(file);
@@ -214,7 +227,10 @@ TEST(McapConformance, EveryFileReadsAsItsJsonSays) {
     }
     EXPECT_EQ(summary.channels.size(), summary_channels);
   }
-  if (lfs > 0) std::cout << "[ info ] " << lfs << " conformance file(s) are Git LFS pointers: not read\n";
+  if (set.rebuilt > 0) {
+    std::cout << "[ info ] " << set.rebuilt << " of " << set.files.size()
+              << " shared conformance files are Git LFS pointers: read as rebuilt from their JSON\n";
+  }
 }
 
 // The ROS 2 MCAP files of write_ros2_bags.py at the record level: every message (channel,
@@ -274,6 +290,7 @@ TEST(McapRobustness, TruncatedCopiesAreRefusedNamingFileAndOffset) {
     }
   }
   EXPECT_GT(cuts, 30000u);
+  std::cout << "[ info ] " << cuts << " truncated copies of " << robustnessCorpus().size() << " files refused\n";
 }
 
 TEST(McapRobustness, FlippedBytesAreRefused) {
