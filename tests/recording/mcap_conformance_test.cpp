@@ -192,7 +192,7 @@ const std::vector<std::pair<std::string, std::string>>& robustnessCorpus() {
     if (std::system(("/usr/bin/python3 " + std::string(MAPSTATION_ROS2_BAG_WRITER) + " " + dir.string()).c_str()) != 0) {
       throw std::runtime_error("write_ros2_bags.py failed");
     }
-    for (const char* name : {"zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap"}) {
+    for (const char* name : {"zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap", "unchunked_summary.mcap"}) {
       c.emplace_back((dir / name).string(), slurp(dir / name));
     }
     if (const auto root = test::sharedDataRoot(); root && fs::exists(*root / "mcap_conformance")) {
@@ -239,7 +239,7 @@ TEST(McapConformance, GeneratedRos2FilesAtRecordLevel) {
   const fs::path dir = test::freshTempDir("mcap_generated_records");
   ASSERT_EQ(std::system(("/usr/bin/python3 " + std::string(MAPSTATION_ROS2_BAG_WRITER) + " " + dir.string()).c_str()), 0);
   const json expected = json::parse(slurp(dir / "expected.json"));
-  for (const char* name : {"zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap"}) {
+  for (const char* name : {"zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap", "unchunked_summary.mcap"}) {
     SCOPED_TRACE(name);
     mcap::FileSource source(dir / name);
     JsonRecords got;

@@ -116,6 +116,9 @@ TEST_F(Ros2Bags, McapZstdChunksWithSummary) { expectBagAsWritten(dir() / "zstd.m
 TEST_F(Ros2Bags, McapLz4ChunksWithSummary) { expectBagAsWritten(dir() / "lz4.mcap", BagFormat::Ros2Mcap, true); }
 TEST_F(Ros2Bags, McapWithoutSummaryIsScanned) { expectBagAsWritten(dir() / "plain.mcap", BagFormat::Ros2Mcap, true); }
 TEST_F(Ros2Bags, McapUnchunked) { expectBagAsWritten(dir() / "unchunked.mcap", BagFormat::Ros2Mcap, true); }
+TEST_F(Ros2Bags, McapUnchunkedWithSummaryIsScannedForTimes) {
+  expectBagAsWritten(dir() / "unchunked_summary.mcap", BagFormat::Ros2Mcap, true);
+}
 
 TEST_F(Ros2Bags, BagFolderWithMetadataYaml) {
   const fs::path folder = test::freshTempDir("ros2_bag_folder") / "rosbag2_2024_01_01";
@@ -242,7 +245,8 @@ TEST_P(Ros2BagsDecoded, MessagesDecodeToWhatWasWritten) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllStorages, Ros2BagsDecoded,
-                         ::testing::Values("humble.db3", "jazzy.db3", "zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap"),
+                         ::testing::Values("humble.db3", "jazzy.db3", "zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap",
+                                           "unchunked_summary.mcap"),
                          [](const auto& info) {
                            std::string name = info.param;
                            std::replace(name.begin(), name.end(), '.', '_');

@@ -10,6 +10,7 @@ here, go into:
   lz4.mcap         the same with lz4 (LZ4 frame) chunks
   plain.mcap       uncompressed chunks, no summary (readers must scan)
   unchunked.mcap   messages outside chunks, no summary
+  unchunked_summary.mcap  messages outside chunks, a summary without chunk indexes
   expected.json    every message (topic, log time, payload hex) and what it holds (scan points,
                    IMU values), the topics with counts and times.
 """
@@ -316,6 +317,7 @@ def main():
     write_mcap(os.path.join(out_dir, "lz4.mcap"), msgs, "lz4")
     write_mcap(os.path.join(out_dir, "plain.mcap"), msgs, "", summary=False)
     write_mcap(os.path.join(out_dir, "unchunked.mcap"), msgs, "", chunked=False, summary=False)
+    write_mcap(os.path.join(out_dir, "unchunked_summary.mcap"), msgs, "", chunked=False, summary=True)
     topics = []
     for name, typ in [(LIDAR, PC2), (IMU, IMU_TYPE)]:
         times = [m["log_time"] for m in msgs if m["topic"] == name]

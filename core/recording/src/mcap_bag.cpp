@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -147,7 +148,8 @@ class McapBag final : public BagReader {
     if (!s.present || !s.statistics) return false;
     const mcap::Statistics& st = *s.statistics;
     if (st.message_count > 0 && st.channel_message_counts.empty()) return false;
-    if (st.chunk_count != s.chunk_indexes.size()) return false;  // messages outside chunks, or indexes missing
+    if (st.chunk_count != s.chunk_indexes.size()) return false;  // indexes missing
+    if (st.message_count > 0 && s.chunk_indexes.empty()) return false;  // messages outside chunks: no index times
     std::uint64_t listed = 0;
     for (const auto& entry : st.channel_message_counts) listed += entry.second;
     if (listed != st.message_count) return false;
@@ -172,15 +174,16 @@ class McapBag final : public BagReader {
     for (const auto& [channel, n] : st.channel_message_counts) {
       if (n == 0 || channel_topic_.count(channel) == 0) continue;
       if (!channel_ids.count(channel)) return false;
-      const auto [first, last] = channelTimes(s, channel);
-      countInto(channel, n, first, last);
+      const auto times = channelTimes(s, channel);
+      if (!times) return false;  // on no indexed chunk: outside chunks
+      countInto(channel, n, times->first, times->second);
     }
     return true;
   }
 
   // First and last log time of one channel from the Message Index records of the chunks that
   // hold it: chunks in order of their start (end) time until none can hold an earlier (later) one.
-  std::pair<std::uint64_t, std::uint64_t> channelTimes(const mcap::Summary& s, std::uint16_t channel) {
+  std::optional<std::pair<std::uint64_t, std::uint64_t>> channelTimes(const mcap::Summary& s, std::uint16_t channel) {
     std::vector<const mcap::ChunkIndex*> chunks;
     for (const mcap::ChunkIndex& ci : s.chunk_indexes) {
       if (ci.message_index_offsets.count(channel)) chunks.push_back(&ci);
@@ -209,8 +212,8 @@ class McapBag final : public BagReader {
       if (ci->message_end_time <= last) break;
       last = std::max(last, timesIn(*ci).second);
     }
-    if (first == std::numeric_limits<std::uint64_t>::max()) first = last;
-    return {first, last};
+    if (first == std::numeric_limits<std::uint64_t>::max()) return std::nullopt;
+    return std::pair{first, last};
   }
 
   void fromScan() {
