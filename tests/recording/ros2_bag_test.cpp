@@ -177,16 +177,22 @@ TEST_F(Ros2Bags, TruncatedSqliteIsRefusedNamingTheFile) {
 
 TEST_F(Ros2Bags, CorruptMcapChunkIsRefusedWithItsOffset) {
   for (const char* name : {"zstd.mcap", "lz4.mcap", "plain.mcap"}) {
+    SCOPED_TRACE(name);
     std::string bytes = io::readWholeFile(dir() / name);
     bytes[200] = static_cast<char>(bytes[200] ^ 0x10);  // inside the first chunk's records
     const fs::path file = test::freshTempDir("ros2_corrupt_mcap") / name;
     std::ofstream(file, std::ios::binary) << bytes;
-    test::expectIoErrorWhere(
-        [&] {
-          const auto bag = recording::openBag(file);
-          readAll(*bag);
-        },
-        file, "", "byte", test::LocationMatch::Prefix);
+    const bool summary = std::string(name) != "plain.mcap";
+    if (summary) {
+      // Opening reads the summary only (no chunk is decompressed), so it succeeds with the counts.
+      const auto bag = recording::openBag(file);
+      EXPECT_EQ(bag->topics().size(), 2u);
+      EXPECT_EQ(bag->topics()[1].message_count, 25u);
+      test::expectIoErrorWhere([&] { readAll(*bag); }, file, "Chunk record", "byte 51", test::LocationMatch::Exact);
+    } else {
+      // Without a summary, opening scans the chunks and finds it.
+      test::expectIoErrorWhere([&] { recording::openBag(file); }, file, "Chunk record", "byte 51", test::LocationMatch::Exact);
+    }
   }
 }
 
