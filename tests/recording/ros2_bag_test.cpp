@@ -116,6 +116,9 @@ TEST_F(Ros2Bags, McapZstdChunksWithSummary) { expectBagAsWritten(dir() / "zstd.m
 TEST_F(Ros2Bags, McapLz4ChunksWithSummary) { expectBagAsWritten(dir() / "lz4.mcap", BagFormat::Ros2Mcap, true); }
 TEST_F(Ros2Bags, McapWithoutSummaryIsScanned) { expectBagAsWritten(dir() / "plain.mcap", BagFormat::Ros2Mcap, true); }
 TEST_F(Ros2Bags, McapUnchunked) { expectBagAsWritten(dir() / "unchunked.mcap", BagFormat::Ros2Mcap, true); }
+TEST_F(Ros2Bags, McapUnchunkedWithSummaryIsScannedForTimes) {
+  expectBagAsWritten(dir() / "unchunked_summary.mcap", BagFormat::Ros2Mcap, true);
+}
 
 TEST_F(Ros2Bags, BagFolderWithMetadataYaml) {
   const fs::path folder = test::freshTempDir("ros2_bag_folder") / "rosbag2_2024_01_01";
@@ -174,16 +177,22 @@ TEST_F(Ros2Bags, TruncatedSqliteIsRefusedNamingTheFile) {
 
 TEST_F(Ros2Bags, CorruptMcapChunkIsRefusedWithItsOffset) {
   for (const char* name : {"zstd.mcap", "lz4.mcap", "plain.mcap"}) {
+    SCOPED_TRACE(name);
     std::string bytes = io::readWholeFile(dir() / name);
     bytes[200] = static_cast<char>(bytes[200] ^ 0x10);  // inside the first chunk's records
     const fs::path file = test::freshTempDir("ros2_corrupt_mcap") / name;
     std::ofstream(file, std::ios::binary) << bytes;
-    test::expectIoErrorWhere(
-        [&] {
-          const auto bag = recording::openBag(file);
-          readAll(*bag);
-        },
-        file, "", "byte", test::LocationMatch::Prefix);
+    const bool summary = std::string(name) != "plain.mcap";
+    if (summary) {
+      // Opening reads the summary only (no chunk is decompressed), so it succeeds with the counts.
+      const auto bag = recording::openBag(file);
+      EXPECT_EQ(bag->topics().size(), 2u);
+      EXPECT_EQ(bag->topics()[1].message_count, 25u);
+      test::expectIoErrorWhere([&] { readAll(*bag); }, file, "Chunk record", "byte 51", test::LocationMatch::Exact);
+    } else {
+      // Without a summary, opening scans the chunks and finds it.
+      test::expectIoErrorWhere([&] { recording::openBag(file); }, file, "Chunk record", "byte 51", test::LocationMatch::Exact);
+    }
   }
 }
 
@@ -242,7 +251,8 @@ TEST_P(Ros2BagsDecoded, MessagesDecodeToWhatWasWritten) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllStorages, Ros2BagsDecoded,
-                         ::testing::Values("humble.db3", "jazzy.db3", "zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap"),
+                         ::testing::Values("humble.db3", "jazzy.db3", "zstd.mcap", "lz4.mcap", "plain.mcap", "unchunked.mcap",
+                                           "unchunked_summary.mcap"),
                          [](const auto& info) {
                            std::string name = info.param;
                            std::replace(name.begin(), name.end(), '.', '_');
