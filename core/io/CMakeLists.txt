@@ -21,6 +21,11 @@ add_library(mapstation_io STATIC
   src/las_header.cpp
   src/las.cpp
   src/laz_arithmetic.cpp
+  # LAZ 1.4 layered items (formats 6-8)
+  src/laz_layered.cpp
+  src/laz_point14.cpp
+  src/laz_rgb14.cpp
+  src/laz_byte14.cpp
   src/kitti_bin.cpp
   # text formats (helper B)
   src/text_format_support.cpp

@@ -1,0 +1,100 @@
+// The byte14 item (compressor version 3): the extra bytes after the standard fields of a LAS 1.4
+// record. Every byte is a layer of its own, coded as its difference (mod 256) from the same
+// byte of the last point of the same scanner channel.
+#include "laz_chunk_codec.hpp"
+#include "laz_layered_items.hpp"
+
+namespace mapstation::io::detail::laz {
+namespace {
+
+struct ByteChannel {
+  std::vector<std::uint8_t> last;
+  std::vector<SymbolModel> models;  // one per byte, 256 symbols
+  explicit ByteChannel(std::vector<std::uint8_t> from) : last(std::move(from)) {
+    models.reserve(last.size());
+    for (std::size_t i = 0; i < last.size(); ++i) models.emplace_back(256);
+  }
+};
+
+class Byte14Coder final : public LayeredItemCoder {
+ public:
+  explicit Byte14Coder(std::size_t count) : count_(count), present_(count), changed_(count) {}
+  std::size_t layerCount() const override { return count_; }
+  const char* layerName(std::size_t) const override { return "extra byte"; }
+
+  void beginDecode(const std::uint8_t* first, const LayerBytes* layers, unsigned& channel) override {
+    dec_.assign(count_, ArithmeticDecoder());
+    for (std::size_t i = 0; i < count_; ++i) {
+      present_[i] = layers[i].size > 0;
+      if (present_[i]) dec_[i].start(layers[i].data, layers[i].size);
+    }
+    start(first, channel);
+  }
+  void decode(std::uint8_t* out, unsigned& channel) override {
+    ByteChannel& ch = follow(channel);
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (present_[i]) ch.last[i] = foldByte(ch.last[i] + static_cast<int>(dec_[i].decodeSymbol(ch.models[i])));
+      out[i] = ch.last[i];
+    }
+  }
+  int overranLayer() const override {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (present_[i] && dec_[i].overran()) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  void beginEncode(const std::uint8_t* first, unsigned& channel) override {
+    enc_.clear();
+    for (std::size_t i = 0; i < count_; ++i) enc_.push_back(std::make_unique<ArithmeticEncoder>());
+    changed_.assign(count_, false);
+    start(first, channel);
+  }
+  void encode(const std::uint8_t* record, unsigned& channel) override {
+    ByteChannel& ch = follow(channel);
+    for (std::size_t i = 0; i < count_; ++i) {
+      const int diff = int(record[i]) - int(ch.last[i]);
+      if (diff != 0) changed_[i] = true;
+      enc_[i]->encodeSymbol(ch.models[i], foldByte(diff));
+      ch.last[i] = record[i];
+    }
+  }
+  std::vector<std::string> finishEncode() override {
+    std::vector<std::string> layers(count_);
+    for (std::size_t i = 0; i < count_; ++i) {
+      std::string bytes = enc_[i]->finish();
+      if (changed_[i]) layers[i] = std::move(bytes);
+    }
+    return layers;
+  }
+
+ private:
+  void start(const std::uint8_t* first, unsigned channel) {
+    for (auto& c : channels_) c.reset();
+    current_ = channel & 3;
+    channels_[current_] = std::make_unique<ByteChannel>(std::vector<std::uint8_t>(first, first + count_));
+  }
+  // Follows point14's scanner channel; a new one starts from the bytes the previous had last.
+  ByteChannel& follow(unsigned channel) {
+    channel &= 3;
+    if (channel != current_) {
+      if (!channels_[channel]) channels_[channel] = std::make_unique<ByteChannel>(channels_[current_]->last);
+      current_ = channel;
+    }
+    return *channels_[current_];
+  }
+
+  std::size_t count_;
+  std::array<std::unique_ptr<ByteChannel>, 4> channels_;
+  unsigned current_ = 0;
+  std::vector<ArithmeticDecoder> dec_;
+  std::vector<bool> present_;
+  std::vector<std::unique_ptr<ArithmeticEncoder>> enc_;
+  std::vector<bool> changed_;
+};
+
+}  // namespace
+
+std::unique_ptr<LayeredItemCoder> makeByte14Coder(std::size_t count) { return std::make_unique<Byte14Coder>(count); }
+
+}  // namespace mapstation::io::detail::laz
