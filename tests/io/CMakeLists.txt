@@ -34,3 +34,4 @@ mapstation_add_test(io_laz_layered_tests
   SOURCES laz_layered_test.cpp
   LIBS mapstation_io)
 target_include_directories(io_laz_layered_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/src)
+target_compile_definitions(io_laz_layered_tests PRIVATE MAPSTATION_LAZ_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")

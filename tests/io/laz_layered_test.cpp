@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -428,6 +429,65 @@ TEST(LazLayered, CopcChunksDecodeToTheirLasTwin) {
   std::size_t same = 0;
   for (std::size_t i = 0; i < expected.size(); ++i) same += decoded[i] == expected[i] ? 1 : 0;
   EXPECT_EQ(same, expected.size()) << "of " << expected.size() << " points";
+}
+
+// Optional oracle: laz-perf (the npm package, LASzip-compatible) decodes chunks we encoded to
+// the same records. Runs when MAPSTATION_LAZPERF_DIR names a folder holding
+// node_modules/laz-perf (`npm install laz-perf@0.0.7` there) and node is on the PATH.
+TEST(LazLayered, LazPerfDecodesOurChunks) {
+  const char* dir = std::getenv("MAPSTATION_LAZPERF_DIR");
+  if (dir == nullptr || *dir == '\0') GTEST_SKIP() << "set MAPSTATION_LAZPERF_DIR to run laz-perf as an oracle";
+  const std::filesystem::path tmp = mapstation::test::freshTempDir("laz_layered_lazperf");
+  Bytes input, expected;
+  auto put32 = [&input](std::size_t v) {
+    std::uint8_t b[4];
+    storeLittleEndian<std::uint32_t>(b, static_cast<std::uint32_t>(v));
+    input.insert(input.end(), b, b + 4);
+  };
+  int cases = 0;
+  for (int format : {6, 7, 8}) {
+    for (std::uint16_t extra : {0, 3}) {
+      const auto items = itemsFor(format, extra);
+      const std::size_t record = recordLength(items);
+      for (int kind = 0; kind < 3; ++kind) {
+        const std::size_t count = kind == 2 ? 300 : 4000;
+        const Bytes records = kind == 2 ? randomRecords(record, count, 77 + format)
+                                        : scannerRecords(format, extra, count, 31 + format + extra, kind == 0 ? 4 : 1);
+        const std::string chunk = encodeChunkLayered(items, records.data(), count);
+        put32(static_cast<std::size_t>(format));
+        put32(record);
+        put32(count);
+        put32(chunk.size());
+        input.insert(input.end(), chunk.begin(), chunk.end());
+        expected.insert(expected.end(), records.begin(), records.end());
+        ++cases;
+      }
+    }
+  }
+  {
+    std::ofstream out(tmp / "chunks.bin", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(input.data()), static_cast<std::streamsize>(input.size()));
+  }
+  const std::string command = "node \"" MAPSTATION_LAZ_TOOLS_DIR "/lazperf_chunk_oracle.cjs\" \"" + std::string(dir) +
+                              "\" \"" + (tmp / "chunks.bin").string() + "\" \"" + (tmp / "records.bin").string() + "\"";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const Bytes decoded = readFile(tmp / "records.bin");
+  ASSERT_EQ(decoded.size(), expected.size());
+  // Compare case by case so a failure names the format.
+  std::size_t at = 0;
+  for (int format : {6, 7, 8}) {
+    for (std::uint16_t extra : {0, 3}) {
+      const std::size_t record = recordLength(itemsFor(format, extra));
+      for (int kind = 0; kind < 3; ++kind) {
+        const std::size_t bytes = record * (kind == 2 ? 300 : 4000);
+        const Bytes a(expected.begin() + long(at), expected.begin() + long(at + bytes));
+        const Bytes b(decoded.begin() + long(at), decoded.begin() + long(at + bytes));
+        EXPECT_EQ(firstDifference(a, b, record), -1) << "format " << format << " extra " << extra << " kind " << kind;
+        at += bytes;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 18);
 }
 
 }  // namespace

@@ -31,10 +31,11 @@ class Byte14Coder final : public LayeredItemCoder {
     start(first, channel);
   }
   void decode(std::uint8_t* out, unsigned& channel) override {
-    ByteChannel& ch = follow(channel);
+    std::vector<std::uint8_t>& last = follow(channel);
+    ByteChannel& ch = *channels_[current_];
     for (std::size_t i = 0; i < count_; ++i) {
-      if (present_[i]) ch.last[i] = foldByte(ch.last[i] + static_cast<int>(dec_[i].decodeSymbol(ch.models[i])));
-      out[i] = ch.last[i];
+      if (present_[i]) last[i] = foldByte(last[i] + static_cast<int>(dec_[i].decodeSymbol(ch.models[i])));
+      out[i] = last[i];
     }
   }
   int overranLayer() const override {
@@ -51,12 +52,13 @@ class Byte14Coder final : public LayeredItemCoder {
     start(first, channel);
   }
   void encode(const std::uint8_t* record, unsigned& channel) override {
-    ByteChannel& ch = follow(channel);
+    std::vector<std::uint8_t>& last = follow(channel);
+    ByteChannel& ch = *channels_[current_];
     for (std::size_t i = 0; i < count_; ++i) {
-      const int diff = int(record[i]) - int(ch.last[i]);
+      const int diff = int(record[i]) - int(last[i]);
       if (diff != 0) changed_[i] = true;
       enc_[i]->encodeSymbol(ch.models[i], foldByte(diff));
-      ch.last[i] = record[i];
+      last[i] = record[i];
     }
   }
   std::vector<std::string> finishEncode() override {
@@ -74,14 +76,21 @@ class Byte14Coder final : public LayeredItemCoder {
     current_ = channel & 3;
     channels_[current_] = std::make_unique<ByteChannel>(std::vector<std::uint8_t>(first, first + count_));
   }
-  // Follows point14's scanner channel; a new one starts from the bytes the previous had last.
-  ByteChannel& follow(unsigned channel) {
+  // Switches to the context handed over and returns the bytes to predict from and update; a new
+  // channel starts from the bytes the previous one had last. As in rgb14, on a switch to a
+  // channel seen before this one point still uses (and updates) the previous channel's bytes,
+  // with the new channel's models: what LASzip does, so what LAZ files hold.
+  std::vector<std::uint8_t>& follow(unsigned channel) {
     channel &= 3;
+    ByteChannel* last_owner = channels_[current_].get();
     if (channel != current_) {
-      if (!channels_[channel]) channels_[channel] = std::make_unique<ByteChannel>(channels_[current_]->last);
       current_ = channel;
+      if (!channels_[channel]) {
+        channels_[channel] = std::make_unique<ByteChannel>(last_owner->last);
+        last_owner = channels_[channel].get();
+      }
     }
-    return *channels_[current_];
+    return last_owner->last;
   }
 
   std::size_t count_;

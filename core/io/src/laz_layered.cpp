@@ -73,6 +73,14 @@ std::vector<ItemCoder> makeCoders(const std::vector<Item>& items, std::size_t* r
   return coders;
 }
 
+// The context the items after point14 get for a point: the scanner channel on a point whose
+// channel changed, and 0 on every other point. That is what LASzip does (its per-point context
+// variable starts at 0 and only point14's channel switch sets it), so every LAZ writer and
+// reader does it, and the rgb/nir/byte items switch their context to 0 on such points.
+unsigned itemContext(unsigned channel_before, unsigned channel_now) {
+  return channel_now != channel_before ? channel_now : 0u;
+}
+
 }  // namespace
 
 void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
@@ -133,7 +141,10 @@ void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data
   for (std::size_t i = 1; i < point_count; ++i) {
     std::uint8_t* rec = out + i * record;
     try {
-      for (ItemCoder& c : coders) c.coder->decode(rec + c.offset, channel);
+      const unsigned before = channel;
+      coders[0].coder->decode(rec, channel);
+      unsigned context = itemContext(before, channel);
+      for (std::size_t k = 1; k < coders.size(); ++k) coders[k].coder->decode(rec + coders[k].offset, context);
     } catch (const ChunkError& e) {
       throw ChunkError(i, e.what());
     }
@@ -157,7 +168,10 @@ std::string encodeChunkLayered(const std::vector<Item>& items, const std::uint8_
   for (ItemCoder& c : coders) c.coder->beginEncode(records + c.offset, channel);
   for (std::size_t i = 1; i < point_count; ++i) {
     const std::uint8_t* rec = records + i * record;
-    for (ItemCoder& c : coders) c.coder->encode(rec + c.offset, channel);
+    const unsigned before = channel;
+    coders[0].coder->encode(rec, channel);
+    unsigned context = itemContext(before, channel);
+    for (std::size_t k = 1; k < coders.size(); ++k) coders[k].coder->encode(rec + coders[k].offset, context);
   }
 
   std::vector<std::string> layers;

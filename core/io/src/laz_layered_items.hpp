@@ -1,7 +1,7 @@
 #pragma once
 // The LAS 1.4 "layered" LAZ items (compressor version 3): point14 (formats 6-8), rgb14 (7),
 // rgbnir14 (8) and byte14 (extra bytes). Every item keeps up to four contexts, one per scanner
-// channel (the point14 item decides the channel of each point and the others follow it), and
+// channel (the point14 item decides the channel of each point and tells the others), and
 // codes each of its attributes into a layer of its own: an independent arithmetic stream, so a
 // chunk can leave out the layers whose values never change. Written from the published LAZ
 // description (LASzip's v3 items), in our own structure; laz_layered.cpp frames the chunk.
@@ -23,8 +23,9 @@ struct LayerBytes {
 };
 
 // The shape every layered item has. A coder is used for one chunk, either to decode or to
-// encode. `channel` is the scanner channel of the current point: point14 sets it, the others
-// read it.
+// encode. `channel` is the context: point14 sets it to the point's scanner channel; the other
+// items are given what laz_layered.cpp's itemContext() says (as LASzip does: the channel on a
+// point where it changed, else 0) and switch their context to it.
 class LayeredItemCoder {
  public:
   virtual ~LayeredItemCoder() = default;

@@ -82,15 +82,22 @@ class Rgb14Coder final : public LayeredItemCoder {
     current_ = channel & 3;
     channels_[current_] = std::make_unique<ColourChannel>(unpack(first));
   }
-  // Follows point14 to the point's scanner channel; a channel new in this chunk starts from
-  // the colour the previous channel had last.
-  ColourChannel& follow(unsigned channel) {
+  // Switches to the context laz_layered.cpp hands over and returns the colour to predict from and
+  // update. A channel new in this chunk starts from the colour the previous channel had last.
+  // On a switch to a channel seen before, LASzip (and so every LAZ file) keeps predicting this
+  // one point from, and storing it into, the previous channel's colour, while using the new
+  // channel's models; we do the same, or our streams would not match theirs.
+  std::array<std::uint16_t, 4>& follow(unsigned channel) {
     channel &= 3;
+    ColourChannel* last_owner = channels_[current_].get();
     if (channel != current_) {
-      if (!channels_[channel]) channels_[channel] = std::make_unique<ColourChannel>(channels_[current_]->last);
       current_ = channel;
+      if (!channels_[channel]) {
+        channels_[channel] = std::make_unique<ColourChannel>(last_owner->last);
+        last_owner = channels_[channel].get();
+      }
     }
-    return *channels_[current_];
+    return last_owner->last;
   }
 
   bool nir_;
@@ -103,8 +110,8 @@ class Rgb14Coder final : public LayeredItemCoder {
 };
 
 void Rgb14Coder::decode(std::uint8_t* out, unsigned& channel) {
-  ColourChannel& ch = follow(channel);
-  std::array<std::uint16_t, 4>& last = ch.last;
+  std::array<std::uint16_t, 4>& last = follow(channel);
+  ColourChannel& ch = *channels_[current_];
   if (present_[0]) {
     ArithmeticDecoder& d = dec_[0];
     const std::uint32_t sym = d.decodeSymbol(ch.rgb_used);
@@ -151,9 +158,9 @@ void Rgb14Coder::decode(std::uint8_t* out, unsigned& channel) {
 }
 
 void Rgb14Coder::encode(const std::uint8_t* record, unsigned& channel) {
-  ColourChannel& ch = follow(channel);
+  std::array<std::uint16_t, 4>& last = follow(channel);
+  ColourChannel& ch = *channels_[current_];
   const std::array<std::uint16_t, 4> c = unpack(record);
-  const std::array<std::uint16_t, 4>& last = ch.last;
   ArithmeticEncoder& e = *enc_[0];
   const std::uint32_t sym = changedBytes(last, c);
   e.encodeSymbol(ch.rgb_used, sym);
@@ -191,7 +198,7 @@ void Rgb14Coder::encode(const std::uint8_t* record, unsigned& channel) {
     if (nsym & 2u) n.encodeSymbol(ch.nir_diff[1], foldByte(hi(c[3]) - hi(last[3])));
     if (nsym != 0) changed_[1] = true;
   }
-  ch.last = c;
+  last = c;
 }
 
 }  // namespace
