@@ -21,6 +21,9 @@ add_library(mapstation_io STATIC
   src/las_header.cpp
   src/las.cpp
   src/laz_arithmetic.cpp
+  src/laz_items_v2.cpp
+  src/laz_pointwise.cpp
+  src/laz.cpp
   # LAZ 1.4 layered items (formats 6-8)
   src/laz_layered.cpp
   src/laz_point14.cpp

@@ -25,7 +25,7 @@ mapstation_add_test(io_grid_tests SOURCES grid_map_test.cpp LIBS mapstation_io)
 # LAZ (compressed LAS): our range coder, chunk codecs and container, against the laz-perf/PDAL
 # files of shared/data/laz and their LAS twins, plus round trips and damaged files
 mapstation_add_test(io_laz_tests
-  SOURCES laz_arithmetic_test.cpp
+  SOURCES laz_arithmetic_test.cpp laz_real_data_test.cpp
   LIBS mapstation_io)
 target_include_directories(io_laz_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/src)
 # LAZ 1.4 layered chunks (point formats 6-8: point14, rgb14, rgbnir14, byte14 v3): chunk round
