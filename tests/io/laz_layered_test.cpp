@@ -17,6 +17,8 @@
 
 #include "laz_chunk_codec.hpp"
 #include "little_endian.hpp"
+#include "mapstation/io/las.hpp"
+#include "mapstation/io/laz.hpp"
 #include "test_data.hpp"
 
 namespace mapstation::io::detail::laz {
@@ -488,6 +490,113 @@ TEST(LazLayered, LazPerfDecodesOurChunks) {
     }
   }
   EXPECT_EQ(cases, 18);
+}
+
+// Through the public API: readLazRecords of the COPC file gives the twin's records as a set
+// (x, y, z, intensity, GPS time, RGB, classification), its chunk table and all.
+TEST(LazLayered, CopcThroughReadLazRecordsIsTheTwin) {
+  MAPSTATION_SHARED_DATA_OR_SKIP(copc_path, "laz/1.2-with-color.copc.laz");
+  MAPSTATION_SHARED_DATA_OR_SKIP(twin_path, "laz/1.2-with-color.las");
+  const io::LasRecords copc = io::readLazRecords(copc_path);
+  const io::LasRecords twin = io::readLasRecords(twin_path);
+  ASSERT_EQ(copc.header.point_format, 7);
+  ASSERT_EQ(copc.header.point_count, 1065u);
+  ASSERT_EQ(twin.header.point_count, 1065u);
+  auto keys = [](const io::LasRecords& f, std::size_t gps_at, std::size_t rgb_at, std::size_t class_at, int mask) {
+    std::vector<PointKey> k;
+    for (std::size_t i = 0; i < f.header.point_count; ++i) {
+      const std::uint8_t* r = f.records.data() + i * f.header.record_length;
+      long long xyz[3];
+      for (int a = 0; a < 3; ++a) {
+        xyz[a] = std::llround((f.header.offset[a] + f.header.scale[a] * loadLittleEndian<std::int32_t>(r + 4 * a)) * 1000.0);
+      }
+      k.emplace_back(xyz[0], xyz[1], xyz[2], loadLittleEndian<std::uint16_t>(r + 12), loadLittleEndian<double>(r + gps_at),
+                     loadLittleEndian<std::uint16_t>(r + rgb_at), loadLittleEndian<std::uint16_t>(r + rgb_at + 2),
+                     loadLittleEndian<std::uint16_t>(r + rgb_at + 4), r[class_at] & mask);
+    }
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  EXPECT_EQ(keys(copc, 22, 30, 16, 0xFF), keys(twin, 20, 28, 15, 0x1F));
+}
+
+io::LasRecords layeredFile(int format, std::uint16_t extra, std::size_t count, std::uint64_t seed) {
+  io::LasRecords f;
+  f.header.version_minor = 4;
+  f.header.point_format = format;
+  f.header.record_length = static_cast<std::uint16_t>(recordLength(itemsFor(format, extra)));
+  f.header.point_count = count;
+  f.header.scale = Eigen::Vector3d::Constant(0.001);
+  f.header.offset = Eigen::Vector3d(1000.0, 2000.0, 0.0);
+  f.header.global_encoding = 1u << 4;
+  f.records = scannerRecords(format, extra, count, seed);
+  return f;
+}
+
+// writeLazRecords / readLazRecords keep every byte of formats 6-8 with extra bytes, with one
+// chunk or many.
+TEST(LazLayered, WriteLazRecordsRoundTripIsExact) {
+  const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_records");
+  for (int format : {6, 7, 8}) {
+    for (std::uint16_t extra : {0, 4}) {
+      const io::LasRecords f = layeredFile(format, extra, 12345, 50 + format + extra);
+      for (std::uint32_t chunk : {1000u, 50000u}) {
+        const std::filesystem::path file =
+            dir / ("f" + std::to_string(format) + "_e" + std::to_string(extra) + "_c" + std::to_string(chunk) + ".laz");
+        io::LazWriteOptions options;
+        options.chunk_size = chunk;
+        io::writeLazRecords(file, f, options);
+        const io::LasRecords back = io::readLazRecords(file);
+        EXPECT_EQ(back.header.point_format, format);
+        EXPECT_EQ(back.header.record_length, f.header.record_length);
+        ASSERT_EQ(back.header.point_count, f.header.point_count);
+        EXPECT_EQ(firstDifference(f.records, back.records, f.header.record_length), -1)
+            << "format " << format << " extra " << extra << " chunk " << chunk;
+        const io::LazFileInfo info = io::describeLaz(file);
+        EXPECT_EQ(info.compressor, 3);
+        EXPECT_EQ(info.chunk_count, (f.header.point_count + chunk - 1) / chunk);
+        EXPECT_LT(std::filesystem::file_size(file), f.records.size() / 2);
+      }
+    }
+  }
+}
+
+// writeLaz / readLaz of a cloud in formats 6-8 give what writeLas / readLas give.
+TEST(LazLayered, WriteLazCloudRoundTripMatchesLas) {
+  const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_cloud");
+  std::mt19937_64 rng(5);
+  geometry::PointCloud cloud;
+  double t = 1.0e5;
+  for (int i = 0; i < 20000; ++i) {
+    cloud.points.emplace_back(100.0 + 0.01 * i + 0.001 * double(rng() % 100), -50.0 + 0.02 * double(rng() % 1000),
+                              3.0 + 0.001 * double(rng() % 5000));
+    cloud.intensity.push_back(static_cast<float>(rng() % 4000));
+    t += (rng() % 10 == 0) ? 0.0 : 1.0e-5;
+    cloud.time.push_back(t);
+    cloud.rgb.push_back({static_cast<std::uint16_t>(rng()), static_cast<std::uint16_t>(rng() % 256),
+                         static_cast<std::uint16_t>(40000 + rng() % 30)});
+  }
+  for (int format : {6, 7, 8}) {
+    io::LazWriteOptions options;
+    options.las.version_minor = 4;
+    options.las.point_format = format;
+    options.chunk_size = 7000;
+    const auto laz = dir / ("cloud" + std::to_string(format) + ".laz");
+    const auto las = dir / ("cloud" + std::to_string(format) + ".las");
+    io::writeLaz(laz, cloud, options);
+    io::writeLas(las, cloud, options.las);
+    const geometry::PointCloud a = io::readLaz(laz), b = io::readLas(las);
+    ASSERT_EQ(a.size(), cloud.size());
+    ASSERT_EQ(b.size(), cloud.size());
+    EXPECT_EQ(a.points, b.points) << "format " << format;
+    EXPECT_EQ(a.intensity, b.intensity) << "format " << format;
+    EXPECT_EQ(a.time, b.time) << "format " << format;
+    EXPECT_EQ(a.time, cloud.time) << "format " << format;
+    EXPECT_EQ(a.rgb, b.rgb) << "format " << format;
+    if (format >= 7) {
+      EXPECT_EQ(a.rgb, cloud.rgb) << "format " << format;
+    }
+  }
 }
 
 }  // namespace
