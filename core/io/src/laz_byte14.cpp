@@ -9,11 +9,11 @@ namespace {
 
 struct ByteChannel {
   std::vector<std::uint8_t> last;
-  std::vector<SymbolModel> models;  // one per byte, 256 symbols
-  explicit ByteChannel(std::vector<std::uint8_t> from) : last(std::move(from)) {
-    models.reserve(last.size());
-    for (std::size_t i = 0; i < last.size(); ++i) models.emplace_back(256);
-  }
+  // One 256-symbol model per byte, made when the byte is first coded: a decoder never makes
+  // them for layers the chunk leaves out (a record may have thousands of constant extra bytes).
+  std::vector<std::unique_ptr<SymbolModel>> models;
+  explicit ByteChannel(std::vector<std::uint8_t> from) : last(std::move(from)), models(last.size()) {}
+  SymbolModel& model(std::size_t i) { return lazyModel(models[i], 256); }
 };
 
 class Byte14Coder final : public LayeredItemCoder {
@@ -34,7 +34,7 @@ class Byte14Coder final : public LayeredItemCoder {
     std::vector<std::uint8_t>& last = follow(channel);
     ByteChannel& ch = *channels_[current_];
     for (std::size_t i = 0; i < count_; ++i) {
-      if (present_[i]) last[i] = foldByte(last[i] + static_cast<int>(dec_[i].decodeSymbol(ch.models[i])));
+      if (present_[i]) last[i] = foldByte(last[i] + static_cast<int>(dec_[i].decodeSymbol(ch.model(i))));
       out[i] = last[i];
     }
   }
@@ -57,7 +57,7 @@ class Byte14Coder final : public LayeredItemCoder {
     for (std::size_t i = 0; i < count_; ++i) {
       const int diff = int(record[i]) - int(last[i]);
       if (diff != 0) changed_[i] = true;
-      enc_[i]->encodeSymbol(ch.models[i], foldByte(diff));
+      enc_[i]->encodeSymbol(ch.model(i), foldByte(diff));
       last[i] = record[i];
     }
   }
