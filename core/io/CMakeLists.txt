@@ -23,8 +23,12 @@ add_library(mapstation_io STATIC
   src/laz_arithmetic.cpp
   src/laz_items_v2.cpp
   src/laz_pointwise.cpp
-  src/laz_layered.cpp
   src/laz.cpp
+  # LAZ 1.4 layered items (formats 6-8)
+  src/laz_layered.cpp
+  src/laz_point14.cpp
+  src/laz_rgb14.cpp
+  src/laz_byte14.cpp
   src/kitti_bin.cpp
   src/cloud_convert.cpp
   # text formats (helper B)
