@@ -230,6 +230,17 @@ TEST(ConvertPointCloud, LazRoundTripWaitsOnLazSupport) {
   EXPECT_EQ(a.intensity, b.intensity);
   EXPECT_EQ(a.time, b.time);
   EXPECT_EQ(a.rgb, b.rgb);
+
+  // LAS 1.4 (point format 7: layered LAZ chunks) both ways.
+  ConvertOptions v14;
+  v14.write.las_version_minor = 4;
+  EXPECT_EQ(convertPointCloud(dir / "in.las", dir / "out14.laz", v14).output_encoding, "LAZ 1.4 point format 7");
+  convertPointCloud(dir / "out14.laz", dir / "back14.las", v14);
+  const PointCloud c = readPointCloud(dir / "back14.las");
+  EXPECT_EQ(a.points, c.points);
+  EXPECT_EQ(a.intensity, c.intensity);
+  EXPECT_EQ(a.time, c.time);
+  EXPECT_EQ(a.rgb, c.rgb);
 }
 
 }  // namespace
