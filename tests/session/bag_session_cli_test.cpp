@@ -278,6 +278,16 @@ TEST(NewFromBag, BadRecordingsAndForce) {
   EXPECT_TRUE(fs::exists(s / "session.json.bak"));
   EXPECT_EQ(loadSession(s).scans.size(), 120u);
 
+  // A scans/ folder that `new --bag` did not write is never replaced, not even with --force.
+  const fs::path own = dir / "own";
+  fs::create_directories(own / "scans");
+  std::ofstream(own / "scans" / "mine.pcd") << "my own scan";
+  ASSERT_EQ(runMapstation({"new", own.string(), "--scans", (own / "scans").string()}).exit_code, 0);
+  const CliRun refused = runMapstation({"new", own.string(), "--bag", (dir / "good.bag").string(), "--force"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("was not written by `new --bag`"), std::string::npos) << refused.err;
+  EXPECT_EQ(test::readFileText(own / "scans" / "mine.pcd"), "my own scan");
+
   // Usage errors: exit 2 before anything is read.
   EXPECT_EQ(runMapstation({"new", s.string(), "--bag", (dir / "good.bag").string(), "--imu", "x.csv"}).exit_code, 2);
   EXPECT_EQ(runMapstation({"new", s.string(), "--bag", (dir / "good.bag").string(), "--scans", "x"}).exit_code, 2);

@@ -107,6 +107,18 @@ struct WrittenScan {
   std::size_t arrival = 0;  // index of the file in the temporary folder
 };
 
+// Whether `session_file` is a session made by createSessionFromBag (settings.new.bag is set).
+bool writtenFromBag(const fs::path& session_file) {
+  std::error_code ec;
+  if (!fs::exists(session_file, ec)) return false;
+  try {
+    const Session s = loadSession(session_file);
+    return s.settings.contains("new") && s.settings["new"].is_object() && s.settings["new"].contains("bag");
+  } catch (const io::IoError&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 std::string BagSessionOptions::validate() const {
@@ -148,8 +160,14 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
     io::fail(result.session_file, "a session already exists here (use --force to replace it)");
   }
   const fs::path scan_folder = options.session_dir / kBagScanFolder;
-  if (!options.force && fs::exists(scan_folder, ec)) {
-    io::fail(scan_folder, "already exists (use --force to replace it)");
+  if (fs::exists(scan_folder, ec)) {
+    if (!options.force) io::fail(scan_folder, "already exists (use --force to replace it)");
+    // --force replaces scans/ only when an earlier `new --bag` wrote it: it may hold someone's
+    // own scan files otherwise.
+    if (!writtenFromBag(result.session_file)) {
+      io::fail(scan_folder, "already exists and was not written by `new --bag` (its session.json does not say so); "
+                            "move it away or choose another session folder");
+    }
   }
 
   // Checked before anything is written: the recording opens, the topics exist and fit.

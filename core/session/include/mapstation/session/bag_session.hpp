@@ -26,7 +26,9 @@ struct BagSessionOptions {
   // there are several). Likewise for the IMU, where none at all is fine (no imu.csv).
   std::string lidar_topic;
   std::string imu_topic;
-  bool force = false;  // replace an existing session.json (kept as .bak) and its scans/ folder
+  // Replace an existing session.json (kept as .bak) and its scans/ folder; scans/ only when that
+  // session was made from a bag too (it may hold someone's own scan files otherwise).
+  bool force = false;
   // Called now and then with the share of LiDAR messages done and a line such as
   // "scan 120 of 900"; may be empty.
   std::function<void(double fraction, const std::string& text)> progress;
