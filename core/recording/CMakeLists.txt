@@ -8,6 +8,10 @@ find_package(BZip2 REQUIRED)
 add_library(mapstation_recording STATIC
   src/bag.cpp
   src/ros1_bag.cpp
+  src/ros1_records.cpp
+  src/ros1_chunk.cpp
+  src/ros1_file.cpp
+  src/ros1_index.cpp
   src/mcap_bag.cpp
   src/mcap_records.cpp
   src/sqlite_bag.cpp
