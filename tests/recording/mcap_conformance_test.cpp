@@ -335,10 +335,3 @@ TEST(McapRobustness, AbsurdLengthsAreRefusedWithoutHugeAllocations) {
   }
   EXPECT_GT(copies, 100u);
 }
-
-TEST(McapRobustness, OpenBagOnATruncatedFileNamesIt) {
-  const auto& [name, bytes] = robustnessCorpus().front();
-  const fs::path cut = test::freshTempDir("mcap_truncated") / "cut.mcap";
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  test::expectIoErrorWhere([&] { recording::openBag(cut); }, cut, "truncated", "byte", test::LocationMatch::Prefix);
-}

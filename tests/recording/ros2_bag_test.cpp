@@ -196,6 +196,41 @@ TEST_F(Ros2Bags, CorruptMcapChunkIsRefusedWithItsOffset) {
   }
 }
 
+// A recorder that was killed leaves an MCAP file without footer: it is read up to its last
+// complete record, with a warning saying where it ends (the record-level reader refuses it).
+TEST_F(Ros2Bags, CutOffMcapIsReadUpToItsLastCompleteRecord) {
+  const json& want = expected()["messages"];
+  for (const char* name : {"zstd.mcap", "plain.mcap", "unchunked.mcap"}) {
+    const std::string bytes = io::readWholeFile(dir() / name);
+    std::size_t previous = 0;
+    for (std::size_t cut = 40; cut < bytes.size(); cut += 97) {
+      SCOPED_TRACE(std::string(name) + " cut at " + std::to_string(cut));
+      const fs::path file = test::freshTempDir("ros2_cut_mcap") / name;
+      std::ofstream(file, std::ios::binary) << bytes.substr(0, cut);
+      const auto bag = recording::openBag(file);
+      ASSERT_FALSE(bag->warnings().empty());
+      EXPECT_NE(bag->warnings()[0].find("cut off"), std::string::npos) << bag->warnings()[0];
+      EXPECT_NE(recording::describeBag(*bag).find("warning: the file has no MCAP footer"), std::string::npos);
+      std::uint64_t listed = 0;
+      for (const auto& t : bag->topics()) listed += t.message_count;
+      const auto got = readAll(*bag);
+      ASSERT_EQ(got.size(), listed);
+      ASSERT_LE(got.size(), want.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(std::get<1>(got[i]), want[i]["log_time"].get<std::int64_t>()) << i;
+        EXPECT_EQ(std::get<2>(got[i]), want[i]["data"]) << i;
+      }
+      EXPECT_GE(got.size(), previous);
+      previous = got.size();
+    }
+    EXPECT_GT(previous, 20u) << name;  // cut near the end: nearly everything read
+    // Without the last byte of the closing magic: every message.
+    const fs::path file = test::freshTempDir("ros2_cut_mcap") / name;
+    std::ofstream(file, std::ios::binary) << bytes.substr(0, bytes.size() - 1);
+    EXPECT_EQ(readAll(*recording::openBag(file)).size(), want.size()) << name;
+  }
+}
+
 // End to end: MessageDecoder turns every bag's messages into the scans and IMU samples the script
 // serialized (Humble's db3 has no definitions: the decoders' built-in ones are used).
 class Ros2BagsDecoded : public Ros2Bags, public ::testing::WithParamInterface<const char*> {};

@@ -41,6 +41,8 @@ class ScanVisitor : public mcap::Visitor {
   std::map<std::uint16_t, mcap::Channel> channels;
   struct Counts { std::uint64_t n = 0; std::uint64_t first = 0, last = 0; };
   std::map<std::uint16_t, Counts> counts;
+  std::uint64_t messages = 0;
+  std::optional<std::pair<std::uint64_t, std::string>> cut;  // where a cut-off file ends
 
   void schema(const mcap::Schema& s, std::uint64_t) override {
     if (s.id != 0) schemas.emplace(s.id, s);
@@ -51,16 +53,28 @@ class ScanVisitor : public mcap::Visitor {
     c.first = c.n == 0 ? m.log_time : std::min(c.first, m.log_time);
     c.last = c.n == 0 ? m.log_time : std::max(c.last, m.log_time);
     ++c.n;
+    ++messages;
     return true;
   }
+  void cutOff(std::uint64_t at, const std::string& record) override { cut = std::pair{at, record}; }
 };
 
 class McapBag final : public BagReader {
  public:
   McapBag(const fs::path& file, const mcap::ReadOptions& limits) : file_(file), source_(file), options_(limits) {
     options_.check_data_section_crc = false;  // messages are read chunk by chunk, some skipped
+    if (!mcap::hasIntactEnd(source_)) {
+      // A recorder that was killed leaves no footer: read what was written, up to the last complete record.
+      options_.read_cut_off_file = true;
+      fromScan();
+      return;
+    }
     const mcap::Summary summary = mcap::readSummary(source_, options_);
-    if (!fromSummary(summary)) fromScan();
+    if (!fromSummary(summary)) {
+      fromScan();
+      warnings_.push_back(summary.present ? "the summary section does not index every message: the topics come from a scan of the whole file"
+                                          : "no summary section: the topics come from a scan of the whole file");
+    }
     chunk_channels_.clear();
     for (const mcap::ChunkIndex& ci : summary.chunk_indexes) {
       if (ci.message_index_offsets.empty()) continue;
@@ -73,6 +87,7 @@ class McapBag final : public BagReader {
   BagFormat format() const override { return BagFormat::Ros2Mcap; }
   const fs::path& file() const override { return file_; }
   const std::vector<BagTopic>& topics() const override { return topics_; }
+  std::vector<std::string> warnings() const override { return warnings_; }
 
   void readMessages(const std::vector<std::string>& topic_names,
                     const std::function<bool(const BagMessage&)>& visit) override {
@@ -114,7 +129,11 @@ class McapBag final : public BagReader {
   // One topic per distinct (topic, schema name, encoding) of the channels MapStation can decode.
   void addChannel(const mcap::Channel& c, const mcap::Schema* schema) {
     MessageEncoding encoding;
-    if (!supportedEncoding(c.message_encoding, encoding)) return;
+    if (!supportedEncoding(c.message_encoding, encoding)) {
+      warnings_.push_back("topic " + c.topic + " (channel " + std::to_string(c.id) + ") is left out: its message encoding '" +
+                          c.message_encoding + "' is not one MapStation decodes (cdr, ros1)");
+      return;
+    }
     BagTopic t;
     t.name = c.topic;
     t.encoding = encoding;
@@ -219,8 +238,16 @@ class McapBag final : public BagReader {
   void fromScan() {
     topics_.clear();
     channel_topic_.clear();
+    warnings_.clear();
     ScanVisitor scan;
     mcap::readRecords(source_, scan, options_);
+    if (scan.cut) {
+      const auto& [at, record] = *scan.cut;
+      warnings_.push_back("the file has no MCAP footer (the recording was cut off: the recorder did not close it): " +
+                          (record.empty() ? "it ends at byte " + std::to_string(at)
+                                          : "it ends inside a " + record + " record that starts at byte " + std::to_string(at)) +
+                          "; the " + std::to_string(scan.messages) + " messages before are read");
+    }
     for (const auto& [id, c] : scan.channels) {
       const auto it = scan.schemas.find(c.schema_id);
       addChannel(c, it == scan.schemas.end() ? nullptr : &it->second);
@@ -235,6 +262,7 @@ class McapBag final : public BagReader {
   mcap::FileSource source_;
   mcap::ReadOptions options_;
   std::vector<BagTopic> topics_;
+  std::vector<std::string> warnings_;
   std::map<std::uint16_t, std::size_t> channel_topic_;
   std::map<std::uint64_t, std::vector<std::uint16_t>> chunk_channels_;  // chunk offset -> its channels
 };

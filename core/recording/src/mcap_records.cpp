@@ -361,14 +361,25 @@ class Reader {
 
   bool run() {
     Footer footer;
-    const std::uint64_t footer_at = checkEnds(s_, footer);
+    // A cut-off file (read_cut_off_file) ends where its bytes end, without footer or closing magic.
+    const bool cut = o_.read_cut_off_file && !hasIntactEnd(s_);
     std::uint8_t magic[8];
+    if (cut) {
+      if (s_.size() < 8) io::failAtByte(s_.name(), 0, "is too short for an MCAP file (" + num(s_.size()) + " bytes)");
+      s_.read(0, magic, 8);
+      if (std::memcmp(magic, kMagic, 8) != 0) io::failAtByte(s_.name(), 0, "does not start with the MCAP magic");
+    }
+    const std::uint64_t footer_at = cut ? s_.size() : checkEnds(s_, footer);
     in_.take(magic, 8);
     bool first = true, data_end = false;
     std::uint64_t summary_first = 0, offsets_first = 0;
     while (true) {
       const std::uint64_t at = in_.pos();
       const std::uint32_t crc_before = in_.crc();
+      if (cut && footer_at - at < kRecordPrefix) {
+        v_.cutOff(at, at == footer_at ? "" : "record");
+        return true;
+      }
       if (at > footer_at || (at != footer_at && footer_at - at < kRecordPrefix)) {
         fail(at, "a record is cut off by the footer (corrupt lengths)");
       }
@@ -376,6 +387,10 @@ class Reader {
       in_.take(prefix, kRecordPrefix);
       const std::uint8_t opcode = prefix[0];
       const std::uint64_t length = readU64(prefix + 1);
+      if (cut && (opcode == kFooter || length > footer_at - at - kRecordPrefix)) {
+        v_.cutOff(at, opcodeName(opcode));
+        return true;
+      }
       if (at == footer_at) {
         if (opcode != kFooter) fail(at, "expected the Footer record here");
         if (!data_end) fail(at, "no DataEnd record before the Footer (the data section must end with one)");
@@ -593,6 +608,15 @@ class SummaryCollector : public Visitor {
 };
 
 }  // namespace
+
+bool hasIntactEnd(Source& s) {
+  const std::uint64_t size = s.size();
+  if (size < 8 + kRecordPrefix + 8 + kRecordPrefix + kFooterContent + 8) return false;
+  std::array<std::uint8_t, kRecordPrefix + kFooterContent + 8> tail{};
+  s.read(size - tail.size(), tail.data(), tail.size());
+  return tail[0] == kFooter && readU64(tail.data() + 1) == kFooterContent &&
+         std::memcmp(tail.data() + kRecordPrefix + kFooterContent, kMagic, 8) == 0;
+}
 
 const char* opcodeName(std::uint8_t opcode) {
   switch (opcode) {

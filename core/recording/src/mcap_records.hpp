@@ -131,6 +131,9 @@ struct ReadOptions {
   // Checks DataEnd's CRC of the whole data section: needs every byte read, so chunks the visitor
   // skips turn it off. Chunk, attachment and summary CRCs are always checked when non-zero.
   bool check_data_section_crc = true;
+  // A file without its footer and closing magic (a recorder that was killed) is read up to its
+  // last complete record, and Visitor::cutOff says where it ends, instead of being refused.
+  bool read_cut_off_file = false;
 };
 
 // Receives the records in file order. Records inside a chunk come between chunk() and
@@ -155,7 +158,13 @@ class Visitor {
   virtual void metadataIndex(const MetadataIndex&, std::uint64_t) {}
   virtual void summaryOffset(const SummaryOffset&, std::uint64_t) {}
   virtual void dataEnd(const DataEnd&, std::uint64_t) {}
+  // With read_cut_off_file: the file ends inside the `record` starting at `offset` (an empty
+  // `record`: the file ends at `offset`, between records).
+  virtual void cutOff(std::uint64_t, const std::string&) {}
 };
+
+// Whether the file ends with a Footer record and the closing magic.
+bool hasIntactEnd(Source& source);
 
 // Reads the file from the leading magic to the trailing one, every record in order (chunks
 // decompressed and expanded, unknown opcodes skipped, padding after known fields ignored), and
