@@ -160,6 +160,20 @@ TEST_F(Ros2Bags, SqliteBadRowIsNamed) {
   test::expectIoErrorWhere([&] { readAll(*bag); }, file, "not a blob", "row 7", test::LocationMatch::Exact);
 }
 
+// Found by fuzz_ros2_sqlite: stamps far apart overflowed the time span in describeBag.
+TEST_F(Ros2Bags, SqliteExtremeTimestampsAreDescribed) {
+  const fs::path file = copyOf("humble.db3", "extreme.db3");
+  ASSERT_EQ(python("-c \"import sqlite3,sys; d=sqlite3.connect(sys.argv[1]); "
+                   "d.execute('UPDATE messages SET timestamp=-9000000000000000000 WHERE id=1'); "
+                   "d.execute('UPDATE messages SET timestamp=9000000000000000000 WHERE id=2'); d.commit()\" " + file.string()), 0);
+  const auto bag = recording::openBag(file);
+  EXPECT_EQ(bag->topics()[1].first_time_ns, -9000000000000000000);  // rows 1 and 2 are IMU samples
+  EXPECT_EQ(bag->topics()[1].last_time_ns, 9000000000000000000);
+  EXPECT_NE(recording::describeBag(*bag).find("time span: -9000000000.000 .. 9000000000.000 s (18000000000.000 s)"), std::string::npos)
+      << recording::describeBag(*bag);
+  EXPECT_EQ(readAll(*bag).size(), 28u);
+}
+
 TEST_F(Ros2Bags, TruncatedSqliteIsRefusedNamingTheFile) {
   const std::string bytes = io::readWholeFile(dir() / "humble.db3");
   for (std::size_t cut : {std::size_t{100}, std::size_t{1000}, std::size_t{4096}, bytes.size() / 2, bytes.size() - 4096}) {

@@ -66,11 +66,14 @@ std::filesystem::path storageFileOf(const std::filesystem::path& path) {
   return files.front();
 }
 
-std::string seconds(std::int64_t ns) {
+std::string seconds(double ns) {
   std::ostringstream s;
-  s << std::fixed << std::setprecision(3) << double(ns) * 1e-9;
+  s << std::fixed << std::setprecision(3) << ns * 1e-9;
   return s.str();
 }
+
+// b - a in nanoseconds, without overflow for any pair of stamps a bag may hold.
+double span(std::int64_t a, std::int64_t b) { return double(b) - double(a); }
 
 }  // namespace
 
@@ -119,13 +122,13 @@ std::string describeBag(const BagReader& bag) {
   out << "format: " << bagFormatName(bag.format()) << "\n";
   out << "messages: " << messages << " on " << bag.topics().size() << " topics\n";
   if (messages > 0) {
-    out << "time span: " << seconds(first) << " .. " << seconds(last) << " s (" << seconds(last - first)
+    out << "time span: " << seconds(double(first)) << " .. " << seconds(double(last)) << " s (" << seconds(span(first, last))
         << " s)\n";
   }
   for (const BagTopic& t : bag.topics()) {
     out << "topic: " << t.name << "  " << t.type << "  " << t.message_count << " messages";
     if (t.message_count > 1 && t.last_time_ns > t.first_time_ns) {
-      const double rate = double(t.message_count - 1) / (double(t.last_time_ns - t.first_time_ns) * 1e-9);
+      const double rate = double(t.message_count - 1) / (span(t.first_time_ns, t.last_time_ns) * 1e-9);
       out << "  " << std::fixed << std::setprecision(1) << rate << " Hz";
       out.unsetf(std::ios::fixed);
     }
