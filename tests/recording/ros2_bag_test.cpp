@@ -160,6 +160,20 @@ TEST_F(Ros2Bags, SqliteBadRowIsNamed) {
   test::expectIoErrorWhere([&] { readAll(*bag); }, file, "not a blob", "row 7", test::LocationMatch::Exact);
 }
 
+// Found by fuzz_ros2_sqlite: stamps far apart overflowed the time span in describeBag.
+TEST_F(Ros2Bags, SqliteExtremeTimestampsAreDescribed) {
+  const fs::path file = copyOf("humble.db3", "extreme.db3");
+  ASSERT_EQ(python("-c \"import sqlite3,sys; d=sqlite3.connect(sys.argv[1]); "
+                   "d.execute('UPDATE messages SET timestamp=-9000000000000000000 WHERE id=1'); "
+                   "d.execute('UPDATE messages SET timestamp=9000000000000000000 WHERE id=2'); d.commit()\" " + file.string()), 0);
+  const auto bag = recording::openBag(file);
+  EXPECT_EQ(bag->topics()[1].first_time_ns, -9000000000000000000);  // rows 1 and 2 are IMU samples
+  EXPECT_EQ(bag->topics()[1].last_time_ns, 9000000000000000000);
+  EXPECT_NE(recording::describeBag(*bag).find("time span: -9000000000.000 .. 9000000000.000 s (18000000000.000 s)"), std::string::npos)
+      << recording::describeBag(*bag);
+  EXPECT_EQ(readAll(*bag).size(), 28u);
+}
+
 TEST_F(Ros2Bags, TruncatedSqliteIsRefusedNamingTheFile) {
   const std::string bytes = io::readWholeFile(dir() / "humble.db3");
   for (std::size_t cut : {std::size_t{100}, std::size_t{1000}, std::size_t{4096}, bytes.size() / 2, bytes.size() - 4096}) {
@@ -193,6 +207,41 @@ TEST_F(Ros2Bags, CorruptMcapChunkIsRefusedWithItsOffset) {
       // Without a summary, opening scans the chunks and finds it.
       test::expectIoErrorWhere([&] { recording::openBag(file); }, file, "Chunk record", "byte 51", test::LocationMatch::Exact);
     }
+  }
+}
+
+// A recorder that was killed leaves an MCAP file without footer: it is read up to its last
+// complete record, with a warning saying where it ends (the record-level reader refuses it).
+TEST_F(Ros2Bags, CutOffMcapIsReadUpToItsLastCompleteRecord) {
+  const json& want = expected()["messages"];
+  for (const char* name : {"zstd.mcap", "plain.mcap", "unchunked.mcap"}) {
+    const std::string bytes = io::readWholeFile(dir() / name);
+    std::size_t previous = 0;
+    for (std::size_t cut = 40; cut < bytes.size(); cut += 97) {
+      SCOPED_TRACE(std::string(name) + " cut at " + std::to_string(cut));
+      const fs::path file = test::freshTempDir("ros2_cut_mcap") / name;
+      std::ofstream(file, std::ios::binary) << bytes.substr(0, cut);
+      const auto bag = recording::openBag(file);
+      ASSERT_FALSE(bag->warnings().empty());
+      EXPECT_NE(bag->warnings()[0].find("cut off"), std::string::npos) << bag->warnings()[0];
+      EXPECT_NE(recording::describeBag(*bag).find("warning: the file has no MCAP footer"), std::string::npos);
+      std::uint64_t listed = 0;
+      for (const auto& t : bag->topics()) listed += t.message_count;
+      const auto got = readAll(*bag);
+      ASSERT_EQ(got.size(), listed);
+      ASSERT_LE(got.size(), want.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(std::get<1>(got[i]), want[i]["log_time"].get<std::int64_t>()) << i;
+        EXPECT_EQ(std::get<2>(got[i]), want[i]["data"]) << i;
+      }
+      EXPECT_GE(got.size(), previous);
+      previous = got.size();
+    }
+    EXPECT_GT(previous, 20u) << name;  // cut near the end: nearly everything read
+    // Without the last byte of the closing magic: every message.
+    const fs::path file = test::freshTempDir("ros2_cut_mcap") / name;
+    std::ofstream(file, std::ios::binary) << bytes.substr(0, bytes.size() - 1);
+    EXPECT_EQ(readAll(*recording::openBag(file)).size(), want.size()) << name;
   }
 }
 
