@@ -28,3 +28,9 @@ mapstation_add_test(io_laz_tests
   SOURCES laz_arithmetic_test.cpp laz_real_data_test.cpp laz_roundtrip_test.cpp laz_bad_input_test.cpp
   LIBS mapstation_io)
 target_include_directories(io_laz_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/src)
+if(MAPSTATION_BUILD_BENCHMARKS)
+  # LAZ decode/encode points per second, 1 and 2 threads (scripts/bench laz)
+  add_executable(laz_bench laz_bench.cpp)
+  target_link_libraries(laz_bench PRIVATE mapstation_io)
+  target_compile_options(laz_bench PRIVATE ${MAPSTATION_WARNINGS})
+endif()

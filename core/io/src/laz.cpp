@@ -324,12 +324,23 @@ std::vector<Chunk> readChunkTable(const std::filesystem::path& file, const std::
   return chunks;
 }
 
+// The whole file in one read (the chunks are decoded from memory, in parallel).
+std::string readFileBytes(const std::filesystem::path& file) {
+  const std::uint64_t size = fileSizeOrFail(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot open for reading");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::uint64_t>(in.gcount()) != size) fail(file, "cannot read the file (changed while reading?)");
+  return bytes;
+}
+
 OpenedLaz openLaz(const std::filesystem::path& file) {
   OpenedLaz laz;
   laz.header = readLasHeader(file);
   const LasHeader& h = laz.header;
   if (!h.compressed) fail(file, "not a LAZ file: the point format byte has no compression bit (an uncompressed LAS file?)");
-  laz.bytes = readWholeFile(file);
+  laz.bytes = readFileBytes(file);
   std::uint64_t vlr_at = 0;
   std::string vlr_data;
   bool found = false;
@@ -578,7 +589,7 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
 LasRecords readLasRecords(const std::filesystem::path& file) {
   const LasHeader h = readLasHeader(file);
   if (h.compressed) return readLazRecords(file);
-  const std::string bytes = readWholeFile(file);
+  const std::string bytes = readFileBytes(file);
   LasRecords out;
   out.header = h;
   out.vlrs = readVlrs(file, bytes, h, nullptr, nullptr);

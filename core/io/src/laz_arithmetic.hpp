@@ -115,4 +115,95 @@ class IntegerCompressor {
   std::vector<SymbolModel> corrector_models_;
 };
 
+
+// ---- the decoder's hot path, inline (every item decodes through it) ----------------------------
+
+namespace detail_coder {
+constexpr std::uint32_t kMinLength = 0x01000000u;  // renormalise below this
+constexpr std::uint32_t kBitShift = 13;             // bit model probability precision
+constexpr std::uint32_t kSymbolShift = 15;          // symbol model distribution precision
+}  // namespace detail_coder
+
+inline std::uint8_t ArithmeticDecoder::nextByte() {
+  if (position_ >= size_) {
+    overran_ = true;
+    return 0;
+  }
+  return data_[position_++];
+}
+
+inline void ArithmeticDecoder::renormalize() {
+  do {
+    value_ = (value_ << 8) | nextByte();
+    length_ <<= 8;
+  } while (length_ < detail_coder::kMinLength);
+}
+
+inline std::uint32_t ArithmeticDecoder::decodeBit(BitModel& model) {
+  const std::uint32_t x = model.bit_0_prob_ * (length_ >> detail_coder::kBitShift);
+  const std::uint32_t bit = value_ >= x ? 1u : 0u;
+  if (bit == 0) {
+    length_ = x;
+    ++model.bit_0_count_;
+  } else {
+    value_ -= x;
+    length_ -= x;
+  }
+  if (length_ < detail_coder::kMinLength) renormalize();
+  if (--model.bits_until_update_ == 0) model.update();
+  return bit;
+}
+
+inline std::uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& model) {
+  std::uint32_t symbol = 0, x = 0, y = length_;
+  length_ >>= detail_coder::kSymbolShift;
+  if (model.table_size_ != 0) {
+    // The table narrows the search to a few symbols, then bisection finds the one whose
+    // interval holds the code value.
+    const std::uint32_t scaled = value_ / length_;
+    std::uint32_t t = scaled >> model.table_shift_;
+    if (t > model.table_size_) t = model.table_size_;  // only a corrupt stream gets here
+    symbol = model.decoder_table_[t];
+    std::uint32_t n = model.decoder_table_[t + 1] + 1;
+    while (n > symbol + 1) {
+      const std::uint32_t k = (symbol + n) >> 1;
+      if (model.distribution_[k] > scaled) n = k; else symbol = k;
+    }
+    x = model.distribution_[symbol] * length_;
+    if (symbol != model.last_symbol_) y = model.distribution_[symbol + 1] * length_;
+  } else {
+    std::uint32_t n = model.symbols_;
+    std::uint32_t k = n >> 1;
+    do {
+      const std::uint32_t z = length_ * model.distribution_[k];
+      if (z > value_) {
+        n = k;
+        y = z;
+      } else {
+        symbol = k;
+        x = z;
+      }
+    } while ((k = (symbol + n) >> 1) != symbol);
+  }
+  value_ -= x;
+  length_ = y - x;
+  if (length_ < detail_coder::kMinLength) renormalize();
+  ++model.symbol_count_[symbol];
+  if (--model.symbols_until_update_ == 0) model.update();
+  return symbol;
+}
+
+inline std::uint32_t ArithmeticDecoder::readBits(std::uint32_t bits) {
+  if (bits > 19) {  // too many for one division at this precision: the low 16 first
+    const std::uint32_t low = readShort();
+    const std::uint32_t high = readBits(bits - 16);
+    return (high << 16) | low;
+  }
+  length_ >>= bits;
+  const std::uint32_t value = value_ / length_;
+  value_ -= length_ * value;
+  if (length_ < detail_coder::kMinLength) renormalize();
+  return value;
+}
+
 }  // namespace mapstation::io::detail::laz

@@ -6,7 +6,7 @@ target_link_libraries(mapstation_fuzz_targets PUBLIC mapstation_io mapstation_se
 target_compile_options(mapstation_fuzz_targets PRIVATE ${MAPSTATION_WARNINGS})
 
 # Keep in step with targets() in fuzz_targets.cpp.
-set(MAPSTATION_FUZZ_TARGETS las kitti_bin pcd ply imu trajectory scan_poses posegraph session_json hdmapping grid_map)
+set(MAPSTATION_FUZZ_TARGETS las laz kitti_bin pcd ply imu trajectory scan_poses posegraph session_json hdmapping grid_map)
 foreach(name IN LISTS MAPSTATION_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_main.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE MAPSTATION_FUZZ_TARGET="${name}")

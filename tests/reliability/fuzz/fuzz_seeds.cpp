@@ -99,6 +99,19 @@ int main(int argc, char** argv) {
       o.las_point_format = format;
       cloudSeed("las", "las", o);
     }
+    // LAZ: every point format, in chunks of 2 points (several chunks in a small file). Formats
+    // 6-8 need the layered LAZ items; until they are built the writer refuses them.
+    for (auto [minor, format] : {std::pair{2, 0}, {2, 1}, {2, 2}, {2, 3}, {4, 1}, {4, 6}, {4, 7}, {4, 8}}) {
+      io::CloudWriteOptions o;
+      o.las_version_minor = minor;
+      o.las_point_format = format;
+      o.laz_chunk_size = format == 3 ? 50000 : 2;
+      try {
+        cloudSeed("laz", "laz", o);
+      } catch (const io::IoError& e) {
+        std::cerr << "fuzz_seeds: no LAZ seed of point format " << format << ": " << e.what() << "\n";
+      }
+    }
     for (auto layout : {io::KittiBinLayout::Xyz, io::KittiBinLayout::XyzIntensity}) {
       io::CloudWriteOptions o;
       o.kitti_layout = layout;

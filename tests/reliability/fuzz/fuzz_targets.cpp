@@ -14,6 +14,7 @@
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/imu_io.hpp"
 #include "mapstation/io/kitti_bin.hpp"
+#include "mapstation/io/laz.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/io/posegraph_io.hpp"
 #include "mapstation/io/scan_poses_io.hpp"
@@ -69,6 +70,18 @@ void cloudAs(const char* name, const std::uint8_t* data, std::size_t size) {
 }
 
 void fuzzLas(const std::uint8_t* data, std::size_t size) { cloudAs("input.las", data, size); }
+
+// LAZ: the cloud path (header, LASzip VLR, chunk table, chunks on all cores), then the raw
+// records on one thread (the same chunks in order).
+void fuzzLaz(const std::uint8_t* data, std::size_t size) {
+  const fs::path file = writeInput("input.laz", asText(data, size));
+  bool rejected = false;
+  eachRejectable([&] { (void)io::describePointCloud(file).summary(); }, rejected);
+  io::LazReadOptions one;
+  one.threads = 1;
+  (void)io::readLazRecords(file, one);
+  if (rejected) throw io::IoError(file, "", "rejected as a cloud");
+}
 void fuzzPcd(const std::uint8_t* data, std::size_t size) { cloudAs("input.pcd", data, size); }
 void fuzzPly(const std::uint8_t* data, std::size_t size) { cloudAs("input.ply", data, size); }
 
@@ -157,6 +170,7 @@ std::vector<std::string> splitParts(const std::uint8_t* data, std::size_t size, 
 const std::vector<Target>& targets() {
   static const std::vector<Target> all = {
       {"las", fuzzLas},
+      {"laz", fuzzLaz},
       {"kitti_bin", fuzzKittiBin},
       {"pcd", fuzzPcd},
       {"ply", fuzzPly},
