@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <random>
 
 #include "mapstation/io/laz.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
@@ -188,6 +189,40 @@ TEST(BadLaz, UncompressedFormatByteOnALazFile) {
   // Read as LAS, the compressed bytes are too few for 3,500 uncompressed records.
   expectCloudError([&] { io::readLaz(file); }, file, "the file ends inside or before point record 2017 of 3500");
   expectCloudError([&] { io::readPointCloud(file); }, file, "the file ends inside or before point record 2017 of 3500");
+}
+
+}  // namespace
+}  // namespace mapstation
+
+namespace mapstation {
+namespace {
+
+// Random damage (flipped bytes anywhere, random cuts): every outcome is a cloud or an IoError.
+TEST(BadLaz, RandomDamageIsAnIoErrorOrACloud) {
+  const Good g = goodFile(test::freshTempDir("bad_laz_random"));
+  std::mt19937 rng(17);
+  int rejected = 0, read = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string bytes = g.bytes;
+    if (trial % 3 == 0) {
+      bytes.resize(rng() % bytes.size());
+    } else {
+      for (int k = 0; k < 1 + trial % 4; ++k) bytes[rng() % bytes.size()] = static_cast<char>(rng());
+    }
+    const auto file = variant(g, "random", bytes);
+    try {
+      io::LazReadOptions options;
+      options.threads = 1 + trial % 2;
+      (void)io::readLazRecords(file, options);
+      (void)io::readLaz(file, nullptr, options);
+      ++read;
+    } catch (const io::IoError& e) {
+      EXPECT_EQ(e.file(), file.string());
+      ++rejected;
+    }
+  }
+  EXPECT_GT(rejected, 100);
+  RecordProperty("read", read);
 }
 
 }  // namespace

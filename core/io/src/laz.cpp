@@ -395,14 +395,11 @@ void decodeSequentially(const std::filesystem::path& file, OpenedLaz& laz, std::
   for (std::size_t i = 0; i < laz.chunks.size(); ++i) {
     Chunk& c = laz.chunks[i];
     c.offset = offset;
-    checkCountFits(file, c.points, 1, (laz.bytes.size() - std::min<std::uint64_t>(offset, laz.bytes.size()) + 1) * kMaxPointsPerByte,
-                   "point count of chunk " + std::to_string(i + 1));
-    records.resize(static_cast<std::size_t>(c.points) * laz.header.record_length);
     try {
       const std::uint64_t at = std::min<std::uint64_t>(offset, laz.bytes.size());
       const auto* data = reinterpret_cast<const std::uint8_t*>(laz.bytes.data()) + at;
       c.bytes = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, static_cast<std::size_t>(laz.bytes.size() - at),
-                                                  static_cast<std::size_t>(c.points), records.data());
+                                                  static_cast<std::size_t>(c.points), records);
     } catch (const laz::ChunkError& e) {
       failInChunk(file, laz, i, e);
     }
@@ -412,18 +409,32 @@ void decodeSequentially(const std::filesystem::path& file, OpenedLaz& laz, std::
 }
 
 // Decodes chunk `i` into `out` (points × record_length bytes), naming the chunk on failure.
-void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i, std::uint8_t* out) {
+// Pointwise chunks grow `out` as they decode, so memory follows what the data really holds.
+void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i, std::vector<std::uint8_t>& out) {
   const Chunk& c = laz.chunks[i];
   const auto* data = reinterpret_cast<const std::uint8_t*>(laz.bytes.data()) + c.offset;
+  const auto size = static_cast<std::size_t>(c.bytes), points = static_cast<std::size_t>(c.points);
   try {
     if (laz.vlr.compressor == kLayeredChunked) {
-      laz::decodeChunkLayered(laz.vlr.items, data, static_cast<std::size_t>(c.bytes), static_cast<std::size_t>(c.points), out);
+      out.resize(points * laz.header.record_length);
+      laz::decodeChunkLayered(laz.vlr.items, data, size, points, out.data());
     } else {
-      laz::decodeChunkPointwise(laz.vlr.items, data, static_cast<std::size_t>(c.bytes), static_cast<std::size_t>(c.points), out);
+      const std::size_t used = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, size, points, out);
+      if (used != size && points > 1) {
+        throw laz::ChunkError(points - 1, "corrupt compressed data: decoding the chunk used " + std::to_string(used) +
+                                              " of its " + std::to_string(size) + " bytes");
+      }
     }
   } catch (const laz::ChunkError& e) {
     failInChunk(file, laz, i, e);
   }
+}
+
+// Every chunk decoded, in parallel, each into its own buffer.
+std::vector<std::vector<std::uint8_t>> decodeAllChunks(const std::filesystem::path& file, const OpenedLaz& laz, int threads) {
+  std::vector<std::vector<std::uint8_t>> parts(laz.chunks.size());
+  runParallel(laz.chunks.size(), threads, [&](std::size_t i) { decodeChunk(file, laz, i, parts[i]); });
+  return parts;
 }
 
 // ---- writing -----------------------------------------------------------------------------------
@@ -551,10 +562,16 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
     });
     return out;
   }
-  out.records.resize(static_cast<std::size_t>(laz.header.point_count) * laz.header.record_length);
-  runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
-    decodeChunk(file, laz, i, out.records.data() + laz.chunks[i].first_point * laz.header.record_length);
-  });
+  std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  out.records.resize(total);
+  std::size_t at = 0;
+  for (auto& part : parts) {
+    std::memcpy(out.records.data() + at, part.data(), part.size());
+    at += part.size();
+    std::vector<std::uint8_t>().swap(part);
+  }
   return out;
 }
 
@@ -573,14 +590,14 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
     });
     return cloud;
   }
+  // Decode first (memory follows the data, not the header's count), then convert, both in parallel.
+  std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
   las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
-  // Each thread decodes a chunk into its own buffer and converts it straight into the cloud.
   runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
     const Chunk& c = laz.chunks[i];
-    std::vector<std::uint8_t> records(static_cast<std::size_t>(c.points) * h.record_length);
-    decodeChunk(file, laz, i, records.data());
-    las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
+    las::decodeRecords(file, h, parts[i].data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
                        las::kNoOffset, cloud);
+    std::vector<std::uint8_t>().swap(parts[i]);
   });
   (void)report;  // integer coordinates are always finite
   return cloud;

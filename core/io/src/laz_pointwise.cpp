@@ -66,18 +66,24 @@ struct ChunkCoders {
 
 }  // namespace
 
-std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                                         std::size_t point_count, std::uint8_t* out) {
+namespace {
+
+// Decodes a chunk; `place(p)` gives where record p goes (and may grow the storage: the coders
+// keep their own copies of the previous record, never pointers into it). Returns the bytes used.
+template <typename Place>
+std::size_t decodeChunk(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size, std::size_t point_count,
+                        Place&& place) {
   if (point_count == 0) return 0;
   ChunkCoders chunk(items);
   const std::size_t record = chunk.record_length;
   if (size < record) throw ChunkError(0, "compressed data ends early (inside the first, raw record)");
-  std::memcpy(out, data, record);
-  for (std::size_t i = 0; i < chunk.coders.size(); ++i) chunk.coders[i]->init(out + chunk.offsets[i]);
+  std::uint8_t* first = place(0);
+  std::memcpy(first, data, record);
+  for (std::size_t i = 0; i < chunk.coders.size(); ++i) chunk.coders[i]->init(first + chunk.offsets[i]);
   if (point_count == 1) return record + std::min<std::size_t>(4, size - record);  // the stream of a 1-point chunk is empty
   ArithmeticDecoder dec(data + record, size - record);
   for (std::size_t p = 1; p < point_count; ++p) {
-    std::uint8_t* r = out + p * record;
+    std::uint8_t* r = place(p);
     for (std::size_t i = 0; i < chunk.coders.size(); ++i) chunk.coders[i]->decode(dec, r + chunk.offsets[i]);
     // The decoder reads zeros past the end, so one check per point is enough to stop in time.
     if (dec.overran()) throw ChunkError(p, "compressed data ends early");
@@ -85,9 +91,32 @@ std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const s
   return record + dec.bytesConsumed();
 }
 
+std::size_t recordLength(const std::vector<Item>& items) {
+  std::size_t length = 0;
+  for (const Item& item : items) length += item.size;
+  return length;
+}
+
+}  // namespace
+
+std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                                         std::size_t point_count, std::vector<std::uint8_t>& out) {
+  const std::size_t record = recordLength(items);
+  std::size_t capacity = 0;
+  const std::size_t used = decodeChunk(items, data, size, point_count, [&](std::size_t p) {
+    if (p >= capacity) {
+      capacity = std::min(point_count, std::max<std::size_t>(2 * capacity, 1 << 14));
+      out.resize(capacity * record);
+    }
+    return out.data() + p * record;
+  });
+  return used;
+}
+
 void decodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
                           std::size_t point_count, std::uint8_t* out) {
-  const std::size_t used = decodeChunkPointwiseMeasured(items, data, size, point_count, out);
+  const std::size_t record = recordLength(items);
+  const std::size_t used = decodeChunk(items, data, size, point_count, [&](std::size_t p) { return out + p * record; });
   if (used != size && point_count > 1) {
     throw ChunkError(point_count - 1, "corrupt compressed data: decoding the chunk used " + std::to_string(used) +
                                           " of its " + std::to_string(size) + " bytes");

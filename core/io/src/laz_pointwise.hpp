@@ -6,7 +6,9 @@
 
 namespace mapstation::io::detail::laz {
 
+// `out` grows as points decode (to point_count × record length at most), so a chunk that claims
+// many more points than its bytes hold fails before it allocates for them all.
 std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                                         std::size_t point_count, std::uint8_t* out);
+                                         std::size_t point_count, std::vector<std::uint8_t>& out);
 
 }  // namespace mapstation::io::detail::laz
