@@ -200,3 +200,23 @@ TEST(LazRoundTrip, IdenticalPointsStayWithinTheReadersBound) {
 
 }  // namespace
 }  // namespace mapstation
+
+namespace mapstation {
+namespace {
+
+// 200,000 identical points: the records are hundreds of times the file size, so the reader
+// takes its careful path (buffers growing with the decoded data) and must still be exact.
+TEST(LazRoundTrip, HugelyCompressibleFileReadsThroughTheGrowingBuffers) {
+  io::LasRecords r = makeRecords(0, 0, 200000, false);
+  for (std::size_t i = 1; i < 200000; ++i) std::memcpy(r.records.data() + i * 20, r.records.data(), 20);
+  expectExactRoundTrip(r, 50000, "identical_200k");
+  const auto dir = test::freshTempDir("laz_identical_cloud");
+  io::writeLazRecords(dir / "same.laz", r);
+  EXPECT_LT(std::filesystem::file_size(dir / "same.laz") * 64, r.records.size());
+  const geometry::PointCloud cloud = io::readLaz(dir / "same.laz");
+  ASSERT_EQ(cloud.size(), 200000u);
+  EXPECT_EQ(cloud.points.front(), cloud.points.back());
+}
+
+}  // namespace
+}  // namespace mapstation

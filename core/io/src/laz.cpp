@@ -33,6 +33,10 @@ constexpr int kPointwiseChunked = 2, kLayeredChunked = 3;
 // The fewest bytes a chunk of n points can take is tiny (identical points cost a small fraction
 // of a bit each), but not zero: this bound lets a corrupt count fail before it allocates.
 constexpr std::uint64_t kMaxPointsPerByte = 4096;
+// Typical LAZ files hold 5-10 times their size in records. Up to this factor the records are
+// allocated at once from the chunk table's counts; beyond it (possible, e.g. many identical
+// points, but also what a corrupt count looks like) each chunk's buffer grows as it decodes.
+constexpr std::uint64_t kPlausibleExpansion = 64;
 
 const unsigned char* bytesOf(const std::string& s) { return reinterpret_cast<const unsigned char*>(s.data()); }
 
@@ -430,6 +434,10 @@ void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::s
   }
 }
 
+bool plausibleSize(const OpenedLaz& laz) {
+  return laz.header.point_count * laz.header.record_length <= kPlausibleExpansion * laz.bytes.size() + (1u << 20);
+}
+
 // Every chunk decoded, in parallel, each into its own buffer.
 std::vector<std::vector<std::uint8_t>> decodeAllChunks(const std::filesystem::path& file, const OpenedLaz& laz, int threads) {
   std::vector<std::vector<std::uint8_t>> parts(laz.chunks.size());
@@ -562,6 +570,17 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
     });
     return out;
   }
+  const std::size_t length = laz.header.record_length;
+  if (plausibleSize(laz)) {
+    out.records.resize(static_cast<std::size_t>(laz.header.point_count) * length);
+    runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
+      std::vector<std::uint8_t> part;
+      part.reserve(static_cast<std::size_t>(laz.chunks[i].points) * length);
+      decodeChunk(file, laz, i, part);
+      std::memcpy(out.records.data() + laz.chunks[i].first_point * length, part.data(), part.size());
+    });
+    return out;
+  }
   std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
   std::size_t total = 0;
   for (const auto& part : parts) total += part.size();
@@ -587,6 +606,18 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
       las::prepareCloud(h, static_cast<std::size_t>(laz.chunks[i].first_point + laz.chunks[i].points), cloud);
       las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(laz.chunks[i].points),
                          static_cast<std::size_t>(laz.chunks[i].first_point), las::kNoOffset, cloud);
+    });
+    return cloud;
+  }
+  if (plausibleSize(laz)) {
+    // Each thread decodes a chunk into its own buffer and converts it straight into the cloud.
+    las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
+    runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
+      const Chunk& c = laz.chunks[i];
+      std::vector<std::uint8_t> records;
+      decodeChunk(file, laz, i, records);
+      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
+                         las::kNoOffset, cloud);
     });
     return cloud;
   }

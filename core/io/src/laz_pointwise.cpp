@@ -105,7 +105,8 @@ std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const s
   std::size_t capacity = 0;
   const std::size_t used = decodeChunk(items, data, size, point_count, [&](std::size_t p) {
     if (p >= capacity) {
-      capacity = std::min(point_count, std::max<std::size_t>(2 * capacity, 1 << 14));
+      // First about 4 MB (a whole chunk of the usual 50,000 points), then doubling.
+      capacity = std::min(point_count, std::max<std::size_t>(2 * capacity, (std::size_t(1) << 22) / std::max<std::size_t>(record, 1) + 1));
       out.resize(capacity * record);
     }
     return out.data() + p * record;
