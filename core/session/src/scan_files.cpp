@@ -20,11 +20,10 @@ std::string lowercase(std::string s) {
   return s;
 }
 
-// True for the extensions io reads; .laz goes through io so its message explains what to do.
+// True for the extensions io reads.
 bool isCloudFile(const std::filesystem::path& file) {
   const std::string ext = lowercase(file.extension().string());
-  if (ext == ".laz") io::cloudFormatFromPath(file);  // throws "convert it to LAS"
-  return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".bin";
+  return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".laz" || ext == ".bin";
 }
 
 }  // namespace

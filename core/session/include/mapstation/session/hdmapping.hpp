@@ -6,7 +6,7 @@
 //  - like HDMapping, every file named in the .mjs is looked up in the .mjs folder by its file name
 //    (the folders written in it are those of the machine that saved it);
 //  - scans: `laz_file_names[i].file_name` -> scan id i (HDMapping refers to scans by index); the
-//    names are kept even when the files are .laz, which io cannot read yet;
+//    names are kept as they are (HDMapping's scans are .laz files, which io reads);
 //  - "Session Settings".initial_poses_file_name (RESSO .reg) -> initial poses; poses_file_name
 //    (the poses after HDMapping's registration / pose graph) -> optimized poses, unless it is the
 //    same file or equal to the initial poses; when only poses_file_name is set it gives the

@@ -18,8 +18,8 @@ struct ScanFileMatch {
 
 // `pattern` is a file, a folder (all its cloud files) or a path whose file-name part holds
 // wildcards (* ? [...], as fnmatch; hidden files are not matched by a leading wildcard).
-// Wildcards in the folder part are refused. Matches with a cloud extension (.pcd .ply .las .bin,
-// any case) are kept; .laz fails with io's "convert it to LAS" message, other files are skipped.
+// Wildcards in the folder part are refused. Matches with a cloud extension (.pcd .ply .las .laz
+// .bin, any case) are kept, other files are skipped.
 // Fails (IoError naming the pattern) when the folder does not exist or nothing matches.
 ScanFileMatch expandScanPattern(const std::string& pattern);
 
