@@ -69,13 +69,18 @@ TEST(ScanFiles, FailsClearly) {
   EXPECT_THROW(expandScanPattern((dir / "scans" / "*.ply").string()), io::IoError);
   EXPECT_THROW(expandScanPattern((dir / "nowhere" / "*.pcd").string()), io::IoError);
   EXPECT_THROW(expandScanPattern((dir / "s*" / "*.pcd").string()), io::IoError);
+}
+
+TEST(ScanFiles, LazScansAreKept) {
+  const auto dir = scanFolder("scan_pattern_laz", 2);
   touch(dir / "scans" / "scan3.laz");
-  try {
-    expandScanPattern((dir / "scans" / "*").string());
-    FAIL() << "a .laz was accepted";
-  } catch (const io::IoError& e) {
-    EXPECT_NE(std::string(e.what()).find("LAS"), std::string::npos) << e.what();
-  }
+  touch(dir / "scans" / "scan4.LAZ");
+  const ScanFileMatch laz = expandScanPattern((dir / "scans" / "*.laz").string());
+  ASSERT_EQ(laz.files.size(), 1u);
+  EXPECT_EQ(laz.files[0].filename(), "scan3.laz");
+  const ScanFileMatch all = expandScanPattern((dir / "scans" / "*").string());
+  EXPECT_EQ(all.files.back().filename(), "scan4.LAZ");
+  EXPECT_EQ(all.skipped, 1u);  // README.md
 }
 
 TEST(InitialPoses, NumberInFileName) {
