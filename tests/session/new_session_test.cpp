@@ -69,11 +69,18 @@ TEST(ScanFiles, FailsClearly) {
   EXPECT_THROW(expandScanPattern((dir / "scans" / "*.ply").string()), io::IoError);
   EXPECT_THROW(expandScanPattern((dir / "nowhere" / "*.pcd").string()), io::IoError);
   EXPECT_THROW(expandScanPattern((dir / "s*" / "*.pcd").string()), io::IoError);
-  // Only the folder is listed: the files are read later, so a .laz is a scan like the others.
+}
+
+TEST(ScanFiles, LazScansAreKept) {
+  const auto dir = scanFolder("scan_pattern_laz", 2);
   touch(dir / "scans" / "scan3.laz");
-  const ScanFileMatch with_laz = expandScanPattern((dir / "scans" / "*").string());
-  ASSERT_EQ(with_laz.files.size(), 3u);
-  EXPECT_EQ(with_laz.files.back().filename(), "scan3.laz");
+  touch(dir / "scans" / "scan4.LAZ");
+  const ScanFileMatch laz = expandScanPattern((dir / "scans" / "*.laz").string());
+  ASSERT_EQ(laz.files.size(), 1u);
+  EXPECT_EQ(laz.files[0].filename(), "scan3.laz");
+  const ScanFileMatch all = expandScanPattern((dir / "scans" / "*").string());
+  EXPECT_EQ(all.files.back().filename(), "scan4.LAZ");
+  EXPECT_EQ(all.skipped, 1u);  // README.md
 }
 
 TEST(InitialPoses, NumberInFileName) {

@@ -33,6 +33,10 @@ constexpr int kPointwiseChunked = 2, kLayeredChunked = 3;
 // The fewest bytes a chunk of n points can take is tiny (identical points cost a small fraction
 // of a bit each), but not zero: this bound lets a corrupt count fail before it allocates.
 constexpr std::uint64_t kMaxPointsPerByte = 4096;
+// Typical LAZ files hold 5-10 times their size in records. Up to this factor the records are
+// allocated at once from the chunk table's counts; beyond it (possible, e.g. many identical
+// points, but also what a corrupt count looks like) each chunk's buffer grows as it decodes.
+constexpr std::uint64_t kPlausibleExpansion = 64;
 
 const unsigned char* bytesOf(const std::string& s) { return reinterpret_cast<const unsigned char*>(s.data()); }
 
@@ -324,12 +328,23 @@ std::vector<Chunk> readChunkTable(const std::filesystem::path& file, const std::
   return chunks;
 }
 
+// The whole file in one read (the chunks are decoded from memory, in parallel).
+std::string readFileBytes(const std::filesystem::path& file) {
+  const std::uint64_t size = fileSizeOrFail(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot open for reading");
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (static_cast<std::uint64_t>(in.gcount()) != size) fail(file, "cannot read the file (changed while reading?)");
+  return bytes;
+}
+
 OpenedLaz openLaz(const std::filesystem::path& file) {
   OpenedLaz laz;
   laz.header = readLasHeader(file);
   const LasHeader& h = laz.header;
   if (!h.compressed) fail(file, "not a LAZ file: the point format byte has no compression bit (an uncompressed LAS file?)");
-  laz.bytes = readWholeFile(file);
+  laz.bytes = readFileBytes(file);
   std::uint64_t vlr_at = 0;
   std::string vlr_data;
   bool found = false;
@@ -384,14 +399,11 @@ void decodeSequentially(const std::filesystem::path& file, OpenedLaz& laz, std::
   for (std::size_t i = 0; i < laz.chunks.size(); ++i) {
     Chunk& c = laz.chunks[i];
     c.offset = offset;
-    checkCountFits(file, c.points, 1, (laz.bytes.size() - std::min<std::uint64_t>(offset, laz.bytes.size()) + 1) * kMaxPointsPerByte,
-                   "point count of chunk " + std::to_string(i + 1));
-    records.resize(static_cast<std::size_t>(c.points) * laz.header.record_length);
     try {
       const std::uint64_t at = std::min<std::uint64_t>(offset, laz.bytes.size());
       const auto* data = reinterpret_cast<const std::uint8_t*>(laz.bytes.data()) + at;
       c.bytes = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, static_cast<std::size_t>(laz.bytes.size() - at),
-                                                  static_cast<std::size_t>(c.points), records.data());
+                                                  static_cast<std::size_t>(c.points), records);
     } catch (const laz::ChunkError& e) {
       failInChunk(file, laz, i, e);
     }
@@ -401,18 +413,36 @@ void decodeSequentially(const std::filesystem::path& file, OpenedLaz& laz, std::
 }
 
 // Decodes chunk `i` into `out` (points × record_length bytes), naming the chunk on failure.
-void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i, std::uint8_t* out) {
+// Pointwise chunks grow `out` as they decode, so memory follows what the data really holds.
+void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i, std::vector<std::uint8_t>& out) {
   const Chunk& c = laz.chunks[i];
   const auto* data = reinterpret_cast<const std::uint8_t*>(laz.bytes.data()) + c.offset;
+  const auto size = static_cast<std::size_t>(c.bytes), points = static_cast<std::size_t>(c.points);
   try {
     if (laz.vlr.compressor == kLayeredChunked) {
-      laz::decodeChunkLayered(laz.vlr.items, data, static_cast<std::size_t>(c.bytes), static_cast<std::size_t>(c.points), out);
+      out.resize(points * laz.header.record_length);
+      laz::decodeChunkLayered(laz.vlr.items, data, size, points, out.data());
     } else {
-      laz::decodeChunkPointwise(laz.vlr.items, data, static_cast<std::size_t>(c.bytes), static_cast<std::size_t>(c.points), out);
+      const std::size_t used = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, size, points, out);
+      if (used != size && points > 1) {
+        throw laz::ChunkError(points - 1, "corrupt compressed data: decoding the chunk used " + std::to_string(used) +
+                                              " of its " + std::to_string(size) + " bytes");
+      }
     }
   } catch (const laz::ChunkError& e) {
     failInChunk(file, laz, i, e);
   }
+}
+
+bool plausibleSize(const OpenedLaz& laz) {
+  return laz.header.point_count * laz.header.record_length <= kPlausibleExpansion * laz.bytes.size() + (1u << 20);
+}
+
+// Every chunk decoded, in parallel, each into its own buffer.
+std::vector<std::vector<std::uint8_t>> decodeAllChunks(const std::filesystem::path& file, const OpenedLaz& laz, int threads) {
+  std::vector<std::vector<std::uint8_t>> parts(laz.chunks.size());
+  runParallel(laz.chunks.size(), threads, [&](std::size_t i) { decodeChunk(file, laz, i, parts[i]); });
+  return parts;
 }
 
 // ---- writing -----------------------------------------------------------------------------------
@@ -540,10 +570,27 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
     });
     return out;
   }
-  out.records.resize(static_cast<std::size_t>(laz.header.point_count) * laz.header.record_length);
-  runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
-    decodeChunk(file, laz, i, out.records.data() + laz.chunks[i].first_point * laz.header.record_length);
-  });
+  const std::size_t length = laz.header.record_length;
+  if (plausibleSize(laz)) {
+    out.records.resize(static_cast<std::size_t>(laz.header.point_count) * length);
+    runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
+      std::vector<std::uint8_t> part;
+      part.reserve(static_cast<std::size_t>(laz.chunks[i].points) * length);
+      decodeChunk(file, laz, i, part);
+      std::memcpy(out.records.data() + laz.chunks[i].first_point * length, part.data(), part.size());
+    });
+    return out;
+  }
+  std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
+  std::size_t total = 0;
+  for (const auto& part : parts) total += part.size();
+  out.records.resize(total);
+  std::size_t at = 0;
+  for (auto& part : parts) {
+    std::memcpy(out.records.data() + at, part.data(), part.size());
+    at += part.size();
+    std::vector<std::uint8_t>().swap(part);
+  }
   return out;
 }
 
@@ -562,14 +609,26 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
     });
     return cloud;
   }
+  if (plausibleSize(laz)) {
+    // Each thread decodes a chunk into its own buffer and converts it straight into the cloud.
+    las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
+    runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
+      const Chunk& c = laz.chunks[i];
+      std::vector<std::uint8_t> records;
+      decodeChunk(file, laz, i, records);
+      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
+                         las::kNoOffset, cloud);
+    });
+    return cloud;
+  }
+  // Decode first (memory follows the data, not the header's count), then convert, both in parallel.
+  std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
   las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
-  // Each thread decodes a chunk into its own buffer and converts it straight into the cloud.
   runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
     const Chunk& c = laz.chunks[i];
-    std::vector<std::uint8_t> records(static_cast<std::size_t>(c.points) * h.record_length);
-    decodeChunk(file, laz, i, records.data());
-    las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
+    las::decodeRecords(file, h, parts[i].data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
                        las::kNoOffset, cloud);
+    std::vector<std::uint8_t>().swap(parts[i]);
   });
   (void)report;  // integer coordinates are always finite
   return cloud;
@@ -578,7 +637,7 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
 LasRecords readLasRecords(const std::filesystem::path& file) {
   const LasHeader h = readLasHeader(file);
   if (h.compressed) return readLazRecords(file);
-  const std::string bytes = readWholeFile(file);
+  const std::string bytes = readFileBytes(file);
   LasRecords out;
   out.header = h;
   out.vlrs = readVlrs(file, bytes, h, nullptr, nullptr);

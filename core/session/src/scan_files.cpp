@@ -20,15 +20,10 @@ std::string lowercase(std::string s) {
   return s;
 }
 
-// True for the extensions io reads. .laz is asked of io: it is a scan once io reads LAZ, and
-// until then io's message says what to do.
+// True for the extensions io reads.
 bool isCloudFile(const std::filesystem::path& file) {
   const std::string ext = lowercase(file.extension().string());
-  if (ext == ".laz") {
-    io::cloudFormatFromPath(file);  // throws while LAZ is not read
-    return true;
-  }
-  return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".bin";
+  return ext == ".pcd" || ext == ".ply" || ext == ".las" || ext == ".laz" || ext == ".bin";
 }
 
 }  // namespace
@@ -93,7 +88,7 @@ ScanFileMatch expandScanPattern(const std::string& pattern) {
     else ++match.skipped;
   }
   if (match.files.empty()) {
-    io::fail(p, match.skipped ? "no point-cloud files (.pcd .ply .las .laz .bin) among the " + std::to_string(match.skipped) +
+    io::fail(p, match.skipped ? "no point-cloud files (.pcd .ply .las .bin) among the " + std::to_string(match.skipped) +
                                     " matching files"
                               : std::string("no files match"));
   }

@@ -8,8 +8,8 @@ target_include_directories(mapstation_fuzz_targets PRIVATE ${PROJECT_SOURCE_DIR}
 target_compile_options(mapstation_fuzz_targets PRIVATE ${MAPSTATION_WARNINGS})
 
 # Keep in step with targets() in fuzz_targets.cpp.
-set(MAPSTATION_FUZZ_TARGETS las kitti_bin pcd ply imu trajectory scan_poses posegraph session_json hdmapping grid_map mcap ros2_sqlite
-  rosbag1 ros_message)
+set(MAPSTATION_FUZZ_TARGETS las laz kitti_bin pcd ply imu trajectory scan_poses posegraph session_json hdmapping grid_map mcap
+  ros2_sqlite rosbag1 ros_message)
 foreach(name IN LISTS MAPSTATION_FUZZ_TARGETS)
   add_executable(fuzz_${name} fuzz_main.cpp)
   target_compile_definitions(fuzz_${name} PRIVATE MAPSTATION_FUZZ_TARGET="${name}")
