@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <tuple>
 
@@ -117,11 +118,15 @@ TEST(LazRealData, CopcFormat7IsTheColouredTwinAsASet_NeedsWtLaz14) {
   const geometry::PointCloud a = io::readLaz(laz), b = io::readLas(las);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_EQ(a.size(), 1065u);
-  using Key = std::tuple<double, double, double, float, double, std::uint16_t, std::uint16_t, std::uint16_t>;
+  // The two files have their own scales and offsets: coordinates agree to far below a millimetre,
+  // not to the last bit of the double.
+  using Key = std::tuple<long long, long long, long long, float, long long, std::uint16_t, std::uint16_t, std::uint16_t>;
   auto keys = [](const geometry::PointCloud& c) {
     std::vector<Key> k;
+    auto q = [](double v, double unit) { return std::llround(v / unit); };
     for (std::size_t i = 0; i < c.size(); ++i) {
-      k.emplace_back(c.points[i].x(), c.points[i].y(), c.points[i].z(), c.intensity[i], c.time[i], c.rgb[i][0], c.rgb[i][1], c.rgb[i][2]);
+      k.emplace_back(q(c.points[i].x(), 1e-4), q(c.points[i].y(), 1e-4), q(c.points[i].z(), 1e-4), c.intensity[i],
+                     q(c.time[i], 1e-7), c.rgb[i][0], c.rgb[i][1], c.rgb[i][2]);
     }
     std::sort(k.begin(), k.end());
     return k;
