@@ -1,7 +1,6 @@
 // convertPointCloud (core/io/cloud_convert.hpp): every pair of formats keeps the values both
 // formats hold and says which fields it dropped; the options pick the output's layout; bad input
-// fails naming the file and leaves OUT as it was. LAZ joins the pairs once io reads and writes it
-// (branch wt-laz); until then its pairs are left out and one test skips saying so.
+// fails naming the file and leaves OUT as it was.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,19 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using geometry::PointCloud;
 
-bool lazSupported() {
-  try {
-    cloudFormatFromPath("probe.laz");
-    return true;
-  } catch (const IoError&) {
-    return false;
-  }
-}
-
 std::vector<std::string> formats() {
-  std::vector<std::string> all = {".pcd", ".ply", ".las", ".bin"};
-  if (lazSupported()) all.push_back(".laz");
-  return all;
+  return {".pcd", ".ply", ".las", ".bin", ".laz"};
 }
 
 bool lasFamily(const std::string& ext) { return ext == ".las" || ext == ".laz"; }
@@ -214,8 +202,7 @@ TEST(ConvertPointCloud, BadInputFailsNamingTheFileAndLeavesOutAlone) {
   expectUntouched(truncated_pcd, dir / "existing.ply", truncated_pcd, "truncated");
 }
 
-TEST(ConvertPointCloud, LazRoundTripWaitsOnLazSupport) {
-  if (!lazSupported()) GTEST_SKIP() << "waits on branch wt-laz (io reads and writes .laz): the pairs above leave LAZ out";
+TEST(ConvertPointCloud, LazRoundTrip) {
   const auto dir = test::freshTempDir("convert_laz");
   const PointCloud original = test::clouds::syntheticCloud(20000, 200.0, 3.0e5);
   CloudWriteOptions as_las3;

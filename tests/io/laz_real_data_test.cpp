@@ -110,9 +110,8 @@ TEST(LazRealData, PointTime14MatchesPointTime) {
   EXPECT_EQ(a.time, b.time);
 }
 
-// NEEDS THE LAYERED CODE (laz_layered.cpp from branch wt-laz14): until it is merged, the
-// placeholder refuses point formats 6-8 and this test fails.
-TEST(LazRealData, CopcFormat7IsTheColouredTwinAsASet_NeedsWtLaz14) {
+// LAS 1.4 layered chunks (point14 / rgb14 items, version 3) against an independent writer's twin.
+TEST(LazRealData, CopcFormat7IsTheColouredTwinAsASet) {
   MAPSTATION_SHARED_DATA_OR_SKIP(laz, "laz/1.2-with-color.copc.laz");
   MAPSTATION_SHARED_DATA_OR_SKIP(las, "laz/1.2-with-color.las");
   const geometry::PointCloud a = io::readLaz(laz), b = io::readLas(las);

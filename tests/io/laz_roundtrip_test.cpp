@@ -118,9 +118,7 @@ TEST_P(LazFormats, RawRecordsWithExtraBytesRoundTripExactly) {
 
 auto formatName = [](const ::testing::TestParamInfo<int>& info) { return "format" + std::to_string(info.param); };
 INSTANTIATE_TEST_SUITE_P(Pointwise, LazFormats, ::testing::Values(0, 1, 2, 3), formatName);
-// NEEDS THE LAYERED CODE: formats 6-8 fail until laz_layered.cpp (branch wt-laz14) replaces the
-// placeholder that refuses them.
-INSTANTIATE_TEST_SUITE_P(Layered_NeedsWtLaz14, LazFormats, ::testing::Values(6, 7, 8), formatName);
+INSTANTIATE_TEST_SUITE_P(Layered, LazFormats, ::testing::Values(6, 7, 8), formatName);
 
 TEST(LazRoundTrip, ChunkSizesOneAndExact) {
   const io::LasRecords in = makeRecords(3, 2, 300, false);

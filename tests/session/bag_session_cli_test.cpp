@@ -61,16 +61,9 @@ const fs::path& simulatedDrive() {
   return dir;
 }
 
-// The readers of core/recording are written on another branch; until they land, skip.
-bool readersNotBuilt(const CliRun& run) { return run.exit_code != 0 && run.err.find("not built yet") != std::string::npos; }
-
 #define SKIP_WITHOUT_ROSBAG()                                                                  \
   do {                                                                                         \
     if (!haveRosbag()) GTEST_SKIP() << "/usr/bin/python3 has no rosbag (apt-get install python3-rosbag)"; \
-  } while (0)
-#define SKIP_IF_READERS_NOT_BUILT(run)                                                                         \
-  do {                                                                                                         \
-    if (readersNotBuilt(run)) GTEST_SKIP() << "waits on branch wt-ros1 (ROS 1 reader, decoders): " << (run).err; \
   } while (0)
 
 std::size_t lineCount(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
@@ -85,7 +78,6 @@ TEST(NewFromBag, DriveBecomesASessionInStampOrderThenTheBatchRunsWithImu) {
   ASSERT_TRUE(writeBag(sim, dir / "drive.bag", "--swap-pairs --epoch " + std::to_string(kEpoch)));
 
   const CliRun info = runMapstation({"info", (dir / "drive.bag").string()});
-  SKIP_IF_READERS_NOT_BUILT(info);
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("ROS 1 bag"), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("/points"), std::string::npos) << info.out;
@@ -93,7 +85,6 @@ TEST(NewFromBag, DriveBecomesASessionInStampOrderThenTheBatchRunsWithImu) {
 
   const fs::path session_dir = dir / "from_bag";
   const CliRun made = runMapstation({"new", session_dir.string(), "--bag", (dir / "drive.bag").string()});
-  SKIP_IF_READERS_NOT_BUILT(made);
   ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
   EXPECT_NE(made.out.find("scans: 120 from /points"), std::string::npos) << made.out;
   EXPECT_NE(made.out.find("per-point time: 120 of 120"), std::string::npos) << made.out;
@@ -165,7 +156,6 @@ TEST(NewFromBag, WithoutImuOrPerPointTime) {
   const auto dir = test::freshTempDir("bag_session_plain");
   ASSERT_TRUE(writeBag(sim, dir / "plain.bag", "--no-imu --time-field none --compression lz4"));
   const CliRun made = runMapstation({"new", (dir / "s").string(), "--bag", (dir / "plain.bag").string()});
-  SKIP_IF_READERS_NOT_BUILT(made);
   ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
   EXPECT_NE(made.out.find("IMU: none"), std::string::npos) << made.out;
   EXPECT_NE(made.out.find("per-point time: 0 of 120"), std::string::npos) << made.out;
@@ -198,7 +188,6 @@ TEST(NewFromBag, TopicChoiceAndItsErrors) {
     std::vector<std::string> args = {"new", (dir / name).string(), "--bag", bag.string()};
     args.insert(args.end(), extra.begin(), extra.end());
     const CliRun run = runMapstation(args);
-    if (readersNotBuilt(run)) return false;
     EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
     EXPECT_EQ(lineCount(run.err), 1u) << run.err;
     EXPECT_NE(run.err.find(bag.string()), std::string::npos) << run.err;
@@ -207,11 +196,9 @@ TEST(NewFromBag, TopicChoiceAndItsErrors) {
     return true;
   };
   // Two LiDAR topics: the candidates with type and count, and the flag that chooses.
-  if (!expectError({}, {"2 LiDAR topics", "/points (sensor_msgs/PointCloud2, 120 messages)",
-                        "/points_rear (sensor_msgs/PointCloud2, 3 messages)", "--lidar-topic"},
-                   "ambiguous")) {
-    GTEST_SKIP() << "waits on branch wt-ros1 (ROS 1 reader, decoders)";
-  }
+  expectError({}, {"2 LiDAR topics", "/points (sensor_msgs/PointCloud2, 120 messages)",
+                   "/points_rear (sensor_msgs/PointCloud2, 3 messages)", "--lidar-topic"},
+              "ambiguous");
   expectError({"--lidar-topic", "/nothing"}, {"no topic '/nothing'", "/status (std_msgs/String, 1 messages)"}, "unknown");
   expectError({"--lidar-topic", "/status"}, {"topic '/status' (std_msgs/String) is not a LiDAR topic"}, "not_lidar");
   expectError({"--lidar-topic", "/imu"}, {"(sensor_msgs/Imu) is not a LiDAR topic"}, "imu_as_lidar");
@@ -243,7 +230,6 @@ TEST(NewFromBag, BadRecordingsAndForce) {
   // neither a session nor its scans are left, not even the folder.
   ASSERT_TRUE(writeBag(sim, dir / "bad_message.bag", "--no-imu --bad-message 60"));
   const CliRun bad = runMapstation({"new", (dir / "s_bad_message").string(), "--bag", (dir / "bad_message.bag").string()});
-  SKIP_IF_READERS_NOT_BUILT(bad);
   EXPECT_EQ(bad.exit_code, 1) << bad.out << bad.err;
   EXPECT_NE(bad.err.find("bad_message.bag"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("/points"), std::string::npos) << bad.err;
@@ -294,7 +280,7 @@ TEST(NewFromBag, BadRecordingsAndForce) {
   EXPECT_EQ(runMapstation({"new", s.string(), "--scans", "x", "--lidar-topic", "/points"}).exit_code, 2);
 }
 
-// Other drivers' layouts, from tests/recording/write_ros1_bags.py (wt-ros1's writer): Ouster
+// Other drivers' layouts, from tests/recording/write_ros1_bags.py : Ouster
 // (uint32 ns `t`), x y z only, Velodyne (float `time`, ring), Livox CustomMsg (offset_time).
 TEST(NewFromBag, EveryLidarLayoutOfTheRecordingTests) {
   SKIP_WITHOUT_ROSBAG();
