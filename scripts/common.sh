@@ -43,6 +43,46 @@ install_missing_packages() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
 }
 
+# laz-perf (npm laz-perf@0.0.7, LASzip-compatible, WebAssembly), the independent reader that
+# io_laz_oracle_tests and io_laz_layered_tests decode our LAZ files with. Installed with the
+# machine's node and npm into a cache folder outside the repository (MAPSTATION_LAZPERF_DIR, else
+# ${XDG_CACHE_HOME:-$HOME/.cache}/mapstation/laz-perf), the folder the tests look in. Node and npm
+# are not in MAPSTATION_PACKAGES: this machine's nodejs comes from NodeSource, bundles npm and
+# conflicts with Debian's npm package (apt-get install npm would fail or replace it). A failure
+# here is only a warning: the tests then skip, or fail when MAPSTATION_REQUIRE_SHARED=1 (CI).
+LAZPERF_VERSION=0.0.7
+lazperf_dir() {
+  if [ -n "${MAPSTATION_LAZPERF_DIR:-}" ]; then
+    echo "$MAPSTATION_LAZPERF_DIR"
+  else
+    echo "${XDG_CACHE_HOME:-${HOME:-/root}/.cache}/mapstation/laz-perf"
+  fi
+}
+install_lazperf() {
+  local dir
+  dir="$(lazperf_dir)"
+  if [ -f "$dir/node_modules/laz-perf/package.json" ] &&
+    grep -q "\"version\": *\"$LAZPERF_VERSION\"" "$dir/node_modules/laz-perf/package.json"; then
+    return 0
+  fi
+  if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    echo "warning: node or npm missing: laz-perf not installed, the LAZ oracle tests will skip (fail in CI)" >&2
+    return 0
+  fi
+  echo "== installing laz-perf@$LAZPERF_VERSION into $dir"
+  mkdir -p "$dir"
+  local try
+  for try in 1 2; do
+    if npm install --no-audit --no-fund --prefix "$dir" "laz-perf@$LAZPERF_VERSION"; then
+      return 0
+    fi
+    echo "warning: npm install laz-perf@$LAZPERF_VERSION failed (try $try of 2)" >&2
+    sleep 3
+  done
+  echo "warning: laz-perf not installed: the LAZ oracle tests will skip (fail in CI)" >&2
+  return 0
+}
+
 # Extra cmake arguments for the first configure of $BUILD_DIR come from CMAKE_EXTRA_ARGS (an array
 # set by the caller), e.g. the sanitizer build of scripts/test --sanitize.
 # configure_and_build [TARGET...]: everything, or only the targets named.

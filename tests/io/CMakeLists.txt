@@ -43,3 +43,10 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   target_link_libraries(laz_bench PRIVATE mapstation_io)
   target_compile_options(laz_bench PRIVATE ${MAPSTATION_WARNINGS})
 endif()
+# laz-perf (npm laz-perf@0.0.7, run by node) as an independent reader of the LAZ files we write:
+# formats 0-3 and 6-8, extra bytes, one and several chunks, empty and one-point files, writeLaz
+# vs readLaz, and the real files of shared/data/laz. Skips without laz-perf (fails in CI).
+mapstation_add_test(io_laz_oracle_tests
+  SOURCES laz_oracle_test.cpp
+  LIBS mapstation_io)
+target_compile_definitions(io_laz_oracle_tests PRIVATE MAPSTATION_LAZ_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "laz_chunk_codec.hpp"
+#include "lazperf_oracle.hpp"
 #include "little_endian.hpp"
 #include "mapstation/io/las.hpp"
 #include "mapstation/io/laz.hpp"
@@ -433,12 +434,12 @@ TEST(LazLayered, CopcChunksDecodeToTheirLasTwin) {
   EXPECT_EQ(same, expected.size()) << "of " << expected.size() << " points";
 }
 
-// Optional oracle: laz-perf (the npm package, LASzip-compatible) decodes chunks we encoded to
-// the same records. Runs when MAPSTATION_LAZPERF_DIR names a folder holding
-// node_modules/laz-perf (`npm install laz-perf@0.0.7` there) and node is on the PATH.
+// Oracle: laz-perf (the npm package, LASzip-compatible) decodes chunks we encoded to the same
+// records. laz-perf is looked for as in lazperf_oracle.hpp (MAPSTATION_LAZPERF_DIR, else the
+// cache folder scripts/test installs it in); missing, the test skips, or fails in CI.
 TEST(LazLayered, LazPerfDecodesOurChunks) {
-  const char* dir = std::getenv("MAPSTATION_LAZPERF_DIR");
-  if (dir == nullptr || *dir == '\0') GTEST_SKIP() << "set MAPSTATION_LAZPERF_DIR to run laz-perf as an oracle";
+  MAPSTATION_LAZPERF_OR_SKIP(lazperf_dir);
+  const std::string dir = lazperf_dir.string();
   const std::filesystem::path tmp = mapstation::test::freshTempDir("laz_layered_lazperf");
   Bytes input, expected;
   auto put32 = [&input](std::size_t v) {
