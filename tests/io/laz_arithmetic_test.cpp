@@ -49,7 +49,8 @@ TEST(LazArithmetic, RandomSequencesRoundTrip) {
           const int spread = static_cast<int>(rng() % 20);
           std::int64_t delta = static_cast<std::int64_t>(rng() % (1ull << spread)) - (1ll << spread) / 2;
           if (rng() % 50 == 0) delta = static_cast<std::int32_t>(rng());
-          op.value = static_cast<std::uint32_t>(op.pred + static_cast<std::int32_t>(delta));
+          // Wrapping addition, as the codec wraps correctors (a signed sum could overflow).
+          op.value = static_cast<std::uint32_t>(op.pred) + static_cast<std::uint32_t>(delta);
           if (op.model == 1) { op.pred &= 0xFFFF; op.value &= 0xFFFF; }
           if (op.model == 2) { op.pred &= 0xFF; op.value &= 0xFF; }
           if (op.model == 3) { op.pred %= 1000; op.pred = std::abs(op.pred); op.value = (op.value & 0x7FFFFFFF) % 1000; }
