@@ -100,6 +100,13 @@ TEST(HdmappingLazSession, ImportsAndRunsTheWholeBatchPipeline) {
   }
   EXPECT_LT(worst, 0.10) << "refined keyframe positions against the truth";
 
+  // What the operator's GUI shows of it: the map view rendered offscreen by the same renderer.
+  const fs::path shot = dir / "hdmapping_map.png";
+  const CliRun screenshot = runMapstation({"--screenshot", shot.string(), session_dir.string(), "--view", "map",
+                                           "--size", "320x200"});
+  ASSERT_EQ(screenshot.exit_code, 0) << screenshot.out << screenshot.err;
+  EXPECT_GT(fs::file_size(shot), 1000u) << "a rendered PNG, not an empty file";
+
   // The merged map as LAZ (no extension allowlist in export --map).
   const CliRun map = runMapstation({"export", session_dir.string(), "--map", (dir / "map.laz").string(), "--voxel", "0.1"});
   ASSERT_EQ(map.exit_code, 0) << map.err;
