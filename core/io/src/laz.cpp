@@ -54,21 +54,24 @@ std::string itemName(laz::ItemType type) {
   return "?";
 }
 
-// Runs job(i) for i in [0, jobs) on up to `threads` threads (0 = one per core); rethrows the
-// exception of the lowest failing job.
-template <typename Job>
-void runParallel(std::size_t jobs, int threads, Job&& job) {
+// Runs job(i, state) for i in [0, jobs) on up to `threads` threads (0 = one per core), each
+// thread with its own default-made `State` that lives across its jobs (e.g. a decode buffer that
+// is allocated and faulted in once per thread instead of once per chunk); rethrows the exception
+// of the lowest failing job.
+template <typename State, typename Job>
+void runParallelWith(std::size_t jobs, int threads, Job&& job) {
   std::size_t workers = threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
   workers = std::max<std::size_t>(1, std::min(workers, jobs));
   std::vector<std::exception_ptr> errors(jobs);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   auto work = [&] {
+    State state{};
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= jobs || failed.load()) return;
       try {
-        job(i);
+        job(i, state);
       } catch (...) {
         errors[i] = std::current_exception();
         failed = true;
@@ -82,6 +85,14 @@ void runParallel(std::size_t jobs, int threads, Job&& job) {
   for (auto& error : errors) {
     if (error) std::rethrow_exception(error);
   }
+}
+
+struct NoState {};
+
+// runParallelWith without per-thread state: job(i).
+template <typename Job>
+void runParallel(std::size_t jobs, int threads, Job&& job) {
+  runParallelWith<NoState>(jobs, threads, [&](std::size_t i, NoState&) { job(i); });
 }
 
 // ---- the LASzip VLR ----------------------------------------------------------------------------
@@ -573,10 +584,9 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
   const std::size_t length = laz.header.record_length;
   if (plausibleSize(laz)) {
     out.records.resize(static_cast<std::size_t>(laz.header.point_count) * length);
-    runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
-      std::vector<std::uint8_t> part;
-      part.reserve(static_cast<std::size_t>(laz.chunks[i].points) * length);
-      decodeChunk(file, laz, i, part);
+    runParallelWith<std::vector<std::uint8_t>>(laz.chunks.size(), options.threads,
+                                               [&](std::size_t i, std::vector<std::uint8_t>& part) {
+      decodeChunk(file, laz, i, part);  // reuses the thread's buffer from its last chunk
       std::memcpy(out.records.data() + laz.chunks[i].first_point * length, part.data(), part.size());
     });
     return out;
@@ -612,10 +622,10 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
   if (plausibleSize(laz)) {
     // Each thread decodes a chunk into its own buffer and converts it straight into the cloud.
     las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
-    runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
+    runParallelWith<std::vector<std::uint8_t>>(laz.chunks.size(), options.threads,
+                                               [&](std::size_t i, std::vector<std::uint8_t>& records) {
       const Chunk& c = laz.chunks[i];
-      std::vector<std::uint8_t> records;
-      decodeChunk(file, laz, i, records);
+      decodeChunk(file, laz, i, records);  // reuses the thread's buffer from its last chunk
       las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
                          las::kNoOffset, cloud);
     });

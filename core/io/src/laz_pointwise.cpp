@@ -102,7 +102,9 @@ std::size_t recordLength(const std::vector<Item>& items) {
 std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
                                          std::size_t point_count, std::vector<std::uint8_t>& out) {
   const std::size_t record = recordLength(items);
-  std::size_t capacity = 0;
+  // A reused `out` keeps its size, so the records already room for are not zero-filled (and
+  // faulted in) again; it is cut to the chunk's records at the end.
+  std::size_t capacity = record == 0 ? 0 : std::min(point_count, out.size() / record);
   const std::size_t used = decodeChunk(items, data, size, point_count, [&](std::size_t p) {
     if (p >= capacity) {
       // First about 4 MB (a whole chunk of the usual 50,000 points), then doubling.
@@ -111,6 +113,7 @@ std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const s
     }
     return out.data() + p * record;
   });
+  out.resize(point_count * record);
   return used;
 }
 
