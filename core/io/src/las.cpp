@@ -3,10 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <fstream>
 #include <limits>
 #include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "las_layout.hpp"
 #include "little_endian.hpp"
@@ -29,12 +34,37 @@ std::string writtenBy() { return "MapStation"; }
 
 namespace detail::las {
 
+namespace {
+
+// Sizes `v` to n elements, asking Linux first to back a large new buffer with huge pages: a
+// cloud of millions of points is otherwise faulted in 4 KiB at a time, and on a virtual machine
+// those page faults cost as much as decoding the LAZ stream. Only a hint: the contents and the
+// result are the same either way.
+template <typename T>
+void resizeLarge(std::vector<T>& v, std::size_t n) {
+#if defined(MADV_HUGEPAGE)
+  constexpr std::size_t kHuge = std::size_t(2) << 20;
+  if (v.capacity() < n && n * sizeof(T) >= 4 * kHuge) {
+    // A fresh mapping, not touched yet; grown geometrically, since the clouds of files without
+    // a chunk table are prepared chunk by chunk.
+    v.reserve(std::max(n, 2 * v.capacity()));
+    const auto begin = reinterpret_cast<std::uintptr_t>(v.data() + v.size());
+    const auto end = reinterpret_cast<std::uintptr_t>(v.data() + n);
+    const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1), last = end & ~(kHuge - 1);
+    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  }
+#endif
+  v.resize(n);
+}
+
+}  // namespace
+
 void prepareCloud(const LasHeader& h, std::size_t n, geometry::PointCloud& cloud) {
   const RecordLayout layout = recordLayout(h.point_format);
-  cloud.points.resize(n);
-  cloud.intensity.resize(n);
-  if (layout.gps_time >= 0) cloud.time.resize(n);
-  if (layout.rgb >= 0) cloud.rgb.resize(n);
+  resizeLarge(cloud.points, n);
+  resizeLarge(cloud.intensity, n);
+  if (layout.gps_time >= 0) resizeLarge(cloud.time, n);
+  if (layout.rgb >= 0) resizeLarge(cloud.rgb, n);
 }
 
 void decodeRecords(const std::filesystem::path& file, const LasHeader& h, const unsigned char* records,
