@@ -165,30 +165,24 @@ inline std::uint32_t ArithmeticDecoder::decodeSymbol(SymbolModel& model) {
     if (t > model.table_size_) t = model.table_size_;  // only a corrupt stream gets here
     symbol = model.decoder_table_[t];
     std::uint32_t n = model.decoder_table_[t + 1] + 1;
-    // Written so the compiler picks with conditional moves: which half holds the value is a coin
-    // toss to the branch predictor, and a mispredicted branch costs more than the whole step.
-    const std::uint32_t* distribution = model.distribution_.data();
     while (n > symbol + 1) {
       const std::uint32_t k = (symbol + n) >> 1;
-      const bool above = distribution[k] > scaled;
-      n = above ? k : n;
-      symbol = above ? symbol : k;
+      if (model.distribution_[k] > scaled) n = k; else symbol = k;
     }
     x = model.distribution_[symbol] * length_;
     if (symbol != model.last_symbol_) y = model.distribution_[symbol + 1] * length_;
   } else {
-    // Bisection over the (at most 16) symbols, with conditional moves as above.
-    const std::uint32_t* distribution = model.distribution_.data();
-    const std::uint32_t value = value_, length = length_;
     std::uint32_t n = model.symbols_;
     std::uint32_t k = n >> 1;
     do {
-      const std::uint32_t z = length * distribution[k];
-      const bool above = z > value;
-      n = above ? k : n;
-      y = above ? z : y;
-      symbol = above ? symbol : k;
-      x = above ? x : z;
+      const std::uint32_t z = length_ * model.distribution_[k];
+      if (z > value_) {
+        n = k;
+        y = z;
+      } else {
+        symbol = k;
+        x = z;
+      }
     } while ((k = (symbol + n) >> 1) != symbol);
   }
   value_ -= x;
