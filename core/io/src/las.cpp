@@ -44,7 +44,7 @@ template <typename T>
 void resizeLarge(std::vector<T>& v, std::size_t n) {
 #if defined(MADV_HUGEPAGE)
   constexpr std::size_t kHuge = std::size_t(2) << 20;
-  if (v.capacity() < n && n * sizeof(T) >= 4 * kHuge) {
+  if (v.capacity() < n && n * sizeof(T) >= 2 * kHuge) {
     // A fresh mapping, not touched yet; grown geometrically, since the clouds of files without
     // a chunk table are prepared chunk by chunk.
     v.reserve(std::max(n, 2 * v.capacity()));
