@@ -9,10 +9,7 @@
 #include <limits>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
+#include "huge_pages.hpp"
 #include "las_layout.hpp"
 #include "little_endian.hpp"
 #include "mapstation/io/atomic_file.hpp"
@@ -20,6 +17,8 @@
 
 namespace mapstation::io {
 namespace las = detail::las;
+using detail::adviseHugePages;
+using detail::kHugePageWorthIt;
 using detail::loadLittleEndian;
 using detail::storeLittleEndian;
 
@@ -36,24 +35,16 @@ namespace detail::las {
 
 namespace {
 
-// Sizes `v` to n elements, asking Linux first to back a large new buffer with huge pages: a
-// cloud of millions of points is otherwise faulted in 4 KiB at a time, and on a virtual machine
-// those page faults cost as much as decoding the LAZ stream. Only a hint: the contents and the
-// result are the same either way.
+// Sizes `v` to n elements, with the new part of a large buffer hinted to huge pages first (see
+// huge_pages.hpp).
 template <typename T>
 void resizeLarge(std::vector<T>& v, std::size_t n) {
-#if defined(MADV_HUGEPAGE)
-  constexpr std::size_t kHuge = std::size_t(2) << 20;
-  if (v.capacity() < n && n * sizeof(T) >= 2 * kHuge) {
+  if (v.capacity() < n && n * sizeof(T) >= kHugePageWorthIt) {
     // A fresh mapping, not touched yet; grown geometrically, since the clouds of files without
     // a chunk table are prepared chunk by chunk.
     v.reserve(std::max(n, 2 * v.capacity()));
-    const auto begin = reinterpret_cast<std::uintptr_t>(v.data() + v.size());
-    const auto end = reinterpret_cast<std::uintptr_t>(v.data() + n);
-    const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1), last = end & ~(kHuge - 1);
-    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+    adviseHugePages(v.data() + v.size(), (n - v.size()) * sizeof(T));
   }
-#endif
   v.resize(n);
 }
 

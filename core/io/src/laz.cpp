@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "huge_pages.hpp"
 #include "las_layout.hpp"
 #include "laz_arithmetic.hpp"
 #include "laz_chunk_codec.hpp"
@@ -344,7 +345,10 @@ std::string readFileBytes(const std::filesystem::path& file) {
   const std::uint64_t size = fileSizeOrFail(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, "cannot open for reading");
-  std::string bytes(static_cast<std::size_t>(size), '\0');
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(size));
+  detail::adviseHugePages(bytes.data(), static_cast<std::size_t>(size));  // see huge_pages.hpp
+  bytes.resize(static_cast<std::size_t>(size));
   in.read(bytes.data(), static_cast<std::streamsize>(size));
   if (static_cast<std::uint64_t>(in.gcount()) != size) fail(file, "cannot read the file (changed while reading?)");
   return bytes;
