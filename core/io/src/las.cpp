@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <fstream>
 #include <limits>
 #include <vector>
 
+#include "huge_pages.hpp"
 #include "las_layout.hpp"
 #include "little_endian.hpp"
 #include "mapstation/io/atomic_file.hpp"
@@ -15,6 +17,8 @@
 
 namespace mapstation::io {
 namespace las = detail::las;
+using detail::adviseHugePages;
+using detail::kHugePageWorthIt;
 using detail::loadLittleEndian;
 using detail::storeLittleEndian;
 
@@ -29,12 +33,29 @@ std::string writtenBy() { return "MapStation"; }
 
 namespace detail::las {
 
+namespace {
+
+// Sizes `v` to n elements, with the new part of a large buffer hinted to huge pages first (see
+// huge_pages.hpp).
+template <typename T>
+void resizeLarge(std::vector<T>& v, std::size_t n) {
+  if (v.capacity() < n && n * sizeof(T) >= kHugePageWorthIt) {
+    // A fresh mapping, not touched yet; grown geometrically, since the clouds of files without
+    // a chunk table are prepared chunk by chunk.
+    v.reserve(std::max(n, 2 * v.capacity()));
+    adviseHugePages(v.data() + v.size(), (n - v.size()) * sizeof(T));
+  }
+  v.resize(n);
+}
+
+}  // namespace
+
 void prepareCloud(const LasHeader& h, std::size_t n, geometry::PointCloud& cloud) {
   const RecordLayout layout = recordLayout(h.point_format);
-  cloud.points.resize(n);
-  cloud.intensity.resize(n);
-  if (layout.gps_time >= 0) cloud.time.resize(n);
-  if (layout.rgb >= 0) cloud.rgb.resize(n);
+  resizeLarge(cloud.points, n);
+  resizeLarge(cloud.intensity, n);
+  if (layout.gps_time >= 0) resizeLarge(cloud.time, n);
+  if (layout.rgb >= 0) resizeLarge(cloud.rgb, n);
 }
 
 void decodeRecords(const std::filesystem::path& file, const LasHeader& h, const unsigned char* records,
