@@ -152,7 +152,8 @@ std::string refusal(const std::string& name, std::string bytes) {
 // The conformance files to read, each with its JSON beside it: the shared file when it holds
 // content, else (some copies of the shared data hold Git LFS pointers) the file rebuilt from its
 // JSON by rebuild_mcap_conformance.py. The rebuilt bytes carry the JSON's data section and summary
-// CRCs, which the reader checks: a rebuild that is not byte-exact fails the comparison.
+// CRCs, which the reader checks, and the script fails unless each rebuilt file has the SHA-256 and
+// size its LFS pointer names: what is read is byte for byte the suite's original file.
 struct ConformanceSet {
   std::vector<fs::path> files;
   std::size_t rebuilt = 0;

@@ -10,9 +10,12 @@ Message Index records after it with `mx`; with `pad` three bytes 01 FF FF after 
 every record except Message, Chunk, DataEnd, Footer and the records inside the chunk.
 
 The rebuilt bytes carry the JSON's own data section and summary CRCs (DataEnd, Footer), so a
-reader that checks CRCs proves the rebuild exact; files the JSON cannot describe are skipped.
+reader that checks CRCs proves the rebuild exact; and where the shared .mcap is an LFS pointer,
+the rebuilt file must have the SHA-256 and size the pointer names (the original file's), else
+this script fails: the tests then read exactly the conformance suite's bytes.
 Writes OUT_DIR/<case>/<name>.mcap and a copy of the JSON beside it.
 """
+import hashlib
 import json
 import os
 import shutil
@@ -128,9 +131,26 @@ def rebuild(doc):
     return bytes(out)
 
 
+def lfs_pointer(path):
+    """(sha256 hex, size) when `path` is a Git LFS pointer file, else None."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(512)
+    except OSError:
+        return None
+    if not head.startswith(b"version https://git-lfs"):
+        return None
+    fields = dict(line.split(" ", 1) for line in head.decode("ascii", "replace").splitlines() if " " in line)
+    oid = fields.get("oid", "")
+    if not oid.startswith("sha256:") or not fields.get("size", "").strip().isdigit():
+        return None
+    return oid[len("sha256:"):].strip(), int(fields["size"])
+
+
 def main():
     src, dst = sys.argv[1], sys.argv[2]
-    count = 0
+    count = verified = 0
+    mismatches = []
     for case in sorted(os.listdir(src)):
         folder = os.path.join(src, case)
         if not os.path.isdir(folder):
@@ -141,11 +161,22 @@ def main():
             with open(os.path.join(folder, name)) as f:
                 doc = json.load(f)
             os.makedirs(os.path.join(dst, case), exist_ok=True)
+            data = rebuild(doc)
+            pointer = lfs_pointer(os.path.join(folder, name[:-5] + ".mcap"))
+            if pointer:
+                if hashlib.sha256(data).hexdigest() == pointer[0] and len(data) == pointer[1]:
+                    verified += 1
+                else:
+                    mismatches.append(f"{case}/{name[:-5]}.mcap")
             with open(os.path.join(dst, case, name[:-5] + ".mcap"), "wb") as f:
-                f.write(rebuild(doc))
+                f.write(data)
             shutil.copyfile(os.path.join(folder, name), os.path.join(dst, case, name))
             count += 1
-    print(f"rebuilt {count} conformance files")
+    print(f"rebuilt {count} conformance files; {verified} have the SHA-256 and size of their LFS pointer")
+    if mismatches:
+        print("rebuild_mcap_conformance.py: rebuilt bytes differ from the original (LFS pointer) for "
+              + ", ".join(mismatches[:10]), file=sys.stderr)
+        sys.exit(1)
 
 
 if __name__ == "__main__":
