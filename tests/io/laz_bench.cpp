@@ -134,6 +134,22 @@ int main(int argc, char** argv) {
     io::writeLaz(synthetic, syntheticScan(points), options);
     measure("synthetic 32-beam scan (format 1)", synthetic, io::readLazRecords(synthetic));
   }
+  {
+    // The same scan as LAS 1.4 point format 7 (layered point14 + rgb14 chunks, as COPC and newer
+    // survey tools write), coloured by intensity so the colour layer is not trivially constant.
+    geometry::PointCloud scan = syntheticScan(points);
+    scan.rgb.resize(scan.size());
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      const auto v = static_cast<std::uint16_t>(std::min(65535.0f, scan.intensity[i] * 256.0f));
+      scan.rgb[i] = {v, static_cast<std::uint16_t>(65535 - v), static_cast<std::uint16_t>(v / 2)};
+    }
+    const fs::path synthetic = work / "synthetic14.laz";
+    io::LazWriteOptions options;
+    options.las.version_minor = 4;
+    options.las.point_format = 7;
+    io::writeLaz(synthetic, scan, options);
+    measure("synthetic 32-beam scan (LAS 1.4 format 7)", synthetic, io::readLazRecords(synthetic));
+  }
 
   std::printf("| cloud | points | threads | decode (M points/s) | encode (M points/s) | decode (M points/CPU s) | encode (M points/CPU s) | LAS bytes / LAZ bytes |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
