@@ -7,7 +7,7 @@ target_include_directories(mapstation_app_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_options(mapstation_app_cli PRIVATE ${MAPSTATION_WARNINGS})
 add_executable(mapstation main.cpp ${MAPSTATION_COMMAND_SOURCES})
 target_link_libraries(mapstation PRIVATE mapstation_app_cli)
-target_link_libraries(mapstation PRIVATE mapstation_pipeline mapstation_simulation mapstation_evaluation mapstation_session mapstation_io mapstation_geometry)
+target_link_libraries(mapstation PRIVATE mapstation_pipeline mapstation_simulation mapstation_evaluation mapstation_session mapstation_recording mapstation_io mapstation_geometry)
 target_compile_definitions(mapstation PRIVATE MAPSTATION_VERSION="${PROJECT_VERSION}")
 target_compile_options(mapstation PRIVATE ${MAPSTATION_WARNINGS})
 # The algorithm libraries the subcommands call directly (each exists once its code has landed).

@@ -1,5 +1,5 @@
 # Each capability is a small static library with a short public header set.
-# Dependencies point downwards: pipeline -> session -> io -> geometry.
+# Dependencies point downwards: pipeline -> session -> recording/io -> geometry.
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(recording)

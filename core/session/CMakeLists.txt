@@ -16,5 +16,7 @@ add_library(mapstation_session STATIC
   src/bag_session.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapstation_session PUBLIC mapstation_io mapstation_recording nlohmann_json::nlohmann_json)
+target_link_libraries(mapstation_session PUBLIC mapstation_io nlohmann_json::nlohmann_json)
+# Only bag_session.cpp reads recordings; no public session header includes recording headers.
+target_link_libraries(mapstation_session PRIVATE mapstation_recording)
 target_compile_options(mapstation_session PRIVATE ${MAPSTATION_WARNINGS})
