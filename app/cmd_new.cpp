@@ -19,7 +19,7 @@ namespace mapstation::app {
 namespace {
 
 const char* const kSynopsis =
-    "usage: mapstation new SESSION_DIR --bag FILE [--lidar-topic T] [--imu-topic T] [--force]\n"
+    "usage: mapstation new SESSION_DIR --bag FILE [--lidar-topic T] [--imu-topic T | --no-imu] [--force]\n"
     "       mapstation new SESSION_DIR --hdmapping FILE.mjs [--force]\n"
     "       mapstation new SESSION_DIR --scans 'DIR/*.pcd' [--imu FILE]\n"
     "                      [--poses FILE [--first-pose N | --pose-index-from-name]]\n"
@@ -44,6 +44,7 @@ const char* const kSynopsis =
 struct SourceArgs {
   std::filesystem::path bag, hdmapping;
   std::string lidar_topic, imu_topic;
+  bool no_imu = false;
 };
 
 std::string shortNumber(double v) {
@@ -62,6 +63,7 @@ Flags newFlags(session::NewSessionOptions& options, SourceArgs& source, std::vec
   f.text("--lidar-topic", "T", "the LiDAR topic of --bag (PointCloud2 or Livox CustomMsg)", &source.lidar_topic)
       .onlyOnce();
   f.text("--imu-topic", "T", "the IMU topic of --bag (sensor_msgs/Imu)", &source.imu_topic).onlyOnce();
+  f.toggle("--no-imu", "with --bag: a session without IMU even when the bag has an IMU topic", &source.no_imu);
   f.path("--hdmapping", "FILE.mjs", "an HDMapping session file (scans, poses, loop closures)", &source.hdmapping)
       .onlyOnce()
       .allowEmpty();
@@ -131,7 +133,7 @@ Flags newFlags(session::NewSessionOptions& options, SourceArgs& source, std::vec
         &options.drift.rotation_floor);
   f.toggle("--force",
            "replace an existing session.json (the old one is kept as session.json.bak);\n"
-           "with --bag also the scans/ folder",
+           "with --bag also its scans/ folder and imu.csv, which are not kept",
            &options.force);
   return f;
 }
@@ -162,6 +164,7 @@ int runFromBag(const session::NewSessionOptions& parsed, const SourceArgs& sourc
   options.bag = source.bag;
   options.lidar_topic = source.lidar_topic;
   options.imu_topic = source.imu_topic;
+  options.no_imu = source.no_imu;
   options.force = parsed.force;
   pipeline::ConsoleProgress progress(std::cerr, pipeline::ConsoleProgressOptions::forStderr());
   const auto started = std::chrono::steady_clock::now();
@@ -219,6 +222,8 @@ const Command kCommand{
       const int sources = !options.scans.empty() + !source.bag.empty() + !source.hdmapping.empty();
       if (sources == 0) return usageError(kCommand, "give the scans: --scans, --bag or --hdmapping");
       if (sources > 1) return usageError(kCommand, "give only one of --scans, --bag and --hdmapping");
+      if (!source.imu_topic.empty() && source.no_imu) return usageError(kCommand, "give --imu-topic or --no-imu, not both");
+      if (source.bag.empty() && source.no_imu) return usageError(kCommand, "--no-imu applies to --bag only");
       if (source.bag.empty() && (!source.lidar_topic.empty() || !source.imu_topic.empty())) {
         return usageError(kCommand, std::string(source.lidar_topic.empty() ? "--imu-topic" : "--lidar-topic") +
                                         " applies to --bag only");

@@ -5,7 +5,7 @@
 // message half way; and the same drive as ROS 2 MCAP / SQLite3 bags (write_drive_ros2_bag.py).
 //
 // The ROS 1 tests skip without /usr/bin/python3 with rosbag (Debian python3-rosbag; a pyenv
-// python3 on PATH has none), and say so if core/recording's readers are ever "not built yet".
+// python3 on PATH has none), and fail instead when MAPSTATION_REQUIRE_SHARED=1 (CI).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -63,7 +63,12 @@ const fs::path& simulatedDrive() {
 
 #define SKIP_WITHOUT_ROSBAG()                                                                  \
   do {                                                                                         \
-    if (!haveRosbag()) GTEST_SKIP() << "/usr/bin/python3 has no rosbag (apt-get install python3-rosbag)"; \
+    if (!haveRosbag()) {                                                                       \
+      if (::mapstation::test::sharedDataRequired()) {                                          \
+        FAIL() << "/usr/bin/python3 has no rosbag (MAPSTATION_REQUIRE_SHARED=1 requires it)";    \
+      }                                                                                        \
+      GTEST_SKIP() << "/usr/bin/python3 has no rosbag (apt-get install python3-rosbag)";       \
+    }                                                                                          \
   } while (0)
 
 std::size_t lineCount(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
@@ -278,6 +283,60 @@ TEST(NewFromBag, BadRecordingsAndForce) {
   EXPECT_EQ(runMapstation({"new", s.string(), "--bag", (dir / "good.bag").string(), "--imu", "x.csv"}).exit_code, 2);
   EXPECT_EQ(runMapstation({"new", s.string(), "--bag", (dir / "good.bag").string(), "--scans", "x"}).exit_code, 2);
   EXPECT_EQ(runMapstation({"new", s.string(), "--scans", "x", "--lidar-topic", "/points"}).exit_code, 2);
+}
+
+// A repeated stamp, a NaN IMU sample, --no-imu; imu.csv and scans.partial that are not ours.
+TEST(NewFromBag, RepeatedStampsNanImuAndFilesNotOurs) {
+  SKIP_WITHOUT_ROSBAG();
+  const fs::path& sim = simulatedDrive();
+  const auto dir = test::freshTempDir("bag_session_repeat");
+  ASSERT_TRUE(writeBag(sim, dir / "odd.bag", "--repeat-stamp 30 --nan-imu 100"));
+
+  // The scan repeating the stamp before is left out (times strictly increasing); the NaN sample too.
+  const CliRun made = runMapstation({"new", (dir / "s").string(), "--bag", (dir / "odd.bag").string()});
+  ASSERT_EQ(made.exit_code, 0) << made.out << made.err;
+  EXPECT_NE(made.out.find("warning: 1 scans left out"), std::string::npos) << made.out;
+  EXPECT_NE(made.out.find("warning: 1 IMU samples with NaN/Inf values left out"), std::string::npos) << made.out;
+  const Session s = loadSession(dir / "s");
+  ASSERT_EQ(s.scans.size(), 119u);
+  for (std::size_t i = 1; i < s.scans.size(); ++i) EXPECT_LT(s.scans[i - 1].t_end, s.scans[i].t_end) << i;
+  const auto imu = io::readImu(dir / "s" / "imu.csv");
+  EXPECT_EQ(imu.size() + 1, io::readImu(sim / loadSession(sim).imu_file).size());
+  EXPECT_FALSE(fs::exists(dir / "s" / "imu.csv.partial"));
+  EXPECT_FALSE(fs::exists(dir / "s" / "imu.csv.old"));
+
+  // --force replaces our imu.csv; --no-imu leaves the IMU out.
+  const CliRun forced = runMapstation({"new", (dir / "s").string(), "--bag", (dir / "odd.bag").string(), "--force"});
+  ASSERT_EQ(forced.exit_code, 0) << forced.out << forced.err;
+  EXPECT_NE(forced.out.find("session.json.bak"), std::string::npos) << forced.out;
+  EXPECT_FALSE(fs::exists(dir / "s" / "imu.csv.old"));
+  const CliRun no_imu = runMapstation({"new", (dir / "n").string(), "--bag", (dir / "odd.bag").string(), "--no-imu"});
+  ASSERT_EQ(no_imu.exit_code, 0) << no_imu.out << no_imu.err;
+  EXPECT_NE(no_imu.out.find("IMU: none"), std::string::npos) << no_imu.out;
+  EXPECT_TRUE(loadSession(dir / "n").imu_file.empty());
+  EXPECT_FALSE(fs::exists(dir / "n" / "imu.csv"));
+
+  // Someone's imu.csv in a folder without a session: refused, untouched, nothing written.
+  fs::create_directories(dir / "mine");
+  std::ofstream(dir / "mine" / "imu.csv") << "my imu";
+  for (const bool force : {false, true}) {
+    std::vector<std::string> args = {"new", (dir / "mine").string(), "--bag", (dir / "odd.bag").string()};
+    if (force) args.push_back("--force");
+    const CliRun refused = runMapstation(args);
+    EXPECT_EQ(refused.exit_code, 1) << refused.out;
+    EXPECT_NE(refused.err.find("imu.csv"), std::string::npos) << refused.err;
+    EXPECT_EQ(test::readFileText(dir / "mine" / "imu.csv"), "my imu");
+    EXPECT_FALSE(fs::exists(dir / "mine" / "session.json"));
+    EXPECT_FALSE(fs::exists(dir / "mine" / "scans"));
+  }
+
+  // A scans.partial that is not ours is never removed.
+  fs::create_directories(dir / "p" / "scans.partial");
+  std::ofstream(dir / "p" / "scans.partial" / "keep.txt") << "keep";
+  const CliRun partial = runMapstation({"new", (dir / "p").string(), "--bag", (dir / "odd.bag").string()});
+  EXPECT_EQ(partial.exit_code, 1) << partial.out;
+  EXPECT_NE(partial.err.find("scans.partial"), std::string::npos) << partial.err;
+  EXPECT_EQ(test::readFileText(dir / "p" / "scans.partial" / "keep.txt"), "keep");
 }
 
 // Other drivers' layouts, from tests/recording/write_ros1_bags.py : Ouster

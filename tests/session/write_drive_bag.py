@@ -126,6 +126,8 @@ def main():
     p.add_argument('--swap-pairs', action='store_true')
     p.add_argument('--compression', choices=['none', 'bz2', 'lz4'], default='none')
     p.add_argument('--bad-message', type=int, default=-1)
+    p.add_argument('--repeat-stamp', type=int, default=-1, help='scan N gets the stamp of scan N-1')
+    p.add_argument('--nan-imu', type=int, default=-1, help='IMU sample N gets a NaN acceleration')
     a = p.parse_args()
     if rosbag is None:
         raise SystemExit('write_drive_bag.py needs python3-rosbag: run it with /usr/bin/python3')
@@ -142,6 +144,8 @@ def main():
         for position, index in enumerate(order):
             scan = scans[index]
             stamp = a.epoch + scan['t_begin']
+            if index == a.repeat_stamp:
+                stamp = a.epoch + scans[index - 1]['t_begin']
             points = read_pcd(os.path.join(a.session, scan['file']))
             msg = cloud_message(points, stamp, scan.get('sensor_id') or 'lidar', a.time_field)
             if index == a.bad_message:
@@ -153,7 +157,9 @@ def main():
             if a.second_lidar and index < 3:
                 bag.write('/points_rear', msg, to_time(receive))
         if not a.no_imu and session.get('imu_file'):
-            for t, gyro, acc in read_imu_csv(os.path.join(a.session, session['imu_file'])):
+            for k, (t, gyro, acc) in enumerate(read_imu_csv(os.path.join(a.session, session['imu_file']))):
+                if k == a.nan_imu:
+                    acc = [float('nan'), acc[1], acc[2]]
                 msg = Imu()
                 msg.header.stamp = to_time(a.epoch + t)
                 msg.header.frame_id = 'imu'

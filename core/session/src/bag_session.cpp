@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -119,6 +120,29 @@ bool writtenFromBag(const fs::path& session_file) {
   }
 }
 
+// The file every folder this code writes (scans.partial, then scans/, then scans.old) carries, so
+// that a folder of that name someone else made is never removed.
+constexpr const char* kOurMarker = ".mapstation-new-bag";
+
+bool carriesMarker(const fs::path& folder) {
+  std::error_code ec;
+  return fs::is_regular_file(folder / kOurMarker, ec);
+}
+
+// Whether `session_file` is a bag session whose imu_file is imu.csv (so that imu.csv is ours).
+bool imuWrittenFromBag(const fs::path& session_file) {
+  if (!writtenFromBag(session_file)) return false;
+  try {
+    return loadSession(session_file).imu_file == kSessionImuFileName;
+  } catch (const io::IoError&) {
+    return false;
+  }
+}
+
+bool finiteSample(const geometry::ImuSample& s) {
+  return std::isfinite(s.t) && s.gyro.allFinite() && s.acc.allFinite();
+}
+
 }  // namespace
 
 std::string BagSessionOptions::validate() const {
@@ -142,11 +166,20 @@ std::string BagSessionResult::summary() const {
     std::snprintf(span, sizeof span, "%.3f .. %.3f s", session.scans.front().t_begin, session.scans.back().t_end);
     s << "  scan times: " << span;
     if (reordered) s << " (" << reordered << " messages stored out of stamp order, sorted)";
-    if (duplicate_stamps) s << " (" << duplicate_stamps << " repeated stamps)";
     s << "\n";
   }
-  if (imu_topic.empty()) s << "  IMU: none\n";
+  if (duplicate_stamps) {
+    s << "  warning: " << duplicate_stamps << " scans left out: their stamp repeats the scan before (the first kept)\n";
+  }
+  if (imu_topic.empty()) s << "  IMU: none" << (imu_skipped ? " (--no-imu)" : "") << "\n";
   else s << "  IMU: " << imu_samples << " samples from " << imu_topic << " written to " << session.imu_file << "\n";
+  if (dropped_imu_non_finite) {
+    s << "  warning: " << dropped_imu_non_finite << " IMU samples with NaN/Inf values left out\n";
+  }
+  if (replaced_existing) {
+    s << "  the old session.json is kept as session.json.bak; its scans/ (and imu.csv) were replaced, so it no "
+         "longer matches them\n";
+  }
   return s.str();
 }
 
@@ -160,6 +193,15 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
     io::fail(result.session_file, "a session already exists here (use --force to replace it)");
   }
   const fs::path scan_folder = options.session_dir / kBagScanFolder;
+  const fs::path partial_folder = options.session_dir / (std::string(kBagScanFolder) + ".partial");
+  const fs::path old_scans = options.session_dir / (std::string(kBagScanFolder) + ".old");
+  // Left behind by an interrupted run: removed only when they carry our marker.
+  for (const fs::path& leftover : {partial_folder, old_scans}) {
+    if (fs::exists(leftover, ec) && !carriesMarker(leftover)) {
+      io::fail(leftover, "already exists and was not made by `new --bag` (no " + std::string(kOurMarker) +
+                             " in it); move it away or choose another session folder");
+    }
+  }
   if (fs::exists(scan_folder, ec)) {
     if (!options.force) io::fail(scan_folder, "already exists (use --force to replace it)");
     // --force replaces scans/ only when an earlier `new --bag` wrote it: it may hold someone's
@@ -174,7 +216,18 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
   const std::unique_ptr<recording::BagReader> bag = recording::openBag(options.bag);
   const BagTopic* lidar = chooseTopic(*bag, options.lidar_topic, recording::isLidarKind, "LiDAR",
                                       "sensor_msgs/PointCloud2 or livox_ros_driver(2)/CustomMsg", "--lidar-topic", true);
-  const BagTopic* imu = chooseTopic(*bag, options.imu_topic, isImuKind, "IMU", "sensor_msgs/Imu", "--imu-topic", false);
+  const BagTopic* imu = options.no_imu ? nullptr
+                                       : chooseTopic(*bag, options.imu_topic, isImuKind, "IMU", "sensor_msgs/Imu",
+                                                     "--imu-topic", false);
+  result.imu_skipped = options.no_imu;
+  const fs::path imu_file = options.session_dir / kSessionImuFileName;
+  const fs::path imu_partial = options.session_dir / (std::string(kSessionImuFileName) + ".partial");
+  const fs::path imu_old = options.session_dir / (std::string(kSessionImuFileName) + ".old");
+  if (imu && fs::exists(imu_file, ec) && !(options.force && imuWrittenFromBag(result.session_file))) {
+    io::fail(imu_file, options.force ? "already exists and was not written by `new --bag` (no bag session names it); "
+                                       "move it away, give --no-imu or choose another session folder"
+                                     : "already exists (use --force to replace it, or --no-imu)");
+  }
   const recording::MessageDecoder lidar_decoder(*lidar, bag->file());
   std::optional<recording::MessageDecoder> imu_decoder;
   if (imu) imu_decoder.emplace(*imu, bag->file());
@@ -195,10 +248,15 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
       if (active) fs::remove(folder, ignored);
     }
   } new_folder{options.session_dir, !had_folder};
-  TemporaryFolder incoming(options.session_dir / (std::string(kBagScanFolder) + ".partial"));
-  fs::remove_all(incoming.path(), ec);
+  TemporaryFolder incoming(partial_folder);
+  fs::remove_all(incoming.path(), ec);  // ours (checked above)
   fs::create_directories(incoming.path(), ec);
   if (ec) io::fail(incoming.path(), "cannot create the folder: " + ec.message());
+  {
+    std::ofstream marker(incoming.path() / kOurMarker);
+    marker << "written by mapstation new --bag; this folder may be replaced by the next `new --bag --force`\n";
+    if (!marker) io::fail(incoming.path() / kOurMarker, "cannot write");
+  }
 
   std::vector<WrittenScan> written;
   geometry::ImuStream imu_samples;
@@ -208,7 +266,7 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
   io::CloudWriteOptions pcd;
   pcd.pcd_encoding = io::PcdEncoding::Binary;
   bag->readMessages(topics, [&](const recording::BagMessage& message) {
-    if (message.topic->name == lidar->name) {
+    if (message.topic == lidar) {
       recording::LidarScan scan = lidar_decoder.decodeLidar(message);
       ++lidar_messages;
       result.dropped_non_finite += scan.dropped_non_finite + scan.cloud.removeNonFinite();
@@ -245,8 +303,10 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
         options.progress(std::min(1.0, double(lidar_messages) / double(lidar->message_count)),
                          "scan " + std::to_string(lidar_messages) + " of " + std::to_string(lidar->message_count));
       }
-    } else if (imu && message.topic->name == imu->name) {
-      imu_samples.push_back(imu_decoder->decodeImu(message));
+    } else if (imu && message.topic == imu) {
+      const geometry::ImuSample sample = imu_decoder->decodeImu(message);
+      if (finiteSample(sample)) imu_samples.push_back(sample);
+      else ++result.dropped_imu_non_finite;
     }
     return true;
   });
@@ -257,7 +317,20 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
   for (std::size_t i = 1; i < written.size(); ++i) result.reordered += written[i].stamp < written[i - 1].stamp;
   std::stable_sort(written.begin(), written.end(),
                    [](const WrittenScan& a, const WrittenScan& b) { return a.stamp < b.stamp; });
-  for (std::size_t i = 1; i < written.size(); ++i) result.duplicate_stamps += written[i].stamp == written[i - 1].stamp;
+  // A scan whose stamp repeats the one before is left out (the first kept): the odometry needs
+  // strictly increasing times.
+  {
+    std::vector<WrittenScan> kept;
+    for (WrittenScan& w : written) {
+      if (!kept.empty() && w.stamp == kept.back().stamp) {
+        ++result.duplicate_stamps;
+        fs::remove(incoming.path() / scanName(w.arrival, "m"), ec);
+        continue;
+      }
+      kept.push_back(std::move(w));
+    }
+    written = std::move(kept);
+  }
   for (std::size_t i = 0; i < written.size(); ++i) {
     fs::rename(incoming.path() / scanName(written[i].arrival, "m"), incoming.path() / scanName(i), ec);
     if (ec) io::fail(incoming.path() / scanName(written[i].arrival, "m"), "cannot rename: " + ec.message());
@@ -286,40 +359,64 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
   s.settings["new"] = std::move(origin);
 
   if (imu && imu_samples.empty()) result.imu_topic.clear();  // an IMU topic without messages: no IMU
-  // Commit: the IMU file, then scans/ (replacing the old one under --force), then session.json.
+  // Commit: imu.csv.partial and scans.partial are written; the old imu.csv and scans/ (ours, under
+  // --force) step aside as .old, the new ones move into place, then session.json is saved. A
+  // failure anywhere puts the old ones back, so the old session.json never names a new file.
+  struct RemoveFile {
+    fs::path file;
+    ~RemoveFile() {
+      std::error_code ignored;
+      if (!file.empty()) fs::remove(file, ignored);
+    }
+  } partial_imu;
   if (!imu_samples.empty()) {
-    io::writeImu(options.session_dir / kSessionImuFileName, imu_samples, io::ImuFormat::HdmappingCsv);
+    partial_imu.file = imu_partial;
+    io::writeImu(imu_partial, imu_samples, io::ImuFormat::HdmappingCsv);
     s.imu_file = kSessionImuFileName;
     result.imu_samples = imu_samples.size();
   }
-  // Under --force the old scans/ steps aside until the new session.json is saved, so a failed
-  // save leaves the old session whole.
-  const fs::path old_scans = options.session_dir / (std::string(kBagScanFolder) + ".old");
   const bool had_scans = fs::exists(scan_folder, ec);
+  const bool replace_imu = !imu_samples.empty() && fs::exists(imu_file, ec);
+  bool moved_scans = false, moved_imu = false, placed_imu = false;
+  const auto restore = [&] {
+    std::error_code ignored;
+    if (placed_imu) fs::remove(imu_file, ignored);
+    if (moved_imu) fs::rename(imu_old, imu_file, ignored);
+    if (moved_scans) fs::rename(old_scans, scan_folder, ignored);
+  };
   if (had_scans) {
-    fs::remove_all(old_scans, ec);
+    fs::remove_all(old_scans, ec);  // ours (checked above)
     fs::rename(scan_folder, old_scans, ec);
     if (ec) io::fail(scan_folder, "cannot move the old scans aside: " + ec.message());
+    moved_scans = true;
   }
-  const auto restoreOldScans = [&] {
-    std::error_code ignored;
-    if (had_scans) fs::rename(old_scans, scan_folder, ignored);
-  };
   fs::rename(incoming.path(), scan_folder, ec);
   if (ec) {
-    restoreOldScans();
+    restore();
     io::fail(scan_folder, "cannot move the scans into place: " + ec.message());
   }
   try {
+    if (replace_imu) {
+      fs::rename(imu_file, imu_old, ec);
+      if (ec) io::fail(imu_file, "cannot move the old IMU file aside: " + ec.message());
+      moved_imu = true;
+    }
+    if (!imu_samples.empty()) {
+      fs::rename(imu_partial, imu_file, ec);
+      if (ec) io::fail(imu_file, "cannot move the IMU file into place: " + ec.message());
+      placed_imu = true;
+      partial_imu.file.clear();
+    }
     saveSession(s, options.session_dir);
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(scan_folder, ignored);
-    restoreOldScans();
+    restore();
     throw;
   }
   incoming.keep();  // it is scans/ now
   if (had_scans) fs::remove_all(old_scans, ec);
+  if (moved_imu) fs::remove(imu_old, ec);
   new_folder.active = false;
   return result;
 }

@@ -26,9 +26,13 @@ struct BagSessionOptions {
   // there are several). Likewise for the IMU, where none at all is fine (no imu.csv).
   std::string lidar_topic;
   std::string imu_topic;
-  // Replace an existing session.json (kept as .bak) and its scans/ folder; scans/ only when that
-  // session was made from a bag too (it may hold someone's own scan files otherwise).
+  // Replace an existing session.json, its scans/ folder and its imu.csv; scans/ and imu.csv only
+  // when that session was made from a bag too (they may be someone's own files otherwise). The old
+  // session.json is kept as session.json.bak, but its scans/ and imu.csv are NOT kept: the .bak
+  // then names files that were replaced.
   bool force = false;
+  // A session without IMU even when the bag has an IMU topic.
+  bool no_imu = false;
   // Called now and then with the share of LiDAR messages done and a line such as
   // "scan 120 of 900"; may be empty.
   std::function<void(double fraction, const std::string& text)> progress;
@@ -48,7 +52,9 @@ struct BagSessionResult {
   std::size_t empty_messages = 0;      // LiDAR messages without a finite point (no scan written)
   std::size_t imu_samples = 0;
   std::size_t reordered = 0;           // messages stored out of stamp order
-  std::size_t duplicate_stamps = 0;    // scans sharing their stamp with the one before
+  std::size_t duplicate_stamps = 0;    // scans left out: their stamp repeats the one before (first kept)
+  std::size_t dropped_imu_non_finite = 0;  // IMU samples with a NaN/Inf value left out
+  bool imu_skipped = false;            // --no-imu
   bool replaced_existing = false;
   std::vector<std::string> warnings;   // what the reader tolerated (e.g. a recording cut off at the end)
 
