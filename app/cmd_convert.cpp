@@ -14,7 +14,7 @@ namespace mapstation::app {
 namespace {
 
 const char* const kSynopsis =
-    "usage: mapstation convert IN OUT [--las-version 1.2|1.3|1.4] [--point-format N] [--scale M]\n"
+    "usage: mapstation convert IN OUT [--force] [--las-version 1.2|1.3|1.4] [--point-format N] [--scale M]\n"
     "                               [--pcd-encoding ascii|binary|binary_compressed] [--ply-ascii]\n"
     "                               [--double] [--bin-layout xyzi|xyz] [--out-bin-layout xyzi|xyz]\n"
     "\n"
@@ -23,6 +23,7 @@ const char* const kSynopsis =
     "and colour when OUT's format holds them; values are kept as stored (a LAS gps_time stays\n"
     "absolute, a PCD time stays an offset). Prints one line: the points, the fields kept and the\n"
     "fields OUT's format drops. OUT is written through a temporary file: a failure leaves it as it was.\n"
+    "An existing OUT is refused unless --force; OUT being IN itself is refused always.\n"
     "\n";
 
 std::optional<io::KittiBinLayout> layoutFromName(const std::string& name) {
@@ -74,6 +75,7 @@ Flags convertFlags(io::ConvertOptions& options, std::vector<std::string>& files)
   f.choice("--out-bin-layout", "L", "OUT's KITTI .bin records: xyzi (default) or xyz", "xyzi or xyz", layoutFromName,
            &options.write.kitti_layout, "KITTI layout")
       .onlyOnce();
+  f.toggle("--force", "replace an existing OUT", &options.force);
   return f;
 }
 

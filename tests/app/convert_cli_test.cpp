@@ -111,7 +111,9 @@ TEST(ConvertCli, BadInputExitsOneAndLeavesOutAlone) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.in + " -> " + c.out);
-    const CliRun run = runMapstation({"convert", c.in, c.out});
+    // --force over the existing OUT, so that the read is what fails.
+    const CliRun run = c.out.find("existing") != std::string::npos ? runMapstation({"convert", c.in, c.out, "--force"})
+                                                                   : runMapstation({"convert", c.in, c.out});
     EXPECT_EQ(run.exit_code, 1);
     EXPECT_EQ(run.out, "");
     EXPECT_EQ(lineCount(run.err), 1u) << run.err;
@@ -122,6 +124,25 @@ TEST(ConvertCli, BadInputExitsOneAndLeavesOutAlone) {
   EXPECT_FALSE(fs::exists(dir / "new.las"));
   EXPECT_FALSE(fs::exists(dir / "new.xyz"));
   EXPECT_EQ(test::readFileText(dir / "existing.las"), existing);
+
+  // An existing OUT without --force, and IN as OUT (even with --force, even spelled otherwise):
+  // refused, exit 1, OUT untouched.
+  {
+    const CliRun run = runMapstation({"convert", (dir / "good.pcd").string(), (dir / "existing.las").string()});
+    EXPECT_EQ(run.exit_code, 1);
+    EXPECT_NE(run.err.find("already exists (use --force"), std::string::npos) << run.err;
+    EXPECT_EQ(test::readFileText(dir / "existing.las"), existing);
+    const std::string good = test::readFileText(dir / "good.pcd");
+    const CliRun same = runMapstation({"convert", (dir / "good.pcd").string(),
+                                       (dir / "." / "good.pcd").string(), "--force"});
+    EXPECT_EQ(same.exit_code, 1);
+    EXPECT_NE(same.err.find("same file as the input"), std::string::npos) << same.err;
+    EXPECT_EQ(test::readFileText(dir / "good.pcd"), good);
+    const CliRun forced = runMapstation({"convert", (dir / "good.pcd").string(), (dir / "existing.las").string(),
+                                         "--force"});
+    EXPECT_EQ(forced.exit_code, 0) << forced.err;
+    EXPECT_NE(runMapstation({"convert", "--help"}).out.find("--force"), std::string::npos);
+  }
 
   // Usage errors: exit 2, before reading.
   for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{

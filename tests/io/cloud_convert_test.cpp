@@ -128,6 +128,7 @@ TEST(ConvertPointCloud, EncodingsAndKittiLayouts) {
   for (const auto encoding : {PcdEncoding::Ascii, PcdEncoding::BinaryCompressed}) {
     ConvertOptions o;
     o.write.pcd_encoding = encoding;
+    o.force = true;  // out.pcd again on the second pass
     const ConvertResult r = convertPointCloud(dir / "in.pcd", dir / "out.pcd", o);
     EXPECT_EQ(r.output_encoding, encoding == PcdEncoding::Ascii ? "PCD ascii" : "PCD binary_compressed");
     const auto info = describePointCloud(dir / "out.pcd");
@@ -183,7 +184,9 @@ TEST(ConvertPointCloud, BadInputFailsNamingTheFileAndLeavesOutAlone) {
     SCOPED_TRACE(in.filename().string() + " -> " + out.filename().string());
     const bool existed = fs::exists(out);
     const std::string before = existed ? test::readFileText(out) : std::string();
-    test::clouds::expectCloudError([&] { convertPointCloud(in, out); }, named, problem);
+    ConvertOptions force;  // over an existing OUT: the read is what fails
+    force.force = true;
+    test::clouds::expectCloudError([&] { convertPointCloud(in, out, force); }, named, problem);
     EXPECT_EQ(fs::exists(out), existed);
     if (existed) {
       EXPECT_EQ(test::readFileText(out), before);
@@ -200,6 +203,17 @@ TEST(ConvertPointCloud, BadInputFailsNamingTheFileAndLeavesOutAlone) {
   writePointCloud(dir / "existing.ply", test::clouds::syntheticCloud(3));
   expectUntouched(truncated_las, dir / "existing.ply", truncated_las, "");
   expectUntouched(truncated_pcd, dir / "existing.ply", truncated_pcd, "truncated");
+  // An existing OUT without force, IN as OUT even with it: refused, untouched.
+  const std::string before = test::readFileText(dir / "existing.ply");
+  test::clouds::expectCloudError([&] { convertPointCloud(dir / "good.pcd", dir / "existing.ply"); },
+                                 dir / "existing.ply", "already exists");
+  EXPECT_EQ(test::readFileText(dir / "existing.ply"), before);
+  ConvertOptions force;
+  force.force = true;
+  const std::string good = test::readFileText(dir / "good.pcd");
+  test::clouds::expectCloudError([&] { convertPointCloud(dir / "good.pcd", dir / "." / "good.pcd", force); },
+                                 dir / "." / "good.pcd", "same file as the input");
+  EXPECT_EQ(test::readFileText(dir / "good.pcd"), good);
 }
 
 TEST(ConvertPointCloud, LazRoundTrip) {

@@ -2,8 +2,10 @@
 #include "mapstation/io/cloud_convert.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
+#include "mapstation/io/error.hpp"
 #include "mapstation/io/las.hpp"
 
 namespace mapstation::io {
@@ -85,6 +87,14 @@ ConvertResult convertPointCloud(const std::filesystem::path& input, const std::f
   // Both extensions are checked before the (possibly long) read.
   r.output_format = cloudFormatFromPath(output);
   r.input_format = cloudFormatFromPath(input);
+  {
+    std::error_code ec;
+    const bool out_exists = std::filesystem::exists(output, ec);
+    if (out_exists && std::filesystem::exists(input, ec) && std::filesystem::equivalent(input, output, ec)) {
+      fail(output, "is the same file as the input " + input.string() + " (choose another OUT)");
+    }
+    if (out_exists && !options.force) fail(output, "already exists (use --force to replace it)");
+  }
 
   ReadReport report;
   const geometry::PointCloud cloud = readPointCloud(input, options.read, &report);

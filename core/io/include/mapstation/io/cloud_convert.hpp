@@ -19,6 +19,9 @@ struct ConvertOptions {
   // GPS time, 2 with colour, 3 with both; with LAS 1.4: 6, or 7 with colour), so nothing is
   // dropped unless asked for. `write.las_point_format` is ignored (this one wins).
   std::optional<int> las_point_format;
+  // Replace an existing OUT (without it an existing OUT is refused, untouched). IN and OUT being
+  // the same file is refused always.
+  bool force = false;
 
   std::string validate() const;  // "" when usable (LAS version / point format / scale)
 };
@@ -37,6 +40,8 @@ struct ConvertResult {
   std::string summary() const;
 };
 
+// Refuses (IoError, nothing written) an OUT that exists without options.force, and an OUT that is
+// the same file as IN (std::filesystem::equivalent) even with it.
 // The output is written through a temporary file renamed into place, so a failure (unreadable or
 // truncated input, unknown extension, bad options) leaves an existing OUT untouched and creates
 // none. Fails with IoError naming the file and the problem; std::invalid_argument for options
