@@ -314,3 +314,89 @@ TEST(MessageDecoder, BadDefinitionsAreIoErrorsNamingTheTopic) {
 }
 
 }  // namespace
+
+namespace {
+
+// A stored PointCloud2 definition whose size fields are 64-bit: their products would wrap.
+TEST(MessageDecoder, CloudSizesWiderThan32BitsAreRefused) {
+  auto definition = [](const char* width_type, const char* offset_type) {
+    return std::string("Header header\nuint32 height\n") + width_type +
+           " width\nsensor_msgs/PointField[] fields\nbool is_bigendian\nuint32 point_step\nuint32 row_step\n"
+           "uint8[] data\nbool is_dense\n"
+           "================================================================================\n"
+           "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id\n"
+           "================================================================================\n"
+           "MSG: sensor_msgs/PointField\nstring name\n" +
+           offset_type + " offset\nuint8 datatype\nuint32 count\n";
+  };
+  auto bytes = [](bool wide_width, bool wide_offset, std::uint32_t row_step) {
+    MessageBytes b(Mode::Ros1);
+    b.header(100, 0, "f").u32(4);
+    if (wide_width) b.put<std::uint64_t>(std::uint64_t{1} << 62);
+    else b.u32(2);
+    b.u32(3);
+    const char* names[] = {"x", "y", "z"};
+    for (std::uint32_t i = 0; i < 3; ++i) {
+      b.str(names[i]);
+      if (wide_offset) b.put<std::int64_t>(i == 0 ? -4 : 0);
+      else b.u32(0);
+      b.u8(7).u32(1);
+    }
+    b.u8(0).u32(4).u32(row_step).u32(64).raw(std::vector<std::uint8_t>(64, 0)).u8(1);
+    return b.bytes();
+  };
+  for (std::uint32_t row_step : {0u, 1u}) {
+    const MessageDecoder decoder(topicOf("/points", "sensor_msgs/PointCloud2", Mode::Ros1, definition("uint64", "uint32")),
+                                 "wide.bag");
+    try {
+      decoder.decodeLidar(messageOf(bytes(true, false, row_step)));
+      FAIL() << "accepted a uint64 width";
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("wide.bag"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
+    }
+  }
+  const MessageDecoder offsets(topicOf("/points", "sensor_msgs/PointCloud2", Mode::Ros1, definition("uint32", "int64")),
+                               "wide.bag");
+  try {
+    offsets.decodeLidar(messageOf(bytes(false, true, 16)));
+    FAIL() << "accepted an int64 offset";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("offset"), std::string::npos) << e.what();
+  }
+  // The same layout with 32-bit sizes decodes.
+  const MessageDecoder good(topicOf("/points", "sensor_msgs/PointCloud2", Mode::Ros1, definition("uint32", "uint32")),
+                            "wide.bag");
+  EXPECT_EQ(good.decodeLidar(messageOf(bytes(false, false, 16))).cloud.size(), 8u);
+}
+
+}  // namespace
+
+namespace {
+
+// Types that serialize to nothing: their arrays are bounded by the message's bytes (an element
+// counts as one byte), and a message makes at most about one Value per byte.
+TEST(MessageDecoder, ArraysOfEmptyTypesAreBoundedByTheMessage) {
+  const std::string sep = "\n================================================================================\n";
+  const std::string nested = "Header header\npkg/E1[1000000] a" + sep + "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id" +
+                             sep + "MSG: pkg/E1\npkg/E2[1000000] b" + sep + "MSG: pkg/E2\n";
+  const std::string wide = "Header header\npkg/E[] e" + sep + "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id" +
+                           sep + "MSG: pkg/E\npkg/Z a\npkg/Z b\npkg/Z c\npkg/Z d\npkg/Z e\npkg/Z f\npkg/Z g\npkg/Z h" +
+                           sep + "MSG: pkg/Z\n";
+  MessageBytes small(Mode::Ros1);
+  small.header(1, 0, "f");
+  MessageBytes many(Mode::Ros1);
+  many.header(1, 0, "f").u32(3000).raw(std::vector<std::uint8_t>(3000, 0));
+  for (const auto& [definition, bytes] : {std::make_pair(nested, small.bytes()), std::make_pair(wide, many.bytes())}) {
+    const MessageDecoder decoder(topicOf("/imu", "sensor_msgs/Imu", Mode::Ros1, definition), "empty.bag");
+    try {
+      decoder.decodeImu(messageOf(bytes));
+      FAIL() << "accepted: " << definition;
+    } catch (const IoError& e) {
+      EXPECT_NE(std::string(e.what()).find("empty.bag"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("byte"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace

@@ -1,12 +1,18 @@
 // Walking a definition over the bytes of a message (see message_value.hpp).
 #include "message_value.hpp"
 
+#include <algorithm>
+#include <cstdint>
+
 namespace mapstation::recording::detail {
 namespace {
 
-constexpr std::size_t kMaxEmptyElements = 1u << 20;  // elements of a type that serializes to 0 bytes
+constexpr std::size_t kExtraValues = 1024;  // Values a message may have beyond one per byte
 
-// The fewest bytes an instance of `spec` can take (a bound for element counts).
+std::size_t saturatingAdd(std::size_t a, std::size_t b) { return b > SIZE_MAX - a ? SIZE_MAX : a + b; }
+std::size_t saturatingMul(std::size_t a, std::size_t b) { return a != 0 && b > SIZE_MAX / a ? SIZE_MAX : a * b; }
+
+// The fewest bytes an instance of `spec` can take (a bound for element counts), saturating.
 std::size_t minimumSize(const MessageSpec& spec, int depth = 0) {
   if (depth > 40) return 0;
   std::size_t total = 0;
@@ -15,17 +21,18 @@ std::size_t minimumSize(const MessageSpec& spec, int depth = 0) {
                       : f.primitive == Primitive::None ? (f.type ? minimumSize(*f.type, depth + 1) : 0)
                                                        : primitiveSize(f.primitive);
     if (f.array == FieldSpec::Array::Variable) one = 4;
-    else if (f.array == FieldSpec::Array::Fixed) one = f.fixed_length > (1u << 24) ? (1u << 24) * one : one * f.fixed_length;
-    total += one;
+    else if (f.array == FieldSpec::Array::Fixed) one = saturatingMul(one, f.fixed_length);
+    total = saturatingAdd(total, one);
   }
   return total;
 }
 
 class Walker {
  public:
-  explicit Walker(SerializedReader& r) : r_(r) {}
+  Walker(SerializedReader& r, std::size_t max_values) : r_(r), max_values_(max_values) {}
 
   Value structValue(const MessageSpec& spec, const std::string& path) {
+    spend(1, path);
     Value v;
     v.kind = Value::Kind::Struct;
     v.spec = &spec;
@@ -35,8 +42,19 @@ class Walker {
   }
 
  private:
+  // Counts `n` more Values; a message may have at most one per byte (plus kExtraValues).
+  void spend(std::size_t n, const std::string& path) {
+    if (n > max_values_ - values_) {
+      throw DecodeError(path + " at byte " + std::to_string(r_.position()) + " of the message makes more than " +
+                        std::to_string(max_values_) + " values for a message of " +
+                        std::to_string(max_values_ - kExtraValues) + " bytes");
+    }
+    values_ += n;
+  }
+
   Value field(const FieldSpec& f, const std::string& path) {
     if (f.array == FieldSpec::Array::None) return single(f, path);
+    spend(1, path);
     std::size_t count = f.fixed_length;
     if (f.array == FieldSpec::Array::Variable) count = r_.readUInt32("the length of " + path);
     if (f.primitive != Primitive::None && f.primitive != Primitive::String) {
@@ -57,8 +75,9 @@ class Walker {
       }
       return v;
     }
-    const std::size_t least = f.primitive == Primitive::String ? 4 : minimumSize(*f.type);
-    if ((least > 0 && count > r_.remaining() / least) || (least == 0 && count > kMaxEmptyElements)) {
+    // An element of a type that serializes to nothing still counts as a byte.
+    const std::size_t least = std::max<std::size_t>(1, f.primitive == Primitive::String ? 4 : minimumSize(*f.type));
+    if (count > r_.remaining() / least) {
       throw DecodeError(path + " has " + std::to_string(count) + " elements, more than the " +
                         std::to_string(r_.remaining()) + " bytes left at byte " + std::to_string(r_.position()) +
                         " of the message can hold");
@@ -98,6 +117,7 @@ class Walker {
 
   Value single(const FieldSpec& f, const std::string& path) {
     if (f.primitive == Primitive::None) return structValue(*f.type, path);
+    spend(1, path);
     Value v;
     if (f.primitive == Primitive::String) {
       v.kind = Value::Kind::String;
@@ -141,6 +161,8 @@ class Walker {
   }
 
   SerializedReader& r_;
+  std::size_t max_values_;
+  std::size_t values_ = 0;
 };
 
 }  // namespace
@@ -150,7 +172,7 @@ DecodedMessage::DecodedMessage(const std::uint8_t* data, std::size_t size, Messa
     : data_(data) {
   SerializedReader reader(data, size, encoding);
   big_endian_ = reader.bigEndian();
-  root_ = Walker(reader).structValue(top, "");
+  root_ = Walker(reader, saturatingAdd(size, kExtraValues)).structValue(top, "");
 }
 
 const Value* DecodedMessage::member(const Value& s, const char* name) const {

@@ -33,6 +33,18 @@ struct CloudField {
 
 bool isInteger(Primitive p) { return p != Primitive::Float32 && p != Primitive::Float64; }
 
+// A size field must be an unsigned integer of at most 32 bits (the definition comes from the
+// bag's stored text, which may declare it otherwise).
+bool isSmallUnsigned(Primitive p) { return p == Primitive::UInt8 || p == Primitive::UInt16 || p == Primitive::UInt32; }
+
+// a * b, or DecodeError naming `what` when it does not fit in 64 bits.
+std::uint64_t checkedMul(std::uint64_t a, std::uint64_t b, const char* what) {
+  if (a != 0 && b > UINT64_MAX / a) {
+    throw DecodeError(std::string(what) + " (" + std::to_string(a) + " x " + std::to_string(b) + ") overflows");
+  }
+  return a * b;
+}
+
 constexpr double kAbsoluteAfter = 1e6;    // seconds: a per-point time beyond ~11 days is absolute
 constexpr double kNanosecondsAbove = 1e14;  // a float time this large is in nanoseconds
 
@@ -45,6 +57,9 @@ LidarScan convertPointCloud2(const DecodedMessage& m) {
   auto scalar = [&](const char* name) -> std::uint64_t {
     const Value& v = requireMember(m, root, name, name);
     if (v.kind != Value::Kind::Primitive || v.is_array) throw DecodeError(std::string(name) + " is not a number");
+    if (std::string(name) != "is_bigendian" && !isSmallUnsigned(v.primitive)) {
+      throw DecodeError(std::string(name) + " is not an unsigned integer of at most 32 bits in the definition");
+    }
     return static_cast<std::uint64_t>(m.integer(v));
   };
   const std::uint64_t height = scalar("height"), width = scalar("width");
@@ -61,6 +76,14 @@ LidarScan convertPointCloud2(const DecodedMessage& m) {
   const int name_i = fields.spec->indexOf("name"), offset_i = fields.spec->indexOf("offset");
   const int type_i = fields.spec->indexOf("datatype");
   if (name_i < 0 || offset_i < 0 || type_i < 0) throw DecodeError("PointField lacks name, offset or datatype");
+  const int count_i = fields.spec->indexOf("count");
+  for (int i : {offset_i, count_i}) {
+    if (i < 0) continue;
+    const FieldSpec& fs = fields.spec->fields[static_cast<std::size_t>(i)];
+    if (fs.array != FieldSpec::Array::None || !isSmallUnsigned(fs.primitive)) {
+      throw DecodeError("PointField." + fs.name + " is not an unsigned integer of at most 32 bits in the definition");
+    }
+  }
   for (std::size_t i = 0; i < fields.count; ++i) {
     const Value& f = fields.items[i];
     CloudField c;
@@ -71,7 +94,7 @@ LidarScan convertPointCloud2(const DecodedMessage& m) {
     if (!type) {
       throw DecodeError("field '" + c.name + "' has datatype " + std::to_string(datatype) + " (1..8 expected)");
     }
-    if (offset + primitiveSize(*type) > point_step) {
+    if (offset > point_step || primitiveSize(*type) > point_step - offset) {
       throw DecodeError("field '" + c.name + "' at offset " + std::to_string(offset) + " does not fit in point_step " +
                         std::to_string(point_step));
     }
@@ -94,8 +117,9 @@ LidarScan convertPointCloud2(const DecodedMessage& m) {
   const CloudField* ring = find({"ring", "line"});
 
   if (width == 0 || height == 0) return scan;
-  if (point_step == 0) throw DecodeError("point_step is 0 for " + std::to_string(width * height) + " points");
-  const std::uint64_t row_bytes = width * point_step;  // both 32-bit: no overflow
+  const std::uint64_t points = checkedMul(width, height, "width x height");
+  if (point_step == 0) throw DecodeError("point_step is 0 for " + std::to_string(points) + " points");
+  const std::uint64_t row_bytes = checkedMul(width, point_step, "width x point_step");
   const std::uint64_t stride = height > 1 ? row_step : row_bytes;
   if (height > 1 && row_step < row_bytes) {
     throw DecodeError("row_step " + std::to_string(row_step) + " is less than width x point_step " +
@@ -106,7 +130,8 @@ LidarScan convertPointCloud2(const DecodedMessage& m) {
                       std::to_string(point_step) + ", row_step " + std::to_string(row_step) + ") need more than the " +
                       std::to_string(data.count) + " bytes of data");
   }
-  const std::size_t n = static_cast<std::size_t>(width * height);
+  if (stride == 0) throw DecodeError("row_step is 0 for " + std::to_string(height) + " rows");
+  const std::size_t n = static_cast<std::size_t>(points);
   scan.cloud.points.reserve(n);
   if (intensity) scan.cloud.intensity.reserve(n);
   if (time) scan.cloud.time.reserve(n);
