@@ -30,10 +30,8 @@ struct ChunkError : std::runtime_error {
   std::size_t point;
 };
 
-// Formats 0-3: the first record raw, then every item of every point in one arithmetic stream.
-// `out` receives point_count × record_length bytes.
-void decodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                          std::size_t point_count, std::uint8_t* out);
+// Formats 0-3: the first record raw, then every item of every point in one arithmetic stream
+// (decoded by decodeChunkPointwiseMeasured, laz_pointwise.hpp).
 std::string encodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* records, std::size_t point_count);
 
 // Formats 6-8 (laz_layered.cpp): the first record raw, the point count, the byte size of every

@@ -117,16 +117,6 @@ std::size_t decodeChunkPointwiseMeasured(const std::vector<Item>& items, const s
   return used;
 }
 
-void decodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                          std::size_t point_count, std::uint8_t* out) {
-  const std::size_t record = recordLength(items);
-  const std::size_t used = decodeChunk(items, data, size, point_count, [&](std::size_t p) { return out + p * record; });
-  if (used != size && point_count > 1) {
-    throw ChunkError(point_count - 1, "corrupt compressed data: decoding the chunk used " + std::to_string(used) +
-                                          " of its " + std::to_string(size) + " bytes");
-  }
-}
-
 std::string encodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* records, std::size_t point_count) {
   if (point_count == 0) return {};
   ChunkCoders chunk(items);
