@@ -322,6 +322,30 @@ TEST(LazLayered, LayerSizesBeyondTheChunkAndWrongCountsThrow) {
   EXPECT_EQ(chunkErrorPoint(items, no_xy, count), 1u);
 }
 
+TEST(LazLayered, ChunkTableClaimsAllocateOnlyWhatDecodes) {
+  // The vector decoder sizes its output from the points it decodes, not from the chunk table's
+  // claim: a wrong claim, or a stored count as large as the claim, costs no big allocation.
+  const auto items = itemsFor(7, 0);
+  const std::size_t count = 1500, record = recordLength(items);
+  const Bytes records = scannerRecords(7, 0, count, 3);
+  const std::string chunk = encodeChunkLayered(items, records.data(), count);
+  const auto* data = reinterpret_cast<const std::uint8_t*>(chunk.data());
+  Bytes out;
+  EXPECT_THROW(decodeChunkLayered(items, data, chunk.size(), std::size_t(1) << 30, out), ChunkError);
+  EXPECT_LT(out.capacity(), std::size_t(1) << 20);
+  const std::uint32_t claim = 400000000u;  // 400 M points x 36 bytes = 14 GB
+  std::string forged = chunk;
+  storeLittleEndian<std::uint32_t>(reinterpret_cast<std::uint8_t*>(forged.data()) + record, claim);
+  Bytes grown;
+  EXPECT_THROW(decodeChunkLayered(items, reinterpret_cast<const std::uint8_t*>(forged.data()), forged.size(), claim, grown),
+               ChunkError);
+  EXPECT_LT(grown.capacity(), std::size_t(256) << 20);
+  // And a good chunk decodes to the records.
+  Bytes good;
+  decodeChunkLayered(items, data, chunk.size(), count, good);
+  EXPECT_EQ(good, records);
+}
+
 TEST(LazLayered, CorruptLayersNeverReadOutside) {
   // Flipped bytes give wrong points or a ChunkError, never a crash or a read out of bounds
   // (run under the sanitizers in CI).

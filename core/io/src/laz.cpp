@@ -435,8 +435,7 @@ void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::s
   const auto size = static_cast<std::size_t>(c.bytes), points = static_cast<std::size_t>(c.points);
   try {
     if (laz.vlr.compressor == kLayeredChunked) {
-      out.resize(points * laz.header.record_length);
-      laz::decodeChunkLayered(laz.vlr.items, data, size, points, out.data());
+      laz::decodeChunkLayered(laz.vlr.items, data, size, points, out);
     } else {
       const std::size_t used = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, size, points, out);
       if (used != size && points > 1) {

@@ -39,6 +39,9 @@ std::string encodeChunkPointwise(const std::vector<Item>& items, const std::uint
 // says (checked against the count stored in the chunk).
 void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
                         std::size_t point_count, std::uint8_t* out);
+// The same into `out`, grown with the points decoded and cut to point_count × record_length.
+void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                        std::size_t point_count, std::vector<std::uint8_t>& out);
 std::string encodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* records, std::size_t point_count);
 
 }  // namespace mapstation::io::detail::laz

@@ -3,6 +3,7 @@
 // layers' bytes in the same order. Each layer is its own arithmetic stream; a size of 0 means the
 // values of that layer never change in the chunk. The items themselves are in laz_point14.cpp,
 // laz_rgb14.cpp and laz_byte14.cpp.
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -81,10 +82,17 @@ unsigned itemContext(unsigned channel_before, unsigned channel_now) {
   return channel_now != channel_before ? channel_now : 0u;
 }
 
-}  // namespace
+std::size_t recordLength(const std::vector<Item>& items) {
+  std::size_t n = 0;
+  for (const Item& i : items) n += i.size;
+  return n;
+}
 
-void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                        std::size_t point_count, std::uint8_t* out) {
+// Decodes a chunk; `recordAt(p)` gives where record p goes (called for p = 0, 1, ... in order,
+// only once the chunk's stored count and layer sizes have been checked against its bytes).
+template <typename RecordAt>
+void decodeLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size, std::size_t point_count,
+                   RecordAt&& recordAt) {
   std::size_t record = 0;
   std::vector<ItemCoder> coders = makeCoders(items, &record);
   if (point_count == 0) return;
@@ -92,10 +100,12 @@ void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data
     throw ChunkError(0, "the chunk has " + std::to_string(size) + " bytes, fewer than one " + std::to_string(record) +
                             "-byte record");
   }
-  std::memcpy(out, data, record);
+  if (point_count == 1 && size == record) {
+    std::memcpy(recordAt(0), data, record);
+    return;
+  }
   std::size_t pos = record;
-  // A lone point needs nothing more; writers still add the count and the (empty) layers.
-  if (point_count == 1 && size == record) return;
+  // (A lone point needs nothing more; writers still add the count and the (empty) layers.)
   const std::size_t first_coded = point_count > 1 ? 1 : 0;
   if (size - pos < 4) throw ChunkError(first_coded, "the chunk ends before its point count");
   const std::uint32_t count = loadLittleEndian<std::uint32_t>(data + pos);
@@ -126,6 +136,8 @@ void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data
     pos += l.size;
   }
 
+  std::uint8_t* first = recordAt(0);
+  std::memcpy(first, data, record);
   if (point_count == 1) return;
 
   unsigned channel = 0;
@@ -139,7 +151,7 @@ void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data
     throw ChunkError(first_coded, e.what());
   }
   for (std::size_t i = 1; i < point_count; ++i) {
-    std::uint8_t* rec = out + i * record;
+    std::uint8_t* rec = recordAt(i);
     try {
       const unsigned before = channel;
       coders[0].coder->decode(rec, channel);
@@ -156,6 +168,30 @@ void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data
       }
     }
   }
+}
+
+}  // namespace
+
+void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                        std::size_t point_count, std::uint8_t* out) {
+  const std::size_t record = recordLength(items);
+  decodeLayered(items, data, size, point_count, [&](std::size_t p) { return out + p * record; });
+}
+
+void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                        std::size_t point_count, std::vector<std::uint8_t>& out) {
+  const std::size_t record = recordLength(items);
+  // As decodeChunkPointwiseMeasured: a reused `out` keeps its size; otherwise it grows with the
+  // points decoded (about 4 MB first, then doubling), so a chunk table's claim allocates nothing.
+  std::size_t capacity = record == 0 ? 0 : std::min(point_count, out.size() / record);
+  decodeLayered(items, data, size, point_count, [&](std::size_t p) {
+    if (p >= capacity) {
+      capacity = std::min(point_count, std::max<std::size_t>(2 * capacity, (std::size_t(1) << 22) / std::max<std::size_t>(record, 1) + 1));
+      out.resize(capacity * record);
+    }
+    return out.data() + p * record;
+  });
+  out.resize(point_count * record);
 }
 
 std::string encodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* records, std::size_t point_count) {
