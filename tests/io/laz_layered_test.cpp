@@ -4,6 +4,8 @@
 // never change are left out; damaged chunks give a ChunkError naming a sensible point.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cmath>
@@ -556,6 +558,27 @@ io::LasRecords layeredFile(int format, std::uint16_t extra, std::size_t count, s
   f.header.global_encoding = 1u << 4;
   f.records = scannerRecords(format, extra, count, seed);
   return f;
+}
+
+// A non-finite gps_time names the chunk and its byte offset, like the chunks' other errors.
+TEST(LazLayered, NonFiniteGpsTimeNamesItsChunk) {
+  const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_nan_time");
+  io::LasRecords f = layeredFile(6, 0, 3000, 7);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  storeLittleEndian<double>(f.records.data() + 2500 * f.header.record_length + 22, nan);  // point 2501: chunk 3
+  const std::filesystem::path file = dir / "nan_time.laz";
+  io::LazWriteOptions options;
+  options.chunk_size = 1000;
+  io::writeLazRecords(file, f, options);
+  try {
+    io::readLaz(file);
+    FAIL() << "a NaN gps_time was read";
+  } catch (const io::IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("nan_time.laz"), std::string::npos) << what;
+    EXPECT_NE(what.find("chunk 3 of 3 (byte "), std::string::npos) << what;
+    EXPECT_NE(what.find("gps_time of point 2501"), std::string::npos) << what;
+  }
 }
 
 // writeLazRecords / readLazRecords keep every byte of formats 6-8 with extra bytes, with one

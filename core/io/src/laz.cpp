@@ -448,6 +448,20 @@ void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::s
   }
 }
 
+// Chunk `i`'s decoded records into the cloud; a record that cannot be converted (a non-finite
+// gps_time) fails naming the chunk and its byte offset, as the chunks' other errors do.
+void convertChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i, const std::uint8_t* records,
+                  geometry::PointCloud& cloud) {
+  const Chunk& c = laz.chunks[i];
+  try {
+    las::decodeRecords(file, laz.header, records, static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
+                       las::kNoOffset, cloud);
+  } catch (const IoError& e) {
+    fail(file, "chunk " + std::to_string(i + 1) + " of " + std::to_string(laz.chunks.size()) + " (byte " +
+                   std::to_string(c.offset) + "): " + e.problem());
+  }
+}
+
 bool plausibleSize(const OpenedLaz& laz) {
   return laz.header.point_count * laz.header.record_length <= kPlausibleExpansion * laz.bytes.size() + (1u << 20);
 }
@@ -617,8 +631,7 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
     std::vector<std::uint8_t> chunk;
     decodeSequentially(file, laz, chunk, [&](std::size_t i, const std::vector<std::uint8_t>& records) {
       las::prepareCloud(h, static_cast<std::size_t>(laz.chunks[i].first_point + laz.chunks[i].points), cloud);
-      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(laz.chunks[i].points),
-                         static_cast<std::size_t>(laz.chunks[i].first_point), las::kNoOffset, cloud);
+      convertChunk(file, laz, i, records.data(), cloud);
     });
     return cloud;
   }
@@ -627,10 +640,8 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
     las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
     runParallelWith<std::vector<std::uint8_t>>(laz.chunks.size(), options.threads,
                                                [&](std::size_t i, std::vector<std::uint8_t>& records) {
-      const Chunk& c = laz.chunks[i];
       decodeChunk(file, laz, i, records);  // reuses the thread's buffer from its last chunk
-      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
-                         las::kNoOffset, cloud);
+      convertChunk(file, laz, i, records.data(), cloud);
     });
     return cloud;
   }
@@ -638,9 +649,7 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
   std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
   las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
   runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
-    const Chunk& c = laz.chunks[i];
-    las::decodeRecords(file, h, parts[i].data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
-                       las::kNoOffset, cloud);
+    convertChunk(file, laz, i, parts[i].data(), cloud);
     std::vector<std::uint8_t>().swap(parts[i]);
   });
   (void)report;  // integer coordinates are always finite
