@@ -17,6 +17,25 @@
 #include "mcap_records.hpp"
 #include "test_data.hpp"
 
+#include <atomic>
+#include <new>
+
+// The largest single allocation while `g_watch_allocations` is set: the chunk test below checks
+// that a chunk's claimed size is not allocated up front.
+static std::atomic<bool> g_watch_allocations{false};
+static std::atomic<std::size_t> g_largest_allocation{0};
+void* operator new(std::size_t n) {
+  if (g_watch_allocations.load(std::memory_order_relaxed)) {
+    std::size_t seen = g_largest_allocation.load();
+    while (n > seen && !g_largest_allocation.compare_exchange_weak(seen, n)) {
+    }
+  }
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace mapstation;
@@ -306,6 +325,44 @@ TEST(McapRobustness, FlippedBytesAreRefused) {
       ASSERT_EQ(where.rfind("byte ", 0), 0u) << name << " flipped at " << i << ": '" << where << "'";
     }
   }
+}
+
+// A compressed chunk claiming as much as its codec could expand it to (zstd 32768x) is refused
+// after decompressing what it really holds, without allocating the claim.
+TEST(McapRobustness, ClaimedUncompressedSizeIsNotAllocatedUpFront) {
+  auto load64 = [](const std::string& s, std::uint64_t at) {
+    std::uint64_t v = 0;
+    for (int k = 7; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(s[at + k]);
+    return v;
+  };
+  auto put64 = [](std::string& s, std::uint64_t at, std::uint64_t v) {
+    for (int k = 0; k < 8; ++k) s[at + k] = static_cast<char>((v >> (8 * k)) & 0xFF);
+  };
+  std::size_t chunks = 0;
+  for (const auto& [name, bytes] : robustnessCorpus()) {
+    const bool zstd = name.find("zstd.mcap") != std::string::npos, lz4 = name.find("lz4.mcap") != std::string::npos;
+    if (!zstd && !lz4) continue;
+    mcap::MemorySource source(name, bytes);
+    Offsets offsets;
+    mcap::readRecords(source, offsets);
+    for (std::uint64_t at : offsets.chunks) {
+      const std::uint64_t compression_length = load64(bytes, at + 9 + 28) & 0xFFFFFFFFu;
+      const std::uint64_t records_size = load64(bytes, at + 9 + 32 + compression_length);
+      const std::uint64_t claim = std::min<std::uint64_t>(std::uint64_t{1} << 30, records_size * (zstd ? 32768 : 256));
+      std::string copy = bytes;
+      put64(copy, at + 9 + 16, claim);
+      g_largest_allocation = 0;
+      g_watch_allocations = true;
+      const std::string where = refusal(name, copy);
+      g_watch_allocations = false;
+      EXPECT_EQ(where.rfind("byte ", 0), 0u) << name << " chunk at " << at;
+      // (the file's copy and the first output buffer, at least 64 KiB, are allowed for)
+      const std::uint64_t allowed = std::max<std::uint64_t>(claim / 4, copy.size() + (std::uint64_t{1} << 20));
+      EXPECT_LT(g_largest_allocation.load(), allowed) << name << " chunk at " << at << " claiming " << claim;
+      ++chunks;
+    }
+  }
+  EXPECT_GT(chunks, 1u);
 }
 
 TEST(McapRobustness, AbsurdLengthsAreRefusedWithoutHugeAllocations) {
