@@ -400,3 +400,26 @@ TEST(MessageDecoder, ArraysOfEmptyTypesAreBoundedByTheMessage) {
 }
 
 }  // namespace
+
+namespace {
+
+// The unit of a message's location follows the bag's format, not the file's name.
+TEST(MessageDecoder, LocationUnitFollowsTheBagFormat) {
+  const auto bytes = pointCloud2(Mode::CdrLittle, {{"x", 0, 7}, {"y", 4, 7}, {"z", 8, 7}}, 2, 1, 12, 24,
+                                 std::vector<std::uint8_t>(12, 0));  // 24 bytes of data needed, 12 given
+  auto locationOf = [&](BagFormat format, const char* file) {
+    BagTopic t = topicOf("/p", "sensor_msgs/PointCloud2", Mode::CdrLittle);
+    t.format = format;
+    try {
+      MessageDecoder(t, file).decodeLidar(messageOf(bytes, 77));
+    } catch (const IoError& e) {
+      return e.location();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(locationOf(BagFormat::Ros2Sqlite, "recording").find("row 77"), std::string::npos);
+  EXPECT_NE(locationOf(BagFormat::Ros2Mcap, "renamed.db3").find("byte 77"), std::string::npos);
+  EXPECT_NE(locationOf(BagFormat::Ros1, "x.bag").find("byte 77"), std::string::npos);
+}
+
+}  // namespace

@@ -137,6 +137,7 @@ class McapBag final : public BagReader {
     BagTopic t;
     t.name = c.topic;
     t.encoding = encoding;
+    t.format = BagFormat::Ros2Mcap;
     if (schema) {
       t.type = schema->name;
       if (textDefinition(schema->encoding)) t.definition.assign(schema->data.begin(), schema->data.end());

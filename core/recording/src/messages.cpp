@@ -25,11 +25,12 @@ struct MessageDecoder::Impl {
   std::filesystem::path file;
   std::string topic, type;
   MessageEncoding encoding = MessageEncoding::Ros1;
+  BagFormat format = BagFormat::Ros1;
   std::unique_ptr<detail::MessageRegistry> types;
 
   std::string where(const BagMessage& message) const {
     // SQLite3 bags locate a message by row id, the others by byte offset.
-    const char* unit = file.extension() == ".db3" ? "row " : "byte ";
+    const char* unit = format == BagFormat::Ros2Sqlite ? "row " : "byte ";
     return "topic " + topic + ", message at " + unit + std::to_string(message.location);
   }
 
@@ -49,6 +50,7 @@ MessageDecoder::MessageDecoder(const BagTopic& topic, const std::filesystem::pat
   impl_->topic = topic.name;
   impl_->type = topic.type;
   impl_->encoding = topic.encoding;
+  impl_->format = topic.format;
   if (impl_->kind == MessageKind::Other) return;  // nothing to decode
   const auto flavor = topic.encoding == MessageEncoding::Cdr ? detail::Flavor::Ros2 : detail::Flavor::Ros1;
   try {

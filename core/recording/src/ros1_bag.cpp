@@ -151,6 +151,7 @@ class Ros1Bag final : public BagReader {
       t.name = topic;
       t.type = type;
       t.encoding = MessageEncoding::Ros1;
+      t.format = BagFormat::Ros1;
       t.definition = header.textOr("message_definition", "");
       topics_.push_back(std::move(t));
     } else if (topics_[index].type != type) {

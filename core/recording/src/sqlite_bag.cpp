@@ -136,6 +136,7 @@ class SqliteBag final : public BagReader {
         t.name = q.text(1);
         t.type = q.text(2);
         t.encoding = MessageEncoding::Cdr;
+        t.format = BagFormat::Ros2Sqlite;
         const auto d = definitions.find(t.type);
         if (d != definitions.end()) t.definition = d->second;
         topic_index_[q.integer(0)] = topics_.size();

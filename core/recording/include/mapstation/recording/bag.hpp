@@ -24,6 +24,9 @@ struct BagTopic {
   // As the bag names it: "sensor_msgs/PointCloud2" (ROS 1) or "sensor_msgs/msg/PointCloud2" (ROS 2).
   std::string type;
   MessageEncoding encoding = MessageEncoding::Ros1;
+  // The kind of bag the topic is in (set by the readers); it says how BagMessage::location counts:
+  // a row id in SQLite3 bags, a byte offset in the others.
+  BagFormat format = BagFormat::Ros1;
   // The message definition text the bag stores (ROS 1 connection header `message_definition`,
   // MCAP `ros2msg` schema data, with the definitions it depends on after "=====" lines); empty
   // when the bag stores none (SQLite3 bags before Jazzy): decoders then use a built-in one.
