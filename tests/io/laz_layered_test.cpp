@@ -560,6 +560,25 @@ io::LasRecords layeredFile(int format, std::uint16_t extra, std::size_t count, s
   return f;
 }
 
+// readLaz with a LazFileInfo describes the file from the same read that decodes it.
+TEST(LazLayered, ReadLazFillsTheDescriptionFromOneRead) {
+  const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_info");
+  const io::LasRecords f = layeredFile(7, 0, 2500, 11);
+  const std::filesystem::path file = dir / "info.laz";
+  io::LazWriteOptions options;
+  options.chunk_size = 1000;
+  io::writeLazRecords(file, f, options);
+  io::LazFileInfo info;
+  const auto cloud = io::readLaz(file, info);
+  const io::LazFileInfo described = io::describeLaz(file);
+  EXPECT_EQ(info.compressor, described.compressor);
+  EXPECT_EQ(info.version, described.version);
+  EXPECT_EQ(info.chunk_size, described.chunk_size);
+  EXPECT_EQ(info.chunk_count, 3u);
+  EXPECT_EQ(info.items, described.items);
+  EXPECT_EQ(cloud.points, io::readLaz(file).points);
+}
+
 // A non-finite gps_time names the chunk and its byte offset, like the chunks' other errors.
 TEST(LazLayered, NonFiniteGpsTimeNamesItsChunk) {
   const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_nan_time");

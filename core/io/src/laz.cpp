@@ -621,8 +621,42 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
   return out;
 }
 
+namespace {
+
+LazFileInfo describeOpened(const OpenedLaz& laz) {
+  LazFileInfo info;
+  info.compressor = laz.vlr.compressor;
+  info.version = std::to_string(laz.vlr.version_major) + "." + std::to_string(laz.vlr.version_minor) + "r" +
+                 std::to_string(laz.vlr.revision);
+  info.chunk_size = laz.vlr.chunk_size;
+  info.chunk_count = laz.chunks.size();
+  for (const auto& item : laz.vlr.items) {
+    info.items.push_back(itemName(item.type) + " v" + std::to_string(item.version) + " (" + std::to_string(item.size) + " B)");
+  }
+  return info;
+}
+
+geometry::PointCloud readOpenedLaz(const std::filesystem::path& file, OpenedLaz& laz, ReadReport* report,
+                                   const LazReadOptions& options);
+
+}  // namespace
+
 geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* report, const LazReadOptions& options) {
   OpenedLaz laz = openLaz(file);
+  return readOpenedLaz(file, laz, report, options);
+}
+
+geometry::PointCloud readLaz(const std::filesystem::path& file, LazFileInfo& info, ReadReport* report,
+                             const LazReadOptions& options) {
+  OpenedLaz laz = openLaz(file);
+  info = describeOpened(laz);
+  return readOpenedLaz(file, laz, report, options);
+}
+
+namespace {
+
+geometry::PointCloud readOpenedLaz(const std::filesystem::path& file, OpenedLaz& laz, ReadReport* report,
+                                   const LazReadOptions& options) {
   const LasHeader& h = laz.header;
   geometry::PointCloud cloud;
   if (laz.sequential) {
@@ -656,6 +690,8 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
   return cloud;
 }
 
+}  // namespace
+
 LasRecords readLasRecords(const std::filesystem::path& file) {
   const LasHeader h = readLasHeader(file);
   if (h.compressed) return readLazRecords(file);
@@ -686,18 +722,6 @@ void writeLazRecords(const std::filesystem::path& file, const LasRecords& record
   writeCompressed(file, h, records.vlrs, records.records.data(), options);
 }
 
-LazFileInfo describeLaz(const std::filesystem::path& file) {
-  const OpenedLaz laz = openLaz(file);
-  LazFileInfo info;
-  info.compressor = laz.vlr.compressor;
-  info.version = std::to_string(laz.vlr.version_major) + "." + std::to_string(laz.vlr.version_minor) + "r" +
-                 std::to_string(laz.vlr.revision);
-  info.chunk_size = laz.vlr.chunk_size;
-  info.chunk_count = laz.chunks.size();
-  for (const auto& item : laz.vlr.items) {
-    info.items.push_back(itemName(item.type) + " v" + std::to_string(item.version) + " (" + std::to_string(item.size) + " B)");
-  }
-  return info;
-}
+LazFileInfo describeLaz(const std::filesystem::path& file) { return describeOpened(openLaz(file)); }
 
 }  // namespace mapstation::io

@@ -83,13 +83,13 @@ DecodedCloud decodeCloudFile(const std::filesystem::path& file, const CloudReadO
       if (!header.compressed) {
         fail(file, "the .laz file holds uncompressed LAS point data (no compression bit in the point format byte); rename it to .las");
       }
-      const LazFileInfo laz = describeLaz(file);
+      LazFileInfo laz;  // filled by the one read of the file
+      decoded.cloud = readLaz(file, laz, report);
       decoded.encoding = "LAZ " + std::to_string(header.version_major) + "." + std::to_string(header.version_minor) +
                          " point format " + std::to_string(header.point_format) + " (" +
                          std::to_string(header.record_length) + " B/point), " + std::to_string(laz.chunk_count) +
                          (laz.chunk_count == 1 ? " chunk" : " chunks");
       decoded.fields = lasFieldNames(header);
-      decoded.cloud = readLaz(file, report);
       break;
     }
     case CloudFormat::KittiBin:

@@ -67,5 +67,8 @@ struct LazFileInfo {
   std::vector<std::string> items;  // e.g. "point10 v2 (20 B)"
 };
 LazFileInfo describeLaz(const std::filesystem::path& file);
+// readLaz that also fills `info` (what describeLaz gives) from the same single read of the file.
+geometry::PointCloud readLaz(const std::filesystem::path& file, LazFileInfo& info, ReadReport* report = nullptr,
+                             const LazReadOptions& options = {});
 
 }  // namespace mapstation::io
