@@ -4,6 +4,8 @@
 // never change are left out; damaged chunks give a ChunkError naming a sensible point.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cmath>
@@ -322,6 +324,30 @@ TEST(LazLayered, LayerSizesBeyondTheChunkAndWrongCountsThrow) {
   EXPECT_EQ(chunkErrorPoint(items, no_xy, count), 1u);
 }
 
+TEST(LazLayered, ChunkTableClaimsAllocateOnlyWhatDecodes) {
+  // The vector decoder sizes its output from the points it decodes, not from the chunk table's
+  // claim: a wrong claim, or a stored count as large as the claim, costs no big allocation.
+  const auto items = itemsFor(7, 0);
+  const std::size_t count = 1500, record = recordLength(items);
+  const Bytes records = scannerRecords(7, 0, count, 3);
+  const std::string chunk = encodeChunkLayered(items, records.data(), count);
+  const auto* data = reinterpret_cast<const std::uint8_t*>(chunk.data());
+  Bytes out;
+  EXPECT_THROW(decodeChunkLayered(items, data, chunk.size(), std::size_t(1) << 30, out), ChunkError);
+  EXPECT_LT(out.capacity(), std::size_t(1) << 20);
+  const std::uint32_t claim = 400000000u;  // 400 M points x 36 bytes = 14 GB
+  std::string forged = chunk;
+  storeLittleEndian<std::uint32_t>(reinterpret_cast<std::uint8_t*>(forged.data()) + record, claim);
+  Bytes grown;
+  EXPECT_THROW(decodeChunkLayered(items, reinterpret_cast<const std::uint8_t*>(forged.data()), forged.size(), claim, grown),
+               ChunkError);
+  EXPECT_LT(grown.capacity(), std::size_t(256) << 20);
+  // And a good chunk decodes to the records.
+  Bytes good;
+  decodeChunkLayered(items, data, chunk.size(), count, good);
+  EXPECT_EQ(good, records);
+}
+
 TEST(LazLayered, CorruptLayersNeverReadOutside) {
   // Flipped bytes give wrong points or a ChunkError, never a crash or a read out of bounds
   // (run under the sanitizers in CI).
@@ -532,6 +558,46 @@ io::LasRecords layeredFile(int format, std::uint16_t extra, std::size_t count, s
   f.header.global_encoding = 1u << 4;
   f.records = scannerRecords(format, extra, count, seed);
   return f;
+}
+
+// readLaz with a LazFileInfo describes the file from the same read that decodes it.
+TEST(LazLayered, ReadLazFillsTheDescriptionFromOneRead) {
+  const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_info");
+  const io::LasRecords f = layeredFile(7, 0, 2500, 11);
+  const std::filesystem::path file = dir / "info.laz";
+  io::LazWriteOptions options;
+  options.chunk_size = 1000;
+  io::writeLazRecords(file, f, options);
+  io::LazFileInfo info;
+  const auto cloud = io::readLaz(file, info);
+  const io::LazFileInfo described = io::describeLaz(file);
+  EXPECT_EQ(info.compressor, described.compressor);
+  EXPECT_EQ(info.version, described.version);
+  EXPECT_EQ(info.chunk_size, described.chunk_size);
+  EXPECT_EQ(info.chunk_count, 3u);
+  EXPECT_EQ(info.items, described.items);
+  EXPECT_EQ(cloud.points, io::readLaz(file).points);
+}
+
+// A non-finite gps_time names the chunk and its byte offset, like the chunks' other errors.
+TEST(LazLayered, NonFiniteGpsTimeNamesItsChunk) {
+  const std::filesystem::path dir = mapstation::test::freshTempDir("laz_layered_nan_time");
+  io::LasRecords f = layeredFile(6, 0, 3000, 7);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  storeLittleEndian<double>(f.records.data() + 2500 * f.header.record_length + 22, nan);  // point 2501: chunk 3
+  const std::filesystem::path file = dir / "nan_time.laz";
+  io::LazWriteOptions options;
+  options.chunk_size = 1000;
+  io::writeLazRecords(file, f, options);
+  try {
+    io::readLaz(file);
+    FAIL() << "a NaN gps_time was read";
+  } catch (const io::IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("nan_time.laz"), std::string::npos) << what;
+    EXPECT_NE(what.find("chunk 3 of 3 (byte "), std::string::npos) << what;
+    EXPECT_NE(what.find("gps_time of point 2501"), std::string::npos) << what;
+  }
 }
 
 // writeLazRecords / readLazRecords keep every byte of formats 6-8 with extra bytes, with one

@@ -435,8 +435,7 @@ void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::s
   const auto size = static_cast<std::size_t>(c.bytes), points = static_cast<std::size_t>(c.points);
   try {
     if (laz.vlr.compressor == kLayeredChunked) {
-      out.resize(points * laz.header.record_length);
-      laz::decodeChunkLayered(laz.vlr.items, data, size, points, out.data());
+      laz::decodeChunkLayered(laz.vlr.items, data, size, points, out);
     } else {
       const std::size_t used = laz::decodeChunkPointwiseMeasured(laz.vlr.items, data, size, points, out);
       if (used != size && points > 1) {
@@ -446,6 +445,20 @@ void decodeChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::s
     }
   } catch (const laz::ChunkError& e) {
     failInChunk(file, laz, i, e);
+  }
+}
+
+// Chunk `i`'s decoded records into the cloud; a record that cannot be converted (a non-finite
+// gps_time) fails naming the chunk and its byte offset, as the chunks' other errors do.
+void convertChunk(const std::filesystem::path& file, const OpenedLaz& laz, std::size_t i, const std::uint8_t* records,
+                  geometry::PointCloud& cloud) {
+  const Chunk& c = laz.chunks[i];
+  try {
+    las::decodeRecords(file, laz.header, records, static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
+                       las::kNoOffset, cloud);
+  } catch (const IoError& e) {
+    fail(file, "chunk " + std::to_string(i + 1) + " of " + std::to_string(laz.chunks.size()) + " (byte " +
+                   std::to_string(c.offset) + "): " + e.problem());
   }
 }
 
@@ -608,8 +621,42 @@ LasRecords readLazRecords(const std::filesystem::path& file, const LazReadOption
   return out;
 }
 
+namespace {
+
+LazFileInfo describeOpened(const OpenedLaz& laz) {
+  LazFileInfo info;
+  info.compressor = laz.vlr.compressor;
+  info.version = std::to_string(laz.vlr.version_major) + "." + std::to_string(laz.vlr.version_minor) + "r" +
+                 std::to_string(laz.vlr.revision);
+  info.chunk_size = laz.vlr.chunk_size;
+  info.chunk_count = laz.chunks.size();
+  for (const auto& item : laz.vlr.items) {
+    info.items.push_back(itemName(item.type) + " v" + std::to_string(item.version) + " (" + std::to_string(item.size) + " B)");
+  }
+  return info;
+}
+
+geometry::PointCloud readOpenedLaz(const std::filesystem::path& file, OpenedLaz& laz, ReadReport* report,
+                                   const LazReadOptions& options);
+
+}  // namespace
+
 geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* report, const LazReadOptions& options) {
   OpenedLaz laz = openLaz(file);
+  return readOpenedLaz(file, laz, report, options);
+}
+
+geometry::PointCloud readLaz(const std::filesystem::path& file, LazFileInfo& info, ReadReport* report,
+                             const LazReadOptions& options) {
+  OpenedLaz laz = openLaz(file);
+  info = describeOpened(laz);
+  return readOpenedLaz(file, laz, report, options);
+}
+
+namespace {
+
+geometry::PointCloud readOpenedLaz(const std::filesystem::path& file, OpenedLaz& laz, ReadReport* report,
+                                   const LazReadOptions& options) {
   const LasHeader& h = laz.header;
   geometry::PointCloud cloud;
   if (laz.sequential) {
@@ -618,8 +665,7 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
     std::vector<std::uint8_t> chunk;
     decodeSequentially(file, laz, chunk, [&](std::size_t i, const std::vector<std::uint8_t>& records) {
       las::prepareCloud(h, static_cast<std::size_t>(laz.chunks[i].first_point + laz.chunks[i].points), cloud);
-      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(laz.chunks[i].points),
-                         static_cast<std::size_t>(laz.chunks[i].first_point), las::kNoOffset, cloud);
+      convertChunk(file, laz, i, records.data(), cloud);
     });
     return cloud;
   }
@@ -628,10 +674,8 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
     las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
     runParallelWith<std::vector<std::uint8_t>>(laz.chunks.size(), options.threads,
                                                [&](std::size_t i, std::vector<std::uint8_t>& records) {
-      const Chunk& c = laz.chunks[i];
       decodeChunk(file, laz, i, records);  // reuses the thread's buffer from its last chunk
-      las::decodeRecords(file, h, records.data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
-                         las::kNoOffset, cloud);
+      convertChunk(file, laz, i, records.data(), cloud);
     });
     return cloud;
   }
@@ -639,14 +683,14 @@ geometry::PointCloud readLaz(const std::filesystem::path& file, ReadReport* repo
   std::vector<std::vector<std::uint8_t>> parts = decodeAllChunks(file, laz, options.threads);
   las::prepareCloud(h, static_cast<std::size_t>(h.point_count), cloud);
   runParallel(laz.chunks.size(), options.threads, [&](std::size_t i) {
-    const Chunk& c = laz.chunks[i];
-    las::decodeRecords(file, h, parts[i].data(), static_cast<std::size_t>(c.points), static_cast<std::size_t>(c.first_point),
-                       las::kNoOffset, cloud);
+    convertChunk(file, laz, i, parts[i].data(), cloud);
     std::vector<std::uint8_t>().swap(parts[i]);
   });
   (void)report;  // integer coordinates are always finite
   return cloud;
 }
+
+}  // namespace
 
 LasRecords readLasRecords(const std::filesystem::path& file) {
   const LasHeader h = readLasHeader(file);
@@ -678,18 +722,6 @@ void writeLazRecords(const std::filesystem::path& file, const LasRecords& record
   writeCompressed(file, h, records.vlrs, records.records.data(), options);
 }
 
-LazFileInfo describeLaz(const std::filesystem::path& file) {
-  const OpenedLaz laz = openLaz(file);
-  LazFileInfo info;
-  info.compressor = laz.vlr.compressor;
-  info.version = std::to_string(laz.vlr.version_major) + "." + std::to_string(laz.vlr.version_minor) + "r" +
-                 std::to_string(laz.vlr.revision);
-  info.chunk_size = laz.vlr.chunk_size;
-  info.chunk_count = laz.chunks.size();
-  for (const auto& item : laz.vlr.items) {
-    info.items.push_back(itemName(item.type) + " v" + std::to_string(item.version) + " (" + std::to_string(item.size) + " B)");
-  }
-  return info;
-}
+LazFileInfo describeLaz(const std::filesystem::path& file) { return describeOpened(openLaz(file)); }
 
 }  // namespace mapstation::io

@@ -30,10 +30,8 @@ struct ChunkError : std::runtime_error {
   std::size_t point;
 };
 
-// Formats 0-3: the first record raw, then every item of every point in one arithmetic stream.
-// `out` receives point_count × record_length bytes.
-void decodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
-                          std::size_t point_count, std::uint8_t* out);
+// Formats 0-3: the first record raw, then every item of every point in one arithmetic stream
+// (decoded by decodeChunkPointwiseMeasured, laz_pointwise.hpp).
 std::string encodeChunkPointwise(const std::vector<Item>& items, const std::uint8_t* records, std::size_t point_count);
 
 // Formats 6-8 (laz_layered.cpp): the first record raw, the point count, the byte size of every
@@ -41,6 +39,9 @@ std::string encodeChunkPointwise(const std::vector<Item>& items, const std::uint
 // says (checked against the count stored in the chunk).
 void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
                         std::size_t point_count, std::uint8_t* out);
+// The same into `out`, grown with the points decoded and cut to point_count × record_length.
+void decodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* data, std::size_t size,
+                        std::size_t point_count, std::vector<std::uint8_t>& out);
 std::string encodeChunkLayered(const std::vector<Item>& items, const std::uint8_t* records, std::size_t point_count);
 
 }  // namespace mapstation::io::detail::laz
