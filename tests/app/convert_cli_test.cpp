@@ -30,6 +30,8 @@ geometry::PointCloud smallCloud() {
   return c;
 }
 
+std::size_t lineCountOf(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
 TEST(ConvertCli, SummaryLineAndFlags) {
   const auto dir = test::freshTempDir("convert_cli");
   io::CloudWriteOptions las3;
@@ -40,7 +42,10 @@ TEST(ConvertCli, SummaryLineAndFlags) {
   ASSERT_EQ(pcd.exit_code, 0) << pcd.err;
   EXPECT_EQ(pcd.out, "wrote " + (dir / "out.pcd").string() +
                          ": 100 points LAS -> PCD binary: kept xyz, intensity, time; dropped rgb (not in PCD binary)\n");
-  EXPECT_EQ(pcd.err, "");
+  // The one warning: a LAS input's other attributes and VLRs are not carried over.
+  EXPECT_EQ(lineCountOf(pcd.err), 1u) << pcd.err;
+  EXPECT_NE(pcd.err.find("warning: only x y z, intensity, gps_time and RGB are converted"), std::string::npos)
+      << pcd.err;
 
   const CliRun las = runMapstation({"convert", (dir / "in.las").string(), (dir / "out.las").string(), "--las-version",
                                     "1.4", "--scale", "0.01"});

@@ -174,6 +174,13 @@ TEST(ConvertPointCloud, SaysWhatChangesToFit) {
   wide.write.pcd_ply_double_coordinates = true;
   EXPECT_TRUE(convertPointCloud(dir / "in.ply", dir / "wide.pcd", wide).warnings.empty());
   EXPECT_EQ(readPointCloud(dir / "wide.pcd").points, c.points);
+  // A LAS/LAZ input: what PointCloud does not hold (classification, VLRs...) is said to be left behind.
+  for (const char* out : {"again.laz", "again.pcd"}) {
+    const ConvertResult from_las = convertPointCloud(dir / "out.las", dir / out);
+    ASSERT_FALSE(from_las.warnings.empty()) << out;
+    EXPECT_NE(from_las.warnings[0].find("classification"), std::string::npos) << from_las.warnings[0];
+    EXPECT_NE(from_las.warnings[0].find("VLRs"), std::string::npos) << from_las.warnings[0];
+  }
 }
 
 TEST(ConvertPointCloud, BadInputFailsNamingTheFileAndLeavesOutAlone) {

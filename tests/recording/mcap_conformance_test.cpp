@@ -22,6 +22,9 @@
 
 // The largest single allocation while `g_watch_allocations` is set: the chunk test below checks
 // that a chunk's claimed size is not allocated up front.
+// (GCC's -Wmismatched-new-delete sees the replaced pair's malloc/free as a mismatch; they match.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 static std::atomic<bool> g_watch_allocations{false};
 static std::atomic<std::size_t> g_largest_allocation{0};
 void* operator new(std::size_t n) {
@@ -35,6 +38,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace fs = std::filesystem;
 using nlohmann::json;

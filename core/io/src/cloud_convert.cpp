@@ -121,6 +121,14 @@ ConvertResult convertPointCloud(const std::filesystem::path& input, const std::f
   field(cloud.hasTime(), keeps.time, "time");
   field(cloud.hasRgb(), keeps.rgb, "rgb");
 
+  // convert goes through PointCloud, which holds x y z, intensity, time and colour only: say what
+  // of a LAS/LAZ input that leaves behind rather than let a user delete the original unwarned.
+  if (isLasFamily(r.input_format)) {
+    r.warnings.push_back(
+        "only x y z, intensity, gps_time and RGB are converted: the input's classification, return numbers, scan "
+        "angle, user data, point source id, extra bytes and VLRs (a CRS included) are not carried over" +
+        std::string(isLasFamily(r.output_format) ? ", and coordinates are stored again at the output's scale" : ""));
+  }
   // Values that change to fit the output, said rather than silently done.
   if (isLasFamily(r.output_format) && cloud.hasIntensity()) {
     for (float v : cloud.intensity) {
