@@ -104,7 +104,9 @@ TEST(ImportedOdometry, LoopsAndPoseGraphFromThePanelsWithAutoAcceptedLoops) {
   auto t0 = Clock::now();
   ASSERT_TRUE(d.openSection("loops"));
   ASSERT_TRUE(d.click("loops/run"));
-  d.waitForJob(120);
+  // The budget is for a slow machine, not a speed check: loops on 600 scans take ~10 s in Release
+  // and took over 120 s under the sanitizer build on a loaded machine.
+  d.waitForJob(600);
   const double t_loops = secondsSince(t0);
   EXPECT_EQ(errorsLogged(*d.app), "") << logTail(*d.app);
   ASSERT_FALSE(d.app->jobs().running()) << "loops still running:\n" << logTail(*d.app);
@@ -148,7 +150,7 @@ TEST(ImportedOdometry, LoopsAndPoseGraphFromThePanelsWithAutoAcceptedLoops) {
   t0 = Clock::now();
   ASSERT_TRUE(d.openSection("posegraph"));
   ASSERT_TRUE(d.click("posegraph/run"));
-  d.waitForJob(60);
+  d.waitForJob(300);
   const double t_posegraph = secondsSince(t0);
   EXPECT_EQ(errorsLogged(*d.app), "") << logTail(*d.app);
   double largest_move = 0.0;
