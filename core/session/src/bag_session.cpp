@@ -188,10 +188,7 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
   std::error_code ec;
   BagSessionResult result;
   result.session_file = options.session_dir / kSessionFileName;
-  result.replaced_existing = fs::exists(result.session_file, ec);
-  if (result.replaced_existing && !options.force) {
-    io::fail(result.session_file, "a session already exists here (use --force to replace it)");
-  }
+  result.replaced_existing = existingSessionMayBeReplaced(options.session_dir, options.force);
   const fs::path scan_folder = options.session_dir / kBagScanFolder;
   const fs::path partial_folder = options.session_dir / (std::string(kBagScanFolder) + ".partial");
   const fs::path old_scans = options.session_dir / (std::string(kBagScanFolder) + ".old");

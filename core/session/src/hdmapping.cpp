@@ -208,11 +208,8 @@ Session importHdmappingSession(const std::filesystem::path& mjs_file, const Hdma
 
 Session createSessionFromHdmapping(const std::filesystem::path& mjs_file, const std::filesystem::path& session_dir,
                                    bool force) {
+  existingSessionMayBeReplaced(session_dir, force);
   std::error_code ec;
-  const std::filesystem::path session_file = session_dir / kSessionFileName;
-  if (!force && std::filesystem::exists(session_file, ec)) {
-    io::fail(session_file, "a session already exists here (use --force to replace it)");
-  }
   HdmappingImportOptions options;
   options.session_folder = session_dir;
   Session s = importHdmappingSession(mjs_file, options);

@@ -87,10 +87,7 @@ NewSessionResult createNewSession(const NewSessionOptions& options) {
   std::error_code ec;
   NewSessionResult result;
   result.session_file = options.session_dir / kSessionFileName;
-  result.replaced_existing = fs::exists(result.session_file, ec);
-  if (result.replaced_existing && !options.force) {
-    io::fail(result.session_file, "a session already exists here (use --force to replace it)");
-  }
+  result.replaced_existing = existingSessionMayBeReplaced(options.session_dir, options.force);
 
   // Everything is read and checked before the first byte is written.
   const ScanFileMatch match = expandScanPattern(options.scans);

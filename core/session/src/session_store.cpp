@@ -84,6 +84,14 @@ void saveSession(Session& session, const std::filesystem::path& folder) {
   session.folder = folder;
 }
 
+bool existingSessionMayBeReplaced(const std::filesystem::path& folder, bool force) {
+  const std::filesystem::path file = folder / kSessionFileName;
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(file, ec);
+  if (exists && !force) io::fail(file, "a session already exists here (use --force to replace it)");
+  return exists;
+}
+
 void saveSession(Session& session) {
   if (session.folder.empty()) io::fail(kSessionFileName, "the session has no folder yet; save it into a folder first");
   saveSession(session, session.folder);

@@ -129,6 +129,11 @@ Session loadSession(const std::filesystem::path& folder_or_file);
 void saveSession(Session& session, const std::filesystem::path& folder);
 void saveSession(Session& session);  // to session.folder
 
+// For the commands that make a new session in `folder` (`new`, `new --bag`, `new --hdmapping`):
+// whether `<folder>/session.json` exists; when it does and `force` is false, fails with IoError
+// "a session already exists here (use --force to replace it)" naming that file.
+bool existingSessionMayBeReplaced(const std::filesystem::path& folder, bool force);
+
 // The session.json layout (format_version 1); every key below is written, the marked ones may be
 // left out of a hand-written file:
 //   format_version  integer, required
