@@ -75,6 +75,28 @@ class Cdr:
         return b"\x00\x01\x00\x00" + bytes(self.b)
 
 
+def pointcloud2_cdr(stamp_ns, frame, fields, point_step, data):
+    """A dense 1-row sensor_msgs/msg/PointCloud2 in CDR: `fields` as (name, offset, datatype),
+    `data` the packed points of `point_step` bytes each."""
+    c = Cdr()
+    c.header(stamp_ns, frame)
+    c.put("I", 1)
+    c.put("I", len(data) // point_step)
+    c.put("I", len(fields))
+    for name, offset, datatype in fields:
+        c.string(name)
+        c.put("I", offset)
+        c.put("B", datatype)
+        c.put("I", 1)
+    c.put("B", 0)
+    c.put("I", point_step)
+    c.put("I", len(data))
+    c.put("I", len(data))
+    c.b += data
+    c.put("B", 1)
+    return c.bytes()
+
+
 def pointcloud2(stamp_ns, index):
     fields = [("x", 0, 7), ("y", 4, 7), ("z", 8, 7), ("intensity", 12, 7), ("time", 16, 7), ("ring", 20, 4)]
     points = []
@@ -83,25 +105,10 @@ def pointcloud2(stamp_ns, index):
     data = bytearray()
     for p in points:
         data += struct.pack("<fffffH2x", *p)
-    c = Cdr()
-    c.header(stamp_ns, "livox_frame")
-    c.put("I", 1)
-    c.put("I", len(points))
-    c.put("I", len(fields))
-    for name, offset, datatype in fields:
-        c.string(name)
-        c.put("I", offset)
-        c.put("B", datatype)
-        c.put("I", 1)
-    c.put("B", 0)
-    c.put("I", 24)
-    c.put("I", 24 * len(points))
-    c.put("I", len(data))
-    c.b += data
-    c.put("B", 1)
+    message = pointcloud2_cdr(stamp_ns, "livox_frame", fields, 24, data)
     # What a decoder must find: float32 values as stored.
     stored = [[struct.unpack("<f", struct.pack("<f", v))[0] for v in p[:5]] + [p[5]] for p in points]
-    return c.bytes(), {"stamp_ns": stamp_ns, "frame_id": "livox_frame", "points": stored}
+    return message, {"stamp_ns": stamp_ns, "frame_id": "livox_frame", "points": stored}
 
 
 def imu(stamp_ns, index):

@@ -26,23 +26,7 @@ def pointcloud2(points, stamp_ns, frame):
     data = bytearray()
     for x, y, z, i, t in points:
         data += ros2.struct.pack("<fffff", x, y, z, i, t)
-    c = ros2.Cdr()
-    c.header(stamp_ns, frame)
-    c.put("I", 1)
-    c.put("I", len(points))
-    c.put("I", len(fields))
-    for name, offset, datatype in fields:
-        c.string(name)
-        c.put("I", offset)
-        c.put("B", datatype)
-        c.put("I", 1)
-    c.put("B", 0)
-    c.put("I", 20)
-    c.put("I", 20 * len(points))
-    c.put("I", len(data))
-    c.b += data
-    c.put("B", 1)
-    return c.bytes()
+    return ros2.pointcloud2_cdr(stamp_ns, frame, fields, 20, data)
 
 
 def imu(stamp_ns, gyro, acc):
