@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Turns a benchmark's plain-text output into Markdown: the leading key=value lines become a list
+of settings, each block of aligned columns (a header line, then rows, cells separated by two or
+more spaces, as the benchmarks' printf formats leave them) becomes a table, any other line a
+paragraph line. Used by scripts/bench for the programs that print text tables (gui_bench,
+flatten_garage_bench, refine_bench, bag_read_bench). Standard library only.
+
+  text_tables.py OUTPUT.txt [--title-of-settings TEXT]
+"""
+import re
+import sys
+
+SPLIT = re.compile(r"\s{2,}")
+SETTING = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*=")
+
+
+def cells(line):
+    return [c for c in SPLIT.split(line.strip()) if c != ""]
+
+
+def is_table_line(line):
+    return len(cells(line)) >= 3
+
+
+def escape(cell):
+    return cell.replace("|", "\\|")
+
+
+def emit_table(block):
+    header = cells(block[0])
+    rows = [cells(l) for l in block[1:]]
+    width = max([len(header)] + [len(r) for r in rows])
+    header += [""] * (width - len(header))
+    out = ["| " + " | ".join(escape(c) for c in header) + " |", "|" + "---|" * width]
+    for r in rows:
+        # A row that only continues the one above (a blank first column, e.g. a note under a row)
+        r = r + [""] * (width - len(r))
+        out.append("| " + " | ".join(escape(c) for c in r) + " |")
+    return out
+
+
+def convert(lines):
+    out = []
+    i = 0
+    settings = []
+    while i < len(lines) and SETTING.match(lines[i]):
+        settings.append(lines[i])
+        i += 1
+    if settings:
+        out.append("Settings printed by the program:")
+        out.append("")
+        out += ["- `%s`" % s for s in settings]
+        out.append("")
+    block = []
+
+    def flush():
+        if not block:
+            return
+        if len(block) >= 2 and is_table_line(block[0]):
+            out.extend(emit_table(block))
+        else:
+            out.extend(l.strip() + "  " for l in block)
+        out.append("")
+        block.clear()
+
+    for line in lines[i:]:
+        if not line.strip():
+            flush()
+            continue
+        # Lines that are not columns (a remark, a summary) end the table above them.
+        if block and is_table_line(block[0]) and not is_table_line(line) and not line.startswith(" "):
+            flush()
+        block.append(line)
+    flush()
+    while out and out[-1] == "":
+        out.pop()
+    return out
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: text_tables.py OUTPUT.txt")
+    with open(sys.argv[1]) as f:
+        lines = [l.rstrip("\n") for l in f]
+    print("\n".join(convert(lines)))
+
+
+if __name__ == "__main__":
+    main()
