@@ -17,3 +17,13 @@ target_include_directories(recording_ros2_tests PRIVATE ${PROJECT_SOURCE_DIR}/co
 target_compile_definitions(recording_ros2_tests PRIVATE
   MAPSTATION_ROS2_BAG_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/write_ros2_bags.py"
   MAPSTATION_MCAP_CONFORMANCE_REBUILDER="${CMAKE_CURRENT_SOURCE_DIR}/rebuild_mcap_conformance.py")
+
+# bag_read_bench (scripts/bench bags): reading + decoding speed of ROS 1, MCAP and SQLite3 bags
+# written by the test writers (write_bench_bags.py, /usr/bin/python3).
+if(MAPSTATION_BUILD_BENCHMARKS)
+  add_executable(bag_read_bench bag_read_bench.cpp)
+  target_link_libraries(bag_read_bench PRIVATE mapstation_recording)
+  target_compile_options(bag_read_bench PRIVATE ${MAPSTATION_WARNINGS})
+  target_compile_definitions(bag_read_bench PRIVATE
+    MAPSTATION_BENCH_BAG_WRITER="${CMAKE_CURRENT_SOURCE_DIR}/write_bench_bags.py")
+endif()
