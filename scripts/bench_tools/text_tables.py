@@ -11,6 +11,7 @@ import re
 import sys
 
 SPLIT = re.compile(r"\s{2,}")
+NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?%?$")
 SETTING = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*=")
 
 
@@ -31,10 +32,14 @@ def emit_table(block):
     rows = [cells(l) for l in block[1:]]
     width = max([len(header)] + [len(r) for r in rows])
     header += [""] * (width - len(header))
-    out = ["| " + " | ".join(escape(c) for c in header) + " |", "|" + "---|" * width]
+    rows = [r + [""] * (width - len(r)) for r in rows]
+    # Columns whose every filled cell is a number are right-aligned.
+    align = []
+    for k in range(width):
+        filled = [r[k] for r in rows if r[k]]
+        align.append("---:" if filled and all(NUMBER.match(c) for c in filled) else "---")
+    out = ["| " + " | ".join(escape(c) for c in header) + " |", "|" + "|".join(align) + "|"]
     for r in rows:
-        # A row that only continues the one above (a blank first column, e.g. a note under a row)
-        r = r + [""] * (width - len(r))
         out.append("| " + " | ".join(escape(c) for c in r) + " |")
     return out
 

@@ -96,11 +96,11 @@ Pass best(const fs::path& path, bool decode, int repeats) {
 }
 
 std::string describeFormat(const fs::path& path) {
-  const std::string name = path.filename().string();
   const std::string stem = path.stem().string();
-  const std::string compression = stem.substr(stem.rfind('_') + 1);
+  std::string compression = stem.substr(stem.rfind('_') + 1);  // drive_lz4.bag: lz4
+  if (compression == "none" || compression == "plain") compression = "uncompressed";
   if (path.extension() == ".bag") return "ROS 1 bag, " + compression + " chunks";
-  if (path.extension() == ".mcap") return "MCAP, " + std::string(compression == "plain" ? "uncompressed" : compression) + " chunks";
+  if (path.extension() == ".mcap") return "MCAP, " + compression + " chunks";
   return "ROS 2 SQLite3 (Jazzy)";
 }
 
