@@ -20,7 +20,7 @@ def cells(line):
 
 
 def is_table_line(line):
-    return len(cells(line)) >= 3
+    return len(cells(line)) >= 2
 
 
 def escape(cell):
@@ -29,9 +29,16 @@ def escape(cell):
 
 def emit_table(block):
     header = cells(block[0])
-    rows = [cells(l) for l in block[1:]]
+    rows = []
+    for line in block[1:]:
+        if line[:1].isspace() and rows:
+            # An indented line says more about the row above it: it joins that row's note.
+            rows[-1].append(line.strip())
+        else:
+            rows.append(cells(line))
     width = max([len(header)] + [len(r) for r in rows])
-    header += [""] * (width - len(header))
+    # Cells past the header's columns are remarks printed after a row.
+    header += ["note"] + [""] * (width - len(header) - 1) if width > len(header) else []
     rows = [r + [""] * (width - len(r)) for r in rows]
     # Columns whose every filled cell is a number are right-aligned.
     align = []

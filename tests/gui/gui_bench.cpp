@@ -255,6 +255,7 @@ void benchGuiFrames(mapstation::gui::GlContext& context) {
       (void)app.renderer().pick(640, 360);
     }
     const double ms = msSince(t1) / frames;
+    std::printf("\n%-26s %-18s %10s %10s %12s\n", "gui frame, scene rebuilt", "budget", "frame_ms", "fps", "drawn");
     std::printf("%-26s %-18s %10.1f %10.1f %12zu\n", "+ buildScene every frame", "150k (as before)", ms, 1000.0 / ms,
                 app.lastFrame().points_drawn + 0 * n);
   }
@@ -284,7 +285,7 @@ void benchGuiFrames(mapstation::gui::GlContext& context) {
   no_points.points.clear();
   Renderer renderer;
   OrbitCamera camera = start;
-  std::printf("\n%-40s %10s %10s %12s %12s\n", "renderer only, 1280x720, budget 150k", "frame_ms", "+blit_ms", "ids+readRGB", "noids+readRGB");
+  std::printf("\n%-40s %10s %10s %14s %14s\n", "renderer only, 1280x720, budget 150k", "frame_ms", "+blit_ms", "ids+readRGB", "noids+readRGB");
   for (const auto& [name, scene] : {std::pair<const char*, const Scene*>{"scene as the GUI draws it", &whole},
                                     {"without the grid quad", &no_grid},
                                     {"without points (grid, lines)", &no_points},
@@ -331,7 +332,7 @@ void benchGuiFrames(mapstation::gui::GlContext& context) {
       (void)renderer.readColor().size();  // the same wait, ids written
     }
     const double ids_on = msSince(t0) / frames;
-    std::printf("%-40s %10.1f %10.1f %12.1f %12.1f\n", name, plain, blit, ids_on, ids_off);
+    std::printf("%-40s %10.1f %10.1f %14.1f %14.1f\n", name, plain, blit, ids_on, ids_off);
   }
 }
 
