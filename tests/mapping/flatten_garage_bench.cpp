@@ -50,8 +50,10 @@ int main(int argc, char** argv) {
       {"0.03 m cells (seed), rays", {{"resolution", 0.03}}},
   };
   const Eigen::AlignedBox2d ramp(Eigen::Vector2d(0.0, 25.2), Eigen::Vector2d(13.0, 30.0));
-  std::printf("%-30s %8s %8s %8s %9s %9s %9s %9s %10s %9s %11s\n", "method", "total_s", "read_s", "accum_s",
+  // Two spaces between columns, so the table reads as columns (scripts/bench_tools/text_tables.py).
+  std::printf("%-30s  %8s  %8s  %8s  %9s  %9s  %9s  %9s  %10s  %9s  %11s\n", "method", "total_s", "read_s", "accum_s",
               "classify", "free_m2", "true_m2", "false_fr", "false_occ", "ramp_free", "ramp_true");
+  std::string default_score;
   for (const Variant& v : variants) {
     nlohmann::json options = v.options;
     const std::string name = std::string("garage_") + std::to_string(&v - variants) + ".yaml";
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
       if (t.phase == "accumulate") accumulate = t.seconds;
       if (t.phase == "classify") classify = t.seconds;
     }
-    std::printf("%-30s %8.2f %8.2f %8.2f %9.2f %9.1f %9.1f %9.2f %10.2f %9.1f %11.1f\n", v.name, total, read,
+    std::printf("%-30s  %8.2f  %8.2f  %8.2f  %9.2f  %9.1f  %9.1f  %9.2f  %10.2f  %9.1f  %11.1f\n", v.name, total, read,
                 accumulate, classify, score.free_area, score.true_free_area, score.false_free, score.false_occupied,
                 ramp_score.free_area, ramp_score.true_free_area);
     if (&v == variants) {
@@ -82,9 +84,10 @@ int main(int argc, char** argv) {
         if (scan.initial) render.path.push_back(scan.initial->translation().head<2>());
       }
       ms::mapping::writeGridPng(png, layers, render);
-      std::printf("# default: %s\n", score.text().c_str());
+      default_score = score.text();
     }
   }
-  std::printf("\npicture=%s\n", png.c_str());
+  std::printf("\ndefault (first row): %s\n", default_score.c_str());
+  std::printf("picture: %s\n", png.c_str());
   return 0;
 }
