@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
   std::printf("read=openBag + readMessages over every topic (bytes untouched)\n");
   std::printf("decode=the same + MessageDecoder::decodeLidar / decodeImu on every message\n");
   std::printf("timing=best of %d runs (wall clock), with that run's CPU time; files in the page cache; 1 thread\n\n", repeats);
-  std::printf("%-18s  %-26s  %8s  %8s  %9s  %8s  %8s  %10s  %10s  %12s  %14s  %9s\n", "bag", "format", "MB", "messages",
+  std::printf("%-18s  %-30s  %8s  %8s  %9s  %8s  %8s  %10s  %10s  %12s  %14s  %9s\n", "bag", "format", "MB", "messages",
               "points", "open ms", "read s", "decode s", "decode CPU", "M points/s", "k messages/s", "MB/s");
   int failed = 0;
   for (const Expected& e : bags) {
@@ -174,7 +174,7 @@ int main(int argc, char** argv) {
         ++failed;
         continue;
       }
-      std::printf("%-18s  %-26s  %8.1f  %8zu  %9zu  %8.2f  %8.3f  %10.3f  %10.3f  %12.2f  %14.1f  %9.0f\n", e.file.c_str(),
+      std::printf("%-18s  %-30s  %8.1f  %8zu  %9zu  %8.2f  %8.3f  %10.3f  %10.3f  %12.2f  %14.1f  %9.0f\n", e.file.c_str(),
                   describeFormat(path).c_str(), mb, messages, dec.points, 1000.0 * dec.open_s, read.total_s, dec.total_s,
                   dec.cpu_s, dec.points / dec.total_s / 1e6, messages / dec.total_s / 1e3, mb / dec.total_s);
       std::fflush(stdout);

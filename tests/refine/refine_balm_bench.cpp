@@ -5,9 +5,7 @@
 // Every configuration runs in a child process of its own (fork), which loads the keyframes itself,
 // so its peak memory (ru_maxrss) and CPU time are its own, not the largest of the rows before it.
 // The parent starts no threads (a fork copies only the calling thread).
-//   refine_bench [--data FOLDER] [--iterations N] [--only PREFIX] [--all]
-//   --only: rows whose name starts with PREFIX; --all: also the rows the README does not quote
-//   (0.05 m voxels, every point on 1 thread: another ~4 minutes on 2 cores).
+//   refine_bench [--data FOLDER] [--iterations N] [--only PREFIX]   (rows whose name starts with PREFIX)
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -36,7 +34,6 @@ struct Row {
   double scan_voxel;  // 0 = every point
   mr::RefineOptions options;
   double perturb_m = 0.0, perturb_deg = 0.0;  // start from the LIO poses moved this much
-  bool quoted = true;                         // a row of the README's table (run without --all)
 };
 
 // What a child sends back through its pipe: plain values only.
@@ -188,7 +185,6 @@ int main(int argc, char** argv) {
   std::string folder = MAPSTATION_BALM_DIR;
   int iterations = 30;
   std::string only;
-  bool all = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--data") && i + 1 < argc) {
       folder = argv[++i];
@@ -196,10 +192,8 @@ int main(int argc, char** argv) {
       iterations = std::max(1, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = argv[++i];
-    } else if (!std::strcmp(argv[i], "--all")) {
-      all = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--data FOLDER] [--iterations N] [--only PREFIX] [--all]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--data FOLDER] [--iterations N] [--only PREFIX]\n", argv[0]);
       return 2;
     }
   }
@@ -239,17 +233,16 @@ int main(int argc, char** argv) {
   };
   std::vector<Row> rows = {
       {"mndt voxel 0.10", 0.10, make(2, 0.0)},
-      {"mndt voxel 0.05", 0.05, make(2, 0.0), 0.0, 0.0, false},
+      {"mndt voxel 0.05", 0.05, make(2, 0.0)},
       {"mndt all points", 0.0, make(2, 0.0)},
       {"mndt all cauchy 3", 0.0, make(2, 3.0)},
-      {"mndt all 1 thread", 0.0, make(1, 0.0), 0.0, 0.0, false},
+      {"mndt all 1 thread", 0.0, make(1, 0.0)},
       // Does it find its way back from a worse start? (before = the perturbed map)
       {"perturbed 5cm/0.5d", 0.10, make(2, 0.0), 0.05, 0.5},
   };
-  rows.erase(std::remove_if(rows.begin(), rows.end(),
-                            [&](const Row& r) { return std::string(r.name).rfind(only, 0) != 0 || (!all && !r.quoted); }),
+  rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const Row& r) { return std::string(r.name).rfind(only, 0) != 0; }),
              rows.end());
-  std::printf("%-19s  %3s  %6s  %8s  %5s  %8s  %8s  %8s  %9s  %8s  %18s  %21s  %13s  %12s  %8s\n", "config", "thr", "voxel",
+  std::printf("%-19s  %3s  %6s  %8s  %5s  %8s  %8s  %8s  %9s  %8s  %18s  %27s  %13s  %12s  %8s\n", "config", "thr", "voxel",
               "points", "iters", "s/iter", "total s", "cpu s", "loaded MB", "peak MB", "MME before>after",
               "thickness m^2 (drop)", "sigma mm", "change cm", "max deg");
   int failed = 0;
@@ -261,7 +254,7 @@ int main(int argc, char** argv) {
       continue;
     }
     const double drop = 100.0 * (1.0 - r.after.thickness / r.start.thickness);
-    std::printf("%-19s  %3d  %6.2f  %8zu  %5d  %8.3f  %8.2f  %8.2f  %9.0f  %8.0f  %8.4f>%8.4f  %9.3g>%9.3g (%4.1f%%)  "
+    std::printf("%-19s  %3d  %6.2f  %8zu  %5d  %8.3f  %8.2f  %8.2f  %9.0f  %8.0f  %8.4f>%8.4f  %9.3e>%9.3e (%4.1f%%)  "
                 "%5.2f>%5.2f  %5.2f/%5.2f  %8.3f\n",
                 row.name, r.threads, row.scan_voxel, r.points, r.iterations, r.seconds_total / r.iterations,
                 r.seconds_total, r.cpu_seconds, r.loaded_mb, r.peak_mb, r.start.mme, r.after.mme, r.start.thickness,
