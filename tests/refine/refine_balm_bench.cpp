@@ -215,8 +215,8 @@ int main(int argc, char** argv) {
               "eigenvalue of %.2f m buckets with >= %d points and l0 <= %.2f l1\n",
               kQualityOptions.entropy_radius, kQualityOptions.max_entropy_queries, kQualityOptions.bucket_size,
               kQualityOptions.min_points_per_plane, kQualityOptions.planarity_ratio);
-  std::printf("timing=refinePoses wall time (s/iter, total s) and its CPU time (cpu s, all threads); the\n"
-              "       quality measurements are not timed\n");
+  std::printf("timing=refinePoses wall time (s/iter, total s) and its CPU time (cpu s, all threads); the quality "
+              "measurements are not timed\n");
   std::printf("before=%s\n", data.summary);
   std::printf("processes=one child process per row (fork), which loads the keyframes itself\n");
   std::printf("loaded_mb=the row's peak RSS before refinePoses (the keyframes loaded and subsampled)\n");
