@@ -69,3 +69,10 @@ endif()
 mapstation_add_test(odometry_step_tests SOURCES odometry_step_test.cpp synthetic_lidar_world.cpp
   LIBS mapstation_pipeline mapstation_odometry mapstation_session mapstation_io mapstation_simulation)
 target_include_directories(odometry_step_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)
+
+# The shipped step on a 60 s fast-turn drive: LIO beats LiDAR-only by a stated margin, and
+# threaded runs give bit-identical poses to serial ones.
+mapstation_add_test(odometry_imu_benefit_tests SOURCES imu_benefit_test.cpp
+  LIBS mapstation_pipeline mapstation_odometry mapstation_session mapstation_io mapstation_evaluation
+  mapstation_simulation TIMEOUT 1200)
+target_include_directories(odometry_imu_benefit_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/pipeline/src)

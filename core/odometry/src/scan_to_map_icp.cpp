@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 #include <tbb/task_arena.h>
 
 #include <Eigen/Cholesky>
@@ -13,6 +12,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mapstation/odometry/icp_residuals.hpp"
 
@@ -148,26 +148,31 @@ void linearizeRange(const std::vector<Eigen::Vector3d>& source, const std::vecto
   }
 }
 
+// The sums run over fixed blocks of matches, added in block order, whether the blocks are filled
+// serially or by the arena's threads: floating-point addition is not associative, and a reduction
+// whose split depends on work stealing would make threaded poses differ from serial ones (and from
+// run to run) in the last bits, which the iterations then amplify.
+constexpr std::size_t kLinearizeBlock = 1024;
+
 NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const std::vector<Correspondence>& matches,
                           const Pose3& T, double c, tbb::task_arena* arena) {
-  if (!arena) {
-    NormalEquations ne;
-    linearizeRange(source, matches, 0, matches.size(), T, c, ne);
-    return ne;
+  const std::size_t blocks = (matches.size() + kLinearizeBlock - 1) / kLinearizeBlock;
+  std::vector<NormalEquations> partial(blocks);
+  auto fill = [&](std::size_t b) {
+    linearizeRange(source, matches, b * kLinearizeBlock, std::min(matches.size(), (b + 1) * kLinearizeBlock), T, c,
+                   partial[b]);
+  };
+  if (!arena || blocks < 2) {
+    for (std::size_t b = 0; b < blocks; ++b) fill(b);
+  } else {
+    arena->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t b = r.begin(); b < r.end(); ++b) fill(b);
+      });
+    });
   }
   NormalEquations total;
-  arena->execute([&] {
-    total = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, matches.size(), 1024), NormalEquations{},
-        [&](const tbb::blocked_range<std::size_t>& range, NormalEquations partial) {
-          linearizeRange(source, matches, range.begin(), range.end(), T, c, partial);
-          return partial;
-        },
-        [](NormalEquations a, const NormalEquations& b) {
-          a.add(b);
-          return a;
-        });
-  });
+  for (const NormalEquations& p : partial) total.add(p);
   return total;
 }
 
