@@ -1,8 +1,12 @@
 // Undistortion on real data: gtsam_points/newer_06 holds three Newer College (Ouster OS1-64) frames
 // as raw points with per-point times and the same points deskewed by gtsam_points' continuous-time
-// ICP. We estimate the intra-scan motion ourselves and deskew the raw points; after a rigid fit
-// (the reference's frame and reference time are its
-// own) the two clouds must agree point by point (the goal of issue 6: within 2 cm on average).
+// ICP. We estimate the intra-scan motion ourselves (a constant twist over the sweep, registered
+// against a map) and deskew the raw points; after a rigid fit (the reference's frame and reference
+// time are its own) the two clouds are compared point by point (issue 6 asks for 2 cm on average).
+// Two maps: the frame's own reference cloud (the first test: the answer is in the input, so it
+// measures how closely our motion model can reproduce the reference when handed it, an upper bound
+// on agreement, not an independent estimate), and another frame's reference cloud (the second test:
+// nothing of the scored frame's reference is used, the honest figure).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,11 +63,12 @@ double meanDistanceAfterFit(const std::vector<Eigen::Vector3d>& a, const std::ve
 
 // The three frames are not consecutive (the upstream demo treats each on its own), so there is no
 // neighbouring pose to take a velocity from. The intra-scan motion is estimated from each raw
-// sweep's own geometry instead: our continuous-time registration (pose at the scan end + constant
-// twist over the sweep) of the raw points with their times against the reference cloud, which is
-// what the upstream demo does with its CT-ICP factor. The raw points are then deskewed with that
-// twist (ScanDeskewer, the odometry's own path) and compared point by point.
-TEST(NewerCollegeDeskew, OwnMotionEstimateMatchesTheShippedDeskewedClouds) {
+// sweep's own geometry: our continuous-time registration (pose at the scan end + constant twist over
+// the sweep) of the raw points with their times against a map made of the frame's own reference
+// cloud, the very cloud it is then scored against (as the upstream demo fits its CT-ICP factor to
+// it). The figure says how well one constant twist can reproduce the reference, not how well we
+// undistort a sweep on our own: see MotionEstimatedAgainstAnotherFramesCloud for that.
+TEST(NewerCollegeDeskew, ConstantTwistReproducesTheReferenceItIsRegisteredTo) {
   MAPSTATION_SHARED_DATA_OR_SKIP(dir, "lidar/gtsam_points/newer_06");
   for (int i = 0; i < 3; ++i) {
     const Frame f = readFrame(dir, i);
@@ -107,6 +112,61 @@ TEST(NewerCollegeDeskew, OwnMotionEstimateMatchesTheShippedDeskewedClouds) {
     // holds today so a regression fails.
     EXPECT_LT(our_error, i == 1 ? 0.02 : 0.08) << "frame " << i;
     EXPECT_LT(our_error, 0.2 * raw_error) << "frame " << i;
+  }
+}
+
+
+// The same motion estimate without the answer in its input. The test above puts frame i's own
+// reference cloud into the map, so the registration is handed the answer it is scored against;
+// here the map is another frame's shipped deskewed cloud (in that frame's coordinates), nothing of
+// frame i's reference enters the registration, and frame i's reference only scores the result.
+// The rigid start is the best of 12 yaw guesses (the sequence spins; the frames are not
+// consecutive), kept by fitness. Frames 1 and 2 register onto frame 0's cloud; frame 0 onto
+// neither (fitness 0.15 / 0.37, rigid rmse 0.2-0.3 m: too little overlap), so it is not scored, nor
+// are the pairs (0 -> 1, 1 -> 2, 2 -> 1) that fail the same way.
+TEST(NewerCollegeDeskew, MotionEstimatedAgainstAnotherFramesCloud) {
+  MAPSTATION_SHARED_DATA_OR_SKIP(dir, "lidar/gtsam_points/newer_06");
+  std::vector<Frame> frames;
+  for (int i = 0; i < 3; ++i) frames.push_back(readFrame(dir, i));
+  const int map_frame = 0;
+  for (int i : {1, 2}) {
+    const Frame& f = frames[i];
+    VoxelHashMap map(0.5, 20);
+    map.insert(frames[map_frame].deskewed);
+    const std::vector<std::size_t> source_idx = voxelDownsample(f.raw, selectInRange(f.raw, f.times, 0.5, 100.0), 0.4);
+    std::vector<Eigen::Vector3d> source;
+    std::vector<double> source_times;
+    for (std::size_t k : source_idx) {
+      source.push_back(f.raw[k]);
+      source_times.push_back(f.times[k]);
+    }
+    ScanToMapIcpOptions rigid;
+    rigid.max_correspondence_distance = 1.0;
+    rigid.kernel_scale = 0.2;
+    ScanToMapIcpResult start;
+    for (int yaw = 0; yaw < 12; ++yaw) {
+      const geometry::Pose3 guess = geometry::makePose(
+          Eigen::AngleAxisd(yaw * M_PI / 6.0, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
+      const ScanToMapIcpResult r = alignScanToMap(source, map, guess, rigid);
+      if (r.ok && (!start.ok || r.fitness > start.fitness)) start = r;
+    }
+    ASSERT_TRUE(start.ok) << "frame " << i << ": " << start.message;
+    ContinuousAlignmentOptions ct;
+    ct.max_correspondence_distance = 0.5;
+    ct.max_iterations = 60;
+    const ContinuousAlignmentResult motion =
+        alignScanContinuous(source, source_times, map, start.pose, geometry::Vector6d::Zero(), ct);
+    ASSERT_TRUE(motion.ok) << "frame " << i << ": " << motion.message;
+    const std::vector<Eigen::Vector3d> ours = deskewPoints(f.raw, f.times, motion.velocity);
+    const double raw_error = meanDistanceAfterFit(f.raw, f.deskewed);
+    const double our_error = meanDistanceAfterFit(ours, f.deskewed);
+    std::printf("newer_06 frame %d against frame %d's cloud: rigid fitness %.2f, continuous-time rmse %.3f m; mean "
+                "distance to frame %d's reference: raw %.2f cm, ours %.2f cm after a rigid fit\n",
+                i, map_frame, start.fitness, motion.rmse, i, 100.0 * raw_error, 100.0 * our_error);
+    // Measured: frame 1 7.2 cm (1.0 cm with its own reference as the map), frame 2 6.6 cm (6.2 cm).
+    // Issue 6's 2 cm is not met on either.
+    EXPECT_LT(our_error, 0.09) << "frame " << i;
+    EXPECT_LT(our_error, 0.25 * raw_error) << "frame " << i;
   }
 }
 
