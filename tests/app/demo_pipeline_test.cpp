@@ -40,8 +40,10 @@ TEST(DemoPipeline, SimulatedGarageOdometryScoresWithinBounds) {
                                    (dir / "odometry.tum").string(), "--json", (dir / "eval.json").string()});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const auto scores = nlohmann::json::parse(test::readFileText(dir / "eval.json"));
-  // The odometry (LiDAR-inertial: the simulated session has an IMU) indoors: a few centimetres over 10 m.
-  EXPECT_LT(scores["ate_rmse_m"].get<double>(), 0.05) << scores.dump(2);
+  // The odometry (LiDAR-inertial: the simulated session has an IMU) indoors, started in its own
+  // frame as users run it: 0.32 cm on this session (seed 3), 0.31-0.35 cm on seeds 1-5; the bound
+  // leaves a threefold margin (it was 5 cm).
+  EXPECT_LT(scores["ate_rmse_m"].get<double>(), 0.01) << scores.dump(2);
 
   // Loop proposal and the pose graph run on the odometry result and write the optimized poses.
   const auto optimized = runMapstation({"--batch", session_dir.string(), "--steps", "loops,posegraph"});
