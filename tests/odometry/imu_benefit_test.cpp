@@ -99,7 +99,7 @@ Score score(const geometry::Trajectory& estimate) {
   return {errors.translation_m.rmse, errors.translation_m.max, errors.rotation_deg.rmse};
 }
 
-TEST(ImuBenefit, LioBeatsLidarOnlyOnAFastTurningDrive) {
+TEST(OdometryImuBenefit, LioBeatsLidarOnlyOnAFastTurningDrive) {
   const StepRun lio = runStep({{"mode", "lio"}});
   const StepRun lidar = runStep({{"mode", "lidar-only"}});
   ASSERT_EQ(lio.figures["failures"], 0);
@@ -127,7 +127,7 @@ void expectIdenticalPoses(const StepRun& a, const StepRun& b) {
   }
 }
 
-TEST(ImuBenefit, SerialAndThreadedLidarOnlyGiveIdenticalPoses) {
+TEST(OdometryImuBenefit, SerialAndThreadedLidarOnlyGiveIdenticalPoses) {
   constexpr std::size_t kScans = 120;
   const StepRun serial = runStep({{"mode", "lidar-only"}, {"threads", 1}}, kScans);
   const StepRun threaded = runStep({{"mode", "lidar-only"}, {"threads", 2}}, kScans);
@@ -136,7 +136,7 @@ TEST(ImuBenefit, SerialAndThreadedLidarOnlyGiveIdenticalPoses) {
   expectIdenticalPoses(serial, all_cores);
 }
 
-TEST(ImuBenefit, SerialAndThreadedLioGiveIdenticalPoses) {
+TEST(OdometryImuBenefit, SerialAndThreadedLioGiveIdenticalPoses) {
   constexpr std::size_t kScans = 300;
   const StepRun serial = runStep({{"mode", "lio"}, {"threads", 1}}, kScans);
   const StepRun threaded = runStep({{"mode", "lio"}, {"threads", 2}}, kScans);
