@@ -145,6 +145,8 @@ int main(int argc, char** argv) {
   std::printf("scenario=garage\nduration_s=%.0f\ncache=%s\nbalm=%s\nthreads=1\n", duration, cache.c_str(), balm.c_str());
   std::printf("garage_preset=indoor-walking (voxel_size=%.2f map_voxel_size=%.2f max_range=%.0f)\n", indoor.voxel_size,
               indoor.map_voxel_size, indoor.max_range);
+  std::printf("start=the true first pose (voxel grids in phase with the simulated world's axis-aligned walls: an "
+              "optimistic ATE; the shipped step starts in its own frame, see scripts/bench_tools/odometry_step_bench.sh)\n");
   std::printf("balm_preset=default\nnote=timings on a machine shared with other builds; CPU ms is the steadier figure\n\n");
 
   struct Job {

@@ -2,6 +2,13 @@
 // Shared by the simulated-session tests and odometry_bench: runs the LiDAR-inertial or the
 // LiDAR-only odometry over a session written by `mapstation simulate` (scans read one at a time,
 // as the pipeline step does) and scores it against the session's ground_truth/scan_poses.tum.
+// It differs from the shipped `odometry` step in one thing only: it starts the filter at the true
+// first pose, where the step starts at the session's first initial pose (identity for a simulated
+// session). Same code, same options; the ATE still differs (garage Avia + IMU, 60 s, seed 1: 0.77
+// cm here, 2.05 cm for the step) because the simulated garage's walls lie on the world axes at
+// round coordinates, so only in the true frame do the map's voxel grids fall in phase with them
+// (5 cm off the true pose: 1.51 cm). The step's figure is the one a real building gives; it is
+// measured by scripts/bench_tools/odometry_step_bench.sh.
 #include <filesystem>
 #include <string>
 #include <vector>
