@@ -105,9 +105,11 @@ TEST(OdometryImuBenefit, LioBeatsLidarOnlyOnAFastTurningDrive) {
   ASSERT_EQ(lio.figures["failures"], 0);
   ASSERT_EQ(lidar.figures["failures"], 0);
   const Score with_imu = score(lio.poses), without = score(lidar.poses);
-  // Measured (seed 1): LIO 1.12 cm RMSE / 2.6 cm max / 0.045 deg; LiDAR-only 2.97 cm / 11.3 cm /
-  // 0.34 deg. The margin asserted: the LIO's ATE at most half the LiDAR-only's, its worst scan
-  // and its rotation error at most half too, and the LIO within 2 cm on its own.
+  // Measured (seed 1, `mapstation eval --align se3` of the same runs through the CLI): LIO 1.12 cm
+  // RMSE / 2.6 cm max / 0.045 deg; LiDAR-only 4.67 cm / 25.4 cm / 0.58 deg (2.97 cm / 11.3 cm /
+  // 0.34 deg before the ICP's sums were put in a fixed order: on these turns the LiDAR-only result
+  // swings with rounding). The margin asserted: the LIO's ATE at most half the LiDAR-only's, its
+  // worst scan and its rotation error at most half too, and the LIO within 2 cm on its own.
   EXPECT_LT(with_imu.ate_m, 0.5 * without.ate_m) << with_imu.ate_m << " vs " << without.ate_m;
   EXPECT_LT(with_imu.max_m, 0.5 * without.max_m) << with_imu.max_m << " vs " << without.max_m;
   EXPECT_LT(with_imu.rotation_deg, 0.5 * without.rotation_deg) << with_imu.rotation_deg << " vs " << without.rotation_deg;
