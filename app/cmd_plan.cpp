@@ -19,7 +19,8 @@ namespace {
 const char* const kSynopsis =
     "usage: mapstation plan MAP.yaml [--radius 0.25] [--vmax 1] [--amax 0.3] [--overlap 0]\n"
     "                       [--start x,y] [--seed N] -o PATH.csv [--json FILE] [--png FILE]\n"
-    "                       [--budget 10] [--planner full|one-direction|global-greedy|naive-lanes]\n"
+    "                       [--generations 150] [--time-limit S] [--robot-path FILE]\n"
+    "                       [--planner full|one-direction|global-greedy|naive-lanes]\n"
     "                       [--keep-thresholds]\n"
     "\n"
     "Plans a path that covers the free space of the ROS map_server map MAP.yaml with a disc of\n"
@@ -55,7 +56,14 @@ Flags planFlags(PlanArguments& a) {
            });
   f.integer<std::uint64_t>("--seed", "N", "seed of the tour solver (same seed, same plan), default 1", &a.options.seed,
                            {}, "a non-negative integer");
-  f.number("--budget", "S", "time budget of the tour solver in seconds, default 10", &a.options.time_budget_s);
+  f.integer<int>("--generations", "N",
+                 "generation budget of the tour search (deterministic: the same plan on any machine), default 150",
+                 &a.options.tour_generations, FlagBounds::atLeast(0.0));
+  f.number("--time-limit", "S",
+           "wall-clock cap of the whole plan in seconds; it can only cut the search short\n"
+           "(the report then says \"time limit\"), default none",
+           &a.options.time_limit_s);
+  f.number("--budget", "S", "older name of --time-limit", &a.options.time_limit_s);
   f.custom("--planner", FlagKind::String, "NAME",
            "full (default), one-direction, global-greedy or naive-lanes\n"
            "(the simpler variants, for comparison)",

@@ -24,7 +24,7 @@ using test::fillRect;
 CoveragePlanOptions quick(PlannerVariant v = PlannerVariant::Full) {
   CoveragePlanOptions o;
   o.variant = v;
-  o.time_budget_s = 5.0;
+  o.tour_generations = 150;
   return o;
 }
 
@@ -43,9 +43,9 @@ TEST(CoveragePlanner, NarrowCorridorIsOneStraightLane) {
   const Eigen::Vector2d d = plan.path.back() - plan.path.front();
   EXPECT_NEAR(std::abs(d.y()), 0.0, 1e-6);  // along x
   EXPECT_NEAR(plan.length_m, std::abs(d.x()), 1e-9);
-  // The lane spans the configuration space: the 80 free cells minus 5 cells on either side (the
-  // 6th cell from a wall centre is 5.5 cells = radius + 0.5 cell < radius + 0.75 cell of margin).
-  EXPECT_NEAR(plan.length_m, (80 - 10) * 0.05, 0.01);
+  // The lane spans the configuration space: the 80 free cells minus 4 cells on either side (the
+  // 5th cell from the wall has its centre 5 cells = the radius from the wall cell's centre).
+  EXPECT_NEAR(plan.length_m, (80 - 8) * 0.05, 0.01);
   EXPECT_NEAR(plan.coverage_time_s, restToRestTime(plan.length_m, {}), 1e-9);
 }
 
@@ -58,14 +58,14 @@ TEST(CoveragePlanner, RectangleIsSweptAlongItsLongSide) {
   EXPECT_NEAR(std::sin(plan.cell_sweeps[0].angle), 0.0, 1e-9);  // along x
   EXPECT_EQ(plan.collisions, 0u);
   EXPECT_GE(plan.covered_fraction, 0.995);
-  // Known plan: the configuration space is 110 x 30 cells (5 cells off each wall), its cell
-  // centres span 5.45 m x 1.45 m; (1.45 - 0.5) / 0.5 rounds up to 2 gaps, so 3 lanes of 5.5 m
-  // (to the cells' outer edges) 0.4775 m apart (the lanes keep a tenth of a cell of slack), joined
-  // by 2 links; all rest to rest, 4 stops between them.
-  const double lane = 5.5, link = (1.45 - 0.495) / 2.0;
-  const double expected = 3 * restToRestTime(lane, {}) + 2 * restToRestTime(link, {});
+  // Known plan: the configuration space is 112 x 32 cells (4 cells off each wall: the checker's
+  // convention, a centre at least the radius from every non-free cell centre), its cell centres
+  // span 5.55 m x 1.55 m; 3 gaps, so 4 lanes of 5.5884 m (to the cells' outer edges less a tenth
+  // of a cell of slack on each end) 0.3517 m apart, joined by 3 links; all rest to rest, 6 stops.
+  const double lane = 6.2942 - 0.7058, link = (2.0275 - 0.9725) / 3.0;
+  const double expected = 4 * restToRestTime(lane, {}) + 3 * restToRestTime(link, {});
   EXPECT_NEAR(plan.coverage_time_s, expected, 0.1);
-  EXPECT_EQ(plan.turns, 4);
+  EXPECT_EQ(plan.turns, 6);
 }
 
 TEST(CoveragePlanner, PillarRoomFullCoverageNoCollision) {
@@ -98,11 +98,12 @@ TEST(CoveragePlanner, CheckerCatchesACollisionAndMissingCoverage) {
   EXPECT_EQ(little.collisions, 0u);
   EXPECT_GT(little.covered_fraction, 0.0);
   EXPECT_LT(little.covered_fraction, 0.2);
-  // The swept disc of a 1 m segment with radius 0.25 m: 1 m x 0.5 m + a 0.25 m disc = 0.696 m².
+  // The swept disc of a 1 m segment with radius 0.25 m counted as the checker does (radius plus
+  // half a cell around the cells the path passes): 1 m x 0.55 m + a 0.275 m disc = 0.788 m².
   SweptDisc disc(100, 80, 0.05, 0.25);
   Mask all(100, 80, 1);
   const std::size_t n = disc.addSegment({1.0, 1.0}, {2.0, 1.0}, all);
-  EXPECT_NEAR(n * 0.0025, 1.0 * 0.5 + M_PI * 0.25 * 0.25, 0.03);
+  EXPECT_NEAR(n * 0.0025, 1.0 * 0.55 + M_PI * 0.275 * 0.275, 0.03);
 }
 
 TEST(CoveragePlanner, StartIsHonouredAndNoGoAvoided) {
@@ -117,7 +118,9 @@ TEST(CoveragePlanner, StartIsHonouredAndNoGoAvoided) {
   ASSERT_FALSE(plan.path.empty());
   EXPECT_NEAR((plan.path.front() - *o.start).norm(), 0.0, 1e-9);
   EXPECT_EQ(plan.collisions, 0u);
-  for (const auto& p : plan.path) EXPECT_LT(p.x(), 70 * 0.05 - 0.25) << "entered the no-go band";
+  // The band's first cell centre is at 3.525 m; the checker's convention keeps a path point at
+  // least the radius less one cell (its tolerance) from it, and so does the planner.
+  for (const auto& p : plan.path) EXPECT_LT(p.x(), 70 * 0.05 + 0.025 - 0.25 + 0.05) << "entered the no-go band";
   // Only the start's side (x < 3.5 m) is reachable.
   EXPECT_LT(plan.reachable_area_m2, plan.cspace_area_m2 - 1.0);
 }
@@ -130,10 +133,11 @@ TEST(CoveragePlanner, SameSeedSamePlan) {
   fillRect(g, 60, 80, 70, 115, Occupancy::Occupied);
   CoveragePlanOptions o = quick();
   o.seed = 7;
-  o.time_budget_s = 60.0;  // stopped by its generation limits, not the clock
+  o.time_limit_s = 0.0;  // stopped by its generation budget, not the clock
   const CoveragePlan a = planCoverage(g, {}, o);
   const CoveragePlan b = planCoverage(g, {}, o);
-  EXPECT_NE(a.tour.termination, "time budget");
+  EXPECT_NE(a.tour.termination, "time limit");
+  EXPECT_NE(a.termination, "time limit");
   ASSERT_EQ(a.path.size(), b.path.size());
   for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
   EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);

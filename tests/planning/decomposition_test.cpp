@@ -14,19 +14,20 @@ namespace {
 using test::blankGrid;
 using test::fillRect;
 
-TEST(ConfigurationSpace, ErodesByTheRadiusPlusMargin) {
-  // A 2 m x 1 m free room (40 x 20 cells) at 5 cm: radius 0.25 m = 5 cells + 0.75 margin.
+TEST(ConfigurationSpace, ErodesByTheRadius) {
+  // A 2 m x 1 m free room (40 x 20 cells) at 5 cm: radius 0.25 m = 5 cells (the checker's
+  // convention, no margin).
   auto g = blankGrid(60, 40);
   fillRect(g, 10, 10, 50, 30, geometry::Occupancy::Free);
   const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, std::nullopt);
-  // The first free cell is 1 cell from the nearest obstacle centre; a cell qualifies at >= 5.75,
-  // i.e. 6 cells in: columns 15..44 and rows 15..24 minus the corners' diagonal, ~30 x 10.
-  EXPECT_FALSE(cs.cspace.on(14, 20));
-  EXPECT_TRUE(cs.cspace.on(15, 20));
-  EXPECT_TRUE(cs.cspace.on(44, 20));
-  EXPECT_FALSE(cs.cspace.on(45, 20));
+  // The first free cell is 1 cell from the nearest obstacle centre; a cell qualifies at >= 5,
+  // i.e. 5 cells in: columns 14..45 and rows 14..25 minus the corners' diagonal, ~32 x 12.
+  EXPECT_FALSE(cs.cspace.on(13, 20));
+  EXPECT_TRUE(cs.cspace.on(14, 20));
+  EXPECT_TRUE(cs.cspace.on(45, 20));
+  EXPECT_FALSE(cs.cspace.on(46, 20));
   EXPECT_EQ(cs.reachable_cells, cs.cspace_cells);
-  EXPECT_NEAR(static_cast<double>(cs.cspace_cells), 30.0 * 10.0, 1.0);
+  EXPECT_NEAR(static_cast<double>(cs.cspace_cells), 32.0 * 12.0, 1.0);
 }
 
 TEST(ConfigurationSpace, UnknownAndNoGoAreObstacles) {
@@ -41,7 +42,8 @@ TEST(ConfigurationSpace, UnknownAndNoGoAreObstacles) {
   fillRect(g, 28, 10, 32, 30, geometry::Occupancy::Free);
   const ConfigurationSpace with_nogo = buildConfigurationSpace(g, nogo, 0.1, std::nullopt);
   EXPECT_FALSE(with_nogo.cspace.on(15, 20));
-  EXPECT_FALSE(with_nogo.cspace.on(17, 20));
+  EXPECT_FALSE(with_nogo.cspace.on(16, 20));  // 1 cell from the no-go column < 2 cells of radius
+  EXPECT_TRUE(with_nogo.cspace.on(17, 20));   // exactly the radius away
 }
 
 TEST(ConfigurationSpace, BadInputsAreClearErrors) {

@@ -97,10 +97,10 @@ TEST(GtspMemetic, SameSeedSameTour) {
   bind(p);
   GtspOptions o;
   o.seed = 5;
-  o.time_budget_s = 60.0;  // the generation limits stop it, not the clock
+  o.time_limit_s = 0.0;  // the generation budget stops it, not the clock
   const GtspResult a = solveGtspMemetic(p.instance, o);
   const GtspResult b = solveGtspMemetic(p.instance, o);
-  EXPECT_NE(a.termination, "time budget");
+  EXPECT_NE(a.termination, "time limit");
   EXPECT_EQ(a.order, b.order);
   EXPECT_EQ(a.nodes, b.nodes);
   EXPECT_EQ(a.cost, b.cost);
@@ -124,7 +124,7 @@ TEST(GtspMemetic, TrivialInstances) {
   GtspInstance empty;
   EXPECT_TRUE(solveGtspMemetic(empty, GtspOptions{}).nodes.empty());
   GtspOptions bad;
-  bad.time_budget_s = 0.0;
+  bad.time_limit_s = -1.0;
   EXPECT_FALSE(bad.validate().empty());
 }
 

@@ -5,7 +5,7 @@
 //   (d) naive-lanes     lanes along the better map axis, greedy nearest lane
 // Every planner ends with the same fill-in runs up to the same coverage target, so the times are
 // compared at full coverage. Prints the configuration, one row per map and planner, and the means.
-// usage: planning_bench [GRIDMAPS_DIR] [--budget S] [--radius R] [--only NAME] [--seed N]
+// usage: planning_bench [GRIDMAPS_DIR] [--generations N] [--time-limit S] [--radius R] [--only NAME] [--seed N]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,7 +25,7 @@ using namespace mapstation;
 namespace {
 
 bool isExtraLayer(const std::string& stem) {
-  for (const char* suffix : {"_furnitures", "_nogo", "_keepout"}) {
+  for (const char* suffix : {"_furnitures", "_nogo", "_keepout", "_gt_segmentation"}) {
     const std::string s(suffix);
     if (stem.size() > s.size() && stem.compare(stem.size() - s.size(), s.size(), s) == 0) return true;
   }
@@ -36,12 +36,14 @@ bool isExtraLayer(const std::string& stem) {
 
 int main(int argc, char** argv) {
   fs::path root = MAPSTATION_GRIDMAPS_DIR;
-  double budget = 1.5, radius = 0.25;
+  double time_limit = 0.0, radius = 0.25;
+  int generations = planning::CoveragePlanOptions{}.tour_generations;
   std::uint64_t seed = 1;
   std::string only;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--budget" && i + 1 < argc) budget = std::stod(argv[++i]);
+    if ((a == "--time-limit" || a == "--budget") && i + 1 < argc) time_limit = std::stod(argv[++i]);
+    else if (a == "--generations" && i + 1 < argc) generations = std::stoi(argv[++i]);
     else if (a == "--radius" && i + 1 < argc) radius = std::stod(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
@@ -64,10 +66,11 @@ int main(int argc, char** argv) {
   planning::CoveragePlanOptions base;
   base.radius = radius;
   base.seed = seed;
-  base.time_budget_s = budget;
+  base.time_limit_s = time_limit;
+  base.tour_generations = generations;
   std::cout << "maps=" << yamls.size() << "\nradius_m=" << base.radius << "\nvmax_mps=" << base.limits.v_max
             << "\namax_mps2=" << base.limits.a_max << "\nsharp_turn_deg=" << base.limits.sharp_turn_deg
-            << "\noverlap=" << base.overlap << "\nseed=" << base.seed << "\ntour_time_budget_s=" << budget
+            << "\noverlap=" << base.overlap << "\nseed=" << base.seed << "\ntour_generations=" << generations << "\ntime_limit_s=" << time_limit
             << "\ncoverage_target=" << base.coverage_target << "\nstart=none (each planner picks its own)"
             << "\nthreads=1\nnote=timings measured on a shared 2-core machine while other builds ran\n\n";
 

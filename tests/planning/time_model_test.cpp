@@ -43,24 +43,26 @@ TEST(TimeModel, SharpTurnIsAFullStop) {
 TEST(TimeModel, CollinearAndGentleVerticesDoNotStop) {
   // A straight 20 m run split in two: one segment of 20 m.
   EXPECT_NEAR(timePath({{0, 0}, {10, 0}, {20, 0}}, {}).total_time, 20.0 + 1.0 / 0.3, 1e-9);
-  // A 10° bend between 10 m legs: curvature 2 sin(5°)/10 allows sqrt(0.3/0.0174) = 4.1 m/s > v_max,
-  // so it is driven at full speed.
-  const double a = 10.0 * M_PI / 180.0;
+  // A 4° bend (below the checker's 5°) between 10 m legs: curvature 4°/10 m allows
+  // sqrt(0.3/0.00698) = 6.6 m/s > v_max, so it is driven at full speed.
+  const double a = 4.0 * M_PI / 180.0;
   const PathTiming t = timePath({{0, 0}, {10, 0}, {10 + 10 * std::cos(a), 10 * std::sin(a)}}, {});
   EXPECT_EQ(t.sharp_turns, 0);
   EXPECT_NEAR(t.total_time, 20.0 + 1.0 / 0.3, 1e-9);
 }
 
 TEST(TimeModel, BendSpeedLimitBindsOnAShortLeg) {
-  // 10 m, a 19° bend, 1 m, a -19° bend, 10 m (v_max 5 so only a_max and the bends limit).
-  // Each bend: curvature 2 sin(9.5°) / 1 m, so at most vb = sqrt(a / κ) = 0.953 m/s there; both bends
-  // are reachable faster (2.45 m/s after 10 m), so vb binds at both.
+  // 10 m, a 19° bend, 1 m, a -19° bend, 10 m (v_max 5 so only a_max and the bends limit; sharp
+  // turns from 20°). Each bend: curvature 19° / 5.5 m (the mean of its legs), so at most
+  // vb = sqrt(a / κ) = 2.23 m/s there; both bends are reachable faster (2.45 m/s after 10 m), so vb
+  // binds at both.
   KinematicLimits lim;
   lim.v_max = 5.0;
+  lim.sharp_turn_deg = 20.0;
   const double a = 19.0 * M_PI / 180.0;
   const Eigen::Vector2d p1(10, 0), p2 = p1 + Eigen::Vector2d(std::cos(a), std::sin(a)), p3 = p2 + Eigen::Vector2d(10, 0);
   const PathTiming t = timePath({{0, 0}, p1, p2, p3}, lim);
-  const double vb = std::sqrt(0.3 / (2.0 * std::sin(a / 2.0) / 1.0));
+  const double vb = std::sqrt(0.3 / (a / 5.5));
   // Leg of 10 m from rest to vb: triangular with peak sqrt((2 a L + vb²) / 2); time (2 vp - vb) / a.
   const double t_long = (2.0 * std::sqrt((2.0 * 0.3 * 10.0 + vb * vb) / 2.0) - vb) / 0.3;
   // 1 m from vb to vb: peak sqrt((2 a L + 2 vb²) / 2); time (2 vp - 2 vb) / a.

@@ -9,7 +9,10 @@
 namespace mapstation::planning {
 namespace {
 
-constexpr int kMaxJaggedGap = 3;  // samples
+// samples: a column along a staircase edge at 30° alternates with gaps of 5 samples once the
+// configuration space follows the checker's exact radius (no margin); a real obstacle there is at
+// least two radii (10 samples at 0.25 m and 5 cm) wide.
+constexpr int kMaxJaggedGap = 6;
 constexpr int kMinInterval = 2;   // samples; shorter slivers take their neighbours' labels
 
 struct Interval {

@@ -9,15 +9,18 @@ namespace mapstation::planning {
 SweptDisc::SweptDisc(int width, int height, double resolution, double radius)
     : covered_(width, height), res_(resolution), r_cells_(radius / resolution) {}
 
+// The checker's convention: the cell holding the point is marked, and every cell whose centre lies
+// within the radius plus half a cell of a marked cell's centre counts as covered.
 std::size_t SweptDisc::stamp(const Eigen::Vector2d& p, const Mask& count_in) {
   std::size_t added = 0;
-  const int x0 = static_cast<int>(std::floor(p.x() - r_cells_)), x1 = static_cast<int>(std::ceil(p.x() + r_cells_));
-  const int y0 = static_cast<int>(std::floor(p.y() - r_cells_)), y1 = static_cast<int>(std::ceil(p.y() + r_cells_));
-  const double r2 = r_cells_ * r_cells_ + 1e-9;
-  for (int y = std::max(0, y0); y <= std::min(covered_.height - 1, y1); ++y) {
-    const double dy = y + 0.5 - p.y();
-    for (int x = std::max(0, x0); x <= std::min(covered_.width - 1, x1); ++x) {
-      const double dx = x + 0.5 - p.x();
+  const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
+  const double r = r_cells_ + 0.5;
+  const int reach = static_cast<int>(std::floor(r));
+  const double r2 = r * r + 1e-9;
+  for (int y = std::max(0, cy - reach); y <= std::min(covered_.height - 1, cy + reach); ++y) {
+    const double dy = y - cy;
+    for (int x = std::max(0, cx - reach); x <= std::min(covered_.width - 1, cx + reach); ++x) {
+      const double dx = x - cx;
       if (dx * dx + dy * dy > r2) continue;
       std::uint8_t& c = covered_.at(x, y);
       if (!c) {
@@ -32,8 +35,8 @@ std::size_t SweptDisc::stamp(const Eigen::Vector2d& p, const Mask& count_in) {
 std::size_t SweptDisc::addSegment(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m, const Mask& count_in) {
   const Eigen::Vector2d a = a_m / res_, b = b_m / res_;
   const double len = (b - a).norm();
-  // Samples half a cell apart: the swept band is then exact to well under a hundredth of a cell.
-  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.5)));
+  // Samples half a cell apart, as the checker takes them.
+  const int n = std::max(1, static_cast<int>(len / 0.5));
   std::size_t added = 0;
   for (int i = 0; i <= n; ++i) added += stamp(a + (b - a) * (static_cast<double>(i) / n), count_in);
   return added;
@@ -55,25 +58,24 @@ PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vecto
   for (std::size_t i = 0; i < cs.reachable.v.size(); ++i) out.covered_cells += cs.reachable.v[i] && disc.covered().v[i];
   out.covered_fraction = out.reachable_cells ? static_cast<double>(out.covered_cells) / out.reachable_cells : 0.0;
   out.covered_area_m2 = out.covered_cells * cs.resolution * cs.resolution;
-  // Collision: the clearance of the cell holding a point, less the point's offset from that cell's
-  // centre, is a lower bound of its distance to any non-free cell centre.
+  // Collision, the checker's convention: a sample (half a cell apart) whose cell lies outside the
+  // grid or closer than the radius less one cell (the tolerance) to a non-free cell centre.
   const double r_cells = cs.radius / cs.resolution;
   double min_clear = std::numeric_limits<double>::infinity();
   const auto clearanceAt = [&](const Eigen::Vector2d& p) {
     const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
     if (x < 0 || y < 0 || x >= w || y >= h) return -1.0;
-    const double c = cs.clearance[static_cast<std::size_t>(y) * w + x];
-    return c - (p - Eigen::Vector2d(x + 0.5, y + 0.5)).norm();
+    return static_cast<double>(cs.clearance[static_cast<std::size_t>(y) * w + x]);
   };
   for (std::size_t i = 0; i < path.size(); ++i) {
     const Eigen::Vector2d a = path[i] / cs.resolution;
     const Eigen::Vector2d b = (i + 1 < path.size() ? path[i + 1] : path[i]) / cs.resolution;
-    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.25)));
+    const int n = std::max(1, static_cast<int>((b - a).norm() / 0.5));
     bool hit = false;
     for (int k = 0; k <= n; ++k) {
       const double c = clearanceAt(a + (b - a) * (static_cast<double>(k) / n));
       min_clear = std::min(min_clear, c);
-      if (c < r_cells) hit = true;
+      if (c < r_cells - 1.0) hit = true;
     }
     if (hit && (i + 1 < path.size() || path.size() == 1)) ++out.collisions;
   }

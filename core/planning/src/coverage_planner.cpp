@@ -317,7 +317,8 @@ std::string CoveragePlanOptions::validate() const {
   if (const std::string p = limits.validate(); !p.empty()) return p;
   if (!(overlap >= 0.0 && overlap <= 0.9)) return "overlap must be within [0, 0.9]";
   if (start && !start->allFinite()) return "start must be finite";
-  if (!(time_budget_s > 0.0)) return "time_budget must be positive (s)";
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return "time_limit must be >= 0 (s, 0: none)";
+  if (tour_generations < 0 || tour_generations > 1000000) return "generations must be within [0, 1000000]";
   if (!(coverage_target >= 0.0 && coverage_target <= 1.0)) return "coverage_target must be within [0, 1]";
   if (max_directions < 1 || max_directions > 12) return "max_directions must be within [1, 12]";
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
@@ -400,7 +401,14 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     };
     std::vector<std::unique_ptr<Candidate>> candidates;
     double decompose_s = 0.0, sweeps_s = 0.0, transfer_s = 0.0, tour_s = 0.0;
-    const double budget = options.time_budget_s / (decomposition_angles.size() + 1.0);
+    // The wall-clock limit (when given) is shared out over the remaining searches; it can only cut
+    // a search short, never lengthen it.
+    bool time_limited = false;
+    const auto limit_share = [&](double parts) {
+      if (options.time_limit_s <= 0.0) return 0.0;
+      return std::max(1e-3, (options.time_limit_s - seconds(t_all)) / parts);
+    };
+    std::size_t searches_left = decomposition_angles.size() + 1;
     for (double angle : decomposition_angles) {
       auto c = std::make_unique<Candidate>();
       auto tp = Clock::now();
@@ -425,10 +433,13 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       } else {
         GtspOptions g;
         g.seed = options.seed;
-        g.time_budget_s = budget;
+        g.max_generations = options.tour_generations;
+        g.time_limit_s = limit_share(static_cast<double>(searches_left));
         c->tour = solveGtspMemetic(c->instance, g);
+        time_limited |= c->tour.termination == "time limit";
       }
       tour_s += seconds(tp);
+      --searches_left;
       candidates.push_back(std::move(c));
     }
     std::size_t best = 0;
@@ -454,10 +465,12 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
         if (added == 0) break;
         GtspOptions g;
         g.seed = options.seed + 1 + round;
-        g.time_budget_s = budget / 3.0;
+        g.max_generations = options.tour_generations / 3;
+        g.time_limit_s = limit_share(3.0 - round);
         g.stall_generations = 20;
         g.warm_start = chosen.tour.order;
         const GtspResult again = solveGtspMemetic(chosen.instance, g);
+        time_limited |= again.termination == "time limit";
         const double old_cost = tourCost(chosen.instance, chosen.tour.nodes);
         if (again.cost < old_cost) {
           const double initial = chosen.tour.initial_cost;
@@ -469,6 +482,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       }
     }
     tour_s += seconds(tp);
+    plan.termination = time_limited ? "time limit" : chosen.tour.termination;
     plan.timings.emplace_back("decomposition", decompose_s);
     plan.timings.emplace_back("sweeps", sweeps_s);
     plan.timings.emplace_back("transfer costs", transfer_s);
@@ -515,7 +529,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   plan.fill_in = fill;
   plan.path.reserve(path.size());
   for (const Vec& p : path) plan.path.push_back(frame.toWorld(p));
-  plan.termination = options.variant == PlannerVariant::NaiveLanes ? "lanes" : plan.tour.termination;
+  if (options.variant == PlannerVariant::NaiveLanes) plan.termination = "lanes";
   plan.runtime_s = seconds(t_all);
   return plan;
 }

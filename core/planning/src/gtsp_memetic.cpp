@@ -34,9 +34,21 @@ class Solver {
                         [&](int a, int b) { return dist(a) < dist(b) || (dist(a) == dist(b) && a < b); });
       near_[c].assign(others.begin(), others.begin() + k);
     }
+    for (const auto& cluster : in.clusters)
+      for (int x : cluster) nodes_ = std::max(nodes_, static_cast<std::size_t>(x) + 1);
+    constexpr std::size_t kMaxMemo = std::size_t{1} << 23;  // 64 MB of doubles
+    if ((nodes_ + 1) * nodes_ <= kMaxMemo) memo_.assign((nodes_ + 1) * nodes_, std::numeric_limits<double>::quiet_NaN());
   }
 
+  // The search asks for the same few edges over and over (local search, node DP): they are
+  // memoised in a dense table (row 0: from the start) when it stays small, else computed each time.
   double edge(int from_node, int to_node) const {
+    if (memo_.empty()) return computeEdge(from_node, to_node);
+    double& m = memo_[static_cast<std::size_t>(from_node + 1) * nodes_ + static_cast<std::size_t>(to_node)];
+    if (std::isnan(m)) m = computeEdge(from_node, to_node);
+    return m;
+  }
+  double computeEdge(int from_node, int to_node) const {
     return (from_node < 0 ? in_.start_transfer(to_node) : in_.transfer(from_node, to_node)) + in_.node_cost(to_node);
   }
 
@@ -193,7 +205,10 @@ class Solver {
       localSearch(warm);
       pop.push_back(std::move(warm));
     }
-    for (int i = static_cast<int>(pop.size()); i < pop_size && (i == 0 || elapsed() < opt_.time_budget_s * 0.3); ++i) {
+    const auto over_limit = [&] { return opt_.time_limit_s > 0.0 && elapsed() > opt_.time_limit_s; };
+    bool limited = false;
+    for (int i = static_cast<int>(pop.size()); i < pop_size; ++i) {
+      if (i > 0 && opt_.time_limit_s > 0.0 && elapsed() > 0.3 * opt_.time_limit_s) { limited = true; break; }
       Individual ind = randomGreedy();
       localSearch(ind);
       pop.push_back(std::move(ind));
@@ -204,11 +219,11 @@ class Solver {
     out.initial_cost = best_of()->cost;
     double best = out.initial_cost;
     int stall = 0;
-    out.termination = "generation limit";
+    out.termination = limited ? "time limit" : "generation budget";
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::uniform_int_distribution<int> pick(0, static_cast<int>(pop.size()) - 1);
     for (out.generations = 0; out.generations < opt_.max_generations; ++out.generations) {
-      if (elapsed() > opt_.time_budget_s) { out.termination = "time budget"; break; }
+      if (over_limit()) { out.termination = "time limit"; break; }
       if (stall >= opt_.stall_generations) { out.termination = "stalled"; out.converged = true; break; }
       const auto tournament = [&]() -> const Individual& {
         const Individual& a = pop[pick(rng_)];
@@ -239,12 +254,14 @@ class Solver {
   std::mt19937_64 rng_;
   int n_ = 0;
   std::vector<std::vector<int>> near_;
+  std::size_t nodes_ = 0;
+  mutable std::vector<double> memo_;
 };
 
 }  // namespace
 
 std::string GtspOptions::validate() const {
-  if (!(time_budget_s > 0.0)) return "time_budget must be positive (seconds)";
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return "time_limit must be >= 0 (seconds, 0: none)";
   if (population < 0) return "population must be 0 (automatic) or positive";
   if (max_generations < 0 || stall_generations < 1) return "max_generations must be >= 0 and stall_generations >= 1";
   if (neighbours < 1) return "neighbours must be at least 1";

@@ -31,6 +31,7 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
   j["collisions"] = plan.collisions;
   j["min_clearance_m"] = plan.min_clearance_m;
   j["runtime_s"] = plan.runtime_s;
+  j["termination"] = plan.termination;
   j["reachable_area_m2"] = plan.reachable_area_m2;
   j["free_area_m2"] = plan.free_area_m2;
   j["cspace_area_m2"] = plan.cspace_area_m2;
@@ -61,7 +62,8 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
                   {"sharp_turn_deg", options.limits.sharp_turn_deg},
                   {"overlap", options.overlap},
                   {"seed", options.seed},
-                  {"time_budget_s", options.time_budget_s},
+                  {"tour_generations", options.tour_generations},
+                  {"time_limit_s", options.time_limit_s},
                   {"coverage_target", options.coverage_target}};
   if (options.start) j["options"]["start"] = {options.start->x(), options.start->y()};
   return j;

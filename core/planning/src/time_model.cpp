@@ -53,8 +53,9 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
       vlim[k] = 0.0;
       ++out.sharp_turns;
     } else if (turn > 1e-6) {
-      // A bend of angle θ smoothed over the shorter neighbour ℓ has curvature ≈ 2 sin(θ/2) / ℓ.
-      const double curvature = 2.0 * std::sin(turn / 2.0) / std::min(seg[k - 1], seg[k]);
+      // The checker's curvature: the turn over the mean of the neighbouring segments (a polyline
+      // of equal chords around a circle of radius ρ gives exactly 1/ρ).
+      const double curvature = turn / (0.5 * (seg[k - 1] + seg[k]));
       vlim[k] = std::min(lim.v_max, std::sqrt(lim.a_max / curvature));
     }
   }

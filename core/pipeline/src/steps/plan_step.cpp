@@ -1,5 +1,6 @@
 #include "plan_step.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -97,7 +98,15 @@ planning::CoveragePlanOptions planOptionsFromJson(const nlohmann::json& options)
       else if (key == "vmax") o.limits.v_max = numberOption(key, value);
       else if (key == "amax") o.limits.a_max = numberOption(key, value);
       else if (key == "overlap") o.overlap = numberOption(key, value);
-      else if (key == "budget") o.time_budget_s = numberOption(key, value);
+      // "budget" is the wall-clock cap of sessions written before the generation budget: it can
+      // still only shorten the search, so old sessions load and plan deterministically enough.
+      else if (key == "budget" || key == "time_limit") o.time_limit_s = numberOption(key, value);
+      else if (key == "generations") {
+        if (!value.is_number_integer() || value.get<long long>() < 0) {
+          throw std::invalid_argument("plan option generations must be a non-negative integer");
+        }
+        o.tour_generations = static_cast<int>(std::min<long long>(value.get<long long>(), 2000000));
+      }
       else if (key == "seed") {
         if (!value.is_number_integer() || value.get<long long>() < 0) {
           throw std::invalid_argument("plan option seed must be a non-negative integer");
@@ -120,7 +129,8 @@ planning::CoveragePlanOptions planOptionsFromJson(const nlohmann::json& options)
 
 nlohmann::json planOptionsToJson(const planning::CoveragePlanOptions& o) {
   nlohmann::json j = {{"radius", o.radius}, {"vmax", o.limits.v_max}, {"amax", o.limits.a_max},
-                      {"overlap", o.overlap}, {"seed", o.seed}, {"budget", o.time_budget_s}};
+                      {"overlap", o.overlap}, {"seed", o.seed},
+                      {"generations", o.tour_generations}, {"time_limit", o.time_limit_s}};
   j["start"] = o.start ? nlohmann::json{o.start->x(), o.start->y()} : nlohmann::json(nullptr);
   return j;
 }

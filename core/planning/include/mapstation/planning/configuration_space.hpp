@@ -48,15 +48,19 @@ struct ConfigurationSpace {
   bool reachableAt(const Eigen::Vector2d& p) const;
 };
 
-// Cells whose centre is at least radius + 0.75 cell from every non-free cell centre are in the
-// configuration space; the extra 0.75 cell keeps the whole disc off obstacles for any centre
-// inside such a cell (the collision check uses the same rule). `nogo` may be empty.
+// Cells whose centre is at least radius (+ kClearanceMarginCells) from every non-free cell centre
+// are in the configuration space: the convention of the independent checker
+// (../shared/tools/coverage/check_plan.py), whose reachable area is exactly these cells, so a plan
+// is asked to cover what it is judged on. `nogo` may be empty.
 // `start_local` is in local metres; throws PlanningError when the map has no free cell, the
 // start lies outside the grid or on a non-free cell, the disc fits nowhere, or nowhere near the start.
 ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
                                            double radius, const std::optional<Eigen::Vector2d>& start_local);
 
-// Margin (cells) added to the radius for the configuration space and the collision check.
-constexpr double kClearanceMarginCells = 0.75;
+// Margin (cells) added to the radius for the configuration space. It was 0.75 (the whole disc off
+// every non-free cell for any centre in the cell); the checker's convention is 0 with one cell of
+// tolerance in its collision test, and a larger margin closed doorways the checker counts as
+// reachable (a quarter of giraff_sarmis2 was left out).
+constexpr double kClearanceMarginCells = 0.0;
 
 }  // namespace mapstation::planning

@@ -29,7 +29,7 @@ struct PathCheck {
   double covered_fraction = 0.0;    // of the reachable configuration space
   double covered_area_m2 = 0.0;
   std::size_t collisions = 0;       // path segments with a point in collision
-  double min_clearance_m = 0.0;     // smallest distance from the path to a non-free cell centre (lower bound)
+  double min_clearance_m = 0.0;     // smallest distance from the cell of a path sample to a non-free cell centre
 };
 
 PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vector2d>& path);

@@ -33,7 +33,11 @@ struct CoveragePlanOptions {
   double overlap = 0.0;    // fraction of the coverage diameter neighbouring lanes share, [0, 0.9]
   std::optional<Eigen::Vector2d> start;  // map frame, m; none: the plan starts where it likes
   std::uint64_t seed = 1;
-  double time_budget_s = 10.0;  // for the tour solver
+  // The tour search stops on a generation budget (deterministic: the same plan on any machine) or
+  // when it stalls. time_limit_s > 0 is a wall-clock cap on the whole plan that may only shorten
+  // the search (the plan's `termination` then says "time limit"); 0: none.
+  int tour_generations = 150;
+  double time_limit_s = 0.0;
   PlannerVariant variant = PlannerVariant::Full;
   // Fill-in runs continue until this fraction of the reachable configuration space is covered.
   double coverage_target = 0.995;
@@ -79,7 +83,7 @@ struct CoveragePlan {
   std::string variant;
   double runtime_s = 0.0;
   std::vector<std::pair<std::string, double>> timings;
-  std::string termination;
+  std::string termination;  // what stopped the tour search: "generation budget", "stalled", "time limit", ...
   std::string summary() const;
 
   // Grid geometry, for drawing and for map<->grid conversions.

@@ -4,8 +4,9 @@
 // memetic algorithm in the spirit of Gutin & Karapetyan (2010): a population of cluster orders,
 // ordered crossover that keeps whole clusters, cluster optimisation (the best node per cluster for
 // a fixed order, by dynamic programming) and a local search of cluster relocations. The random
-// numbers come from the seed only, so a run that stops on its generation limits is repeatable; the
-// time budget is a safety cap (a run stopped by it says so in `termination`).
+// numbers come from the seed only and the search stops on a generation budget (or when it stalls),
+// so the result is the same on any machine. The optional wall-clock limit may only shorten the
+// search; a run stopped by it says so in `termination`.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -25,9 +26,9 @@ struct GtspInstance {
 
 struct GtspOptions {
   std::uint64_t seed = 1;
-  double time_budget_s = 10.0;  // wall-clock cap
+  double time_limit_s = 0.0;   // wall-clock cap, 0: none (a limit makes the result machine-dependent)
   int population = 0;           // 0: from the instance size (8..24)
-  int max_generations = 400;
+  int max_generations = 400;    // the deterministic budget
   int stall_generations = 60;   // stop after this many generations without a better best tour
   int neighbours = 10;          // insertion positions tried near each cluster in the local search
   std::vector<int> warm_start;  // optional cluster order put into the initial population
@@ -41,7 +42,7 @@ struct GtspResult {
   double initial_cost = 0.0;  // best of the initial population
   int generations = 0;
   bool converged = false;     // stopped by stall_generations
-  std::string termination;    // "stalled", "generation limit", "time budget", "trivial"
+  std::string termination;    // "stalled", "generation budget", "time limit", "trivial", "greedy"
   double seconds = 0.0;
 };
 

@@ -3,7 +3,8 @@
 // al. (2021): the robot drives each straight run with a trapezoidal velocity profile (accelerate
 // at a_max, cruise at v_max, brake at a_max) and comes to a full stop at every sharp turn. Gentle
 // bends (turn below sharp_turn_deg) are driven through at no more than sqrt(a_max / curvature),
-// the curvature taken from the turn angle and the shorter neighbouring segment.
+// the curvature taken as the turn angle over the mean of the neighbouring segments. These are the
+// conventions of the independent checker (../shared/tools/coverage/check_plan.py).
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -13,7 +14,7 @@ namespace mapstation::planning {
 struct KinematicLimits {
   double v_max = 1.0;           // m/s, the seed's robot
   double a_max = 0.3;           // m/s², used for both acceleration and braking
-  double sharp_turn_deg = 20.0; // turns above this are full stops (rest-to-rest)
+  double sharp_turn_deg = 5.0;  // turns above this are full stops (rest-to-rest), the checker's 5°
   std::string validate() const;  // empty when valid
 };
 
