@@ -1,5 +1,6 @@
 // `mapstation plan`: a full-coverage path on a grid map (BCD + E-GTSP, see core/planning).
 // Only flag parsing lives here; the map and no-go readers are core/io and core/mapping.
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -31,7 +32,7 @@ const char* const kExitCodes =
     "Exit codes: 0 done, 1 unreadable map or nothing to plan (no free space, start in an obstacle), 2 bad usage.";
 
 struct PlanArguments {
-  std::string map, out, json, png;
+  std::string map, out, json, png, robot_path;
   bool keep_thresholds = false;
   planning::CoveragePlanOptions options;
 };
@@ -75,9 +76,15 @@ Flags planFlags(PlanArguments& a) {
              else return "unknown planner '" + v + "' (full, one-direction, global-greedy, naive-lanes)";
              return {};
            });
+  f.toggle("--square-turns", "join neighbouring lanes with stop-turn-go links only (no rounded U-turns)",
+           [&a] { a.options.rounded_turns = false; });
   f.path("-o", "PATH.csv", "the path as x,y,t (m, m, s)", &a.out);
   f.path("--json", "FILE", "the report: coverage_time_s, length_m, turns, covered_fraction, collisions, ...", &a.json);
   f.path("--png", "FILE", "a picture of the map with the cells and the path", &a.png);
+  f.path("--robot-path", "FILE",
+         "the path for a robot: FILE.yaml like a nav_msgs/Path (stamped poses with headings) or\n"
+         "FILE.csv as x,y,yaw,speed,t; each vertex with the time-model speed",
+         &a.robot_path);
   f.toggle("--keep-thresholds",
            "use the YAML's thresholds even when they make the unknown gray 205 free\n"
            "(by default such gray counts as unknown, so the robot stays out of unmapped space)",
@@ -96,6 +103,10 @@ std::string parseArguments(const std::vector<std::string>& args, PlanArguments& 
   if (std::string problem = planFlags(a).parse(args); !problem.empty()) return problem;
   if (a.map.empty()) return "MAP.yaml is required";
   if (a.out.empty()) return "-o PATH.csv is required";
+  if (!a.robot_path.empty()) {
+    const std::string ext = std::filesystem::path(a.robot_path).extension().string();
+    if (ext != ".yaml" && ext != ".yml" && ext != ".csv") return "--robot-path must end in .yaml, .yml or .csv";
+  }
   if (const std::string problem = a.options.validate(); !problem.empty()) return "--" + problem;
   return {};
 }
@@ -134,6 +145,11 @@ int runPlan(const std::vector<std::string>& args) {
   if (!a.json.empty()) {
     io::writeFileAtomically(a.json, planning::planReport(plan, a.options).dump(2) + "\n");
     std::cout << "wrote " << a.json << "\n";
+  }
+  if (!a.robot_path.empty()) {
+    const bool csv = std::filesystem::path(a.robot_path).extension() == ".csv";
+    io::writeFileAtomically(a.robot_path, csv ? planning::planRobotPathCsv(plan) : planning::planRobotPathYaml(plan));
+    std::cout << "wrote " << a.robot_path << "\n";
   }
   if (!a.png.empty()) {
     planning::writePlanImage(a.png, grid, nogo, plan);

@@ -20,6 +20,7 @@ the checker runs under the interpreter given by --python (default: this one).
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -87,14 +88,14 @@ def main():
     emit("# Coverage planning judged by check_plan.py (radius %.2f m, cover %.2f m, v_max %.1f m/s, a_max %.1f m/s2)"
          % (RADIUS, COVER, VMAX, AMAX))
     emit("")
-    emit("plan flags: %s; planners: %s; 1 thread per run; runtime = wall clock of `mapstation plan`'s planner "
-         "(its report's runtime_s) per 1000 m2 of the checker's reachable area" % (" ".join(a.plan_flags) or "(none)",
+    emit("plan flags: %s; planners: %s; 1 thread per run; wall = the planner's own wall clock (runtime_s); "
+         "cpu = CPU seconds of the whole `mapstation plan` process, per 1000 m2 of the checker's reachable area" % (" ".join(a.plan_flags) or "(none)",
                                                                                    ", ".join(planners)))
     emit("")
     head = ["map", "reach m2", "LB s", "naive s", "naive cov%"]
     for p in planners:
         head += ["%s s" % p, "%s cov%%" % p, "%s coll" % p]
-    head += ["full/naive", "run s", "s/1000m2", "stopped by"]
+    head += ["full/naive", "wall s", "cpu s", "cpu s/1000m2", "stopped by"]
     emit("| " + " | ".join(head) + " |")
     emit("|" + "---|" * len(head))
     for name, yaml in maps(a.gridmaps, a.only):
@@ -115,11 +116,16 @@ def main():
             row["naive"] = check(a.python, a.tools, yaml, base_csv)
             for p in planners:
                 csv, js = os.path.join(work, "%s.%s.csv" % (name, p)), os.path.join(work, "%s.%s.json" % (name, p))
+                before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 run([a.mapstation, "plan", yaml, "-o", csv, "--json", js, "--planner", p, "--radius", str(RADIUS),
                      "--vmax", str(VMAX), "--amax", str(AMAX)] + a.plan_flags)
+                after = resource.getrusage(resource.RUSAGE_CHILDREN)
                 rep = json.load(open(js))
                 row[p] = check(a.python, a.tools, yaml, csv)
                 row[p]["runtime"] = rep["runtime_s"]
+                # CPU seconds of the whole `mapstation plan` process (map reading and writing too):
+                # on a loaded machine the wall clock says more about the neighbours than the planner.
+                row[p]["cpu"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
                 row[p]["stop"] = rep.get("termination", rep.get("tour", {}).get("termination", "?"))
         except (RuntimeError, ValueError, OSError) as e:
             emit("| %s | failed: %s |" % (name, str(e).replace("\n", " ")[:300]))
@@ -131,8 +137,8 @@ def main():
             cells += ["%.0f" % row[p]["time"], "%.2f" % (100 * row[p]["covered"]), "%d" % row[p]["collisions"]]
         main_p = "full" if "full" in planners else planners[0]
         m = row[main_p]
-        cells += ["%.3f" % (m["time"] / row["naive"]["time"]), "%.2f" % m["runtime"],
-                  "%.2f" % (m["runtime"] / (row["area"] / 1000.0)), m["stop"]]
+        cells += ["%.3f" % (m["time"] / row["naive"]["time"]), "%.2f" % m["runtime"], "%.2f" % m["cpu"],
+                  "%.2f" % (m["cpu"] / (row["area"] / 1000.0)), m["stop"]]
         emit("| " + " | ".join(cells) + " |")
     if not rows:
         sys.exit("planning_table.py: no map produced a row")
@@ -155,8 +161,8 @@ def main():
     emit("- %s coverage: lowest %.2f %% (%s), maps >= 99 %%: %d of %d; collisions: %d"
          % (main_p, 100 * min(covs), rows[covs.index(min(covs))]["map"], sum(1 for c in covs if c >= 0.99), n,
             sum(r[main_p]["collisions"] for r in rows)))
-    rates = [r[main_p]["runtime"] / (r["area"] / 1000.0) for r in rows]
-    emit("- %s runtime: mean %.2f s per 1000 m2, worst %.2f (%s); maps <= 1 s: %d of %d"
+    rates = [r[main_p]["cpu"] / (r["area"] / 1000.0) for r in rows]
+    emit("- %s runtime (CPU of the whole process): mean %.2f s per 1000 m2, worst %.2f (%s); maps <= 1 s: %d of %d"
          % (main_p, sum(rates) / n, max(rates), rows[rates.index(max(rates))]["map"],
             sum(1 for x in rates if x <= 1.0), n))
     stops = {}

@@ -2,6 +2,7 @@
 // checks, determinism for a seed, bad inputs and the written outputs; one real map.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -223,6 +224,53 @@ TEST(CoveragePlanner, RealHomeMap) {
   EXPECT_GE(plan.covered_fraction, 0.99);
   EXPECT_GT(plan.decomposition.cell_count, 3);
   EXPECT_GT(plan.reachable_area_m2, 10.0);
+}
+
+
+TEST(CoveragePlanner, RobotPathCarriesHeadingsAndTheTimeModelSpeeds) {
+  // The known rectangle plan (4 lanes along x, joined by 3 short links): every lane end is a full
+  // stop, so the speed is 0 at every vertex but the ends of nothing; headings follow the segments.
+  auto g = blankGrid(140, 60);
+  fillRect(g, 10, 10, 130, 50, Occupancy::Free);
+  const CoveragePlan plan = planCoverage(g, {}, quick());
+  ASSERT_EQ(plan.speed.size(), plan.path.size());
+  const std::string csv = planRobotPathCsv(plan);
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "x,y,yaw,speed,t");
+  std::vector<std::array<double, 5>> rows;
+  while (std::getline(lines, line)) {
+    std::array<double, 5> r{};
+    char c;
+    std::istringstream row(line);
+    ASSERT_TRUE(row >> r[0] >> c >> r[1] >> c >> r[2] >> c >> r[3] >> c >> r[4]) << line;
+    rows.push_back(r);
+  }
+  ASSERT_EQ(rows.size(), plan.path.size());
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    const Eigen::Vector2d d = plan.path[i + 1] - plan.path[i];
+    EXPECT_NEAR(rows[i][2], std::atan2(d.y(), d.x()), 1e-5) << i;
+    EXPECT_NEAR(rows[i][3], 0.0, 1e-9) << "lane ends are full stops";  // every vertex turns 90°
+  }
+  EXPECT_NEAR(rows.back()[2], rows[rows.size() - 2][2], 1e-9);  // the last keeps its arrival heading
+  EXPECT_NEAR(rows.back()[4], plan.coverage_time_s, 1e-3);
+  // A straight line with a collinear middle vertex: driven through at the speed the time model
+  // reaches there (accelerating from rest over 1 m: sqrt(2 a L) = 0.775 m/s), heading 0.
+  CoveragePlan line_plan;
+  line_plan.path = {{0, 0}, {1, 0}, {2, 0}};
+  const PathTiming timing = timePath(line_plan.path, {});
+  line_plan.t = timing.t;
+  line_plan.speed = timing.v;
+  EXPECT_NEAR(line_plan.speed[1], std::sqrt(2.0 * 0.3 * 1.0), 1e-9);
+  const std::string yaml = planRobotPathYaml(line_plan);
+  EXPECT_NE(yaml.find("header:\n  frame_id: map\nposes:\n"), std::string::npos);
+  EXPECT_NE(yaml.find("position: {x: 1.0000, y: 0.0000, z: 0.0}"), std::string::npos);
+  EXPECT_NE(yaml.find("orientation: {x: 0.0, y: 0.0, z: 0.000000, w: 1.000000}"), std::string::npos);
+  EXPECT_NE(yaml.find("speed: 0.7746"), std::string::npos);
+  std::size_t poses = 0;
+  for (std::size_t at = yaml.find("  - header:"); at != std::string::npos; at = yaml.find("  - header:", at + 1)) ++poses;
+  EXPECT_EQ(poses, 3u);
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ TEST(PlanCli, WritesPathReportAndPicture) {
   const auto run = test::runMapstation({"plan", yaml.string(), "--radius", "0.25", "--vmax", "1", "--amax", "0.3",
                                         "--overlap", "0", "--start", "0.5,0.5", "--seed", "4", "-o",
                                         (dir / "p.csv").string(), "--json", (dir / "p.json").string(), "--png",
-                                        (dir / "p.png").string(), "--budget", "3"});
+                                        (dir / "p.png").string(), "--generations", "40", "--time-limit", "30",
+                                        "--robot-path", (dir / "p.yaml").string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("0 collisions"), std::string::npos) << run.out;
   EXPECT_EQ(test::readFileText(dir / "p.csv").rfind("x,y,t\n0.5000,0.5000,0.000\n", 0), 0u);
@@ -37,6 +38,20 @@ TEST(PlanCli, WritesPathReportAndPicture) {
   EXPECT_EQ(report["collisions"], 0);
   EXPECT_GE(report["covered_fraction"].get<double>(), 0.99);
   EXPECT_TRUE(std::filesystem::exists(dir / "p.png"));
+  EXPECT_EQ(report["options"]["tour_generations"], 40);
+  EXPECT_TRUE(report["termination"] == "generation budget" || report["termination"] == "stalled") << report["termination"];
+  const std::string robot = test::readFileText(dir / "p.yaml");
+  EXPECT_EQ(robot.rfind("header:\n  frame_id: map\nposes:\n  - header:", 0), 0u) << robot.substr(0, 200);
+  EXPECT_NE(robot.find("position: {x: 0.5000, y: 0.5000, z: 0.0}"), std::string::npos);
+  // The older --budget is the same wall-clock cap as --time-limit; a robot path must be YAML or CSV.
+  auto again = test::runMapstation({"plan", yaml.string(), "-o", (dir / "q.csv").string(), "--budget", "30",
+                                    "--robot-path", (dir / "q.csv.robot.csv").string()});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(test::readFileText(dir / "q.csv.robot.csv").rfind("x,y,yaw,speed,t\n", 0), 0u);
+  again = test::runMapstation({"plan", yaml.string(), "-o", (dir / "q.csv").string(), "--robot-path",
+                               (dir / "q.txt").string()});
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("--robot-path must end in .yaml"), std::string::npos) << again.err;
 }
 
 TEST(PlanCli, BadInputsNameTheCause) {

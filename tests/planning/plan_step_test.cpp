@@ -97,6 +97,9 @@ TEST(PlanStep, BadOptionsAndInputsAreClearErrors) {
   }
   EXPECT_THROW(makePlanStep({{"start", {1.0}}}), std::invalid_argument);
   EXPECT_THROW(makePlanStep({{"seed", -1}}), std::invalid_argument);
+  EXPECT_THROW(makePlanStep({{"generations", -1}}), std::invalid_argument);
+  EXPECT_THROW(makePlanStep({{"time_limit", -1.0}}), std::invalid_argument);
+  EXPECT_NO_THROW(makePlanStep({{"generations", 20}, {"time_limit", 0.0}}));
   EXPECT_THROW(makePlanStep({{"overlap", 2.0}}), std::invalid_argument);
 
   Progress progress;

@@ -1,8 +1,63 @@
 #include "mapstation/planning/cell_sweeps.hpp"
 
-namespace mapstation::planning {
+#include <cmath>
 
-std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits) {
+namespace mapstation::planning {
+namespace {
+
+// A rounded U-turn from the end of one lane to the start of the next, driven at the speed its
+// curvature allows instead of two full stops: a half circle over the lane gap beyond the farther
+// lane end (the nearer lane extended to it). Its chords turn by less than the checker's 5°, so the time
+// model (and the checker) drive it as a curve. `prev_start` is where the lane ending at `end`
+// began, `next_end` where the next lane goes. Returns false (nothing changed) when the lanes are
+// not neighbours, too short for the cut or the half circle is not free.
+bool roundedUTurn(std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& prev_start, const Eigen::Vector2d& start,
+                  const Eigen::Vector2d& next_end, double spacing, const GridPaths& paths) {
+  const Eigen::Vector2d end = path.back();
+  const Eigen::Vector2d lane = end - prev_start;
+  const double lane_len = lane.norm();
+  if (lane_len < 1e-6) return false;
+  const Eigen::Vector2d d = lane / lane_len;
+  const Eigen::Vector2d next = next_end - start;
+  const double next_len = next.norm();
+  if (next_len < 1e-6 || next.dot(d) / next_len > -0.999) return false;  // not antiparallel
+  const Eigen::Vector2d gap = start - end;
+  const double along = gap.dot(d);
+  const Eigen::Vector2d lateral = gap - along * d;
+  const double w = lateral.norm();
+  // Neighbouring lanes whose ends nearly line up; a longer extension drives over covered ground.
+  if (w < 0.5 * spacing || w > 1.5 * spacing || std::abs(along) > 0.5 * spacing) return false;
+  const double radius = 0.5 * w;
+  // The common end line, in the along coordinate of the first lane (its end at 0): the farther of
+  // the two ends, so both lanes are driven in full (the shorter one extended) and the half circle
+  // lies beyond them, where the free space allows; cut back into the lanes it would leave pockets
+  // for the fill-in, which costs more than the stops it saves.
+  const double cut = std::max(0.0, along);
+  if ((along - cut) >= next_len - 1e-3) return false;
+  const Eigen::Vector2d a = end + cut * d;
+  const Eigen::Vector2d b = start + (cut - along) * d;
+  if (!paths.lineOfSight(end, a) || !paths.lineOfSight(start, b)) return false;
+  const Eigen::Vector2d centre = 0.5 * (a + b), u = (a - centre) / radius;
+  constexpr int kSteps = 45;  // 4° per chord: below 5° even after the CSV's rounding to 0.1 mm
+  std::vector<Eigen::Vector2d> arc;
+  arc.reserve(kSteps + 1);
+  for (int k = 0; k <= kSteps; ++k) {
+    const double t = M_PI * k / kSteps;
+    arc.push_back(centre + radius * (std::cos(t) * u + std::sin(t) * d));
+  }
+  arc.back() = b;
+  for (int k = 1; k <= kSteps; ++k) {
+    if (!paths.lineOfSight(arc[k - 1], arc[k])) return false;
+  }
+  if ((a - end).norm() > 1e-9) path.push_back(a);
+  path.insert(path.end(), arc.begin() + 1, arc.end());
+  return true;
+}
+
+}  // namespace
+
+std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
+                                 double spacing) {
   std::vector<Sweep> out;
   if (lanes.lanes.empty()) return out;
   const int n = static_cast<int>(lanes.lanes.size());
@@ -15,6 +70,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     s.variant = variant;
     s.lanes = n;
     bool ok = true;
+    Eigen::Vector2d run_start = Eigen::Vector2d::Zero();
     for (int i = 0; i < n && ok; ++i) {
       const auto& runs = lanes.lanes[reverse_order ? n - 1 - i : i];
       const bool backwards = ((i % 2) == 1) != first_backwards;
@@ -22,13 +78,14 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
         const Segment& seg = runs[backwards ? runs.size() - 1 - r : r];
         const Eigen::Vector2d from = backwards ? seg.second : seg.first;
         const Eigen::Vector2d to = backwards ? seg.first : seg.second;
-        if (!s.path.empty()) {
+        if (s.path.empty()) {
+          s.path.push_back(from);
+        } else if (!(spacing > 0.0 && roundedUTurn(s.path, run_start, from, to, spacing, paths))) {
           const auto link = paths.connect(s.path.back(), from);
           if (!link) { ok = false; break; }
           s.path.insert(s.path.end(), link->begin() + 1, link->end());
-        } else {
-          s.path.push_back(from);
         }
+        run_start = s.path.back();
         s.path.push_back(to);
       }
     }

@@ -56,7 +56,7 @@ struct NodeSet {
 
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits) {
+                    const KinematicLimits& limits, bool rounded_turns) {
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
@@ -81,7 +81,7 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       // A direction the cell is far from monotone in breaks most lanes into pieces: not sweepable.
       const bool natural = angleDistance(angle, d.angle) < 1e-6;
       if (!natural && lanes.runs > 1.5 * lanes.lanes.size() + 1) continue;
-      for (Sweep& s : sweepVariants(c, lanes, paths, limits)) {
+      for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0)) {
         if (s.time < best_time) best_time = s.time, best_angle = angle;
         candidates.push_back(std::move(s));
       }
@@ -415,7 +415,8 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       c->decomposition = decompose(poly.simplified, cs.reachable, angle, min_cells);
       decompose_s += seconds(tp);
       tp = Clock::now();
-      c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits);
+      c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
+                             options.rounded_turns && options.variant == PlannerVariant::Full);
       sweeps_s += seconds(tp);
       tp = Clock::now();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
@@ -526,6 +527,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   plan.collisions = check.collisions;
   plan.min_clearance_m = check.min_clearance_m;
   plan.t = timing.t;
+  plan.speed = timing.v;
   plan.fill_in = fill;
   plan.path.reserve(path.size());
   for (const Vec& p : path) plan.path.push_back(frame.toWorld(p));

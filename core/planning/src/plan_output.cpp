@@ -5,7 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 namespace mapstation::planning {
@@ -15,6 +17,68 @@ std::string planCsv(const CoveragePlan& plan) {
   char line[96];
   for (std::size_t i = 0; i < plan.path.size(); ++i) {
     std::snprintf(line, sizeof line, "%.4f,%.4f,%.3f\n", plan.path[i].x(), plan.path[i].y(), plan.t[i]);
+    out += line;
+  }
+  return out;
+}
+
+namespace {
+
+// Heading per vertex: the next segment's direction (zero-length segments skipped), the last
+// vertex keeps the previous heading.
+std::vector<double> headings(const std::vector<Eigen::Vector2d>& path) {
+  std::vector<double> yaw(path.size(), 0.0);
+  double last = 0.0;
+  bool have = false;
+  for (std::size_t i = path.size(); i-- > 0;) {
+    std::size_t j = i + 1;
+    while (j < path.size() && (path[j] - path[i]).norm() < 1e-9) ++j;
+    if (j < path.size()) {
+      const Eigen::Vector2d d = path[j] - path[i];
+      yaw[i] = std::atan2(d.y(), d.x());
+      if (!have) last = yaw[i], have = true;
+    } else {
+      yaw[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  // Trailing vertices (no segment after them) take the heading they arrived with.
+  for (std::size_t i = 0; i < yaw.size(); ++i) {
+    if (std::isnan(yaw[i])) yaw[i] = i > 0 ? yaw[i - 1] : last;
+  }
+  return yaw;
+}
+
+double speedAt(const CoveragePlan& plan, std::size_t i) { return i < plan.speed.size() ? plan.speed[i] : 0.0; }
+
+}  // namespace
+
+std::string planRobotPathYaml(const CoveragePlan& plan, const std::string& frame_id) {
+  const std::vector<double> yaw = headings(plan.path);
+  std::string out = "header:\n  frame_id: " + frame_id + "\nposes:\n";
+  char buf[512];
+  for (std::size_t i = 0; i < plan.path.size(); ++i) {
+    const double t = plan.t[i];
+    const auto secs = static_cast<long long>(std::floor(t));
+    const auto nsecs = static_cast<long long>(std::llround((t - static_cast<double>(secs)) * 1e9));
+    std::snprintf(buf, sizeof buf,
+                  "  - header: {frame_id: %s, stamp: {secs: %lld, nsecs: %lld}}\n"
+                  "    pose:\n      position: {x: %.4f, y: %.4f, z: 0.0}\n"
+                  "      orientation: {x: 0.0, y: 0.0, z: %.6f, w: %.6f}\n"
+                  "    yaw: %.6f\n    speed: %.4f\n",
+                  frame_id.c_str(), secs, std::min<long long>(nsecs, 999999999), plan.path[i].x(), plan.path[i].y(),
+                  std::sin(yaw[i] / 2.0), std::cos(yaw[i] / 2.0), yaw[i], speedAt(plan, i));
+    out += buf;
+  }
+  return out;
+}
+
+std::string planRobotPathCsv(const CoveragePlan& plan) {
+  const std::vector<double> yaw = headings(plan.path);
+  std::string out = "x,y,yaw,speed,t\n";
+  char line[160];
+  for (std::size_t i = 0; i < plan.path.size(); ++i) {
+    std::snprintf(line, sizeof line, "%.4f,%.4f,%.6f,%.4f,%.3f\n", plan.path[i].x(), plan.path[i].y(), yaw[i],
+                  speedAt(plan, i), plan.t[i]);
     out += line;
   }
   return out;

@@ -32,6 +32,7 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   PathTiming out;
   const std::size_t n = path.size();
   out.t.assign(n, 0.0);
+  out.v.assign(n, 0.0);
   if (n < 2) return out;
   // Drop zero-length segments for the geometry, keep the mapping to the original vertices.
   std::vector<std::size_t> keep;
@@ -71,6 +72,7 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   for (std::size_t k = 0, j = 0; k < n; ++k) {
     while (j + 1 < m && keep[j + 1] <= k) ++j;
     out.t[k] = tk[j];
+    out.v[k] = v[j];
   }
   out.total_time = m > 0 ? tk[m - 1] : 0.0;
   return out;

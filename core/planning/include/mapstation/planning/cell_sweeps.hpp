@@ -38,8 +38,10 @@ struct Sweep {
   int lanes = 0;
 };
 
-// The four variants of sweeping `lanes` (empty when the cell has no lane).
-std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits);
+// The four variants of sweeping `lanes` (empty when the cell has no lane). With a lane `spacing`
+// (m, > 0) neighbouring lanes are joined by rounded U-turns where the free space allows.
+std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
+                                 double spacing = 0.0);
 
 }  // namespace mapstation::planning
 

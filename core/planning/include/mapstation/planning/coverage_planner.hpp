@@ -41,6 +41,8 @@ struct CoveragePlanOptions {
   PlannerVariant variant = PlannerVariant::Full;
   // Fill-in runs continue until this fraction of the reachable configuration space is covered.
   double coverage_target = 0.995;
+  // The full planner joins neighbouring lanes by rounded U-turns where the free space allows.
+  bool rounded_turns = true;
   int max_directions = 4;             // candidate sweep directions (dominant edge directions)
   // Decompositions the full planner compares (along the strongest directions): each costs a
   // sweep generation and a tour, so the rest of the directions serve as per-cell sweeps only.
@@ -61,6 +63,7 @@ struct CoveragePlan {
   // The path in the map frame (m) with the time at each vertex (s).
   std::vector<Eigen::Vector2d> path;
   std::vector<double> t;
+  std::vector<double> speed;  // per vertex, m/s, by the same time model (0 where the robot stops)
   std::vector<std::uint8_t> fill_in;  // per vertex: 1 when it belongs to a fill-in run
 
   double coverage_time_s = 0.0, length_m = 0.0;

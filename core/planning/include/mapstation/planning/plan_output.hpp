@@ -13,6 +13,15 @@ namespace mapstation::planning {
 // "x,y,t" header, one vertex a line (map frame metres, seconds).
 std::string planCsv(const CoveragePlan& plan);
 
+// The path for a robot: one pose per vertex with its heading (the direction of the segment the
+// robot drives next; the last keeps the one it arrived with), the time-model speed it passes the
+// vertex at (0 at the ends and at every full stop, where it turns in place) and the time.
+// planRobotPathYaml is shaped like a nav_msgs/Path (header.frame_id, poses[] with header.stamp and
+// pose.position / pose.orientation as a quaternion about z) plus `speed` and `yaw` per pose;
+// planRobotPathCsv is "x,y,yaw,speed,t" (m, m, rad, m/s, s).
+std::string planRobotPathYaml(const CoveragePlan& plan, const std::string& frame_id = "map");
+std::string planRobotPathCsv(const CoveragePlan& plan);
+
 // coverage_time_s, length_m, turns, covered_fraction, collisions, runtime_s and the details.
 nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& options);
 

@@ -28,6 +28,7 @@ double segmentTime(double length, double v0, double v1, const KinematicLimits& l
 
 struct PathTiming {
   std::vector<double> t;      // time at each vertex, t[0] = 0
+  std::vector<double> v;      // speed at each vertex (m/s): 0 at the ends and at full stops
   double total_time = 0.0;    // s
   double length = 0.0;        // m
   int sharp_turns = 0;        // vertices where the robot stops (excluding the ends)
