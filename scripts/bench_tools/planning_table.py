@@ -21,6 +21,7 @@ import argparse
 import json
 import os
 import resource
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -141,6 +142,7 @@ def main():
                   "%.2f" % (m["cpu"] / (row["area"] / 1000.0)), m["stop"]]
         emit("| " + " | ".join(cells) + " |")
     if not rows:
+        shutil.rmtree(work, ignore_errors=True)
         sys.exit("planning_table.py: no map produced a row")
     n = len(rows)
     main_p = "full" if "full" in planners else planners[0]
@@ -169,6 +171,7 @@ def main():
     for r in rows:
         stops[r[main_p]["stop"]] = stops.get(r[main_p]["stop"], 0) + 1
     emit("- %s search stopped by: %s" % (main_p, ", ".join("%s %d" % kv for kv in sorted(stops.items()))))
+    shutil.rmtree(work, ignore_errors=True)  # our plans (the cache, when given, is kept)
     if a.out:
         tmp = a.out + ".tmp"
         with open(tmp, "w") as f:
