@@ -1,5 +1,6 @@
 // `mapstation plan`: a full-coverage path on a grid map (BCD + E-GTSP, see core/planning).
 // Only flag parsing lives here; the map and no-go readers are core/io and core/mapping.
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -19,7 +20,8 @@ namespace {
 const char* const kSynopsis =
     "usage: mapstation plan MAP.yaml [--radius 0.25] [--vmax 1] [--amax 0.3] [--overlap 0]\n"
     "                       [--start x,y] [--seed N] -o PATH.csv [--json FILE] [--png FILE]\n"
-    "                       [--budget 10] [--planner full|one-direction|global-greedy|naive-lanes]\n"
+    "                       [--generations 150] [--time-limit S] [--robot-path FILE]\n"
+    "                       [--planner full|one-direction|global-greedy|naive-lanes]\n"
     "                       [--keep-thresholds]\n"
     "\n"
     "Plans a path that covers the free space of the ROS map_server map MAP.yaml with a disc of\n"
@@ -30,7 +32,7 @@ const char* const kExitCodes =
     "Exit codes: 0 done, 1 unreadable map or nothing to plan (no free space, start in an obstacle), 2 bad usage.";
 
 struct PlanArguments {
-  std::string map, out, json, png;
+  std::string map, out, json, png, robot_path;
   bool keep_thresholds = false;
   planning::CoveragePlanOptions options;
 };
@@ -55,7 +57,14 @@ Flags planFlags(PlanArguments& a) {
            });
   f.integer<std::uint64_t>("--seed", "N", "seed of the tour solver (same seed, same plan), default 1", &a.options.seed,
                            {}, "a non-negative integer");
-  f.number("--budget", "S", "time budget of the tour solver in seconds, default 10", &a.options.time_budget_s);
+  f.integer<int>("--generations", "N",
+                 "generation budget of the tour search (deterministic: the same plan on any machine), default 150",
+                 &a.options.tour_generations, FlagBounds::atLeast(0.0));
+  f.number("--time-limit", "S",
+           "wall-clock cap of the whole plan in seconds; it can only cut the search short\n"
+           "(the report then says \"time limit\"), default none",
+           &a.options.time_limit_s);
+  f.number("--budget", "S", "older name of --time-limit", &a.options.time_limit_s);
   f.custom("--planner", FlagKind::String, "NAME",
            "full (default), one-direction, global-greedy or naive-lanes\n"
            "(the simpler variants, for comparison)",
@@ -67,9 +76,15 @@ Flags planFlags(PlanArguments& a) {
              else return "unknown planner '" + v + "' (full, one-direction, global-greedy, naive-lanes)";
              return {};
            });
+  f.toggle("--square-turns", "join neighbouring lanes with stop-turn-go links only (no rounded U-turns)",
+           [&a] { a.options.rounded_turns = false; });
   f.path("-o", "PATH.csv", "the path as x,y,t (m, m, s)", &a.out);
   f.path("--json", "FILE", "the report: coverage_time_s, length_m, turns, covered_fraction, collisions, ...", &a.json);
   f.path("--png", "FILE", "a picture of the map with the cells and the path", &a.png);
+  f.path("--robot-path", "FILE",
+         "the path for a robot: FILE.yaml like a nav_msgs/Path (stamped poses with headings) or\n"
+         "FILE.csv as x,y,yaw,speed,t; each vertex with the time-model speed",
+         &a.robot_path);
   f.toggle("--keep-thresholds",
            "use the YAML's thresholds even when they make the unknown gray 205 free\n"
            "(by default such gray counts as unknown, so the robot stays out of unmapped space)",
@@ -88,6 +103,10 @@ std::string parseArguments(const std::vector<std::string>& args, PlanArguments& 
   if (std::string problem = planFlags(a).parse(args); !problem.empty()) return problem;
   if (a.map.empty()) return "MAP.yaml is required";
   if (a.out.empty()) return "-o PATH.csv is required";
+  if (!a.robot_path.empty()) {
+    const std::string ext = std::filesystem::path(a.robot_path).extension().string();
+    if (ext != ".yaml" && ext != ".yml" && ext != ".csv") return "--robot-path must end in .yaml, .yml or .csv";
+  }
   if (const std::string problem = a.options.validate(); !problem.empty()) return "--" + problem;
   return {};
 }
@@ -126,6 +145,11 @@ int runPlan(const std::vector<std::string>& args) {
   if (!a.json.empty()) {
     io::writeFileAtomically(a.json, planning::planReport(plan, a.options).dump(2) + "\n");
     std::cout << "wrote " << a.json << "\n";
+  }
+  if (!a.robot_path.empty()) {
+    const bool csv = std::filesystem::path(a.robot_path).extension() == ".csv";
+    io::writeFileAtomically(a.robot_path, csv ? planning::planRobotPathCsv(plan) : planning::planRobotPathYaml(plan));
+    std::cout << "wrote " << a.robot_path << "\n";
   }
   if (!a.png.empty()) {
     planning::writePlanImage(a.png, grid, nogo, plan);

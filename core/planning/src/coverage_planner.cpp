@@ -56,7 +56,7 @@ struct NodeSet {
 
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits) {
+                    const KinematicLimits& limits, bool rounded_turns) {
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
@@ -81,7 +81,7 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       // A direction the cell is far from monotone in breaks most lanes into pieces: not sweepable.
       const bool natural = angleDistance(angle, d.angle) < 1e-6;
       if (!natural && lanes.runs > 1.5 * lanes.lanes.size() + 1) continue;
-      for (Sweep& s : sweepVariants(c, lanes, paths, limits)) {
+      for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0)) {
         if (s.time < best_time) best_time = s.time, best_angle = angle;
         candidates.push_back(std::move(s));
       }
@@ -317,7 +317,8 @@ std::string CoveragePlanOptions::validate() const {
   if (const std::string p = limits.validate(); !p.empty()) return p;
   if (!(overlap >= 0.0 && overlap <= 0.9)) return "overlap must be within [0, 0.9]";
   if (start && !start->allFinite()) return "start must be finite";
-  if (!(time_budget_s > 0.0)) return "time_budget must be positive (s)";
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return "time_limit must be >= 0 (s, 0: none)";
+  if (tour_generations < 0 || tour_generations > 1000000) return "generations must be within [0, 1000000]";
   if (!(coverage_target >= 0.0 && coverage_target <= 1.0)) return "coverage_target must be within [0, 1]";
   if (max_directions < 1 || max_directions > 12) return "max_directions must be within [1, 12]";
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
@@ -400,14 +401,22 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     };
     std::vector<std::unique_ptr<Candidate>> candidates;
     double decompose_s = 0.0, sweeps_s = 0.0, transfer_s = 0.0, tour_s = 0.0;
-    const double budget = options.time_budget_s / (decomposition_angles.size() + 1.0);
+    // The wall-clock limit (when given) is shared out over the remaining searches; it can only cut
+    // a search short, never lengthen it.
+    bool time_limited = false;
+    const auto limit_share = [&](double parts) {
+      if (options.time_limit_s <= 0.0) return 0.0;
+      return std::max(1e-3, (options.time_limit_s - seconds(t_all)) / parts);
+    };
+    std::size_t searches_left = decomposition_angles.size() + 1;
     for (double angle : decomposition_angles) {
       auto c = std::make_unique<Candidate>();
       auto tp = Clock::now();
       c->decomposition = decompose(poly.simplified, cs.reachable, angle, min_cells);
       decompose_s += seconds(tp);
       tp = Clock::now();
-      c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits);
+      c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
+                             options.rounded_turns && options.variant == PlannerVariant::Full);
       sweeps_s += seconds(tp);
       tp = Clock::now();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
@@ -425,10 +434,13 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       } else {
         GtspOptions g;
         g.seed = options.seed;
-        g.time_budget_s = budget;
+        g.max_generations = options.tour_generations;
+        g.time_limit_s = limit_share(static_cast<double>(searches_left));
         c->tour = solveGtspMemetic(c->instance, g);
+        time_limited |= c->tour.termination == "time limit";
       }
       tour_s += seconds(tp);
+      --searches_left;
       candidates.push_back(std::move(c));
     }
     std::size_t best = 0;
@@ -454,10 +466,12 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
         if (added == 0) break;
         GtspOptions g;
         g.seed = options.seed + 1 + round;
-        g.time_budget_s = budget / 3.0;
+        g.max_generations = options.tour_generations / 3;
+        g.time_limit_s = limit_share(3.0 - round);
         g.stall_generations = 20;
         g.warm_start = chosen.tour.order;
         const GtspResult again = solveGtspMemetic(chosen.instance, g);
+        time_limited |= again.termination == "time limit";
         const double old_cost = tourCost(chosen.instance, chosen.tour.nodes);
         if (again.cost < old_cost) {
           const double initial = chosen.tour.initial_cost;
@@ -469,6 +483,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       }
     }
     tour_s += seconds(tp);
+    plan.termination = time_limited ? "time limit" : chosen.tour.termination;
     plan.timings.emplace_back("decomposition", decompose_s);
     plan.timings.emplace_back("sweeps", sweeps_s);
     plan.timings.emplace_back("transfer costs", transfer_s);
@@ -512,10 +527,11 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   plan.collisions = check.collisions;
   plan.min_clearance_m = check.min_clearance_m;
   plan.t = timing.t;
+  plan.speed = timing.v;
   plan.fill_in = fill;
   plan.path.reserve(path.size());
   for (const Vec& p : path) plan.path.push_back(frame.toWorld(p));
-  plan.termination = options.variant == PlannerVariant::NaiveLanes ? "lanes" : plan.tour.termination;
+  if (options.variant == PlannerVariant::NaiveLanes) plan.termination = "lanes";
   plan.runtime_s = seconds(t_all);
   return plan;
 }

@@ -32,6 +32,7 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   PathTiming out;
   const std::size_t n = path.size();
   out.t.assign(n, 0.0);
+  out.v.assign(n, 0.0);
   if (n < 2) return out;
   // Drop zero-length segments for the geometry, keep the mapping to the original vertices.
   std::vector<std::size_t> keep;
@@ -53,8 +54,9 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
       vlim[k] = 0.0;
       ++out.sharp_turns;
     } else if (turn > 1e-6) {
-      // A bend of angle θ smoothed over the shorter neighbour ℓ has curvature ≈ 2 sin(θ/2) / ℓ.
-      const double curvature = 2.0 * std::sin(turn / 2.0) / std::min(seg[k - 1], seg[k]);
+      // The checker's curvature: the turn over the mean of the neighbouring segments (a polyline
+      // of equal chords around a circle of radius ρ gives exactly 1/ρ).
+      const double curvature = turn / (0.5 * (seg[k - 1] + seg[k]));
       vlim[k] = std::min(lim.v_max, std::sqrt(lim.a_max / curvature));
     }
   }
@@ -70,6 +72,7 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   for (std::size_t k = 0, j = 0; k < n; ++k) {
     while (j + 1 < m && keep[j + 1] <= k) ++j;
     out.t[k] = tk[j];
+    out.v[k] = v[j];
   }
   out.total_time = m > 0 ? tk[m - 1] : 0.0;
   return out;
