@@ -83,14 +83,84 @@ install_lazperf() {
   return 0
 }
 
-# Extra cmake arguments for the first configure of $BUILD_DIR come from CMAKE_EXTRA_ARGS (an array
-# set by the caller), e.g. the sanitizer build of scripts/test --sanitize.
-# configure_and_build [TARGET...]: everything, or only the targets named.
+# The cache options configure_and_build asks for: Release, ccache (or explicitly none), whether the
+# GUI is required (MAPSTATION_REQUIRE_GUI=1, as .ci/run sets), no sanitizer, benchmarks built, then
+# CMAKE_EXTRA_ARGS (an array set by the caller, e.g. the sanitizer build of scripts/test --sanitize),
+# whose -D entries come last and so override the defaults before them. One argument a line.
+requested_cache_args() {
+  local launcher=""
+  if command -v ccache >/dev/null 2>&1 && [ "${MAPSTATION_NO_CCACHE:-0}" != 1 ]; then launcher=ccache; fi
+  printf '%s\n' -DCMAKE_BUILD_TYPE=Release "-DCMAKE_C_COMPILER_LAUNCHER=$launcher" \
+    "-DCMAKE_CXX_COMPILER_LAUNCHER=$launcher" \
+    "-DMAPSTATION_REQUIRE_GUI=$([ "${MAPSTATION_REQUIRE_GUI:-0}" = 1 ] && echo ON || echo OFF)" \
+    -DMAPSTATION_SANITIZE= -DMAPSTATION_BUILD_BENCHMARKS=ON \
+    ${CMAKE_EXTRA_ARGS[@]+"${CMAKE_EXTRA_ARGS[@]}"}
+}
+
+# The file in a build folder that records the arguments of its last configure by
+# configure_and_build (an option given once and not asked again is only visible there).
+CACHE_ARGS_RECORD=mapstation_configure_args.txt
+
+# cache_mismatch BUILD_DIR ARG...: prints why the build folder's cache is not what ARG... ask for
+# and returns 0, or returns 1 when it is. Compared: every -DNAME[:TYPE]=VALUE asked against NAME in
+# CMakeCache.txt (the last one of a name wins, as in cmake), and the arguments against those of the
+# folder's last configure (a sanitizer flag set then and not asked now would otherwise stay).
+cache_mismatch() {
+  local dir="$1"
+  shift
+  local cache="$dir/CMakeCache.txt" record="$dir/$CACHE_ARGS_RECORD"
+  if [ ! -f "$record" ]; then
+    echo "$dir was configured without a record of its options ($CACHE_ARGS_RECORD)"
+    return 0
+  fi
+  local -A asked=()
+  local arg name value
+  for arg in "$@"; do
+    case "$arg" in
+      -D*=*)
+        name="${arg#-D}"
+        name="${name%%=*}"
+        asked["${name%%:*}"]="${arg#*=}"
+        ;;
+    esac
+  done
+  local differences=()
+  while IFS= read -r name; do
+    [ -n "$name" ] || continue
+    value="$(grep -m1 "^$name:[^=]*=" "$cache" | cut -d= -f2- || true)"
+    [ "$value" = "${asked[$name]}" ] || differences+=("$name is '$value' in $cache, '${asked[$name]}' asked")
+  done < <(printf '%s\n' "${!asked[@]}" | sort)
+  if [ ${#differences[@]} -gt 0 ]; then
+    local IFS=";"
+    echo "${differences[*]}"
+    return 0
+  fi
+  local previous
+  previous="$(cat "$record")"
+  if [ "$previous" != "$(printf '%s\n' "$@")" ]; then
+    echo "the configure arguments differ from the last configure of $dir:" \
+      "$(diff <(echo "$previous") <(printf '%s\n' "$@") | grep '^[<>]' | tr '\n' ' ')"
+    return 0
+  fi
+  return 1
+}
+
+# configure_and_build [TARGET...]: everything, or only the targets named. Configures the build
+# folder when it has no build.ninja, and afresh (cmake --fresh: a new cache) when its cache holds
+# other options than those asked (cache_mismatch), e.g. a folder last built for the sanitizer or
+# Debug: a stale cache must not carry over.
 configure_and_build() {
-  if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-    # shellcheck disable=SC2046  # the launcher arguments are words on purpose
-    cmake -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release $(compiler_launcher_args) \
-      ${CMAKE_EXTRA_ARGS[@]+"${CMAKE_EXTRA_ARGS[@]}"}
+  local args=()
+  mapfile -t args < <(requested_cache_args)
+  local fresh=() reason
+  if [ -f "$BUILD_DIR/CMakeCache.txt" ] && reason="$(cache_mismatch "$BUILD_DIR" "${args[@]}")"; then
+    echo "== reconfiguring $BUILD_DIR afresh: $reason"
+    fresh=(--fresh)
+  fi
+  if [ ${#fresh[@]} -gt 0 ] || [ ! -f "$BUILD_DIR/build.ninja" ]; then
+    rm -f "$BUILD_DIR/$CACHE_ARGS_RECORD"
+    cmake "${fresh[@]+"${fresh[@]}"}" -S "$REPO_ROOT" -B "$BUILD_DIR" -G Ninja "${args[@]}"
+    printf '%s\n' "${args[@]}" > "$BUILD_DIR/$CACHE_ARGS_RECORD"
   fi
   if [ $# -gt 0 ]; then
     cmake --build "$BUILD_DIR" -j "$JOBS" --target "$@"
