@@ -14,6 +14,14 @@ endif()
 
 option(MAPSTATION_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAPSTATION_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+# CI (.ci/run exports MAPSTATION_REQUIRE_GUI=1, scripts/common.sh passes it on): a missing GUI
+# dependency is a configure error, and the real-window test fails when xvfb-run or xdotool is
+# missing, instead of the GUI suites quietly dropping out. The environment variable wins over the
+# cache, so a build folder configured once outside CI cannot carry OFF into CI.
+option(MAPSTATION_REQUIRE_GUI "Fail the configure when the GUI cannot be built" OFF)
+if("$ENV{MAPSTATION_REQUIRE_GUI}" STREQUAL "1")
+  set(MAPSTATION_REQUIRE_GUI ON CACHE BOOL "Fail the configure when the GUI cannot be built" FORCE)
+endif()
 
 set(MAPSTATION_WARNINGS -Wall -Wextra -Wno-unused-parameter)
 

@@ -9,12 +9,35 @@ find_library(MAPSTATION_STB_LIBRARY stb)
 find_path(MAPSTATION_OSMESA_INCLUDE GL/osmesa.h)
 set(MAPSTATION_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends)
 
-if(NOT glfw3_FOUND OR NOT MAPSTATION_IMGUI_INCLUDE OR NOT MAPSTATION_IMGUI_LIBRARY OR NOT MAPSTATION_STB_LIBRARY
-   OR NOT MAPSTATION_OSMESA_INCLUDE OR NOT EXISTS ${MAPSTATION_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
-  message(WARNING "gui/: GLFW, Dear ImGui (libimgui-dev with its backend sources), libstb-dev or "
-                  "libosmesa6-dev is missing, so mapstation is built without its GUI and --screenshot")
+set(_mapstation_gui_missing "")
+if(NOT glfw3_FOUND)
+  list(APPEND _mapstation_gui_missing "GLFW (libglfw3-dev)")
+endif()
+if(NOT MAPSTATION_IMGUI_INCLUDE OR NOT MAPSTATION_IMGUI_LIBRARY)
+  list(APPEND _mapstation_gui_missing "Dear ImGui (libimgui-dev)")
+endif()
+if(NOT EXISTS ${MAPSTATION_IMGUI_BACKENDS}/imgui_impl_opengl3.cpp)
+  list(APPEND _mapstation_gui_missing "the ImGui backend sources (${MAPSTATION_IMGUI_BACKENDS}, libimgui-dev)")
+endif()
+if(NOT MAPSTATION_STB_LIBRARY)
+  list(APPEND _mapstation_gui_missing "stb (libstb-dev)")
+endif()
+if(NOT MAPSTATION_OSMESA_INCLUDE)
+  list(APPEND _mapstation_gui_missing "OSMesa (libosmesa6-dev)")
+endif()
+# Whether gui/ was built, for tests/ci/check_test_floors.py (the GUI suites' floors apply only then).
+if(_mapstation_gui_missing)
+  list(JOIN _mapstation_gui_missing ", " _mapstation_gui_missing_text)
+  set(MAPSTATION_GUI_BUILT OFF CACHE INTERNAL "gui/ and its tests were built")
+  if(MAPSTATION_REQUIRE_GUI)
+    message(FATAL_ERROR "gui/: missing ${_mapstation_gui_missing_text}; MAPSTATION_REQUIRE_GUI is on (CI), "
+                        "so the GUI and its test suites must build (scripts/common.sh installs them)")
+  endif()
+  message(WARNING "gui/: missing ${_mapstation_gui_missing_text}, so mapstation is built without its GUI "
+                  "and --screenshot, and the GUI test suites are left out")
   return()
 endif()
+set(MAPSTATION_GUI_BUILT ON CACHE INTERNAL "gui/ and its tests were built")
 
 # The shaders are embedded at build time, so the executable never searches for shaders/.
 file(GLOB MAPSTATION_SHADER_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.vert

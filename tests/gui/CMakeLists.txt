@@ -32,11 +32,15 @@ add_dependencies(gui_screenshot_cli_tests mapstation)
 
 add_executable(gui_make_test_session make_test_session.cpp)
 target_link_libraries(gui_make_test_session PRIVATE mapstation_gui_test_session)
-# The window smoke test: xvfb-run + xdotool; ctest shows it as skipped when they are missing.
+# The window smoke test: xvfb-run + xdotool; ctest shows it as skipped when they are missing, and
+# as failed when MAPSTATION_REQUIRE_GUI is on (CI), which the test reads from its environment.
 add_test(NAME gui_window_smoke
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/window_smoke_test.sh $<TARGET_FILE:mapstation>
           $<TARGET_FILE:gui_make_test_session> ${CMAKE_CURRENT_BINARY_DIR}/window_smoke)
-set_tests_properties(gui_window_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(gui_window_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS gui_window_smoke)
+if(MAPSTATION_REQUIRE_GUI)
+  set_tests_properties(gui_window_smoke PROPERTIES ENVIRONMENT MAPSTATION_REQUIRE_GUI=1)
+endif()
 add_dependencies(gui_make_test_session mapstation)
 
 if(MAPSTATION_BUILD_BENCHMARKS)

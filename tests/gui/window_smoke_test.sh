@@ -1,11 +1,16 @@
 #!/usr/bin/env bash
 # Real-window smoke test: the GUI under xvfb-run on a small session, a click sent with xdotool,
-# the window saved with F12, then Ctrl+Q. Skips (exit 77) when xvfb-run or xdotool is missing.
+# the window saved with F12, then Ctrl+Q. Skips (exit 77) when xvfb-run or xdotool is missing,
+# fails instead when MAPSTATION_REQUIRE_GUI=1 (CI: the GUI must have been tested for real).
 # usage: window_smoke_test.sh MAPSTATION SESSION_MAKER_BINARY WORK_DIR
 set -u
 MAPSTATION="$1"; MAKER="$2"; WORK="$3"
 for tool in xvfb-run xdotool; do
   if ! command -v "$tool" > /dev/null; then
+    if [ "${MAPSTATION_REQUIRE_GUI:-0}" = 1 ]; then
+      echo "FAIL: $tool is not installed (apt-get install xvfb xdotool) and MAPSTATION_REQUIRE_GUI=1 (CI) requires the real-window smoke test"
+      exit 1
+    fi
     echo "SKIP: $tool is not installed (apt-get install xvfb xdotool); the real-window smoke test did not run"
     exit 77
   fi
