@@ -2,7 +2,12 @@
 // exit 1 for a bad session or an empty view, exit 2 for bad usage.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "gui_test_session.hpp"
 #include "run_mapstation.hpp"
@@ -56,9 +61,30 @@ TEST(ScreenshotCli, EmptyViewsAndBadSessionsFailClearly) {
   EXPECT_EQ(run.exit_code, 2);
 }
 
+// Clears DISPLAY and WAYLAND_DISPLAY for the scope (runMapstation's child inherits the
+// environment), so the no-display path runs on a desktop or under Xvfb too, then restores them.
+class NoDisplay {
+ public:
+  NoDisplay() {
+    for (const char* name : kNames) {
+      const char* value = std::getenv(name);
+      saved_.emplace_back(name, value ? std::optional<std::string>(value) : std::nullopt);
+      ::unsetenv(name);
+    }
+  }
+  ~NoDisplay() {
+    for (const auto& [name, value] : saved_)
+      if (value) ::setenv(name.c_str(), value->c_str(), 1);
+  }
+
+ private:
+  static constexpr const char* kNames[] = {"DISPLAY", "WAYLAND_DISPLAY"};
+  std::vector<std::pair<std::string, std::optional<std::string>>> saved_;
+};
+
 TEST(GuiCli, WithoutADisplayTheGuiSaysSo) {
-  // runMapstation keeps the environment; the ctest environment below clears DISPLAY.
-  if (std::getenv("DISPLAY") && *std::getenv("DISPLAY")) GTEST_SKIP() << "a display is set; the no-display path is not reachable";
+  const NoDisplay no_display;
+  ASSERT_EQ(std::getenv("DISPLAY"), nullptr);
   const auto run = test::runMapstation({});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(contains(run.err, "no display")) << run.err;
