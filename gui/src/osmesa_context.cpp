@@ -5,6 +5,17 @@
 
 #include "mapstation/gui/gl_context.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define MAPSTATION_LEAK_CHECKED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MAPSTATION_LEAK_CHECKED 1
+#endif
+#endif
+#ifdef MAPSTATION_LEAK_CHECKED
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace mapstation::gui {
 std::string loadGlFunctions(void* (*loader)(const char*));  // gl_functions.cpp
 
@@ -37,6 +48,21 @@ const OsMesaApi& osMesa() {
     if (!a.createContextAttribs || !a.makeCurrent || !a.destroyContext || !a.getProcAddress) {
       a.error = "the OSMesa library lacks OSMesaCreateContextAttribs (needs Mesa >= 11)";
     }
+#ifdef MAPSTATION_LEAK_CHECKED
+    // Mesa's first OSMesaCreateContextAttribs in a process allocates state it never frees (a
+    // 16-byte root at libOSMesa.so.8+0xb81de on Debian 12, in a function with no exported name,
+    // which every later context's framebuffer from OSMesaMakeCurrent hangs off). A suppression can
+    // only name that by the whole library, which would hide any leak through OSMesa, a context we
+    // forget to destroy included. So under LeakSanitizer that state is allocated here, by a
+    // throwaway context with leak checking off; every context MapStation creates is checked in
+    // full (tests/reliability/sanitizers/lsan.supp has no OSMesa line; osmesa_leak_probe checks
+    // that a forgotten context is still reported).
+    if (a.error.empty()) {
+      __lsan::ScopedDisabler mesa_process_state;
+      const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_PROFILE, OSMESA_CORE_PROFILE, 0};
+      if (OSMesaContext throwaway = a.createContextAttribs(attribs, nullptr)) a.destroyContext(throwaway);
+    }
+#endif
     return a;
   }();
   return api;

@@ -25,3 +25,16 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   add_executable(reliability_peak_rss peak_rss.cpp)
   target_compile_options(reliability_peak_rss PRIVATE ${MAPSTATION_WARNINGS})
 endif()
+
+# OSMesa under LeakSanitizer without a suppression for it (gui/src/osmesa_context.cpp): clean when
+# every context is destroyed, a report when one is not. Runs in the sanitizer build, skips elsewhere.
+if(TARGET mapstation_gui)
+  add_executable(reliability_osmesa_leak_probe osmesa_leak_probe.cpp)
+  target_link_libraries(reliability_osmesa_leak_probe PRIVATE mapstation_gui)
+  target_compile_options(reliability_osmesa_leak_probe PRIVATE ${MAPSTATION_WARNINGS})
+  add_test(NAME reliability_osmesa_leak
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/osmesa_leak_test.sh $<TARGET_FILE:reliability_osmesa_leak_probe>
+            "--sanitizers=${_mapstation_sanitizers}")
+  set_tests_properties(reliability_osmesa_leak PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120
+    LABELS gui_osmesa_leak)
+endif()
