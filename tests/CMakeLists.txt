@@ -2,7 +2,8 @@
 include(GoogleTest)
 
 # Test support: locating ../shared/data and the crafted files under tests/data.
-add_library(mapstation_test_support STATIC support/test_data.cpp support/run_mapstation.cpp)
+add_library(mapstation_test_support STATIC support/test_data.cpp support/temp_dir_cleanup.cpp
+  support/run_mapstation.cpp)
 target_include_directories(mapstation_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(mapstation_test_support PUBLIC GTest::gtest)
 target_compile_definitions(mapstation_test_support PRIVATE
@@ -40,3 +41,4 @@ add_subdirectory(mapping)
 add_subdirectory(planning)
 add_subdirectory(gui)
 add_subdirectory(reliability)
+add_subdirectory(ci)

@@ -1,5 +1,7 @@
 #include "test_data.hpp"
 
+#include "temp_dir_cleanup.hpp"
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -29,6 +31,7 @@ std::filesystem::path freshTempDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("mapstation_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  removeAtTheEndOfAPassingRun(dir);
   return dir;
 }
 

@@ -16,7 +16,10 @@ std::filesystem::path testDataFile(const std::string& relative);
 // Root of the shared data (…/shared/data) or nullopt when absent.
 std::optional<std::filesystem::path> sharedDataRoot();
 bool sharedDataRequired();
-// A fresh, empty temporary folder for one test (removed at the next call with the same name).
+// A fresh, empty temporary folder for one test, under the system temp folder. It is emptied at the
+// next call with the same name in the same process, and removed when the test program ends with
+// every test passed. A failed run keeps its folders (and prints where they are) for a look at what
+// the test wrote; so does MAPSTATION_KEEP_TEST_DIRS=1. See temp_dir_cleanup.cpp.
 std::filesystem::path freshTempDir(const std::string& name);
 
 }  // namespace mapstation::test

@@ -1,0 +1,18 @@
+# Tests of the CI glue itself: the test-floor check (check_test_floors.py, run by scripts/test
+# before ctest), scripts/common.sh's reconfigure of a stale build folder, and the removal of test
+# folders. One suite for the floor check: the label ci_script_tests.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+add_test(NAME ci_check_test_floors
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_floors_test.py)
+add_test(NAME ci_common_sh_reconfigure
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/common_sh_reconfigure_test.sh ${PROJECT_SOURCE_DIR})
+
+add_executable(ci_temp_dir_cleanup_probe temp_dir_cleanup_probe.cpp)
+target_link_libraries(ci_temp_dir_cleanup_probe PRIVATE mapstation_test_support GTest::gtest_main)
+target_compile_options(ci_temp_dir_cleanup_probe PRIVATE ${MAPSTATION_WARNINGS})
+add_test(NAME ci_temp_dir_cleanup
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/temp_dir_cleanup_test.sh $<TARGET_FILE:ci_temp_dir_cleanup_probe>)
+
+set_tests_properties(ci_check_test_floors ci_common_sh_reconfigure ci_temp_dir_cleanup
+  PROPERTIES LABELS ci_script_tests TIMEOUT 120)
