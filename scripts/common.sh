@@ -13,6 +13,7 @@ MAPSTATION_PACKAGES=(
   libsuitesparse-dev libgtest-dev
   liblz4-dev libzstd-dev libbz2-dev libsqlite3-dev sqlite3
   python3-rosbag python3-sensor-msgs python3-genpy python3-roslz4
+  python3-numpy python3-scipy python3-pil
   libglfw3-dev libimgui-dev libstb-dev libosmesa6-dev
   libceres-dev xvfb xdotool clang-14 libclang-rt-14-dev ccache time
 )

@@ -1,6 +1,6 @@
 # Tests of the CI glue itself: the test-floor check (check_test_floors.py, run by scripts/test
 # before ctest), scripts/common.sh's reconfigure of a stale build folder, and the removal of test
-# folders. One suite for the floor check: the label ci_script_tests.
+# folders, and the README's copies of the bench tables. One suite for the floor check: the label ci_script_tests.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_test(NAME ci_check_test_floors
@@ -14,5 +14,11 @@ target_compile_options(ci_temp_dir_cleanup_probe PRIVATE ${MAPSTATION_WARNINGS})
 add_test(NAME ci_temp_dir_cleanup
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/temp_dir_cleanup_test.sh $<TARGET_FILE:ci_temp_dir_cleanup_probe>)
 
-set_tests_properties(ci_check_test_floors ci_common_sh_reconfigure ci_temp_dir_cleanup
+# The README's measured tables are copies of bench-results/*.md (scripts/bench_tools/readme_figures.py):
+# a README edited by hand, or a bench file changed without copying it in, fails here.
+add_test(NAME ci_readme_figures
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/bench_tools/readme_figures.py --check
+    ${PROJECT_SOURCE_DIR}/README.md)
+
+set_tests_properties(ci_check_test_floors ci_common_sh_reconfigure ci_temp_dir_cleanup ci_readme_figures
   PROPERTIES LABELS ci_script_tests TIMEOUT 120)
