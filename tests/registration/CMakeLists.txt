@@ -46,4 +46,10 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   target_link_libraries(registration_bench PRIVATE mapstation_pcl_peers mapstation_registration mapstation_io)
   target_compile_options(registration_bench PRIVATE ${MAPSTATION_WARNINGS})
   target_compile_definitions(registration_bench PRIVATE MAPSTATION_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  # Convergence from perturbed guesses on real pairs, ours and PCL's (issue 20).
+  add_executable(registration_convergence_bench registration_convergence_bench.cpp real_pairs.cpp)
+  target_link_libraries(registration_convergence_bench PRIVATE mapstation_pcl_peers mapstation_registration mapstation_io)
+  target_compile_options(registration_convergence_bench PRIVATE ${MAPSTATION_WARNINGS})
+  target_compile_definitions(registration_convergence_bench PRIVATE
+    MAPSTATION_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endif()

@@ -10,6 +10,8 @@
 #include <pcl/registration/ndt.h>
 
 #include <chrono>
+#include <cstdio>
+#include <string>
 
 namespace mapstation::bench {
 namespace {
@@ -64,6 +66,48 @@ const char* pclMethodName(PclMethod method) {
   return "?";
 }
 
+std::string PclSettings::describe() const {
+  const auto list = [](const std::vector<double>& v) {
+    std::string out;
+    for (double d : v) {
+      char n[32];
+      std::snprintf(n, sizeof n, "%s%g", out.empty() ? "" : ",", d);
+      out += n;
+    }
+    return out;
+  };
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "voxel %.2f, icp/gicp distances %s (one align() each, chained), %d iterations per run, "
+                "transformation epsilon 1e-8; ndt resolutions %s (chained), step %.3g, epsilon %.3g, %d iterations",
+                voxel_size, list(correspondence_distances).c_str(), max_iterations, list(ndt_resolutions).c_str(),
+                ndt_step_size, ndt_transformation_epsilon, ndt_max_iterations);
+  return text;
+}
+
+namespace {
+
+// Runs `align` once per stage value from the previous result; converged when every run was.
+template <typename Reg, typename Cloud, typename Configure>
+Eigen::Matrix4f chain(Reg& reg, const std::vector<double>& stages, const Eigen::Matrix4f& init, Configure configure,
+                      PclRun& run) {
+  Cloud aligned;
+  Eigen::Matrix4f T = init;
+  run.converged = true;
+  const auto t = Clock::now();
+  for (double stage : stages) {
+    configure(stage);
+    reg.align(aligned, T);
+    run.converged = run.converged && reg.hasConverged();
+    ++run.runs;
+    T = reg.getFinalTransformation();
+  }
+  run.registration_ms = msSince(t);
+  return T;
+}
+
+}  // namespace
+
 PclRun runPcl(PclMethod method, const std::vector<Eigen::Vector3d>& source, const std::vector<Eigen::Vector3d>& target,
               const geometry::Pose3& guess, const PclSettings& s) {
   const auto src_raw = toPcl(source);
@@ -82,45 +126,35 @@ PclRun runPcl(PclMethod method, const std::vector<Eigen::Vector3d>& source, cons
     pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal> icp;
     icp.setInputSource(src_n);
     icp.setInputTarget(tgt_n);
-    icp.setMaxCorrespondenceDistance(s.max_correspondence_distance);
     icp.setMaximumIterations(s.max_iterations);
     icp.setTransformationEpsilon(1e-8);
-    pcl::PointCloud<pcl::PointNormal> aligned;
-    const auto t = Clock::now();
-    icp.align(aligned, init);
-    run.registration_ms = msSince(t);
-    run.converged = icp.hasConverged();
-    result = icp.getFinalTransformation();
+    result = chain<decltype(icp), pcl::PointCloud<pcl::PointNormal>>(
+        icp, s.correspondence_distances, init, [&](double d) { icp.setMaxCorrespondenceDistance(d); }, run);
+  } else if (method == PclMethod::Ndt) {
+    pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ> ndt;
+    ndt.setTransformationEpsilon(s.ndt_transformation_epsilon);
+    ndt.setStepSize(s.ndt_step_size);
+    ndt.setMaximumIterations(s.ndt_max_iterations);
+    ndt.setInputSource(src);
+    ndt.setInputTarget(tgt);
+    result = chain<decltype(ndt), pcl::PointCloud<pcl::PointXYZ>>(
+        ndt, s.ndt_resolutions, init, [&](double r) { ndt.setResolution(static_cast<float>(r)); }, run);
+  } else if (method == PclMethod::Icp) {
+    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+    icp.setMaximumIterations(s.max_iterations);
+    icp.setTransformationEpsilon(1e-8);
+    icp.setInputSource(src);
+    icp.setInputTarget(tgt);
+    result = chain<decltype(icp), pcl::PointCloud<pcl::PointXYZ>>(
+        icp, s.correspondence_distances, init, [&](double d) { icp.setMaxCorrespondenceDistance(d); }, run);
   } else {
-    pcl::Registration<pcl::PointXYZ, pcl::PointXYZ>::Ptr reg;
-    if (method == PclMethod::Icp) {
-      auto icp = pcl::make_shared<pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
-      icp->setMaxCorrespondenceDistance(s.max_correspondence_distance);
-      icp->setMaximumIterations(s.max_iterations);
-      icp->setTransformationEpsilon(1e-8);
-      reg = icp;
-    } else if (method == PclMethod::Ndt) {
-      auto ndt = pcl::make_shared<pcl::NormalDistributionsTransform<pcl::PointXYZ, pcl::PointXYZ>>();
-      ndt->setTransformationEpsilon(s.ndt_transformation_epsilon);
-      ndt->setStepSize(s.ndt_step_size);
-      ndt->setResolution(static_cast<float>(s.ndt_resolution));
-      ndt->setMaximumIterations(s.ndt_max_iterations);
-      reg = ndt;
-    } else {
-      auto gicp = pcl::make_shared<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>();
-      gicp->setMaxCorrespondenceDistance(s.max_correspondence_distance);
-      gicp->setMaximumIterations(s.max_iterations);
-      gicp->setTransformationEpsilon(1e-8);
-      reg = gicp;
-    }
-    reg->setInputSource(src);
-    reg->setInputTarget(tgt);
-    pcl::PointCloud<pcl::PointXYZ> aligned;
-    const auto t = Clock::now();
-    reg->align(aligned, init);
-    run.registration_ms = msSince(t);
-    run.converged = reg->hasConverged();
-    result = reg->getFinalTransformation();
+    pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+    gicp.setMaximumIterations(s.max_iterations);
+    gicp.setTransformationEpsilon(1e-8);
+    gicp.setInputSource(src);
+    gicp.setInputTarget(tgt);
+    result = chain<decltype(gicp), pcl::PointCloud<pcl::PointXYZ>>(
+        gicp, s.correspondence_distances, init, [&](double d) { gicp.setMaxCorrespondenceDistance(d); }, run);
   }
   run.total_ms = msSince(start);
   run.T_target_source.matrix() = result.cast<double>();

@@ -14,19 +14,24 @@ const char* pclMethodName(PclMethod method);  // "pcl-icp", "pcl-icp-normals", "
 
 struct PclSettings {
   double voxel_size = 0.25;              // pcl::VoxelGrid leaf; 0 = no downsampling
-  double max_correspondence_distance = 0.5;
-  int max_iterations = 64;
+  // ICP / ICP-with-normals / GICP: align() is run once per distance, coarse to fine, each run
+  // starting from the last one's result (PCL's solvers take one distance, so a schedule is a chain).
+  std::vector<double> correspondence_distances = {0.5};
+  int max_iterations = 64;               // per run of the chain
   int normal_neighbours = 10;            // IcpWithNormals (pcl::NormalEstimationOMP)
-  double ndt_resolution = 1.0;           // the NDT tutorial's parameters
+  // NDT cell sizes, coarse to fine, chained like the ICP distances (one entry: one run).
+  std::vector<double> ndt_resolutions = {1.0};
   double ndt_step_size = 0.1;
   double ndt_transformation_epsilon = 0.01;
   int ndt_max_iterations = 35;
   int threads = 1;                       // only the normal estimation has a thread option in PCL 1.13
+  std::string describe() const;          // one line for the benchmark's settings block
 };
 
 struct PclRun {
   geometry::Pose3 T_target_source = geometry::Pose3::Identity();
-  bool converged = false;
+  bool converged = false;  // hasConverged() of every run of the chain
+  int runs = 0;
   std::size_t source_points = 0, target_points = 0;  // after PCL's own downsampling
   double total_ms = 0.0;         // downsampling + normals + align
   double registration_ms = 0.0;  // align() only

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 
 #include "mapstation/registration/local_geometry.hpp"
 #include "mapstation/registration/residuals.hpp"
@@ -177,8 +178,12 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
     while (result.iterations < options.max_iterations) {
       const NormalEquations ne = linearize(points, target, T, distance, kernel, plane, parallel);
       const auto step = detail::iterate(ne, points.size(), gate,
-                                        "have a target point within " + std::to_string(distance) + " m", T, result, first);
+                                        "have a target point within that distance", T, result, first);
       if (step == detail::Iteration::Failed) {
+        char text[160];
+        std::snprintf(text, sizeof text, "ICP stage %zu of %zu (%.2f m correspondence distance): ", stage + 1,
+                      options.correspondence_distances.size(), distance);
+        result.message = text + result.message;
         result.T_target_source = initial_guess;
         return finish(result);
       }
@@ -195,7 +200,9 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
   const NormalEquations ne = linearize(source, target, T, final_distance, options.kernel, plane, parallel);
   if (ne.matched < needed) {
     result.status = RegistrationStatus::TooFewCorrespondences;
-    result.message = "only " + std::to_string(ne.matched) + " correspondences at the solution";
+    result.message = "ICP at the solution: only " + std::to_string(ne.matched) + " of " + std::to_string(source.size()) +
+                     " source points have a target point within " + std::to_string(final_distance) + " m (at least " +
+                     std::to_string(needed) + " needed)";
     result.T_target_source = initial_guess;
     return finish(result);
   }

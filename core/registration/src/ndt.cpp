@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <utility>
 
 #include "mapstation/registration/icp.hpp"
@@ -23,14 +24,17 @@ struct NdtCell {
 
 struct NdtLevel {
   double resolution = 1.0;
+  std::size_t covered_points = 0;  // target points in the cells kept
   std::vector<NdtCell> cells;
   detail::VoxelTable table;
 };
 
 struct NdtTarget::Levels {
   std::vector<NdtLevel> levels;
+  std::vector<double> requested;  // options.resolutions the target was built for
   int min_points_per_cell = 0;
   double eigenvalue_ratio = 0.0;
+  double min_cell_coverage = 0.0;
 };
 
 namespace {
@@ -101,6 +105,7 @@ NdtLevel buildLevel(const std::vector<Eigen::Vector3d>& points, double resolutio
   for (std::size_t c = 0; c < moments.size(); ++c) {
     if (!ok[c]) continue;
     level.table.insert(moments[c].key, static_cast<std::int32_t>(level.cells.size()));
+    level.covered_points += moments[c].count;
     level.cells.push_back(cells[c]);
   }
   return level;
@@ -156,10 +161,12 @@ std::string NdtOptions::validate() const {
   if (max_iterations_per_level < 1) return "ndt.max_iterations_per_level must be at least 1";
   if (min_points_per_cell < 3) return "ndt.min_points_per_cell must be at least 3 (a covariance needs them)";
   if (!(eigenvalue_ratio > 0.0 && eigenvalue_ratio <= 1.0)) return "ndt.eigenvalue_ratio must lie in (0, 1]";
+  if (!(min_cell_coverage >= 0.0 && min_cell_coverage < 1.0)) return "ndt.min_cell_coverage must lie in [0, 1)";
   if (!(kernel.scale > 0.0)) return "ndt.kernel scale must be positive";
   if (!(translation_tolerance > 0.0) || !(rotation_tolerance > 0.0)) return "ndt tolerances must be positive";
   if (!(coarse_tolerance_factor >= 1.0)) return "ndt.coarse_tolerance_factor must be at least 1";
   if (neighbour_cells != 1 && neighbour_cells != 7) return "ndt.neighbour_cells must be 1 or 7";
+  if (coarse_neighbour_cells != 1 && coarse_neighbour_cells != 7) return "ndt.coarse_neighbour_cells must be 1 or 7";
   if (min_points < 3) return "ndt.min_points must be at least 3";
   if (!(min_correspondence_ratio >= 0.0 && min_correspondence_ratio <= 1.0)) {
     return "ndt.min_correspondence_ratio must lie in [0, 1]";
@@ -179,17 +186,36 @@ NdtTarget& NdtTarget::operator=(NdtTarget&&) noexcept = default;
 
 NdtTarget::NdtTarget(std::vector<Eigen::Vector3d> points, const NdtOptions& options)
     : tree_(std::move(points)), levels_(std::make_unique<Levels>()) {
+  levels_->requested = options.resolutions;
   levels_->min_points_per_cell = options.min_points_per_cell;
   levels_->eigenvalue_ratio = options.eigenvalue_ratio;
+  levels_->min_cell_coverage = options.min_cell_coverage;
   detail::Parallel parallel(options.threads);
+  const double total = static_cast<double>(tree_.points().size());
   for (double r : options.resolutions) {
-    levels_->levels.push_back(
-        buildLevel(tree_.points(), r, options.min_points_per_cell, options.eigenvalue_ratio, parallel));
+    NdtLevel level = buildLevel(tree_.points(), r, options.min_points_per_cell, options.eigenvalue_ratio, parallel);
+    // Too sparse for these cells: twice as large, up to the previous level's size (the first
+    // level up to 8 times its own: a cloud that sparse is left to fail on its correspondences).
+    const double ceiling = levels_->levels.empty() ? 16.0 * r : levels_->levels.back().resolution;
+    while (static_cast<double>(level.covered_points) < options.min_cell_coverage * total &&
+           2.0 * level.resolution <= ceiling * (1.0 - 1e-9)) {
+      level = buildLevel(tree_.points(), 2.0 * level.resolution, options.min_points_per_cell, options.eigenvalue_ratio,
+                         parallel);
+    }
+    if (static_cast<double>(level.covered_points) < options.min_cell_coverage * total && !levels_->levels.empty()) {
+      continue;  // no size between this and the previous level is dense enough: the previous one is the finest
+    }
+    levels_->levels.push_back(std::move(level));
   }
 }
 
 std::size_t NdtTarget::levels() const { return levels_->levels.size(); }
 std::size_t NdtTarget::cellCount(std::size_t level) const { return levels_->levels.at(level).cells.size(); }
+std::vector<double> NdtTarget::resolutions() const {
+  std::vector<double> out;
+  for (const NdtLevel& level : levels_->levels) out.push_back(level.resolution);
+  return out;
+}
 
 RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const NdtTarget& target,
                             const Pose3& initial_guess, const NdtOptions& options) {
@@ -207,10 +233,10 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
     return finish(result);
   }
   const NdtTarget::Levels& storage = target.storage();
-  bool same = storage.levels.size() == options.resolutions.size() &&
-              storage.min_points_per_cell == options.min_points_per_cell &&
-              storage.eigenvalue_ratio == options.eigenvalue_ratio;
-  for (std::size_t l = 0; same && l < storage.levels.size(); ++l) same = storage.levels[l].resolution == options.resolutions[l];
+  const bool same = storage.requested == options.resolutions &&
+                    storage.min_points_per_cell == options.min_points_per_cell &&
+                    storage.eigenvalue_ratio == options.eigenvalue_ratio &&
+                    storage.min_cell_coverage == options.min_cell_coverage;
   if (!same && !target.tree().empty()) {
     result.status = RegistrationStatus::InvalidOptions;
     result.message = "the NDT target was built with other resolutions or cell settings than these options";
@@ -237,15 +263,19 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
         finest ? needed : detail::neededMatches(points.size(), std::min(options.min_points, points.size()),
                                                 options.min_correspondence_ratio);
     const double factor = finest ? 1.0 : options.coarse_tolerance_factor;
+    const int neighbours = finest ? options.neighbour_cells : options.coarse_neighbour_cells;
     converged = false;
     const detail::IterationGate gate{level_needed, radius, options.degeneracy_ratio,
                                      factor * options.translation_tolerance, factor * options.rotation_tolerance};
     for (int it = 0; it < options.max_iterations_per_level; ++it) {
-      const NormalEquations ne = linearize(points, level, T, options.kernel, options.neighbour_cells, parallel);
-      const auto step = detail::iterate(ne, points.size(), gate,
-                                        "fall near an NDT cell of " + std::to_string(level.resolution) + " m", T,
-                                        result, first);
+      const NormalEquations ne = linearize(points, level, T, options.kernel, neighbours, parallel);
+      const auto step = detail::iterate(ne, points.size(), gate, "fall in an occupied cell", T, result, first);
       if (step == detail::Iteration::Failed) {
+        // Which stage failed (and after how many steps) tells a far guess from a sparse target.
+        char stage[160];
+        std::snprintf(stage, sizeof stage, "NDT stage %zu of %zu (%.2f m cells, iteration %d of the stage): ", l + 1,
+                      storage.levels.size(), level.resolution, it + 1);
+        result.message = stage + result.message;
         result.T_target_source = initial_guess;
         return finish(result);
       }
@@ -261,7 +291,12 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
   // that slid off the overlap would be reported as converged.
   if (last.matched < needed) {
     result.status = RegistrationStatus::TooFewCorrespondences;
-    result.message = "only " + std::to_string(last.matched) + " source points fall near an NDT cell at the solution";
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "NDT at the solution (%.2f m cells): only %zu of %zu source points fall in an occupied cell (at least "
+                  "%zu needed)",
+                  storage.levels.back().resolution, last.matched, source.size(), needed);
+    result.message = text;
     result.T_target_source = initial_guess;
     return finish(result);
   }

@@ -61,8 +61,8 @@ struct IterationGate {
 // One iteration on the linearization `ne` of `points` source points: checks that enough points
 // matched and that H is well conditioned, then T <- T exp(delta) (right perturbation) and counts
 // it in result.iterations. On failure it sets result's status and message (the caller then returns
-// the initial guess); `overlap_text` ends the too-few-matches message ("have a target point within
-// 0.5 m"). The first call (`first` true) records result.initial_cost.
+// the initial guess, after prefixing the message with its stage); `overlap_text` ends the
+// too-few-matches message ("have a target point within that distance"). The first call (`first` true) records result.initial_cost.
 Iteration iterate(const NormalEquations& ne, std::size_t points, const IterationGate& gate,
                   const std::string& overlap_text, geometry::Pose3& T, RegistrationResult& result, bool& first);
 

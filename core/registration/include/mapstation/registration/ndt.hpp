@@ -26,6 +26,12 @@ struct NdtOptions {
   double target_voxel_size = 0.1;
   // Cells with fewer target points have no reliable covariance and are left out.
   int min_points_per_cell = 5;
+  // A level whose cells (those with min_points_per_cell) hold less than this share of the target
+  // points is rebuilt with cells twice as large, until it does or it reaches the previous level's
+  // size (then merged with it); 0 = keep the levels as given. On sparse keyframes (FAST-LIO2's
+  // Livox scans, ~5000 points over 50 m) a 0.5 m cell rarely holds 5 points, so the finest level
+  // finds almost no cells and the solve fails however good the guess.
+  double min_cell_coverage = 0.5;
   // Covariance regularisation: eigenvalues below this share of the largest are raised to it
   // (Magnusson uses 0.001-0.01), so a planar cell has a finite Sigma^-1 across the plane.
   double eigenvalue_ratio = 0.01;
@@ -39,8 +45,11 @@ struct NdtOptions {
   // Coarser levels run on an even subset of about this many source points; 0 = always all.
   std::size_t coarse_points = 1500;
   // Cells a point is compared with: 1 = the cell holding it (fast), 7 = also its six face
-  // neighbours (a wider basin, seven times the lookups).
+  // neighbours (a wider basin, seven times the lookups). The levels before the finest use
+  // coarse_neighbour_cells: with one cell, a 1 m / 10 deg guess on a KITTI pair (points moved by
+  // up to 4 m) ends 37-73 cm off from half the directions tried; with seven it converges (issue 20).
   int neighbour_cells = 1;
+  int coarse_neighbour_cells = 7;
   std::size_t min_points = 10;
   double min_correspondence_ratio = 0.05;
   double min_thickness_ratio = 0.01;    // see IcpOptions
@@ -64,6 +73,8 @@ class NdtTarget {
   const KdTree& tree() const { return tree_; }
   std::size_t levels() const;
   std::size_t cellCount(std::size_t level) const;
+  // The cell edge of each level as built (options.resolutions after min_cell_coverage).
+  std::vector<double> resolutions() const;
 
   struct Levels;  // private storage (src/ndt.cpp)
   const Levels& storage() const { return *levels_; }
