@@ -14,9 +14,10 @@ mapstation_add_test(registration_tests
     transform_file_test.cpp
   LIBS mapstation_registration mapstation_simulation mapstation_io)
 
-# Real data (skipped without shared/data): the small_gicp pair against its reference.
-mapstation_add_test(registration_real_data_tests SOURCES real_pair_test.cpp
-  LIBS mapstation_registration mapstation_io)
+# Real data (skipped without shared/data): the small_gicp pair against its reference; convergence
+# from perturbed guesses on the KITTI pair, BALM and hku_mb keyframes (real_pairs.cpp).
+mapstation_add_test(registration_real_data_tests SOURCES real_pair_test.cpp convergence_real_data_test.cpp real_pairs.cpp
+  LIBS mapstation_registration mapstation_io TIMEOUT 600)
 
 # Scan Context place recognition: descriptor invariances and the query on simulated garage scans;
 # on the real Livox keyframes of hku_mb_keyframes (skipped without shared/data), precision and
