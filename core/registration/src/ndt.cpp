@@ -115,8 +115,10 @@ NdtLevel buildLevel(const std::vector<Eigen::Vector3d>& points, double resolutio
 // the Gaussian next door, which widens the basin of convergence).
 constexpr int kNeighbours[7][3] = {{0, 0, 0}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 
+// `nearest_only`: of the cells looked up, only the one with the smallest Mahalanobis distance
+// contributes (a wide basin without the neighbours' means pulling the point sideways).
 NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const NdtLevel& level, const Pose3& T,
-                          const RobustKernel& kernel, int neighbour_cells, detail::Parallel& parallel) {
+                          const RobustKernel& kernel, int neighbour_cells, bool nearest_only, detail::Parallel& parallel) {
   const double inverse = 1.0 / level.resolution;
   return parallel.reduce<NormalEquations>(
       source.size(), detail::kChunk, [&](std::size_t b, std::size_t e, NormalEquations& ne) {
@@ -126,18 +128,8 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const NdtL
           const std::uint64_t key = detail::voxelOf(q, inverse);
           if (key == detail::kInvalidVoxel) continue;
           const Matrix36d Jq = transformedPointJacobian(T, p);  // d(Tp)/d delta, shared by its cells
-          bool any = false;
-          for (int n = 0; n < neighbour_cells; ++n) {
-            const int* o = kNeighbours[n];
-            const std::int32_t c = level.table.find(o[0] == 0 && o[1] == 0 && o[2] == 0
-                                                        ? key
-                                                        : detail::neighbourVoxel(key, o[0], o[1], o[2]));
-            if (c == detail::VoxelTable::kAbsent) continue;
-            any = true;
-            const NdtCell& cell = level.cells[static_cast<std::size_t>(c)];
-            const Eigen::Vector3d r = cell.sqrt_information * (q - cell.mean);
+          const auto add = [&](const NdtCell& cell, const Eigen::Vector3d& r, double s) {
             const Matrix36d J = cell.sqrt_information * Jq;
-            const double s = r.squaredNorm();
             const double w = kernel.weight(s);
             ne.H.noalias() += w * J.transpose() * J;
             ne.g.noalias() += w * J.transpose() * r;
@@ -145,8 +137,30 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const NdtL
             ne.weighted_squares += w * s;
             ne.weighted_dimensions += 3.0 * w;
             ++ne.residuals;
+          };
+          const NdtCell* best = nullptr;
+          Eigen::Vector3d best_r = Eigen::Vector3d::Zero();
+          double best_s = INFINITY;
+          for (int n = 0; n < neighbour_cells; ++n) {
+            const int* o = kNeighbours[n];
+            const std::int32_t c = level.table.find(o[0] == 0 && o[1] == 0 && o[2] == 0
+                                                        ? key
+                                                        : detail::neighbourVoxel(key, o[0], o[1], o[2]));
+            if (c == detail::VoxelTable::kAbsent) continue;
+            const NdtCell& cell = level.cells[static_cast<std::size_t>(c)];
+            const Eigen::Vector3d r = cell.sqrt_information * (q - cell.mean);
+            const double s = r.squaredNorm();
+            if (!nearest_only) {
+              add(cell, r, s);
+            } else if (s < best_s) {
+              best = &cell;
+              best_r = r;
+              best_s = s;
+            }
+            if (!nearest_only) best = &cell;  // marks the point as matched
           }
-          if (any) ++ne.matched;
+          if (nearest_only && best) add(*best, best_r, best_s);
+          if (best) ++ne.matched;
         }
       });
 }
@@ -268,7 +282,7 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
     const detail::IterationGate gate{level_needed, radius, options.degeneracy_ratio,
                                      factor * options.translation_tolerance, factor * options.rotation_tolerance};
     for (int it = 0; it < options.max_iterations_per_level; ++it) {
-      const NormalEquations ne = linearize(points, level, T, options.kernel, neighbours, parallel);
+      const NormalEquations ne = linearize(points, level, T, options.kernel, neighbours, !finest, parallel);
       const auto step = detail::iterate(ne, points.size(), gate, "fall in an occupied cell", T, result, first);
       if (step == detail::Iteration::Failed) {
         // Which stage failed (and after how many steps) tells a far guess from a sparse target.
@@ -286,7 +300,7 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
     }
   }
   T = geometry::orthonormalized(T);
-  last = linearize(source, storage.levels.back(), T, options.kernel, options.neighbour_cells, parallel);
+  last = linearize(source, storage.levels.back(), T, options.kernel, options.neighbour_cells, false, parallel);
   // The last step moved the pose after its checks: the solution must pass them too, or a pose
   // that slid off the overlap would be reported as converged.
   if (last.matched < needed) {

@@ -46,8 +46,9 @@ struct NdtOptions {
   std::size_t coarse_points = 1500;
   // Cells a point is compared with: 1 = the cell holding it (fast), 7 = also its six face
   // neighbours (a wider basin, seven times the lookups). The levels before the finest use
-  // coarse_neighbour_cells: with one cell, a 1 m / 10 deg guess on a KITTI pair (points moved by
-  // up to 4 m) ends 37-73 cm off from half the directions tried; with seven it converges (issue 20).
+  // coarse_neighbour_cells, and there a point is compared with the nearest of them only (in
+  // Mahalanobis distance): with one cell, a 1 m / 10 deg guess on a KITTI pair (points moved by up
+  // to 4 m) ends 37-73 cm off from half the directions tried; with seven it converges (issue 20).
   int neighbour_cells = 1;
   int coarse_neighbour_cells = 7;
   std::size_t min_points = 10;
