@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
   pcl_defaults.correspondence_distances = defaults.icp.correspondence_distances;  // the same schedule as ours
   // The tuned NDT: the best of registration_convergence_bench --pcl-ndt-sweep (BENCHMARK.md).
   mapstation::bench::PclSettings tuned_ndt;
-  tuned_ndt.ndt_resolutions = {1.0};
+  tuned_ndt.ndt_resolutions = {2.0, 1.0};  // chained, as in the sweep
   tuned_ndt.ndt_step_size = 0.5;
   tuned_ndt.ndt_transformation_epsilon = 1e-4;
   tuned_ndt.ndt_max_iterations = 100;

@@ -264,11 +264,13 @@ int main(int argc, char** argv) {
   reg::RegistrationOptions plane = ndt;
   plane.method = reg::RegistrationMethod::PlaneIcp;
 
+  // The best of the recorded sweep (BENCHMARK.md, 2026-12-24): 2 -> 1 m cells, step 0.5, epsilon
+  // 1e-4, 100 iterations (the tutorial's 1 m / 0.1 / 0.01 / 35 brings none of the runs within 3 cm).
   mapstation::bench::PclSettings pcl_ndt;
   pcl_ndt.ndt_resolutions = {2.0, 1.0};
-  pcl_ndt.ndt_step_size = 0.1;
-  pcl_ndt.ndt_max_iterations = 35;
-  pcl_ndt.ndt_transformation_epsilon = 0.01;
+  pcl_ndt.ndt_step_size = 0.5;
+  pcl_ndt.ndt_max_iterations = 100;
+  pcl_ndt.ndt_transformation_epsilon = 1e-4;
   mapstation::bench::PclSettings pcl_icp;
   pcl_icp.correspondence_distances = plane.icp.correspondence_distances;
 
