@@ -1,6 +1,9 @@
 // `mapstation register`: registers one point cloud onto another and prints T_target_source.
 // Only flag parsing lives here; the registration is core/registration, the readers core/io.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -20,12 +23,14 @@ namespace {
 
 const char* const kSynopsis =
     "usage: mapstation register SOURCE TARGET [--method icp|plane-icp|ndt] [--init T.txt] [--voxel 0.25]\n"
-    "                           [--threads N] [-o T.txt] [--json F]\n"
+    "                           [--schedule M,M,...] [--threads N] [-o T.txt] [--json F]\n"
     "\n"
     "Registers the SOURCE cloud onto the TARGET cloud (PCD, PLY, LAS or KITTI .bin) and prints\n"
     "T_target_source, the 4x4 matrix that maps source points into the target frame, with the\n"
     "fitness (share of source points within the final correspondence distance), the inlier RMSE,\n"
-    "the iterations and the time.\n";
+    "the iterations and the time. Both methods run coarse to fine: NDT over cells of 2, 1 and 0.5 m\n"
+    "(the coarse ones wide enough for a guess about 1 m / 10 deg off), ICP over correspondence\n"
+    "distances of 1.5 and 0.5 m; a failure names the stage that failed.\n";
 const char* const kExitCodes =
     "Exit codes: 0 registered, 1 unreadable input or a failed registration (the reason is printed),\n"
     "2 bad usage.";
@@ -35,6 +40,7 @@ const Command& registerCommand_();
 struct RegisterArguments {
   std::vector<std::string> clouds;
   std::string init, output, json;
+  std::vector<double> schedule;  // empty: the method's default
   registration::RegistrationOptions options;
 };
 
@@ -50,6 +56,28 @@ Flags registerFlags(RegisterArguments& out) {
          &out.init);
   f.number("--voxel", "M", "voxel size of the downsampling in metres, default 0.25 (0 keeps every point)",
            &out.options.voxel_size, FlagBounds::atLeast(0.0));
+  f.custom("--schedule", FlagKind::String, "M,M,...",
+           "coarse-to-fine stages in metres, coarse first: NDT cell sizes (default 2,1,0.5) or\n"
+           "ICP correspondence distances (default 1.5,0.5); the last one is the finest",
+           [&out](const std::string& value) -> std::string {
+             out.schedule.clear();
+             std::size_t start = 0;
+             while (start <= value.size()) {
+               const std::size_t comma = std::min(value.find(',', start), value.size());
+               const std::string item = value.substr(start, comma - start);
+               char* end = nullptr;
+               const double m = std::strtod(item.c_str(), &end);
+               if (item.empty() || end != item.c_str() + item.size() || !(m > 0.0) || !std::isfinite(m)) {
+                 return "--schedule needs positive numbers separated by commas, got '" + value + "'";
+               }
+               if (!out.schedule.empty() && m > out.schedule.back()) {
+                 return "--schedule goes coarse to fine: each stage at most the one before, got '" + value + "'";
+               }
+               out.schedule.push_back(m);
+               start = comma + 1;
+             }
+             return {};
+           });
   f.integer<int>("--threads", "N", "worker threads, default 1 (0 = all cores); results do not depend on it",
                  &out.options.threads, FlagBounds::atLeast(0.0));
   f.path("-o", "FILE", "also write T_target_source to FILE (same 16-number format as --init)", &out.output);
@@ -67,6 +95,13 @@ std::string parseArguments(const std::vector<std::string>& args, RegisterArgumen
   if (out.clouds.size() != 2) {
     return "expected SOURCE and TARGET, got " + std::to_string(out.clouds.size()) + " cloud file" +
            (out.clouds.size() == 1 ? "" : "s");
+  }
+  if (!out.schedule.empty()) {
+    if (out.options.method == registration::RegistrationMethod::Ndt) {
+      out.options.ndt.resolutions = out.schedule;
+    } else {
+      out.options.icp.correspondence_distances = out.schedule;
+    }
   }
   // NDT's fitness uses the same gate as ICP's final correspondence distance.
   out.options.ndt.inlier_distance = out.options.icp.correspondence_distances.back();

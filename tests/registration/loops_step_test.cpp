@@ -370,6 +370,13 @@ TEST(RegisterCommand, PrintsTheTransformAndWritesItAndTheJson) {
   const auto ndt = mt::runMapstation({"register", (dir / "scans/scan_1.pcd").string(), (dir / "scans/scan_0.pcd").string(),
                                       "--method", "ndt", "--init", (dir / "T.txt").string()});
   EXPECT_EQ(ndt.exit_code, 0) << ndt.err;
+
+  // An explicit coarse-to-fine schedule (NDT cells here), from identity.
+  const auto scheduled = mt::runMapstation({"register", (dir / "scans/scan_1.pcd").string(),
+                                            (dir / "scans/scan_0.pcd").string(), "--method", "ndt", "--schedule",
+                                            "4,2,1,0.5", "-o", (dir / "T_ndt.txt").string()});
+  ASSERT_EQ(scheduled.exit_code, 0) << scheduled.err;
+  EXPECT_LT(mt::translationError(registration::readTransformFile(dir / "T_ndt.txt"), truth), 0.02);
 }
 
 TEST(RegisterCommand, BadInputExitsWithAClearMessage) {
@@ -380,6 +387,12 @@ TEST(RegisterCommand, BadInputExitsWithAClearMessage) {
   run = mt::runMapstation({"register", "a.pcd", "b.pcd", "--method", "gicp"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.err.find("gicp"), std::string::npos);
+  run = mt::runMapstation({"register", "a.pcd", "b.pcd", "--schedule", "0.5,1"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("coarse to fine"), std::string::npos) << run.err;
+  run = mt::runMapstation({"register", "a.pcd", "b.pcd", "--schedule", "1,,0.5"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("positive numbers"), std::string::npos) << run.err;
   run = mt::runMapstation({"register", (dir / "missing.pcd").string(), (dir / "missing2.pcd").string()});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find("missing.pcd"), std::string::npos) << run.err;
