@@ -64,12 +64,15 @@ def convert(lines):
         out += ["- `%s`" % s for s in settings]
         out.append("")
     block = []
+    # The header of the table a remark interrupted: rows after the remark continue that table.
+    last_header = []
 
     def flush():
         if not block:
             return
         if len(block) >= 2 and is_table_line(block[0]):
             out.extend(emit_table(block))
+            last_header[:] = [block[0]]
         else:
             out.extend(l.strip() + "  " for l in block)
         out.append("")
@@ -78,10 +81,16 @@ def convert(lines):
     for line in lines[i:]:
         if not line.strip():
             flush()
+            last_header.clear()
             continue
-        # Lines that are not columns (a remark, a summary) end the table above them.
+        # Lines that are not columns (a title, a remark, a summary) end the table above them, and a
+        # table that starts below a title starts a block of its own.
         if block and is_table_line(block[0]) and not is_table_line(line) and not line.startswith(" "):
             flush()
+        elif block and not is_table_line(block[0]) and is_table_line(line):
+            flush()
+            if last_header and len(cells(line)) == len(cells(last_header[0])):
+                block.append(last_header[0])
         block.append(line)
     flush()
     while out and out[-1] == "":
