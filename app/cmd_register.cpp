@@ -29,7 +29,8 @@ const char* const kSynopsis =
     "T_target_source, the 4x4 matrix that maps source points into the target frame, with the\n"
     "fitness (share of source points within the final correspondence distance), the inlier RMSE,\n"
     "the iterations and the time. Both methods run coarse to fine: NDT over cells of 2, 1 and 0.5 m\n"
-    "(the coarse ones wide enough for a guess about 1 m / 10 deg off), ICP over correspondence\n"
+    "(on dense scans the coarse ones catch a guess about 1 m / 10 deg off; sparse, little-overlapping\n"
+    "scans need a closer guess or plane-icp), ICP over correspondence\n"
     "distances of 1.5 and 0.5 m; a failure names the stage that failed.\n";
 const char* const kExitCodes =
     "Exit codes: 0 registered, 1 unreadable input or a failed registration (the reason is printed),\n"

@@ -56,7 +56,10 @@ def suite_of(test):
     for prop in test.get("properties", []):
         if prop.get("name") == "LABELS" and prop.get("value"):
             return prop["value"][0]
-    command = test.get("command") or [test["name"]]
+    command = test.get("command")
+    if not command:
+        # A test whose executable is gone (a stale gtest listing): its name is not a suite's.
+        raise InputError(f"test {test['name']}: no command: its executable is missing (not built?)")
     return os.path.basename(command[0])
 
 

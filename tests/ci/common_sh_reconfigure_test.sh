@@ -7,6 +7,9 @@
 # --fresh), so the test runs in a second without configuring the project.
 # usage: common_sh_reconfigure_test.sh REPO_ROOT
 set -u
+# The cases set these themselves: under .ci/run (MAPSTATION_REQUIRE_GUI=1) or with ccache switched off
+# the inherited values would make the cases test nothing.
+unset MAPSTATION_REQUIRE_GUI MAPSTATION_NO_CCACHE
 REPO="$1"
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/mapstation_common_sh_test_XXXXXX")"
 trap 'rm -rf "$WORK"' EXIT
@@ -107,6 +110,8 @@ expect_cache "Debug cache" "CMAKE_BUILD_TYPE:STRING=Release"
 run_case "CMAKE_EXTRA_ARGS overrides a default (last one wins)" "configure fresh build" -- -DCMAKE_BUILD_TYPE=Debug
 expect_cache "Debug asked" "CMAKE_BUILD_TYPE:STRING=Debug"
 run_case "(Debug asked again)" "build" -- -DCMAKE_BUILD_TYPE=Debug
+run_case "(the same Release folder, built again)" "configure fresh build" --
+run_case "(and again: nothing differs)" "build" --
 run_case "MAPSTATION_REQUIRE_GUI=1 (CI) reconfigures a folder configured without it" "configure fresh build" MAPSTATION_REQUIRE_GUI=1 --
 expect_cache "require GUI" "MAPSTATION_REQUIRE_GUI:STRING=ON"
 rm "$BUILD/mapstation_configure_args.txt"

@@ -170,7 +170,8 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const NdtL
 std::string NdtOptions::validate() const {
   if (resolutions.empty()) return "ndt.resolutions must list at least one cell size";
   for (double r : resolutions) {
-    if (!(r > 0.0) || !std::isfinite(r)) return "ndt.resolutions must be positive and finite";
+    // 1 km cells are already far beyond any scan; the cap also keeps the coarsening's doubling finite.
+    if (!(r > 0.0) || !(r <= 1000.0)) return "ndt.resolutions must be positive and at most 1000 m";
   }
   if (max_iterations_per_level < 1) return "ndt.max_iterations_per_level must be at least 1";
   if (min_points_per_cell < 3) return "ndt.min_points_per_cell must be at least 3 (a covariance needs them)";
@@ -231,6 +232,27 @@ std::vector<double> NdtTarget::resolutions() const {
   return out;
 }
 
+namespace {
+// When the target was too sparse for some asked cell sizes, the stages run are not those asked: a
+// failure says which were run, so "stage 2 of 2" is not read against a schedule of three.
+std::string coarsenedNote(const NdtTarget::Levels& storage) {
+  std::vector<double> used;
+  for (const NdtLevel& level : storage.levels) used.push_back(level.resolution);
+  if (used == storage.requested) return {};
+  const auto list = [](const std::vector<double>& v) {
+    std::string out;
+    char number[32];
+    for (double r : v) {
+      std::snprintf(number, sizeof number, "%s%g", out.empty() ? "" : ", ", r);
+      out += number;
+    }
+    return out;
+  };
+  return "; the target was too sparse for some cells asked (" + list(storage.requested) + " m), so the stages ran " +
+         list(used) + " m";
+}
+}  // namespace
+
 RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const NdtTarget& target,
                             const Pose3& initial_guess, const NdtOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -287,9 +309,9 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
       if (step == detail::Iteration::Failed) {
         // Which stage failed (and after how many steps) tells a far guess from a sparse target.
         char stage[160];
-        std::snprintf(stage, sizeof stage, "NDT stage %zu of %zu (%.2f m cells, iteration %d of the stage): ", l + 1,
+        std::snprintf(stage, sizeof stage, "NDT stage %zu of %zu (%.2f m cells, iteration %d of the stage", l + 1,
                       storage.levels.size(), level.resolution, it + 1);
-        result.message = stage + result.message;
+        result.message = stage + coarsenedNote(storage) + "): " + result.message;
         result.T_target_source = initial_guess;
         return finish(result);
       }
