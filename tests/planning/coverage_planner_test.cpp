@@ -86,6 +86,33 @@ TEST(CoveragePlanner, PillarRoomFullCoverageNoCollision) {
   }
 }
 
+// A vertex on a cell corner next to an obstacle: unrounded it lies (by floor) in a cell the disc
+// fits in, but the written path is rounded to 0.1 mm and the checker floors the rounded value into
+// the neighbour, 3 cells (0.15 m) from the obstacle. The check counts both cells, the repair moves
+// the vertex inside its own cell, and the rounded vertex then stays there.
+TEST(CoveragePlanner, VertexOnACellCornerNextToAnObstacle) {
+  auto g = blankGrid(30, 30, 0.05, Occupancy::Free);
+  g.at(15, 15) = Occupancy::Occupied;
+  const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, std::nullopt);
+  // Cell 11 of row 15 is 4 cells from the obstacle (the checker's limit: radius less one cell),
+  // cell 12 is 3: the corner x = 12, y = 15 between them, a hair on the good side.
+  const double res = 0.05;
+  const Eigen::Vector2d corner(12.0 * res - 1e-12, 15.0 * res + 1e-12);
+  ASSERT_EQ(cs.cellOf(corner), Eigen::Vector2i(11, 15));
+  // Rounded to 0.1 mm it lies on the grid line: which cell the checker floors it into is up to the
+  // last bit of the map origin's arithmetic (on uos_rilo it was the bad one).
+  ASSERT_NEAR(std::round(corner.x() * 1e4) / 1e4 / res, 12.0, 1e-9);
+  std::vector<Eigen::Vector2d> path{{5.5 * res, 15.5 * res}, corner};
+  EXPECT_EQ(checkPath(cs, path).collisions, 1u);
+  EXPECT_EQ(moveOffCellBoundaries(path, cs), 1u);
+  EXPECT_EQ(path[0], Eigen::Vector2d(5.5 * res, 15.5 * res));  // a centre stays
+  EXPECT_LE((path[1] - corner).norm(), 0.03 * res);
+  EXPECT_EQ(checkPath(cs, path).collisions, 0u);
+  const double rx = std::round(path[1].x() * 1e4) / 1e4, ry = std::round(path[1].y() * 1e4) / 1e4;
+  EXPECT_EQ(static_cast<int>(std::floor(rx / res)), 11);
+  EXPECT_EQ(static_cast<int>(std::floor(ry / res)), 15);
+}
+
 TEST(CoveragePlanner, CheckerCatchesACollisionAndMissingCoverage) {
   auto g = blankGrid(100, 80);
   fillRect(g, 5, 5, 95, 75, Occupancy::Free);

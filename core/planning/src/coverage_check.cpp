@@ -62,10 +62,19 @@ PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vecto
   // grid or closer than the radius less one cell (the tolerance) to a non-free cell centre.
   const double r_cells = cs.radius / cs.resolution;
   double min_clear = std::numeric_limits<double>::infinity();
+  // The worst clearance over the cells the sample may be floored into after rounding.
   const auto clearanceAt = [&](const Eigen::Vector2d& p) {
-    const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
-    if (x < 0 || y < 0 || x >= w || y >= h) return -1.0;
-    return static_cast<double>(cs.clearance[static_cast<std::size_t>(y) * w + x]);
+    const double tol = kBoundaryToleranceCells;
+    const int x0 = static_cast<int>(std::floor(p.x() - tol)), x1 = static_cast<int>(std::floor(p.x() + tol));
+    const int y0 = static_cast<int>(std::floor(p.y() - tol)), y1 = static_cast<int>(std::floor(p.y() + tol));
+    double worst = std::numeric_limits<double>::infinity();
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        if (x < 0 || y < 0 || x >= w || y >= h) return -1.0;
+        worst = std::min(worst, static_cast<double>(cs.clearance[static_cast<std::size_t>(y) * w + x]));
+      }
+    }
+    return worst;
   };
   for (std::size_t i = 0; i < path.size(); ++i) {
     const Eigen::Vector2d a = path[i] / cs.resolution;
@@ -81,6 +90,33 @@ PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vecto
   }
   out.min_clearance_m = path.empty() ? 0.0 : min_clear * cs.resolution;
   return out;
+}
+
+std::size_t moveOffCellBoundaries(std::vector<Eigen::Vector2d>& path, const ConfigurationSpace& cs, std::size_t first) {
+  std::size_t moved = 0;
+  const double tol = kBoundaryToleranceCells, res = cs.resolution;
+  const double limit = cs.radius / res - 1.0;  // the checker's collision: clearance below radius less one cell
+  const int w = cs.free.width, h = cs.free.height;
+  const auto bad = [&](int x, int y) {
+    return x < 0 || y < 0 || x >= w || y >= h || cs.clearance[static_cast<std::size_t>(y) * w + x] < limit;
+  };
+  const auto inside = [&](double c) {
+    const double f = c - std::floor(c);
+    return f < tol ? std::floor(c) + tol : f > 1.0 - tol ? std::floor(c) + 1.0 - tol : c;
+  };
+  for (std::size_t i = first; i < path.size(); ++i) {
+    const Eigen::Vector2d c = path[i] / res;
+    const int x0 = static_cast<int>(std::floor(c.x() - tol)), x1 = static_cast<int>(std::floor(c.x() + tol));
+    const int y0 = static_cast<int>(std::floor(c.y() - tol)), y1 = static_cast<int>(std::floor(c.y() + tol));
+    if (x0 == x1 && y0 == y1) continue;
+    bool risky = false;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) risky |= bad(x, y);
+    if (!risky) continue;
+    path[i] = Eigen::Vector2d(inside(c.x()), inside(c.y())) * res;
+    ++moved;
+  }
+  return moved;
 }
 
 }  // namespace mapstation::planning

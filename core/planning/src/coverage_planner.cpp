@@ -514,6 +514,10 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     plan.covered_before_fill_in = cs.reachable_cells ? static_cast<double>(disc.addPath(path, cs.reachable)) / cs.reachable_cells : 0.0;
   }
   plan.fill_in_runs = fillIn(cs, paths, path, fill, options.coverage_target);
+  // Fill-in and transfer vertices may sit on cell corners (lane ends clipping a corner): keep
+  // those next to an obstacle off the grid lines so the written, rounded path lies in the cells
+  // checked here.
+  moveOffCellBoundaries(path, cs, cs.start && !cs.start_snapped ? 1 : 0);
   phase("fill-in", t);
 
   t = Clock::now();

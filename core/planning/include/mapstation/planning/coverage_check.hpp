@@ -32,6 +32,21 @@ struct PathCheck {
   double min_clearance_m = 0.0;     // smallest distance from the cell of a path sample to a non-free cell centre
 };
 
+// A point this close to a grid line (in cells) may fall in either cell once the written path is
+// rounded (the CSV keeps 0.1 mm; the checker floors the rounded value). 0.02 cells is 1 mm at 5 cm.
+constexpr double kBoundaryToleranceCells = 0.02;
+
+// Collisions count every cell a sample within kBoundaryToleranceCells of a grid line could fall in,
+// so a vertex on a cell corner next to an obstacle is a collision here as it is for the checker.
 PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vector2d>& path);
+
+// Repairs vertices (local metres) that lie within kBoundaryToleranceCells of a grid line where a
+// cell they could be rounded into is too close to an obstacle (the checker's collision): each
+// moves to exactly that distance inside the cell it is in (by floor, as every internal check sees
+// it), at most 0.02 cells, so rounding cannot carry it over. Other vertices are left alone (a
+// nudge on the short chords of a rounded turn would make a sharp turn). Vertices before `first`
+// (a start the user gave) are kept. Returns how many moved.
+std::size_t moveOffCellBoundaries(std::vector<Eigen::Vector2d>& path, const ConfigurationSpace& cs,
+                                  std::size_t first = 0);
 
 }  // namespace mapstation::planning
