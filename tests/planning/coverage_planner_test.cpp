@@ -106,7 +106,7 @@ TEST(CoveragePlanner, VertexOnACellCornerNextToAnObstacle) {
   EXPECT_EQ(checkPath(cs, path).collisions, 1u);
   EXPECT_EQ(moveOffCellBoundaries(path, cs), 1u);
   EXPECT_EQ(path[0], Eigen::Vector2d(5.5 * res, 15.5 * res));  // a centre stays
-  EXPECT_LE((path[1] - corner).norm(), 0.03 * res);
+  EXPECT_LE((path[1] - corner).norm(), 0.05 * res);
   EXPECT_EQ(checkPath(cs, path).collisions, 0u);
   const double rx = std::round(path[1].x() * 1e4) / 1e4, ry = std::round(path[1].y() * 1e4) / 1e4;
   EXPECT_EQ(static_cast<int>(std::floor(rx / res)), 11);

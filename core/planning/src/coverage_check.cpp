@@ -100,9 +100,11 @@ std::size_t moveOffCellBoundaries(std::vector<Eigen::Vector2d>& path, const Conf
   const auto bad = [&](int x, int y) {
     return x < 0 || y < 0 || x >= w || y >= h || cs.clearance[static_cast<std::size_t>(y) * w + x] < limit;
   };
+  // Half as far again as the tolerance, so the moved vertex is clear of it by floating point too.
+  const double to = 1.5 * tol;
   const auto inside = [&](double c) {
     const double f = c - std::floor(c);
-    return f < tol ? std::floor(c) + tol : f > 1.0 - tol ? std::floor(c) + 1.0 - tol : c;
+    return f < tol ? std::floor(c) + to : f > 1.0 - tol ? std::floor(c) + 1.0 - to : c;
   };
   for (std::size_t i = first; i < path.size(); ++i) {
     const Eigen::Vector2d c = path[i] / res;

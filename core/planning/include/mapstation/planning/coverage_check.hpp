@@ -42,8 +42,8 @@ PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vecto
 
 // Repairs vertices (local metres) that lie within kBoundaryToleranceCells of a grid line where a
 // cell they could be rounded into is too close to an obstacle (the checker's collision): each
-// moves to exactly that distance inside the cell it is in (by floor, as every internal check sees
-// it), at most 0.02 cells, so rounding cannot carry it over. Other vertices are left alone (a
+// moves 1.5 times that distance inside the cell it is in (by floor, as every internal check sees
+// it), at most 0.03 cells, so rounding cannot carry it over. Other vertices are left alone (a
 // nudge on the short chords of a rounded turn would make a sharp turn). Vertices before `first`
 // (a start the user gave) are kept. Returns how many moved.
 std::size_t moveOffCellBoundaries(std::vector<Eigen::Vector2d>& path, const ConfigurationSpace& cs,
