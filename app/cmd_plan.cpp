@@ -140,7 +140,7 @@ int runPlan(const std::vector<std::string>& args) {
   io::writeFileAtomically(a.out, planning::planCsv(plan));
   std::cout << "map          " << a.map << " (" << grid.width << " x " << grid.height << " cells, "
             << grid.resolution << " m)\n"
-            << plan.summary() << "\nwrote " << a.out << "\n";
+            << plan.summary() << "\n" << plan.uncoveredSummary() << "\nwrote " << a.out << "\n";
   if (plan.start_snapped) std::cout << "note: the start was moved to the nearest cell where the robot fits\n";
   if (!a.json.empty()) {
     io::writeFileAtomically(a.json, planning::planReport(plan, a.options).dump(2) + "\n");

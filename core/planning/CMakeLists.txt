@@ -12,6 +12,7 @@ add_library(mapstation_planning STATIC
   src/cell_sweeps.cpp
   src/gtsp_memetic.cpp
   src/coverage_check.cpp
+  src/uncovered_area.cpp
   src/coverage_planner.cpp
   src/plan_output.cpp
 )

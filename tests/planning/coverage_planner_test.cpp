@@ -113,6 +113,56 @@ TEST(CoveragePlanner, VertexOnACellCornerNextToAnObstacle) {
   EXPECT_EQ(static_cast<int>(std::floor(ry / res)), 15);
 }
 
+// The start room A (40 x 40 cells), a separate room B (20 x 20) behind a wall, and a one-cell slot
+// (15 cells) out of A's top wall; radius 0.25 m = 5 cells, cover reach 5.5 cells. Counted by hand:
+// A's configuration space is 32 x 32 cells; its four corner cells are 4 + 4 cells off it (5.66 > 5.5),
+// as are B's four; the slot's first cell is 5 cells from A's configuration space, the other 14 more
+// than 5.5; B's 400 cells less its corners are within reach of B's configuration space.
+geometry::OccupancyGrid roomsWithSlot() {
+  auto g = blankGrid(90, 70);
+  fillRect(g, 5, 5, 45, 45, Occupancy::Free);   // A
+  fillRect(g, 60, 5, 80, 25, Occupancy::Free);  // B
+  fillRect(g, 25, 45, 26, 60, Occupancy::Free); // the slot
+  return g;
+}
+
+TEST(UncoveredArea, CategoriesOfANothingCoveredMapCountedByHand) {
+  const auto g = roomsWithSlot();
+  const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, Eigen::Vector2d(1.25, 1.25));
+  ASSERT_EQ(cs.reachable_cells, 32u * 32u);
+  const UncoveredArea u = classifyUncovered(cs, Mask(g.width, g.height), 0.25);
+  const double cell = 0.05 * 0.05;
+  EXPECT_NEAR(u.missed_reachable_m2, 1024 * cell, 1e-9);
+  EXPECT_NEAR(u.missed_within_reach_m2, (1600 - 1024 - 4 + 1) * cell, 1e-9);
+  EXPECT_NEAR(u.disconnected_m2, 396 * cell, 1e-9);
+  EXPECT_NEAR(u.too_narrow_m2, (4 + 4 + 14) * cell, 1e-9);
+  EXPECT_NEAR(u.total_m2(), (1600 + 400 + 15) * cell, 1e-9);  // a partition of the free area
+}
+
+TEST(UncoveredArea, PlanReportsWhatItLeftAndWhy) {
+  const auto g = roomsWithSlot();
+  CoveragePlanOptions o = quick();
+  o.start = Eigen::Vector2d(1.25, 1.25);
+  o.coverage_target = 1.0;
+  const CoveragePlan plan = planCoverage(g, {}, o);
+  const double cell = 0.05 * 0.05;
+  EXPECT_EQ(plan.collisions, 0u);
+  EXPECT_DOUBLE_EQ(plan.covered_fraction, 1.0);
+  EXPECT_NEAR(plan.uncovered.missed_reachable_m2, 0.0, 1e-9);
+  // Nothing the path does reaches these: fixed by the map.
+  EXPECT_NEAR(plan.uncovered.disconnected_m2, 396 * cell, 1e-9);
+  EXPECT_NEAR(plan.uncovered.too_narrow_m2, 22 * cell, 1e-9);
+  // Along A's walls: free cells the disc cannot stand on, at most the strip's 573 cells.
+  EXPECT_GE(plan.uncovered.missed_within_reach_m2, 0.0);
+  EXPECT_LE(plan.uncovered.missed_within_reach_m2, 573 * cell + 1e-9);
+  const nlohmann::json j = planReport(plan, o);
+  const auto& u = j["uncovered_m2"];
+  EXPECT_NEAR(u["total"].get<double>(), u["missed_reachable"].get<double>() + u["missed_within_reach"].get<double>() +
+                                            u["not_connected"].get<double>() + u["too_narrow"].get<double>(), 1e-9);
+  EXPECT_NEAR(u["not_connected"].get<double>(), 396 * cell, 1e-9);
+  EXPECT_NE(plan.uncoveredSummary().find("not connected to the start"), std::string::npos);
+}
+
 TEST(CoveragePlanner, CheckerCatchesACollisionAndMissingCoverage) {
   auto g = blankGrid(100, 80);
   fillRect(g, 5, 5, 95, 75, Occupancy::Free);

@@ -328,12 +328,22 @@ std::string CoveragePlanOptions::validate() const {
 }
 
 std::string CoveragePlan::summary() const {
-  char buf[400];
+  char buf[700];
   std::snprintf(buf, sizeof buf,
                 "%s: %d cells, %zu sweep candidates, coverage time %.1f s, length %.1f m, %d turns, covered %.2f %% of "
                 "%.1f m² reachable, %zu collisions, %d fill-in runs, %.2f s runtime",
                 variant.c_str(), decomposition.cell_count, sweep_candidates, coverage_time_s, length_m, turns,
                 100.0 * covered_fraction, reachable_area_m2, collisions, fill_in_runs, runtime_s);
+  return buf;
+}
+
+std::string CoveragePlan::uncoveredSummary() const {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "uncovered free area %.2f m²: %.2f m² reachable but missed, %.2f m² within cover reach but missed, "
+                "%.2f m² not connected to the start, %.2f m² too narrow for the robot",
+                uncovered.total_m2(), uncovered.missed_reachable_m2, uncovered.missed_within_reach_m2,
+                uncovered.disconnected_m2, uncovered.too_narrow_m2);
   return buf;
 }
 
@@ -523,6 +533,11 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   t = Clock::now();
   const PathTiming timing = timePath(path, options.limits);
   const PathCheck check = checkPath(cs, path);
+  {
+    SweptDisc disc(cs.free.width, cs.free.height, cs.resolution, cs.radius);
+    disc.addPath(path, cs.free);
+    plan.uncovered = classifyUncovered(cs, disc.covered(), cs.radius);
+  }
   phase("checks", t);
   plan.coverage_time_s = timing.total_time;
   plan.length_m = timing.length;

@@ -99,6 +99,12 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
   j["reachable_area_m2"] = plan.reachable_area_m2;
   j["free_area_m2"] = plan.free_area_m2;
   j["cspace_area_m2"] = plan.cspace_area_m2;
+  // The free area left uncovered, by reason (categories in uncovered_area.hpp; they sum to total).
+  j["uncovered_m2"] = {{"total", plan.uncovered.total_m2()},
+                       {"missed_reachable", plan.uncovered.missed_reachable_m2},
+                       {"missed_within_reach", plan.uncovered.missed_within_reach_m2},
+                       {"not_connected", plan.uncovered.disconnected_m2},
+                       {"too_narrow", plan.uncovered.too_narrow_m2}};
   j["cells"] = plan.decomposition.cell_count;
   j["reeb_edges"] = plan.decomposition.reeb_edges.size();
   j["critical_points"] = plan.decomposition.critical_points;

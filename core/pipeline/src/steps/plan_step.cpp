@@ -72,7 +72,7 @@ class PlanStep : public Step {
     patch.plan = session::pathRelativeTo(csv, snapshot.folder);
     StepResult out;
     out.command = session::makePatchCommand("plan", std::move(patch));
-    out.summary.text = plan.summary() + "; wrote " + csv.filename().string() +
+    out.summary.text = plan.summary() + "; " + plan.uncoveredSummary() + "; wrote " + csv.filename().string() +
                        (load.gray205_as_unknown ? "; gray 205 planned as unknown (the YAML's thresholds made it free)" : "") +
                        (nogo_cells ? "; " + std::to_string(nogo_cells) + " no-go cells" : "");
     out.summary.figures = json_report;

@@ -16,6 +16,7 @@
 #include "mapstation/planning/configuration_space.hpp"
 #include "mapstation/planning/gtsp_memetic.hpp"
 #include "mapstation/planning/time_model.hpp"
+#include "mapstation/planning/uncovered_area.hpp"
 
 namespace mapstation::planning {
 
@@ -75,6 +76,7 @@ struct CoveragePlan {
   double min_clearance_m = 0.0;
   int fill_in_runs = 0;
   bool start_snapped = false;
+  UncoveredArea uncovered;  // the free area the final path leaves uncovered, by reason
 
   std::vector<double> directions;    // candidate sweep directions (rad)
   Decomposition decomposition;       // the decomposition used (empty for NaiveLanes)
@@ -88,6 +90,7 @@ struct CoveragePlan {
   std::vector<std::pair<std::string, double>> timings;
   std::string termination;  // what stopped the tour search: "generation budget", "stalled", "time limit", ...
   std::string summary() const;
+  std::string uncoveredSummary() const;  // the uncovered free area in m² by reason, one line
 
   // Grid geometry, for drawing and for map<->grid conversions.
   int width = 0, height = 0;
