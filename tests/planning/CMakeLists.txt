@@ -6,6 +6,7 @@ mapstation_add_test(planning_tests
     decomposition_test.cpp
     gtsp_memetic_test.cpp
     coverage_planner_test.cpp
+    planner_variants_test.cpp
   LIBS mapstation_planning mapstation_io)
 
 if(MAPSTATION_BUILD_BENCHMARKS)
