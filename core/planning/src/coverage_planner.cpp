@@ -7,7 +7,6 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "mapstation/planning/cell_sweeps.hpp"
 #include "mapstation/planning/coverage_check.hpp"
@@ -129,6 +128,7 @@ class TransferEstimator {
                     const std::optional<Vec>& start, const KinematicLimits& limits)
       : nodes_(nodes), limits_(limits), coarse_(cs.reachable, cs.resolution, 0.25, 40000) {
     ports_ = 2 * nodes.sweeps.size();
+    exact_.resize(nodes.sweeps.size());
     cells_ = nodes.clusters.size();
     cell_of_node_.resize(nodes.sweeps.size());
     for (std::size_t c = 0; c < nodes.clusters.size(); ++c)
@@ -179,15 +179,20 @@ class TransferEstimator {
     return d;
   }
   double time(int from, int to) const {
-    if (!exact_.empty()) {
-      const auto it = exact_.find(key(from, to));
-      if (it != exact_.end()) return it->second;
-    }
+    // The solver asks for millions of transfers and only the tour's few have exact times: a short
+    // list per source node is much cheaper to scan than a hash lookup (a profile's 9 %).
+    for (const auto& [t, seconds] : exact_[from]) if (t == to) return seconds;
     return restToRestTime(distance(from, to), limits_);
   }
   // Replaces the estimate of a transfer by the time of the real collision-free path.
-  void setExact(int from, int to, double seconds) { exact_[key(from, to)] = seconds; }
-  bool hasExact(int from, int to) const { return exact_.count(key(from, to)) != 0; }
+  void setExact(int from, int to, double seconds) {
+    for (auto& [t, s] : exact_[from]) if (t == to) { s = seconds; return; }
+    exact_[from].emplace_back(to, seconds);
+  }
+  bool hasExact(int from, int to) const {
+    for (const auto& e : exact_[from]) if (e.first == to) return true;
+    return false;
+  }
   double startTime(int to) const {
     if (!start_) return 0.0;
     double d = (*start_ - nodes_.sweeps[to].path.front()).norm();
@@ -198,8 +203,7 @@ class TransferEstimator {
   bool geodesic() const { return geodesic_; }
 
  private:
-  static std::uint64_t key(int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); }
-  std::unordered_map<std::uint64_t, double> exact_;
+  std::vector<std::vector<std::pair<int, double>>> exact_;  // per source node: (target node, seconds)
   const NodeSet& nodes_;
   KinematicLimits limits_;
   CoarseDistances coarse_;
