@@ -20,7 +20,7 @@ namespace {
 const char* const kSynopsis =
     "usage: mapstation plan MAP.yaml [--radius 0.25] [--vmax 1] [--amax 0.3] [--overlap 0]\n"
     "                       [--start x,y] [--seed N] -o PATH.csv [--json FILE] [--png FILE]\n"
-    "                       [--generations 150] [--time-limit S] [--robot-path FILE]\n"
+    "                       [--generations 150] [--time-limit S] [--min-cell-area 2] [--robot-path FILE]\n"
     "                       [--planner full|one-direction|global-greedy|naive-lanes]\n"
     "                       [--keep-thresholds]\n"
     "\n"
@@ -76,6 +76,10 @@ Flags planFlags(PlanArguments& a) {
              else return "unknown planner '" + v + "' (full, one-direction, global-greedy, naive-lanes)";
              return {};
            });
+  f.number("--min-cell-area", "K",
+           "cells of the decomposition smaller than K lane spacings squared merge into a neighbour, default 2\n"
+           "(larger: fewer cells, a much faster tour search)",
+           &a.options.min_cell_lane_areas);
   f.toggle("--square-turns", "join neighbouring lanes with stop-turn-go links only (no rounded U-turns)",
            [&a] { a.options.rounded_turns = false; });
   f.path("-o", "PATH.csv", "the path as x,y,t (m, m, s)", &a.out);
