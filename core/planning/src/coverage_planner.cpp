@@ -7,7 +7,6 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "mapstation/planning/cell_sweeps.hpp"
 #include "mapstation/planning/coverage_check.hpp"
@@ -129,6 +128,7 @@ class TransferEstimator {
                     const std::optional<Vec>& start, const KinematicLimits& limits)
       : nodes_(nodes), limits_(limits), coarse_(cs.reachable, cs.resolution, 0.25, 40000) {
     ports_ = 2 * nodes.sweeps.size();
+    exact_.resize(nodes.sweeps.size());
     cells_ = nodes.clusters.size();
     cell_of_node_.resize(nodes.sweeps.size());
     for (std::size_t c = 0; c < nodes.clusters.size(); ++c)
@@ -179,15 +179,20 @@ class TransferEstimator {
     return d;
   }
   double time(int from, int to) const {
-    if (!exact_.empty()) {
-      const auto it = exact_.find(key(from, to));
-      if (it != exact_.end()) return it->second;
-    }
+    // The solver asks for millions of transfers and only the tour's few have exact times: a short
+    // list per source node is much cheaper to scan than a hash lookup (a profile's 9 %).
+    for (const auto& [t, seconds] : exact_[from]) if (t == to) return seconds;
     return restToRestTime(distance(from, to), limits_);
   }
   // Replaces the estimate of a transfer by the time of the real collision-free path.
-  void setExact(int from, int to, double seconds) { exact_[key(from, to)] = seconds; }
-  bool hasExact(int from, int to) const { return exact_.count(key(from, to)) != 0; }
+  void setExact(int from, int to, double seconds) {
+    for (auto& [t, s] : exact_[from]) if (t == to) { s = seconds; return; }
+    exact_[from].emplace_back(to, seconds);
+  }
+  bool hasExact(int from, int to) const {
+    for (const auto& e : exact_[from]) if (e.first == to) return true;
+    return false;
+  }
   double startTime(int to) const {
     if (!start_) return 0.0;
     double d = (*start_ - nodes_.sweeps[to].path.front()).norm();
@@ -198,8 +203,7 @@ class TransferEstimator {
   bool geodesic() const { return geodesic_; }
 
  private:
-  static std::uint64_t key(int a, int b) { return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b); }
-  std::unordered_map<std::uint64_t, double> exact_;
+  std::vector<std::vector<std::pair<int, double>>> exact_;  // per source node: (target node, seconds)
   const NodeSet& nodes_;
   KinematicLimits limits_;
   CoarseDistances coarse_;
@@ -328,12 +332,22 @@ std::string CoveragePlanOptions::validate() const {
 }
 
 std::string CoveragePlan::summary() const {
-  char buf[400];
+  char buf[700];
   std::snprintf(buf, sizeof buf,
                 "%s: %d cells, %zu sweep candidates, coverage time %.1f s, length %.1f m, %d turns, covered %.2f %% of "
                 "%.1f m² reachable, %zu collisions, %d fill-in runs, %.2f s runtime",
                 variant.c_str(), decomposition.cell_count, sweep_candidates, coverage_time_s, length_m, turns,
                 100.0 * covered_fraction, reachable_area_m2, collisions, fill_in_runs, runtime_s);
+  return buf;
+}
+
+std::string CoveragePlan::uncoveredSummary() const {
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "uncovered free area %.2f m²: %.2f m² reachable but missed, %.2f m² within cover reach but missed, "
+                "%.2f m² not connected to the start, %.2f m² too narrow for the robot",
+                uncovered.total_m2(), uncovered.missed_reachable_m2, uncovered.missed_within_reach_m2,
+                uncovered.disconnected_m2, uncovered.too_narrow_m2);
   return buf;
 }
 
@@ -514,11 +528,20 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     plan.covered_before_fill_in = cs.reachable_cells ? static_cast<double>(disc.addPath(path, cs.reachable)) / cs.reachable_cells : 0.0;
   }
   plan.fill_in_runs = fillIn(cs, paths, path, fill, options.coverage_target);
+  // Fill-in and transfer vertices may sit on cell corners (lane ends clipping a corner): keep
+  // those next to an obstacle off the grid lines so the written, rounded path lies in the cells
+  // checked here.
+  moveOffCellBoundaries(path, cs, cs.start && !cs.start_snapped ? 1 : 0);
   phase("fill-in", t);
 
   t = Clock::now();
   const PathTiming timing = timePath(path, options.limits);
   const PathCheck check = checkPath(cs, path);
+  {
+    SweptDisc disc(cs.free.width, cs.free.height, cs.resolution, cs.radius);
+    disc.addPath(path, cs.free);
+    plan.uncovered = classifyUncovered(cs, disc.covered(), cs.radius);
+  }
   phase("checks", t);
   plan.coverage_time_s = timing.total_time;
   plan.length_m = timing.length;
