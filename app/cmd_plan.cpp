@@ -103,6 +103,21 @@ std::string planUsage() {
 
 const Command& planCommand();
 
+// validate() names the option as the session's JSON does; the user typed a flag.
+std::string asFlagProblem(const std::string& problem) {
+  static const std::pair<const char*, const char*> kFlags[] = {
+      {"time_limit", "--time-limit"}, {"min_cell_lane_areas", "--min-cell-area"}, {"generations", "--generations"},
+      {"radius", "--radius"},         {"overlap", "--overlap"},                   {"start", "--start"},
+      {"vmax", "--vmax"},             {"amax", "--amax"}};
+  for (const auto& [option, flag] : kFlags) {
+    const std::string name(option);
+    if (problem.compare(0, name.size(), name) == 0 && (problem.size() == name.size() || problem[name.size()] == ' ')) {
+      return flag + problem.substr(name.size());
+    }
+  }
+  return problem;
+}
+
 std::string parseArguments(const std::vector<std::string>& args, PlanArguments& a) {
   if (std::string problem = planFlags(a).parse(args); !problem.empty()) return problem;
   if (a.map.empty()) return "MAP.yaml is required";
@@ -111,7 +126,7 @@ std::string parseArguments(const std::vector<std::string>& args, PlanArguments& 
     const std::string ext = std::filesystem::path(a.robot_path).extension().string();
     if (ext != ".yaml" && ext != ".yml" && ext != ".csv") return "--robot-path must end in .yaml, .yml or .csv";
   }
-  if (const std::string problem = a.options.validate(); !problem.empty()) return "--" + problem;
+  if (const std::string problem = a.options.validate(); !problem.empty()) return asFlagProblem(problem);
   return {};
 }
 

@@ -349,7 +349,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   EXPECT_EQ(d.newErrors(), "");
 
   // Plan, with a short search budget, right after the stroke (as the operator works).
-  d.applyParameters("plan", {{"budget", 5}});
+  d.applyParameters("plan", {{"time_limit", 5}});
   d.runStep("plan", 120);
   ASSERT_FALSE(s.plan.empty()) << "plan set no plan:\n" << d.logTail();
   ASSERT_TRUE(fs::exists(s.resolve(s.plan)));

@@ -547,7 +547,7 @@ TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
   const auto dir = makeSessionWithGrid("map_editor_plan");
   {
     session::Session s = session::loadSession(dir);
-    s.settings["plan"] = {{"budget", 0.5}, {"radius", 0.3}};
+    s.settings["plan"] = {{"time_limit", 0.5}, {"radius", 0.3}};
     session::saveSession(s);
   }
   const auto map = dir / "map" / "grid.yaml";

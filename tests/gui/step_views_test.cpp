@@ -188,7 +188,7 @@ std::filesystem::path plannedSession(const std::string& name) {
     grid.origin_y = -2.5;
     io::writeGridMap(dir / "map.yaml", grid);
     s.grid_map = "map.yaml";
-    s.settings["plan"] = {{"budget", 0.5}, {"radius", 0.3}};
+    s.settings["plan"] = {{"time_limit", 0.5}, {"radius", 0.3}};
   });
   return dir;
 }

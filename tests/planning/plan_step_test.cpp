@@ -82,6 +82,18 @@ TEST(PlanStep, RunsInThePipelineWithTheSessionsSettingsAndNoGoZones) {
   EXPECT_TRUE(s.plan.empty());
 }
 
+TEST(PlanStep, TheBudgetOfOlderSessionsIsAcceptedButTheGenerationBudgetDecides) {
+  // Sessions written before the generation budget hold "budget": 10 (seconds of tour search). It must
+  // still load, and must not become a wall-clock cap that makes the plan depend on the machine.
+  const planning::CoveragePlanOptions defaults;
+  const planning::CoveragePlanOptions old = planOptionsFromJson({{"budget", 10.0}});
+  EXPECT_EQ(old.time_limit_s, defaults.time_limit_s);
+  EXPECT_EQ(old.tour_generations, defaults.tour_generations);
+  EXPECT_EQ(planOptionsFromJson({{"time_limit", 7.5}}).time_limit_s, 7.5);
+  EXPECT_THROW(planOptionsFromJson({{"budget", "long"}}), std::invalid_argument);
+  EXPECT_FALSE(planOptionsToJson(old).contains("budget"));
+}
+
 TEST(PlanStep, BadOptionsAndInputsAreClearErrors) {
   try {
     makePlanStep({{"radius", "big"}});

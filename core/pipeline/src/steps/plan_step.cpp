@@ -98,9 +98,12 @@ planning::CoveragePlanOptions planOptionsFromJson(const nlohmann::json& options)
       else if (key == "vmax") o.limits.v_max = numberOption(key, value);
       else if (key == "amax") o.limits.a_max = numberOption(key, value);
       else if (key == "overlap") o.overlap = numberOption(key, value);
-      // "budget" is the wall-clock cap of sessions written before the generation budget: it can
-      // still only shorten the search, so old sessions load and plan deterministically enough.
-      else if (key == "budget" || key == "time_limit") o.time_limit_s = numberOption(key, value);
+      // "budget" (seconds of tour search) is what sessions wrote before the generation budget;
+      // every such session holds the old default of 10 s. Read as a wall-clock cap it would make
+      // their plans depend on the machine again, so it is checked and otherwise ignored: the
+      // generation budget decides, and "time_limit" is the cap a user sets on purpose.
+      else if (key == "budget") (void)numberOption(key, value);
+      else if (key == "time_limit") o.time_limit_s = numberOption(key, value);
       else if (key == "generations") {
         if (!value.is_number_integer() || value.get<long long>() < 0) {
           throw std::invalid_argument("plan option generations must be a non-negative integer");
