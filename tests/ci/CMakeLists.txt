@@ -14,6 +14,10 @@ target_compile_options(ci_temp_dir_cleanup_probe PRIVATE ${MAPSTATION_WARNINGS})
 add_test(NAME ci_temp_dir_cleanup
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/temp_dir_cleanup_test.sh $<TARGET_FILE:ci_temp_dir_cleanup_probe>)
 
+# The list of tests the sanitizer stage leaves to the nightly run (tests/ci/sanitizer_nightly.txt).
+add_test(NAME ci_sanitizer_nightly
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer_nightly_test.py)
+
 # The README's measured tables are copies of bench-results/*.md (scripts/bench_tools/readme_figures.py):
 # a README edited by hand, or a bench file changed without copying it in, fails here.
 add_test(NAME ci_readme_figures
@@ -21,4 +25,5 @@ add_test(NAME ci_readme_figures
     ${PROJECT_SOURCE_DIR}/README.md)
 
 set_tests_properties(ci_check_test_floors ci_common_sh_reconfigure ci_temp_dir_cleanup ci_readme_figures
+  ci_sanitizer_nightly
   PROPERTIES LABELS ci_script_tests TIMEOUT 120)
