@@ -53,6 +53,29 @@ Frame readFrame(const std::filesystem::path& dir, int index) {
   return f;
 }
 
+// The registration's input of both tests: the raw points 0.5-100 m away, one per 0.4 m voxel, with
+// their times.
+struct Samples {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> times;
+};
+Samples registrationSamples(const Frame& f) {
+  Samples s;
+  for (std::size_t j : voxelDownsample(f.raw, selectInRange(f.raw, f.times, 0.5, 100.0), 0.4)) {
+    s.points.push_back(f.raw[j]);
+    s.times.push_back(f.times[j]);
+  }
+  return s;
+}
+
+// The rigid scan-to-map ICP (the odometry's) both tests start the continuous-time refinement from.
+ScanToMapIcpOptions rigidStartOptions() {
+  ScanToMapIcpOptions rigid;
+  rigid.max_correspondence_distance = 1.0;
+  rigid.kernel_scale = 0.2;
+  return rigid;
+}
+
 // Mean distance between corresponding points after the best rigid fit of `a` onto `b`.
 double meanDistanceAfterFit(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   const auto fit = evaluation::umeyamaAlignment(a, b, false);
@@ -76,17 +99,11 @@ TEST(NewerCollegeDeskew, ConstantTwistReproducesTheReferenceItIsRegisteredTo) {
     ASSERT_EQ(f.raw.size(), f.deskewed.size()) << i;
     VoxelHashMap map(0.5, 20);
     map.insert(f.deskewed);
-    const std::vector<std::size_t> source_idx = voxelDownsample(f.raw, selectInRange(f.raw, f.times, 0.5, 100.0), 0.4);
-    std::vector<Eigen::Vector3d> source;
-    std::vector<double> source_times;
-    for (std::size_t j : source_idx) {
-      source.push_back(f.raw[j]);
-      source_times.push_back(f.times[j]);
-    }
+    const Samples samples = registrationSamples(f);
+    const std::vector<Eigen::Vector3d>& source = samples.points;
+    const std::vector<double>& source_times = samples.times;
     // A rigid scan-to-map ICP first (the odometry's), then the continuous-time refinement from there.
-    ScanToMapIcpOptions rigid;
-    rigid.max_correspondence_distance = 1.0;
-    rigid.kernel_scale = 0.2;
+    const ScanToMapIcpOptions rigid = rigidStartOptions();
     const ScanToMapIcpResult start = alignScanToMap(source, map, geometry::Pose3::Identity(), rigid);
     ASSERT_TRUE(start.ok) << start.message;
     ContinuousAlignmentOptions ct;
@@ -133,16 +150,10 @@ TEST(NewerCollegeDeskew, MotionEstimatedAgainstAnotherFramesCloud) {
     const Frame& f = frames[i];
     VoxelHashMap map(0.5, 20);
     map.insert(frames[map_frame].deskewed);
-    const std::vector<std::size_t> source_idx = voxelDownsample(f.raw, selectInRange(f.raw, f.times, 0.5, 100.0), 0.4);
-    std::vector<Eigen::Vector3d> source;
-    std::vector<double> source_times;
-    for (std::size_t k : source_idx) {
-      source.push_back(f.raw[k]);
-      source_times.push_back(f.times[k]);
-    }
-    ScanToMapIcpOptions rigid;
-    rigid.max_correspondence_distance = 1.0;
-    rigid.kernel_scale = 0.2;
+    const Samples samples = registrationSamples(f);
+    const std::vector<Eigen::Vector3d>& source = samples.points;
+    const std::vector<double>& source_times = samples.times;
+    const ScanToMapIcpOptions rigid = rigidStartOptions();
     ScanToMapIcpResult start;
     for (int yaw = 0; yaw < 12; ++yaw) {
       const geometry::Pose3 guess = geometry::makePose(
