@@ -14,6 +14,21 @@
 namespace mapstation::app {
 namespace {
 
+// One line per tenth of the scans on stderr ("  40% of the scans").
+class TenPercentSteps : public common::Progress {
+ public:
+  void report(double fraction, const std::string&) override {
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (percent / 10 != last_percent_ / 10) {
+      std::cerr << "  " << percent << "% of the scans\n";
+      last_percent_ = percent;
+    }
+  }
+
+ private:
+  int last_percent_ = -1;
+};
+
 const char* const kSynopsis =
     "usage: mapstation simulate --out DIR [--scenario garage|warehouse|FILE.json] [--duration 60]\n"
     "                           [--sensor avia|mid360|spinning32] [--imu-rate 200] [--seed N]\n"
@@ -90,14 +105,8 @@ const Command kCommand{
       if (options.output_dir.empty()) return usageError(kCommand, "--out is required");
       if (const std::string problem = options.validate(); !problem.empty()) return usageError(kCommand, problem);
       try {
-        int last_percent = -1;
-        const auto result = simulation::simulateSession(options, [&](double fraction, const std::string&) {
-          const int percent = static_cast<int>(fraction * 100.0);
-          if (percent / 10 != last_percent / 10) {
-            std::cerr << "  " << percent << "% of the scans\n";
-            last_percent = percent;
-          }
-        });
+        TenPercentSteps progress;
+        const auto result = simulation::simulateSession(options, &progress);
         std::cout << std::fixed << std::setprecision(2) << result.summary() << "\n"
                   << "  timing: setup " << result.seconds_setup << " s, scans " << result.seconds_scans << " s\n"
                   << "  motion: max speed " << result.limits.max_speed << " m/s, max acceleration "

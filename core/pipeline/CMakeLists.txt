@@ -26,3 +26,5 @@ foreach(lib registration posegraph refine mapping planning)
     target_link_libraries(mapstation_pipeline PRIVATE mapstation_${lib})
   endif()
 endforeach()
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_pipeline PUBLIC mapstation_common)

@@ -27,3 +27,5 @@ target_include_directories(mapstation_posegraph PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(mapstation_posegraph PUBLIC mapstation_geometry mapstation_io Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb ${MAPSTATION_CHOLMOD_LIBRARY})
 target_compile_options(mapstation_posegraph PRIVATE ${MAPSTATION_WARNINGS})
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_posegraph PUBLIC mapstation_common)

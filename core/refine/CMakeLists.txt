@@ -14,3 +14,5 @@ add_library(mapstation_refine STATIC
 target_include_directories(mapstation_refine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_refine PUBLIC mapstation_geometry Eigen3::Eigen PRIVATE TBB::tbb)
 target_compile_options(mapstation_refine PRIVATE ${MAPSTATION_WARNINGS})
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_refine PUBLIC mapstation_common)

@@ -24,3 +24,5 @@ target_link_libraries(mapstation_simulation
 # Assets are found at run time in the source tree unless --assets / MAPSTATION_ASSETS say otherwise.
 target_compile_definitions(mapstation_simulation PRIVATE MAPSTATION_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_compile_options(mapstation_simulation PRIVATE ${MAPSTATION_WARNINGS})
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_simulation PUBLIC mapstation_common)

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <sstream>
+#include <vector>
+
+#include "mapstation/common/run_summary.hpp"
 
 #include "mapstation/pipeline/format_duration.hpp"
 
@@ -92,6 +95,66 @@ TEST(SubProgressTest, MapsItsRangeIntoTheParents) {
   EXPECT_NEAR(parent.fraction, 0.7, 1e-12);
   sub.report(2.0, "");
   EXPECT_NEAR(parent.fraction, 0.9, 1e-12);
+}
+
+// A solver's iteration through the default hook: its fraction and message become a report, and
+// a cancel answers Abort. Through a SubProgress the data arrives whole, the fraction mapped.
+TEST(SubProgressTest, ForwardsIterationsWithTheirFractionMapped) {
+  struct Parent : Progress {
+    void report(double f, const std::string& t) override {
+      fraction = f;
+      text = t;
+    }
+    bool cancelled() const override { return stop; }
+    double fraction = -1.0;
+    std::string text;
+    bool stop = false;
+  } parent;
+  Iteration it;
+  it.solver = "posegraph";
+  it.iteration = 3;
+  it.cost = 12.5;
+  it.lambda = 1e-4;
+  it.fraction = 0.5;
+  it.message = "iteration 3, chi2 12.500000";
+  EXPECT_EQ(parent.iteration(it), IterationAction::Continue);
+  EXPECT_EQ(parent.fraction, 0.5);
+  EXPECT_EQ(parent.text, it.message);
+
+  struct Keeper : Progress {
+    IterationAction iteration(const Iteration& i) override {
+      seen.push_back(i);
+      return Progress::iteration(i);
+    }
+    std::vector<Iteration> seen;
+  } keeper;
+  SubProgress sub(keeper, 0.2, 0.6);
+  EXPECT_EQ(sub.iteration(it), IterationAction::Continue);
+  ASSERT_EQ(keeper.seen.size(), 1u);
+  EXPECT_NEAR(keeper.seen[0].fraction, 0.4, 1e-12);
+  EXPECT_EQ(keeper.seen[0].cost, 12.5);
+  EXPECT_EQ(keeper.seen[0].lambda, 1e-4);
+  EXPECT_EQ(keeper.seen[0].solver, "posegraph");
+
+  parent.stop = true;
+  SubProgress cancelled(parent, 0.0, 1.0);
+  EXPECT_EQ(cancelled.iteration(it), IterationAction::Abort);
+}
+
+TEST(RunSummaryTest, BriefSaysHowItEndedGivenVsUsedAndTheTime) {
+  common::RunSummary run;
+  EXPECT_FALSE(run.usable());
+  EXPECT_EQ(run.brief(), "not run, 0.000 s: not run");
+  run.status = common::RunStatus::Stopped;
+  run.termination = "max-iterations";
+  run.message = "reached max_iterations = 50";
+  run.iterations_given = 50;
+  run.iterations_used = 50;
+  run.seconds = 0.0314;
+  EXPECT_TRUE(run.usable());
+  EXPECT_FALSE(run.converged());
+  EXPECT_EQ(run.brief(), "stopped (max-iterations), 50 of 50 iterations, 0.031 s: reached max_iterations = 50");
+  EXPECT_STREQ(common::runStatusName(common::RunStatus::Cancelled), "cancelled");
 }
 
 }  // namespace

@@ -142,16 +142,87 @@ TEST(Optimizer, AllFixedOrNoEdgesEndsAtOnce) {
   EXPECT_GT(r.summary.final_chi2, 0.0);
 }
 
-TEST(Optimizer, CallbackCanAbortAndTheValuesAreTheLastAccepted) {
+// Aborts after a given iteration (or ends it as a success) and keeps what it was told.
+class StopAfter : public mapstation::common::Progress {
+ public:
+  StopAfter(int last, mapstation::common::IterationAction action) : last_(last), action_(action) {}
+  mapstation::common::IterationAction iteration(const mapstation::common::Iteration& it) override {
+    seen.push_back(it);
+    return it.iteration == last_ ? action_ : mapstation::common::IterationAction::Continue;
+  }
+  std::vector<mapstation::common::Iteration> seen;
+
+ private:
+  int last_;
+  mapstation::common::IterationAction action_;
+};
+
+TEST(Optimizer, ProgressCanAbortAndTheValuesAreTheLastAccepted) {
   const test::SyntheticGraph s = test::makeLoopGraph(3, 2, 20, 0.05, 0.02, 0.0, 1);
-  int calls = 0;
-  const OptimizationResult r = optimize(s.graph, s.odometry, {}, [&](const IterationSummary& it) {
-    ++calls;
-    return it.iteration == 2 ? CallbackReturn::Abort : CallbackReturn::Continue;
-  });
+  StopAfter stop(2, mapstation::common::IterationAction::Abort);
+  const OptimizationResult r = optimize(s.graph, s.odometry, {}, &stop);
   EXPECT_EQ(r.summary.termination, TerminationType::UserAbort);
-  EXPECT_EQ(calls, 2);
+  ASSERT_EQ(stop.seen.size(), 2u);
   EXPECT_NEAR(g2oChi2(s.graph, r.values), r.summary.final_chi2, 1e-9 * r.summary.final_chi2);
+  EXPECT_EQ(r.summary.run().status, mapstation::common::RunStatus::Cancelled);
+  EXPECT_EQ(r.summary.run().iterations_used, 2);
+  EXPECT_EQ(r.summary.run().iterations_given, OptimizerOptions{}.max_iterations);
+}
+
+TEST(Optimizer, ProgressCanEndTheRunAsASuccess) {
+  const test::SyntheticGraph s = test::makeLoopGraph(3, 2, 20, 0.05, 0.02, 0.0, 1);
+  StopAfter stop(1, mapstation::common::IterationAction::TerminateSuccessfully);
+  const OptimizationResult r = optimize(s.graph, s.odometry, {}, &stop);
+  EXPECT_EQ(r.summary.termination, TerminationType::UserSuccess);
+  EXPECT_EQ(r.summary.iterations, 1);
+  EXPECT_TRUE(r.summary.run().converged());
+}
+
+TEST(Optimizer, EveryIterationReachesTheProgressAsData) {
+  const test::SyntheticGraph s = test::makeLoopGraph(3, 2, 20, 0.05, 0.02, 0.0, 1);
+  StopAfter all(-1, mapstation::common::IterationAction::Continue);
+  OptimizerOptions o;
+  o.max_iterations = 40;
+  const OptimizationResult r = optimize(s.graph, s.odometry, o, &all);
+  const Summary& summary = r.summary;
+  // The last iteration (the one that stopped the run) too: the data ends at the final cost.
+  ASSERT_EQ(all.seen.size(), summary.iteration_log.size());
+  ASSERT_FALSE(all.seen.empty());
+  for (std::size_t k = 0; k < all.seen.size(); ++k) {
+    const auto& it = all.seen[k];
+    const IterationSummary& logged = summary.iteration_log[k];
+    EXPECT_EQ(it.solver, "posegraph");
+    EXPECT_EQ(it.iteration, logged.iteration);
+    EXPECT_EQ(it.max_iterations, 40);
+    EXPECT_EQ(it.cost, logged.cost);
+    EXPECT_EQ(it.lambda, logged.lambda);
+    EXPECT_EQ(it.step_size, logged.step_norm);
+    EXPECT_EQ(it.step_accepted, logged.step_accepted);
+    EXPECT_DOUBLE_EQ(it.cost_before - it.cost, logged.cost_change);
+    EXPECT_DOUBLE_EQ(it.fraction, it.iteration / 40.0);
+    EXPECT_EQ(it.message, "iteration " + std::to_string(it.iteration) + ", chi2 " + std::to_string(logged.cost));
+  }
+  EXPECT_EQ(all.seen.front().cost_before, summary.initial_cost);
+  EXPECT_EQ(all.seen.back().cost, summary.final_cost);
+  const mapstation::common::RunSummary run = summary.run();
+  EXPECT_TRUE(run.converged());
+  EXPECT_EQ(run.termination, terminationName(summary.termination));
+  EXPECT_EQ(run.message, summary.message);
+  EXPECT_EQ(run.iterations_used, summary.iterations);
+  EXPECT_EQ(run.iterations_given, 40);
+  EXPECT_EQ(run.threads_used, summary.threads_used);
+  EXPECT_EQ(run.seconds, summary.total_seconds);
+  EXPECT_EQ(run.phases.size(), 5u);
+}
+
+TEST(Optimizer, ACancelledProgressAbortsByDefault) {
+  struct CancelledProgress : mapstation::common::Progress {
+    bool cancelled() const override { return true; }
+  } cancelled;
+  const test::SyntheticGraph s = test::makeLoopGraph(3, 2, 20, 0.05, 0.02, 0.0, 1);
+  const OptimizationResult r = optimize(s.graph, s.odometry, {}, &cancelled);
+  EXPECT_EQ(r.summary.termination, TerminationType::UserAbort);
+  EXPECT_EQ(r.summary.iterations, 1);
 }
 
 TEST(Optimizer, ThreadsAndSolversGiveTheSameAnswer) {

@@ -97,16 +97,38 @@ TEST(MultiviewNdt, PriorsHoldAScanTheMapCannotPlace) {
 TEST(MultiviewNdt, TheCallbackCanStopIt) {
   const auto room = mapstation::test::roomScans(3, 5000, 0.01, 2);
   const auto start = perturbed(room.truth, 0.05, 0.5, 5);
-  int calls = 0;
-  const mr::RefineResult r = mr::refinePoses(problemOf(room, start), mr::RefineOptions{},
-                                             [&](const mr::RefineIteration& it) {
-                                               EXPECT_EQ(it.iteration, calls + 1);
-                                               return ++calls < 2;
-                                             });
-  EXPECT_EQ(calls, 2);
+  // Stops after the second iteration and keeps what it was told.
+  struct StopAfterTwo : mapstation::common::Progress {
+    mapstation::common::IterationAction iteration(const mapstation::common::Iteration& it) override {
+      seen.push_back(it);
+      return seen.size() < 2 ? mapstation::common::IterationAction::Continue : mapstation::common::IterationAction::Abort;
+    }
+    std::vector<mapstation::common::Iteration> seen;
+  } stop;
+  const mr::RefineResult r = mr::refinePoses(problemOf(room, start), mr::RefineOptions{}, &stop);
+  ASSERT_EQ(stop.seen.size(), 2u);
   EXPECT_EQ(r.iterations, 2);
   EXPECT_EQ(r.termination, mr::RefineTermination::Cancelled);
   EXPECT_FALSE(r.converged);
+  // The iterations as data: the same figures as the history.
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& it = stop.seen[k];
+    EXPECT_EQ(it.solver, "refine");
+    EXPECT_EQ(it.iteration, static_cast<int>(k) + 1);
+    EXPECT_EQ(it.max_iterations, mr::RefineOptions{}.max_iterations);
+    EXPECT_EQ(it.cost_before, r.history[k].cost_before);
+    EXPECT_EQ(it.cost, r.history[k].cost_after);
+    EXPECT_EQ(it.lambda, r.history[k].lambda);
+    EXPECT_EQ(it.step_accepted, r.history[k].accepted);
+    EXPECT_EQ(it.step_size, r.history[k].max_translation_step);
+    EXPECT_EQ(it.message, "iteration " + std::to_string(k + 1) + " of " + std::to_string(it.max_iterations));
+  }
+  const mapstation::common::RunSummary run = r.run();
+  EXPECT_EQ(run.status, mapstation::common::RunStatus::Cancelled);
+  EXPECT_EQ(run.iterations_used, 2);
+  EXPECT_EQ(run.iterations_given, mr::RefineOptions{}.max_iterations);
+  EXPECT_EQ(run.message, r.message);
+  EXPECT_EQ(run.seconds, r.seconds_total);
 }
 
 TEST(MultiviewNdt, ScansThatShareNoBucketGiveNoTerms) {

@@ -2,6 +2,7 @@
 // bit-identical for a seed whatever the thread count, and free of ground truth in session.json.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -226,4 +227,39 @@ TEST(SimulatedSession, RefusesAScenarioWhosePathHitsAnObstacle) {
   EXPECT_FALSE(fs::exists(options.output_dir / "session.json"));
   options.duration = -1.0;
   EXPECT_THROW(ms::simulateSession(options), std::invalid_argument);
+}
+
+// The simulator reports through core/common's Progress: one report per scan, ending at 1, and a
+// cancel stops it before session.json is written.
+struct CountingProgress : mapstation::common::Progress {
+  void report(double fraction, const std::string& text) override {
+    fractions.push_back(fraction);
+    last_text = text;
+    if (cancel_after > 0 && fractions.size() >= cancel_after) stop = true;
+  }
+  bool cancelled() const override { return stop; }
+  std::vector<double> fractions;
+  std::string last_text;
+  std::size_t cancel_after = 0;
+  std::atomic<bool> stop{false};
+};
+
+TEST(SimulatedSession, ReportsEachScanAndCanBeCancelled) {
+  ms::SimulationOptions options;
+  options.scenario = "garage";
+  options.duration = 1.0;
+  options.output_dir = mapstation::test::freshTempDir("sim_progress");
+  CountingProgress progress;
+  const ms::SimulationResult result = ms::simulateSession(options, &progress);
+  ASSERT_EQ(progress.fractions.size(), result.scans);
+  EXPECT_EQ(progress.fractions.back(), 1.0);
+  EXPECT_EQ(progress.last_text, "scan 10/10");
+
+  options.duration = 3.0;
+  options.output_dir = mapstation::test::freshTempDir("sim_cancelled");
+  CountingProgress cancelling;
+  cancelling.cancel_after = 3;
+  EXPECT_THROW(ms::simulateSession(options, &cancelling), mapstation::common::Cancelled);
+  EXPECT_LT(cancelling.fractions.size(), 30u);
+  EXPECT_FALSE(fs::exists(options.output_dir / "session.json"));
 }

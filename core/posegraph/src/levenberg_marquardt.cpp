@@ -17,10 +17,28 @@ std::string format(const char* fmt, double a, double b = 0.0) {
   return text;
 }
 
+// The solver-neutral view of an iteration for the Progress; the text is the one the GUI and the
+// console showed before the iterations were data ("iteration N, chi2 X", X the robust cost).
+common::Iteration toIteration(const IterationSummary& it, double cost_before, const OptimizerOptions& options) {
+  common::Iteration out;
+  out.solver = "posegraph";
+  out.iteration = it.iteration;
+  out.max_iterations = options.max_iterations;
+  out.cost_before = cost_before;
+  out.cost = it.cost;
+  out.step_size = it.step_norm;
+  out.lambda = it.lambda;
+  out.step_accepted = it.step_accepted;
+  out.seconds = it.iteration_seconds;
+  out.fraction = static_cast<double>(it.iteration) / std::max(1, options.max_iterations);
+  out.message = "iteration " + std::to_string(it.iteration) + ", chi2 " + std::to_string(it.cost);
+  return out;
+}
+
 }  // namespace
 
 void runLevenbergMarquardt(LeastSquaresProblem& problem, BlockNormalEquations& equations,
-                           const OptimizerOptions& options, const IterationCallback& callback, Summary& summary) {
+                           const OptimizerOptions& options, common::Progress* progress, Summary& summary) {
   const auto start = Clock::now();
   summary.linear_solver_used = equations.solverUsed();
   summary.factor_flops_per_nonzero = equations.flopsPerNonzero();
@@ -62,6 +80,7 @@ void runLevenbergMarquardt(LeastSquaresProblem& problem, BlockNormalEquations& e
     const auto iteration_start = Clock::now();
     IterationSummary it;
     it.iteration = iteration;
+    const double cost_at_start = cost;
     summary.iterations = iteration;
 
     t = Clock::now();
@@ -138,13 +157,15 @@ void runLevenbergMarquardt(LeastSquaresProblem& problem, BlockNormalEquations& e
     it.iteration_seconds = since(iteration_start);
     it.cumulative_seconds = since(start);
     summary.iteration_log.push_back(it);
-    if (callback && !stop) {
-      const CallbackReturn answer = callback(it);
-      if (answer == CallbackReturn::Abort) {
+    // Every iteration goes to the Progress, the last too (its cost is the final one); only an
+    // iteration that did not stop the run by itself can be stopped by the answer.
+    if (progress) {
+      const common::IterationAction answer = progress->iteration(toIteration(it, cost_at_start, options));
+      if (!stop && answer == common::IterationAction::Abort) {
         summary.termination = TerminationType::UserAbort;
         summary.message = "the callback aborted after iteration " + std::to_string(iteration);
         stop = true;
-      } else if (answer == CallbackReturn::TerminateSuccessfully) {
+      } else if (!stop && answer == common::IterationAction::TerminateSuccessfully) {
         summary.termination = TerminationType::UserSuccess;
         summary.message = "the callback ended the run after iteration " + std::to_string(iteration);
         stop = true;

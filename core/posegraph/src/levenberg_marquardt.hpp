@@ -23,6 +23,6 @@ class LeastSquaresProblem {
 };
 
 void runLevenbergMarquardt(LeastSquaresProblem& problem, BlockNormalEquations& equations,
-                           const OptimizerOptions& options, const IterationCallback& callback, Summary& summary);
+                           const OptimizerOptions& options, common::Progress* progress, Summary& summary);
 
 }  // namespace mapstation::posegraph::detail

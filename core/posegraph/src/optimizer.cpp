@@ -145,7 +145,7 @@ double suspectThreshold(const OptimizerOptions& options, int dimension) {
 }  // namespace
 
 OptimizationResult optimize(const Graph& graph, const Values& initial, const OptimizerOptions& options,
-                            const IterationCallback& callback) {
+                            common::Progress* progress) {
   const auto start = Clock::now();
   if (const std::string problem = options.validate(); !problem.empty()) {
     throw std::invalid_argument("posegraph options: " + problem);
@@ -159,6 +159,7 @@ OptimizationResult optimize(const Graph& graph, const Values& initial, const Opt
   summary.robust = options.robust;
   summary.linear_solver_given = summary.linear_solver_used = options.linear_solver;
   summary.threads_given = options.threads;
+  summary.max_iterations = options.max_iterations;
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::task_arena arena(threads);
   summary.threads_used = arena.max_concurrency();
@@ -232,7 +233,7 @@ OptimizationResult optimize(const Graph& graph, const Values& initial, const Opt
     arena.execute([&] {
       detail::BlockNormalEquations equations(se3 ? 6 : 3, layout.free_count, ends, options.linear_solver, options.ordering);
       summary.preprocess_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-      detail::runLevenbergMarquardt(*problem, equations, options, callback, summary);
+      detail::runLevenbergMarquardt(*problem, equations, options, progress, summary);
     });
   }
 

@@ -28,6 +28,28 @@ bool Summary::converged() const {
 
 bool Summary::usable() const { return termination != TerminationType::NotRun && termination != TerminationType::Failure; }
 
+common::RunSummary Summary::run() const {
+  common::RunSummary out;
+  switch (termination) {
+    case TerminationType::NotRun: out.status = common::RunStatus::NotRun; break;
+    case TerminationType::MaxIterations:
+    case TerminationType::LambdaOverflow: out.status = common::RunStatus::Stopped; break;
+    case TerminationType::UserAbort: out.status = common::RunStatus::Cancelled; break;
+    case TerminationType::Failure: out.status = common::RunStatus::Failed; break;
+    default: out.status = converged() ? common::RunStatus::Converged : common::RunStatus::Stopped; break;
+  }
+  out.termination = terminationName(termination);
+  out.message = message;
+  out.iterations_given = max_iterations;
+  out.iterations_used = iterations;
+  out.threads_given = threads_given;
+  out.threads_used = threads_used;
+  out.seconds = total_seconds;
+  out.phases = {{"preprocess", preprocess_seconds}, {"linearize", linearize_seconds}, {"assemble", assemble_seconds},
+                {"factorize", factorize_seconds},   {"evaluate", evaluate_seconds}};
+  return out;
+}
+
 std::string Summary::briefReport() const {
   char text[512];
   std::snprintf(text, sizeof text,

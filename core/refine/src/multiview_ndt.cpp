@@ -166,6 +166,24 @@ bool solveStep(const NormalEquations& eq, double lambda, std::vector<Vector6d>& 
   return true;
 }
 
+// The solver-neutral view of an iteration for the Progress (step_size: the largest translation
+// of a scan, metres); the text is the one the refine step showed before iterations were data.
+common::Iteration toIteration(const RefineIteration& report) {
+  common::Iteration out;
+  out.solver = "refine";
+  out.iteration = report.iteration;
+  out.max_iterations = report.max_iterations;
+  out.cost_before = report.cost_before;
+  out.cost = report.cost_after;
+  out.step_size = report.max_translation_step;
+  out.lambda = report.lambda;
+  out.step_accepted = report.accepted;
+  out.seconds = report.seconds;
+  out.fraction = static_cast<double>(report.iteration) / std::max(1, report.max_iterations);
+  out.message = "iteration " + std::to_string(report.iteration) + " of " + std::to_string(report.max_iterations);
+  return out;
+}
+
 }  // namespace
 
 const char* refineTerminationName(RefineTermination termination) {
@@ -180,6 +198,28 @@ const char* refineTerminationName(RefineTermination termination) {
   return "unknown";
 }
 
+common::RunSummary RefineResult::run() const {
+  common::RunSummary out;
+  switch (termination) {
+    case RefineTermination::NotRun: out.status = common::RunStatus::NotRun; break;
+    case RefineTermination::Converged:
+    case RefineTermination::NoDecrease: out.status = common::RunStatus::Converged; break;
+    case RefineTermination::MaxIterations: out.status = common::RunStatus::Stopped; break;
+    case RefineTermination::Cancelled: out.status = common::RunStatus::Cancelled; break;
+    case RefineTermination::NoTerms: out.status = common::RunStatus::Failed; break;
+  }
+  out.termination = refineTerminationName(termination);
+  out.message = message;
+  out.iterations_given = max_iterations;
+  out.iterations_used = iterations;
+  out.threads_given = threads_given;
+  out.threads_used = threads_used;
+  out.seconds = seconds_total;
+  out.phases = {{"buckets", seconds_buckets}, {"linearize", seconds_linearize}, {"solve", seconds_solve},
+                {"evaluate", seconds_evaluate}};
+  return out;
+}
+
 std::string RefineResult::summary() const {
   char line[320];
   std::snprintf(line, sizeof line,
@@ -189,7 +229,7 @@ std::string RefineResult::summary() const {
   return line;
 }
 
-RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& options, const RefineCallback& callback) {
+RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& options, common::Progress* progress) {
   if (const std::string problem_text = options.validate(); !problem_text.empty()) {
     throw std::invalid_argument("refine option " + problem_text);
   }
@@ -199,6 +239,7 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
   RefineResult result;
   result.poses = problem.poses;
   result.threads_given = options.threads;
+  result.max_iterations = options.max_iterations;
   result.threads_used = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   for (const auto& s : problem.scans) result.total_points += s.size();
   if (n == 1) {
@@ -319,9 +360,17 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
       result.history.push_back(report);
       result.iterations = it;
       result.final_cost = report.cost_after;
-      if (callback && !callback(report)) {
+      const common::IterationAction answer =
+          progress ? progress->iteration(toIteration(report)) : common::IterationAction::Continue;
+      if (answer == common::IterationAction::Abort) {
         result.termination = RefineTermination::Cancelled;
         result.message = "stopped by the caller after iteration " + std::to_string(it);
+        return;
+      }
+      if (answer == common::IterationAction::TerminateSuccessfully) {
+        result.converged = true;
+        result.termination = RefineTermination::Converged;
+        result.message = "ended as converged by the caller after iteration " + std::to_string(it);
         return;
       }
       if (!report.accepted) {

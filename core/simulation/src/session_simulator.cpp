@@ -139,7 +139,7 @@ std::string SimulationResult::summary() const {
   return out.str();
 }
 
-SimulationResult simulateSession(const SimulationOptions& options, const SimulationProgress& progress) {
+SimulationResult simulateSession(const SimulationOptions& options, common::Progress* progress) {
   if (const auto why = options.validate(); !why.empty()) throw std::invalid_argument(why);
   const auto start = Clock::now();
 
@@ -197,6 +197,7 @@ SimulationResult simulateSession(const SimulationOptions& options, const Simulat
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scan_count, 1), [&](const tbb::blocked_range<std::size_t>& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        common::throwIfCancelled(progress);  // out of the parallel_for, which cancels the rest
         SimulatedScan simulated = lidar.scan(i, options.seed);
         const std::string relative = "scans/" + scanFileName(i, options.format);
         io::writePointCloud(options.output_dir / relative, simulated.cloud, write_options);
@@ -211,8 +212,8 @@ SimulationResult simulateSession(const SimulationOptions& options, const Simulat
         const std::size_t finished = ++done;
         if (progress) {
           std::lock_guard<std::mutex> lock(progress_mutex);
-          progress(static_cast<double>(finished) / static_cast<double>(scan_count),
-                   "scan " + std::to_string(finished) + "/" + std::to_string(scan_count));
+          progress->report(static_cast<double>(finished) / static_cast<double>(scan_count),
+                           "scan " + std::to_string(finished) + "/" + std::to_string(scan_count));
         }
       }
     });

@@ -117,13 +117,8 @@ class PosegraphStep : public Step {
                                            : options_.init == "odometry" ? posegraph::Initialization::Odometry
                                                                          : posegraph::Initialization::Chordal;
     const posegraph::Values start = posegraph::initialValues(graph, poses, init);
-    const int max_iterations = options_.solver.max_iterations;
-    const posegraph::OptimizationResult result =
-        posegraph::optimize(graph, start, options_.solver, [&](const posegraph::IterationSummary& it) {
-          progress.report(static_cast<double>(it.iteration) / std::max(1, max_iterations),
-                          "iteration " + std::to_string(it.iteration) + ", chi2 " + std::to_string(it.cost));
-          return progress.cancelled() ? posegraph::CallbackReturn::Abort : posegraph::CallbackReturn::Continue;
-        });
+    // Each iteration reaches the Progress as data (the GUI's cost plot) and as its text.
+    const posegraph::OptimizationResult result = posegraph::optimize(graph, start, options_.solver, &progress);
     throwIfCancelled(progress);
     const posegraph::Summary& s = result.summary;
     if (!s.usable()) throw std::runtime_error("pose-graph optimization failed: " + s.message);

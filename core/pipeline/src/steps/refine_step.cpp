@@ -206,11 +206,8 @@ class RefineStep : public Step {
       before = refine::measureMapQuality(problem.scans, problem.poses, quality_options);
     }
     SubProgress solve_progress(progress, quality ? 0.25 : 0.2, quality ? 0.95 : 1.0);
-    const refine::RefineResult result = refine::refinePoses(problem, options_.refine, [&](const refine::RefineIteration& it) {
-      solve_progress.report(static_cast<double>(it.iteration) / it.max_iterations,
-                            "iteration " + std::to_string(it.iteration) + " of " + std::to_string(it.max_iterations));
-      return !progress.cancelled();
-    });
+    // Each iteration reaches the Progress as data and as "iteration N of M"; a cancel stops it.
+    const refine::RefineResult result = refine::refinePoses(problem, options_.refine, &solve_progress);
     if (result.termination == refine::RefineTermination::Cancelled) throw Cancelled();
     if (result.termination == refine::RefineTermination::NoTerms) {
       throw std::runtime_error("refine: " + result.message + " (bucket_size " + std::to_string(options_.refine.bucket_size) +

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/common/run_summary.hpp"
 #include "mapstation/posegraph/graph.hpp"
 #include "mapstation/posegraph/options.hpp"
 
@@ -36,9 +37,6 @@ struct IterationSummary {
   double cumulative_seconds = 0.0;
 };
 
-// Returned by the callback after each iteration.
-enum class CallbackReturn { Continue, Abort, TerminateSuccessfully };
-
 struct Suspect {
   std::size_t edge = 0;  // index into Graph::edges3 / edges2
   VertexId from = 0, to = 0;
@@ -51,6 +49,7 @@ struct Summary {
   double initial_cost = 0.0, final_cost = 0.0;  // robust cost sum rho(e' Omega e)
   double initial_chi2 = 0.0, final_chi2 = 0.0;  // sum e' Omega e (g2o's chi2), kernels ignored
   int iterations = 0, successful_steps = 0, unsuccessful_steps = 0;
+  int max_iterations = 0;  // given (options.max_iterations); `iterations` is what ran
   std::vector<IterationSummary> iteration_log;
 
   // Seconds per phase.
@@ -78,6 +77,9 @@ struct Summary {
   bool usable() const;  // false only for NotRun / Failure
   std::string briefReport() const;  // one line
   std::string fullReport() const;   // several lines, like Ceres' FullReport
+  // The shared vocabulary: status from the termination, iterations max_iterations vs run,
+  // threads given vs used, the phases' seconds.
+  common::RunSummary run() const;
 };
 
 }  // namespace mapstation::posegraph

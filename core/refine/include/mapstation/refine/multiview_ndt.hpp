@@ -13,10 +13,11 @@
 // The normal equations of the points are accumulated per scan in parallel (TBB) and reduced in
 // scan order, so the result does not depend on the thread count.
 #include <Eigen/Core>
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "mapstation/common/progress.hpp"
+#include "mapstation/common/run_summary.hpp"
 #include "mapstation/geometry/se3.hpp"
 #include "mapstation/refine/refine_options.hpp"
 
@@ -61,6 +62,7 @@ struct RefineResult {
   std::vector<Pose3> poses;
   bool converged = false;     // the steps became negligible, or no step lowered the cost further
   int iterations = 0;         // outer iterations run
+  int max_iterations = 0;     // given (options.max_iterations)
   // Costs are sums of squared Mahalanobis distances plus the priors' r^T Omega r. Each iteration
   // has its own buckets, so only before/after of the same iteration compare exactly.
   double initial_cost = 0.0;  // first iteration, before its step
@@ -76,15 +78,17 @@ struct RefineResult {
   int threads_given = 0, threads_used = 0;
 
   std::string summary() const;  // one line
+  // The shared vocabulary (NoDecrease counts as converged, NoTerms as failed).
+  common::RunSummary run() const;
 };
-
-// Called after every outer iteration; return false to stop (termination Cancelled, the poses are
-// those reached so far).
-using RefineCallback = std::function<bool(const RefineIteration&)>;
 
 // Throws std::invalid_argument for invalid options ("refine option <field> ...") or an
 // inconsistent problem (pose count, prior indices, fixed scan, non-finite values).
+// `progress` (optional) gets every outer iteration as a common::Iteration (solver "refine",
+// cost = cost_after, step_size = max_translation_step); its answer Abort stops the run
+// (termination Cancelled, the poses are those reached so far; the default Progress::iteration
+// answers so when cancelled()), TerminateSuccessfully ends it as Converged.
 RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& options,
-                         const RefineCallback& callback = {});
+                         common::Progress* progress = nullptr);
 
 }  // namespace mapstation::refine

@@ -19,6 +19,7 @@
 #include <functional>
 #include <string>
 
+#include "mapstation/common/progress.hpp"
 #include "mapstation/simulation/scan_pattern.hpp"
 #include "mapstation/simulation/trajectory.hpp"
 
@@ -66,11 +67,11 @@ struct SimulationResult {
   std::string summary() const;  // one line
 };
 
-// Called as scans complete, from worker threads (one call at a time).
-using SimulationProgress = std::function<void(double fraction, const std::string& text)>;
-
+// `progress` (optional) gets a report as scans complete ("scan 12/400"), from worker threads,
+// one call at a time. A cancel is noticed before each scan and throws common::Cancelled; the
+// scans written so far stay, but no session.json is written, so the folder is no session.
 // Throws std::invalid_argument for invalid options and io::IoError for file problems (an
 // unknown scenario, a bad asset, an output folder that already holds a session).
-SimulationResult simulateSession(const SimulationOptions& options, const SimulationProgress& progress = {});
+SimulationResult simulateSession(const SimulationOptions& options, common::Progress* progress = nullptr);
 
 }  // namespace mapstation::simulation
