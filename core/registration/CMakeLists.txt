@@ -28,3 +28,5 @@ add_library(mapstation_registration STATIC
 target_include_directories(mapstation_registration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_registration PUBLIC mapstation_geometry PRIVATE mapstation_io TBB::tbb)
 target_compile_options(mapstation_registration PRIVATE ${MAPSTATION_WARNINGS})
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_registration PUBLIC mapstation_common)

@@ -36,6 +36,8 @@ void expectFailure(const reg::RegistrationResult& r, reg::RegistrationStatus sta
   EXPECT_EQ(r.status, status) << r.summary();
   EXPECT_FALSE(r.usable());
   EXPECT_FALSE(r.message.empty());
+  EXPECT_EQ(r.run().status, mapstation::common::RunStatus::Failed);
+  EXPECT_EQ(r.run().message, r.message);
   EXPECT_TRUE(r.T_target_source.isApprox(guess, 0.0)) << "the guess must come back unchanged";
 }
 

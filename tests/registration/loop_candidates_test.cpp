@@ -166,3 +166,34 @@ TEST(LoopCandidates, InvalidOptionsThrowNamingTheField) {
     EXPECT_NE(std::string(e.what()).find("min_fitness"), std::string::npos);
   }
 }
+
+// The proposal reports through core/common's Progress: fractions in [0, 1] that never go back,
+// ending at 1, with the same text throughout; a cancel throws common::Cancelled.
+TEST(LoopCandidates, ReportsProgressAndCanBeCancelled) {
+  const Drive d = drive();
+  struct Recording : mapstation::common::Progress {
+    void report(double fraction, const std::string& text) override {
+      fractions.push_back(fraction);
+      EXPECT_EQ(text, "registering loop candidates");
+      if (cancel_after > 0 && fractions.size() >= cancel_after) stop = true;
+    }
+    bool cancelled() const override { return stop; }
+    std::vector<double> fractions;
+    std::size_t cancel_after = 0;
+    bool stop = false;
+  } progress;
+  const auto candidates =
+      reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options(), nullptr, &progress);
+  EXPECT_EQ(candidates.size(), 1u);
+  ASSERT_GE(progress.fractions.size(), 2u);
+  for (std::size_t k = 1; k < progress.fractions.size(); ++k) EXPECT_GE(progress.fractions[k], progress.fractions[k - 1]);
+  EXPECT_GE(progress.fractions.front(), 0.0);
+  EXPECT_EQ(progress.fractions.back(), 1.0);
+
+  Recording cancelling;
+  cancelling.cancel_after = 1;
+  EXPECT_THROW(reg::proposeLoopCandidates(d.scans, [&](std::size_t i) { return d.clouds[i]; }, {}, options(), nullptr,
+                                          &cancelling),
+               mapstation::common::Cancelled);
+  EXPECT_EQ(cancelling.fractions.size(), 1u);
+}

@@ -100,17 +100,22 @@ TEST(PlaceRecognition, TimeSeparationAndMaxMatches) {
 
 TEST(PlaceRecognition, ProgressMayCancel) {
   const Drive d = drive();
-  int calls = 0;
-  EXPECT_THROW(reg::recognizePlaces(
-                   d.scans, [&](std::size_t i) { return d.clouds[i]; }, options(), nullptr,
-                   [&](double f) {
-                     ++calls;
-                     EXPECT_GT(f, 0.0);
-                     EXPECT_LE(f, 1.0);
-                     if (f > 0.5) throw std::runtime_error("cancelled");
-                   }),
-               std::runtime_error);
-  EXPECT_EQ(calls, 3);
+  // Asks to stop once past half-way: the next scan's check throws.
+  struct CancelPastHalf : mapstation::common::Progress {
+    void report(double f, const std::string& text) override {
+      ++calls;
+      EXPECT_GT(f, 0.0);
+      EXPECT_LE(f, 1.0);
+      EXPECT_EQ(text, "recognizing places");
+      if (f > 0.5) stop = true;
+    }
+    bool cancelled() const override { return stop; }
+    int calls = 0;
+    bool stop = false;
+  } progress;
+  EXPECT_THROW(reg::recognizePlaces(d.scans, [&](std::size_t i) { return d.clouds[i]; }, options(), nullptr, &progress),
+               mapstation::common::Cancelled);
+  EXPECT_EQ(progress.calls, 3);
 }
 
 TEST(PlaceRecognition, ValidateRefusesBadOptions) {

@@ -52,6 +52,14 @@ void expectRecovered(reg::RegistrationMethod method, double max_m, double max_de
     const auto source = mt::transformed(truth.inverse(), subset);
     const reg::RegistrationResult r = reg::registerClouds(source, target(), Pose3::Identity(), options);
     ASSERT_TRUE(r.usable()) << r.summary();
+    // The shared vocabulary says the same: usable, iterations run within the budget given.
+    const mapstation::common::RunSummary run = r.run();
+    EXPECT_TRUE(run.usable()) << run.brief();
+    EXPECT_EQ(run.converged(), r.converged());
+    EXPECT_EQ(run.iterations_used, r.iterations);
+    EXPECT_GT(run.iterations_given, 0);
+    EXPECT_LE(run.iterations_used, run.iterations_given);
+    EXPECT_NEAR(run.seconds, (r.preprocessing_ms + r.registration_ms) / 1000.0, 1e-12);
     EXPECT_LT(mt::translationError(r.T_target_source, truth), max_m) << c.degrees << " deg " << c.metres << " m: " << r.summary();
     EXPECT_LT(mt::rotationErrorDeg(r.T_target_source, truth), max_deg) << c.degrees << " deg " << c.metres << " m: " << r.summary();
     EXPECT_GT(r.fitness, 0.95);

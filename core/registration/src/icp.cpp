@@ -135,6 +135,8 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
   const bool plane = options.variant == IcpVariant::PointToPlane;
   result.method = plane ? "plane-icp" : "icp";
   result.T_target_source = initial_guess;
+  result.max_iterations = options.max_iterations;
+  result.threads_given = options.threads;
   const auto finish = [&](RegistrationResult& r) -> RegistrationResult& {
     r.registration_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return r;

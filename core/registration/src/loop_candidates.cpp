@@ -124,7 +124,7 @@ std::string LoopCandidateOptions::validate() const {
 std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& scans, const LoopCloudLoader& load_points,
                                                  const std::vector<KnownLoop>& known, const LoopCandidateOptions& options,
                                                  LoopProposalReport* report_out,
-                                                 const std::function<void(double)>& progress,
+                                                 common::Progress* progress,
                                                  const std::vector<GuessedPair>& guessed) {
   if (std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument("loops options: " + problem);
   for (const GuessedPair& g : guessed) {
@@ -162,7 +162,8 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
   std::vector<Try> seen;
   std::vector<double> overlaps;
   for (std::size_t k = 0; k < tries.size(); ++k) {
-    if (progress) progress(0.5 * static_cast<double>(k) / static_cast<double>(tries.size()));
+    common::throwIfCancelled(progress);
+    common::report(progress, 0.5 * static_cast<double>(k) / static_cast<double>(tries.size()), "registering loop candidates");
     clouds.trim();
     const Try& t = tries[k];
     RegistrationResult overlap;
@@ -183,7 +184,8 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
   // 4. Registration against the earlier scan's submap, gate.
   std::vector<LoopCandidate> passed;
   for (std::size_t k = 0; k < order.size(); ++k) {
-    if (progress) progress(0.5 + 0.5 * static_cast<double>(k) / static_cast<double>(order.size()));
+    common::throwIfCancelled(progress);
+    common::report(progress, 0.5 + 0.5 * static_cast<double>(k) / static_cast<double>(order.size()), "registering loop candidates");
     clouds.trim();
     const Try& t = seen[order[k]];
     const std::size_t from = t.pair.earlier, to = t.pair.later;
@@ -243,7 +245,8 @@ std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& sc
     return a.later < b.later || (a.later == b.later && a.earlier < b.earlier);
   });
   report.proposed = out.size();
-  if (progress) progress(1.0);
+  common::throwIfCancelled(progress);
+  common::report(progress, 1.0, "registering loop candidates");
   if (report_out) *report_out = report;
   return out;
 }

@@ -259,6 +259,8 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
   RegistrationResult result;
   result.method = "ndt";
   result.T_target_source = initial_guess;
+  result.max_iterations = options.max_iterations_per_level * static_cast<int>(options.resolutions.size());
+  result.threads_given = options.threads;
   const auto finish = [&](RegistrationResult& r) -> RegistrationResult& {
     r.registration_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return r;

@@ -108,7 +108,7 @@ Eigen::Matrix3d levellingRotation(const Eigen::Matrix3d& R_world_scan) {
 std::vector<PlaceMatch> recognizePlaces(const std::vector<LoopScan>& scans,
                                         const std::function<std::vector<Eigen::Vector3d>(std::size_t)>& load_points,
                                         const PlaceRecognitionOptions& options, PlaceRecognitionReport* report,
-                                        const std::function<void(double)>& progress) {
+                                        common::Progress* progress) {
   if (const std::string error = options.validate(); !error.empty()) {
     throw std::invalid_argument("PlaceRecognitionOptions: " + error);
   }
@@ -223,7 +223,8 @@ std::vector<PlaceMatch> recognizePlaces(const std::vector<LoopScan>& scans,
       matches.insert(matches.end(), found.begin(), found.end());
     }
     rep.query_seconds += secondsSince(t0);
-    if (progress) progress(static_cast<double>(i + 1) / static_cast<double>(scans.size()));
+    common::throwIfCancelled(progress);
+    common::report(progress, static_cast<double>(i + 1) / static_cast<double>(scans.size()), "recognizing places");
   }
   rep.matches = matches.size();
   return matches;

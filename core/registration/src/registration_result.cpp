@@ -20,6 +20,25 @@ const char* registrationStatusName(RegistrationStatus status) {
   return "?";
 }
 
+common::RunSummary RegistrationResult::run() const {
+  common::RunSummary out;
+  switch (status) {
+    case RegistrationStatus::NotRun: out.status = common::RunStatus::NotRun; break;
+    case RegistrationStatus::Converged: out.status = common::RunStatus::Converged; break;
+    case RegistrationStatus::MaxIterations: out.status = common::RunStatus::Stopped; break;
+    default: out.status = common::RunStatus::Failed; break;
+  }
+  out.termination = registrationStatusName(status);
+  out.message = message;
+  out.iterations_given = max_iterations;
+  out.iterations_used = iterations;
+  out.threads_given = threads_given;
+  out.threads_used = threads_used;
+  out.seconds = (preprocessing_ms + registration_ms) / 1000.0;
+  out.phases = {{"preprocessing", preprocessing_ms / 1000.0}, {"registration", registration_ms / 1000.0}};
+  return out;
+}
+
 std::string RegistrationResult::summary() const {
   const Eigen::Vector3d t = T_target_source.translation();
   const double angle = Eigen::AngleAxisd(T_target_source.linear()).angle() * 180.0 / M_PI;

@@ -74,10 +74,9 @@ class LoopsStep : public Step {
       }
       return std::move(cloud.points);
     };
-    const auto report_progress = [&](double fraction) {
-      throwIfCancelled(progress);
-      progress.report(options_.place_recognition ? 0.3 + 0.7 * fraction : fraction, "registering loop candidates");
-    };
+    // Place recognition, when on, takes the first 30 % of the step, the proposal the rest.
+    SubProgress recognition_progress(progress, 0.0, 0.3);
+    SubProgress proposal_progress(progress, options_.place_recognition ? 0.3 : 0.0, 1.0);
     std::vector<registration::GuessedPair> guessed = guess_ ? guess_(scans, load) : std::vector<registration::GuessedPair>{};
     // Place recognition: revisits whatever the drift of the positions and headings.
     registration::PlaceRecognitionReport recognition;
@@ -96,10 +95,7 @@ class LoopsStep : public Step {
       }
       const auto matches = registration::recognizePlaces(
           described_scans, [&](std::size_t k) { return load(described[k]); }, options_.place_recognition_options,
-          &recognition, [&](double fraction) {
-            throwIfCancelled(progress);
-            progress.report(0.3 * fraction, "recognizing places");
-          });
+          &recognition, &recognition_progress);
       recognized = matches.size();
       dropped = deskewed = 0;  // the figures count the proposal's loads, as without place recognition
       for (const auto& m : matches) {
@@ -108,7 +104,7 @@ class LoopsStep : public Step {
     }
     registration::LoopProposalReport report;
     const auto candidates =
-        registration::proposeLoopCandidates(scans, load, known, options_.candidates, &report, report_progress, guessed);
+        registration::proposeLoopCandidates(scans, load, known, options_.candidates, &report, &proposal_progress, guessed);
     const auto verify_start = std::chrono::steady_clock::now();
     const std::vector<LoopDecision> decisions = decideLoops(snapshot, scans, candidates, options_);
     const double verify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - verify_start).count();

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/common/progress.hpp"
 #include "mapstation/geometry/se3.hpp"
 #include "mapstation/registration/register_clouds.hpp"
 
@@ -121,13 +122,13 @@ struct LoopProposalReport {
 using LoopCloudLoader = std::function<std::vector<Eigen::Vector3d>(std::size_t)>;
 
 // `load_points(i)` gives the points of scans[i] in its own frame (it may throw io errors).
-// `progress(fraction)` is called between pairs; it may throw to cancel. `known` are the
+// `progress` (optional) gets a report between pairs, and a cancel there throws common::Cancelled. `known` are the
 // session's loops, `guessed` extra pairs (validated: bad indices throw std::invalid_argument).
 // Candidates come out ordered by (to, from).
 std::vector<LoopCandidate> proposeLoopCandidates(const std::vector<LoopScan>& scans, const LoopCloudLoader& load_points,
                                                  const std::vector<KnownLoop>& known, const LoopCandidateOptions& options,
                                                  LoopProposalReport* report = nullptr,
-                                                 const std::function<void(double)>& progress = {},
+                                                 common::Progress* progress = nullptr,
                                                  const std::vector<GuessedPair>& guessed = {});
 
 }  // namespace mapstation::registration

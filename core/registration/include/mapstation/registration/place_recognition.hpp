@@ -122,14 +122,14 @@ struct PlaceRecognitionReport {
 
 // `load_points(i)` gives the points of scans[i] in its own frame (it may throw io errors); each
 // scan is loaded once, in order. The scans must be in acquisition order (accumulation uses the
-// previous ones). `progress(fraction)` is called after each scan is described and queried; it
-// may throw to cancel. Serial and deterministic. Matches come out ordered by later scan, then best
+// previous ones). `progress` (optional) gets a report after each scan is described and queried,
+// and a cancel there throws common::Cancelled. Serial and deterministic. Matches come out ordered by later scan, then best
 // (lowest descriptor distance) first.
 // Throws std::invalid_argument when the options are invalid.
 std::vector<PlaceMatch> recognizePlaces(const std::vector<LoopScan>& scans,
                                         const std::function<std::vector<Eigen::Vector3d>(std::size_t)>& load_points,
                                         const PlaceRecognitionOptions& options, PlaceRecognitionReport* report = nullptr,
-                                        const std::function<void(double)>& progress = {});
+                                        common::Progress* progress = nullptr);
 
 // The rotation that levels a scan: its pose's rotation without the heading, so that R_world_scan
 // = Rz(heading) * levellingRotation(R_world_scan). Points p of the scan levelled: L * p.

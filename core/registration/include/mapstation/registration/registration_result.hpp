@@ -3,6 +3,7 @@
 // fitness the operator can judge and the information matrix for a pose-graph edge.
 #include <string>
 
+#include "mapstation/common/run_summary.hpp"
 #include "mapstation/geometry/se3.hpp"
 
 namespace mapstation::registration {
@@ -27,6 +28,7 @@ struct RegistrationResult {
   RegistrationStatus status = RegistrationStatus::NotRun;
   std::string message = "registration was not run";
   int iterations = 0;  // Gauss-Newton steps over all stages / resolutions
+  int max_iterations = 0;  // the budget given over all stages / resolutions (0: not run)
 
   std::size_t source_points = 0;  // registered (after preprocessing)
   std::size_t target_points = 0;
@@ -40,6 +42,7 @@ struct RegistrationResult {
   // scaled to an information matrix (see each method for the scaling).
   geometry::Matrix6d information = geometry::Matrix6d::Zero();
 
+  int threads_given = 0;  // options.threads (0 = all cores)
   int threads_used = 1;
   double preprocessing_ms = 0.0;  // filter, downsample, trees, normals (registerClouds only)
   double registration_ms = 0.0;   // the solve itself
@@ -49,6 +52,9 @@ struct RegistrationResult {
   bool usable() const { return status == RegistrationStatus::Converged || status == RegistrationStatus::MaxIterations; }
   bool converged() const { return status == RegistrationStatus::Converged; }
   std::string summary() const;  // one line
+  // The shared vocabulary: MaxIterations is Stopped, every other status but these and NotRun is
+  // Failed; seconds are preprocessing + registration.
+  common::RunSummary run() const;
 };
 
 }  // namespace mapstation::registration
