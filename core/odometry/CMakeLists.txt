@@ -20,3 +20,5 @@ target_include_directories(mapstation_odometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(mapstation_odometry PUBLIC mapstation_geometry PRIVATE mapstation_registration TBB::tbb)
 target_compile_options(mapstation_odometry PRIVATE ${MAPSTATION_WARNINGS})
 
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_odometry PUBLIC mapstation_common)

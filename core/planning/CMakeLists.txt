@@ -15,8 +15,11 @@ add_library(mapstation_planning STATIC
   src/uncovered_area.cpp
   src/coverage_planner.cpp
   src/plan_output.cpp
+  src/plan_run_summary.cpp
 )
 target_include_directories(mapstation_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_planning PUBLIC mapstation_geometry Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(mapstation_planning PRIVATE ${MAPSTATION_WARNINGS})
 target_link_libraries(mapstation_planning PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_planning PUBLIC mapstation_common)

@@ -130,11 +130,17 @@ TEST(LidarOdometry, ResultCarriesInformationAndDeskewedPoints) {
   EXPECT_EQ(r0.correspondences, 0u);
   EXPECT_TRUE(r0.information.isZero());
   EXPECT_GT(odometry.map().voxelCount(), 100u);
+  // The shared vocabulary: the first scan defines the map, which counts as converged.
+  EXPECT_EQ(r0.run().status, mapstation::common::RunStatus::Converged);
+  EXPECT_EQ(r0.run().seconds, r0.milliseconds / 1000.0);
 
   ScanResult r;
   for (std::size_t k = 1; k < sweeps.size(); ++k) {
     r = odometry.registerScan(sweeps[k].points, sweeps[k].times, sweeps[k].end_time);
     ASSERT_TRUE(r.ok()) << "scan " << k << ": " << r.summary();
+    EXPECT_TRUE(r.run().usable());
+    EXPECT_EQ(r.run().converged(), r.converged);
+    EXPECT_EQ(r.run().iterations_used, r.iterations);
   }
   const test::SimulatedScan& last = sweeps.back();
   EXPECT_TRUE(r.deskewed);

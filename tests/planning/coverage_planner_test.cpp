@@ -48,6 +48,16 @@ TEST(CoveragePlanner, NarrowCorridorIsOneStraightLane) {
   // 5th cell from the wall has its centre 5 cells = the radius from the wall cell's centre).
   EXPECT_NEAR(plan.length_m, (80 - 8) * 0.05, 0.01);
   EXPECT_NEAR(plan.coverage_time_s, restToRestTime(plan.length_m, {}), 1e-9);
+  // The shared vocabulary: what stopped the search, generations given vs run, the phases.
+  const mapstation::common::RunSummary run = plan.run();
+  EXPECT_TRUE(run.usable()) << run.brief();
+  EXPECT_EQ(run.termination, plan.termination);
+  EXPECT_EQ(run.iterations_given, quick().tour_generations);
+  EXPECT_EQ(run.iterations_used, plan.tour.generations);
+  EXPECT_LE(run.iterations_used, run.iterations_given);
+  EXPECT_EQ(run.seconds, plan.runtime_s);
+  EXPECT_EQ(run.phases, plan.timings);
+  EXPECT_EQ(CoveragePlan{}.run().status, mapstation::common::RunStatus::NotRun);
 }
 
 TEST(CoveragePlanner, RectangleIsSweptAlongItsLongSide) {

@@ -27,6 +27,18 @@ const char* scanStatusName(ScanStatus status) {
   return "unknown";
 }
 
+common::RunSummary ScanResult::run() const {
+  common::RunSummary out;
+  out.status = !ok() ? common::RunStatus::Failed
+               : (converged || first_scan) ? common::RunStatus::Converged
+                                           : common::RunStatus::Stopped;
+  out.termination = scanStatusName(status);
+  out.message = message;
+  out.iterations_used = iterations;
+  out.seconds = milliseconds / 1000.0;
+  return out;
+}
+
 std::string ScanResult::summary() const {
   char line[320];
   if (!ok()) {

@@ -555,6 +555,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   plan.path.reserve(path.size());
   for (const Vec& p : path) plan.path.push_back(frame.toWorld(p));
   if (options.variant == PlannerVariant::NaiveLanes) plan.termination = "lanes";
+  plan.tour_generations_given = options.tour_generations;
   plan.runtime_s = seconds(t_all);
   return plan;
 }

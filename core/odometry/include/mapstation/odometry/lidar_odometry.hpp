@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/common/run_summary.hpp"
 #include "mapstation/geometry/se3.hpp"
 #include "mapstation/geometry/trajectory.hpp"
 #include "mapstation/odometry/lidar_odometry_options.hpp"
@@ -71,6 +72,9 @@ struct ScanResult {
 
   double milliseconds = 0.0;  // wall time of registerScan
   std::string summary() const;  // one line
+  // The shared vocabulary: Ok is Converged (the first scan too) or Stopped (ICP hit its limit),
+  // every other status Failed. No iteration budget is given: `iterations` sums the retries.
+  common::RunSummary run() const;
 };
 
 class LidarOdometry {

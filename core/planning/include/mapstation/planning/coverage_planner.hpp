@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/common/run_summary.hpp"
 #include "mapstation/geometry/occupancy_grid.hpp"
 #include "mapstation/planning/boustrophedon_decomposition.hpp"
 #include "mapstation/planning/configuration_space.hpp"
@@ -89,7 +90,12 @@ struct CoveragePlan {
   double runtime_s = 0.0;
   std::vector<std::pair<std::string, double>> timings;
   std::string termination;  // what stopped the tour search: "generation budget", "stalled", "time limit", ...
+  int tour_generations_given = 0;  // options.tour_generations; tour.generations is what ran
   std::string summary() const;
+  // The shared vocabulary (plan_run_summary.cpp): a stalled search (or one with nothing to
+  // search: trivial, greedy, lanes) is Converged, a budget or time limit Stopped; generations
+  // given vs run; the phases' seconds.
+  common::RunSummary run() const;
   std::string uncoveredSummary() const;  // the uncovered free area in m² by reason, one line
 
   // Grid geometry, for drawing and for map<->grid conversions.
