@@ -17,6 +17,14 @@ class BackgroundTask::Reporter : public pipeline::Progress {
     if (task_.texts_.size() < kMaxTexts) task_.texts_.push_back(text);
   }
   bool cancelled() const override { return task_.cancel_.load(); }
+  // Solver iterations are kept as data (the pose-graph cost plot), then reported as text.
+  common::IterationAction iteration(const common::Iteration& it) override {
+    {
+      std::lock_guard<std::mutex> lock(task_.mutex_);
+      if (task_.iterations_.size() < kMaxTexts) task_.iterations_.push_back(it);
+    }
+    return pipeline::Progress::iteration(it);
+  }
 
  private:
   BackgroundTask& task_;
@@ -39,6 +47,7 @@ bool BackgroundTask::start(std::string name, std::function<void(pipeline::Progre
     reports_ = 0;
     ++run_;
     texts_.clear();
+    iterations_.clear();
     started_ = std::chrono::steady_clock::now();
   }
   cancel_.store(false);
@@ -90,6 +99,12 @@ std::vector<std::string> BackgroundTask::reportsSince(std::size_t first) const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (first >= texts_.size()) return {};
   return std::vector<std::string>(texts_.begin() + static_cast<std::ptrdiff_t>(first), texts_.end());
+}
+
+std::vector<common::Iteration> BackgroundTask::iterationsSince(std::size_t first) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (first >= iterations_.size()) return {};
+  return std::vector<common::Iteration>(iterations_.begin() + static_cast<std::ptrdiff_t>(first), iterations_.end());
 }
 
 std::string BackgroundTask::error() const {

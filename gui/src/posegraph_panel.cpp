@@ -5,7 +5,6 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "mapstation/gui/step_panels.hpp"
 
@@ -29,54 +28,19 @@ std::string text(const nlohmann::json& j, const char* key) {
 
 }  // namespace
 
-std::optional<std::pair<int, double>> parseIterationCost(const std::string& line) {
-  // The posegraph step reports "iteration N, chi2 X" once per solver iteration.
-  static const std::string kIteration = "iteration ", kChi2 = ", chi2 ";
-  if (line.compare(0, kIteration.size(), kIteration) != 0) return std::nullopt;
-  const char* p = line.c_str() + kIteration.size();
-  char* end = nullptr;
-  const long iteration = std::strtol(p, &end, 10);
-  if (end == p || line.compare(static_cast<std::size_t>(end - line.c_str()), kChi2.size(), kChi2) != 0) return std::nullopt;
-  p = end + kChi2.size();
-  const double cost = std::strtod(p, &end);
-  if (end == p || !std::isfinite(cost)) return std::nullopt;
-  return std::make_pair(static_cast<int>(iteration), cost);
-}
-
 void collectIterationCosts(const JobRunner& jobs, PanelState& state) {
   const TaskProgress p = jobs.progress();
   if (p.name != "posegraph") return;
   if (p.run != state.cost_run) {  // a new run: a new plot
     state.cost_run = p.run;
     state.cost_history.clear();
-    state.cost_reports_seen = 0;
+    state.cost_iterations_seen = 0;
   }
-  const std::vector<std::string> texts = jobs.reportsSince(state.cost_reports_seen);
-  state.cost_reports_seen += texts.size();
-  for (const auto& t : texts) {
-    if (const auto cost = parseIterationCost(t)) state.cost_history.push_back(*cost);
-  }
-  // The solver reports every iteration but the last (the one that stops it): that one is the
-  // final cost of the run's summary, taken once the result is in.
-  const auto figures = state.last_figures.find("posegraph");
-  if (!p.running && figures != state.last_figures.end() && figures->second.is_object()) {
-    const nlohmann::json& f = figures->second;
-    // A summary with its iteration log (posegraph::summaryJson with_iterations) is exact: the
-    // progress text rounds the cost to 6 decimals.
-    const auto log = f.find("iteration_log");
-    if (log != f.end() && log->is_array() && !log->empty() && state.cost_reports_seen != ~std::size_t{0}) {
-      state.cost_history.clear();
-      for (const auto& it : *log) {
-        if (it.contains("iteration") && it.contains("cost")) state.cost_history.emplace_back(it["iteration"].get<int>(), it["cost"].get<double>());
-      }
-      state.cost_reports_seen = ~std::size_t{0};  // taken; later reports of this run are none
-      return;
-    }
-    const int last = state.cost_history.empty() ? 0 : state.cost_history.back().first;
-    if (f.contains("iterations") && f["iterations"].is_number_integer() && f.contains("final_cost") &&
-        f["final_cost"].is_number() && f["iterations"].get<int>() == last + 1) {
-      state.cost_history.emplace_back(last + 1, f["final_cost"].get<double>());
-    }
+  // Every iteration of the solver, the last one too, as the numbers it computed (no text).
+  const std::vector<common::Iteration> iterations = jobs.iterationsSince(state.cost_iterations_seen);
+  state.cost_iterations_seen += iterations.size();
+  for (const common::Iteration& it : iterations) {
+    if (it.solver == "posegraph") state.cost_history.emplace_back(it.iteration, it.cost);
   }
 }
 
@@ -88,18 +52,42 @@ std::shared_ptr<const std::map<session::ScanId, Eigen::Vector3d>> trajectoryPosi
   return out;
 }
 
-std::vector<float> costPlotValues(const std::vector<std::pair<int, double>>& history, bool log_scale) {
-  std::vector<float> ys;
-  ys.reserve(history.size());
-  double smallest = DBL_MAX;
-  for (const auto& [it, cost] : history) {
-    if (cost > 0) smallest = std::min(smallest, cost);
+CostPlot costPlot(const std::vector<std::pair<int, double>>& history, bool log_scale) {
+  CostPlot plot;
+  if (history.empty()) return plot;
+  // In double until the end: the excess is what float could not hold next to the cost.
+  const double final_cost = history.back().second;
+  const bool relative = final_cost != 0.0 && std::isfinite(final_cost);
+  const double reference = relative ? std::abs(final_cost) : 1.0;
+  std::vector<double> excess;
+  excess.reserve(history.size());
+  for (const auto& [iteration, cost] : history) excess.push_back((cost - final_cost) / reference);
+  const std::string above = relative ? "(cost - final) / final" : "cost - final";
+  char line[160];
+  if (log_scale) {
+    double smallest = DBL_MAX;
+    for (double e : excess) {
+      if (e > 0.0 && std::isfinite(e)) smallest = std::min(smallest, e);
+    }
+    const double floor = smallest < DBL_MAX ? smallest / 10.0 : 1.0;
+    for (double e : excess) plot.values.push_back(static_cast<float>(std::log10(e > floor && std::isfinite(e) ? e : floor)));
+    plot.axis = "log10 " + above + " (the final iteration at the bottom)";
+  } else {
+    for (double e : excess) plot.values.push_back(static_cast<float>(e));
+    plot.axis = above;
   }
-  for (const auto& [it, cost] : history) {
-    if (!log_scale) ys.push_back(static_cast<float>(cost));
-    else ys.push_back(static_cast<float>(std::log10(cost > 0 ? cost : (smallest < DBL_MAX ? smallest : 1.0))));
+  const auto [low, high] = std::minmax_element(plot.values.begin(), plot.values.end());
+  plot.scale_min = *low;
+  plot.scale_max = *high;
+  if (!(plot.scale_max > plot.scale_min)) {  // one value or all equal: a flat line in the middle
+    plot.scale_min -= 1.f;
+    plot.scale_max += 1.f;
   }
-  return ys;
+  const double first = excess.front();
+  std::snprintf(line, sizeof line, "%s %.6g, the start %.3g%s above it", relative ? "final" : "final cost", final_cost, first,
+                relative ? " (relative)" : "");
+  plot.range = line;
+  return plot;
 }
 
 namespace {
@@ -150,21 +138,13 @@ void drawPosegraphPanel(const PanelContext& c, PanelState& state, UiCommands& co
     }
   }
   if (ours) {
-    const std::vector<float> ys = costPlotValues(state.cost_history, state.cost_log_scale);
-    // The overlay: start -> end of the run (the start is the initial chi2 once the summary is in).
-    char overlay[96];
-    const auto f = state.last_figures.find("posegraph");
-    const bool done = !running && f != state.last_figures.end() && f->second.is_object() && f->second.contains("initial_chi2");
-    if (done) {
-      std::snprintf(overlay, sizeof overlay, "chi2 %.4g at the start -> %.4g", number(f->second, "initial_chi2"),
-                    number(f->second, "final_chi2"));
-    } else {
-      std::snprintf(overlay, sizeof overlay, "%.4g -> %.4g", state.cost_history.front().second, state.cost_history.back().second);
-    }
-    const char* label = state.cost_log_scale ? "log10 cost (robust chi2) per iteration" : "cost (robust chi2) per iteration";
-    ImGui::TextUnformatted(label);
-    ImGui::PlotLines("##cost", ys.data(), static_cast<int>(ys.size()), 0, overlay, FLT_MAX, FLT_MAX, ImVec2(ImGui::GetContentRegionAvail().x, 90));
+    const CostPlot plot = costPlot(state.cost_history, state.cost_log_scale);
+    ImGui::TextUnformatted(("cost (robust chi2) per iteration: " + plot.axis).c_str());
+    ImGui::PlotLines("##cost", plot.values.data(), static_cast<int>(plot.values.size()), 0, plot.range.c_str(),
+                     plot.scale_min, plot.scale_max, ImVec2(ImGui::GetContentRegionAvail().x, 90));
     record(state, "posegraph/plot");
+    ImGui::Text("axis %.3g (top) .. %.3g (bottom), iterations 1 .. %d", plot.scale_max, plot.scale_min,
+                state.cost_history.back().first);
     ImGui::Checkbox("log scale", &state.cost_log_scale);
   }
   const auto figures = state.last_figures.find("posegraph");

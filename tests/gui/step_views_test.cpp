@@ -86,10 +86,13 @@ TEST(StepViews, PosegraphPlotsEveryIterationAndKeepsTheTrajectoryBefore) {
   ASSERT_TRUE(figures.contains("iterations")) << figures.dump();
   const int iterations = figures["iterations"].get<int>();
   ASSERT_GT(iterations, 0);
-  // One value per iteration, in order, from the solver's progress reports.
+  // One value per iteration, in order, from the solver's iterations (data, not progress text),
+  // ending exactly at the summary's final cost.
   ASSERT_EQ(state.cost_history.size(), static_cast<std::size_t>(iterations));
   for (std::size_t i = 0; i < state.cost_history.size(); ++i) EXPECT_EQ(state.cost_history[i].first, static_cast<int>(i) + 1);
-  EXPECT_EQ(costPlotValues(state.cost_history, true).size(), static_cast<std::size_t>(iterations));
+  EXPECT_EQ(costPlot(state.cost_history, true).values.size(), static_cast<std::size_t>(iterations));
+  ASSERT_TRUE(figures.contains("final_cost")) << figures.dump();
+  EXPECT_EQ(state.cost_history.back().second, figures["final_cost"].get<double>());
   EXPECT_TRUE(d.has("posegraph/plot"));
   EXPECT_LE(state.cost_history.back().second, figures["initial_chi2"].get<double>() + 1e-9);
 
@@ -137,18 +140,41 @@ TEST(StepViews, PosegraphPlotsEveryIterationAndKeepsTheTrajectoryBefore) {
   capture(d, "gui-posegraph.png");
 }
 
-TEST(StepViews, CostProgressTextParses) {
-  const auto c = parseIterationCost("iteration 12, chi2 3.250000");
-  ASSERT_TRUE(c);
-  EXPECT_EQ(c->first, 12);
-  EXPECT_DOUBLE_EQ(c->second, 3.25);
-  EXPECT_FALSE(parseIterationCost("iteration 3 of 10"));
-  EXPECT_FALSE(parseIterationCost("initializing (chordal)"));
-  const auto ys = costPlotValues({{1, 100.0}, {2, 1.0}, {3, 0.0}}, true);
-  ASSERT_EQ(ys.size(), 3u);
-  EXPECT_FLOAT_EQ(ys[0], 2.f);
-  EXPECT_FLOAT_EQ(ys[1], 0.f);
-  EXPECT_FLOAT_EQ(ys[2], 0.f);  // zero clamps to the smallest positive cost
+// Issue #18: a decrease from 0.000162164 to 0.000162161 was drawn flat and then as a steep rise.
+// The plot shows the excess over the final cost, so the decrease fills the axis, top to bottom,
+// in order, on both scales.
+TEST(StepViews, CostPlotIsScaledToTheData) {
+  const std::vector<std::pair<int, double>> tiny = {{1, 0.000162164}, {2, 0.000162162}, {3, 0.0001621612}, {4, 0.000162161}};
+  for (const bool log_scale : {false, true}) {
+    SCOPED_TRACE(log_scale ? "log" : "linear");
+    const CostPlot p = costPlot(tiny, log_scale);
+    ASSERT_EQ(p.values.size(), 4u);
+    for (std::size_t i = 1; i < p.values.size(); ++i) EXPECT_LT(p.values[i], p.values[i - 1]);  // a descent, never flat
+    EXPECT_EQ(p.values.front(), p.scale_max);  // the start at the top
+    EXPECT_EQ(p.values.back(), p.scale_min);   // the final cost at the bottom
+    EXPECT_NE(p.axis.find("final"), std::string::npos) << p.axis;
+    EXPECT_NE(p.range.find("0.000162161"), std::string::npos) << p.range;
+  }
+  // Linear: the relative excess itself, (0.000162164 - 0.000162161) / 0.000162161 at the start.
+  const CostPlot linear = costPlot(tiny, false);
+  EXPECT_NEAR(linear.values.front(), 3e-9 / 0.000162161, 1e-9);
+  EXPECT_EQ(linear.values.back(), 0.f);
+  EXPECT_EQ(linear.axis, "(cost - final) / final");
+  // Log: decades of the excess; the final iteration one decade below the smallest positive one.
+  const CostPlot log = costPlot({{1, 101.0}, {2, 2.0}, {3, 1.1}, {4, 1.0}}, true);
+  EXPECT_NEAR(log.values[0], 2.0, 1e-6);
+  EXPECT_NEAR(log.values[1], 0.0, 1e-6);
+  EXPECT_NEAR(log.values[2], -1.0, 1e-6);
+  EXPECT_NEAR(log.values[3], -2.0, 1e-6);
+  EXPECT_EQ(log.axis.rfind("log10 (cost - final) / final", 0), 0u) << log.axis;
+  // A final cost of 0: the excess is absolute; one value or all equal: a flat line mid-axis.
+  EXPECT_EQ(costPlot({{1, 3.0}, {2, 0.0}}, false).axis, "cost - final");
+  const CostPlot flat = costPlot({{1, 5.0}, {2, 5.0}}, true);
+  ASSERT_EQ(flat.values.size(), 2u);
+  EXPECT_EQ(flat.values[0], flat.values[1]);
+  EXPECT_LT(flat.scale_min, flat.values[0]);
+  EXPECT_GT(flat.scale_max, flat.values[0]);
+  EXPECT_TRUE(costPlot({}, true).values.empty());
 }
 
 TEST(StepViews, PlanMotionFollowsTheTimeModel) {

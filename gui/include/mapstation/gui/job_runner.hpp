@@ -51,6 +51,8 @@ class BackgroundTask {
   // Every text the current (or last) task reported, from index `first` on: a panel that polls
   // once a frame still sees each iteration of a fast solver (the pose-graph cost plot).
   std::vector<std::string> reportsSince(std::size_t first) const;
+  // Every solver iteration the current (or last) task reported, from index `first` on.
+  std::vector<common::Iteration> iterationsSince(std::size_t first) const;
 
  private:
   class Reporter;
@@ -61,6 +63,7 @@ class BackgroundTask {
   double fraction_ = 0.0;
   std::uint64_t reports_ = 0, run_ = 0;
   std::vector<std::string> texts_;  // at most kMaxTexts per task
+  std::vector<common::Iteration> iterations_;  // likewise
   std::chrono::steady_clock::time_point started_{};
   double elapsed_at_end_ = 0.0;
 };
@@ -83,6 +86,7 @@ class JobRunner {
   bool running() const { return task_.running(); }
   TaskProgress progress() const { return task_.progress(); }
   std::vector<std::string> reportsSince(std::size_t first) const { return task_.reportsSince(first); }
+  std::vector<common::Iteration> iterationsSince(std::size_t first) const { return task_.iterationsSince(first); }
   void cancel() { task_.cancel(); }
   void wait() { task_.wait(); }
   // The finished step, once; nullopt while running or when nothing finished since.

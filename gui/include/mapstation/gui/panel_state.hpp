@@ -92,7 +92,7 @@ struct PanelState {
   // Pose graph and Plan panels (step_panels.hpp).
   std::vector<std::pair<int, double>> cost_history;  // (iteration, chi2) of the last posegraph run, live while it runs
   std::uint64_t cost_run = 0;                        // the job run they came from
-  std::size_t cost_reports_seen = 0;
+  std::size_t cost_iterations_seen = 0;             // of the job's iterations, already in cost_history
   // Scan positions before the last posegraph/refine result was applied: the ghost trajectory
   // (show_before) and the "correction size" colouring.
   std::shared_ptr<const std::map<session::ScanId, Eigen::Vector3d>> before_positions;

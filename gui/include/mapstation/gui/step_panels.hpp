@@ -20,19 +20,27 @@ namespace mapstation::gui {
 
 // ---- Pose graph --------------------------------------------------------------------------------
 
-// "iteration 3, chi2 12.5" (the posegraph step's progress text) -> {3, 12.5}.
-std::optional<std::pair<int, double>> parseIterationCost(const std::string& text);
-
-// Reads the job's new progress reports into state.cost_history while a posegraph run goes on
-// (a new run starts a new history). Call once a frame, before the finished job is taken.
+// Reads the job's new solver iterations (core/common's Iteration, solver "posegraph") into
+// state.cost_history while a posegraph run goes on (a new run starts a new history). Call once a
+// frame, before the finished job is taken.
 void collectIterationCosts(const JobRunner& jobs, PanelState& state);
 
 // Best-pose positions of every scan that has one: what the ghost trajectory keeps.
 std::shared_ptr<const std::map<session::ScanId, Eigen::Vector3d>> trajectoryPositions(const session::Session& session);
 
-// The values plotted: chi² per iteration, log10 when `log_scale` (non-positive values clamp to
-// the smallest positive one).
-std::vector<float> costPlotValues(const std::vector<std::pair<int, double>>& history, bool log_scale);
+// The cost plot scaled to the data. A solver's last iterations change the cost by parts per
+// million (0.000162164 -> 0.000162161), which a plot of the cost itself, or of its log, cannot
+// show in float and a few pixels, so the plot shows how far each cost is above the final one,
+// relative to it: (cost - final) / final, linear, or its log10 when `log_scale` (the final
+// iteration itself, 0 above, sits one decade below the smallest positive excess: "the bottom").
+// With a final cost of 0 the excess is absolute. The axis always spans the values' range.
+struct CostPlot {
+  std::vector<float> values;  // one per iteration, in order
+  float scale_min = 0.f, scale_max = 1.f;
+  std::string axis;           // what the values are ("log10 (cost - final) / final")
+  std::string range;          // the axis span in words, for the overlay
+};
+CostPlot costPlot(const std::vector<std::pair<int, double>>& history, bool log_scale);
 
 void drawPosegraphPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 // The generic refine panel plus the same before/after controls.
