@@ -57,13 +57,15 @@ CostPlot costPlot(const std::vector<std::pair<int, double>>& history, bool log_s
   if (history.empty()) return plot;
   // In double until the end: the excess is what float could not hold next to the cost.
   const double final_cost = history.back().second;
-  const bool relative = final_cost != 0.0 && std::isfinite(final_cost);
+  double largest = 0.0;
+  for (const auto& [iteration, cost] : history) largest = std::max(largest, std::abs(cost));
+  // Relative to the final cost unless that is (numerically) zero, as for a graph solved exactly.
+  const bool relative = std::isfinite(final_cost) && std::abs(final_cost) > 1e-9 * largest;
   const double reference = relative ? std::abs(final_cost) : 1.0;
   std::vector<double> excess;
   excess.reserve(history.size());
   for (const auto& [iteration, cost] : history) excess.push_back((cost - final_cost) / reference);
   const std::string above = relative ? "(cost - final) / final" : "cost - final";
-  char line[160];
   if (log_scale) {
     double smallest = DBL_MAX;
     for (double e : excess) {
@@ -71,7 +73,7 @@ CostPlot costPlot(const std::vector<std::pair<int, double>>& history, bool log_s
     }
     const double floor = smallest < DBL_MAX ? smallest / 10.0 : 1.0;
     for (double e : excess) plot.values.push_back(static_cast<float>(std::log10(e > floor && std::isfinite(e) ? e : floor)));
-    plot.axis = "log10 " + above + " (the final iteration at the bottom)";
+    plot.axis = "log10(" + above + ")";
   } else {
     for (double e : excess) plot.values.push_back(static_cast<float>(e));
     plot.axis = above;
@@ -83,9 +85,9 @@ CostPlot costPlot(const std::vector<std::pair<int, double>>& history, bool log_s
     plot.scale_min -= 1.f;
     plot.scale_max += 1.f;
   }
-  const double first = excess.front();
-  std::snprintf(line, sizeof line, "%s %.6g, the start %.3g%s above it", relative ? "final" : "final cost", final_cost, first,
-                relative ? " (relative)" : "");
+  char line[160];
+  std::snprintf(line, sizeof line, "final %.6g, iteration %d %+.3g%s", final_cost, history.front().first, excess.front(),
+                relative ? " relative" : "");
   plot.range = line;
   return plot;
 }
@@ -139,12 +141,12 @@ void drawPosegraphPanel(const PanelContext& c, PanelState& state, UiCommands& co
   }
   if (ours) {
     const CostPlot plot = costPlot(state.cost_history, state.cost_log_scale);
-    ImGui::TextUnformatted(("cost (robust chi2) per iteration: " + plot.axis).c_str());
+    ImGui::TextWrapped("robust chi2 per iteration, y = %s", plot.axis.c_str());
     ImGui::PlotLines("##cost", plot.values.data(), static_cast<int>(plot.values.size()), 0, plot.range.c_str(),
                      plot.scale_min, plot.scale_max, ImVec2(ImGui::GetContentRegionAvail().x, 90));
     record(state, "posegraph/plot");
-    ImGui::Text("axis %.3g (top) .. %.3g (bottom), iterations 1 .. %d", plot.scale_max, plot.scale_min,
-                state.cost_history.back().first);
+    ImGui::TextWrapped("y from %.3g (top) to %.3g (bottom%s), iterations 1 to %d", plot.scale_max, plot.scale_min,
+                       state.cost_log_scale ? ": the final cost" : "", state.cost_history.back().first);
     ImGui::Checkbox("log scale", &state.cost_log_scale);
   }
   const auto figures = state.last_figures.find("posegraph");

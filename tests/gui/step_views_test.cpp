@@ -166,9 +166,10 @@ TEST(StepViews, CostPlotIsScaledToTheData) {
   EXPECT_NEAR(log.values[1], 0.0, 1e-6);
   EXPECT_NEAR(log.values[2], -1.0, 1e-6);
   EXPECT_NEAR(log.values[3], -2.0, 1e-6);
-  EXPECT_EQ(log.axis.rfind("log10 (cost - final) / final", 0), 0u) << log.axis;
-  // A final cost of 0: the excess is absolute; one value or all equal: a flat line mid-axis.
+  EXPECT_EQ(log.axis, "log10((cost - final) / final)");
+  // A final cost of (numerically) 0: the excess is absolute; all equal: a flat line mid-axis.
   EXPECT_EQ(costPlot({{1, 3.0}, {2, 0.0}}, false).axis, "cost - final");
+  EXPECT_EQ(costPlot({{1, 2.56}, {2, 1e-3}, {3, 7.97e-24}}, true).axis, "log10(cost - final)");
   const CostPlot flat = costPlot({{1, 5.0}, {2, 5.0}}, true);
   ASSERT_EQ(flat.values.size(), 2u);
   EXPECT_EQ(flat.values[0], flat.values[1]);

@@ -32,13 +32,13 @@ std::shared_ptr<const std::map<session::ScanId, Eigen::Vector3d>> trajectoryPosi
 // million (0.000162164 -> 0.000162161), which a plot of the cost itself, or of its log, cannot
 // show in float and a few pixels, so the plot shows how far each cost is above the final one,
 // relative to it: (cost - final) / final, linear, or its log10 when `log_scale` (the final
-// iteration itself, 0 above, sits one decade below the smallest positive excess: "the bottom").
-// With a final cost of 0 the excess is absolute. The axis always spans the values' range.
+// iteration itself, 0 above, sits one decade below the smallest positive excess: the bottom).
+// With a final cost of (numerically) 0 the excess is absolute. The axis spans the values.
 struct CostPlot {
   std::vector<float> values;  // one per iteration, in order
   float scale_min = 0.f, scale_max = 1.f;
-  std::string axis;           // what the values are ("log10 (cost - final) / final")
-  std::string range;          // the axis span in words, for the overlay
+  std::string axis;           // what the values are: "log10((cost - final) / final)", ...
+  std::string range;          // the final cost and the first iteration's excess, for the overlay
 };
 CostPlot costPlot(const std::vector<std::pair<int, double>>& history, bool log_scale);
 
