@@ -169,12 +169,19 @@ int runFromBag(const session::NewSessionOptions& parsed, const SourceArgs& sourc
   pipeline::ConsoleProgress progress(std::cerr, pipeline::ConsoleProgressOptions::forStderr());
   const auto started = std::chrono::steady_clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
-  bool began = false;
-  options.progress = [&](double fraction, const std::string& text) {
-    if (!began) progress.stepStarted("bag", 0, 1);
-    began = true;
-    progress.report(fraction, text);
-  };
+  // The console line appears with the first report ("[1/1] bag ...").
+  struct FirstReportStarts : common::Progress {
+    explicit FirstReportStarts(pipeline::ConsoleProgress& console) : console(console) {}
+    void report(double fraction, const std::string& text) override {
+      if (!began) console.stepStarted("bag", 0, 1);
+      began = true;
+      console.report(fraction, text);
+    }
+    pipeline::ConsoleProgress& console;
+    bool began = false;
+  } reporter(progress);
+  const bool& began = reporter.began;
+  options.progress = &reporter;
   try {
     const session::BagSessionResult result = session::createSessionFromBag(options);
     if (began) progress.stepFinished("bag", pipeline::StepStatus::Succeeded, seconds());

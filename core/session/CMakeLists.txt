@@ -20,3 +20,5 @@ target_link_libraries(mapstation_session PUBLIC mapstation_io nlohmann_json::nlo
 # Only bag_session.cpp reads recordings; no public session header includes recording headers.
 target_link_libraries(mapstation_session PRIVATE mapstation_recording)
 target_compile_options(mapstation_session PRIVATE ${MAPSTATION_WARNINGS})
+# Progress reports (core/common).
+target_link_libraries(mapstation_session PUBLIC mapstation_common)

@@ -297,8 +297,8 @@ BagSessionResult createSessionFromBag(const BagSessionOptions& options) {
       }
       if (options.progress && lidar->message_count > 0 &&
           (lidar_messages % 10 == 0 || lidar_messages == lidar->message_count)) {
-        options.progress(std::min(1.0, double(lidar_messages) / double(lidar->message_count)),
-                         "scan " + std::to_string(lidar_messages) + " of " + std::to_string(lidar->message_count));
+        options.progress->report(std::min(1.0, double(lidar_messages) / double(lidar->message_count)),
+                                 "scan " + std::to_string(lidar_messages) + " of " + std::to_string(lidar->message_count));
       }
     } else if (imu && message.topic == imu) {
       const geometry::ImuSample sample = imu_decoder->decodeImu(message);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/common/progress.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::session {
@@ -33,9 +34,9 @@ struct BagSessionOptions {
   bool force = false;
   // A session without IMU even when the bag has an IMU topic.
   bool no_imu = false;
-  // Called now and then with the share of LiDAR messages done and a line such as
-  // "scan 120 of 900"; may be empty.
-  std::function<void(double fraction, const std::string& text)> progress;
+  // Reported to now and then with the share of LiDAR messages done and a line such as
+  // "scan 120 of 900"; may be null. Not owned.
+  common::Progress* progress = nullptr;
 
   std::string validate() const;  // "" when usable
 };
