@@ -1,5 +1,6 @@
 # Each capability is a small static library with a short public header set.
 # Dependencies point downwards: pipeline -> session -> recording/io -> geometry.
+add_subdirectory(options)
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(recording)

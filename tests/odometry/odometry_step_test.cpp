@@ -286,7 +286,7 @@ TEST(OdometryStep, DriftOptionsAreReadWrittenAndChecked) {
   EXPECT_DOUBLE_EQ(parsed.drift.translation_per_metre, 0.02);
   EXPECT_NE(message({{"drift_translation_per_metre", "1%"}}).find("drift_translation_per_metre must be a number"),
             std::string::npos);
-  EXPECT_NE(message({{"drift_translation_floor", 0.0}}).find("translation_floor must be a finite number > 0"),
+  EXPECT_NE(message({{"drift_translation_floor", 0.0}}).find("odometry option drift_translation_floor must be positive, got 0.0"),
             std::string::npos);
   EXPECT_NE(message({{"drift_rotation_per_radian", -1.0}}).find("rotation_per_radian"), std::string::npos);
 }
@@ -366,7 +366,7 @@ TEST(OdometryStep, OptionsMergeOverThePresetAndBadOnesAreRefused) {
   EXPECT_NE(message({{"voxel_size", "big"}}).find("voxel_size must be a number"), std::string::npos);
   EXPECT_NE(message({{"threads", 1.5}}).find("threads must be an integer"), std::string::npos);
   EXPECT_NE(message({{"deskew", 1}}).find("deskew must be true or false"), std::string::npos);
-  EXPECT_NE(message({{"voxel_size", -1.0}}).find("voxel_size must be positive"), std::string::npos);
+  EXPECT_NE(message({{"voxel_size", -1.0}}).find("odometry option voxel_size must be >= 0, got -1.0"), std::string::npos);
   EXPECT_NE(message({{"preset", "racing"}}).find("preset must be"), std::string::npos);
   EXPECT_NE(message(nlohmann::json::array()).find("must be a JSON object"), std::string::npos);
 }

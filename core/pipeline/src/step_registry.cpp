@@ -36,12 +36,12 @@ StepRegistry::StepRegistry(std::vector<std::string> names_in_order) {
 StepRegistry StepRegistry::standard() {
   StepRegistry registry(canonicalStepNames());
   // Each algorithm registers its Step here when it lands, one line each.
-  registry.implement("odometry", makeOdometryStep);
-  registry.implement("loops", makeLoopsStep);
-  registry.implement("posegraph", makePosegraphStep);
-  registry.implement("refine", makeRefineStep);
-  registry.implement("flatten", makeFlattenStep);
-  registry.implement("plan", makePlanStep);
+  registry.implement("odometry", makeOdometryStep, odometryStepOptionTable().specs());
+  registry.implement("loops", makeLoopsStep, loopsStepOptionTable().specs());
+  registry.implement("posegraph", makePosegraphStep, posegraphStepOptionTable().specs());
+  registry.implement("refine", makeRefineStep, refineStepOptionTable().specs());
+  registry.implement("flatten", makeFlattenStep, flattenStepOptionTable().specs());
+  registry.implement("plan", makePlanStep, planOptionTable().specs());
   return registry;
 }
 
@@ -56,14 +56,33 @@ void StepRegistry::add(const std::string& name, StepFactory factory) {
   if (contains(name)) throw UnknownStepError("step '" + name + "' is registered twice");
   names_.push_back(name);
   factories_.push_back(std::move(factory));
+  specs_.emplace_back();
 }
 
-void StepRegistry::implement(const std::string& name, StepFactory factory) {
+void StepRegistry::implement(const std::string& name, StepFactory factory, std::vector<options::OptionSpec> option_specs) {
   const std::size_t i = indexOf(name);
   if (i == names_.size()) {
     throw UnknownStepError("unknown step '" + name + "'; valid steps: " + namesText());
   }
   factories_[i] = std::move(factory);
+  specs_[i] = std::move(option_specs);
+}
+
+const std::vector<options::OptionSpec>& StepRegistry::optionSpecs(const std::string& name) const {
+  static const std::vector<options::OptionSpec> none;
+  const std::size_t i = indexOf(name);
+  return i < names_.size() ? specs_[i] : none;
+}
+
+std::string StepRegistry::optionHelp(const std::string& name) const {
+  const auto& specs = optionSpecs(name);
+  std::size_t width = 0;
+  for (const auto& spec : specs) width = std::max(width, spec.name.size());
+  std::string out;
+  for (const auto& spec : specs) {
+    out += "  " + spec.name + std::string(width + 2 - spec.name.size(), ' ') + spec.helpText() + "\n";
+  }
+  return out;
 }
 
 bool StepRegistry::contains(const std::string& name) const { return indexOf(name) < names_.size(); }

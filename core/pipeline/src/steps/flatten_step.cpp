@@ -20,53 +20,6 @@ using mapping::FlattenOptions;
 using session::PoseSet;
 using session::Session;
 
-// The user-settable fields: name, and a reader that checks the JSON type.
-struct Field {
-  const char* name;
-  void (*read)(FlattenOptions&, const nlohmann::json&);
-  nlohmann::json (*write)(const FlattenOptions&);
-};
-
-template <typename T>
-T typed(const char* name, const nlohmann::json& v) {
-  if constexpr (std::is_same_v<T, bool>) {
-    if (!v.is_boolean()) throw std::invalid_argument(std::string("flatten option ") + name + " must be true or false");
-  } else if constexpr (std::is_integral_v<T>) {
-    if (!v.is_number_integer()) throw std::invalid_argument(std::string("flatten option ") + name + " must be an integer");
-  } else {
-    if (!v.is_number()) throw std::invalid_argument(std::string("flatten option ") + name + " must be a number");
-  }
-  return v.get<T>();
-}
-
-#define MAPSTATION_FLATTEN_FIELD(member)                                                                   \
-  Field {                                                                                                  \
-    #member, [](FlattenOptions& o, const nlohmann::json& v) { o.member = typed<decltype(o.member)>(#member, v); }, \
-        [](const FlattenOptions& o) { return nlohmann::json(o.member); }                                   \
-  }
-
-const std::vector<Field>& fields() {
-  static const std::vector<Field> all = {
-      MAPSTATION_FLATTEN_FIELD(resolution),          MAPSTATION_FLATTEN_FIELD(min_height),
-      MAPSTATION_FLATTEN_FIELD(max_height),          MAPSTATION_FLATTEN_FIELD(floor_cell),
-      MAPSTATION_FLATTEN_FIELD(max_floor_slope_deg), MAPSTATION_FLATTEN_FIELD(floor_step_tolerance),
-      MAPSTATION_FLATTEN_FIELD(floor_tolerance),     MAPSTATION_FLATTEN_FIELD(min_floor_points),
-      MAPSTATION_FLATTEN_FIELD(min_obstacle_points), MAPSTATION_FLATTEN_FIELD(min_range),
-      MAPSTATION_FLATTEN_FIELD(max_range),           MAPSTATION_FLATTEN_FIELD(trace_rays),
-      MAPSTATION_FLATTEN_FIELD(ray_max_height),
-      MAPSTATION_FLATTEN_FIELD(ray_voxel_cells),     MAPSTATION_FLATTEN_FIELD(deskew),
-      MAPSTATION_FLATTEN_FIELD(margin_cells),
-  };
-  return all;
-}
-#undef MAPSTATION_FLATTEN_FIELD
-
-std::string stringOption(const nlohmann::json& options, const char* key, const std::string& fallback) {
-  if (!options.is_object() || !options.contains(key)) return fallback;
-  if (!options[key].is_string()) throw std::invalid_argument(std::string("flatten option ") + key + " must be a string");
-  return options[key].get<std::string>();
-}
-
 // nullopt = best pose.
 std::optional<PoseSet> poseChoice(const std::string& name) {
   if (name == "best") return std::nullopt;
@@ -93,13 +46,7 @@ class FlattenStep : public Step {
       : options_(options), poses_(std::move(poses)), output_(std::move(output)) {}
 
   std::string name() const override { return "flatten"; }
-  nlohmann::json options() const override {
-    nlohmann::json json = nlohmann::json::object();
-    for (const Field& f : fields()) json[f.name] = f.write(options_);
-    json["poses"] = poses_;
-    json["output"] = output_;
-    return json;
-  }
+  nlohmann::json options() const override { return flattenStepOptionTable().write({options_, poses_, output_}); }
 
   StepResult run(const Session& snapshot, Progress& progress) override {
     using Clock = std::chrono::steady_clock;
@@ -207,26 +154,70 @@ class FlattenStep : public Step {
 
 }  // namespace
 
-FlattenOptions flattenOptionsFromJson(const nlohmann::json& options) {
-  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("flatten options must be a JSON object");
-  FlattenOptions o;
-  if (options.is_object()) {
-    for (const auto& [key, value] : options.items()) {
-      if (key == "poses" || key == "output") continue;
-      const auto& all = fields();
-      const auto it = std::find_if(all.begin(), all.end(), [&](const Field& f) { return key == f.name; });
-      if (it == all.end()) throw std::invalid_argument("unknown flatten option '" + key + "'");
-      it->read(o, value);
-    }
+const options::OptionTable<FlattenStepOptions>& flattenStepOptionTable() {
+  using options::option;
+  using options::Range;
+  using O = FlattenStepOptions;
+  static const options::OptionTable<O> table = [] {
+    options::OptionTable<O> t("flatten", O{});
+#define MS_AT(member) [](O& o) -> auto& { return o.member; }
+    t.add(option("resolution", "cell size", "m", Range::positive()), MS_AT(flatten.resolution));
+    t.add(option("min_height", "lowest height above the floor that blocks the robot", "m", Range::positive()),
+          MS_AT(flatten.min_height));
+    t.add(option("max_height", "highest height above the floor that blocks the robot", "m", Range::positive()),
+          MS_AT(flatten.max_height));
+    t.add(option("floor_cell", "cell of the floor height field (>= resolution)", "m", Range::positive()),
+          MS_AT(flatten.floor_cell));
+    t.add(option("max_floor_slope_deg", "steepest floor the growth follows", "deg", Range::between(0, 80)),
+          MS_AT(flatten.max_floor_slope_deg))
+        .range.max_exclusive = true;
+    t.add(option("floor_step_tolerance", "height step allowed between floor cells besides the slope", "m",
+                 Range::atLeast(0)),
+          MS_AT(flatten.floor_step_tolerance));
+    t.add(option("floor_tolerance", "|height above floor| that counts as floor (<= min_height)", "m",
+                 Range::positive()),
+          MS_AT(flatten.floor_tolerance));
+    t.add(option("min_floor_points", "points a height level needs to be a floor candidate", "", Range::atLeast(1)),
+          MS_AT(flatten.min_floor_points));
+    t.add(option("min_obstacle_points", "points in the band that make a cell occupied", "", Range::atLeast(1)),
+          MS_AT(flatten.min_obstacle_points));
+    t.add(option("min_range", "closer points are dropped (the robot, its carrier)", "m", Range::atLeast(0)),
+          MS_AT(flatten.min_range));
+    t.add(option("max_range", "farther points are dropped", "m", Range::positive()), MS_AT(flatten.max_range));
+    t.add(option("trace_rays", "mark the cells rays cross as free"), MS_AT(flatten.trace_rays));
+    t.add(option("ray_max_height", "only rays this low above the floor prove a cell free", "m", Range::positive()),
+          MS_AT(flatten.ray_max_height));
+    t.add(option("ray_voxel_cells", "ray end points de-duplicated on voxels of this many cells", "",
+                 Range::atLeast(1)),
+          MS_AT(flatten.ray_voxel_cells));
+    t.add(option("deskew", "place each point by the pose at its own time"), MS_AT(flatten.deskew));
+    t.add(option("margin_cells", "unknown cells kept around what was observed", "", Range::atLeast(0)),
+          MS_AT(flatten.margin_cells));
+    t.add(options::choice("poses", "the pose set that places the scans (best: refined, else optimized, odometry, initial)",
+                          {"best", "initial", "odometry", "optimized", "refined"}),
+          MS_AT(poses));
+    t.add(option("output", "the grid's YAML, absolute or relative to the session folder (empty: a new "
+                           "grid/map_<n>.yaml)"),
+          MS_AT(output));
+#undef MS_AT
+    return t;
+  }();
+  return table;
+}
+
+FlattenStepOptions flattenStepOptionsFromJson(const nlohmann::json& options) {
+  FlattenStepOptions o = flattenStepOptionTable().read(options);
+  if (const std::string problem = o.flatten.validate(); !problem.empty()) {
+    throw std::invalid_argument("flatten options: " + problem);
   }
-  if (const std::string problem = o.validate(); !problem.empty()) throw std::invalid_argument("flatten options: " + problem);
   return o;
 }
 
+FlattenOptions flattenOptionsFromJson(const nlohmann::json& options) { return flattenStepOptionsFromJson(options).flatten; }
+
 std::unique_ptr<Step> makeFlattenStep(const nlohmann::json& options) {
-  const std::string poses = stringOption(options, "poses", "best");
-  poseChoice(poses);  // validates
-  return std::make_unique<FlattenStep>(flattenOptionsFromJson(options), poses, stringOption(options, "output", ""));
+  FlattenStepOptions o = flattenStepOptionsFromJson(options);
+  return std::make_unique<FlattenStep>(o.flatten, o.poses, o.output);
 }
 
 }  // namespace mapstation::pipeline

@@ -6,11 +6,22 @@
 // overwritten), or to "output" when given; the returned patch sets session.grid_map to it.
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "mapstation/mapping/flatten.hpp"
+#include "mapstation/options/option_table.hpp"
 #include "mapstation/pipeline/step.hpp"
 
 namespace mapstation::pipeline {
+
+struct FlattenStepOptions {
+  mapping::FlattenOptions flatten;
+  std::string poses = "best";  // best | initial | odometry | optimized | refined
+  std::string output;          // empty: a new grid/map_<n>.yaml
+};
+// The field table of the options below.
+const options::OptionTable<FlattenStepOptions>& flattenStepOptionTable();
+FlattenStepOptions flattenStepOptionsFromJson(const nlohmann::json& options);
 
 // Options: FlattenOptions fields by name (resolution, min_height, max_height, floor_cell,
 // max_floor_slope_deg, floor_step_tolerance, floor_tolerance, min_floor_points,

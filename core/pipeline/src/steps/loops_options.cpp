@@ -1,4 +1,4 @@
-// The loops step's options from and to JSON (loopsOptionsFromJson / loopsOptionsToJson).
+// The loops step's options: their field table, read from and written to JSON.
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -7,80 +7,119 @@
 #include "loops_step.hpp"
 
 namespace mapstation::pipeline {
-namespace {
 
-double numberOption(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_number()) throw std::invalid_argument("loops option " + key + " must be a number");
-  return value.get<double>();
+const options::OptionTable<LoopsStepOptions>& loopsStepOptionTable() {
+  using options::option;
+  using options::Range;
+  using O = LoopsStepOptions;
+  static const options::OptionTable<O> table = [] {
+    options::OptionTable<O> t("loops", O{});
+    const Range non_negative = Range::atLeast(0), share = Range::between(0, 1);
+#define MS_AT(member) [](O& o) -> auto& { return o.member; }
+    // Candidates (registration::LoopCandidateOptions).
+    t.add(option("search_radius", "scans this close by their current poses are loop candidates", "m", Range::positive()),
+          MS_AT(candidates.search_radius));
+    t.add(option("min_time_separation", "least time between the two scans of a loop", "s", non_negative),
+          MS_AT(candidates.min_time_separation));
+    t.add(option("min_sequence_separation", "least number of scans between the two scans of a loop"),
+          MS_AT(candidates.min_sequence_separation));
+    t.add(option("min_path_separation", "least path length between the two scans of a loop", "m", non_negative),
+          MS_AT(candidates.min_path_separation));
+    t.add(option("max_candidates_per_scan", "candidates kept per scan"), MS_AT(candidates.max_candidates_per_scan));
+    t.add(option("nms_seconds", "pairs this close in time are one revisit", "s", non_negative),
+          MS_AT(candidates.nms_seconds));
+    t.add(option("nms_path_metres", "pairs this close along the path are one revisit", "m", non_negative),
+          MS_AT(candidates.nms_path_metres));
+    t.add(option("tries_per_revisit", "pairs registered per revisit"), MS_AT(candidates.tries_per_revisit));
+    t.add(option("max_loops", "loops proposed per run"), MS_AT(candidates.max_loops));
+    t.add(option("submap_path_metres", "path length of the target submap", "m", non_negative),
+          MS_AT(candidates.submap_path_metres));
+    t.add(option("submap_seconds", "time span of the target submap", "s", non_negative),
+          MS_AT(candidates.submap_seconds));
+    t.add(option("submap_max_scans", "scans in the target submap at most"), MS_AT(candidates.submap_max_scans));
+    t.add(option("source_submap", "register a submap around the source scan too"), MS_AT(candidates.source_submap));
+    t.add(option("min_overlap", "overlap at the guess a pair needs to be registered", "", share),
+          MS_AT(candidates.min_overlap));
+    t.add(option("overlap_distance", "distance within which points count as overlapping", "m", Range::positive()),
+          MS_AT(candidates.overlap_distance));
+    t.add(option("min_fitness", "registration fitness a candidate needs", "", share), MS_AT(candidates.min_fitness));
+    t.add(option("max_inlier_rmse", "inlier RMSE a candidate may have", "m", Range::positive()),
+          MS_AT(candidates.max_inlier_rmse));
+    // Consistency (registration::LoopConsistencyOptions).
+    t.add(option("drift_fraction", "expected odometry drift per path length", "", non_negative),
+          MS_AT(consistency.drift_fraction));
+    t.add(option("drift_deg_per_m", "expected odometry rotation drift per metre", "deg/m", non_negative),
+          MS_AT(consistency.drift_deg_per_m));
+    t.add(option("max_drift_fraction", "largest drift per path length a loop may imply", "", non_negative),
+          MS_AT(consistency.max_drift_fraction));
+    t.add(option("max_drift_deg_per_m", "largest rotation drift per metre a loop may imply", "deg/m", non_negative),
+          MS_AT(consistency.max_drift_deg_per_m));
+    t.add(option("floor_m", "least translation tolerance of the consistency check", "m", non_negative),
+          MS_AT(consistency.floor_m));
+    t.add(option("floor_deg", "least rotation tolerance of the consistency check", "deg", non_negative),
+          MS_AT(consistency.floor_deg));
+    // The step's own.
+    t.add(option("auto_accept", "verified loops become accepted (else all stay proposed)"), MS_AT(auto_accept));
+    t.add(option("accept_min_fitness", "fitness a verified loop needs to be accepted", "", share),
+          MS_AT(accept_min_fitness));
+    t.add(option("deskew", "deskew raw sweeps before registration"), MS_AT(deskew));
+    t.add(option("place_recognition", "add Scan Context place-recognition matches as candidates"),
+          MS_AT(place_recognition));
+    // Place recognition (registration::PlaceRecognitionOptions), the object place_recognition_options.
+    t.add(option("place_recognition_options.scan_spacing", "describe only scans this far apart along the path (0: all)",
+                 "m", non_negative),
+          MS_AT(place_recognition_spacing));
+    t.add(option("place_recognition_options.max_distance", "largest Scan Context descriptor distance of a match", "",
+                 non_negative),
+          MS_AT(place_recognition_options.max_distance));
+    t.add(option("place_recognition_options.min_time_separation", "least time between matched scans", "s", non_negative),
+          MS_AT(place_recognition_options.min_time_separation));
+    t.add(option("place_recognition_options.min_sequence_separation", "least number of scans between matched scans"),
+          MS_AT(place_recognition_options.min_sequence_separation));
+    t.add(option("place_recognition_options.ring_key_candidates", "ring-key neighbours compared in full"),
+          MS_AT(place_recognition_options.ring_key_candidates));
+    t.add(option("place_recognition_options.max_matches_per_scan", "matches kept per scan"),
+          MS_AT(place_recognition_options.max_matches_per_scan));
+    t.add(option("place_recognition_options.accumulate_scans", "scans accumulated into one descriptor"),
+          MS_AT(place_recognition_options.accumulate_scans));
+    t.add(option("place_recognition_options.accumulate_distance", "path length accumulated into one descriptor", "m",
+                 non_negative),
+          MS_AT(place_recognition_options.accumulate_distance));
+    t.add(option("place_recognition_options.level_with_pose", "level each scan with its pose before describing it"),
+          MS_AT(place_recognition_options.level_with_pose));
+    t.add(option("place_recognition_options.verify_overlap", "check a match's bird's-eye overlap"),
+          MS_AT(place_recognition_options.verify_overlap));
+    t.add(option("place_recognition_options.min_overlap", "bird's-eye overlap a match needs", "", share),
+          MS_AT(place_recognition_options.min_overlap));
+    t.add(option("place_recognition_options.overlap_search_radius", "search radius of the overlap check", "m",
+                 non_negative),
+          MS_AT(place_recognition_options.overlap_search_radius));
+    t.add(option("place_recognition_options.verify_registration", "register a match before keeping it"),
+          MS_AT(place_recognition_options.verify_registration));
+    t.add(option("place_recognition_options.min_fitness", "registration fitness a match needs", "", share),
+          MS_AT(place_recognition_options.min_fitness));
+    t.add(option("place_recognition_options.max_inlier_rmse", "inlier RMSE a match may have", "m", Range::positive()),
+          MS_AT(place_recognition_options.max_inlier_rmse));
+    t.add(option("place_recognition_options.max_registrations_per_scan", "matches registered per scan"),
+          MS_AT(place_recognition_options.max_registrations_per_scan));
+    // Registration (registration::RegistrationOptions).
+    t.addNamed(options::choice("method", "registration of a candidate pair", {"icp", "plane-icp", "ndt"}),
+               MS_AT(candidates.registration.method), registration::registrationMethodName,
+               registration::registrationMethodFromName);
+    t.add(option("voxel_size", "voxel downsampling before registration", "m", non_negative),
+          MS_AT(candidates.registration.voxel_size));
+    t.add(option("min_range", "closer points are dropped", "m", non_negative), MS_AT(candidates.registration.min_range));
+    t.add(option("max_range", "farther points are dropped", "m", non_negative), MS_AT(candidates.registration.max_range));
+    t.add(option("correspondence_distances", "ICP stages, coarse to fine", "m", Range::positive()),
+          MS_AT(candidates.registration.icp.correspondence_distances));
+    t.add(option("ndt_resolutions", "NDT cell sizes, coarse to fine", "m", Range::positive()),
+          MS_AT(candidates.registration.ndt.resolutions));
+    t.add(option("threads", "worker threads (0 = all cores)", "", non_negative), MS_AT(candidates.registration.threads));
+#undef MS_AT
+    return t;
+  }();
+  return table;
 }
-
-std::size_t countOption(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_number_integer() || value.get<long long>() < 0) {
-    throw std::invalid_argument("loops option " + key + " must be a non-negative integer");
-  }
-  return value.get<std::size_t>();
-}
-
-std::vector<double> listOption(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_array() || value.empty()) throw std::invalid_argument("loops option " + key + " must be a non-empty array of numbers");
-  std::vector<double> out;
-  for (const auto& v : value) out.push_back(numberOption(key, v));
-  return out;
-}
-
-bool boolOption(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_boolean()) throw std::invalid_argument("loops option " + key + " must be true or false");
-  return value.get<bool>();
-}
-
-void placeRecognitionFromJson(const nlohmann::json& options, LoopsStepOptions& step) {
-  if (!options.is_object()) throw std::invalid_argument("loops option place_recognition_options must be a JSON object");
-  registration::PlaceRecognitionOptions& p = step.place_recognition_options;
-  for (const auto& [name, value] : options.items()) {
-    const std::string key = "place_recognition_options." + name;
-    if (name == "scan_spacing") step.place_recognition_spacing = numberOption(key, value);
-    else if (name == "max_distance") p.max_distance = numberOption(key, value);
-    else if (name == "min_time_separation") p.min_time_separation = numberOption(key, value);
-    else if (name == "min_sequence_separation") p.min_sequence_separation = countOption(key, value);
-    else if (name == "ring_key_candidates") p.ring_key_candidates = countOption(key, value);
-    else if (name == "max_matches_per_scan") p.max_matches_per_scan = countOption(key, value);
-    else if (name == "accumulate_scans") p.accumulate_scans = countOption(key, value);
-    else if (name == "accumulate_distance") p.accumulate_distance = numberOption(key, value);
-    else if (name == "level_with_pose") p.level_with_pose = boolOption(key, value);
-    else if (name == "verify_overlap") p.verify_overlap = boolOption(key, value);
-    else if (name == "min_overlap") p.min_overlap = numberOption(key, value);
-    else if (name == "overlap_search_radius") p.overlap_search_radius = numberOption(key, value);
-    else if (name == "verify_registration") p.verify_registration = boolOption(key, value);
-    else if (name == "min_fitness") p.min_fitness = numberOption(key, value);
-    else if (name == "max_inlier_rmse") p.max_inlier_rmse = numberOption(key, value);
-    else if (name == "max_registrations_per_scan") p.max_registrations_per_scan = countOption(key, value);
-    else throw std::invalid_argument("unknown loops option '" + key + "'");
-  }
-}
-
-nlohmann::json placeRecognitionToJson(const LoopsStepOptions& step) {
-  const registration::PlaceRecognitionOptions& p = step.place_recognition_options;
-  return {
-      {"scan_spacing", step.place_recognition_spacing},
-      {"max_distance", p.max_distance},
-      {"min_time_separation", p.min_time_separation},
-      {"min_sequence_separation", p.min_sequence_separation},
-      {"ring_key_candidates", p.ring_key_candidates},
-      {"max_matches_per_scan", p.max_matches_per_scan},
-      {"accumulate_scans", p.accumulate_scans},
-      {"accumulate_distance", p.accumulate_distance},
-      {"level_with_pose", p.level_with_pose},
-      {"verify_overlap", p.verify_overlap},
-      {"min_overlap", p.min_overlap},
-      {"overlap_search_radius", p.overlap_search_radius},
-      {"verify_registration", p.verify_registration},
-      {"min_fitness", p.min_fitness},
-      {"max_inlier_rmse", p.max_inlier_rmse},
-      {"max_registrations_per_scan", p.max_registrations_per_scan},
-  };
-}
-
-}  // namespace
 
 std::string LoopsStepOptions::validate() const {
   if (!(accept_min_fitness >= 0.0 && accept_min_fitness <= 1.0)) return "accept_min_fitness must lie in [0, 1]";
@@ -97,103 +136,14 @@ std::string LoopsStepOptions::validate() const {
 }
 
 LoopsStepOptions loopsOptionsFromJson(const nlohmann::json& options) {
-  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("loops options must be a JSON object");
-  LoopsStepOptions step;
-  auto& o = step.candidates;
-  auto& v = step.consistency;
-  auto& r = o.registration;
-  if (options.is_object()) {
-    for (const auto& [key, value] : options.items()) {
-      if (key == "search_radius") o.search_radius = numberOption(key, value);
-      else if (key == "min_time_separation") o.min_time_separation = numberOption(key, value);
-      else if (key == "min_sequence_separation") o.min_sequence_separation = countOption(key, value);
-      else if (key == "min_path_separation") o.min_path_separation = numberOption(key, value);
-      else if (key == "max_candidates_per_scan") o.max_candidates_per_scan = countOption(key, value);
-      else if (key == "nms_seconds") o.nms_seconds = numberOption(key, value);
-      else if (key == "nms_path_metres") o.nms_path_metres = numberOption(key, value);
-      else if (key == "tries_per_revisit") o.tries_per_revisit = countOption(key, value);
-      else if (key == "max_loops") o.max_loops = countOption(key, value);
-      else if (key == "submap_path_metres") o.submap_path_metres = numberOption(key, value);
-      else if (key == "submap_seconds") o.submap_seconds = numberOption(key, value);
-      else if (key == "submap_max_scans") o.submap_max_scans = countOption(key, value);
-      else if (key == "source_submap") o.source_submap = boolOption(key, value);
-      else if (key == "min_overlap") o.min_overlap = numberOption(key, value);
-      else if (key == "overlap_distance") o.overlap_distance = numberOption(key, value);
-      else if (key == "min_fitness") o.min_fitness = numberOption(key, value);
-      else if (key == "max_inlier_rmse") o.max_inlier_rmse = numberOption(key, value);
-      else if (key == "drift_fraction") v.drift_fraction = numberOption(key, value);
-      else if (key == "drift_deg_per_m") v.drift_deg_per_m = numberOption(key, value);
-      else if (key == "max_drift_fraction") v.max_drift_fraction = numberOption(key, value);
-      else if (key == "max_drift_deg_per_m") v.max_drift_deg_per_m = numberOption(key, value);
-      else if (key == "floor_m") v.floor_m = numberOption(key, value);
-      else if (key == "floor_deg") v.floor_deg = numberOption(key, value);
-      else if (key == "auto_accept") step.auto_accept = boolOption(key, value);
-      else if (key == "deskew") step.deskew = boolOption(key, value);
-      else if (key == "accept_min_fitness") step.accept_min_fitness = numberOption(key, value);
-      else if (key == "place_recognition") step.place_recognition = boolOption(key, value);
-      else if (key == "place_recognition_options") placeRecognitionFromJson(value, step);
-      else if (key == "voxel_size") r.voxel_size = numberOption(key, value);
-      else if (key == "min_range") r.min_range = numberOption(key, value);
-      else if (key == "max_range") r.max_range = numberOption(key, value);
-      else if (key == "correspondence_distances") r.icp.correspondence_distances = listOption(key, value);
-      else if (key == "ndt_resolutions") r.ndt.resolutions = listOption(key, value);
-      else if (key == "threads") r.threads = static_cast<int>(countOption(key, value));
-      else if (key == "method") {
-        const auto m = value.is_string() ? registration::registrationMethodFromName(value.get<std::string>()) : std::nullopt;
-        if (!m) throw std::invalid_argument("loops option method must be \"icp\", \"plane-icp\" or \"ndt\"");
-        r.method = *m;
-      } else {
-        throw std::invalid_argument("unknown loops option '" + key + "'");
-      }
-    }
-  }
+  LoopsStepOptions step = loopsStepOptionTable().read(options);
   // The NDT fitness gate is the ICP one, so both methods' fitness means the same thing.
+  auto& r = step.candidates.registration;
   r.ndt.inlier_distance = r.icp.correspondence_distances.back();
   if (const std::string problem = step.validate(); !problem.empty()) throw std::invalid_argument("loops options: " + problem);
   return step;
 }
 
-nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) {
-  const auto& o = step.candidates;
-  const auto& v = step.consistency;
-  const auto& r = o.registration;
-  return {
-      {"search_radius", o.search_radius},
-      {"min_time_separation", o.min_time_separation},
-      {"min_sequence_separation", o.min_sequence_separation},
-      {"min_path_separation", o.min_path_separation},
-      {"max_candidates_per_scan", o.max_candidates_per_scan},
-      {"nms_seconds", o.nms_seconds},
-      {"nms_path_metres", o.nms_path_metres},
-      {"tries_per_revisit", o.tries_per_revisit},
-      {"max_loops", o.max_loops},
-      {"submap_path_metres", o.submap_path_metres},
-      {"submap_seconds", o.submap_seconds},
-      {"submap_max_scans", o.submap_max_scans},
-      {"source_submap", o.source_submap},
-      {"min_overlap", o.min_overlap},
-      {"overlap_distance", o.overlap_distance},
-      {"min_fitness", o.min_fitness},
-      {"max_inlier_rmse", o.max_inlier_rmse},
-      {"drift_fraction", v.drift_fraction},
-      {"drift_deg_per_m", v.drift_deg_per_m},
-      {"max_drift_fraction", v.max_drift_fraction},
-      {"max_drift_deg_per_m", v.max_drift_deg_per_m},
-      {"floor_m", v.floor_m},
-      {"floor_deg", v.floor_deg},
-      {"auto_accept", step.auto_accept},
-      {"accept_min_fitness", step.accept_min_fitness},
-      {"deskew", step.deskew},
-      {"place_recognition", step.place_recognition},
-      {"place_recognition_options", placeRecognitionToJson(step)},
-      {"method", registration::registrationMethodName(r.method)},
-      {"voxel_size", r.voxel_size},
-      {"min_range", r.min_range},
-      {"max_range", r.max_range},
-      {"correspondence_distances", r.icp.correspondence_distances},
-      {"ndt_resolutions", r.ndt.resolutions},
-      {"threads", r.threads},
-  };
-}
+nlohmann::json loopsOptionsToJson(const LoopsStepOptions& step) { return loopsStepOptionTable().write(step); }
 
 }  // namespace mapstation::pipeline

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/options/option_table.hpp"
 #include "mapstation/pipeline/step.hpp"
 #include "mapstation/registration/loop_candidates.hpp"
 #include "mapstation/registration/loop_consistency.hpp"
@@ -44,6 +45,9 @@ struct LoopsStepOptions {
   double place_recognition_spacing = 0.5;
   std::string validate() const;  // "" when valid, else names the field
 };
+
+// The field table of LoopsStepOptions (the keys below).
+const options::OptionTable<LoopsStepOptions>& loopsStepOptionTable();
 
 // Options: search_radius, min_time_separation, min_sequence_separation, min_path_separation,
 // max_candidates_per_scan,

@@ -26,143 +26,6 @@ using odometry::LidarOdometryOptions;
 using session::PoseSet;
 using session::Session;
 
-// One entry per user-settable field: reads it from JSON (with the type checked) and writes it back.
-struct Field {
-  const char* name;
-  std::function<void(LidarOdometryOptions&, const nlohmann::json&)> read;
-  std::function<nlohmann::json(const LidarOdometryOptions&)> write;
-};
-
-template <typename T>
-Field field(const char* name, T LidarOdometryOptions::*member) {
-  return {name,
-          [name, member](LidarOdometryOptions& o, const nlohmann::json& value) {
-            if constexpr (std::is_same_v<T, bool>) {
-              if (!value.is_boolean()) throw std::invalid_argument(std::string("odometry option ") + name + " must be true or false");
-            } else if constexpr (std::is_integral_v<T>) {
-              if (!value.is_number_integer()) throw std::invalid_argument(std::string("odometry option ") + name + " must be an integer");
-            } else {
-              if (!value.is_number()) throw std::invalid_argument(std::string("odometry option ") + name + " must be a number");
-            }
-            o.*member = value.get<T>();
-          },
-          [member](const LidarOdometryOptions& o) { return nlohmann::json(o.*member); }};
-}
-
-const std::vector<Field>& fields() {
-  static const std::vector<Field> all = {
-      field("min_range", &LidarOdometryOptions::min_range),
-      field("max_range", &LidarOdometryOptions::max_range),
-      field("voxel_size", &LidarOdometryOptions::voxel_size),
-      field("map_voxel_size", &LidarOdometryOptions::map_voxel_size),
-      field("max_points_per_voxel", &LidarOdometryOptions::max_points_per_voxel),
-      field("map_radius", &LidarOdometryOptions::map_radius),
-      field("initial_threshold", &LidarOdometryOptions::initial_threshold),
-      field("min_motion", &LidarOdometryOptions::min_motion),
-      field("min_threshold", &LidarOdometryOptions::min_threshold),
-      field("icp_max_iterations", &LidarOdometryOptions::icp_max_iterations),
-      field("icp_convergence", &LidarOdometryOptions::icp_convergence),
-      field("plane_neighbours", &LidarOdometryOptions::plane_neighbours),
-      field("planarity_ratio", &LidarOdometryOptions::planarity_ratio),
-      field("point_to_point_reach", &LidarOdometryOptions::point_to_point_reach),
-      field("retry_from_previous_pose", &LidarOdometryOptions::retry_from_previous_pose),
-      field("scan_to_scan_retry", &LidarOdometryOptions::scan_to_scan_retry),
-      field("degeneracy_ratio", &LidarOdometryOptions::degeneracy_ratio),
-      field("max_prediction_interval", &LidarOdometryOptions::max_prediction_interval),
-      field("deskew", &LidarOdometryOptions::deskew),
-      field("deskew_refinements", &LidarOdometryOptions::deskew_refinements),
-      field("threads", &LidarOdometryOptions::threads),
-  };
-  return all;
-}
-
-// The drift model of the edges, as flat "drift_*" keys.
-struct DriftField {
-  const char* name;
-  double session::OdometryDriftModel::*member;
-};
-
-const std::vector<DriftField>& driftFields() {
-  using D = session::OdometryDriftModel;
-  static const std::vector<DriftField> all = {
-      {"drift_translation_per_metre", &D::translation_per_metre},
-      {"drift_rotation_per_metre", &D::rotation_per_metre},
-      {"drift_rotation_per_radian", &D::rotation_per_radian},
-      {"drift_translation_floor", &D::translation_floor},
-      {"drift_rotation_floor", &D::rotation_floor},
-  };
-  return all;
-}
-
-// True when `key` is a drift field (then read into `drift`).
-bool readDriftField(const std::string& key, const nlohmann::json& value, session::OdometryDriftModel& drift) {
-  const auto& all = driftFields();
-  const auto it = std::find_if(all.begin(), all.end(), [&](const DriftField& f) { return key == f.name; });
-  if (it == all.end()) return false;
-  if (!value.is_number()) throw std::invalid_argument("odometry option " + key + " must be a number");
-  drift.*(it->member) = value.get<double>();
-  return true;
-}
-
-// The "lio" object: fields of LioOptions that have no LiDAR-only counterpart.
-struct LioField {
-  const char* name;
-  double odometry::LioOptions::*number = nullptr;
-  int odometry::LioOptions::*integer = nullptr;
-  double odometry::ImuNoiseDensities::*noise = nullptr;
-  double odometry::ImuInitializerOptions::*init = nullptr;
-
-  double* target(odometry::LioOptions& o) const {
-    if (number) return &(o.*number);
-    if (noise) return &(o.imu_noise.*noise);
-    if (init) return &(o.init.*init);
-    return nullptr;
-  }
-};
-
-const std::vector<LioField>& lioFields() {
-  using L = odometry::LioOptions;
-  using N = odometry::ImuNoiseDensities;
-  static const std::vector<LioField> all = {
-      {"max_iterations", nullptr, &L::max_iterations},
-      {"convergence", &L::convergence},
-      {"max_correspondence_distance", &L::max_correspondence_distance},
-      {"reassociation_distance", &L::reassociation_distance},
-      {"point_sigma", &L::point_sigma},
-      {"kernel_scale", &L::kernel_scale},
-      {"max_imu_gap", &L::max_imu_gap},
-      {"gyro_noise", nullptr, nullptr, &N::gyro_noise},
-      {"accel_noise", nullptr, nullptr, &N::accel_noise},
-      {"gyro_bias_walk", nullptr, nullptr, &N::gyro_bias_walk},
-      {"accel_bias_walk", nullptr, nullptr, &N::accel_bias_walk},
-      {"init_window", nullptr, nullptr, nullptr, &odometry::ImuInitializerOptions::window},
-  };
-  return all;
-}
-
-void readLioObject(const nlohmann::json& lio, odometry::LioOptions& o) {
-  if (!lio.is_object()) throw std::invalid_argument("odometry option lio must be an object");
-  for (const auto& [key, value] : lio.items()) {
-    const auto& all = lioFields();
-    const auto it = std::find_if(all.begin(), all.end(), [&](const LioField& f) { return key == f.name; });
-    if (it == all.end()) throw std::invalid_argument("unknown odometry option 'lio." + key + "'");
-    if (it->integer) {
-      if (!value.is_number_integer()) throw std::invalid_argument("odometry option lio." + key + " must be an integer");
-      o.*(it->integer) = value.get<int>();
-    } else {
-      if (!value.is_number()) throw std::invalid_argument("odometry option lio." + key + " must be a number");
-      *it->target(o) = value.get<double>();
-    }
-  }
-}
-
-nlohmann::json lioObject(const odometry::LioOptions& o) {
-  nlohmann::json json = nlohmann::json::object();
-  odometry::LioOptions copy = o;
-  for (const LioField& f : lioFields()) json[f.name] = f.integer ? nlohmann::json(o.*(f.integer)) : nlohmann::json(*f.target(copy));
-  return json;
-}
-
 const char* modeName(OdometryMode mode) {
   switch (mode) {
     case OdometryMode::Auto: return "auto";
@@ -172,15 +35,11 @@ const char* modeName(OdometryMode mode) {
   return "auto";
 }
 
-OdometryMode modeOf(const nlohmann::json& options) {
-  if (!options.is_object() || !options.contains("mode")) return OdometryMode::Auto;
-  const nlohmann::json& m = options["mode"];
-  if (m.is_string()) {
-    for (OdometryMode mode : {OdometryMode::Auto, OdometryMode::Lio, OdometryMode::LidarOnly}) {
-      if (m.get<std::string>() == modeName(mode)) return mode;
-    }
+std::optional<OdometryMode> modeFromName(const std::string& name) {
+  for (OdometryMode mode : {OdometryMode::Auto, OdometryMode::Lio, OdometryMode::LidarOnly}) {
+    if (name == modeName(mode)) return mode;
   }
-  throw std::invalid_argument("odometry option mode must be \"auto\", \"lio\" or \"lidar-only\"");
+  return std::nullopt;
 }
 
 LidarOdometryOptions presetNamed(const std::string& name) {
@@ -189,12 +48,6 @@ LidarOdometryOptions presetNamed(const std::string& name) {
   if (name == "outdoor-vehicle") return LidarOdometryOptions::outdoorVehicle();
   throw std::invalid_argument("odometry option preset must be default, indoor-walking or outdoor-vehicle, not '" +
                               name + "'");
-}
-
-std::string presetOf(const nlohmann::json& options) {
-  if (!options.is_object() || !options.contains("preset")) return "default";
-  if (!options["preset"].is_string()) throw std::invalid_argument("odometry option preset must be a string");
-  return options["preset"].get<std::string>();
 }
 
 // Per-point times as offsets from the scan start: PCD/PLY give offsets already, LAS gives absolute
@@ -474,31 +327,107 @@ class OdometryStep : public Step {
 
 }  // namespace
 
+const options::OptionTable<OdometryStepOptions>& odometryStepOptionTable() {
+  using options::option;
+  using options::Range;
+  using O = OdometryStepOptions;
+  static const options::OptionTable<O> table = [] {
+    O defaults;
+    defaults.lio = odometry::LioOptions::fromLidarOptions(defaults.lidar);
+    options::OptionTable<O> t("odometry", defaults);
+    const Range non_negative = Range::atLeast(0), positive = Range::positive();
+#define MS_AT(member) [](O& o) -> auto& { return o.member; }
+    t.add(options::choice("preset", "the base the other fields override", {"default", "indoor-walking", "outdoor-vehicle"}),
+          MS_AT(preset));
+    t.addNamed(options::choice("mode", "auto: LIO when the session has an IMU", {"auto", "lio", "lidar-only"}),
+               MS_AT(mode), modeName, modeFromName);
+    // LidarOdometryOptions (the preprocessing and map fields apply to the LIO too).
+    t.add(option("min_range", "closer points are dropped", "m", non_negative), MS_AT(lidar.min_range));
+    t.add(option("max_range", "farther points are dropped", "m", positive), MS_AT(lidar.max_range));
+    t.add(option("voxel_size", "scan downsampling (0: automatic)", "m", non_negative), MS_AT(lidar.voxel_size));
+    t.add(option("map_voxel_size", "local map voxels (0: automatic)", "m", non_negative), MS_AT(lidar.map_voxel_size));
+    t.add(option("max_points_per_voxel", "points a map voxel keeps", "", Range::between(1, 1000)),
+          MS_AT(lidar.max_points_per_voxel));
+    t.add(option("map_radius", "local map radius around the sensor", "m", positive), MS_AT(lidar.map_radius));
+    t.add(option("initial_threshold", "first correspondence threshold of the adaptive ICP", "m", positive),
+          MS_AT(lidar.initial_threshold));
+    t.add(option("min_motion", "motion below which the threshold is not adapted", "m", non_negative),
+          MS_AT(lidar.min_motion));
+    t.add(option("min_threshold", "least correspondence threshold", "m", positive), MS_AT(lidar.min_threshold));
+    t.add(option("icp_max_iterations", "ICP iterations per scan", "", Range::atLeast(1)), MS_AT(lidar.icp_max_iterations));
+    t.add(option("icp_convergence", "ICP stops when the update is below this", "", positive),
+          MS_AT(lidar.icp_convergence));
+    t.add(option("plane_neighbours", "map neighbours of a plane fit", "", Range::atLeast(3)),
+          MS_AT(lidar.plane_neighbours));
+    t.add(option("planarity_ratio", "eigenvalue ratio below which a neighbourhood is a plane", "", Range::between(0, 1)),
+          MS_AT(lidar.planarity_ratio));
+    t.add(option("point_to_point_reach", "point-to-point fallback reach", "map voxels", Range::between(0, 3)),
+          MS_AT(lidar.point_to_point_reach));
+    t.add(option("retry_from_previous_pose", "retry a failed scan from the previous pose"),
+          MS_AT(lidar.retry_from_previous_pose));
+    t.add(option("scan_to_scan_retry", "retry a failed scan against the previous scan"), MS_AT(lidar.scan_to_scan_retry));
+    t.add(option("degeneracy_ratio", "eigenvalue ratio below which a direction is unconstrained", "",
+                 Range::between(0, 1)),
+          MS_AT(lidar.degeneracy_ratio));
+    t.add(option("max_prediction_interval", "longest gap the constant-velocity prediction bridges", "s", non_negative),
+          MS_AT(lidar.max_prediction_interval));
+    t.add(option("deskew", "deskew each sweep by its per-point times"), MS_AT(lidar.deskew));
+    t.add(option("deskew_refinements", "deskew passes with the refined motion", "", non_negative),
+          MS_AT(lidar.deskew_refinements));
+    t.add(option("threads", "worker threads (0 = all cores)", "", non_negative), MS_AT(lidar.threads));
+    // The drift model of the edges (session::OdometryDriftModel; `mapstation new`'s --drift-* flags).
+    t.add(option("drift_translation_per_metre", "translation drift per metre travelled", "m/m", non_negative),
+          MS_AT(drift.translation_per_metre));
+    t.add(option("drift_rotation_per_metre", "rotation drift per metre travelled", "rad/m", non_negative),
+          MS_AT(drift.rotation_per_metre));
+    t.add(option("drift_rotation_per_radian", "rotation drift per radian turned", "rad/rad", non_negative),
+          MS_AT(drift.rotation_per_radian));
+    t.add(option("drift_translation_floor", "least translation sigma of an edge", "m", positive),
+          MS_AT(drift.translation_floor));
+    t.add(option("drift_rotation_floor", "least rotation sigma of an edge", "rad", positive), MS_AT(drift.rotation_floor));
+    // The "lio" object: LioOptions fields without a LiDAR-only counterpart.
+    t.add(option("lio.max_iterations", "iterated EKF iterations per scan", "", Range::between(1, 100)),
+          MS_AT(lio.max_iterations));
+    t.add(option("lio.convergence", "the iterations stop when the update is below this", "", positive),
+          MS_AT(lio.convergence));
+    t.add(option("lio.max_correspondence_distance", "farthest point-to-plane match", "m", positive),
+          MS_AT(lio.max_correspondence_distance));
+    t.add(option("lio.reassociation_distance", "re-match when the state moved more than this", "m", non_negative),
+          MS_AT(lio.reassociation_distance));
+    t.add(option("lio.point_sigma", "measurement noise of a point", "m", positive), MS_AT(lio.point_sigma));
+    t.add(option("lio.kernel_scale", "robust kernel scale", "sigmas", positive), MS_AT(lio.kernel_scale));
+    t.add(option("lio.max_imu_gap", "longest IMU gap bridged", "s", positive), MS_AT(lio.max_imu_gap));
+    t.add(option("lio.gyro_noise", "gyroscope noise density", "rad/s/sqrt(Hz)", positive), MS_AT(lio.imu_noise.gyro_noise));
+    t.add(option("lio.accel_noise", "accelerometer noise density", "m/s²/sqrt(Hz)", positive),
+          MS_AT(lio.imu_noise.accel_noise));
+    t.add(option("lio.gyro_bias_walk", "gyroscope bias random walk", "rad/s²/sqrt(Hz)", positive),
+          MS_AT(lio.imu_noise.gyro_bias_walk));
+    t.add(option("lio.accel_bias_walk", "accelerometer bias random walk", "m/s³/sqrt(Hz)", positive),
+          MS_AT(lio.imu_noise.accel_bias_walk));
+    t.add(option("lio.init_window", "IMU initialization window", "s", positive), MS_AT(lio.init.window));
+#undef MS_AT
+    return t;
+  }();
+  return table;
+}
+
 OdometryStepOptions odometryStepOptionsFromJson(const nlohmann::json& options) {
-  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("odometry options must be a JSON object");
-  OdometryStepOptions out;
-  out.preset = presetOf(options);
-  out.mode = modeOf(options);
-  LidarOdometryOptions& o = out.lidar;
-  o = presetNamed(out.preset);
-  if (options.is_object()) {
-    for (const auto& [key, value] : options.items()) {
-      if (key == "preset" || key == "mode" || key == "lio") continue;
-      if (readDriftField(key, value, out.drift)) continue;
-      const auto& all = fields();
-      const auto it = std::find_if(all.begin(), all.end(), [&](const Field& f) { return key == f.name; });
-      if (it == all.end()) throw std::invalid_argument("unknown odometry option '" + key + "'");
-      it->read(o, value);
-    }
-  }
-  if (const std::string problem = o.validate(); !problem.empty()) {
+  const auto& table = odometryStepOptionTable();
+  const auto isLio = [](const options::OptionSpec& spec) { return spec.name.compare(0, 4, "lio.") == 0; };
+  // The preset is the base of the LiDAR fields, and those (ranges, voxels, map) are the base of
+  // the LIO's, so they are applied in that order.
+  OdometryStepOptions out = table.defaults();
+  table.readInto(options, out, [](const options::OptionSpec& spec) { return spec.name == "preset"; });
+  out.lidar = presetNamed(out.preset);
+  table.readInto(options, out, [&](const options::OptionSpec& spec) { return spec.name != "preset" && !isLio(spec); });
+  if (const std::string problem = out.lidar.validate(); !problem.empty()) {
     throw std::invalid_argument("odometry options: " + problem);
   }
   if (const std::string problem = out.drift.validate(); !problem.empty()) {
     throw std::invalid_argument("odometry options: " + problem);
   }
-  out.lio = odometry::LioOptions::fromLidarOptions(o);
-  if (options.is_object() && options.contains("lio")) readLioObject(options["lio"], out.lio);
+  out.lio = odometry::LioOptions::fromLidarOptions(out.lidar);
+  table.readInto(options, out, isLio);
   if (const std::string problem = out.lio.validate(); !problem.empty()) {
     throw std::invalid_argument("odometry options: " + problem);
   }
@@ -510,13 +439,7 @@ LidarOdometryOptions odometryOptionsFromJson(const nlohmann::json& options) {
 }
 
 nlohmann::json odometryStepOptionsToJson(const OdometryStepOptions& options) {
-  nlohmann::json json = nlohmann::json::object();
-  json["preset"] = options.preset;
-  json["mode"] = modeName(options.mode);
-  for (const Field& f : fields()) json[f.name] = f.write(options.lidar);
-  json["lio"] = lioObject(options.lio);
-  for (const DriftField& f : driftFields()) json[f.name] = options.drift.*(f.member);
-  return json;
+  return odometryStepOptionTable().write(options);
 }
 
 geometry::Pose3 imuFromLidarSetting(const nlohmann::json& settings, std::string* note) {

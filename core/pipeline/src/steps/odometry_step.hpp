@@ -15,6 +15,7 @@
 #include "mapstation/geometry/se3.hpp"
 #include "mapstation/odometry/lidar_odometry_options.hpp"
 #include "mapstation/odometry/lio_options.hpp"
+#include "mapstation/options/option_table.hpp"
 #include "mapstation/pipeline/step.hpp"
 #include "mapstation/session/odometry_edges.hpp"
 
@@ -47,6 +48,8 @@ struct OdometryStepOptions {
   // The information of the edges between consecutive scans.
   session::OdometryDriftModel drift;
 };
+// The field table (the keys above; the LIO's as "lio.<name>").
+const options::OptionTable<OdometryStepOptions>& odometryStepOptionTable();
 OdometryStepOptions odometryStepOptionsFromJson(const nlohmann::json& options);
 nlohmann::json odometryStepOptionsToJson(const OdometryStepOptions& options);
 // The LiDAR-only part alone (odometryStepOptionsFromJson(options).lidar).

@@ -14,11 +14,6 @@
 namespace mapstation::pipeline {
 namespace {
 
-double numberOption(const std::string& key, const nlohmann::json& value) {
-  if (!value.is_number()) throw std::invalid_argument("plan option " + key + " must be a number");
-  return value.get<double>();
-}
-
 // plan.csv, plan-2.csv, ... : the first name not taken (with its .json beside it).
 std::filesystem::path uniquePlanPath(const std::filesystem::path& folder) {
   for (int i = 1;; ++i) {
@@ -88,55 +83,6 @@ class PlanStep : public Step {
 };
 
 }  // namespace
-
-planning::CoveragePlanOptions planOptionsFromJson(const nlohmann::json& options) {
-  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("plan options must be a JSON object");
-  planning::CoveragePlanOptions o;
-  if (options.is_object()) {
-    for (const auto& [key, value] : options.items()) {
-      if (key == "radius") o.radius = numberOption(key, value);
-      else if (key == "vmax") o.limits.v_max = numberOption(key, value);
-      else if (key == "amax") o.limits.a_max = numberOption(key, value);
-      else if (key == "overlap") o.overlap = numberOption(key, value);
-      // "budget" (seconds of tour search) is what sessions wrote before the generation budget;
-      // every such session holds the old default of 10 s. Read as a wall-clock cap it would make
-      // their plans depend on the machine again, so it is checked and otherwise ignored: the
-      // generation budget decides, and "time_limit" is the cap a user sets on purpose.
-      else if (key == "budget") (void)numberOption(key, value);
-      else if (key == "time_limit") o.time_limit_s = numberOption(key, value);
-      else if (key == "generations") {
-        if (!value.is_number_integer() || value.get<long long>() < 0) {
-          throw std::invalid_argument("plan option generations must be a non-negative integer");
-        }
-        o.tour_generations = static_cast<int>(std::min<long long>(value.get<long long>(), 2000000));
-      }
-      else if (key == "seed") {
-        if (!value.is_number_integer() || value.get<long long>() < 0) {
-          throw std::invalid_argument("plan option seed must be a non-negative integer");
-        }
-        o.seed = value.get<std::uint64_t>();
-      } else if (key == "start") {
-        if (value.is_null()) continue;
-        if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number()) {
-          throw std::invalid_argument("plan option start must be [x, y] in metres");
-        }
-        o.start = Eigen::Vector2d(value[0].get<double>(), value[1].get<double>());
-      } else {
-        throw std::invalid_argument("unknown plan option '" + key + "'");
-      }
-    }
-  }
-  if (const std::string problem = o.validate(); !problem.empty()) throw std::invalid_argument("plan options: " + problem);
-  return o;
-}
-
-nlohmann::json planOptionsToJson(const planning::CoveragePlanOptions& o) {
-  nlohmann::json j = {{"radius", o.radius}, {"vmax", o.limits.v_max}, {"amax", o.limits.a_max},
-                      {"overlap", o.overlap}, {"seed", o.seed},
-                      {"generations", o.tour_generations}, {"time_limit", o.time_limit_s}};
-  j["start"] = o.start ? nlohmann::json{o.start->x(), o.start->y()} : nlohmann::json(nullptr);
-  return j;
-}
 
 std::unique_ptr<Step> makePlanStep(const nlohmann::json& options) {
   return std::make_unique<PlanStep>(planOptionsFromJson(options));

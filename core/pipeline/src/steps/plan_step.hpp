@@ -6,19 +6,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "mapstation/pipeline/plan_options.hpp"
 #include "mapstation/pipeline/step.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
 
 namespace mapstation::pipeline {
 
-// Options: radius (m), vmax (m/s), amax (m/s²), overlap ([0, 0.9]), start ([x, y] in the map frame,
-// m), seed (integer), generations (the tour search's budget: the same plan on any machine),
-// time_limit (s, a wall-clock cap that can only cut the search short; 0 = none); "budget" of older
-// sessions is accepted and ignored. Unknown keys, wrong types and invalid values throw
-// std::invalid_argument naming the key.
-planning::CoveragePlanOptions planOptionsFromJson(const nlohmann::json& options);
-nlohmann::json planOptionsToJson(const planning::CoveragePlanOptions& options);
-
+// Options: the fields of planOptionTable() (mapstation/pipeline/plan_options.hpp).
 std::unique_ptr<Step> makePlanStep(const nlohmann::json& options);
 
 }  // namespace mapstation::pipeline

@@ -18,68 +18,11 @@ namespace {
 using session::PoseSet;
 using session::Session;
 
-struct StepOptions {
-  posegraph::OptimizerOptions solver;
-  std::string init = "chordal";  // poses | odometry | chordal
-};
-
-std::string stringOption(const nlohmann::json& value, const std::string& key) {
-  if (!value.is_string()) throw std::invalid_argument("posegraph option " + key + " must be a string");
-  return value.get<std::string>();
-}
-
-StepOptions parseOptions(const nlohmann::json& options) {
-  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("posegraph options must be a JSON object");
-  StepOptions o;
-  o.solver.robust.scale = 3.0;
-  if (options.is_null()) return o;
-  for (const auto& [key, value] : options.items()) {
-    if (key == "param") {
-      const auto p = posegraph::parameterizationFromName(stringOption(value, key));
-      if (!p) throw std::invalid_argument("posegraph option param must be tait-bryan, quaternion or rodrigues");
-      o.solver.parameterization = *p;
-    } else if (key == "init") {
-      o.init = stringOption(value, key);
-      if (o.init != "poses" && o.init != "odometry" && o.init != "chordal") {
-        throw std::invalid_argument("posegraph option init must be poses, odometry or chordal");
-      }
-    } else if (key == "robust") {
-      const auto k = posegraph::robustKernelFromName(stringOption(value, key));
-      if (!k) throw std::invalid_argument("posegraph option robust must be none, huber or cauchy");
-      o.solver.robust.type = *k;
-    } else if (key == "robust_scale") {
-      if (!value.is_number()) throw std::invalid_argument("posegraph option robust_scale must be a number");
-      o.solver.robust.scale = value.get<double>();
-    } else if (key == "solver") {
-      const auto s = posegraph::linearSolverFromName(stringOption(value, key));
-      if (!s) throw std::invalid_argument("posegraph option solver must be auto, cholmod or eigen-ldlt");
-      o.solver.linear_solver = *s;
-    } else if (key == "max_iterations" || key == "threads") {
-      if (!value.is_number_integer()) throw std::invalid_argument("posegraph option " + key + " must be an integer");
-      (key == "threads" ? o.solver.threads : o.solver.max_iterations) = value.get<int>();
-    } else {
-      throw std::invalid_argument("unknown posegraph option '" + key + "'");
-    }
-  }
-  if (const std::string problem = o.solver.validate(); !problem.empty()) {
-    throw std::invalid_argument("posegraph options: " + problem);
-  }
-  return o;
-}
-
 class PosegraphStep : public Step {
  public:
-  explicit PosegraphStep(StepOptions options) : options_(std::move(options)) {}
+  explicit PosegraphStep(PosegraphStepOptions options) : options_(std::move(options)) {}
   std::string name() const override { return "posegraph"; }
-  nlohmann::json options() const override {
-    return {{"param", posegraph::parameterizationName(options_.solver.parameterization)},
-            {"init", options_.init},
-            {"robust", posegraph::robustKernelName(options_.solver.robust.type)},
-            {"robust_scale", options_.solver.robust.scale},
-            {"solver", posegraph::linearSolverName(options_.solver.linear_solver)},
-            {"max_iterations", options_.solver.max_iterations},
-            {"threads", options_.solver.threads}};
-  }
+  nlohmann::json options() const override { return posegraphStepOptionTable().write(options_); }
 
   StepResult run(const Session& snapshot, Progress& progress) override {
     posegraph::Graph graph;
@@ -169,13 +112,47 @@ class PosegraphStep : public Step {
   }
 
  private:
-  StepOptions options_;
+  PosegraphStepOptions options_;
 };
 
 }  // namespace
 
+const options::OptionTable<PosegraphStepOptions>& posegraphStepOptionTable() {
+  using options::option;
+  using options::Range;
+  using O = PosegraphStepOptions;
+  static const options::OptionTable<O> table = [] {
+    options::OptionTable<O> t("posegraph", O{});
+#define MS_AT(member) [](O& o) -> auto& { return o.member; }
+    t.addNamed(options::choice("param", "rotation parameterization", {"tait-bryan", "quaternion", "rodrigues"}),
+               MS_AT(solver.parameterization), posegraph::parameterizationName, posegraph::parameterizationFromName);
+    t.add(options::choice("init", "start: the session's current poses, the odometry chain, or the chordal relaxation",
+                          {"poses", "odometry", "chordal"}),
+          MS_AT(init));
+    t.addNamed(options::choice("robust", "kernel on every edge", {"none", "huber", "cauchy"}), MS_AT(solver.robust.type),
+               posegraph::robustKernelName, posegraph::robustKernelFromName);
+    t.add(option("robust_scale", "the kernel's scale", "sigmas", Range::positive()), MS_AT(solver.robust.scale));
+    t.addNamed(options::choice("solver", "sparse Cholesky (auto: CHOLMOD when the factor is dense, else Eigen's LDL')",
+                               {"auto", "cholmod", "eigen-ldlt"}),
+               MS_AT(solver.linear_solver), posegraph::linearSolverName, posegraph::linearSolverFromName);
+    t.add(option("max_iterations", "Levenberg-Marquardt iterations", "", Range::atLeast(0)), MS_AT(solver.max_iterations));
+    t.add(option("threads", "worker threads (0 = all cores)", "", Range::atLeast(0)), MS_AT(solver.threads));
+#undef MS_AT
+    return t;
+  }();
+  return table;
+}
+
+PosegraphStepOptions posegraphStepOptionsFromJson(const nlohmann::json& options) {
+  PosegraphStepOptions o = posegraphStepOptionTable().read(options);
+  if (const std::string problem = o.solver.validate(); !problem.empty()) {
+    throw std::invalid_argument("posegraph options: " + problem);
+  }
+  return o;
+}
+
 std::unique_ptr<Step> makePosegraphStep(const nlohmann::json& options) {
-  return std::make_unique<PosegraphStep>(parseOptions(options));
+  return std::make_unique<PosegraphStep>(posegraphStepOptionsFromJson(options));
 }
 
 }  // namespace mapstation::pipeline

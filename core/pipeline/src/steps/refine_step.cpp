@@ -24,65 +24,6 @@ namespace {
 using session::PoseSet;
 using session::Session;
 
-// One entry per option: reads it from JSON (type checked) and writes it back.
-struct Field {
-  const char* name;
-  std::function<void(RefineStepOptions&, const nlohmann::json&)> read;
-  std::function<nlohmann::json(const RefineStepOptions&)> write;
-};
-
-template <typename Access>
-Field field(const char* name, Access access) {
-  using T = std::remove_reference_t<decltype(access(std::declval<RefineStepOptions&>()))>;
-  return {name,
-          [name, access](RefineStepOptions& o, const nlohmann::json& value) {
-            const std::string key = std::string("refine option ") + name;
-            if constexpr (std::is_same_v<T, bool>) {
-              if (!value.is_boolean()) throw std::invalid_argument(key + " must be true or false");
-            } else if constexpr (std::is_same_v<T, std::string>) {
-              if (!value.is_string()) throw std::invalid_argument(key + " must be a string");
-            } else if constexpr (std::is_integral_v<T>) {
-              if (!value.is_number_integer()) throw std::invalid_argument(key + " must be an integer");
-            } else {
-              if (!value.is_number()) throw std::invalid_argument(key + " must be a number");
-            }
-            access(o) = value.get<T>();
-          },
-          [access](const RefineStepOptions& o) { return nlohmann::json(access(const_cast<RefineStepOptions&>(o))); }};
-}
-
-#define MS_FIELD(name, member) field(name, [](RefineStepOptions& o) -> auto& { return o.member; })
-const std::vector<Field>& fields() {
-  static const std::vector<Field> all = {
-      MS_FIELD("deskew", deskew),
-      MS_FIELD("bucket_size", refine.bucket_size),
-      MS_FIELD("partition_size", refine.partition_size),
-      MS_FIELD("min_points_per_bucket", refine.min_points_per_bucket),
-      MS_FIELD("min_scans_per_bucket", refine.min_scans_per_bucket),
-      MS_FIELD("eigenvalue_ratio", refine.eigenvalue_ratio),
-      MS_FIELD("min_variance", refine.min_variance),
-      MS_FIELD("cauchy_scale", refine.cauchy_scale),
-      MS_FIELD("max_iterations", refine.max_iterations),
-      MS_FIELD("initial_lambda", refine.initial_lambda),
-      MS_FIELD("max_lambda_retries", refine.max_lambda_retries),
-      MS_FIELD("convergence_translation", refine.convergence_translation),
-      MS_FIELD("convergence_rotation", refine.convergence_rotation),
-      MS_FIELD("threads", refine.threads),
-      MS_FIELD("scan_voxel_size", scan_voxel_size),
-      MS_FIELD("from", from),
-      MS_FIELD("priors", priors),
-      MS_FIELD("prior_translation_sigma", prior_translation_sigma),
-      MS_FIELD("prior_rotation_sigma_deg", prior_rotation_sigma_deg),
-      MS_FIELD("edge_information_scale", edge_information_scale),
-      MS_FIELD("loop_closures", loop_closures),
-      MS_FIELD("loop_information_scale", loop_information_scale),
-      MS_FIELD("quality", quality),
-  };
-  return all;
-}
-#undef MS_FIELD
-
-bool positiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
 
 // Which pose set to start from (see refine_step.hpp); throws naming the first scan without it.
 PoseSet startingSet(const Session& s, const std::string& from) {
@@ -295,41 +236,78 @@ class RefineStep : public Step {
 
 }  // namespace
 
+const options::OptionTable<RefineStepOptions>& refineStepOptionTable() {
+  using options::option;
+  using options::Range;
+  using O = RefineStepOptions;
+  static const options::OptionTable<O> table = [] {
+    options::OptionTable<O> t("refine", O{});
+#define MS_AT(member) [](O& o) -> auto& { return o.member; }
+    t.add(option("deskew", "move each point to the scan-end frame by constant velocity first"), MS_AT(deskew));
+    t.add(option("bucket_size", "edge of the cubic NDT buckets", "m", Range::positive()), MS_AT(refine.bucket_size));
+    t.add(option("partition_size", "buckets are built one partition (a cube of this edge) at a time", "m",
+                 Range::positive()),
+          MS_AT(refine.partition_size));
+    t.add(option("min_points_per_bucket", "points a bucket needs for a covariance", "", Range::atLeast(4)),
+          MS_AT(refine.min_points_per_bucket));
+    t.add(option("min_scans_per_bucket", "scans that must see a bucket for it to be a term", "", Range::atLeast(1)),
+          MS_AT(refine.min_scans_per_bucket));
+    t.add(option("eigenvalue_ratio", "covariance eigenvalues are raised to this share of the largest", "",
+                 Range::between(0, 1)),
+          MS_AT(refine.eigenvalue_ratio));
+    t.add(option("min_variance", "least covariance eigenvalue", "m^2", Range::atLeast(0)), MS_AT(refine.min_variance));
+    t.add(option("cauchy_scale", "Cauchy kernel on the Mahalanobis distance (0 = least squares)", "", Range::atLeast(0)),
+          MS_AT(refine.cauchy_scale));
+    t.add(option("max_iterations", "outer iterations (bucket rebuilds)", "", Range::atLeast(1)),
+          MS_AT(refine.max_iterations));
+    t.add(option("initial_lambda", "Levenberg-Marquardt's first damping", "", Range::positive()),
+          MS_AT(refine.initial_lambda));
+    t.add(option("max_lambda_retries", "retries of a step that raised the cost", "", Range::atLeast(0)),
+          MS_AT(refine.max_lambda_retries));
+    t.add(option("convergence_translation", "converged when no scan moves more in one iteration", "m",
+                 Range::atLeast(0)),
+          MS_AT(refine.convergence_translation));
+    t.add(option("convergence_rotation", "converged when no scan turns more in one iteration", "rad",
+                 Range::atLeast(0)),
+          MS_AT(refine.convergence_rotation));
+    t.add(option("threads", "worker threads (0 = all cores)", "", Range::atLeast(0)), MS_AT(refine.threads));
+    t.add(option("scan_voxel_size", "voxel downsampling of each scan (0 = every point)", "m", Range::atLeast(0)),
+          MS_AT(scan_voxel_size));
+    t.add(options::choice("from", "the pose set to start from (auto: optimized, else odometry, else initial)",
+                          {"auto", "optimized", "odometry", "initial", "refined"}),
+          MS_AT(from));
+    t.add(options::choice("priors", "relative-pose priors between consecutive scans", {"poses", "edges", "none"}),
+          MS_AT(priors));
+    t.add(option("prior_translation_sigma", "sigma of the \"poses\" priors' translation", "m", Range::positive()),
+          MS_AT(prior_translation_sigma));
+    t.add(option("prior_rotation_sigma_deg", "sigma of the \"poses\" priors' rotation", "deg", Range::positive()),
+          MS_AT(prior_rotation_sigma_deg));
+    t.add(option("edge_information_scale", "scale of the odometry edges' information for \"edges\"", "",
+                 Range::atLeast(0)),
+          MS_AT(edge_information_scale));
+    t.add(option("loop_closures", "accepted loop closures as priors"), MS_AT(loop_closures));
+    t.add(option("loop_information_scale", "scale of the loops' information", "", Range::atLeast(0)),
+          MS_AT(loop_information_scale));
+    t.add(option("quality", "measure the map's sharpness (MME, plane thickness) before and after"), MS_AT(quality));
+#undef MS_AT
+    return t;
+  }();
+  return table;
+}
+
 std::string RefineStepOptions::validate() const {
-  if (const std::string p = refine.validate(); !p.empty()) return p;
-  if (!std::isfinite(scan_voxel_size) || scan_voxel_size < 0.0) return "scan_voxel_size must be >= 0 (0 = every point)";
-  if (from != "auto" && from != "optimized" && from != "odometry" && from != "initial" && from != "refined") {
-    return "from must be auto, optimized, odometry, initial or refined, not '" + from + "'";
-  }
-  if (priors != "poses" && priors != "edges" && priors != "none") {
-    return "priors must be poses, edges or none, not '" + priors + "'";
-  }
-  if (!positiveFinite(prior_translation_sigma)) return "prior_translation_sigma must be > 0";
-  if (!positiveFinite(prior_rotation_sigma_deg)) return "prior_rotation_sigma_deg must be > 0";
-  if (!std::isfinite(edge_information_scale) || edge_information_scale < 0.0) return "edge_information_scale must be >= 0";
-  if (!std::isfinite(loop_information_scale) || loop_information_scale < 0.0) return "loop_information_scale must be >= 0";
-  return {};
+  if (std::string p = refineStepOptionTable().check(*this); !p.empty()) return p;
+  return refine.validate();
 }
 
 RefineStepOptions refineStepOptionsFromJson(const nlohmann::json& options) {
-  if (!options.is_null() && !options.is_object()) throw std::invalid_argument("refine options must be a JSON object");
-  RefineStepOptions o;
-  if (options.is_object()) {
-    for (const auto& [key, value] : options.items()) {
-      const auto& all = fields();
-      const auto it = std::find_if(all.begin(), all.end(), [&](const Field& f) { return key == f.name; });
-      if (it == all.end()) throw std::invalid_argument("unknown refine option '" + key + "'");
-      it->read(o, value);
-    }
-  }
+  RefineStepOptions o = refineStepOptionTable().read(options);
   if (const std::string problem = o.validate(); !problem.empty()) throw std::invalid_argument("refine option " + problem);
   return o;
 }
 
 nlohmann::json refineStepOptionsToJson(const RefineStepOptions& options) {
-  nlohmann::json json = nlohmann::json::object();
-  for (const Field& f : fields()) json[f.name] = f.write(options);
-  return json;
+  return refineStepOptionTable().write(options);
 }
 
 std::unique_ptr<Step> makeRefineStep(const nlohmann::json& options) {

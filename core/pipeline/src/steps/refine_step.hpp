@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "mapstation/options/option_table.hpp"
 #include "mapstation/pipeline/step.hpp"
 #include "mapstation/refine/refine_options.hpp"
 
@@ -39,6 +40,9 @@ struct RefineStepOptions {
 
   std::string validate() const;  // empty when valid
 };
+
+// The field table: every option above by name, the refine fields flat beside them.
+const options::OptionTable<RefineStepOptions>& refineStepOptionTable();
 
 // Reads the options object (every field above by name, the refine fields flat beside them:
 // bucket_size, partition_size, min_points_per_bucket, min_scans_per_bucket, eigenvalue_ratio,

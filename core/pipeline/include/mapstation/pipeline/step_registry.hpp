@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/options/option_table.hpp"
 #include "mapstation/pipeline/step.hpp"
 
 namespace mapstation::pipeline {
@@ -36,12 +37,17 @@ class StepRegistry {
 
   // Appends a new name at the end of the order (tests, plug-ins); throws if it exists already.
   void add(const std::string& name, StepFactory factory = {});
-  // Sets the implementation of a known name; throws UnknownStepError for an unknown one.
-  void implement(const std::string& name, StepFactory factory);
+  // Sets the implementation of a known name and the specs of its options' field table (what
+  // help, the CLI and the GUI show); throws UnknownStepError for an unknown one.
+  void implement(const std::string& name, StepFactory factory, std::vector<options::OptionSpec> option_specs = {});
 
   const std::vector<std::string>& names() const { return names_; }
   bool contains(const std::string& name) const;
   bool isImplemented(const std::string& name) const;
+  // The step's options, in table order (empty for an unknown step or one without a table).
+  const std::vector<options::OptionSpec>& optionSpecs(const std::string& name) const;
+  // "  name  description (unit; bounds), default X" a line, for help texts.
+  std::string optionHelp(const std::string& name) const;
   // "odometry, loops, posegraph, refine, flatten, plan"
   std::string namesText() const;
 
@@ -57,6 +63,7 @@ class StepRegistry {
 
   std::vector<std::string> names_;
   std::vector<StepFactory> factories_;  // parallel to names_; empty when not implemented
+  std::vector<std::vector<options::OptionSpec>> specs_;  // parallel to names_
 };
 
 }  // namespace mapstation::pipeline
