@@ -76,6 +76,42 @@ Flags::Flag& Flags::number(std::string name, std::string value_name, std::string
                 std::move(expected));
 }
 
+Flags::Flag& Flags::option(const options::OptionSpec& spec, std::function<void(const nlohmann::json&)> sink) {
+  using options::Kind;
+  const char* value_name = "X";
+  FlagKind kind = FlagKind::String;
+  switch (spec.kind) {
+    case Kind::Bool: value_name = "true|false"; break;
+    case Kind::Integer: value_name = "N"; kind = FlagKind::Int; break;
+    case Kind::Number: kind = FlagKind::Double; break;
+    case Kind::Text: value_name = "TEXT"; break;
+    case Kind::Choice: value_name = "NAME"; break;
+    case Kind::NumberList: value_name = "X,X,..."; break;
+    case Kind::Point2: value_name = "x,y"; break;
+  }
+  Flag& f = add(spec.flag(), kind, value_name, spec.helpText());
+  for (const std::string& alias : spec.aliases) f.names.push_back(options::OptionSpec::flagName(alias));
+  f.set = [spec, sink = std::move(sink)](const std::string& flag, const std::string& value) {
+    nlohmann::json parsed;
+    if (std::string problem = spec.parse(value, &parsed); !problem.empty()) return flag + " " + problem;
+    sink(parsed);
+    return std::string();
+  };
+  return f;
+}
+
+Flags::Flag& Flags::option(const options::OptionSpec& spec, nlohmann::json* settings) {
+  const std::string name = spec.name;
+  return option(spec, [settings, name](const nlohmann::json& v) {
+    nlohmann::json* at = settings;
+    std::string rest = name;
+    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1)) {
+      at = &(*at)[rest.substr(0, dot)];
+    }
+    (*at)[rest] = v;
+  });
+}
+
 Flags::Flag& Flags::custom(std::string name, FlagKind kind, std::string value_name, std::string help, Setter set) {
   Flag& f = add(std::move(name), kind, std::move(value_name), std::move(help));
   f.set = [set = std::move(set)](const std::string&, const std::string& value) { return set(value); };

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "command.hpp"
+#include "mapstation/options/option_table.hpp"
 
 namespace mapstation::app {
 
@@ -118,6 +121,20 @@ class Flags {
                     return {};
                   });
   }
+  // A flag declared by an option's table entry: named --NAME (name with '-' for '_' and '.'),
+  // its help the spec's description, unit, bounds and default, its value parsed and checked by
+  // the spec ("--radius must be positive, got -1"), then handed to `sink` as JSON.
+  Flag& option(const options::OptionSpec& spec, std::function<void(const nlohmann::json&)> sink);
+  // ... stored into a step's settings object (nested for dotted names).
+  Flag& option(const options::OptionSpec& spec, nlohmann::json* settings);
+  // ... or set in a typed Options struct through its table.
+  template <class Options>
+  Flag& option(const options::OptionTable<Options>& table, const std::string& name, Options* target) {
+    const auto* field = table.find(name);
+    if (!field) throw std::logic_error(table.owner() + " has no option " + name);
+    return option(field->spec, [field, target](const nlohmann::json& v) { field->set(*target, v); });
+  }
+
   // Any other value ("x,y", ...): `set` checks and stores it.
   Flag& custom(std::string name, FlagKind kind, std::string value_name, std::string help, Setter set);
 

@@ -92,15 +92,6 @@ target_link_libraries(mapstation_gui
 target_compile_options(mapstation_gui PRIVATE ${MAPSTATION_WARNINGS})
 # The grid editor: core/mapping's edits as session Commands (public: map_editor.hpp uses them).
 target_link_libraries(mapstation_gui PUBLIC mapstation_mapping_commands)
-# The edit operations the map editor offers, and registration for "Align" (once they exist).
-# The Plan panel times the path with core/planning's time model.
-if(TARGET mapstation_planning)
-  target_link_libraries(mapstation_gui PUBLIC mapstation_planning)
-endif()
-foreach(lib registration mapping)
-  if(TARGET mapstation_${lib})
-    target_link_libraries(mapstation_gui PRIVATE mapstation_${lib})
-    string(TOUPPER ${lib} LIB)
-    target_compile_definitions(mapstation_gui PRIVATE MAPSTATION_HAVE_${LIB}=1)
-  endif()
-endforeach()
+# The Plan panel times the path with core/planning's time model; "Align" registers with
+# core/registration; the map editor's operations are core/mapping's.
+target_link_libraries(mapstation_gui PUBLIC mapstation_planning PRIVATE mapstation_registration mapstation_mapping)

@@ -25,6 +25,7 @@ function(mapstation_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
+add_subdirectory(options)
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(recording)

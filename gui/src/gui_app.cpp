@@ -21,9 +21,7 @@
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/step_panels.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
-#ifdef MAPSTATION_HAVE_REGISTRATION
 #include "mapstation/registration/register_clouds.hpp"
-#endif
 #include "mapstation/gui/screenshot.hpp"
 
 namespace mapstation::gui {
@@ -263,7 +261,6 @@ void GuiApp::pollJobs() {
 }
 
 void GuiApp::startAlign(session::LoopId id) {
-#ifdef MAPSTATION_HAVE_REGISTRATION
   const session::LoopClosure* loop = session_.findLoop(id);
   if (!loop || aligner_.running()) return;
   auto snapshot = std::make_shared<const session::Session>(session_);
@@ -294,7 +291,6 @@ void GuiApp::startAlign(session::LoopId id) {
     aligned_ = out;
     align_message_ = r.summary();
   });
-#endif
 }
 
 void GuiApp::pollAlign() {
@@ -432,9 +428,7 @@ void GuiApp::frame() {
     ctx.frame_ms = frame_ms_;
     ctx.points_drawn = stats_.points_drawn;
     ctx.points_total = stats_.points_total;
-#ifdef MAPSTATION_HAVE_REGISTRATION
     ctx.can_align = true;
-#endif
     ctx.align = aligner_.progress();
     ctx.files = has_session_ ? &files_ : nullptr;
     handleShortcuts(ctx, state_, commands);

@@ -1,0 +1,2 @@
+# The option tables (core/options) and every step's table walked against its JSON, help and checks.
+mapstation_add_test(option_table_tests SOURCES option_table_test.cpp LIBS mapstation_pipeline)
