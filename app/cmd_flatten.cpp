@@ -1,13 +1,14 @@
 // `mapstation flatten`: a session's scans (best poses) -> a ROS map_server grid map, without
 // changing the session. Only flag parsing lives here; the work is the pipeline step "flatten"
 // (core/pipeline/src/steps/flatten_step.cpp over core/mapping).
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "command.hpp"
 #include "flags.hpp"
-#include "mapstation/pipeline/console_progress.hpp"
+#include "mapstation/pipeline/console_runner.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/session.hpp"
 
@@ -15,10 +16,11 @@ namespace mapstation::app {
 namespace {
 
 const char* const kSynopsis =
-    "usage: mapstation flatten SESSION -o MAP.yaml [--resolution 0.05] [--band 0.1,1.8] [--poses best]\n"
+    "usage: mapstation flatten SESSION -o MAP.yaml [--resolution M] [--band LO,HI] [--poses SET] [--OPTION VALUE ...]\n"
     "\n"
     "Flattens the session's scans, each placed by its best pose (or --poses initial|odometry|\n"
-    "optimized|refined), into a 2D occupancy grid written as MAP.yaml + MAP.pgm (ROS map_server).\n";
+    "optimized|refined), into a 2D occupancy grid written as MAP.yaml + MAP.pgm (ROS map_server).\n"
+    "Every option of the flatten step is a flag:\n";
 const char* const kFooter =
     "The session's own settings.flatten are the base the flags override; the session itself is\n"
     "not changed (`mapstation --batch SESSION --steps flatten` stores the grid in it).\n"
@@ -32,8 +34,7 @@ Flags flattenFlags(std::string& session_path, std::string& output, nlohmann::jso
   f.path("-o", "MAP.yaml", "the grid map's YAML (the image is written beside it)", &output)
       .alias("--output")
       .allowEmpty();
-  f.number("--resolution", "M", "cell size in metres, default 0.05", [&flags](double m) { flags["resolution"] = m; });
-  f.custom("--band", FlagKind::String, "LO,HI", "heights above the floor that block the robot, default 0.1,1.8 m",
+  f.custom("--band", FlagKind::String, "LO,HI", "--min-height and --max-height at once",
            [&flags](const std::string& v) -> std::string {
              const std::size_t comma = v.find(',');
              const auto lo = comma != std::string::npos ? parseNumber(v.substr(0, comma)) : std::nullopt;
@@ -43,12 +44,9 @@ Flags flattenFlags(std::string& session_path, std::string& output, nlohmann::jso
              flags["max_height"] = *hi;
              return {};
            });
-  f.custom("--poses", FlagKind::String, "SET", "best (default), initial, odometry, optimized or refined",
-           [&flags](const std::string& v) {
-             flags["poses"] = v;
-             return std::string();
-           })
-      .allowEmpty();
+  for (const auto& spec : pipeline::StepRegistry::standard().optionSpecs("flatten")) {
+    if (spec.name != "output") f.option(spec, &flags);  // -o above
+  }
   return f;
 }
 
@@ -75,17 +73,18 @@ int runFlatten(const std::vector<std::string>& args) {
                  "so flatten needs a session (make one with `mapstation new`)\n";
     return 1;
   }
-  session::Session s = session::loadSession(session_path);
-  nlohmann::json options = s.settings.contains("flatten") && s.settings["flatten"].is_object()
-                               ? s.settings["flatten"]
-                               : nlohmann::json::object();
-  for (const auto& [key, value] : flags.items()) options[key] = value;
-  options["output"] = std::filesystem::absolute(output).string();
-  auto step = pipeline::StepRegistry::standard().create("flatten", options);
-  pipeline::ConsoleProgress progress(std::cerr);
-  const pipeline::StepResult result = step->run(s, progress);
-  std::cout << "flatten: " << result.summary.text << "\nwrote " << output << "\n";
-  return 0;
+  // The flatten step through the shared console runner, the session's settings.flatten as the
+  // base; the session on disk is not changed.
+  flags["output"] = std::filesystem::absolute(output).string();
+  pipeline::ConsoleRun run;
+  run.program = "mapstation flatten";
+  run.session = session_path;
+  run.steps = {"flatten"};
+  run.config = {{"flatten", flags}};
+  run.save = false;
+  const int exit_code = pipeline::runOnConsole(run, std::cout, std::cerr).exit_code;
+  if (exit_code == 0) std::cout << "wrote " << output << "\n";
+  return exit_code;
 }
 
 const Command& flattenCommand() {

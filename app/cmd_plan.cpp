@@ -11,6 +11,7 @@
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/mapping/nogo_mask.hpp"
+#include "mapstation/pipeline/plan_options.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
 #include "mapstation/planning/plan_output.hpp"
 
@@ -18,14 +19,14 @@ namespace mapstation::app {
 namespace {
 
 const char* const kSynopsis =
-    "usage: mapstation plan MAP.yaml [--radius 0.25] [--vmax 1] [--amax 0.3] [--overlap 0]\n"
+    "usage: mapstation plan MAP.yaml [--radius R] [--v-max V] [--a-max A] [--overlap F]\n"
     "                       [--start x,y] [--seed N] -o PATH.csv [--json FILE] [--png FILE]\n"
-    "                       [--generations 150] [--time-limit S] [--min-cell-area 2] [--robot-path FILE]\n"
+    "                       [--generations N] [--time-limit S] [--min-cell-area K] [--robot-path FILE]\n"
     "                       [--planner full|one-direction|global-greedy|naive-lanes]\n"
     "                       [--keep-thresholds]\n"
     "\n"
     "Plans a path that covers the free space of the ROS map_server map MAP.yaml with a disc of\n"
-    "--radius metres, minimising the coverage time of a robot with --vmax (m/s) and --amax (m/s²)\n"
+    "--radius metres, minimising the coverage time of a robot with --v-max (m/s) and --a-max (m/s²)\n"
     "that stops at sharp turns. Unknown cells and the no-go zones of <MAP stem>.nogo.png (when it\n"
     "exists) are obstacles.\n";
 const char* const kExitCodes =
@@ -41,47 +42,15 @@ struct PlanArguments {
 Flags planFlags(PlanArguments& a) {
   Flags f;
   f.positional("map", &a.map);
-  f.number("--radius", "R", "coverage (and robot) radius in metres, default 0.25", &a.options.radius);
-  f.number("--vmax", "V", "top speed in m/s, default 1", &a.options.limits.v_max);
-  f.number("--amax", "A", "acceleration in m/s², default 0.3", &a.options.limits.a_max);
-  f.number("--overlap", "F", "fraction of the coverage diameter neighbouring lanes share, default 0",
-           &a.options.overlap);
-  f.custom("--start", FlagKind::String, "x,y", "start position in the map frame (m); default: where the plan likes",
-           [&a](const std::string& v) -> std::string {
-             const auto comma = v.find(',');
-             const auto x = comma == std::string::npos ? std::nullopt : parseNumber(v.substr(0, comma));
-             const auto y = comma == std::string::npos ? std::nullopt : parseNumber(v.substr(comma + 1));
-             if (!x || !y) return "--start needs x,y in metres, got '" + v + "'";
-             a.options.start = Eigen::Vector2d(*x, *y);
-             return {};
-           });
-  f.integer<std::uint64_t>("--seed", "N", "seed of the tour solver (same seed, same plan), default 1", &a.options.seed,
-                           {}, "a non-negative integer");
-  f.integer<int>("--generations", "N",
-                 "generation budget of the tour search (deterministic: the same plan on any machine), default 150",
-                 &a.options.tour_generations, FlagBounds::atLeast(0.0));
-  f.number("--time-limit", "S",
-           "wall-clock cap of the whole plan in seconds; it can only cut the search short\n"
-           "(the report then says \"time limit\"), default none",
-           &a.options.time_limit_s);
-  f.number("--budget", "S", "older name of --time-limit", &a.options.time_limit_s);
-  f.custom("--planner", FlagKind::String, "NAME",
-           "full (default), one-direction, global-greedy or naive-lanes\n"
-           "(the simpler variants, for comparison)",
-           [&a](const std::string& v) -> std::string {
-             if (v == "full") a.options.variant = planning::PlannerVariant::Full;
-             else if (v == "one-direction") a.options.variant = planning::PlannerVariant::OneDirection;
-             else if (v == "global-greedy") a.options.variant = planning::PlannerVariant::GlobalGreedy;
-             else if (v == "naive-lanes") a.options.variant = planning::PlannerVariant::NaiveLanes;
-             else return "unknown planner '" + v + "' (full, one-direction, global-greedy, naive-lanes)";
-             return {};
-           });
-  f.number("--min-cell-area", "K",
-           "cells of the decomposition smaller than K lane spacings squared merge into a neighbour, default 2\n"
-           "(larger: fewer cells, a much faster tour search)",
-           &a.options.min_cell_lane_areas);
-  f.toggle("--square-turns", "join neighbouring lanes with stop-turn-go links only (no rounded U-turns)",
-           [&a] { a.options.rounded_turns = false; });
+  // Every option of the plan's table (the plan step's JSON settings use the same names).
+  const auto& table = pipeline::planOptionTable();
+  for (const auto& field : table.fields()) {
+    if (field.spec.ignored) continue;
+    Flags::Flag& flag = f.option(table, field.spec.name, &a.options);
+    // The command's older name of the wall-clock cap (the step's "budget" key means nothing now).
+    if (field.spec.name == "time_limit") flag.alias("--budget");
+  }
+  f.toggle("--square-turns", "the same as --rounded-turns false", [&a] { a.options.rounded_turns = false; });
   f.path("-o", "PATH.csv", "the path as x,y,t (m, m, s)", &a.out);
   f.path("--json", "FILE", "the report: coverage_time_s, length_m, turns, covered_fraction, collisions, ...", &a.json);
   f.path("--png", "FILE", "a picture of the map with the cells and the path", &a.png);
@@ -105,14 +74,13 @@ const Command& planCommand();
 
 // validate() names the option as the session's JSON does; the user typed a flag.
 std::string asFlagProblem(const std::string& problem) {
-  static const std::pair<const char*, const char*> kFlags[] = {
-      {"time_limit", "--time-limit"}, {"min_cell_lane_areas", "--min-cell-area"}, {"generations", "--generations"},
-      {"radius", "--radius"},         {"overlap", "--overlap"},                   {"start", "--start"},
-      {"vmax", "--vmax"},             {"amax", "--amax"}};
-  for (const auto& [option, flag] : kFlags) {
-    const std::string name(option);
-    if (problem.compare(0, name.size(), name) == 0 && (problem.size() == name.size() || problem[name.size()] == ' ')) {
-      return flag + problem.substr(name.size());
+  for (const auto& spec : pipeline::planOptionTable().specs()) {
+    std::vector<std::string> names = spec.aliases;
+    names.push_back(spec.name);
+    for (const std::string& name : names) {
+      if (problem.compare(0, name.size(), name) == 0 && (problem.size() == name.size() || problem[name.size()] == ' ')) {
+        return options::OptionSpec::flagName(name) + problem.substr(name.size());
+      }
     }
   }
   return problem;

@@ -10,6 +10,7 @@
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/posegraph_io.hpp"
+#include "mapstation/pipeline/posegraph_options.hpp"
 #include "mapstation/posegraph/cost.hpp"
 #include "mapstation/posegraph/g2o_graph.hpp"
 #include "mapstation/posegraph/initialization.hpp"
@@ -38,7 +39,8 @@ const Command& posegraphCommand();
 struct Arguments {
   std::string input, output, json;
   posegraph::Initialization init = posegraph::Initialization::Chordal;
-  posegraph::OptimizerOptions options;
+  // The pose-graph step's options (its table gives the flags); `init` is the file's own below.
+  pipeline::PosegraphStepOptions step = pipeline::posegraphStepOptionTable().defaults();
 };
 
 // The flags, writing into `out` (declared once for parsing and the usage text).
@@ -46,22 +48,16 @@ Flags posegraphFlags(Arguments& out) {
   Flags f;
   f.positional("input file", &out.input);
   f.path("-o", "OUT.g2o", "the optimized graph (g2o)", &out.output).alias("--output");
-  f.choice("--param", "NAME", "rotation parameterization, default quaternion", "tait-bryan, quaternion, rodrigues",
-           posegraph::parameterizationFromName, &out.options.parameterization);
   f.choice("--init", "NAME",
            "start: the file's VERTEX lines, the odometry chain / spanning tree, or the\n"
            "chordal relaxation (default; reaches the global optimum where odometry starts fail)",
            "file, odometry, chordal", posegraph::initializationFromName, &out.init);
-  f.choice("--robust", "NAME", "kernel on every edge: none (default), huber or cauchy", "none, huber, cauchy",
-           posegraph::robustKernelFromName, &out.options.robust.type);
-  f.number("--robust-scale", "S", "the kernel's scale in sigmas, default 3", &out.options.robust.scale,
-           FlagBounds::positive());
-  f.choice("--solver", "NAME",
-           "sparse Cholesky: auto (default: CHOLMOD supernodal when the factor is dense,\n"
-           "else Eigen's simplicial LDL'), cholmod, eigen-ldlt",
-           "auto, cholmod, eigen-ldlt", posegraph::linearSolverFromName, &out.options.linear_solver);
-  f.integer<int>("--max-iterations", "N", "default 100", &out.options.max_iterations, FlagBounds::atLeast(0.0));
-  f.integer<int>("--threads", "N", "0 = all cores (default)", &out.options.threads, FlagBounds::atLeast(0.0));
+  // The solver's options from the pose-graph step's table (the step's "init" names session pose
+  // sets, so the file's --init above is its own).
+  const auto& table = pipeline::posegraphStepOptionTable();
+  for (const auto& field : table.fields()) {
+    if (field.spec.name != "init") f.option(table, field.spec.name, &out.step);
+  }
   f.path("--json", "FILE", "also write the summary (costs, per-iteration log, timings, suspects) as JSON", &out.json);
   return f;
 }
@@ -72,11 +68,10 @@ std::string posegraphUsage() {
 }
 
 std::string parseArguments(const std::vector<std::string>& args, Arguments& out) {
-  out.options.robust.scale = 3.0;
   if (std::string problem = posegraphFlags(out).parse(args); !problem.empty()) return problem;
   if (out.input.empty()) return "missing IN (a g2o or TORO pose graph file)";
   if (out.output.empty()) return "-o OUT.g2o is required";
-  if (const std::string problem = out.options.validate(); !problem.empty()) return problem;
+  if (const std::string problem = out.step.solver.validate(); !problem.empty()) return problem;
   return {};
 }
 
@@ -98,7 +93,7 @@ int runPosegraph(const std::vector<std::string>& args) {
     std::cerr << "mapstation posegraph: error: " << a.input << ": " << e.what() << "\n";
     return 1;
   }
-  const posegraph::OptimizationResult result = posegraph::optimize(in.graph, start, a.options);
+  const posegraph::OptimizationResult result = posegraph::optimize(in.graph, start, a.step.solver);
   const posegraph::Summary& s = result.summary;
   std::cout << "input        " << a.input << " (" << in.graph.dimension << "D, " << in.graph.vertices.size()
             << " vertices, " << in.graph.edgeCount() << " edges"

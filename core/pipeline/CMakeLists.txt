@@ -13,12 +13,13 @@ add_library(mapstation_pipeline STATIC
   src/map_export.cpp
   src/session_file_export.cpp
   src/plan_options.cpp
+  src/console_runner.cpp
   # Steps: one adapter per algorithm library (src/steps/<name>_step.cpp), registered in
   # StepRegistry::standard().
   ${MAPSTATION_STEP_SOURCES}
 )
 target_include_directories(mapstation_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_pipeline PUBLIC mapstation_options mapstation_session mapstation_io mapstation_geometry
-  mapstation_planning
-  PRIVATE mapstation_odometry mapstation_registration mapstation_posegraph mapstation_refine mapstation_mapping)
+  mapstation_planning mapstation_posegraph
+  PRIVATE mapstation_odometry mapstation_registration mapstation_refine mapstation_mapping)
 target_compile_options(mapstation_pipeline PRIVATE ${MAPSTATION_WARNINGS})

@@ -68,14 +68,13 @@ void StepRegistry::implement(const std::string& name, StepFactory factory, std::
   specs_[i] = std::move(option_specs);
 }
 
-const std::vector<options::OptionSpec>& StepRegistry::optionSpecs(const std::string& name) const {
-  static const std::vector<options::OptionSpec> none;
+std::vector<options::OptionSpec> StepRegistry::optionSpecs(const std::string& name) const {
   const std::size_t i = indexOf(name);
-  return i < names_.size() ? specs_[i] : none;
+  return i < names_.size() ? specs_[i] : std::vector<options::OptionSpec>{};
 }
 
 std::string StepRegistry::optionHelp(const std::string& name) const {
-  const auto& specs = optionSpecs(name);
+  const auto specs = optionSpecs(name);
   std::size_t width = 0;
   for (const auto& spec : specs) width = std::max(width, spec.name.size());
   std::string out;

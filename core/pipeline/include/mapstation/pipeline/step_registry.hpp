@@ -45,7 +45,7 @@ class StepRegistry {
   bool contains(const std::string& name) const;
   bool isImplemented(const std::string& name) const;
   // The step's options, in table order (empty for an unknown step or one without a table).
-  const std::vector<options::OptionSpec>& optionSpecs(const std::string& name) const;
+  std::vector<options::OptionSpec> optionSpecs(const std::string& name) const;  // a copy: safe on a temporary
   // "  name  description (unit; bounds), default X" a line, for help texts.
   std::string optionHelp(const std::string& name) const;
   // "odometry, loops, posegraph, refine, flatten, plan"
