@@ -75,6 +75,7 @@ add_library(mapstation_gui STATIC
   src/job_runner.cpp
   src/panel_state.cpp
   src/panels.cpp
+  src/option_widgets.cpp
   src/posegraph_panel.cpp
   src/plan_panel.cpp
   src/map_view.cpp

@@ -1,5 +1,6 @@
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/map_editor_ui.hpp"
+#include "mapstation/gui/option_widgets.hpp"
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -281,6 +282,12 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
     const std::string& current = dumped.second;
     if (text.empty()) text = current;
     ImGui::InputTextMultiline("parameters", &text, ImVec2(-1, ImGui::GetTextLineHeight() * 5));
+    // The same parameters as widgets from the step's option table; an edit lands in the text.
+    if (nlohmann::json edited = nlohmann::json::parse(text.empty() ? "{}" : text, nullptr, false);
+        edited.is_object() && ImGui::TreeNode("options")) {
+      if (drawOptionWidgets(c.registry.optionSpecs(step), edited)) text = edited.dump(2);
+      ImGui::TreePop();
+    }
     if (ImGui::Button("Apply parameters")) {
       try {
         nlohmann::json parsed = text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);

@@ -48,3 +48,5 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   target_link_libraries(gui_bench PRIVATE mapstation_gui)
   target_compile_options(gui_bench PRIVATE ${MAPSTATION_WARNINGS})
 endif()
+# The option widgets drawn from the steps' option tables, on a headless ImGui context.
+mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
