@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "flags.hpp"
+#include "mapstation/evaluation/path_length.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/imu_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
@@ -48,28 +49,30 @@ std::string num(T v, int precision = 3) {
   return s.str();
 }
 
-double pathLength(const std::vector<Eigen::Vector3d>& positions) {
-  double length = 0.0;
-  for (std::size_t i = 1; i < positions.size(); ++i) length += (positions[i] - positions[i - 1]).norm();
-  return length;
+// evaluation::pathLength over any list of records with a .pose.
+template <class Poses>
+double pathLengthOf(const Poses& poses) {
+  geometry::Trajectory trajectory;
+  for (const auto& p : poses) {
+    geometry::StampedPose stamped;
+    stamped.pose = p.pose;
+    trajectory.push_back(stamped);
+  }
+  return evaluation::pathLength(trajectory);
 }
 
 void describeTrajectory(const fs::path& file) {
   const auto format = io::detectTrajectoryFormat(file);
   const auto trajectory = io::readTrajectory(file, format);
-  std::vector<Eigen::Vector3d> positions;
   Eigen::AlignedBox3d box;
-  for (const auto& p : trajectory) {
-    positions.push_back(p.pose.translation());
-    box.extend(p.pose.translation());
-  }
+  for (const auto& p : trajectory) box.extend(p.pose.translation());
   line("type", std::string("trajectory (") + io::trajectoryFormatName(format) + ")");
   line("poses", std::to_string(trajectory.size()));
   if (!trajectory.empty() && format != io::TrajectoryFormat::Kitti) {
     line("time span", num(trajectory.front().t, 6) + " .. " + num(trajectory.back().t, 6) + " s (" +
                           num(trajectory.back().t - trajectory.front().t) + " s)");
   }
-  line("path length", num(pathLength(positions)) + " m");
+  line("path length", num(evaluation::pathLength(trajectory)) + " m");
   line("bounds", boxText(box));
 }
 
@@ -92,16 +95,12 @@ void describeImu(const fs::path& file) {
 
 void describeScanPoses(const fs::path& file) {
   const auto poses = io::readScanPoses(file);
-  std::vector<Eigen::Vector3d> positions;
   Eigen::AlignedBox3d box;
-  for (const auto& p : poses) {
-    positions.push_back(p.pose.translation());
-    box.extend(p.pose.translation());
-  }
+  for (const auto& p : poses) box.extend(p.pose.translation());
   line("type", "scan poses (" + lower(file.extension().string()).substr(1) + ")");
   line("scans", std::to_string(poses.size()));
   if (!poses.empty()) line("first scan", poses.front().file);
-  line("path length", num(pathLength(positions)) + " m");
+  line("path length", num(pathLengthOf(poses)) + " m");
   line("bounds", boxText(box));
 }
 
@@ -188,12 +187,10 @@ TextKind classifyText(const fs::path& file) {
 
 void describeBalm(const fs::path& file) {
   const auto poses = io::readBalmPoses(file);
-  std::vector<Eigen::Vector3d> positions;
-  for (const auto& p : poses) positions.push_back(p.pose.translation());
   line("type", "poses (BALM alidarPose.csv: 3x4 [R|t] + timestamp per pose)");
   line("poses", std::to_string(poses.size()));
   if (!poses.empty()) line("time span", num(poses.front().t, 3) + " .. " + num(poses.back().t, 3) + " s");
-  line("path length", num(pathLength(positions)) + " m");
+  line("path length", num(pathLengthOf(poses)) + " m");
 }
 
 // A rigid transform written as a 4x4 matrix (e.g. a registration result T_target_source).

@@ -15,6 +15,7 @@
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
+#include "mapstation/pipeline/registration_report.hpp"
 #include "mapstation/registration/register_clouds.hpp"
 #include "mapstation/registration/transform_file.hpp"
 
@@ -110,33 +111,6 @@ std::string parseArguments(const std::vector<std::string>& args, RegisterArgumen
   return {};
 }
 
-nlohmann::json resultJson(const registration::RegistrationResult& r, const RegisterArguments& a) {
-  std::vector<double> matrix, information;
-  for (int row = 0; row < 4; ++row) {
-    for (int col = 0; col < 4; ++col) matrix.push_back(r.T_target_source.matrix()(row, col));
-  }
-  for (int row = 0; row < 6; ++row) {
-    for (int col = 0; col < 6; ++col) information.push_back(r.information(row, col));
-  }
-  return {{"source", a.clouds[0]},
-          {"target", a.clouds[1]},
-          {"method", r.method},
-          {"status", registration::registrationStatusName(r.status)},
-          {"message", r.message},
-          {"T_target_source", matrix},
-          {"fitness", r.fitness},
-          {"inlier_rmse_m", r.inlier_rmse},
-          {"inliers", r.inliers},
-          {"iterations", r.iterations},
-          {"source_points", r.source_points},
-          {"target_points", r.target_points},
-          {"voxel_size", a.options.voxel_size},
-          {"threads", r.threads_used},
-          {"preprocessing_ms", r.preprocessing_ms},
-          {"registration_ms", r.registration_ms},
-          {"information", information}};
-}
-
 int runRegister(const std::vector<std::string>& args) {
   RegisterArguments a;
   if (const std::string problem = parseArguments(args, a); !problem.empty()) {
@@ -174,7 +148,7 @@ int runRegister(const std::vector<std::string>& args) {
     std::cout << "wrote " << a.output << "\n";
   }
   if (!a.json.empty()) {
-    io::writeFileAtomically(a.json, resultJson(r, a).dump(2) + "\n");
+    io::writeFileAtomically(a.json, pipeline::registrationReportJson(r, a.clouds[0], a.clouds[1], a.options).dump(2) + "\n");
     std::cout << "wrote " << a.json << "\n";
   }
   return 0;

@@ -14,12 +14,13 @@ add_library(mapstation_pipeline STATIC
   src/session_file_export.cpp
   src/plan_options.cpp
   src/console_runner.cpp
+  src/registration_report.cpp
   # Steps: one adapter per algorithm library (src/steps/<name>_step.cpp), registered in
   # StepRegistry::standard().
   ${MAPSTATION_STEP_SOURCES}
 )
 target_include_directories(mapstation_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_pipeline PUBLIC mapstation_options mapstation_session mapstation_io mapstation_geometry
-  mapstation_planning mapstation_posegraph
-  PRIVATE mapstation_odometry mapstation_registration mapstation_refine mapstation_mapping)
+  mapstation_planning mapstation_posegraph mapstation_registration
+  PRIVATE mapstation_odometry mapstation_refine mapstation_mapping)
 target_compile_options(mapstation_pipeline PRIVATE ${MAPSTATION_WARNINGS})
