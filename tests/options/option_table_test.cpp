@@ -3,6 +3,8 @@
 // walked to check that they agree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -10,6 +12,7 @@
 #include "mapstation/options/option_table.hpp"
 #include "mapstation/pipeline/plan_options.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
+#include "run_mapstation.hpp"
 
 namespace ms = mapstation;
 using ms::options::Kind;
@@ -194,4 +197,38 @@ TEST(OptionTables, RangesClampForWidgets) {
   EXPECT_GT(Range::positive().clamp(-1), 0.0);
   EXPECT_EQ(Range::atLeast(0).clamp(NAN), 0.0);
   EXPECT_EQ(Range{}.clamp(12.5), 12.5);
+}
+
+// The commands that set step options print their help from the tables: every option's flag and
+// help text (description, unit, bounds, default) appears, with no default typed by hand.
+TEST(OptionTables, CommandHelpIsPrintedFromTheTables) {
+  const auto registry = ms::pipeline::StepRegistry::standard();
+  const auto helpOf = [](const std::string& command) {
+    const auto run = mapstation::test::runMapstation({command, "--help"});
+    EXPECT_EQ(run.exit_code, 0) << command << ": " << run.err;
+    return run.out + run.err;
+  };
+  struct Case {
+    std::string command;
+    std::vector<OptionSpec> specs;
+    std::vector<std::string> skipped;  // options the command takes another way
+  };
+  const std::vector<Case> cases = {
+      {"refine", registry.optionSpecs("refine"), {}},
+      {"flatten", registry.optionSpecs("flatten"), {"output"}},
+      {"plan", ms::pipeline::planOptionTable().specs(), {}},
+      {"posegraph", registry.optionSpecs("posegraph"), {"init"}},
+  };
+  for (const Case& c : cases) {
+    const std::string help = helpOf(c.command);
+    for (const OptionSpec& spec : c.specs) {
+      if (std::find(c.skipped.begin(), c.skipped.end(), spec.name) != c.skipped.end()) continue;
+      EXPECT_NE(help.find(spec.flag()), std::string::npos) << c.command << " --help lacks " << spec.flag();
+      EXPECT_NE(help.find(spec.helpText()), std::string::npos) << c.command << " --help lacks: " << spec.helpText();
+    }
+  }
+  // Old flag names still work, and a value out of range is refused naming the flag.
+  const auto bad = mapstation::test::runMapstation({"plan", "map.yaml", "-o", "x.csv", "--vmax", "-1"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--vmax must be positive, got -1"), std::string::npos) << bad.err;
 }
