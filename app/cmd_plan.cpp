@@ -1,5 +1,5 @@
 // `mapstation plan`: a full-coverage path on a grid map (BCD + E-GTSP, see core/planning).
-// Only flag parsing lives here; the map and no-go readers are core/io and core/mapping.
+// Only flag parsing lives here; the map, its no-go mask and the planning are pipeline::planOnMapFile.
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -9,8 +9,8 @@
 #include "command.hpp"
 #include "flags.hpp"
 #include "mapstation/io/atomic_file.hpp"
-#include "mapstation/io/grid_map_io.hpp"
-#include "mapstation/mapping/nogo_mask.hpp"
+#include "mapstation/io/error.hpp"
+#include "mapstation/pipeline/plan_map_file.hpp"
 #include "mapstation/pipeline/plan_options.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
 #include "mapstation/planning/plan_output.hpp"
@@ -102,28 +102,25 @@ int runPlan(const std::vector<std::string>& args) {
   PlanArguments a;
   if (const std::string problem = parseArguments(args, a); !problem.empty()) return usageError(planCommand(), problem);
 
-  io::GridLoadOptions load;
-  const io::GridMapYaml yaml = io::readGridMapYaml(a.map);
-  load.gray205_as_unknown = !a.keep_thresholds && io::unknownGrayCountsAsFree(yaml);
-  io::ReadReport report;
-  const geometry::OccupancyGrid grid = io::readGridMap(a.map, &report, load);
-  for (const auto& w : report.warnings) std::cerr << "mapstation plan: warning: " << w << "\n";
-  if (load.gray205_as_unknown) {
+  pipeline::PlannedMap planned;
+  try {
+    planned = pipeline::planOnMapFile(a.map, a.options, a.keep_thresholds);
+  } catch (const io::IoError&) {
+    throw;  // names the file; main prints it
+  } catch (const std::runtime_error& e) {
+    std::cerr << "mapstation plan: error: " << e.what() << "\n";
+    return 1;
+  }
+  for (const auto& w : planned.warnings) std::cerr << "mapstation plan: warning: " << w << "\n";
+  if (planned.gray205_as_unknown) {
     std::cerr << "mapstation plan: note: " << a.map
               << ": gray 205 is planned as unknown (use --keep-thresholds to plan it as free)\n";
   }
-  std::vector<std::uint8_t> nogo;
-  if (const auto mask = mapping::readNoGoMaskFor(a.map, grid.width, grid.height)) {
-    nogo = mask->nogo;
-    std::cout << "no-go zones  " << mapping::noGoMaskPathFor(a.map).string() << " (" << mask->count() << " cells)\n";
+  if (!planned.nogo_file.empty()) {
+    std::cout << "no-go zones  " << planned.nogo_file.string() << " (" << planned.nogo_cells << " cells)\n";
   }
-  planning::CoveragePlan plan;
-  try {
-    plan = planning::planCoverage(grid, nogo, a.options);
-  } catch (const planning::PlanningError& e) {
-    std::cerr << "mapstation plan: error: " << a.map << ": " << e.what() << "\n";
-    return 1;
-  }
+  const geometry::OccupancyGrid& grid = planned.grid;
+  const planning::CoveragePlan& plan = planned.plan;
   io::writeFileAtomically(a.out, planning::planCsv(plan));
   std::cout << "map          " << a.map << " (" << grid.width << " x " << grid.height << " cells, "
             << grid.resolution << " m)\n"
@@ -139,7 +136,7 @@ int runPlan(const std::vector<std::string>& args) {
     std::cout << "wrote " << a.robot_path << "\n";
   }
   if (!a.png.empty()) {
-    planning::writePlanImage(a.png, grid, nogo, plan);
+    planning::writePlanImage(a.png, grid, planned.nogo, plan);
     std::cout << "wrote " << a.png << "\n";
   }
   return 0;

@@ -15,6 +15,7 @@ add_library(mapstation_pipeline STATIC
   src/plan_options.cpp
   src/console_runner.cpp
   src/registration_report.cpp
+  src/plan_map_file.cpp
   # Steps: one adapter per algorithm library (src/steps/<name>_step.cpp), registered in
   # StepRegistry::standard().
   ${MAPSTATION_STEP_SOURCES}
