@@ -24,6 +24,7 @@ struct BatchArgs {
   std::optional<std::string> steps;
   std::optional<fs::path> config;
   std::optional<fs::path> json_report;
+  bool list_options = false;
 };
 
 // The flags, writing into `out` (declared once for parsing and the usage text).
@@ -45,6 +46,8 @@ Flags batchFlags(BatchArgs& out, std::string& session) {
          "figures) as JSON",
          &out.json_report)
       .onlyOnce();
+  f.toggle("--list-options", "print every step's options (name, description, unit, bounds, default) and exit",
+           &out.list_options);
   return f;
 }
 
@@ -52,6 +55,7 @@ std::string batchUsage() {
   BatchArgs unused;
   std::string session;
   return "usage: mapstation --batch SESSION [--steps LIST] [--config FILE] [--json REPORT]\n"
+         "       mapstation --batch --list-options\n"
          "\n"
          "Runs the processing steps on SESSION (a session folder or its session.json), one after\n"
          "another, saving the session after each step. Stops at the first step that fails; the\n"
@@ -66,6 +70,7 @@ std::string batchUsage() {
 std::string parseArgs(const std::vector<std::string>& args, BatchArgs& out) {
   std::string session;
   if (std::string problem = batchFlags(out, session).parse(args); !problem.empty()) return problem;
+  if (out.list_options) return {};
   if (session.empty()) return "missing SESSION (a session folder or its session.json)";
   out.session = session;
   return {};
@@ -75,6 +80,11 @@ int runBatch(const std::vector<std::string>& args) {
   BatchArgs parsed;
   if (const std::string problem = parseArgs(args, parsed); !problem.empty()) {
     return usageError(batchCommand(), problem);
+  }
+  if (parsed.list_options) {
+    const StepRegistry registry = StepRegistry::standard();
+    for (const std::string& step : registry.names()) std::cout << step << ":\n" << registry.optionHelp(step);
+    return 0;
   }
   pipeline::ConsoleRun run;
   run.program = "mapstation --batch";
