@@ -174,3 +174,45 @@ TEST(Flags, DescribesBounds) {
 
 }  // namespace
 }  // namespace mapstation::app
+
+using mapstation::app::Flags;
+namespace {
+struct TableToy {
+  double radius = 0.25;
+  int count = 3;
+  std::vector<double> stages = {1.5, 0.5};
+};
+}  // namespace
+
+// Flags declared from an option table: named, helped, parsed and bounded by the table.
+TEST(Flags, OptionFlagsComeFromTheTable) {
+  using mapstation::options::Range;
+  mapstation::options::OptionTable<TableToy> table("toy", TableToy{});
+  table.add(mapstation::options::option("radius", "coverage radius", "m", Range::positive()),
+            [](TableToy& t) -> auto& { return t.radius; })
+      .alias("r_old");
+  table.add(mapstation::options::option("count", "how many", "", Range::between(1, 6)),
+            [](TableToy& t) -> auto& { return t.count; });
+  table.add(mapstation::options::option("stages", "coarse to fine", "m", Range::positive()),
+            [](TableToy& t) -> auto& { return t.stages; });
+  TableToy typed;
+  nlohmann::json settings = nlohmann::json::object();
+  Flags f;
+  f.option(table, "radius", &typed);
+  f.option(table, "stages", &typed);
+  f.option(table.find("count")->spec, &settings);
+  EXPECT_EQ(f.parse({"--radius", "0.5", "--count=4", "--stages", "2,1,0.5"}), "");
+  EXPECT_DOUBLE_EQ(typed.radius, 0.5);
+  EXPECT_EQ(typed.stages, (std::vector<double>{2, 1, 0.5}));
+  EXPECT_EQ(settings, (nlohmann::json{{"count", 4}}));
+  EXPECT_EQ(f.parse({"--r-old", "0.75"}), "");  // the old name is an alias flag
+  EXPECT_DOUBLE_EQ(typed.radius, 0.75);
+  EXPECT_EQ(f.parse({"--count", "150000"}), "--count must be in [1, 6], got 150000");
+  EXPECT_EQ(f.parse({"--radius", "-1"}), "--radius must be positive, got -1.0");
+  EXPECT_EQ(f.parse({"--count", "2.5"}), "--count must be an integer");
+  const std::string help = f.help();
+  EXPECT_NE(help.find("--radius, --r-old X"), std::string::npos) << help;
+  EXPECT_NE(help.find("coverage radius (m; positive), default 0.25"), std::string::npos) << help;
+  EXPECT_NE(help.find("how many (in [1, 6]), default 3"), std::string::npos) << help;
+  EXPECT_NE(help.find("default 1.5,0.5"), std::string::npos) << help;
+}
