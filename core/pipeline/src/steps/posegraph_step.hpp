@@ -7,6 +7,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "mapstation/pipeline/posegraph_options.hpp"
 #include "mapstation/pipeline/step.hpp"
 
 namespace mapstation::pipeline {
