@@ -36,20 +36,28 @@ class Solver {
     }
     for (const auto& cluster : in.clusters)
       for (int x : cluster) nodes_ = std::max(nodes_, static_cast<std::size_t>(x) + 1);
-    constexpr std::size_t kMaxMemo = std::size_t{1} << 23;  // 64 MB of doubles
-    if ((nodes_ + 1) * nodes_ <= kMaxMemo) memo_.assign((nodes_ + 1) * nodes_, std::numeric_limits<double>::quiet_NaN());
+    // Floats are plenty for transfer times (seconds, 7 digits) and halve the table: 2^24 entries
+    // (64 MB) memoise every edge of an instance of 4000 nodes.
+    constexpr std::size_t kMaxMemo = std::size_t{1} << 24;
+    if ((nodes_ + 1) * nodes_ <= kMaxMemo) memo_.assign((nodes_ + 1) * nodes_, std::numeric_limits<float>::quiet_NaN());
   }
 
   // The search asks for the same few edges over and over (local search, node DP): they are
   // memoised in a dense table (row 0: from the start) when it stays small, else computed each time.
   double edge(int from_node, int to_node) const {
     if (memo_.empty()) return computeEdge(from_node, to_node);
-    double& m = memo_[static_cast<std::size_t>(from_node + 1) * nodes_ + static_cast<std::size_t>(to_node)];
-    if (std::isnan(m)) m = computeEdge(from_node, to_node);
+    float& m = memo_[static_cast<std::size_t>(from_node + 1) * nodes_ + static_cast<std::size_t>(to_node)];
+    if (std::isnan(m)) m = static_cast<float>(computeEdge(from_node, to_node));
     return m;
   }
   double computeEdge(int from_node, int to_node) const {
     return (from_node < 0 ? in_.start_transfer(to_node) : in_.transfer(from_node, to_node)) + in_.node_cost(to_node);
+  }
+
+  double exactCost(const std::vector<int>& nodes) const {
+    double c = 0.0;
+    for (std::size_t p = 0; p < nodes.size(); ++p) c += computeEdge(p == 0 ? -1 : nodes[p - 1], nodes[p]);
+    return c;
   }
 
   // Cluster optimisation: the best node of each cluster for this order (exact, by DP).
@@ -138,16 +146,25 @@ class Solver {
   Individual randomGreedy() {
     Individual ind;
     std::vector<char> used(n_, 0);
-    int cur = -1;
+    int cur = -1, cur_cluster = -1;
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<std::pair<double, int>> cand;
     for (int step = 0; step < n_; ++step) {
       // The three cheapest next clusters; pick the best with probability 0.6, else one of the others.
-      std::vector<std::pair<double, int>> cand;
-      for (int c = 0; c < n_; ++c) {
-        if (used[c]) continue;
+      // Only the spatial neighbours of the current cluster are asked while any of them is left
+      // (scanning every cluster at every step was most of a large map's planning time); the
+      // whole set otherwise.
+      cand.clear();
+      const auto consider = [&](int c) {
         double b = kInf;
         for (int x : in_.clusters[c]) b = std::min(b, edge(cur, x));
         cand.push_back({b, c});
+      };
+      if (cur_cluster >= 0) {
+        for (int c : near_[cur_cluster]) if (!used[c]) consider(c);
+      }
+      if (cand.empty()) {
+        for (int c = 0; c < n_; ++c) if (!used[c]) consider(c);
       }
       const std::size_t k = std::min<std::size_t>(3, cand.size());
       std::partial_sort(cand.begin(), cand.begin() + k, cand.end());
@@ -159,6 +176,7 @@ class Solver {
       for (int x : in_.clusters[c]) if (edge(cur, x) < edge(cur, best)) best = x;
       ind.order.push_back(c);
       cur = best;
+      cur_cluster = c;
     }
     optimiseNodes(ind);
     return ind;
@@ -216,7 +234,8 @@ class Solver {
     const auto best_of = [&] {
       return std::min_element(pop.begin(), pop.end(), [](const Individual& a, const Individual& b) { return a.cost < b.cost; });
     };
-    out.initial_cost = best_of()->cost;
+    const Individual initial = *best_of();
+    out.initial_cost = exactCost(initial.nodes);
     double best = out.initial_cost;
     int stall = 0;
     out.termination = limited ? "time limit" : "generation budget";
@@ -240,10 +259,14 @@ class Solver {
       const double now = best_of()->cost;
       if (now < best - 1e-9) best = now, stall = 0; else ++stall;
     }
+    // The search compares memoised (float) edges; the cost reported is the exact one, and a tour
+    // that only won on the floats' rounding does not replace the initial best.
     const Individual& b = *best_of();
-    out.order = b.order;
-    out.nodes = b.nodes;
-    out.cost = b.cost;
+    const double exact = exactCost(b.nodes);
+    const Individual& chosen = exact <= out.initial_cost ? b : initial;
+    out.order = chosen.order;
+    out.nodes = chosen.nodes;
+    out.cost = std::min(exact, out.initial_cost);
     out.seconds = elapsed();
     return out;
   }
@@ -255,7 +278,7 @@ class Solver {
   int n_ = 0;
   std::vector<std::vector<int>> near_;
   std::size_t nodes_ = 0;
-  mutable std::vector<double> memo_;
+  mutable std::vector<float> memo_;
 };
 
 }  // namespace
