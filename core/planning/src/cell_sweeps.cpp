@@ -1,6 +1,7 @@
 #include "mapstation/planning/cell_sweeps.hpp"
 
 #include <cmath>
+#include <optional>
 
 namespace mapstation::planning {
 namespace {
@@ -61,6 +62,20 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
   std::vector<Sweep> out;
   if (lanes.lanes.empty()) return out;
   const int n = static_cast<int>(lanes.lanes.size());
+  // The four variants drive the same links between runs, two of them backwards: each grid search
+  // is made once (they were most of the sweep generation's time on cluttered maps).
+  std::vector<std::pair<Segment, std::optional<std::vector<Eigen::Vector2d>>>> links;
+  const auto connect = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    for (const auto& [ends, path] : links) {
+      if (ends.first == a && ends.second == b) return path;
+      if (ends.first == b && ends.second == a) {
+        if (!path) return path;
+        return std::optional<std::vector<Eigen::Vector2d>>(std::vector<Eigen::Vector2d>(path->rbegin(), path->rend()));
+      }
+    }
+    links.push_back({{a, b}, paths.connect(a, b)});
+    return links.back().second;
+  };
   for (int variant = 0; variant < 4; ++variant) {
     const bool reverse_order = variant & 1;
     const bool first_backwards = variant & 2;
@@ -81,7 +96,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
         if (s.path.empty()) {
           s.path.push_back(from);
         } else if (!(spacing > 0.0 && roundedUTurn(s.path, run_start, from, to, spacing, paths))) {
-          const auto link = paths.connect(s.path.back(), from);
+          const auto link = connect(s.path.back(), from);
           if (!link) { ok = false; break; }
           s.path.insert(s.path.end(), link->begin() + 1, link->end());
         }

@@ -55,7 +55,7 @@ struct NodeSet {
 
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits, bool rounded_turns) {
+                    const KinematicLimits& limits, bool rounded_turns, double keep_slack) {
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
@@ -89,6 +89,25 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                       [&](const Sweep& s) { return angleDistance(s.angle, best_angle) > 1e-6; }),
                        candidates.end());
+    } else if (keep_slack >= 0.0) {
+      // A direction whose best sweep is far slower than the cell's best never pays for itself
+      // in transfers, but every node costs the tour search quadratically (its node choice):
+      // keep only directions within the slack.
+      std::vector<std::pair<double, double>> best_per_angle;  // angle, best time
+      for (const Sweep& s : candidates) {
+        auto it = std::find_if(best_per_angle.begin(), best_per_angle.end(),
+                               [&](const auto& e) { return angleDistance(e.first, s.angle) < 1e-6; });
+        if (it == best_per_angle.end()) best_per_angle.emplace_back(s.angle, s.time);
+        else it->second = std::min(it->second, s.time);
+      }
+      const double limit = best_time * (1.0 + keep_slack) + keep_slack * 20.0;
+      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                      [&](const Sweep& s) {
+                                        for (const auto& [a, t] : best_per_angle)
+                                          if (angleDistance(a, s.angle) < 1e-6) return t > limit;
+                                        return false;
+                                      }),
+                       candidates.end());
     }
     if (candidates.empty()) {
       // No lane fits (a sliver): visit its most central cell so its area is still reached.
@@ -118,6 +137,11 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
   }
   return out;
 }
+
+// Beyond this the geodesic lower bounds stop growing: the tour search links neighbouring cells,
+// a far jump's estimate only has to be large, and one search per cell over the whole map was most
+// of the transfer-cost phase on large maps.
+constexpr float kGeodesicCutoffM = 20.f;
 
 // Transfer-time estimates between sweep ends: the largest of the straight distance and two
 // coarse geodesic lower bounds (from the whole source cell to the target point and from the whole
@@ -154,7 +178,7 @@ class TransferEstimator {
       table_.resize(cells_ * ports_);
       for (std::size_t c = 0; c < cells_; ++c) {
         for (int n : nodes.clusters[c]) sources[c].push_back(nodes.sweeps[n].path.front());
-        const std::vector<float> dist = coarse_.distancesFrom(sources[c]);
+        const std::vector<float> dist = coarse_.distancesFrom(sources[c], kGeodesicCutoffM);
         for (std::size_t p = 0; p < ports_; ++p) table_[c * ports_ + p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
       }
     }
@@ -430,7 +454,8 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       decompose_s += seconds(tp);
       tp = Clock::now();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
-                             options.rounded_turns && options.variant == PlannerVariant::Full);
+                             options.rounded_turns && options.variant == PlannerVariant::Full,
+                             options.sweep_keep_slack);
       sweeps_s += seconds(tp);
       tp = Clock::now();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);

@@ -107,8 +107,9 @@ int CoarseDistances::nodeOf(const Eigen::Vector2d& p) const {
   return y * w_ + x;
 }
 
-std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources) const {
+std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources, float cutoff_m) const {
   std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
+  const bool cut = std::isfinite(cutoff_m);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   for (const auto& s : sources) {
@@ -120,6 +121,7 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
     const auto [d, idx] = open.top();
     open.pop();
     if (d > dist[idx]) continue;
+    if (d >= cutoff_m) break;
     const int x = idx % w_, y = idx / w_;
     for (int k = 0; k < 9; ++k) {
       const int dx = k % 3 - 1, dy = k / 3 - 1;
@@ -130,6 +132,11 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
       const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
       if (nd < dist[n]) dist[n] = nd, open.push({nd, n});
     }
+  }
+  if (cut) {
+    // Cells the search did not settle are at least cutoff_m away (or unreachable: any lower
+    // bound holds for those).
+    for (float& d : dist) d = std::min(d, cutoff_m);
   }
   return dist;
 }

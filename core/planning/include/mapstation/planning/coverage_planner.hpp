@@ -51,6 +51,9 @@ struct CoveragePlanOptions {
   double simplify_tolerance_cells = 1.5;  // Douglas-Peucker tolerance of the polygonization
   // Cells smaller than this many lane-spacings squared are merged into a neighbour.
   double min_cell_lane_areas = 2.0;
+  // Per cell, sweep directions whose best sweep takes more than (1 + slack) x the cell's best
+  // + 20·slack s are dropped before the tour search (negative: keep all).
+  double sweep_keep_slack = 0.15;
   std::string validate() const;
 };
 

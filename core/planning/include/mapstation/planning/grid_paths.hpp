@@ -50,7 +50,10 @@ class CoarseDistances {
   // The coarsening factor is chosen so the coarse grid keeps at most `max_nodes` passable cells.
   CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes);
   // Metres from the nearest of `sources` (local metres) to every coarse cell (+inf when unreachable).
-  std::vector<float> distancesFrom(const std::vector<Eigen::Vector2d>& sources) const;
+  // With a finite `cutoff_m` the search stops there and every cell beyond it (or unreachable)
+  // holds cutoff_m: still a lower bound of its distance, for a fraction of the work.
+  std::vector<float> distancesFrom(const std::vector<Eigen::Vector2d>& sources,
+                                   float cutoff_m = std::numeric_limits<float>::infinity()) const;
   int nodeOf(const Eigen::Vector2d& p) const;  // coarse cell index, -1 outside the grid
   int factor() const { return factor_; }
 
