@@ -7,6 +7,7 @@ mapstation_add_test(planning_tests
     gtsp_memetic_test.cpp
     coverage_planner_test.cpp
     planner_variants_test.cpp
+    lane_merging_test.cpp
   LIBS mapstation_planning mapstation_io)
 
 if(MAPSTATION_BUILD_BENCHMARKS)

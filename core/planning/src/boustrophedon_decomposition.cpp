@@ -27,7 +27,8 @@ int findRoot(std::vector<int>& parent, int i) {
 
 }  // namespace
 
-Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells) {
+Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells,
+                        bool continue_cells) {
   Decomposition d;
   d.angle = angle;
   const int w = region.width, h = region.height;
@@ -77,10 +78,39 @@ Decomposition decompose(const Mask& shape, const Mask& region, double angle, std
       }
       if (prev[a].hi < cur[b].hi) ++a; else ++b;
     }
+    // With continue_cells, at a split the cell goes on into the branch it shares the most rows
+    // with, and at a join the joined interval continues the incoming cell it shares the most rows
+    // with: every cell still meets each column in one interval (one run per lane), with fewer
+    // cells and transfers. An interval that both joins and splits starts a new cell.
+    std::vector<int> continues(cur.size(), -1);  // prev interval the cur interval continues
+    if (continue_cells) {
+      const auto overlap = [&](std::size_t a, std::size_t b) {
+        return std::min(prev[a].hi, cur[b].hi) - std::max(prev[a].lo, cur[b].lo) + 1;
+      };
+      std::vector<int> best_cur(prev.size(), -1), best_cur_rows(prev.size(), 0);
+      std::vector<int> best_prev(cur.size(), -1), best_prev_rows(cur.size(), 0);
+      for (std::size_t a = 0, b = 0; a < prev.size() && b < cur.size();) {
+        if (prev[a].lo <= cur[b].hi && cur[b].lo <= prev[a].hi) {
+          const int rows = overlap(a, b);
+          if (rows > best_cur_rows[a]) best_cur_rows[a] = rows, best_cur[a] = static_cast<int>(b);
+          if (rows > best_prev_rows[b]) best_prev_rows[b] = rows, best_prev[b] = static_cast<int>(a);
+        }
+        if (prev[a].hi < cur[b].hi) ++a; else ++b;
+      }
+      for (std::size_t b = 0; b < cur.size(); ++b) {
+        const int a = best_prev[b];
+        if (a < 0) continue;
+        if (cur_count[b] == 1 && prev_count[a] > 1 && best_cur[a] == static_cast<int>(b)) continues[b] = a;  // split
+        if (cur_count[b] > 1 && prev_count[a] == 1) continues[b] = a;                                       // join
+      }
+    }
     bool event = false;
     for (std::size_t b = 0; b < cur.size(); ++b) {
       if (cur_count[b] == 1 && prev_count[cur_only[b]] == 1) {
         cur[b].cell = prev[cur_only[b]].cell;
+      } else if (continues[b] >= 0) {
+        cur[b].cell = prev[continues[b]].cell;
+        event = true;
       } else {
         cur[b].cell = static_cast<int>(parent.size());
         parent.push_back(cur[b].cell);

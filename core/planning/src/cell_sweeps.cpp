@@ -58,7 +58,7 @@ bool roundedUTurn(std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& pre
 }  // namespace
 
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
-                                 double spacing) {
+                                 double spacing, std::size_t max_link_expansions) {
   std::vector<Sweep> out;
   if (lanes.lanes.empty()) return out;
   const int n = static_cast<int>(lanes.lanes.size());
@@ -73,7 +73,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
         return std::optional<std::vector<Eigen::Vector2d>>(std::vector<Eigen::Vector2d>(path->rbegin(), path->rend()));
       }
     }
-    links.push_back({{a, b}, paths.connect(a, b)});
+    links.push_back({{a, b}, paths.connect(a, b, max_link_expansions)});
     return links.back().second;
   };
   for (int variant = 0; variant < 4; ++variant) {

@@ -53,9 +53,26 @@ struct NodeSet {
   std::vector<Vec> cluster_position;
 };
 
+// Grid cells a run-to-run link of a sweep across the cell's own direction may expand.
+constexpr std::size_t kMaxLinkExpansions = 4000;
+
+// Directions closer than this to one already tried add nothing (3 degrees).
+constexpr double kSameDirection = 3.0 * M_PI / 180.0;
+
+// The dominant edge directions of one cell's own outline (the strongest and its perpendicular),
+// from the cell's pixels cropped to their bounding box.
+std::vector<double> cellEdgeDirections(const std::vector<Eigen::Vector2i>& pixels) {
+  if (pixels.size() < 4) return {};
+  int x0 = pixels[0].x(), x1 = x0, y0 = pixels[0].y(), y1 = y0;
+  for (const auto& p : pixels) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  Mask m(x1 - x0 + 3, y1 - y0 + 3);  // a free border so the outline is closed
+  for (const auto& p : pixels) m.at(p.x() - x0 + 1, p.y() - y0 + 1) = 1;
+  return dominantDirections(polygonize(m, 1.5), 2);
+}
+
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits, bool rounded_turns, double keep_slack) {
+                    const KinematicLimits& limits, bool rounded_turns, double keep_slack, bool cell_directions) {
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
@@ -72,6 +89,14 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       if (std::none_of(angles.begin(), angles.end(), [&](double a) { return angleDistance(a, d.angle) < 1e-6; })) {
         angles.insert(angles.begin(), d.angle);
       }
+      // The cell's own strongest edge direction (and its perpendicular), when the map's
+      // dominant directions miss it: a room a few degrees off the map's axes, a slanted corridor.
+      if (cell_directions) {
+        for (double a : cellEdgeDirections(pixels[c])) {
+          if (std::none_of(angles.begin(), angles.end(), [&](double b) { return angleDistance(a, b) < kSameDirection; }))
+            angles.push_back(a);
+        }
+      }
     }
     std::vector<Sweep> candidates;
     double best_time = kInf, best_angle = d.angle;
@@ -80,7 +105,11 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       // A direction the cell is far from monotone in breaks most lanes into pieces: not sweepable.
       const bool natural = angleDistance(angle, d.angle) < 1e-6;
       if (!natural && lanes.runs > 1.5 * lanes.lanes.size() + 1) continue;
-      for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0)) {
+      // Another direction than the cell's own is only worth a sweep when its runs link up
+      // locally: a link that needs a long search around an obstacle drops the variant (such
+      // searches were most of the sweep generation's time on cluttered maps).
+      for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0,
+                                    natural ? 0 : kMaxLinkExpansions)) {
         if (s.time < best_time) best_time = s.time, best_angle = angle;
         candidates.push_back(std::move(s));
       }
@@ -141,7 +170,7 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
 // Beyond this the geodesic lower bounds stop growing: the tour search links neighbouring cells,
 // a far jump's estimate only has to be large, and one search per cell over the whole map was most
 // of the transfer-cost phase on large maps.
-constexpr float kGeodesicCutoffM = 20.f;
+constexpr float kGeodesicCutoffM = 10.f;
 
 // Transfer-time estimates between sweep ends: the largest of the straight distance and two
 // coarse geodesic lower bounds (from the whole source cell to the target point and from the whole
@@ -350,8 +379,12 @@ std::string CoveragePlanOptions::validate() const {
   if (!(coverage_target >= 0.0 && coverage_target <= 1.0)) return "coverage_target must be within [0, 1]";
   if (max_directions < 1 || max_directions > 12) return "max_directions must be within [1, 12]";
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
+  if (searched_decompositions < 1) return "searched_decompositions must be at least 1";
   if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
   if (!(min_cell_lane_areas >= 0.0)) return "min_cell_lane_areas must be >= 0";
+  if (!(small_obstacle_lane_areas >= 0.0) || !std::isfinite(small_obstacle_lane_areas))
+    return "small_obstacle_lane_areas must be >= 0";
+  if (!std::isfinite(sweep_keep_slack)) return "sweep_keep_slack must be a number (negative: keep all)";
   return {};
 }
 
@@ -422,6 +455,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
 
     t = Clock::now();
     const auto min_cells = static_cast<std::size_t>(options.min_cell_lane_areas * spacing * spacing / cell_area);
+    Mask shape = poly.simplified;
+    plan.small_obstacles_ignored = fillSmallHoles(
+        shape, static_cast<std::size_t>(options.small_obstacle_lane_areas * spacing * spacing / cell_area));
     // (a) and (b) decompose along the dominant direction only. The full planner tries the
     // decomposition of every candidate direction and keeps the one whose tour is fastest: its set
     // includes the dominant one, so it can only gain on (b).
@@ -446,16 +482,29 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       if (options.time_limit_s <= 0.0) return 0.0;
       return std::max(1e-3, (options.time_limit_s - seconds(t_all)) / parts);
     };
-    std::size_t searches_left = decomposition_angles.size() + 1;
+    // Continuing cells through critical points wins on cluttered real maps (fewer cells and
+    // transfers) and loses on floor plans of rooms and doors (a cell running on through a door
+    // sweeps with detours at every other lane end): the full planner decomposes both ways and
+    // keeps the faster tour; (a) and (b) take the continuing one when it is asked for.
+    struct Way {
+      double angle;
+      bool continuing;
+    };
+    std::vector<Way> ways;
     for (double angle : decomposition_angles) {
+      if (options.variant != PlannerVariant::Full || !options.continue_cells) ways.push_back({angle, options.continue_cells});
+      else ways.push_back({angle, false}), ways.push_back({angle, true});
+    }
+    for (const Way& way : ways) {
+      const double angle = way.angle;
       auto c = std::make_unique<Candidate>();
       auto tp = Clock::now();
-      c->decomposition = decompose(poly.simplified, cs.reachable, angle, min_cells);
+      c->decomposition = decompose(shape, cs.reachable, angle, min_cells, way.continuing);
       decompose_s += seconds(tp);
       tp = Clock::now();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
                              options.rounded_turns && options.variant == PlannerVariant::Full,
-                             options.sweep_keep_slack);
+                             options.sweep_keep_slack, options.cell_directions);
       sweeps_s += seconds(tp);
       tp = Clock::now();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
@@ -468,19 +517,31 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       c->instance.node_cost = [ns](int b) { return ns->sweeps[b].time; };
       transfer_s += seconds(tp);
       tp = Clock::now();
-      if (options.variant == PlannerVariant::GlobalGreedy) {
-        c->tour = solveGtspGreedy(c->instance);
-      } else {
+      c->tour = solveGtspGreedy(c->instance);
+      tour_s += seconds(tp);
+      candidates.push_back(std::move(c));
+    }
+    // The memetic search (most of the planning time) only for the decompositions whose greedy
+    // tour is among the fastest: the greedy order ranks them well enough at a fraction of the cost.
+    if (options.variant != PlannerVariant::GlobalGreedy) {
+      std::vector<std::size_t> rank(candidates.size());
+      for (std::size_t i = 0; i < rank.size(); ++i) rank[i] = i;
+      std::stable_sort(rank.begin(), rank.end(),
+                       [&](std::size_t a, std::size_t b) { return candidates[a]->tour.cost < candidates[b]->tour.cost; });
+      rank.resize(std::min(rank.size(), options.searched_decompositions));
+      std::size_t searches_left = rank.size() + 1;
+      for (std::size_t i : rank) {
+        auto tp = Clock::now();
         GtspOptions g;
         g.seed = options.seed;
         g.max_generations = options.tour_generations;
         g.time_limit_s = limit_share(static_cast<double>(searches_left));
-        c->tour = solveGtspMemetic(c->instance, g);
-        time_limited |= c->tour.termination == "time limit";
+        GtspResult r = solveGtspMemetic(candidates[i]->instance, g);
+        time_limited |= r.termination == "time limit";
+        if (r.cost <= candidates[i]->tour.cost) candidates[i]->tour = std::move(r);
+        tour_s += seconds(tp);
+        --searches_left;
       }
-      tour_s += seconds(tp);
-      --searches_left;
-      candidates.push_back(std::move(c));
     }
     std::size_t best = 0;
     for (std::size_t i = 1; i < candidates.size(); ++i) {

@@ -20,7 +20,8 @@ bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b
   return free;
 }
 
-std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                                    std::size_t max_expansions) {
   ++searches_;
   const int w = passable_.width;
   const int ax = static_cast<int>(std::floor(a.x() / res_)), ay = static_cast<int>(std::floor(a.y() / res_));
@@ -42,12 +43,14 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   parent_[start] = -1;
   open.push({h(ax, ay), start});
   bool found = false;
+  std::size_t expanded = 0;
   while (!open.empty()) {
     const auto [f, idx] = open.top();
     open.pop();
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
+    if (++expanded > max_expansions && max_expansions > 0) break;
     for (int k = 0; k < 9; ++k) {
       const int dx = k % 3 - 1, dy = k / 3 - 1;
       if (dx == 0 && dy == 0) continue;
@@ -63,6 +66,7 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
       open.push({ng + h(nx, ny), n});
     }
   }
+  expansions_ += expanded;
   if (!found) return std::nullopt;
   std::vector<Eigen::Vector2d> cells;
   for (int idx = goal; idx >= 0; idx = parent_[idx]) cells.emplace_back((idx % w + 0.5) * res_, (idx / w + 0.5) * res_);
@@ -81,9 +85,10 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   return out;
 }
 
-std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                               std::size_t max_expansions) {
   if (lineOfSight(a, b)) return std::vector<Eigen::Vector2d>{a, b};
-  return shortestPath(a, b);
+  return shortestPath(a, b, max_expansions);
 }
 
 CoarseDistances::CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes) {

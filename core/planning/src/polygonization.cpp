@@ -60,6 +60,28 @@ Polygonization polygonize(const Mask& region, double tolerance_cells) {
   return out;
 }
 
+std::size_t fillSmallHoles(Mask& shape, std::size_t max_cells) {
+  if (max_cells == 0 || shape.width == 0 || shape.height == 0) return 0;
+  cv::Mat outside(shape.height, shape.width, CV_8U);
+  for (int y = 0; y < shape.height; ++y)
+    for (int x = 0; x < shape.width; ++x) outside.at<std::uint8_t>(y, x) = shape.on(x, y) ? 0 : 255;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(outside, labels, stats, centroids, 4, CV_32S);
+  std::vector<char> fill(n, 0);
+  std::size_t filled = 0;
+  for (int i = 1; i < n; ++i) {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool border = x == 0 || y == 0 || x + w == shape.width || y + h == shape.height;
+    if (!border && static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) <= max_cells) fill[i] = 1, ++filled;
+  }
+  if (filled == 0) return 0;
+  for (int y = 0; y < shape.height; ++y)
+    for (int x = 0; x < shape.width; ++x)
+      if (fill[labels.at<int>(y, x)]) shape.at(x, y) = 1;
+  return filled;
+}
+
 std::vector<double> dominantDirections(const Polygonization& polygons, int max_directions) {
   std::vector<double> hist(180, 0.0);
   const auto add = [&](const std::vector<Eigen::Vector2d>& ring) {

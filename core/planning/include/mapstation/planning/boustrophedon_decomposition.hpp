@@ -26,6 +26,11 @@ struct Decomposition {
 // `shape` is the (simplified) region that defines the cells; every cell of `region` gets the label
 // of the nearest cell of `shape`. Cells smaller than `min_cell_cells` are merged into their
 // largest Reeb neighbour (slivers from the map's clutter are not worth a cluster of their own).
-Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells);
+// With `continue_cells` a cell is not ended at every critical point: at a split it continues into
+// the branch it shares the most rows with, at a join into the joined interval (from the incoming
+// cell it shares the most rows with). Cells stay monotone (one interval per column), so their
+// sweeps are what the cells before and after would have driven, continued without a transfer.
+Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells,
+                        bool continue_cells = false);
 
 }  // namespace mapstation::planning

@@ -39,9 +39,11 @@ struct Sweep {
 };
 
 // The four variants of sweeping `lanes` (empty when the cell has no lane). With a lane `spacing`
-// (m, > 0) neighbouring lanes are joined by rounded U-turns where the free space allows.
+// (m, > 0) neighbouring lanes are joined by rounded U-turns where the free space allows. With
+// max_link_expansions > 0 a variant whose run-to-run link is not found within that many grid
+// cells of search is left out.
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
-                                 double spacing = 0.0);
+                                 double spacing = 0.0, std::size_t max_link_expansions = 0);
 
 }  // namespace mapstation::planning
 

@@ -54,6 +54,18 @@ struct CoveragePlanOptions {
   // Per cell, sweep directions whose best sweep takes more than (1 + slack) x the cell's best
   // + 20·slack s are dropped before the tour search (negative: keep all).
   double sweep_keep_slack = 0.15;
+  // "Fewer, longer lanes": obstacles whose configuration-space hole is at most this many
+  // lane-spacings squared do not split cells (the lanes bend around them; 0: every obstacle
+  // splits), and cells go on through critical points where their sweep continues (false: a new
+  // cell at every critical point, the textbook decomposition).
+  double small_obstacle_lane_areas = 4.0;
+  bool continue_cells = true;
+  // Every decomposition gets a greedy tour; the memetic search runs on this many of them, those
+  // with the fastest greedy tours.
+  std::size_t searched_decompositions = 1;
+  // Besides the map's dominant directions, each cell tries its own outline's strongest edge
+  // direction and its perpendicular (full and one-direction planners).
+  bool cell_directions = true;
   std::string validate() const;
 };
 
@@ -86,6 +98,7 @@ struct CoveragePlan {
   std::vector<PlanCell> cell_sweeps; // in visiting order
   std::size_t sweep_candidates = 0;  // E-GTSP nodes
   int polygon_vertices = 0;
+  std::size_t small_obstacles_ignored = 0;  // holes that did not split cells (lanes bend around them)
   GtspResult tour;
 
   std::string variant;

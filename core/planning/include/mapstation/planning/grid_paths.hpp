@@ -26,12 +26,16 @@ class GridPaths {
 
   // True when every cell the segment a-b touches is passable.
   bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
-  // Shortest path a -> b (both included), nullopt when b cannot be reached from a.
-  std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+  // Shortest path a -> b (both included), nullopt when b cannot be reached from a, or (with
+  // max_expansions > 0) not within that many expanded grid cells.
+  std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                           std::size_t max_expansions = 0);
   // The straight segment when it is free, else shortestPath.
-  std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+  std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                      std::size_t max_expansions = 0);
 
   std::size_t searches() const { return searches_; }
+  std::size_t expansions() const { return expansions_; }  // grid cells expanded by all searches
 
  private:
   const Mask& passable_;
@@ -40,7 +44,7 @@ class GridPaths {
   std::vector<int> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
-  std::size_t searches_ = 0;
+  std::size_t searches_ = 0, expansions_ = 0;
 };
 
 // Geodesic distances on a coarse copy of the passable mask (a coarse cell is passable when any of

@@ -23,6 +23,12 @@ struct Polygonization {
 // `tolerance_cells` is the Douglas-Peucker tolerance; 1.5 cells removes 1-cell staircases.
 Polygonization polygonize(const Mask& region, double tolerance_cells = 1.5);
 
+// `shape` with its small holes filled: every 4-connected part outside the shape that does not
+// touch the grid border and has at most `max_cells` cells. A small obstacle then no longer makes
+// critical points for the decomposition: the lanes through it are cut into runs (driven around
+// it), instead of the cell being cut into four. Returns the number of holes filled.
+std::size_t fillSmallHoles(Mask& shape, std::size_t max_cells);
+
 // Dominant edge directions (radians in [0, π)) of the polygons, strongest first: a length-weighted
 // histogram of edge angles (1° bins, smoothed), peaks at least 10° apart; the perpendicular of the
 // strongest is always included. At most `max_directions`.
