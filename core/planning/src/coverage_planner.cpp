@@ -12,6 +12,7 @@
 #include "mapstation/planning/coverage_check.hpp"
 #include "mapstation/planning/grid_paths.hpp"
 #include "mapstation/planning/polygonization.hpp"
+#include "sweep_candidates.hpp"
 
 namespace mapstation::planning {
 namespace {
@@ -34,90 +35,10 @@ struct Frame {
   Vec toWorld(const Vec& p) const { return {ox + c * p.x() - s * p.y(), oy + s * p.x() + c * p.y()}; }
 };
 
-std::vector<std::vector<Eigen::Vector2i>> pixelsPerCell(const Decomposition& d, int width) {
-  std::vector<std::vector<Eigen::Vector2i>> out(d.cell_count);
-  for (std::size_t i = 0; i < d.label.size(); ++i) {
-    if (d.label[i] >= 0) out[d.label[i]].emplace_back(static_cast<int>(i % width), static_cast<int>(i / width));
-  }
-  return out;
-}
-
-double angleDistance(double a, double b) {
-  double d = std::fmod(std::abs(a - b), M_PI);
-  return std::min(d, M_PI - d);
-}
-
-struct NodeSet {
-  std::vector<Sweep> sweeps;  // node id = index
-  std::vector<std::vector<int>> clusters;
-  std::vector<Vec> cluster_position;
-};
-
-NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
-                    const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits, bool rounded_turns) {
-  NodeSet out;
-  const int w = cs.reachable.width;
-  const auto pixels = pixelsPerCell(d, w);
-  for (int c = 0; c < d.cell_count; ++c) {
-    if (pixels[c].empty()) continue;
-    const auto inside = [&](int x, int y) {
-      return cs.reachable.on(x, y) && d.label[static_cast<std::size_t>(y) * w + x] == c;
-    };
-    std::vector<double> angles;
-    if (variant == PlannerVariant::GlobalGreedy) {
-      angles = {d.angle};
-    } else {
-      angles = directions;
-      if (std::none_of(angles.begin(), angles.end(), [&](double a) { return angleDistance(a, d.angle) < 1e-6; })) {
-        angles.insert(angles.begin(), d.angle);
-      }
-    }
-    std::vector<Sweep> candidates;
-    double best_time = kInf, best_angle = d.angle;
-    for (double angle : angles) {
-      const CellLanes lanes = computeLanes(pixels[c], inside, angle, spacing, cs.resolution);
-      // A direction the cell is far from monotone in breaks most lanes into pieces: not sweepable.
-      const bool natural = angleDistance(angle, d.angle) < 1e-6;
-      if (!natural && lanes.runs > 1.5 * lanes.lanes.size() + 1) continue;
-      for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0)) {
-        if (s.time < best_time) best_time = s.time, best_angle = angle;
-        candidates.push_back(std::move(s));
-      }
-    }
-    if (variant == PlannerVariant::OneDirection) {
-      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                      [&](const Sweep& s) { return angleDistance(s.angle, best_angle) > 1e-6; }),
-                       candidates.end());
-    }
-    if (candidates.empty()) {
-      // No lane fits (a sliver): visit its most central cell so its area is still reached.
-      Vec mean = Vec::Zero();
-      for (const auto& p : pixels[c]) mean += cs.centre(p.x(), p.y());
-      mean /= static_cast<double>(pixels[c].size());
-      Vec best = cs.centre(pixels[c][0].x(), pixels[c][0].y());
-      for (const auto& p : pixels[c]) {
-        const Vec q = cs.centre(p.x(), p.y());
-        if (cs.reachable.on(p.x(), p.y()) && (q - mean).squaredNorm() < (best - mean).squaredNorm()) best = q;
-      }
-      Sweep s;
-      s.cell = c;
-      s.angle = d.angle;
-      s.path = {best};
-      candidates.push_back(std::move(s));
-    }
-    std::vector<int> cluster;
-    for (Sweep& s : candidates) {
-      cluster.push_back(static_cast<int>(out.sweeps.size()));
-      out.sweeps.push_back(std::move(s));
-    }
-    Vec mean = Vec::Zero();
-    for (const auto& p : pixels[c]) mean += cs.centre(p.x(), p.y());
-    out.cluster_position.push_back(mean / static_cast<double>(pixels[c].size()));
-    out.clusters.push_back(std::move(cluster));
-  }
-  return out;
-}
+// Beyond this the geodesic lower bounds stop growing: the tour search links neighbouring cells,
+// a far jump's estimate only has to be large, and one search per cell over the whole map was most
+// of the transfer-cost phase on large maps.
+constexpr float kGeodesicCutoffM = 10.f;
 
 // Transfer-time estimates between sweep ends: the largest of the straight distance and two
 // coarse geodesic lower bounds (from the whole source cell to the target point and from the whole
@@ -154,7 +75,7 @@ class TransferEstimator {
       table_.resize(cells_ * ports_);
       for (std::size_t c = 0; c < cells_; ++c) {
         for (int n : nodes.clusters[c]) sources[c].push_back(nodes.sweeps[n].path.front());
-        const std::vector<float> dist = coarse_.distancesFrom(sources[c]);
+        const std::vector<float> dist = coarse_.distancesFrom(sources[c], kGeodesicCutoffM);
         for (std::size_t p = 0; p < ports_; ++p) table_[c * ports_ + p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
       }
     }
@@ -326,8 +247,12 @@ std::string CoveragePlanOptions::validate() const {
   if (!(coverage_target >= 0.0 && coverage_target <= 1.0)) return "coverage_target must be within [0, 1]";
   if (max_directions < 1 || max_directions > 12) return "max_directions must be within [1, 12]";
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
+  if (searched_decompositions < 1) return "searched_decompositions must be at least 1";
   if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
   if (!(min_cell_lane_areas >= 0.0)) return "min_cell_lane_areas must be >= 0";
+  if (!(small_obstacle_lane_areas >= 0.0) || !std::isfinite(small_obstacle_lane_areas))
+    return "small_obstacle_lane_areas must be >= 0";
+  if (!std::isfinite(sweep_keep_slack)) return "sweep_keep_slack must be a number (negative: keep all)";
   return {};
 }
 
@@ -398,6 +323,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
 
     t = Clock::now();
     const auto min_cells = static_cast<std::size_t>(options.min_cell_lane_areas * spacing * spacing / cell_area);
+    Mask shape = poly.simplified;
+    plan.small_obstacles_ignored = fillSmallHoles(
+        shape, static_cast<std::size_t>(options.small_obstacle_lane_areas * spacing * spacing / cell_area));
     // (a) and (b) decompose along the dominant direction only. The full planner tries the
     // decomposition of every candidate direction and keeps the one whose tour is fastest: its set
     // includes the dominant one, so it can only gain on (b).
@@ -422,15 +350,29 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       if (options.time_limit_s <= 0.0) return 0.0;
       return std::max(1e-3, (options.time_limit_s - seconds(t_all)) / parts);
     };
-    std::size_t searches_left = decomposition_angles.size() + 1;
+    // Continuing cells through critical points wins on cluttered real maps (fewer cells and
+    // transfers) and loses on floor plans of rooms and doors (a cell running on through a door
+    // sweeps with detours at every other lane end): the full planner decomposes both ways and
+    // keeps the faster tour; (a) and (b) take the continuing one when it is asked for.
+    struct Way {
+      double angle;
+      bool continuing;
+    };
+    std::vector<Way> ways;
     for (double angle : decomposition_angles) {
+      if (options.variant != PlannerVariant::Full || !options.continue_cells) ways.push_back({angle, options.continue_cells});
+      else ways.push_back({angle, false}), ways.push_back({angle, true});
+    }
+    for (const Way& way : ways) {
+      const double angle = way.angle;
       auto c = std::make_unique<Candidate>();
       auto tp = Clock::now();
-      c->decomposition = decompose(poly.simplified, cs.reachable, angle, min_cells);
+      c->decomposition = decompose(shape, cs.reachable, angle, min_cells, way.continuing);
       decompose_s += seconds(tp);
       tp = Clock::now();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
-                             options.rounded_turns && options.variant == PlannerVariant::Full);
+                             options.rounded_turns && options.variant == PlannerVariant::Full,
+                             options.sweep_keep_slack, options.cell_directions);
       sweeps_s += seconds(tp);
       tp = Clock::now();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
@@ -443,19 +385,31 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       c->instance.node_cost = [ns](int b) { return ns->sweeps[b].time; };
       transfer_s += seconds(tp);
       tp = Clock::now();
-      if (options.variant == PlannerVariant::GlobalGreedy) {
-        c->tour = solveGtspGreedy(c->instance);
-      } else {
+      c->tour = solveGtspGreedy(c->instance);
+      tour_s += seconds(tp);
+      candidates.push_back(std::move(c));
+    }
+    // The memetic search (most of the planning time) only for the decompositions whose greedy
+    // tour is among the fastest: the greedy order ranks them well enough at a fraction of the cost.
+    if (options.variant != PlannerVariant::GlobalGreedy) {
+      std::vector<std::size_t> rank(candidates.size());
+      for (std::size_t i = 0; i < rank.size(); ++i) rank[i] = i;
+      std::stable_sort(rank.begin(), rank.end(),
+                       [&](std::size_t a, std::size_t b) { return candidates[a]->tour.cost < candidates[b]->tour.cost; });
+      rank.resize(std::min(rank.size(), options.searched_decompositions));
+      std::size_t searches_left = rank.size() + 1;
+      for (std::size_t i : rank) {
+        auto tp = Clock::now();
         GtspOptions g;
         g.seed = options.seed;
         g.max_generations = options.tour_generations;
         g.time_limit_s = limit_share(static_cast<double>(searches_left));
-        c->tour = solveGtspMemetic(c->instance, g);
-        time_limited |= c->tour.termination == "time limit";
+        GtspResult r = solveGtspMemetic(candidates[i]->instance, g);
+        time_limited |= r.termination == "time limit";
+        if (r.cost <= candidates[i]->tour.cost) candidates[i]->tour = std::move(r);
+        tour_s += seconds(tp);
+        --searches_left;
       }
-      tour_s += seconds(tp);
-      --searches_left;
-      candidates.push_back(std::move(c));
     }
     std::size_t best = 0;
     for (std::size_t i = 1; i < candidates.size(); ++i) {

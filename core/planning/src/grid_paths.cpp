@@ -20,7 +20,8 @@ bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b
   return free;
 }
 
-std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                                    std::size_t max_expansions) {
   ++searches_;
   const int w = passable_.width;
   const int ax = static_cast<int>(std::floor(a.x() / res_)), ay = static_cast<int>(std::floor(a.y() / res_));
@@ -42,12 +43,14 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   parent_[start] = -1;
   open.push({h(ax, ay), start});
   bool found = false;
+  std::size_t expanded = 0;
   while (!open.empty()) {
     const auto [f, idx] = open.top();
     open.pop();
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
+    if (++expanded > max_expansions && max_expansions > 0) break;
     for (int k = 0; k < 9; ++k) {
       const int dx = k % 3 - 1, dy = k / 3 - 1;
       if (dx == 0 && dy == 0) continue;
@@ -63,6 +66,7 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
       open.push({ng + h(nx, ny), n});
     }
   }
+  expansions_ += expanded;
   if (!found) return std::nullopt;
   std::vector<Eigen::Vector2d> cells;
   for (int idx = goal; idx >= 0; idx = parent_[idx]) cells.emplace_back((idx % w + 0.5) * res_, (idx / w + 0.5) * res_);
@@ -81,9 +85,10 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   return out;
 }
 
-std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                               std::size_t max_expansions) {
   if (lineOfSight(a, b)) return std::vector<Eigen::Vector2d>{a, b};
-  return shortestPath(a, b);
+  return shortestPath(a, b, max_expansions);
 }
 
 CoarseDistances::CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes) {
@@ -107,8 +112,9 @@ int CoarseDistances::nodeOf(const Eigen::Vector2d& p) const {
   return y * w_ + x;
 }
 
-std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources) const {
+std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources, float cutoff_m) const {
   std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
+  const bool cut = std::isfinite(cutoff_m);
   using Item = std::pair<float, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   for (const auto& s : sources) {
@@ -120,6 +126,7 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
     const auto [d, idx] = open.top();
     open.pop();
     if (d > dist[idx]) continue;
+    if (d >= cutoff_m) break;
     const int x = idx % w_, y = idx / w_;
     for (int k = 0; k < 9; ++k) {
       const int dx = k % 3 - 1, dy = k / 3 - 1;
@@ -130,6 +137,11 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
       const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
       if (nd < dist[n]) dist[n] = nd, open.push({nd, n});
     }
+  }
+  if (cut) {
+    // Cells the search did not settle are at least cutoff_m away (or unreachable: any lower
+    // bound holds for those).
+    for (float& d : dist) d = std::min(d, cutoff_m);
   }
   return dist;
 }

@@ -26,12 +26,16 @@ class GridPaths {
 
   // True when every cell the segment a-b touches is passable.
   bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
-  // Shortest path a -> b (both included), nullopt when b cannot be reached from a.
-  std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+  // Shortest path a -> b (both included), nullopt when b cannot be reached from a, or (with
+  // max_expansions > 0) not within that many expanded grid cells.
+  std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                           std::size_t max_expansions = 0);
   // The straight segment when it is free, else shortestPath.
-  std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+  std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                                      std::size_t max_expansions = 0);
 
   std::size_t searches() const { return searches_; }
+  std::size_t expansions() const { return expansions_; }  // grid cells expanded by all searches
 
  private:
   const Mask& passable_;
@@ -40,7 +44,7 @@ class GridPaths {
   std::vector<int> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
-  std::size_t searches_ = 0;
+  std::size_t searches_ = 0, expansions_ = 0;
 };
 
 // Geodesic distances on a coarse copy of the passable mask (a coarse cell is passable when any of
@@ -50,7 +54,10 @@ class CoarseDistances {
   // The coarsening factor is chosen so the coarse grid keeps at most `max_nodes` passable cells.
   CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes);
   // Metres from the nearest of `sources` (local metres) to every coarse cell (+inf when unreachable).
-  std::vector<float> distancesFrom(const std::vector<Eigen::Vector2d>& sources) const;
+  // With a finite `cutoff_m` the search stops there and every cell beyond it (or unreachable)
+  // holds cutoff_m: still a lower bound of its distance, for a fraction of the work.
+  std::vector<float> distancesFrom(const std::vector<Eigen::Vector2d>& sources,
+                                   float cutoff_m = std::numeric_limits<float>::infinity()) const;
   int nodeOf(const Eigen::Vector2d& p) const;  // coarse cell index, -1 outside the grid
   int factor() const { return factor_; }
 
