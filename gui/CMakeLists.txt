@@ -81,6 +81,10 @@ add_library(mapstation_gui STATIC
   src/map_editor.cpp
   src/map_editor_panel.cpp
   src/gui_app.cpp
+  src/gui_app_frame.cpp
+  src/gui_window.cpp
+  src/headless_keys.cpp
+  src/view_note.cpp
   src/gui_app_prompts.cpp
   src/gui_app_autosave.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})

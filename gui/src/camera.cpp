@@ -64,6 +64,10 @@ void OrbitCamera::orbit(float dx, float dy) {
   pitch = std::clamp(pitch + dy * 0.008f, -kMaxPitch, kMaxPitch);
 }
 
+float OrbitCamera::metresPerPixel(int viewport_height) const {
+  return 2.f * distance * std::tan(fov_y * 0.5f) / static_cast<float>(std::max(1, viewport_height));
+}
+
 void OrbitCamera::pan(float dx, float dy, int viewport_height) {
   const float metres_per_pixel = 2.f * distance * std::tan(fov_y * 0.5f) / std::max(1, viewport_height);
   const Eigen::Matrix4f v = view();
@@ -73,6 +77,19 @@ void OrbitCamera::pan(float dx, float dy, int viewport_height) {
 }
 
 void OrbitCamera::zoom(float steps) { distance = std::clamp(distance * std::pow(0.85f, steps), 0.05f, 1e5f); }
+
+void OrbitCamera::zoomAt(float steps, float px, float py, int width, int height) {
+  // The point under the pixel is target + (ox right - oy up) * metres per pixel; keeping it there
+  // while the scale changes moves the target by the offset times the change of scale.
+  const float before = metresPerPixel(height);
+  zoom(steps);
+  const float after = metresPerPixel(height);
+  const float ox = px - 0.5f * static_cast<float>(width), oy = py - 0.5f * static_cast<float>(height);
+  const Eigen::Matrix4f v = view();
+  const Eigen::Vector3f right = v.block<1, 3>(0, 0).transpose();
+  const Eigen::Vector3f up = v.block<1, 3>(1, 0).transpose();
+  target += (ox * right - oy * up) * (before - after);
+}
 
 void OrbitCamera::topView() {
   pitch = kMaxPitch;

@@ -8,53 +8,18 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
-#include <algorithm>
 #include <chrono>
-#include <cstdlib>
-#include <iostream>
+#include <cstdio>
 #include <stdexcept>
 #include <utility>
 
+#include "headless_keys.hpp"
 #include "mapstation/gui/map_editor.hpp"
-#include "mapstation/gui/map_view.hpp"
 #include "mapstation/gui/panels.hpp"
-#include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/step_panels.hpp"
-#include "mapstation/io/point_cloud_io.hpp"
-#ifdef MAPSTATION_HAVE_REGISTRATION
-#include "mapstation/registration/register_clouds.hpp"
-#endif
-#include "mapstation/gui/screenshot.hpp"
 
 namespace mapstation::gui {
 namespace {
-
-// The headless platform maps ImGui's named keys onto GLFW's numbers, as the GLFW backend does,
-// so shortcuts read the same io.KeysDown[] indices in both.
-void mapKeysLikeGlfw(ImGuiIO& io) {
-  io.KeyMap[ImGuiKey_Tab] = GLFW_KEY_TAB;
-  io.KeyMap[ImGuiKey_LeftArrow] = GLFW_KEY_LEFT;
-  io.KeyMap[ImGuiKey_RightArrow] = GLFW_KEY_RIGHT;
-  io.KeyMap[ImGuiKey_UpArrow] = GLFW_KEY_UP;
-  io.KeyMap[ImGuiKey_DownArrow] = GLFW_KEY_DOWN;
-  io.KeyMap[ImGuiKey_PageUp] = GLFW_KEY_PAGE_UP;
-  io.KeyMap[ImGuiKey_PageDown] = GLFW_KEY_PAGE_DOWN;
-  io.KeyMap[ImGuiKey_Home] = GLFW_KEY_HOME;
-  io.KeyMap[ImGuiKey_End] = GLFW_KEY_END;
-  io.KeyMap[ImGuiKey_Insert] = GLFW_KEY_INSERT;
-  io.KeyMap[ImGuiKey_Delete] = GLFW_KEY_DELETE;
-  io.KeyMap[ImGuiKey_Backspace] = GLFW_KEY_BACKSPACE;
-  io.KeyMap[ImGuiKey_Space] = GLFW_KEY_SPACE;
-  io.KeyMap[ImGuiKey_Enter] = GLFW_KEY_ENTER;
-  io.KeyMap[ImGuiKey_Escape] = GLFW_KEY_ESCAPE;
-  io.KeyMap[ImGuiKey_KeyPadEnter] = GLFW_KEY_KP_ENTER;
-  io.KeyMap[ImGuiKey_A] = GLFW_KEY_A;
-  io.KeyMap[ImGuiKey_C] = GLFW_KEY_C;
-  io.KeyMap[ImGuiKey_V] = GLFW_KEY_V;
-  io.KeyMap[ImGuiKey_X] = GLFW_KEY_X;
-  io.KeyMap[ImGuiKey_Y] = GLFW_KEY_Y;
-  io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
-}
 
 pipeline::Pipeline guiPipeline() {
   pipeline::PipelineOptions options;
@@ -78,6 +43,8 @@ GuiApp::GuiApp(GlContext& context, GuiPlatform platform, pipeline::Pipeline pipe
   if (platform_ == GuiPlatform::Glfw) {
     auto* window = dynamic_cast<GlfwWindowContext*>(&context_);
     if (!window) throw GlContextError("GuiPlatform::Glfw needs a GLFW window context");
+    // Ours first: ImGui's backend chains to the callback installed before it.
+    forwardKeyEvents(window->window(), this);
     ImGui_ImplGlfw_InitForOpenGL(window->window(), true);
   } else {
     io.BackendPlatformName = "mapstation-headless";
@@ -97,8 +64,6 @@ GuiApp::GuiApp(GlContext& context, GuiPlatform platform, pipeline::Pipeline pipe
 
 GuiApp::~GuiApp() {
   autosaver_.wait();  // a torn autosave is impossible (atomic rename), but finish it anyway
-  aligner_.cancel();
-  aligner_.wait();
   jobs_->cancel();
   jobs_->wait();
   loader_.cancel();
@@ -176,8 +141,8 @@ bool GuiApp::gridHasUnsavedEdits() const {
   return has_session_ && doc && (doc->modified || editor_->stroking());
 }
 
-void GuiApp::startStep(const std::string& step) {
-  const std::string why = jobs_->start(step, session_);
+void GuiApp::startStep(const std::string& step, const nlohmann::json& run_options) {
+  const std::string why = jobs_->start(step, session_, run_options);
   state_.addLog(why.empty() ? LogLevel::Info : LogLevel::Error, why.empty() ? "started " + step : why);
 }
 
@@ -232,7 +197,6 @@ void GuiApp::startLoadingClouds() {
 }
 
 void GuiApp::pollJobs() {
-  pollAlign();
   collectIterationCosts(*jobs_, state_);  // every cost of a running posegraph, before its result is taken
   if (loader_.takeFinished()) {
     for (const auto& e : clouds_.errors()) state_.addLog(LogLevel::Warning, e);
@@ -262,72 +226,8 @@ void GuiApp::pollJobs() {
   }
 }
 
-void GuiApp::startAlign(session::LoopId id) {
-#ifdef MAPSTATION_HAVE_REGISTRATION
-  const session::LoopClosure* loop = session_.findLoop(id);
-  if (!loop || aligner_.running()) return;
-  auto snapshot = std::make_shared<const session::Session>(session_);
-  align_inputs_ = session_.revisions;
-  const session::LoopClosure start = *loop;
-  aligner_.start("align loop " + std::to_string(id), [this, snapshot, start](pipeline::Progress& progress) {
-    progress.report(0.1, "reading the two scans");
-    auto read = [&](session::ScanId scan) {
-      const session::Scan* found = snapshot->findScan(scan);
-      if (!found) throw std::runtime_error("loop " + std::to_string(start.id) + " names unknown scan " + std::to_string(scan));
-      return io::readPointCloud(snapshot->resolve(found->file)).points;
-    };
-    const auto target = read(start.from), source = read(start.to);
-    pipeline::throwIfCancelled(progress);
-    progress.report(0.4, "point-to-plane ICP");
-    const registration::RegistrationResult r =
-        registration::registerClouds(source, target, start.measurement, registration::RegistrationOptions{});
-    std::lock_guard<std::mutex> lock(align_mutex_);
-    if (!r.usable()) {
-      align_message_ = "align loop " + std::to_string(start.id) + ": " + r.summary();
-      return;
-    }
-    session::LoopClosure out = start;
-    out.measurement = r.T_target_source;
-    out.fitness = std::clamp(r.fitness, 0.0, 1.0);
-    out.inlier_rmse = r.inlier_rmse;
-    out.method = r.method;
-    aligned_ = out;
-    align_message_ = r.summary();
-  });
-#endif
-}
-
-void GuiApp::pollAlign() {
-  if (!aligner_.takeFinished()) return;
-  aligner_.wait();
-  std::lock_guard<std::mutex> lock(align_mutex_);
-  if (!aligner_.error().empty()) state_.addLog(LogLevel::Error, "align: " + aligner_.error());
-  if (aligned_) {
-    if (!sameRevisions(align_inputs_, session_.revisions)) {
-      state_.addLog(LogLevel::Error, "the session changed while aligning; the result was not applied (align again)");
-    } else {
-      // One patch replacing the loop list: one undo for the whole alignment.
-      session::SessionPatch patch;
-      patch.loop_closures = session_.loop_closures;
-      for (auto& l : *patch.loop_closures) {
-        if (l.id == aligned_->id) l = *aligned_;
-      }
-      try {
-        stack_.push(session_, session::makePatchCommand("align loop " + std::to_string(aligned_->id), std::move(patch)));
-        state_.addLog(LogLevel::Info, "aligned loop " + std::to_string(aligned_->id) + ": " + align_message_);
-      } catch (const std::exception& e) {
-        state_.addLog(LogLevel::Error, "align loop " + std::to_string(aligned_->id) + ": " + e.what());
-      }
-    }
-  } else if (!align_message_.empty()) {
-    state_.addLog(LogLevel::Warning, align_message_);
-  }
-  aligned_.reset();
-  align_message_.clear();
-}
-
 void GuiApp::apply(UiCommands& commands) {
-  if (commands.align_loop) startAlign(*commands.align_loop);
+  if (commands.align_loop) startStep("align", {{"loop", *commands.align_loop}});
   for (auto& edit : commands.edits) {
     const std::string label = edit->label();
     try {
@@ -382,194 +282,22 @@ void GuiApp::apply(UiCommands& commands) {
   if (commands.quit) requestClose();
 }
 
-void GuiApp::captureWindow(int w, int h) {
-  const char* env = std::getenv("MAPSTATION_CAPTURE");
-  const std::filesystem::path file = env && *env ? env : "mapstation-window.png";
-  std::vector<std::uint8_t> rows(static_cast<std::size_t>(w) * h * 4), image(rows.size());
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-  if (platform_ == GuiPlatform::Glfw) glReadBuffer(GL_BACK);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  const std::size_t stride = static_cast<std::size_t>(w) * 4;
-  for (int y = 0; y < h; ++y) {
-    std::copy_n(rows.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * stride), stride,
-                image.begin() + static_cast<std::ptrdiff_t>(y * stride));
-  }
-  for (std::size_t i = 3; i < image.size(); i += 4) image[i] = 255;  // the window has no transparency
-  try {
-    writePng(file, w, h, image);
-    state_.addLog(LogLevel::Info, "window saved as " + file.string());
-  } catch (const std::exception& e) {
-    state_.addLog(LogLevel::Error, e.what());
-  }
-}
-
 void GuiApp::frame() {
   const auto start = std::chrono::steady_clock::now();
   context_.makeCurrent();
   const int w = context_.width(), h = context_.height();
   pollJobs();
-  ImGuiIO& io = ImGui::GetIO();
-  if (platform_ == GuiPlatform::Headless) {
-    io.DisplaySize = ImVec2(static_cast<float>(w), static_cast<float>(h));
-    io.DeltaTime = 1.0f / 30.0f;
-  }
-  ImGui_ImplOpenGL3_NewFrame();
-  if (platform_ == GuiPlatform::Glfw) ImGui_ImplGlfw_NewFrame();
-  ImGui::NewFrame();
-  if (has_session_) editor_->sync(session_, state_);
-  editor_->report(state_.editor);
-
-  UiCommands commands;
-  {
-    static const session::Session kNoSession;
-    const session::Session& s = has_session_ ? session_ : kNoSession;
-    PanelContext ctx{s, has_session_, stack_, jobs_->pipeline().registry()};
-    ctx.job = jobs_->progress();
-    ctx.loading = loader_.progress();
-    ctx.clouds_loaded = clouds_.size();
-    ctx.gl_description = gl_description_;
-    ctx.frame_ms = frame_ms_;
-    ctx.points_drawn = stats_.points_drawn;
-    ctx.points_total = stats_.points_total;
-#ifdef MAPSTATION_HAVE_REGISTRATION
-    ctx.can_align = true;
-#endif
-    ctx.align = aligner_.progress();
-    ctx.files = has_session_ ? &files_ : nullptr;
-    handleShortcuts(ctx, state_, commands);
-    drawMainPanel(ctx, state_, commands);
-    // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
-    const bool editing = has_session_ && editor_->document() && state_.editor.tool != GridTool::Navigate;
-    if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
-    if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
-  }
-  ImGui::Render();
-
-  static const Scene kNoScene;
-  const Scene* scene = &kNoScene;
-  if (has_session_) {
-    // The grid shown is the editor's document (edits not saved yet included), not the file. The
-    // scene cache gets the document's grid once per read (layout, bounds, height); the cells drawn
-    // are the editor's view layer, updated in place, so a frame that changes nothing copies nothing
-    // and a painting frame recolours only the stroke's cells.
-    const auto& doc = editor_->document();
-    if (doc) {
-      files_.grid_revision = session_.revisions.grid;  // refresh() must not re-read the file
-      files_.grid_file = session_.grid_map;
-    }
-    files_.refresh(session_);
-    if (doc) {
-      if (editor_->loads() != shown_grid_ || !files_.grid) {
-        files_.grid = doc->layers.grid;
-        files_.grid_error.clear();
-        shown_grid_ = editor_->loads();
-      }
-      files_.grid_revision = (1ull << 62) | shown_grid_;  // apart from the session's grid revisions
-    }
-    SceneOptions options;
-    options.view = state_.view;
-    options.coloring = state_.coloring;
-    options.selected_loop = state_.selected_loop;
-    options.selected_scan = state_.selected_scan;
-    options.marked_scans = state_.add_loop_picks;
-    options.point_budget = static_cast<std::size_t>(std::max(0, state_.point_budget));
-    options.point_size = state_.point_size;
-    options.clip_above_track = state_.clip_above_track;
-    applyStepViewOptions(state_, options);  // ghost trajectory, correction reference, robot
-    scene = &scene_cache_.update(session_, clouds_, files_, options);  // rebuilt only when something moved
-    editor_->observe(*scene);
-    if (doc && (scene->grid || editor_->decorates(state_))) {
-      // The cached scene with the editor's grid layer and overlays (polygon, brush ring). The
-      // points are copied when the cache rebuilt them; the lines (animation, overlays) every frame.
-      if (decorated_points_ != scene_cache_.builds()) decorated_.points = scene->points;
-      decorated_points_ = scene_cache_.builds();
-      decorated_.lines = scene->lines;
-      if (scene->grid) {
-        if (!decorated_.grid) decorated_.grid.emplace();
-        if (!editor_->updateViewLayer(*decorated_.grid, *scene->grid, state_.view == View::Map)) decorated_.grid = scene->grid;
-      } else {
-        decorated_.grid.reset();
-      }
-      decorated_.coloring = scene->coloring;
-      decorated_.height_range = scene->height_range;
-      decorated_.intensity_range = scene->intensity_range;
-      decorated_.value_range = scene->value_range;
-      decorated_.background = scene->background;
-      decorated_.clip_above = scene->clip_above;
-      decorated_.point_budget = scene->point_budget;
-      editor_->decorate(decorated_, state_);
-      scene = &decorated_;
-    }
-  }
-  if (state_.request_top_view) {
-    camera_.topView();
-    state_.request_top_view = false;
-    state_.request_frame = true;
-  }
-  if (state_.request_frame && !scene->bounds().isEmpty()) {
-    camera_ = defaultCamera(state_.view, *scene, w, h);
-    state_.request_frame = false;
-  }
-  // The 3D view on demand: kept when nothing that changes its picture moved (the renderer
-  // compares a signature of the scene, camera, size and budget). While the camera moves the
-  // budget adapts to keep the render under state_.move_target_ms; the first frame at rest has
-  // no cap: it adds the points the moving frames left out (progressively, see refine_step).
-  const Eigen::Matrix4f vp = camera_.viewProjection(std::max(1, w), std::max(1, h));
-  std::array<float, 16> view;
-  std::copy_n(vp.data(), 16, view.begin());
-  const bool moving = last_view_ && *last_view_ != view;
-  last_view_ = view;
-  if (!state_.adaptive_budget) moving_budget_.reset();
-  RenderOptions render_options;
-  render_options.reuse_unchanged = state_.render_on_demand;
-  if (moving && state_.adaptive_budget) render_options.max_points = moving_budget_.cap();
-  // At rest after a capped move, the rest of the budget is added over the next frames, a moving
-  // frame's worth at a time (each such frame draws only the added points).
-  if (!moving && state_.adaptive_budget && state_.render_on_demand) render_options.refine_step = moving_budget_.cap();
-  const auto render_start = std::chrono::steady_clock::now();
-  stats_ = renderer_->render(*scene, camera_, w, h, render_options);
-  if (moving && state_.adaptive_budget && !stats_.reused && stats_.layers_uploaded == 0 && stats_.points_drawn > 0) {
-    glFinish();  // the render's real cost (llvmpipe rasterises on its threads until here)
-    render_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - render_start).count();
-    const std::size_t full = scene->point_budget > 0 ? std::min(scene->point_budget, stats_.points_total) : stats_.points_total;
-    moving_budget_.update(stats_.points_drawn, render_ms_, std::max(5.0, static_cast<double>(state_.move_target_ms)), full);
-  }
-  state_.moving_budget = moving_budget_.cap();
-  renderer_->blitToDefaultFramebuffer(w, h);
-  glViewport(0, 0, w, h);
-  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  beginImGuiFrame(w, h);
+  UiCommands commands = drawPanelsAndTakeInput(w, h);
+  const Scene& scene = sceneForFrame();
+  applyCameraRequests(scene, w, h);
+  renderMapView(scene, w, h);
+  present(w, h);
   if (commands.capture) captureWindow(w, h);
+  noteIdle(commands);
   apply(commands);
   autosaveTick();
   frame_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-int runGuiWindow(const std::optional<std::filesystem::path>& session_folder) {
-  std::unique_ptr<GlfwWindowContext> window;
-  try {
-    window = std::make_unique<GlfwWindowContext>(1600, 900, "MapStation");
-  } catch (const GlContextError& e) {
-    std::cerr << "mapstation: cannot open the GUI: " << e.what()
-              << "\n  (without a display use `mapstation --batch SESSION` or `mapstation --screenshot OUT.png SESSION`)\n";
-    return 1;
-  }
-  GuiApp app(*window, GuiPlatform::Glfw);
-  if (session_folder && !app.openSession(*session_folder)) {
-    std::cerr << "mapstation: " << app.state().log.back().text << "\n";
-  }
-  while (!app.wantsQuit()) {
-    glfwPollEvents();
-    if (glfwWindowShouldClose(window->window())) {
-      // The close button asks first when there are unsaved changes ("Save changes?").
-      glfwSetWindowShouldClose(window->window(), GLFW_FALSE);
-      app.requestClose();
-      if (app.wantsQuit()) break;
-    }
-    app.frame();
-    glfwSwapBuffers(window->window());
-  }
-  return 0;
 }
 
 }  // namespace mapstation::gui

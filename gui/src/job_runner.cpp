@@ -109,11 +109,20 @@ JobRunner::JobRunner() : pipeline_(guiPipeline()) {}
 JobRunner::JobRunner(pipeline::Pipeline pipeline) : pipeline_(std::move(pipeline)) {}
 
 std::string JobRunner::start(const std::string& step, const session::Session& session) {
+  return start(step, session, nlohmann::json::object());
+}
+
+std::string JobRunner::start(const std::string& step, const session::Session& session, const nlohmann::json& run_options) {
   if (task_.running()) return "a job is running already (" + task_.progress().name + ")";
   if (!pipeline_.registry().contains(step)) return "unknown step '" + step + "'";
   if (!pipeline_.registry().isImplemented(step)) return "step " + step + " is not implemented yet";
   // The snapshot is a copy the worker owns: the UI keeps editing its session meanwhile.
-  auto snapshot = std::make_shared<const session::Session>(session);
+  auto copy = std::make_shared<session::Session>(session);
+  if (!run_options.empty()) {
+    if (!copy->settings.is_object()) copy->settings = nlohmann::json::object();
+    copy->settings[step].merge_patch(run_options);
+  }
+  std::shared_ptr<const session::Session> snapshot = std::move(copy);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     result_.reset();

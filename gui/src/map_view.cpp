@@ -70,7 +70,11 @@ void handleMapViewInput(const session::Session& session, const Renderer& rendere
   if ((ImGui::IsMouseDragging(ImGuiMouseButton_Right) || ImGui::IsMouseDragging(ImGuiMouseButton_Middle)) && moved) {
     camera.pan(d.x, d.y, renderer.height());
   }
-  if (io.MouseWheel != 0.f) camera.zoom(io.MouseWheel);
+  // The wheel zooms about the cursor, so the point under it stays put (pixels of the framebuffer).
+  if (io.MouseWheel != 0.f) {
+    const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;
+    camera.zoomAt(io.MouseWheel, io.MousePos.x * sx, io.MousePos.y * sy, renderer.width(), renderer.height());
+  }
   // A click is a release close to where the button went down.
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.f) {
     const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;

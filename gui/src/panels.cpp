@@ -116,38 +116,59 @@ std::optional<session::LoopClosure> loopFromCurrentEstimate(const session::Sessi
 }
 
 void handleShortcuts(const PanelContext& c, PanelState& state, UiCommands& commands) {
-  ImGuiIO& io = ImGui::GetIO();
+  const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;  // typing in a field is not a shortcut
-  const bool ctrl = io.KeyCtrl;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) (io.KeyShift ? commands.redo : commands.undo) = true;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) commands.redo = true;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) commands.save = true;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) commands.quit = true;
-  if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_help = !state.show_help;
-  if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) commands.capture = true;
-  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
-    state.adding_loop = false;
-    state.add_loop_picks.clear();
-    state.selected_loop.reset();
-    state.selected_scan.reset();
-  }
-  if (ctrl) return;
-  const View views[] = {View::Map, View::Graph, View::Loops, View::Grid, View::Plan};
-  for (int i = 0; i < 5; ++i) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_1 + i, false)) {
-      state.view = views[i];
-      state.request_frame = true;
+  // The presses since the last frame (GuiApp::onKey), with the modifiers held at the time.
+  for (const KeyPress& k : c.keys) {
+    const bool ctrl = (k.mods & GLFW_MOD_CONTROL) != 0, shift = (k.mods & GLFW_MOD_SHIFT) != 0;
+    if (ctrl) {
+      // Undo and redo would make a running job's result stale: refused while it runs.
+      const bool edits = k.key == GLFW_KEY_Z || k.key == GLFW_KEY_Y;
+      if (edits && c.job.running) {
+        state.addLog(LogLevel::Warning, "a job is running (" + c.job.name + "): undo and redo wait until it ends or is cancelled");
+      } else if (k.key == GLFW_KEY_Z) {
+        (shift ? commands.redo : commands.undo) = true;
+      } else if (k.key == GLFW_KEY_Y) {
+        commands.redo = true;
+      }
+      if (k.key == GLFW_KEY_S) commands.save = true;
+      if (k.key == GLFW_KEY_Q) commands.quit = true;
+      continue;
     }
-  }
-  if (ImGui::IsKeyPressed(GLFW_KEY_T, false)) state.request_top_view = true;
-  if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) state.request_frame = true;
-  if (state.selected_loop && c.has_session && c.session.findLoop(*state.selected_loop)) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_A, false)) commands.edits.push_back(session::makeSetLoopStatusCommand(*state.selected_loop, LoopStatus::Accepted));
-    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) commands.edits.push_back(session::makeSetLoopStatusCommand(*state.selected_loop, LoopStatus::Rejected));
+    switch (k.key) {
+      case GLFW_KEY_F1: state.show_help = !state.show_help; break;
+      case GLFW_KEY_F12: commands.capture = true; break;
+      case GLFW_KEY_ESCAPE:
+        state.adding_loop = false;
+        state.add_loop_picks.clear();
+        state.selected_loop.reset();
+        state.selected_scan.reset();
+        break;
+      case GLFW_KEY_T: state.request_top_view = true; break;
+      case GLFW_KEY_F: state.request_frame = true; break;
+      case GLFW_KEY_A:
+      case GLFW_KEY_R:
+        if (state.selected_loop && c.has_session && c.session.findLoop(*state.selected_loop) && !c.job.running) {
+          const auto status = k.key == GLFW_KEY_A ? LoopStatus::Accepted : LoopStatus::Rejected;
+          commands.edits.push_back(session::makeSetLoopStatusCommand(*state.selected_loop, status));
+        }
+        break;
+      default:
+        if (k.key >= GLFW_KEY_1 && k.key <= GLFW_KEY_5) {
+          const View views[] = {View::Map, View::Graph, View::Loops, View::Grid, View::Plan};
+          state.view = views[k.key - GLFW_KEY_1];
+          state.request_frame = true;
+        }
+        break;
+    }
   }
 }
 
 void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) {
+  // Always two lines high: the widgets below must not move when a job starts (a second click
+  // aimed at Run would land on whatever slid under it).
+  const float top = ImGui::GetCursorPosY();
+  const float height = ImGui::GetFrameHeightWithSpacing() + ImGui::GetTextLineHeightWithSpacing();
   if (c.job.running) {
     char overlay[128];
     std::snprintf(overlay, sizeof overlay, "%s %.0f%%  %.1f s", c.job.name.c_str(), 100.0 * c.job.fraction, c.job.elapsed_seconds);
@@ -158,7 +179,7 @@ void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) 
     if (ImGui::Button("Cancel")) commands.cancel_job = true;
     record(state, "job/cancel");
     ImGui::EndDisabled();
-    ImGui::TextWrapped("%s", c.job.text.c_str());
+    ImGui::TextUnformatted(c.job.text.c_str());  // one line (the full text in the log)
   } else if (c.loading.running) {
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "loading scans %.0f%%", 100.0 * c.loading.fraction);
@@ -166,6 +187,8 @@ void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) 
   } else {
     ImGui::TextDisabled("no job running");
   }
+  record(state, "job/bar");
+  ImGui::SetCursorPosY(std::max(ImGui::GetCursorPosY(), top + height));
 }
 
 void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
@@ -203,13 +226,13 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   tooltip("unsaved edits go to session.autosave.json beside session.json (never over it)");
   ImGui::TextWrapped("%s", s.folder.string().c_str());
   ImGui::Text("%zu scans (%zu shown), %zu edges, %zu loops", s.scans.size(), c.clouds_loaded, s.edges.size(), s.loop_closures.size());
-  ImGui::BeginDisabled(!c.stack.canUndo());
+  ImGui::BeginDisabled(!c.stack.canUndo() || c.job.running);
   if (ImGui::Button("Undo")) commands.undo = true;
   record(state, "session/undo");
   ImGui::EndDisabled();
   tooltip(c.stack.canUndo() ? ("undo: " + c.stack.undoLabel()).c_str() : "nothing to undo");
   ImGui::SameLine();
-  ImGui::BeginDisabled(!c.stack.canRedo());
+  ImGui::BeginDisabled(!c.stack.canRedo() || c.job.running);
   if (ImGui::Button("Redo")) commands.redo = true;
   record(state, "session/redo");
   ImGui::EndDisabled();
@@ -246,8 +269,10 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::SliderInt("point budget", &state.point_budget, 50000, 20000000, "%d", ImGuiSliderFlags_Logarithmic);
   ImGui::SliderFloat("point size", &state.point_size, 1.0f, 6.0f, "%.0f");
   if (ImGui::Button("Top view")) state.request_top_view = true;
+  record(state, "view/top");
   ImGui::SameLine();
   if (ImGui::Button("Frame all")) state.request_frame = true;
+  record(state, "view/frame");
   ImGui::SameLine();  // on the buttons' line: the panels below keep their place
   ImGui::Checkbox("adaptive", &state.adaptive_budget);
   tooltip("while the camera moves, fewer points so the 3D view stays under the moving target "
@@ -281,21 +306,31 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
     const std::string& current = dumped.second;
     if (text.empty()) text = current;
     ImGui::InputTextMultiline("parameters", &text, ImVec2(-1, ImGui::GetTextLineHeight() * 5));
+    // A settings change while a job runs would make its result stale: Apply waits for it.
+    ImGui::BeginDisabled(c.job.running);
     if (ImGui::Button("Apply parameters")) {
       try {
         nlohmann::json parsed = text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
         if (!parsed.is_object()) throw std::invalid_argument("parameters must be a JSON object");
         // Validate by building the step, so a typo is refused here rather than at Run.
         if (c.registry.isImplemented(step)) c.registry.create(step, parsed);
-        session::SessionPatch patch;
-        patch.settings[step] = parsed;
-        commands.edits.push_back(session::makePatchCommand("parameters of " + step, std::move(patch)));
+        const auto it = c.session.settings.find(step);
+        const bool unchanged = it == c.session.settings.end() ? parsed.empty() : *it == parsed;
+        if (unchanged) {
+          state.addLog(LogLevel::Info, "parameters of " + step + " unchanged: nothing to apply");
+        } else {
+          session::SessionPatch patch;
+          patch.settings[step] = parsed;
+          commands.edits.push_back(session::makePatchCommand("parameters of " + step, std::move(patch)));
+        }
         state.options_error.erase(step);
       } catch (const std::exception& e) {
         state.options_error[step] = e.what();
       }
     }
     record(state, step + "/apply");
+    ImGui::EndDisabled();
+    if (c.job.running) tooltip("a job is running: parameters apply when it has ended");
     ImGui::SameLine();
     if (ImGui::Button("Revert text")) text = current;
     if (state.options_error.count(step)) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", state.options_error[step].c_str());
@@ -330,8 +365,10 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::RadioButton("accepted", &state.loop_filter, 2);
   ImGui::SameLine();
   ImGui::RadioButton("rejected", &state.loop_filter, 3);
-  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV |
-                                                     ImGuiTableFlags_SizingFixedFit,
+  // ScrollX: every column keeps the width of its widest cell (the status column used to be cut
+  // to "proposed (" in the 400 px panel); the table scrolls sideways when they do not all fit.
+  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_ScrollX |
+                                                     ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingFixedFit,
                         ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 8))) {
     ImGui::TableSetupColumn("id");
     ImGui::TableSetupColumn("scans");
@@ -361,6 +398,7 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
       if (!loop.reason.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", loop.reason.c_str());
       ImGui::TableNextColumn();
       ImGui::Text("%.2f", loop.fitness);
+      record(state, "loops/fitness/" + std::to_string(loop.id));
       ImGui::TableNextColumn();
       ImGui::Text("%.3f", loop.inlier_rmse);
       ImGui::TableNextColumn();
@@ -380,17 +418,19 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
                        sel->score, sel->verified ? "verified" : "not verified", sel->reason.empty() ? "" : ": ",
                        sel->reason.c_str());
   }
-  ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Accepted);
+  // Every loop edit would make a running job's result stale: the buttons wait for it to end.
+  const bool job = c.job.running;
+  ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Accepted || job);
   if (ImGui::Button("Accept")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Accepted));
   record(state, "loops/accept");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Rejected);
+  ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Rejected || job);
   if (ImGui::Button("Reject")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Rejected));
   record(state, "loops/reject");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::BeginDisabled(!sel);
+  ImGui::BeginDisabled(!sel || job);
   if (ImGui::Button("Delete")) {
     commands.edits.push_back(session::makeRemoveLoopCommand(sel->id));
     state.selected_loop.reset();
@@ -398,11 +438,11 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
   record(state, "loops/delete");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  ImGui::BeginDisabled(!sel || !c.can_align || c.align.running);
+  ImGui::BeginDisabled(!sel || !c.can_align || job);
   if (ImGui::Button("Align")) commands.align_loop = sel->id;
   record(state, "loops/align");
   ImGui::EndDisabled();
-  tooltip(!c.can_align ? "this build has no core/registration" : c.align.running ? "aligning..." :
+  tooltip(!c.can_align ? "this build has no align step" : job ? "a job is running" :
           "re-register the two scans with point-to-plane ICP from the current measurement (one undo)");
   if (sel) {
     ImGui::TextColored(ImVec4(1, 0.24f, 0.78f, 1), "scan %lld", static_cast<long long>(sel->from));
@@ -413,11 +453,13 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
   }
   // Add loop: two picks in the 3D view, then the pair measured at the current estimate.
   if (!state.adding_loop) {
+    ImGui::BeginDisabled(job);
     if (ImGui::Button("Add loop")) {
       state.adding_loop = true;
       state.add_loop_picks.clear();
     }
     record(state, "loops/add");
+    ImGui::EndDisabled();
     tooltip("then click two scans in the 3D view");
   } else {
     ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: click scan %zu of 2 in the view", state.add_loop_picks.size() + 1);
@@ -434,19 +476,29 @@ void drawLogPanel(const PanelContext& c, PanelState& state, UiCommands& commands
     const ImVec4 colour = line.level == LogLevel::Error ? ImVec4(1, 0.4f, 0.4f, 1)
                           : line.level == LogLevel::Warning ? ImVec4(1, 0.8f, 0.3f, 1)
                                                             : ImVec4(0.85f, 0.85f, 0.85f, 1);
-    ImGui::TextColored(colour, "%s", line.text.c_str());
+    ImGui::PushStyleColor(ImGuiCol_Text, colour);
+    ImGui::TextUnformatted(line.text.c_str());  // one line each; the window scrolls sideways
+    ImGui::PopStyleColor();
   }
   if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
 }
 
 void drawHelpPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
-  if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg)) {
+  // Both columns wrap inside the window (the keys at most ~40 % of it), so nothing is clipped at
+  // the default width.
+  if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingStretchProp)) {
+    ImGui::TableSetupColumn("keys", ImGuiTableColumnFlags_WidthStretch, 0.4f);
+    ImGui::TableSetupColumn("action", ImGuiTableColumnFlags_WidthStretch, 0.6f);
+    int row = 0;
     for (const auto& s : shortcuts()) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(s.keys);
+      ImGui::TextWrapped("%s", s.keys);
+      record(state, "help/keys/" + std::to_string(row));
       ImGui::TableNextColumn();
-      ImGui::TextUnformatted(s.action);
+      ImGui::TextWrapped("%s", s.action);
+      record(state, "help/action/" + std::to_string(row));
+      ++row;
     }
     ImGui::EndTable();
   }
@@ -564,13 +616,16 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   const float log_height = state.show_log ? 150.f : 0.f;
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(width, io.DisplaySize.y - log_height));
+  state.map_viewport = {width, 0.f, std::max(width + 1.f, io.DisplaySize.x), std::max(1.f, io.DisplaySize.y - log_height)};
   ImGui::Begin("MapStation", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   drawJobBar(c, state, commands);
   updatePlanAnimation(c, state, io.DeltaTime);  // plays on with the Plan section closed
   ImGui::Separator();
   if (ImGui::CollapsingHeader("Session", ImGuiTreeNodeFlags_DefaultOpen)) drawSessionPanel(c, state, commands);
   if (ImGui::CollapsingHeader("Loop closures", ImGuiTreeNodeFlags_DefaultOpen)) drawLoopPanel(c, state, commands);
-  if (ImGui::CollapsingHeader("View")) drawViewPanel(c, state, commands);
+  const bool view_open = ImGui::CollapsingHeader("View");
+  record(state, "header/view");
+  if (view_open) drawViewPanel(c, state, commands);
   if (ImGui::CollapsingHeader("Odometry")) drawStepPanel("odometry", c, state, commands);
   for (const char* step : {"posegraph", "refine", "flatten", "plan"}) {
     if (std::string(step) == "flatten" && state.editor.open_map_panel) {
@@ -600,7 +655,8 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   if (state.show_log) {
     ImGui::SetNextWindowPos(ImVec2(0, io.DisplaySize.y - log_height));
     ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x, log_height));
-    ImGui::Begin("Log", &state.show_log, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::Begin("Log", &state.show_log,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_HorizontalScrollbar);
     drawLogPanel(c, state, commands);
     ImGui::End();
   }
@@ -611,6 +667,8 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);
     ImGui::Begin("Help", &state.show_help);
+    const ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    state.hit_boxes["help/window"] = {at.x, at.y, at.x + size.x, at.y + size.y};
     drawHelpPanel(c, state, commands);
     ImGui::End();
   }

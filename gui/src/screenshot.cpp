@@ -1,5 +1,6 @@
 #include "mapstation/gui/screenshot.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include "mapstation/gui/gl_context.hpp"
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/renderer.hpp"
+#include "window_pixels.hpp"
 
 namespace mapstation::gui {
 
@@ -20,18 +22,33 @@ std::string ScreenshotOptions::validate() const {
 std::string ScreenshotResult::summary() const {
   char text[256];
   std::snprintf(text, sizeof text, "%zu points drawn in %.1f s (%s)", points_drawn, seconds, gl.c_str());
-  return text;
+  return note.empty() ? std::string(text) : std::string(text) + "; note shown: " + note;
 }
 
 OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height) {
+  return defaultCamera(view, scene, width, height, Viewport{0.f, 0.f, static_cast<float>(width), static_cast<float>(height)});
+}
+
+OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height, const Viewport& viewport) {
   OrbitCamera camera;
-  const float aspect = height > 0 ? static_cast<float>(width) / static_cast<float>(height) : 1.f;
   if (view != View::Map) camera.topView();
+  // In the map view the diagonal fit leaves a wide margin.
+  frameCamera(camera, scene, width, height, viewport, view == View::Map ? 0.6f : 1.f);
+  return camera;
+}
+
+void frameCamera(OrbitCamera& camera, const Scene& scene, int width, int height, const Viewport& viewport,
+                 float distance_scale) {
+  const float w = static_cast<float>(std::max(1, width)), h = static_cast<float>(std::max(1, height));
+  const float vw = std::clamp(viewport.width(), 1.f, w), vh = std::clamp(viewport.height(), 1.f, h);
   Eigen::AlignedBox3f box = scene.bounds();
   if (box.isEmpty()) box = Eigen::AlignedBox3f(Eigen::Vector3f(-10, -10, 0), Eigen::Vector3f(10, 10, 2));
-  camera.frame(box, aspect);
-  if (view == View::Map) camera.distance *= 0.6f;  // the diagonal fit leaves a wide margin
-  return camera;
+  camera.frame(box, vw / vh);
+  // The projection spans the whole window: the fit in vh pixels needs h / vh times the distance.
+  camera.distance *= distance_scale * (h / vh);
+  // Then the scene's centre (the target) moves to the viewport's centre.
+  const float dx = 0.5f * (viewport.x0 + viewport.x1) - 0.5f * w, dy = 0.5f * (viewport.y0 + viewport.y1) - 0.5f * h;
+  if (dx != 0.f || dy != 0.f) camera.pan(dx, dy, height);
 }
 
 ScreenshotResult writeSessionScreenshot(const session::Session& session, const std::filesystem::path& png,
@@ -42,9 +59,15 @@ ScreenshotResult writeSessionScreenshot(const session::Session& session, const s
   SessionFiles files;
   files.refresh(session);
   const std::string empty = emptyViewReason(session, files, options.view);
-  if (!empty.empty()) throw EmptyViewError("nothing to show in the " + std::string(viewName(options.view)) + " view: " + empty);
+  // The loops view without loop closures still shows the trajectory, with a note saying so; the
+  // other views have nothing at all to draw then.
+  const bool note_only = options.view == View::Loops && !empty.empty() && session.loop_closures.empty();
+  if (!empty.empty() && !note_only) {
+    throw EmptyViewError("nothing to show in the " + std::string(viewName(options.view)) + " view: " + empty);
+  }
 
   ScreenshotResult result;
+  if (note_only) result.note = empty;
   DisplayCloudCache clouds;
   if (options.view != View::Grid && options.view != View::Plan) {
     DisplayCloudOptions cloud_options;
@@ -64,7 +87,7 @@ ScreenshotResult writeSessionScreenshot(const session::Session& session, const s
   Renderer renderer;
   const OrbitCamera camera = defaultCamera(options.view, scene, options.width, options.height);
   const FrameStats stats = renderer.render(scene, camera, options.width, options.height);
-  const auto pixels = renderer.readColor();
+  const auto pixels = result.note.empty() ? renderer.readColor() : renderWithNote(renderer, options.width, options.height, result.note);
   progress.report(0.95, "writing " + png.string());
   writePng(png, options.width, options.height, pixels);
   result.points_drawn = stats.points_drawn;

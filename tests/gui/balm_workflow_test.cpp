@@ -276,8 +276,9 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
       align.max_frame_ms = std::max(align.max_frame_ms, ms);
       ended = d.app->stack().size() > undo_before;
       for (const auto& line : d.app->state().log) {
-        ended |= line.text.rfind("align", 0) == 0 || line.text.find("aligned loop") != std::string::npos ||
-                 line.text.find("changed while aligning") != std::string::npos;
+        // Align is a job like the steps: "align done in ...", "align failed: ...", "align was
+        // cancelled" or "the session changed while align ran".
+        ended |= line.text.rfind("align", 0) == 0 || line.text.find("while align ran") != std::string::npos;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }

@@ -167,7 +167,7 @@ TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {
   EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
 }
 
-TEST(GuiInteraction, CancelAndStaleResultsAreNotApplied) {
+TEST(GuiInteraction, ACancelledJobChangesNothing) {
   const auto dir = test::freshTempDir("gui_job_cancel");
   test::makeGuiTestSession(dir, 3, 1);
   Driver d(test::guiTestPipeline(slowRegistry()));
@@ -181,18 +181,8 @@ TEST(GuiInteraction, CancelAndStaleResultsAreNotApplied) {
   EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
   EXPECT_FALSE(d.app->stack().canUndo());
 
-  // An edit while the job runs makes its result stale: refused, logged.
-  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
-  d.app->frame();
-  d.click("loops/row/1");
-  d.click("loops/accept");
-  d.app->jobs().wait();
-  d.frames(2);
-  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
-  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Accepted);
-  bool refused = false;
-  for (const auto& line : d.app->state().log) refused |= line.text.find("changed while odometry ran") != std::string::npos;
-  EXPECT_TRUE(refused);
+  // An edit while a job runs would make its result stale: the loop buttons wait for the job
+  // (gui_controls_tests), and the refusal itself is tested there on the JobRunner.
 }
 
 TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {

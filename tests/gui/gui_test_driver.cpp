@@ -122,10 +122,20 @@ void GuiTestDriver::key(int code, bool ctrl, bool shift) {
   io.KeyCtrl = ctrl;
   io.KeyShift = shift;
   io.KeysDown[code] = true;
+  // As the window's GLFW callback does: the event, and the key held through one frame.
+  app->onKey(code, GLFW_PRESS, (ctrl ? GLFW_MOD_CONTROL : 0) | (shift ? GLFW_MOD_SHIFT : 0));
   frame();
+  app->onKey(code, GLFW_RELEASE, 0);
   io.KeysDown[code] = false;
   frame();
   io.KeyCtrl = io.KeyShift = false;
+}
+
+void GuiTestDriver::tap(int code, bool ctrl) {
+  const int mods = ctrl ? GLFW_MOD_CONTROL : 0;
+  app->onKey(code, GLFW_PRESS, mods);
+  app->onKey(code, GLFW_RELEASE, mods);
+  frame();
 }
 
 void GuiTestDriver::captureWindow(const std::string& file) {

@@ -62,6 +62,9 @@ struct GuiTestDriver {
   bool openSection(const std::string& step);
   // Press and release (two frames) with Ctrl and Shift as given.
   void key(int code, bool ctrl = false, bool shift = false);
+  // A quick tap: pressed and released between two frames (the key is never down at frame time),
+  // then one frame.
+  void tap(int code, bool ctrl = false);
   // F12 with MAPSTATION_CAPTURE=file: the window saved as a PNG.
   void captureWindow(const std::string& file);
 

@@ -1,5 +1,6 @@
-// `mapstation --screenshot` end to end: a PNG for a view with something in it, a clear error and
-// exit 1 for a bad session or an empty view, exit 2 for bad usage.
+// `mapstation --screenshot` end to end: a PNG for a view with something in it (the loops view
+// without loops: with a note), a clear error and exit 1 for a bad session or an empty view, exit 2
+// for bad usage.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -48,9 +49,12 @@ TEST(ScreenshotCli, EmptyViewsAndBadSessionsFailClearly) {
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(contains(run.err, "no grid map yet")) << run.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "g.png"));
-  run = test::runMapstation({"--screenshot", (dir / "l.png").string(), (dir / "session").string(), "--view", "loops"});
-  EXPECT_EQ(run.exit_code, 1);
-  EXPECT_TRUE(contains(run.err, "no loop closures")) << run.err;
+  // The loops view without loop closures still shows the trajectory, with a note saying why.
+  run = test::runMapstation({"--screenshot", (dir / "l.png").string(), (dir / "session").string(), "--view", "loops",
+                             "--size", "320x200"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_TRUE(contains(run.out, "note shown: the session has no loop closures yet")) << run.out;
+  EXPECT_EQ(pngSize(dir / "l.png"), std::make_pair(320, 200));
   run = test::runMapstation({"--screenshot", (dir / "x.png").string(), (dir / "missing").string()});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(contains(run.err, "missing")) << run.err;

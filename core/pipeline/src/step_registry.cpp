@@ -8,6 +8,7 @@
 #include "steps/refine_step.hpp"
 #include "steps/flatten_step.hpp"
 #include "steps/plan_step.hpp"
+#include "steps/align_step.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -42,6 +43,7 @@ StepRegistry StepRegistry::standard() {
   registry.implement("refine", makeRefineStep);
   registry.implement("flatten", makeFlattenStep);
   registry.implement("plan", makePlanStep);
+  registry.addOnDemand("align", makeAlignStep);
   return registry;
 }
 
@@ -66,9 +68,22 @@ void StepRegistry::implement(const std::string& name, StepFactory factory) {
   factories_[i] = std::move(factory);
 }
 
-bool StepRegistry::contains(const std::string& name) const { return indexOf(name) < names_.size(); }
+void StepRegistry::addOnDemand(const std::string& name, StepFactory factory) {
+  if (contains(name)) throw UnknownStepError("step '" + name + "' is registered twice");
+  on_demand_.emplace_back(name, std::move(factory));
+}
+
+const StepFactory* StepRegistry::onDemand(const std::string& name) const {
+  for (const auto& [n, factory] : on_demand_) {
+    if (n == name) return &factory;
+  }
+  return nullptr;
+}
+
+bool StepRegistry::contains(const std::string& name) const { return indexOf(name) < names_.size() || onDemand(name); }
 
 bool StepRegistry::isImplemented(const std::string& name) const {
+  if (const StepFactory* factory = onDemand(name)) return static_cast<bool>(*factory);
   const std::size_t i = indexOf(name);
   return i < names_.size() && static_cast<bool>(factories_[i]);
 }
@@ -80,12 +95,16 @@ std::string StepRegistry::namesText() const {
 }
 
 std::unique_ptr<Step> StepRegistry::create(const std::string& name, const nlohmann::json& options) const {
-  const std::size_t i = indexOf(name);
-  if (i == names_.size()) {
-    throw UnknownStepError("unknown step '" + name + "'; valid steps: " + namesText());
+  const StepFactory* factory = onDemand(name);
+  if (!factory) {
+    const std::size_t i = indexOf(name);
+    if (i == names_.size()) {
+      throw UnknownStepError("unknown step '" + name + "'; valid steps: " + namesText());
+    }
+    factory = &factories_[i];
   }
-  if (!factories_[i]) throw StepNotImplemented(name);
-  auto step = factories_[i](options);
+  if (!*factory) throw StepNotImplemented(name);
+  auto step = (*factory)(options);
   if (!step) throw std::logic_error("the factory of step " + name + " returned no step");
   return step;
 }

@@ -6,6 +6,13 @@
 
 namespace mapstation::gui {
 
+// A rectangle of the window in pixels, top-left origin: the part a view is seen through.
+struct Viewport {
+  float x0 = 0.f, y0 = 0.f, x1 = 0.f, y1 = 0.f;
+  float width() const { return x1 - x0; }
+  float height() const { return y1 - y0; }
+};
+
 struct OrbitCamera {
   Eigen::Vector3f target = Eigen::Vector3f::Zero();
   float yaw = -2.2f;     // radians, direction from the target to the eye, about +z
@@ -23,6 +30,11 @@ struct OrbitCamera {
   void orbit(float dx_pixels, float dy_pixels);
   void pan(float dx_pixels, float dy_pixels, int viewport_height);
   void zoom(float wheel_steps);  // > 0 closer
+  // Zooms about the window pixel (px, py) (top-left origin) instead of the centre: the point under
+  // it on the target's plane stays under it.
+  void zoomAt(float wheel_steps, float px, float py, int width, int height);
+  // Metres one pixel spans on the target's plane (also the orthographic scale).
+  float metresPerPixel(int viewport_height) const;
   // Straight down, orthographic; north (+y) up on the screen.
   void topView();
   // Centres the box and backs off until it fits the viewport.

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
 
 #include "mapstation/gui/camera.hpp"
@@ -46,6 +45,14 @@ class GuiApp {
   void setSession(session::Session session);
 
   void frame();  // one frame: panels, 3D view, commands
+  // A key event (GLFW key numbers and GLFW_PRESS / GLFW_RELEASE / GLFW_REPEAT, GLFW_MOD_* bits).
+  // Presses are queued for the next frame's shortcuts, so a tap that goes down and up between
+  // two frames still counts (the key state ImGui 1.86 reads at frame time would miss it). The
+  // window's key callback calls it; the headless tests call it directly.
+  void onKey(int key, int action, int mods);
+  // True when the last frames changed nothing (no input, no job or loading running, no
+  // animation, the 3D view kept): the window then waits for events instead of drawing.
+  bool wantsToWait() const;
   bool wantsQuit() const { return quit_; }
   // The window's close button, Ctrl+Q and the menu: quits at once when everything is saved,
   // else opens the "Save changes?" prompt (Save / Discard / Cancel).
@@ -82,15 +89,22 @@ class GuiApp {
   const SceneCache& sceneCache() const { return scene_cache_; }
 
  private:
+  // The steps of frame(), in order.
   void pollJobs();
+  void beginImGuiFrame(int width, int height);
+  UiCommands drawPanelsAndTakeInput(int width, int height);
+  const Scene& sceneForFrame();
+  void applyCameraRequests(const Scene& scene, int width, int height);
+  void renderMapView(const Scene& scene, int width, int height);
+  void present(int width, int height);
   void apply(UiCommands& commands);
+  void noteIdle(const UiCommands& commands);
+
   void startLoadingClouds();
   void captureWindow(int width, int height);
-  void startAlign(session::LoopId id);
-  void pollAlign();
   bool saveTo(const std::optional<std::filesystem::path>& folder);  // grid first, then session.json
   void adoptOpened(session::Session loaded);  // openSession after the read
-  void startStep(const std::string& step);
+  void startStep(const std::string& step, const nlohmann::json& run_options = nlohmann::json::object());
   void answerClosePrompt(PromptChoice choice);
   void answerGridStepPrompt(PromptChoice choice);
   void autosaveTick();
@@ -107,11 +121,6 @@ class GuiApp {
   std::unique_ptr<JobRunner> jobs_;
   DisplayCloudCache clouds_;
   BackgroundTask loader_;
-  BackgroundTask aligner_;  // Align: one loop pair re-registered
-  std::mutex align_mutex_;
-  std::optional<session::LoopClosure> aligned_;
-  session::Revisions align_inputs_;
-  std::string align_message_;
   SessionFiles files_;
   SceneCache scene_cache_;
   PanelState state_;
@@ -139,6 +148,8 @@ class GuiApp {
   std::uint64_t autosaved_serial_ = 0;
   bool recovered_unsaved_ = false;
   bool recover_session_ = false, recover_grid_ = false;  // what the open prompt would recover
+  std::vector<KeyPress> key_presses_;  // onKey's presses since the last frame
+  int quiet_frames_ = 0;               // frames in a row that changed nothing (wantsToWait)
 };
 
 // The window: GLFW + ImGui until closed. Returns the exit code (1 when no window could be opened,

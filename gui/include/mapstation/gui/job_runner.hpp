@@ -80,6 +80,10 @@ class JobRunner {
   // Starts `step` on a copy of `session`. Returns "" when started, else why not (a job is
   // running, the step is unknown or not built yet).
   std::string start(const std::string& step, const session::Session& session);
+  // The same with options for this run only, merged over the session's settings for the step in
+  // the snapshot (JSON merge patch), e.g. {"loop": 3} for the loop Align re-registers. The
+  // snapshot keeps the session's revisions, so a result is still refused when the session moved.
+  std::string start(const std::string& step, const session::Session& session, const nlohmann::json& run_options);
   bool running() const { return task_.running(); }
   TaskProgress progress() const { return task_.progress(); }
   std::vector<std::string> reportsSince(std::size_t first) const { return task_.reportsSince(first); }

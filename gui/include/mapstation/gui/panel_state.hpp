@@ -26,6 +26,13 @@ struct LogLine {
   std::string text;
 };
 
+// A key that went down between two frames (GLFW key number, GLFW_MOD_* bits): the shortcuts read
+// these, not the key state at frame time, so a quick tap is never lost.
+struct KeyPress {
+  int key = 0;
+  int mods = 0;
+};
+
 // An answer to one of the prompts ("Save changes?" on close or open, "Recover unsaved changes?",
 // "Flattening replaces the edited map").
 enum class PromptChoice { None, Save, Discard, Cancel, Recover, Later };
@@ -70,6 +77,9 @@ struct PanelState {
   float move_target_ms = 35.0f;
   std::size_t moving_budget = 0;  // the adaptive budget now (0: the full one), shown in the View panel
   bool request_top_view = false, request_frame = true;
+  // The part of the window the 3D view shows unobstructed (x0, y0, x1, y1 in pixels): right of
+  // the main panel, above the log. "Frame all" and the view's first framing fit the scene in it.
+  std::array<float, 4> map_viewport{0.f, 0.f, 0.f, 0.f};
 
   // Selections and the two-pick "Add loop" mode.
   std::optional<session::LoopId> selected_loop;

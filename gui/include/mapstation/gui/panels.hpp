@@ -2,6 +2,7 @@
 // The panels: free functions over a read-only view of the application (the session, the undo
 // stack, the job in flight) that draw ImGui widgets, keep UI state in PanelState and queue what
 // the operator asked for in UiCommands. They never call an algorithm or change the session.
+#include <array>
 #include <string>
 
 #include "mapstation/gui/job_runner.hpp"
@@ -25,9 +26,9 @@ struct PanelContext {
   std::string gl_description;
   double frame_ms = 0.0;
   std::size_t points_drawn = 0, points_total = 0;
-  bool can_align = false;  // core/registration is built in
-  TaskProgress align;      // the Align job
+  bool can_align = false;  // the registry has the on-demand step "align"
   const SessionFiles* files = nullptr;  // the grid and plan files (Plan panel); null without a session
+  std::vector<KeyPress> keys;           // the keys pressed since the last frame (handleShortcuts)
 };
 
 // The left column: job bar, then one collapsing section per panel.
@@ -44,6 +45,10 @@ void drawStepPanel(const std::string& step, const PanelContext& context, PanelSt
 void drawLoopPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 void drawLogPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 void drawHelpPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
+
+// The note of a view with nothing of its kind to draw (emptyViewReason), centred in `viewport`
+// (x0, y0, x1, y1 pixels; all zero: the window). Nothing for an empty note.
+void drawEmptyViewNote(const std::string& note, const std::array<float, 4>& viewport);
 
 // Ctrl+Z, Ctrl+Shift+Z / Ctrl+Y, Ctrl+S, F1, Esc, 1-5 (views), T (top view), F (frame all).
 void handleShortcuts(const PanelContext& context, PanelState& state, UiCommands& commands);

@@ -29,6 +29,7 @@ struct ScreenshotResult {
   std::string gl;  // the OSMesa context's description
   double seconds = 0.0;
   std::vector<std::string> warnings;  // scans that could not be read
+  std::string note;  // the empty-state note drawn over the view ("" when the view had its content)
   std::string summary() const;
 };
 
@@ -43,7 +44,13 @@ class EmptyViewError : public std::runtime_error {
 ScreenshotResult writeSessionScreenshot(const session::Session& session, const std::filesystem::path& png,
                                         const ScreenshotOptions& options, pipeline::Progress& progress);
 
-// The camera a view starts with: the map at an angle, the others from the top, framed on `scene`.
+// The camera a view starts with: the map at an angle, the others from the top, framed on `scene`
+// in the whole window or in `viewport` (the part of the window the panels leave free).
 OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height);
+OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height, const Viewport& viewport);
+// Keeps the camera's orientation and projection; centres the scene in `viewport` and backs off
+// until it fits there (`distance_scale` times the fit).
+void frameCamera(OrbitCamera& camera, const Scene& scene, int width, int height, const Viewport& viewport,
+                 float distance_scale = 1.f);
 
 }  // namespace mapstation::gui

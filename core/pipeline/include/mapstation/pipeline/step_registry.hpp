@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mapstation/pipeline/step.hpp"
@@ -38,6 +39,9 @@ class StepRegistry {
   void add(const std::string& name, StepFactory factory = {});
   // Sets the implementation of a known name; throws UnknownStepError for an unknown one.
   void implement(const std::string& name, StepFactory factory);
+  // A step run on demand only (the GUI's Align): created and run by name like the others, but not
+  // in names(), so `--batch` and "every step" never run it. Throws if the name exists already.
+  void addOnDemand(const std::string& name, StepFactory factory);
 
   const std::vector<std::string>& names() const { return names_; }
   bool contains(const std::string& name) const;
@@ -57,6 +61,8 @@ class StepRegistry {
 
   std::vector<std::string> names_;
   std::vector<StepFactory> factories_;  // parallel to names_; empty when not implemented
+  std::vector<std::pair<std::string, StepFactory>> on_demand_;
+  const StepFactory* onDemand(const std::string& name) const;  // nullptr when not one
 };
 
 }  // namespace mapstation::pipeline

@@ -1,0 +1,25 @@
+#pragma once
+// The picture of the window (the default framebuffer): what F12 saves and what a screenshot with
+// a note reads back after ImGui drew over the 3D view.
+#include <cstdint>
+#include <vector>
+
+namespace mapstation::gui {
+
+// RGBA8, top row first, opaque. `back_buffer`: a double-buffered window (GLFW) is read from its
+// back buffer, the one just drawn.
+std::vector<std::uint8_t> readWindowPixels(int width, int height, bool back_buffer);
+
+}  // namespace mapstation::gui
+
+#include <string>
+
+namespace mapstation::gui {
+
+class Renderer;
+
+// The renderer's last frame with `note` drawn over it by a throwaway ImGui context
+// (drawEmptyViewNote), read back from the window: `--screenshot` of a view with an empty state.
+std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int width, int height, const std::string& note);
+
+}  // namespace mapstation::gui

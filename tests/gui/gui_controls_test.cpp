@@ -1,0 +1,273 @@
+// Controls that do what they say (issue #18), each driven through the GUI test driver: quick key
+// taps, Top view in the map view, Frame all into the free part of the window, the wheel zooming
+// about the cursor, controls that wait for a running job, Apply with unchanged parameters, the
+// idle window waiting for events, the Help, log and loop-table layouts.
+#include <gtest/gtest.h>
+#include <imgui.h>
+#include <imgui_internal.h>  // the Log window's horizontal scroll range
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "gui_test_driver.hpp"
+#include "gui_test_session.hpp"
+#include "mapstation/gui/map_editor.hpp"  // worldToPixels
+#include "mapstation/gui/panels.hpp"      // shortcuts()
+#include "test_data.hpp"
+
+namespace mapstation::gui {
+namespace {
+
+using Driver = test::GuiTestDriver;
+using session::LoopStatus;
+
+// A step that takes ~0.6 s and moves every pose 1 m up (the job the controls must not spoil).
+class SlowStep : public pipeline::Step {
+ public:
+  std::string name() const override { return "odometry"; }
+  nlohmann::json options() const override { return nlohmann::json::object(); }
+  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
+    for (int i = 0; i < 40; ++i) {
+      pipeline::throwIfCancelled(progress);
+      progress.report(i / 40.0, "unit " + std::to_string(i));
+      std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    }
+    session::SessionPatch patch;
+    for (const auto& scan : snapshot.scans) {
+      session::Pose3 p = *scan.odometry;
+      p.translation().z() += 1.0;
+      patch.poses[session::PoseSet::Odometry][scan.id] = p;
+    }
+    pipeline::StepResult result;
+    result.command = session::makePatchCommand("odometry", std::move(patch));
+    result.summary.text = "slow test step";
+    return result;
+  }
+};
+
+pipeline::StepRegistry slowRegistry() {
+  pipeline::StepRegistry registry = pipeline::StepRegistry::standard();
+  registry.implement("odometry", [](const nlohmann::json&) { return std::make_unique<SlowStep>(); });
+  return registry;
+}
+
+// Pixels of the 3D picture (not the panels over it) that differ from its background, inside and
+// outside the rectangle [x0, x1) x [y0, y1).
+std::pair<std::size_t, std::size_t> drawnPixels(const Renderer& r, int x0, int y0, int x1, int y1) {
+  const auto image = r.readColor();
+  const std::size_t corner = (static_cast<std::size_t>(r.height() - 1) * r.width() + (r.width() - 1)) * 4;
+  std::size_t inside = 0, outside = 0;
+  for (int y = 0; y < r.height(); ++y) {
+    for (int x = 0; x < r.width(); ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * r.width() + x) * 4;
+      const bool drawn = !std::equal(image.begin() + i, image.begin() + i + 3, image.begin() + corner);
+      if (!drawn) continue;
+      (x >= x0 && x < x1 && y >= y0 && y < y1 ? inside : outside) += 1;
+    }
+  }
+  return {inside, outside};
+}
+
+TEST(GuiControls, QuickKeyTapsAreNotLost) {
+  const auto dir = test::freshTempDir("gui_taps");
+  test::makeGuiTestSession(dir, 4, 2);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  // Each tap goes down and up between two frames: the key is never down when a frame looks.
+  d.tap(GLFW_KEY_3);
+  EXPECT_EQ(d.app->state().view, View::Loops);
+  d.tap(GLFW_KEY_4);
+  EXPECT_EQ(d.app->state().view, View::Grid);
+  d.tap(GLFW_KEY_1);
+  EXPECT_EQ(d.app->state().view, View::Map);
+  EXPECT_FALSE(d.app->state().show_help);
+  d.tap(GLFW_KEY_F1);
+  EXPECT_TRUE(d.app->state().show_help);
+  d.tap(GLFW_KEY_T);
+  EXPECT_TRUE(d.app->camera().orthographic);
+  // Ctrl taps too: accept a loop, then a quick Ctrl+Z undoes it.
+  d.click("loops/row/1");
+  d.tap(GLFW_KEY_A);
+  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Accepted);
+  d.tap(GLFW_KEY_Z, /*ctrl=*/true);
+  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Proposed);
+}
+
+TEST(GuiControls, TopViewWorksInTheMapView) {
+  const auto dir = test::freshTempDir("gui_top_view");
+  test::makeGuiTestSession(dir, 4, 1);
+  Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_EQ(d.app->state().view, View::Map);
+  ASSERT_FALSE(d.app->camera().orthographic);
+  d.key(GLFW_KEY_T);
+  EXPECT_TRUE(d.app->camera().orthographic);
+  EXPECT_GT(d.app->camera().pitch, 1.57f);
+  EXPECT_EQ(d.app->state().view, View::Map);
+  // Back to the map view's angle, then the button.
+  d.key(GLFW_KEY_F);
+  ASSERT_FALSE(d.app->camera().orthographic);
+  d.click("header/view");
+  ASSERT_TRUE(d.click("view/top"));
+  d.frames(1);
+  EXPECT_TRUE(d.app->camera().orthographic);
+  EXPECT_GT(d.app->camera().pitch, 1.57f);
+}
+
+TEST(GuiControls, FrameAllFitsTheSceneBesideThePanelAndAboveTheLog) {
+  const auto dir = test::freshTempDir("gui_frame_all");
+  test::makeGuiTestSession(dir, 6, 2);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.app->state().view = View::Graph;  // from the top: the fit is exact
+  d.waitForClouds();
+  d.key(GLFW_KEY_F);
+  d.frames(1);
+  const auto viewport = d.app->state().map_viewport;
+  EXPECT_FLOAT_EQ(viewport[0], 400.f);
+  EXPECT_FLOAT_EQ(viewport[3], Driver::kHeight - Driver::kLogHeight);
+  const auto [inside, outside] = drawnPixels(d.app->renderer(), static_cast<int>(viewport[0]), static_cast<int>(viewport[1]),
+                                             static_cast<int>(viewport[2]), static_cast<int>(viewport[3]));
+  EXPECT_GT(inside, 500u);
+  EXPECT_EQ(outside, 0u) << "pixels drawn under the panel or the log";
+}
+
+TEST(GuiControls, TheWheelZoomsAboutTheCursor) {
+  const auto dir = test::freshTempDir("gui_zoom_cursor");
+  test::makeGuiTestSession(dir, 6, 0);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.app->state().view = View::Graph;
+  d.app->state().request_frame = true;
+  d.waitForClouds();
+  // The scan drawn farthest from the window's centre, under the cursor.
+  const Eigen::Vector2f centre(0.5f * Driver::kWidth, 0.5f * Driver::kHeight);
+  Eigen::Vector3f world = Eigen::Vector3f::Zero();
+  float farthest = -1.f;
+  for (const auto& scan : d.app->session().scans) {
+    const Eigen::Vector3f x = scan.bestPose()->translation().cast<float>();
+    const Eigen::Vector2f p = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, x);
+    if ((p - centre).norm() > farthest) {
+      farthest = (p - centre).norm();
+      world = x;
+    }
+  }
+  ASSERT_GT(farthest, 40.f);
+  const Eigen::Vector2f before = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
+  ASSERT_GT(before.x(), 400.f);
+  const float distance = d.app->camera().distance;
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = ImVec2(before.x(), before.y());
+  d.frame();
+  io.MouseWheel = 2.f;
+  d.frame();
+  io.MouseWheel = 0.f;
+  d.frame();
+  EXPECT_LT(d.app->camera().distance, 0.8f * distance);
+  const Eigen::Vector2f after = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
+  EXPECT_LT((after - before).norm(), 1.0f) << "the point under the cursor moved from " << before.transpose() << " to "
+                                           << after.transpose();
+}
+
+TEST(GuiControls, ControlsThatWouldSpoilARunningJobWaitAndUnchangedParametersAreNoChange) {
+  const auto dir = test::freshTempDir("gui_job_controls");
+  test::makeGuiTestSession(dir, 3, 1);
+  Driver d(test::guiTestPipeline(slowRegistry()));
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  // Apply with the parameters as shown: nothing changes, nothing to undo.
+  d.click("loops/apply");
+  EXPECT_FALSE(d.app->stack().canUndo());
+  const auto apply_before = d.box("loops/apply");
+
+  d.click("loops/row/1");
+  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
+  d.frames(2);
+  // The panel keeps its layout when the job bar shows the job.
+  EXPECT_FLOAT_EQ(d.box("loops/apply")[1], apply_before[1]);
+  d.click("loops/accept");
+  d.click("loops/apply");
+  d.key(GLFW_KEY_A);
+  d.key(GLFW_KEY_Z, /*ctrl=*/true);
+  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Proposed);
+  EXPECT_TRUE(d.app->jobs().running());
+  d.waitForJob();
+  // The job's result was applied: nothing spoilt it.
+  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 1.5, 1e-12);
+  EXPECT_EQ(d.app->stack().undoLabel(), "odometry");
+  // After it the controls work again.
+  d.click("loops/accept");
+  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Accepted);
+}
+
+TEST(GuiControls, AStaleResultIsRefused) {
+  // The guard behind the disabled controls: an edit pushed while a step ran makes its result stale.
+  const auto dir = test::freshTempDir("gui_stale");
+  session::Session s = test::makeGuiTestSession(dir, 3, 1);
+  session::CommandStack stack;
+  JobRunner jobs(test::guiTestPipeline(slowRegistry()));
+  ASSERT_EQ(jobs.start("odometry", s), "");
+  stack.push(s, session::makeSetLoopStatusCommand(1, LoopStatus::Accepted));
+  jobs.wait();
+  auto finished = jobs.takeFinished();
+  ASSERT_TRUE(finished.has_value());
+  const std::string refused = applyFinishedStep(s, stack, *finished);
+  EXPECT_NE(refused.find("changed while odometry ran"), std::string::npos) << refused;
+  EXPECT_NEAR(s.scans[0].odometry->translation().z(), 0.5, 1e-12);
+  EXPECT_EQ(stack.undoLabel(), "accept loop 1") << "only the edit is on the stack";
+}
+
+TEST(GuiControls, TheIdleWindowWaitsForEvents) {
+  const auto dir = test::freshTempDir("gui_idle");
+  test::makeGuiTestSession(dir, 3, 1);
+  Driver d(test::guiTestPipeline(slowRegistry()));
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.frames(8);
+  EXPECT_TRUE(d.app->wantsToWait());
+  d.app->onKey(GLFW_KEY_2, GLFW_PRESS, 0);
+  EXPECT_FALSE(d.app->wantsToWait()) << "a key waits to be read";
+  d.frame();
+  EXPECT_FALSE(d.app->wantsToWait());
+  d.frames(8);
+  EXPECT_TRUE(d.app->wantsToWait());
+  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
+  d.frames(4);
+  EXPECT_FALSE(d.app->wantsToWait()) << "a running job keeps the frames coming";
+  d.waitForJob();
+  d.frames(8);
+  EXPECT_TRUE(d.app->wantsToWait());
+}
+
+TEST(GuiControls, HelpLogAndLoopTableFitTheirText) {
+  const auto dir = test::freshTempDir("gui_layout");
+  test::makeGuiTestSession(dir, 4, 1, [](session::Session& s) { s.loop_closures[0].origin = session::LoopOrigin::Manual; });
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.app->state().addLog(LogLevel::Info, "a long log line " + std::string(400, 'x') + " that runs past the window's edge");
+  d.tap(GLFW_KEY_F1);
+  d.frames(2);
+  // Help: every row wraps inside the window at the default width.
+  const auto window = d.box("help/window");
+  for (std::size_t i = 0; i < shortcuts().size(); ++i) {
+    const auto keys = d.box("help/keys/" + std::to_string(i)), action = d.box("help/action/" + std::to_string(i));
+    EXPECT_LE(keys[2], action[0]) << shortcuts()[i].keys;
+    EXPECT_LE(action[2], window[2]) << shortcuts()[i].action;
+  }
+  // Log: the long line scrolls sideways.
+  ImGuiWindow* log = ImGui::FindWindowByName("Log");
+  ASSERT_NE(log, nullptr);
+  EXPECT_GT(log->ScrollMax.x, 100.f);
+  // Loop table: "proposed (manual)" ends before the next column starts.
+  const auto status = d.box("loops/status/1"), fitness = d.box("loops/fitness/1");
+  EXPECT_LE(status[2], fitness[0]);
+}
+
+}  // namespace
+}  // namespace mapstation::gui
