@@ -68,6 +68,9 @@ add_library(mapstation_gui STATIC
   src/camera.cpp
   src/scene.cpp
   src/renderer.cpp
+  src/gl_program.cpp
+  src/gpu_buffer.cpp
+  src/render_signature.cpp
   src/png_image.cpp
   src/display_clouds.cpp
   src/session_scene.cpp
@@ -75,6 +78,9 @@ add_library(mapstation_gui STATIC
   src/job_runner.cpp
   src/panel_state.cpp
   src/panels.cpp
+  src/loop_panel.cpp
+  src/shortcuts_panel.cpp
+  src/prompt_panels.cpp
   src/posegraph_panel.cpp
   src/plan_panel.cpp
   src/map_view.cpp

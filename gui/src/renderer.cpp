@@ -3,175 +3,17 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
-#include <type_traits>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
 
-#include "embedded_shaders.hpp"
 #include "gl_functions.hpp"
+#include "gl_program.hpp"
+#include "gpu_buffer.hpp"
+#include "render_signature.hpp"
 
 namespace mapstation::gui {
-
-const std::string& embeddedShader(const std::string& name) {
-  for (const auto& s : embeddedShaders()) {
-    if (s.name == name) return s.source;
-  }
-  throw std::logic_error("shader " + name + " was not embedded at build time");
-}
-
-namespace {
-
-GLuint compileShader(GLenum type, const std::string& name) {
-  const std::string& source = embeddedShader(name);
-  const GLuint shader = glCreateShader(type);
-  const char* text = source.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {0};
-    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
-    glDeleteShader(shader);
-    throw std::runtime_error("shader " + name + " does not compile: " + log);
-  }
-  return shader;
-}
-
-struct Program {
-  GLuint id = 0;
-  std::unordered_map<std::string, GLint> uniforms;
-
-  void build(const std::string& vert, const std::string& frag) {
-    const GLuint vs = compileShader(GL_VERTEX_SHADER, vert);
-    const GLuint fs = compileShader(GL_FRAGMENT_SHADER, frag);
-    id = glCreateProgram();
-    glAttachShader(id, vs);
-    glAttachShader(id, fs);
-    glLinkProgram(id);
-    glDetachShader(id, vs);
-    glDetachShader(id, fs);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(id, GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[4096] = {0};
-      glGetProgramInfoLog(id, sizeof(log), nullptr, log);
-      throw std::runtime_error("shaders " + vert + " + " + frag + " do not link: " + log);
-    }
-  }
-  GLint at(const char* name) {
-    auto it = uniforms.find(name);
-    if (it == uniforms.end()) it = uniforms.emplace(name, glGetUniformLocation(id, name)).first;
-    return it->second;
-  }
-};
-
-struct GpuBuffer {
-  GLuint vao = 0, vbo = 0;
-  std::size_t count = 0;
-  std::uint64_t revision = 0;
-  bool used = false;
-};
-
-// The picture's signature: a 64-bit mix of everything render() reads, so an unchanged frame can
-// be kept (render on demand). Plain data only; the line vertices are hashed whole (they are few
-// and carry the animation), point data and grid cells by their revision and identity (the
-// renderer uploads on those too, so data changed under the same revision would not be drawn
-// anyway).
-struct Signature {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  void word(std::uint64_t v) {
-    h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-    h *= 0x100000001b3ull;
-  }
-  void bytes(const void* data, std::size_t n) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      std::uint64_t v;
-      std::memcpy(&v, p + i, 8);
-      word(v);
-    }
-    std::uint64_t tail = 0;
-    std::memcpy(&tail, p + i, n - i);
-    word(tail ^ (static_cast<std::uint64_t>(n) << 56));
-  }
-  template <typename T>
-  void value(const T& v) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    bytes(&v, sizeof(T));
-  }
-};
-
-// Everything but the budget (a refinement adds points to a frame of the same base).
-std::uint64_t signatureOf(const Scene& scene, const Eigen::Matrix4f& vp, int width, int height, bool ids) {
-  Signature s;
-  s.value(width);
-  s.value(height);
-  s.bytes(vp.data(), 16 * sizeof(float));
-  s.value(ids);
-  s.value(scene.coloring);
-  s.bytes(scene.height_range.data(), 2 * sizeof(float));
-  s.bytes(scene.intensity_range.data(), 2 * sizeof(float));
-  s.bytes(scene.value_range.data(), 2 * sizeof(float));
-  s.value(scene.background);
-  s.value(scene.clip_above);
-  s.value(scene.points.size());
-  for (const auto& l : scene.points) {
-    s.value(l.key);
-    s.value(l.revision);
-    s.value(reinterpret_cast<std::uintptr_t>(l.points.get()));
-    s.value(l.points ? l.points->size() : std::size_t{0});
-    s.bytes(l.model.data(), 16 * sizeof(float));
-    s.value(l.color);
-    s.value(l.override_color);
-    s.value(l.value);
-    s.value(l.point_size);
-    s.value(l.pick_id);
-  }
-  s.value(scene.lines.size());
-  for (const auto& l : scene.lines) {
-    s.value(l.key);
-    s.value(l.revision);
-    s.value(l.primitive);
-    s.value(l.width);
-    s.value(l.on_top);
-    s.value(l.vertices.size());
-    for (const auto& v : l.vertices) {
-      s.bytes(v.position.data(), 3 * sizeof(float));
-      s.value(v.color);
-      s.value(v.pick_id);
-    }
-  }
-  s.value(scene.grid.has_value());
-  if (scene.grid) {
-    const GridLayer& g = *scene.grid;
-    s.value(g.revision);
-    s.value(g.width);
-    s.value(g.height);
-    s.value(g.cells.size());
-    s.value(reinterpret_cast<std::uintptr_t>(g.cells.data()));
-    s.value(g.resolution);
-    s.value(g.origin_x);
-    s.value(g.origin_y);
-    s.value(g.origin_yaw);
-    s.value(g.z);
-    s.value(g.pick_id);
-  }
-  return s.h;
-}
-
-void release(GpuBuffer& b) {
-  if (b.vbo) glDeleteBuffers(1, &b.vbo);
-  if (b.vao) glDeleteVertexArrays(1, &b.vao);
-  b = {};
-}
-
-}  // namespace
 
 struct Renderer::Impl {
   Program points, lines, grid;
@@ -234,36 +76,17 @@ struct Renderer::Impl {
     }
   }
 
+  // Points: x, y, z and the value the colouring reads (height, intensity, ...) as the 4th float.
   void uploadPoints(GpuBuffer& b, const DisplayPoints& pts) {
-    if (!b.vao) {
-      glGenVertexArrays(1, &b.vao);
-      glGenBuffers(1, &b.vbo);
-    }
-    glBindVertexArray(b.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(Eigen::Vector4f)), pts.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector4f), reinterpret_cast<void*>(3 * sizeof(float)));
-    b.count = pts.size();
+    uploadVertices(b, pts.data(), pts.size(), sizeof(Eigen::Vector4f), GL_STATIC_DRAW,
+                   {{0, 3, GL_FLOAT, 0}, {1, 1, GL_FLOAT, 3 * sizeof(float)}});
   }
 
   void uploadLines(GpuBuffer& b, const std::vector<LineVertex>& v) {
-    if (!b.vao) {
-      glGenVertexArrays(1, &b.vao);
-      glGenBuffers(1, &b.vbo);
-    }
-    glBindVertexArray(b.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(v.size() * sizeof(LineVertex)), v.data(), GL_DYNAMIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<void*>(offsetof(LineVertex, position)));
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(LineVertex), reinterpret_cast<void*>(offsetof(LineVertex, color)));
-    glEnableVertexAttribArray(2);
-    glVertexAttribIPointer(2, 1, GL_INT, sizeof(LineVertex), reinterpret_cast<void*>(offsetof(LineVertex, pick_id)));
-    b.count = v.size();
+    uploadVertices(b, v.data(), v.size(), sizeof(LineVertex), GL_DYNAMIC_DRAW,
+                   {{0, 3, GL_FLOAT, offsetof(LineVertex, position)},
+                    {1, 4, GL_UNSIGNED_BYTE, offsetof(LineVertex, color), /*normalized=*/true},
+                    {2, 1, GL_INT, offsetof(LineVertex, pick_id), false, /*integer=*/true}});
   }
 
   // The cells into the texture (the whole grid: the layer says which revision, not which cells).
@@ -292,18 +115,9 @@ struct Renderer::Impl {
     };
     const std::array<std::array<float, 5>, 6> quad = {corner(0, 0), corner(1, 0), corner(1, 1),
                                                        corner(0, 0), corner(1, 1), corner(0, 1)};
-    if (!grid_quad.vao) {
-      glGenVertexArrays(1, &grid_quad.vao);
-      glGenBuffers(1, &grid_quad.vbo);
-    }
-    glBindVertexArray(grid_quad.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, grid_quad.vbo);
-    glBufferData(GL_ARRAY_BUFFER, sizeof(quad), quad.data(), GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
-    glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-    grid_quad.count = 6;
+    // Position, then the texture coordinate.
+    uploadVertices(grid_quad, quad.data(), quad.size(), sizeof(quad[0]), GL_STATIC_DRAW,
+                   {{0, 3, GL_FLOAT, 0}, {1, 2, GL_FLOAT, 3 * sizeof(float)}});
     grid_placement = placementOf(g);
   }
 };

@@ -1,0 +1,104 @@
+// The modal prompts: "Save changes?", "Flattening replaces the edited map" / "The plan reads the
+// saved map", "Recover unsaved changes?".
+#include "prompt_panels.hpp"
+
+#include <imgui.h>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key codes only (the headless platform uses the same numbers)
+#include <string>
+
+#include "panel_widgets.hpp"
+
+namespace mapstation::gui {
+
+// "Save changes?" when closing, or opening another session (state.open_after_prompt), with
+// unsaved edits. Hit boxes close/save, close/discard, close/cancel.
+void drawClosePrompt(const PanelContext& c, PanelState& state, UiCommands& commands) {
+  const char* title = "Unsaved changes";
+  if (state.close_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  const char* name = c.session.name.empty() ? "the session" : c.session.name.c_str();
+  if (state.open_after_prompt.empty()) {
+    ImGui::Text("Save the changes to %s before closing?", name);
+  } else {
+    ImGui::Text("Save the changes to %s before opening %s?", name, state.open_after_prompt.c_str());
+  }
+  if (c.stack.canUndo()) ImGui::TextDisabled("last edit: %s", c.stack.undoLabel().c_str());
+  auto choose = [&](PromptChoice choice) {
+    commands.close_choice = choice;
+    state.close_prompt = false;
+    ImGui::CloseCurrentPopup();
+  };
+  if (ImGui::Button("Save")) choose(PromptChoice::Save);
+  record(state, "close/save");
+  ImGui::SameLine();
+  if (ImGui::Button("Discard")) choose(PromptChoice::Discard);
+  record(state, "close/discard");
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
+  record(state, "close/cancel");
+  if (state.close_prompt && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+  ImGui::EndPopup();
+}
+
+// Run flatten or plan while the grid has unsaved edits. Both read the map from disk: flatten's
+// result is a new map file, read in place of the edited one; the plan would ignore the unsaved
+// obstacles and no-go zones. Hit boxes <step>/save, <step>/discard, <step>/cancel.
+void drawGridStepPrompt(PanelState& state, UiCommands& commands) {
+  for (const char* step : {"flatten", "plan"}) {
+    const bool flatten = std::string(step) == "flatten";
+    const char* title = flatten ? "Flattening replaces the edited map" : "The plan reads the saved map";
+    const bool wanted = state.grid_step_prompt == step;
+    if (wanted && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+    if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
+    ImGui::TextUnformatted(flatten ? "The grid map has unsaved edits. Flatten writes a new map and the session then shows it,\n"
+                                     "so edits not saved are lost (saved ones stay in the old map file)."
+                                   : "The grid map has unsaved edits (obstacles, free space, no-go zones). The plan is made\n"
+                                     "from the map on disk, so without saving it would not see them.");
+    auto choose = [&](PromptChoice choice) {
+      commands.grid_step_choice = choice;
+      ImGui::CloseCurrentPopup();
+    };
+    const std::string id(step);
+    if (ImGui::Button(flatten ? "Save edits first and run" : "Save edits first and plan")) choose(PromptChoice::Save);
+    record(state, id + "/save");
+    ImGui::SameLine();
+    if (ImGui::Button(flatten ? "Run and discard edits" : "Plan the saved map")) choose(PromptChoice::Discard);
+    record(state, id + "/discard");
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
+    record(state, id + "/cancel");
+    if (wanted && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+    ImGui::EndPopup();
+  }
+}
+
+// "Recover unsaved changes?" when the opened session has an autosave. Hit boxes recover/recover,
+// recover/discard, recover/later.
+void drawRecoverPrompt(PanelState& state, UiCommands& commands) {
+  const char* title = "Recover unsaved changes";
+  if (state.recover_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::TextUnformatted(state.recover_text.c_str());
+  auto choose = [&](PromptChoice choice) {
+    commands.recover_choice = choice;
+    state.recover_prompt = false;
+    ImGui::CloseCurrentPopup();
+  };
+  ImGui::BeginDisabled(!state.recover_possible);
+  if (ImGui::Button("Recover")) choose(PromptChoice::Recover);
+  record(state, "recover/recover");
+  ImGui::EndDisabled();
+  ImGui::SameLine();
+  if (ImGui::Button("Discard")) choose(PromptChoice::Discard);
+  record(state, "recover/discard");
+  tooltip("deletes the autosave");
+  ImGui::SameLine();
+  if (ImGui::Button("Later")) choose(PromptChoice::Later);
+  record(state, "recover/later");
+  tooltip("keeps the autosave and asks again the next time the session is opened");
+  ImGui::EndPopup();
+}
+
+}  // namespace mapstation::gui
