@@ -13,7 +13,7 @@
 
 namespace mapstation::gui {
 namespace {
-constexpr double kIdleWaitSeconds = 0.5;
+constexpr double kIdleWaitSeconds = 1.0;  // a frame a second at rest: the autosave timer still ticks
 }  // namespace
 
 int runGuiWindow(const std::optional<std::filesystem::path>& session_folder) {
