@@ -42,13 +42,14 @@ sleep 2
 # A click in the 3D view (right of the panel), then F12 saves the window, Ctrl+Q quits.
 # No window manager runs under Xvfb: focus the window ourselves; then real (XTEST) input.
 xdotool windowfocus "$WIN"
-# ImGui 1.86 samples key and button state once a frame, so each press is held for a while
-# (a press and release within one llvmpipe frame would be lost).
+# ImGui 1.86 samples the mouse buttons once a frame, so the click is held for a while. Keys come
+# from GLFW's key events (GuiApp::onKey), so quick taps must work: F12 and Ctrl+Q are tapped
+# (pressed and released at once, well within one llvmpipe frame).
 xdotool mousemove 1000 400 mousedown 1 sleep 0.4 mouseup 1
 sleep 0.5
-xdotool keydown F12 sleep 0.4 keyup F12
+xdotool key F12
 for i in $(seq 1 50); do [ -s "$WORK/window.png" ] && break; sleep 0.2; done
-xdotool keydown ctrl+q sleep 0.4 keyup ctrl+q
+xdotool key ctrl+q
 for i in $(seq 1 50); do kill -0 $PID 2>/dev/null || break; sleep 0.2; done
 if kill -0 $PID 2>/dev/null; then echo "FAIL: the GUI did not quit on Ctrl+Q"; kill $PID; exit 1; fi
 wait $PID; RC=$?
@@ -59,4 +60,4 @@ xvfb-run -a -s "-screen 0 1600x900x24" "$WORK/drive.sh" "$MAPSTATION" "$WORK" ||
 if [ ! -s "$WORK/window.png" ] || [ "$(head -c 4 "$WORK/window.png" | tail -c 3)" != "PNG" ]; then
   echo "FAIL: F12 wrote no PNG at $WORK/window.png"; exit 1
 fi
-echo "OK: window opened, click sent, $WORK/window.png written, quit cleanly"
+echo "OK: window opened, click sent, F12 tapped: $WORK/window.png written, Ctrl+Q tapped: quit cleanly"
