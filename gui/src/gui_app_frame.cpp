@@ -33,6 +33,26 @@ Viewport viewportOf(const std::array<float, 4>& r, int w, int h) {
   return {r[0], r[1], r[2], r[3]};
 }
 
+// Where a scan's display points lie in the world (a sample of them), else 10 m about its pose;
+// empty without a pose.
+Eigen::AlignedBox3f scanBounds(const session::Session& session, const DisplayCloudCache& clouds, session::ScanId id) {
+  Eigen::AlignedBox3f box;
+  const session::Scan* scan = session.findScan(id);
+  const auto pose = scan ? scan->bestPose() : std::nullopt;
+  if (!pose) return box;
+  const Eigen::Isometry3f T = pose->cast<float>();
+  if (const auto points = clouds.get(id); points && !points->empty()) {
+    const std::size_t step = std::max<std::size_t>(1, points->size() / 4000);  // shuffled: any stride samples
+    for (std::size_t i = 0; i < points->size(); i += step) box.extend(T * (*points)[i].head<3>());
+  }
+  if (box.isEmpty()) {
+    const Eigen::Vector3f p = T.translation();
+    box.extend(p - Eigen::Vector3f::Constant(5.f));
+    box.extend(p + Eigen::Vector3f::Constant(5.f));
+  }
+  return box;
+}
+
 }  // namespace
 
 void GuiApp::onKey(int key, int action, int mods) {
@@ -152,6 +172,9 @@ void GuiApp::applyCameraRequests(const Scene& scene, int w, int h) {
   if (state_.request_frame && !scene.bounds().isEmpty()) {
     camera_ = defaultCamera(state_.view, scene, w, h, viewport);
     state_.request_frame = false;
+  }
+  if (const auto id = std::exchange(state_.request_frame_scan, std::nullopt); id && has_session_) {
+    frameCamera(camera_, scanBounds(session_, clouds_, *id), w, h, viewport);
   }
 }
 

@@ -132,7 +132,9 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   record(state, "session/redo");
   ImGui::EndDisabled();
   tooltip(c.stack.canRedo() ? ("redo: " + c.stack.redoLabel()).c_str() : "nothing to redo");
-  if (ImGui::TreeNode("scans")) {
+  const bool scans_open = ImGui::TreeNode("scans");
+  record(state, "session/scans");
+  if (scans_open) {
     ImGuiListClipper clipper;
     clipper.Begin(static_cast<int>(s.scans.size()));
     while (clipper.Step()) {
@@ -142,7 +144,13 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
         char label[256];
         std::snprintf(label, sizeof label, "%lld  %s%s", static_cast<long long>(scan.id), scan.file.c_str(),
                       scan.bestPose() ? "" : "  (no pose)");
-        if (ImGui::Selectable(label, selected)) state.selected_scan = scan.id;
+        // A row selects its scan (and no loop, whose colours would hide it) and frames it.
+        if (ImGui::Selectable(label, selected)) {
+          state.selected_scan = scan.id;
+          state.selected_loop.reset();
+          state.request_frame_scan = scan.id;
+        }
+        record(state, "session/scan/" + std::to_string(scan.id));
       }
     }
     ImGui::TreePop();
@@ -159,10 +167,15 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   static const char* colorings[] = {"height", "intensity", "scan", "correction size"};
   int col = static_cast<int>(state.coloring);
   if (ImGui::Combo("colour", &col, colorings, 4)) state.coloring = static_cast<PointColoring>(col);
-  ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f");
+  // AlwaysClamp: a value typed after Ctrl+click stays in the range too (150000 as a point size
+  // froze the GUI for minutes).
+  ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp);
   tooltip("points higher than this above the highest pose are hidden; 0 shows all");
-  ImGui::SliderInt("point budget", &state.point_budget, 50000, 20000000, "%d", ImGuiSliderFlags_Logarithmic);
-  ImGui::SliderFloat("point size", &state.point_size, 1.0f, 6.0f, "%.0f");
+  ImGui::SliderInt("point budget", &state.point_budget, 50000, 20000000, "%d",
+                   ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  record(state, "view/point_budget");
+  ImGui::SliderFloat("point size", &state.point_size, 1.0f, 6.0f, "%.0f", ImGuiSliderFlags_AlwaysClamp);
+  record(state, "view/point_size");
   if (ImGui::Button("Top view")) state.request_top_view = true;
   record(state, "view/top");
   ImGui::SameLine();

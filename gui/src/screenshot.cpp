@@ -39,9 +39,13 @@ OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height, 
 
 void frameCamera(OrbitCamera& camera, const Scene& scene, int width, int height, const Viewport& viewport,
                  float distance_scale) {
+  frameCamera(camera, scene.bounds(), width, height, viewport, distance_scale);
+}
+
+void frameCamera(OrbitCamera& camera, Eigen::AlignedBox3f box, int width, int height, const Viewport& viewport,
+                 float distance_scale) {
   const float w = static_cast<float>(std::max(1, width)), h = static_cast<float>(std::max(1, height));
   const float vw = std::clamp(viewport.width(), 1.f, w), vh = std::clamp(viewport.height(), 1.f, h);
-  Eigen::AlignedBox3f box = scene.bounds();
   if (box.isEmpty()) box = Eigen::AlignedBox3f(Eigen::Vector3f(-10, -10, 0), Eigen::Vector3f(10, 10, 2));
   camera.frame(box, vw / vh);
   // The projection spans the whole window: the fit in vh pixels needs h / vh times the distance.

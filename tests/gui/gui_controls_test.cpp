@@ -269,5 +269,65 @@ TEST(GuiControls, HelpLogAndLoopTableFitTheirText) {
   EXPECT_LE(status[2], fitness[0]);
 }
 
+TEST(GuiControls, AScanListRowSelectsAndFramesItsScan) {
+  const auto dir = test::freshTempDir("gui_scan_row");
+  test::makeGuiTestSession(dir, 6, 1);
+  Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.click("loops/row/1");
+  ASSERT_TRUE(d.app->state().selected_loop.has_value());
+  ASSERT_TRUE(d.click("session/scans"));
+  d.frames(1);
+  const session::ScanId id = d.app->session().scans.back().id;
+  ASSERT_TRUE(d.click("session/scan/" + std::to_string(id)));
+  d.frames(1);
+  ASSERT_TRUE(d.app->state().selected_scan.has_value());
+  EXPECT_EQ(*d.app->state().selected_scan, id);
+  EXPECT_FALSE(d.app->state().selected_loop.has_value()) << "the loop's colours would hide the scan";
+  // Framed: the scan's position sits near the middle of the free part of the window.
+  const Eigen::Vector3f at = d.app->session().scans.back().bestPose()->translation().cast<float>();
+  const Eigen::Vector2f p = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, at);
+  const auto v = d.app->state().map_viewport;
+  EXPECT_NEAR(p.x(), 0.5f * (v[0] + v[2]), 0.25f * (v[2] - v[0]));
+  EXPECT_NEAR(p.y(), 0.5f * (v[1] + v[3]), 0.25f * (v[3] - v[1]));
+}
+
+TEST(GuiControls, TypedValuesStayInTheSliderRanges) {
+  const auto dir = test::freshTempDir("gui_typed_clamp");
+  test::makeGuiTestSession(dir, 3, 0);
+  Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.click("header/view");
+  ImGuiIO& io = ImGui::GetIO();
+  // Ctrl+click turns a slider into a text field; type far out of range, then Enter.
+  auto type = [&](const std::string& widget, const std::string& text) {
+    d.scrollTo(widget);
+    io.MousePos = d.centre(widget);
+    d.frame();
+    io.KeyCtrl = true;
+    io.MouseDown[0] = true;
+    d.frame();
+    io.MouseDown[0] = false;
+    d.frame();
+    io.KeyCtrl = false;
+    for (const char ch : text) {
+      io.AddInputCharacter(static_cast<unsigned>(ch));
+      d.frame();
+    }
+    io.KeysDown[GLFW_KEY_ENTER] = true;
+    d.frame();
+    io.KeysDown[GLFW_KEY_ENTER] = false;
+    d.frames(2);
+  };
+  type("view/point_size", "150000");
+  EXPECT_GE(d.app->state().point_size, 1.0f);
+  EXPECT_LE(d.app->state().point_size, 6.0f);
+  EXPECT_GT(d.app->state().point_size, 5.0f) << "the typed value, clamped (" << d.app->state().point_size << ")";
+  type("view/point_budget", "999999999");
+  EXPECT_EQ(d.app->state().point_budget, 20000000);
+}
+
 }  // namespace
 }  // namespace mapstation::gui

@@ -77,6 +77,7 @@ struct PanelState {
   float move_target_ms = 35.0f;
   std::size_t moving_budget = 0;  // the adaptive budget now (0: the full one), shown in the View panel
   bool request_top_view = false, request_frame = true;
+  std::optional<session::ScanId> request_frame_scan;  // frame this scan (the session panel's list)
   // The part of the window the 3D view shows unobstructed (x0, y0, x1, y1 in pixels): right of
   // the main panel, above the log. "Frame all" and the view's first framing fit the scene in it.
   std::array<float, 4> map_viewport{0.f, 0.f, 0.f, 0.f};

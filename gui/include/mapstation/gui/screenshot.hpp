@@ -52,5 +52,8 @@ OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height, 
 // until it fits there (`distance_scale` times the fit).
 void frameCamera(OrbitCamera& camera, const Scene& scene, int width, int height, const Viewport& viewport,
                  float distance_scale = 1.f);
+// The same for a box (an empty one frames 20 x 20 m about the origin).
+void frameCamera(OrbitCamera& camera, Eigen::AlignedBox3f box, int width, int height, const Viewport& viewport,
+                 float distance_scale = 1.f);
 
 }  // namespace mapstation::gui
