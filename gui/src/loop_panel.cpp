@@ -149,7 +149,13 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
     ImGui::EndDisabled();
     tooltip("then click two scans in the 3D view");
   } else {
-    ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: click scan %zu of 2 in the view", state.add_loop_picks.size() + 1);
+    if (state.add_loop_picks.empty()) {
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: click scan 1 of 2 in the view");
+    } else {
+      ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: scan %lld picked, click scan 2 of 2 in the view",
+                         static_cast<long long>(state.add_loop_picks.front()));
+      record(state, "loops/picked");
+    }
     if (ImGui::Button("Cancel add")) {
       state.adding_loop = false;
       state.add_loop_picks.clear();

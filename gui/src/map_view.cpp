@@ -2,9 +2,38 @@
 
 #include <imgui.h>
 
+#include <algorithm>
+
 #include "mapstation/gui/panels.hpp"
 
 namespace mapstation::gui {
+namespace {
+
+// A click on an edge of the pose graph means the scan at its nearer end on the screen, so a pick
+// on the trajectory chooses a scan in every view (the graph view draws its edges over the vertices).
+Pick nearerEndOfEdge(const session::Session& session, const OrbitCamera& camera, int width, int height, const Pick& pick,
+                     float px, float py) {
+  const auto i = static_cast<std::size_t>(pick.id);
+  if (pick.kind != PickKind::Edge || i >= session.edges.size()) return pick;
+  const auto& e = session.edges[i];
+  const session::Scan* a = session.findScan(e.from);
+  const session::Scan* b = session.findScan(e.to);
+  const auto pa = a ? a->bestPose() : std::nullopt, pb = b ? b->bestPose() : std::nullopt;
+  if (!pa || !pb) return pick;
+  const Eigen::Matrix4f vp = camera.viewProjection(std::max(1, width), std::max(1, height));
+  auto squaredPixelsTo = [&](const session::Pose3& pose) {
+    const Eigen::Vector4f clip = vp * pose.translation().cast<float>().homogeneous();
+    const float x = (clip.x() / clip.w() + 1.f) * 0.5f * static_cast<float>(width);
+    const float y = (1.f - clip.y() / clip.w()) * 0.5f * static_cast<float>(height);
+    return (x - px) * (x - px) + (y - py) * (y - py);
+  };
+  Pick scan;
+  scan.kind = PickKind::Vertex;
+  scan.id = squaredPixelsTo(*pa) <= squaredPixelsTo(*pb) ? e.from : e.to;
+  return scan;
+}
+
+}  // namespace
 
 void applyPick(const session::Session& session, const Pick& pick, PanelState& state, UiCommands& commands) {
   switch (pick.kind) {
@@ -78,7 +107,11 @@ void handleMapViewInput(const session::Session& session, const Renderer& rendere
   // A click is a release close to where the button went down.
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.f) {
     const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;
-    const Pick pick = renderer.pickNear(static_cast<int>(io.MousePos.x * sx), static_cast<int>(io.MousePos.y * sy), 5);
+    const float px = io.MousePos.x * sx, py = io.MousePos.y * sy;
+    Pick pick = renderer.pickNear(static_cast<int>(px), static_cast<int>(py), 5);
+    if (pick.kind == PickKind::Edge && state.adding_loop) {
+      pick = nearerEndOfEdge(session, camera, renderer.width(), renderer.height(), pick, px, py);
+    }
     applyPick(session, pick, state, commands);
   }
 }

@@ -329,5 +329,43 @@ TEST(GuiControls, TypedValuesStayInTheSliderRanges) {
   EXPECT_EQ(d.app->state().point_budget, 20000000);
 }
 
+TEST(GuiControls, AddLoopPicksOnAnEdgeChooseItsNearerScan) {
+  const auto dir = test::freshTempDir("gui_edge_pick");
+  test::makeGuiTestSession(dir, 4, 0);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.app->state().view = View::Graph;  // edges drawn over the trajectory
+  d.app->state().request_frame = true;
+  d.waitForClouds();
+  d.click("loops/add");
+  ASSERT_TRUE(d.app->state().adding_loop);
+  // A pixel of an odometry edge, away from its vertices, right of the panel.
+  const Renderer& r = d.app->renderer();
+  std::optional<std::pair<Pick, ImVec2>> edge;
+  for (int y = 0; y < r.height() - 160 && !edge; y += 2) {
+    for (int x = 420; x < r.width() && !edge; x += 2) {
+      const Pick p = r.pick(x, y);
+      if (p.kind == PickKind::Edge && r.pickNear(x, y, 5).kind == PickKind::Edge) {
+        edge = {{p, ImVec2(static_cast<float>(x), static_cast<float>(y))}};
+      }
+    }
+  }
+  ASSERT_TRUE(edge.has_value()) << "no edge pixel found";
+  const auto& e = d.app->session().edges[static_cast<std::size_t>(edge->first.id)];
+  d.clickAt(edge->second);
+  ASSERT_EQ(d.app->state().add_loop_picks.size(), 1u) << "the click on the edge did not count";
+  const session::ScanId picked = d.app->state().add_loop_picks.front();
+  EXPECT_TRUE(picked == e.from || picked == e.to);
+  // The nearer end on the screen.
+  auto pixelsTo = [&](session::ScanId id) {
+    const Eigen::Vector3f at = d.app->session().findScan(id)->bestPose()->translation().cast<float>();
+    const Eigen::Vector2f p = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, at);
+    return (p - Eigen::Vector2f(edge->second.x, edge->second.y)).norm();
+  };
+  EXPECT_LE(pixelsTo(picked), pixelsTo(picked == e.from ? e.to : e.from));
+  d.frames(1);
+  EXPECT_TRUE(d.has("loops/picked")) << "the panel names the scan picked first";
+}
+
 }  // namespace
 }  // namespace mapstation::gui
