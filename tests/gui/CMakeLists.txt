@@ -18,6 +18,8 @@ mapstation_add_test(gui_render_tests SOURCES render_pixel_test.cpp LIBS mapstati
 mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp LIBS mapstation_gui_test_driver)
 # Controls that do what they say (#18): key taps, top view, framing, zoom, job guards, layouts.
 mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp LIBS mapstation_gui_test_driver)
+# A randomized interaction (fixed seed; MAPSTATION_SOAK_ACTIONS / MAPSTATION_SOAK_SEED for longer runs).
+mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp LIBS mapstation_gui_test_driver TIMEOUT 900)
 mapstation_add_test(gui_step_views_tests SOURCES step_views_test.cpp
   LIBS mapstation_gui_test_driver mapstation_planning)
 mapstation_add_test(gui_map_editor_tests SOURCES map_editor_test.cpp LIBS mapstation_gui_test_driver)
