@@ -25,35 +25,8 @@ namespace {
 using Driver = test::GuiTestDriver;
 using session::LoopStatus;
 
-// A step that takes ~0.6 s and moves every pose 1 m up (the job the controls must not spoil).
-class SlowStep : public pipeline::Step {
- public:
-  std::string name() const override { return "odometry"; }
-  nlohmann::json options() const override { return nlohmann::json::object(); }
-  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
-    for (int i = 0; i < 40; ++i) {
-      pipeline::throwIfCancelled(progress);
-      progress.report(i / 40.0, "unit " + std::to_string(i));
-      std::this_thread::sleep_for(std::chrono::milliseconds(15));
-    }
-    session::SessionPatch patch;
-    for (const auto& scan : snapshot.scans) {
-      session::Pose3 p = *scan.odometry;
-      p.translation().z() += 1.0;
-      patch.poses[session::PoseSet::Odometry][scan.id] = p;
-    }
-    pipeline::StepResult result;
-    result.command = session::makePatchCommand("odometry", std::move(patch));
-    result.summary.text = "slow test step";
-    return result;
-  }
-};
-
-pipeline::StepRegistry slowRegistry() {
-  pipeline::StepRegistry registry = pipeline::StepRegistry::standard();
-  registry.implement("odometry", [](const nlohmann::json&) { return std::make_unique<SlowStep>(); });
-  return registry;
-}
+// A job of ~0.6 s that moves every pose 1 m up (the job the controls must not spoil).
+pipeline::StepRegistry slowRegistry() { return test::withSlowOdometry(pipeline::StepRegistry::standard()); }
 
 // Pixels of the 3D picture (not the panels over it) that differ from its background, inside and
 // outside the rectangle [x0, x1) x [y0, y1).

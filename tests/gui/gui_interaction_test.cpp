@@ -108,34 +108,10 @@ TEST(GuiInteraction, AddLoopByPickingTwoScans) {
   EXPECT_TRUE(d.app->session().loop_closures.empty());
 }
 
-// A step that takes a while and reports as it goes; it moves every pose 1 m up.
-class SlowStep : public pipeline::Step {
- public:
-  std::string name() const override { return "odometry"; }
-  nlohmann::json options() const override { return nlohmann::json::object(); }
-  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
-    for (int i = 0; i < 40; ++i) {
-      pipeline::throwIfCancelled(progress);
-      progress.report(i / 40.0, "unit " + std::to_string(i));
-      std::this_thread::sleep_for(std::chrono::milliseconds(15));
-    }
-    session::SessionPatch patch;
-    for (const auto& scan : snapshot.scans) {
-      session::Pose3 p = *scan.odometry;
-      p.translation().z() += 1.0;
-      patch.poses[session::PoseSet::Odometry][scan.id] = p;
-    }
-    pipeline::StepResult result;
-    result.command = session::makePatchCommand("odometry", std::move(patch));
-    result.summary.text = "slow test step";
-    return result;
-  }
-};
-
+// A step that takes a while and reports as it goes; it moves every pose 1 m up. Names only
+// otherwise: the other steps say "not implemented yet".
 pipeline::StepRegistry slowRegistry() {
-  pipeline::StepRegistry registry(pipeline::canonicalStepNames());
-  registry.implement("odometry", [](const nlohmann::json&) { return std::make_unique<SlowStep>(); });
-  return registry;
+  return test::withSlowOdometry(pipeline::StepRegistry(pipeline::canonicalStepNames()));
 }
 
 TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {

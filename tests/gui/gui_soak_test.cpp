@@ -6,7 +6,8 @@
 // undoing everything since the last open gives back the session as it was opened.
 //
 // MAPSTATION_SOAK_ACTIONS sets the length (default 400, the CI size) and MAPSTATION_SOAK_SEED the
-// seed (default 1); run it under the sanitizer build for the long runs.
+// seed (default 1; it fixes the actions, while when a job ends depends on the machine); run it
+// under the sanitizer build for the long runs.
 #include <gtest/gtest.h>
 #include <imgui.h>
 
@@ -30,35 +31,9 @@ namespace {
 
 using Driver = test::GuiTestDriver;
 
-// A fake odometry that takes ~0.3 s and moves every pose 1 cm up: a job to start, cancel and refuse.
-class NudgeStep : public pipeline::Step {
- public:
-  std::string name() const override { return "odometry"; }
-  nlohmann::json options() const override { return nlohmann::json::object(); }
-  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
-    for (int i = 0; i < 20; ++i) {
-      pipeline::throwIfCancelled(progress);
-      progress.report(i / 20.0, "unit " + std::to_string(i));
-      std::this_thread::sleep_for(std::chrono::milliseconds(15));
-    }
-    session::SessionPatch patch;
-    for (const auto& scan : snapshot.scans) {
-      if (!scan.odometry) continue;
-      session::Pose3 p = *scan.odometry;
-      p.translation().z() += 0.01;
-      patch.poses[session::PoseSet::Odometry][scan.id] = p;
-    }
-    pipeline::StepResult result;
-    result.command = session::makePatchCommand("odometry", std::move(patch));
-    result.summary.text = "nudge";
-    return result;
-  }
-};
-
+// A fake odometry of ~0.3 s that moves every pose 1 cm up: a job to start, cancel and refuse.
 pipeline::StepRegistry soakRegistry() {
-  pipeline::StepRegistry registry = pipeline::StepRegistry::standard();
-  registry.implement("odometry", [](const nlohmann::json&) { return std::make_unique<NudgeStep>(); });
-  return registry;
+  return test::withSlowOdometry(pipeline::StepRegistry::standard(), test::SlowOdometry{20, 15, 0.01});
 }
 
 int envInt(const char* name, int fallback) {

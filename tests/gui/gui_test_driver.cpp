@@ -21,7 +21,40 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+class SlowOdometryStep : public pipeline::Step {
+ public:
+  explicit SlowOdometryStep(SlowOdometry slow) : slow_(slow) {}
+  std::string name() const override { return "odometry"; }
+  nlohmann::json options() const override { return nlohmann::json::object(); }
+  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
+    for (int i = 0; i < slow_.units; ++i) {
+      pipeline::throwIfCancelled(progress);
+      progress.report(static_cast<double>(i) / slow_.units, "unit " + std::to_string(i));
+      std::this_thread::sleep_for(std::chrono::milliseconds(slow_.unit_ms));
+    }
+    session::SessionPatch patch;
+    for (const auto& scan : snapshot.scans) {
+      if (!scan.odometry) continue;
+      session::Pose3 p = *scan.odometry;
+      p.translation().z() += slow_.dz;
+      patch.poses[session::PoseSet::Odometry][scan.id] = p;
+    }
+    pipeline::StepResult result;
+    result.command = session::makePatchCommand("odometry", std::move(patch));
+    result.summary.text = "slow test step";
+    return result;
+  }
+
+ private:
+  SlowOdometry slow_;
+};
+
 }  // namespace
+
+pipeline::StepRegistry withSlowOdometry(pipeline::StepRegistry registry, SlowOdometry slow) {
+  registry.implement("odometry", [slow](const nlohmann::json&) { return std::make_unique<SlowOdometryStep>(slow); });
+  return registry;
+}
 
 pipeline::Pipeline guiTestPipeline(pipeline::StepRegistry registry) {
   pipeline::PipelineOptions options;

@@ -19,6 +19,16 @@ namespace mapstation::test {
 // The pipeline as the GUI runs it: steps do not save the session (the operator saves, Ctrl+S).
 pipeline::Pipeline guiTestPipeline(pipeline::StepRegistry registry = pipeline::StepRegistry::standard());
 
+// A job for the tests to watch, cancel and refuse: "odometry" that reports `units` times,
+// sleeping `unit_ms` each, then moves every odometry pose `dz` metres up (one patch).
+struct SlowOdometry {
+  int units = 40;
+  int unit_ms = 15;
+  double dz = 1.0;
+};
+// `registry` with its "odometry" replaced by that step.
+pipeline::StepRegistry withSlowOdometry(pipeline::StepRegistry registry, SlowOdometry slow = {});
+
 // Where click() looks for its widget.
 enum class ClickScroll {
   AsDrawn,    // where the last frame drew it, scrolled into view or not
