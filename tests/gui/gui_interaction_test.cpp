@@ -186,6 +186,27 @@ TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {
   EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(guess));
 }
 
+TEST(GuiInteraction, AlignIsAStepRunOnDemandOnly) {
+  const pipeline::StepRegistry registry = pipeline::StepRegistry::standard();
+  EXPECT_TRUE(registry.isImplemented("align"));
+  EXPECT_EQ(registry.names(), pipeline::canonicalStepNames()) << "--batch and 'every step' never run align";
+  EXPECT_THROW(registry.parseStepList("align"), pipeline::UnknownStepError);
+  EXPECT_THROW(registry.create("align", nlohmann::json::object()), std::invalid_argument);  // which loop?
+  EXPECT_THROW(registry.create("align", {{"loop", 1}, {"voxel", 2}}), std::invalid_argument);
+  EXPECT_EQ(registry.create("align", {{"loop", 3}})->options(), (nlohmann::json{{"loop", 3}}));
+  // Through the JobRunner: a loop the session does not have fails the job and changes nothing.
+  const auto dir = test::freshTempDir("gui_align_unknown");
+  session::Session s = test::makeGuiTestSession(dir, 2, 1);
+  JobRunner jobs(test::guiTestPipeline());
+  ASSERT_EQ(jobs.start("align", s, {{"loop", 99}}), "");
+  jobs.wait();
+  auto finished = jobs.takeFinished();
+  ASSERT_TRUE(finished.has_value());
+  EXPECT_EQ(finished->outcome.status, pipeline::StepStatus::Failed);
+  EXPECT_NE(finished->outcome.message.find("no loop 99"), std::string::npos) << finished->outcome.message;
+  EXPECT_EQ(finished->command, nullptr);
+}
+
 TEST(GuiInteraction, ParameterEditsAreUndoable) {
   const auto dir = test::freshTempDir("gui_params");
   test::makeGuiTestSession(dir, 2, 0);
