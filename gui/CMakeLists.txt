@@ -68,6 +68,9 @@ add_library(mapstation_gui STATIC
   src/camera.cpp
   src/scene.cpp
   src/renderer.cpp
+  src/gl_program.cpp
+  src/gpu_buffer.cpp
+  src/render_signature.cpp
   src/png_image.cpp
   src/display_clouds.cpp
   src/session_scene.cpp
@@ -76,12 +79,19 @@ add_library(mapstation_gui STATIC
   src/panel_state.cpp
   src/panels.cpp
   src/option_widgets.cpp
+  src/loop_panel.cpp
+  src/shortcuts_panel.cpp
+  src/prompt_panels.cpp
   src/posegraph_panel.cpp
   src/plan_panel.cpp
   src/map_view.cpp
   src/map_editor.cpp
   src/map_editor_panel.cpp
   src/gui_app.cpp
+  src/gui_app_frame.cpp
+  src/gui_window.cpp
+  src/headless_keys.cpp
+  src/view_note.cpp
   src/gui_app_prompts.cpp
   src/gui_app_autosave.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})

@@ -11,20 +11,11 @@
 #include <cstdio>
 
 #include "mapstation/gui/step_panels.hpp"
+#include "panel_widgets.hpp"
+#include "prompt_panels.hpp"
 
 namespace mapstation::gui {
 namespace {
-
-using session::LoopStatus;
-
-void record(PanelState& state, const std::string& name) {
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  state.hit_boxes[name] = {a.x, a.y, b.x, b.y};
-}
-
-void tooltip(const char* text) {
-  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", text);
-}
 
 const char* stepTitle(const std::string& step) {
   if (step == "odometry") return "Odometry";
@@ -69,86 +60,11 @@ bool stepRunnable(const PanelContext& c, const std::string& step, std::string& w
 
 }  // namespace
 
-std::string loopStatusLabel(const session::LoopClosure& loop) {
-  std::string label = session::loopStatusName(loop.status);
-  if (loop.origin == session::LoopOrigin::Manual) return label + " (manual)";
-  return loop.status == LoopStatus::Accepted ? label + " (auto)" : label;
-}
-
-const std::vector<Shortcut>& shortcuts() {
-  static const std::vector<Shortcut> all = {
-      {"Ctrl+Z", "undo the last edit or step"},
-      {"Ctrl+Shift+Z / Ctrl+Y", "redo"},
-      {"Ctrl+S", "save the session (atomic; the previous file kept as .bak)"},
-      {"1 2 3 4 5", "view: map, graph, loops, grid, plan"},
-      {"T", "top view"},
-      {"F", "frame everything"},
-      {"A / R", "accept / reject the selected loop"},
-      {"Esc", "leave Add-loop mode, clear the selection"},
-      {"F1", "this help"},
-      {"F12", "save the window as a PNG ($MAPSTATION_CAPTURE, else mapstation-window.png)"},
-      {"Ctrl+Q", "quit"},
-      {"left drag", "orbit"},
-      {"right or middle drag, Shift+left drag", "pan"},
-      {"wheel", "zoom"},
-      {"click", "pick a scan, vertex, edge or loop"},
-      {"left drag (Map panel: a brush tool)", "paint the grid; one stroke is one undo"},
-      {"click / double-click (no-go polygon)", "add a vertex / add the last one and close"},
-      {"Enter / Esc (no-go polygon)", "close the polygon as no-go / cancel it"},
-  };
-  return all;
-}
-
-std::optional<session::LoopClosure> loopFromCurrentEstimate(const session::Session& session, session::ScanId from,
-                                                            session::ScanId to) {
-  const session::Scan* a = session.findScan(from);
-  const session::Scan* b = session.findScan(to);
-  if (!a || !b || from == to) return std::nullopt;
-  const auto pa = a->bestPose(), pb = b->bestPose();
-  if (!pa || !pb) return std::nullopt;
-  session::LoopClosure loop;
-  loop.from = from;
-  loop.to = to;
-  loop.measurement = pa->inverse() * (*pb);
-  loop.status = LoopStatus::Proposed;
-  loop.origin = session::LoopOrigin::Manual;
-  loop.method = "manual";
-  return loop;
-}
-
-void handleShortcuts(const PanelContext& c, PanelState& state, UiCommands& commands) {
-  ImGuiIO& io = ImGui::GetIO();
-  if (io.WantTextInput) return;  // typing in a field is not a shortcut
-  const bool ctrl = io.KeyCtrl;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Z, false)) (io.KeyShift ? commands.redo : commands.undo) = true;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Y, false)) commands.redo = true;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_S, false)) commands.save = true;
-  if (ctrl && ImGui::IsKeyPressed(GLFW_KEY_Q, false)) commands.quit = true;
-  if (ImGui::IsKeyPressed(GLFW_KEY_F1, false)) state.show_help = !state.show_help;
-  if (ImGui::IsKeyPressed(GLFW_KEY_F12, false)) commands.capture = true;
-  if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
-    state.adding_loop = false;
-    state.add_loop_picks.clear();
-    state.selected_loop.reset();
-    state.selected_scan.reset();
-  }
-  if (ctrl) return;
-  const View views[] = {View::Map, View::Graph, View::Loops, View::Grid, View::Plan};
-  for (int i = 0; i < 5; ++i) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_1 + i, false)) {
-      state.view = views[i];
-      state.request_frame = true;
-    }
-  }
-  if (ImGui::IsKeyPressed(GLFW_KEY_T, false)) state.request_top_view = true;
-  if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) state.request_frame = true;
-  if (state.selected_loop && c.has_session && c.session.findLoop(*state.selected_loop)) {
-    if (ImGui::IsKeyPressed(GLFW_KEY_A, false)) commands.edits.push_back(session::makeSetLoopStatusCommand(*state.selected_loop, LoopStatus::Accepted));
-    if (ImGui::IsKeyPressed(GLFW_KEY_R, false)) commands.edits.push_back(session::makeSetLoopStatusCommand(*state.selected_loop, LoopStatus::Rejected));
-  }
-}
-
 void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) {
+  // Always two lines high: the widgets below must not move when a job starts (a second click
+  // aimed at Run would land on whatever slid under it).
+  const float top = ImGui::GetCursorPosY();
+  const float height = ImGui::GetFrameHeightWithSpacing() + ImGui::GetTextLineHeightWithSpacing();
   if (c.job.running) {
     char overlay[128];
     std::snprintf(overlay, sizeof overlay, "%s %.0f%%  %.1f s", c.job.name.c_str(), 100.0 * c.job.fraction, c.job.elapsed_seconds);
@@ -159,7 +75,7 @@ void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) 
     if (ImGui::Button("Cancel")) commands.cancel_job = true;
     record(state, "job/cancel");
     ImGui::EndDisabled();
-    ImGui::TextWrapped("%s", c.job.text.c_str());
+    ImGui::TextUnformatted(c.job.text.c_str());  // one line (the full text in the log)
   } else if (c.loading.running) {
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "loading scans %.0f%%", 100.0 * c.loading.fraction);
@@ -167,6 +83,8 @@ void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) 
   } else {
     ImGui::TextDisabled("no job running");
   }
+  record(state, "job/bar");
+  ImGui::SetCursorPosY(std::max(ImGui::GetCursorPosY(), top + height));
 }
 
 void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
@@ -204,18 +122,20 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   tooltip("unsaved edits go to session.autosave.json beside session.json (never over it)");
   ImGui::TextWrapped("%s", s.folder.string().c_str());
   ImGui::Text("%zu scans (%zu shown), %zu edges, %zu loops", s.scans.size(), c.clouds_loaded, s.edges.size(), s.loop_closures.size());
-  ImGui::BeginDisabled(!c.stack.canUndo());
+  ImGui::BeginDisabled(!c.stack.canUndo() || c.job.running);
   if (ImGui::Button("Undo")) commands.undo = true;
   record(state, "session/undo");
   ImGui::EndDisabled();
   tooltip(c.stack.canUndo() ? ("undo: " + c.stack.undoLabel()).c_str() : "nothing to undo");
   ImGui::SameLine();
-  ImGui::BeginDisabled(!c.stack.canRedo());
+  ImGui::BeginDisabled(!c.stack.canRedo() || c.job.running);
   if (ImGui::Button("Redo")) commands.redo = true;
   record(state, "session/redo");
   ImGui::EndDisabled();
   tooltip(c.stack.canRedo() ? ("redo: " + c.stack.redoLabel()).c_str() : "nothing to redo");
-  if (ImGui::TreeNode("scans")) {
+  const bool scans_open = ImGui::TreeNode("scans");
+  record(state, "session/scans");
+  if (scans_open) {
     ImGuiListClipper clipper;
     clipper.Begin(static_cast<int>(s.scans.size()));
     while (clipper.Step()) {
@@ -225,7 +145,13 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
         char label[256];
         std::snprintf(label, sizeof label, "%lld  %s%s", static_cast<long long>(scan.id), scan.file.c_str(),
                       scan.bestPose() ? "" : "  (no pose)");
-        if (ImGui::Selectable(label, selected)) state.selected_scan = scan.id;
+        // A row selects its scan (and no loop, whose colours would hide it) and frames it.
+        if (ImGui::Selectable(label, selected)) {
+          state.selected_scan = scan.id;
+          state.selected_loop.reset();
+          state.request_frame_scan = scan.id;
+        }
+        record(state, "session/scan/" + std::to_string(scan.id));
       }
     }
     ImGui::TreePop();
@@ -242,13 +168,20 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   static const char* colorings[] = {"height", "intensity", "scan", "correction size"};
   int col = static_cast<int>(state.coloring);
   if (ImGui::Combo("colour", &col, colorings, 4)) state.coloring = static_cast<PointColoring>(col);
-  ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f");
+  // AlwaysClamp: a value typed after Ctrl+click stays in the range too (150000 as a point size
+  // froze the GUI for minutes).
+  ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp);
   tooltip("points higher than this above the highest pose are hidden; 0 shows all");
-  ImGui::SliderInt("point budget", &state.point_budget, 50000, 20000000, "%d", ImGuiSliderFlags_Logarithmic);
-  ImGui::SliderFloat("point size", &state.point_size, 1.0f, 6.0f, "%.0f");
+  ImGui::SliderInt("point budget", &state.point_budget, 50000, 20000000, "%d",
+                   ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  record(state, "view/point_budget");
+  ImGui::SliderFloat("point size", &state.point_size, 1.0f, 6.0f, "%.0f", ImGuiSliderFlags_AlwaysClamp);
+  record(state, "view/point_size");
   if (ImGui::Button("Top view")) state.request_top_view = true;
+  record(state, "view/top");
   ImGui::SameLine();
   if (ImGui::Button("Frame all")) state.request_frame = true;
+  record(state, "view/frame");
   ImGui::SameLine();  // on the buttons' line: the panels below keep their place
   ImGui::Checkbox("adaptive", &state.adaptive_budget);
   tooltip("while the camera moves, fewer points so the 3D view stays under the moving target "
@@ -288,21 +221,31 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
       if (drawOptionWidgets(c.registry.optionSpecs(step), edited)) text = edited.dump(2);
       ImGui::TreePop();
     }
+    // A settings change while a job runs would make its result stale: Apply waits for it.
+    ImGui::BeginDisabled(c.job.running);
     if (ImGui::Button("Apply parameters")) {
       try {
         nlohmann::json parsed = text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
         if (!parsed.is_object()) throw std::invalid_argument("parameters must be a JSON object");
         // Validate by building the step, so a typo is refused here rather than at Run.
         if (c.registry.isImplemented(step)) c.registry.create(step, parsed);
-        session::SessionPatch patch;
-        patch.settings[step] = parsed;
-        commands.edits.push_back(session::makePatchCommand("parameters of " + step, std::move(patch)));
+        const auto it = c.session.settings.find(step);
+        const bool unchanged = it == c.session.settings.end() ? parsed.empty() : *it == parsed;
+        if (unchanged) {
+          state.addLog(LogLevel::Info, "parameters of " + step + " unchanged: nothing to apply");
+        } else {
+          session::SessionPatch patch;
+          patch.settings[step] = parsed;
+          commands.edits.push_back(session::makePatchCommand("parameters of " + step, std::move(patch)));
+        }
         state.options_error.erase(step);
       } catch (const std::exception& e) {
         state.options_error[step] = e.what();
       }
     }
     record(state, step + "/apply");
+    ImGui::EndDisabled();
+    if (c.job.running) tooltip("a job is running: parameters apply when it has ended");
     ImGui::SameLine();
     if (ImGui::Button("Revert text")) text = current;
     if (state.options_error.count(step)) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", state.options_error[step].c_str());
@@ -320,250 +263,17 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
   ImGui::PopID();
 }
 
-void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
-  ImGui::PushID("loops");
-  drawStepPanel("loops", c, state, commands);  // "Propose loops" = run the loops step
-  if (!c.has_session) {
-    ImGui::PopID();
-    return;
-  }
-  const auto& s = c.session;
-  ImGui::Text("%zu proposed, %zu accepted, %zu rejected", s.countLoops(LoopStatus::Proposed),
-              s.countLoops(LoopStatus::Accepted), s.countLoops(LoopStatus::Rejected));
-  ImGui::RadioButton("all", &state.loop_filter, 0);
-  ImGui::SameLine();
-  ImGui::RadioButton("proposed", &state.loop_filter, 1);
-  ImGui::SameLine();
-  ImGui::RadioButton("accepted", &state.loop_filter, 2);
-  ImGui::SameLine();
-  ImGui::RadioButton("rejected", &state.loop_filter, 3);
-  if (ImGui::BeginTable("loop_table", 6, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV |
-                                                     ImGuiTableFlags_SizingFixedFit,
-                        ImVec2(0, ImGui::GetTextLineHeightWithSpacing() * 8))) {
-    ImGui::TableSetupColumn("id");
-    ImGui::TableSetupColumn("scans");
-    ImGui::TableSetupColumn("status");
-    ImGui::TableSetupColumn("fitness");
-    ImGui::TableSetupColumn("rmse");
-    ImGui::TableSetupColumn("score");
-    ImGui::TableHeadersRow();
-    for (const auto& loop : s.loop_closures) {
-      if (state.loop_filter != 0 && static_cast<int>(loop.status) != state.loop_filter - 1) continue;
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      char label[64];
-      std::snprintf(label, sizeof label, "%lld", static_cast<long long>(loop.id));
-      const bool selected = state.selected_loop && *state.selected_loop == loop.id;
-      if (ImGui::Selectable(label, selected, ImGuiSelectableFlags_SpanAllColumns)) {
-        state.selected_loop = loop.id;
-        state.selected_scan.reset();
-      }
-      record(state, "loops/row/" + std::to_string(loop.id));
-      ImGui::TableNextColumn();
-      ImGui::Text("%lld - %lld", static_cast<long long>(loop.from), static_cast<long long>(loop.to));
-      ImGui::TableNextColumn();
-      const Rgba col = loopStatusColor(loop.status);
-      ImGui::TextColored(ImVec4(col[0] / 255.f, col[1] / 255.f, col[2] / 255.f, 1), "%s", loopStatusLabel(loop).c_str());
-      record(state, "loops/status/" + std::to_string(loop.id));
-      if (!loop.reason.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", loop.reason.c_str());
-      ImGui::TableNextColumn();
-      ImGui::Text("%.2f", loop.fitness);
-      ImGui::TableNextColumn();
-      ImGui::Text("%.3f", loop.inlier_rmse);
-      ImGui::TableNextColumn();
-      // The score alone fits the 400 px panel; whether it was verified, and why, on hover and in
-      // the selected loop's line below.
-      ImGui::Text("%.2f", loop.score);
-      if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip("%s%s%s", loop.verified ? "verified" : "not verified", loop.reason.empty() ? "" : ": ",
-                          loop.reason.c_str());
-      }
-    }
-    ImGui::EndTable();
-  }
-  const session::LoopClosure* sel = state.selected_loop ? s.findLoop(*state.selected_loop) : nullptr;
-  if (sel) {
-    ImGui::TextWrapped("loop %lld: %s, score %.2f, %s%s%s", static_cast<long long>(sel->id), loopStatusLabel(*sel).c_str(),
-                       sel->score, sel->verified ? "verified" : "not verified", sel->reason.empty() ? "" : ": ",
-                       sel->reason.c_str());
-  }
-  ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Accepted);
-  if (ImGui::Button("Accept")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Accepted));
-  record(state, "loops/accept");
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!sel || sel->status == LoopStatus::Rejected);
-  if (ImGui::Button("Reject")) commands.edits.push_back(session::makeSetLoopStatusCommand(sel->id, LoopStatus::Rejected));
-  record(state, "loops/reject");
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!sel);
-  if (ImGui::Button("Delete")) {
-    commands.edits.push_back(session::makeRemoveLoopCommand(sel->id));
-    state.selected_loop.reset();
-  }
-  record(state, "loops/delete");
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!sel || !c.can_align || c.align.running);
-  if (ImGui::Button("Align")) commands.align_loop = sel->id;
-  record(state, "loops/align");
-  ImGui::EndDisabled();
-  tooltip(!c.can_align ? "this build has no core/registration" : c.align.running ? "aligning..." :
-          "re-register the two scans with point-to-plane ICP from the current measurement (one undo)");
-  if (sel) {
-    ImGui::TextColored(ImVec4(1, 0.24f, 0.78f, 1), "scan %lld", static_cast<long long>(sel->from));
-    ImGui::SameLine();
-    ImGui::TextColored(ImVec4(0, 0.9f, 1, 1), "scan %lld", static_cast<long long>(sel->to));
-    ImGui::SameLine();
-    ImGui::TextDisabled("(%s)", sel->method.c_str());
-  }
-  // Add loop: two picks in the 3D view, then the pair measured at the current estimate.
-  if (!state.adding_loop) {
-    if (ImGui::Button("Add loop")) {
-      state.adding_loop = true;
-      state.add_loop_picks.clear();
-    }
-    record(state, "loops/add");
-    tooltip("then click two scans in the 3D view");
-  } else {
-    ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: click scan %zu of 2 in the view", state.add_loop_picks.size() + 1);
-    if (ImGui::Button("Cancel add")) {
-      state.adding_loop = false;
-      state.add_loop_picks.clear();
-    }
-  }
-  ImGui::PopID();
-}
-
 void drawLogPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
   for (const auto& line : state.log) {
     const ImVec4 colour = line.level == LogLevel::Error ? ImVec4(1, 0.4f, 0.4f, 1)
                           : line.level == LogLevel::Warning ? ImVec4(1, 0.8f, 0.3f, 1)
                                                             : ImVec4(0.85f, 0.85f, 0.85f, 1);
-    ImGui::TextColored(colour, "%s", line.text.c_str());
+    ImGui::PushStyleColor(ImGuiCol_Text, colour);
+    ImGui::TextUnformatted(line.text.c_str());  // one line each; the window scrolls sideways
+    ImGui::PopStyleColor();
   }
   if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
 }
-
-void drawHelpPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
-  if (ImGui::BeginTable("shortcuts", 2, ImGuiTableFlags_RowBg)) {
-    for (const auto& s : shortcuts()) {
-      ImGui::TableNextRow();
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(s.keys);
-      ImGui::TableNextColumn();
-      ImGui::TextUnformatted(s.action);
-    }
-    ImGui::EndTable();
-  }
-  ImGui::Separator();
-  ImGui::TextWrapped("Colours: odometry edges blue, accepted loops green, proposed yellow, rejected red, suspect magenta; "
-                     "the selected loop's scans magenta and cyan; the plan orange.");
-  ImGui::Separator();
-  ImGui::TextWrapped("Grid editor (Map panel): obstacle / free / unknown paint those values. The eraser puts cells back to the "
-                     "map as it was opened (what the flatten produced, or the last save), so it removes your paint without "
-                     "guessing; 'unknown' marks cells as not observed. No-go zones are a separate layer (red), never walls: "
-                     "the no-go eraser clears only them. With a tool picked the left button edits (right/middle or Shift+left drag "
-                     "pans, the wheel zooms; pick 'navigate' to orbit and pick again). Ctrl+S writes the map (YAML + PGM) and "
-                     "<map>.nogo.png with the session.");
-  ImGui::TextWrapped("Unsaved edits are autosaved every %.0f s to session.autosave.json (and <map>.autosave.yaml for the "
-                     "grid), never over session.json; opening the session offers to recover them.",
-                     state.autosave_seconds);
-}
-
-namespace {
-
-// "Save changes?" when closing, or opening another session (state.open_after_prompt), with
-// unsaved edits. Hit boxes close/save, close/discard, close/cancel.
-void drawClosePrompt(const PanelContext& c, PanelState& state, UiCommands& commands) {
-  const char* title = "Unsaved changes";
-  if (state.close_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
-  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  const char* name = c.session.name.empty() ? "the session" : c.session.name.c_str();
-  if (state.open_after_prompt.empty()) {
-    ImGui::Text("Save the changes to %s before closing?", name);
-  } else {
-    ImGui::Text("Save the changes to %s before opening %s?", name, state.open_after_prompt.c_str());
-  }
-  if (c.stack.canUndo()) ImGui::TextDisabled("last edit: %s", c.stack.undoLabel().c_str());
-  auto choose = [&](PromptChoice choice) {
-    commands.close_choice = choice;
-    state.close_prompt = false;
-    ImGui::CloseCurrentPopup();
-  };
-  if (ImGui::Button("Save")) choose(PromptChoice::Save);
-  record(state, "close/save");
-  ImGui::SameLine();
-  if (ImGui::Button("Discard")) choose(PromptChoice::Discard);
-  record(state, "close/discard");
-  ImGui::SameLine();
-  if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
-  record(state, "close/cancel");
-  if (state.close_prompt && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
-  ImGui::EndPopup();
-}
-
-// Run flatten or plan while the grid has unsaved edits. Both read the map from disk: flatten's
-// result is a new map file, read in place of the edited one; the plan would ignore the unsaved
-// obstacles and no-go zones. Hit boxes <step>/save, <step>/discard, <step>/cancel.
-void drawGridStepPrompt(PanelState& state, UiCommands& commands) {
-  for (const char* step : {"flatten", "plan"}) {
-    const bool flatten = std::string(step) == "flatten";
-    const char* title = flatten ? "Flattening replaces the edited map" : "The plan reads the saved map";
-    const bool wanted = state.grid_step_prompt == step;
-    if (wanted && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
-    if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
-    ImGui::TextUnformatted(flatten ? "The grid map has unsaved edits. Flatten writes a new map and the session then shows it,\n"
-                                     "so edits not saved are lost (saved ones stay in the old map file)."
-                                   : "The grid map has unsaved edits (obstacles, free space, no-go zones). The plan is made\n"
-                                     "from the map on disk, so without saving it would not see them.");
-    auto choose = [&](PromptChoice choice) {
-      commands.grid_step_choice = choice;
-      ImGui::CloseCurrentPopup();
-    };
-    const std::string id(step);
-    if (ImGui::Button(flatten ? "Save edits first and run" : "Save edits first and plan")) choose(PromptChoice::Save);
-    record(state, id + "/save");
-    ImGui::SameLine();
-    if (ImGui::Button(flatten ? "Run and discard edits" : "Plan the saved map")) choose(PromptChoice::Discard);
-    record(state, id + "/discard");
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
-    record(state, id + "/cancel");
-    if (wanted && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
-    ImGui::EndPopup();
-  }
-}
-
-// "Recover unsaved changes?" when the opened session has an autosave. Hit boxes recover/recover,
-// recover/discard, recover/later.
-void drawRecoverPrompt(PanelState& state, UiCommands& commands) {
-  const char* title = "Recover unsaved changes";
-  if (state.recover_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
-  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  ImGui::TextUnformatted(state.recover_text.c_str());
-  auto choose = [&](PromptChoice choice) {
-    commands.recover_choice = choice;
-    state.recover_prompt = false;
-    ImGui::CloseCurrentPopup();
-  };
-  ImGui::BeginDisabled(!state.recover_possible);
-  if (ImGui::Button("Recover")) choose(PromptChoice::Recover);
-  record(state, "recover/recover");
-  ImGui::EndDisabled();
-  ImGui::SameLine();
-  if (ImGui::Button("Discard")) choose(PromptChoice::Discard);
-  record(state, "recover/discard");
-  tooltip("deletes the autosave");
-  ImGui::SameLine();
-  if (ImGui::Button("Later")) choose(PromptChoice::Later);
-  record(state, "recover/later");
-  tooltip("keeps the autosave and asks again the next time the session is opened");
-  ImGui::EndPopup();
-}
-
-}  // namespace
 
 void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
   const ImGuiIO& io = ImGui::GetIO();
@@ -571,13 +281,16 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   const float log_height = state.show_log ? 150.f : 0.f;
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImVec2(width, io.DisplaySize.y - log_height));
+  state.map_viewport = {width, 0.f, std::max(width + 1.f, io.DisplaySize.x), std::max(1.f, io.DisplaySize.y - log_height)};
   ImGui::Begin("MapStation", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   drawJobBar(c, state, commands);
   updatePlanAnimation(c, state, io.DeltaTime);  // plays on with the Plan section closed
   ImGui::Separator();
   if (ImGui::CollapsingHeader("Session", ImGuiTreeNodeFlags_DefaultOpen)) drawSessionPanel(c, state, commands);
   if (ImGui::CollapsingHeader("Loop closures", ImGuiTreeNodeFlags_DefaultOpen)) drawLoopPanel(c, state, commands);
-  if (ImGui::CollapsingHeader("View")) drawViewPanel(c, state, commands);
+  const bool view_open = ImGui::CollapsingHeader("View");
+  record(state, "header/view");
+  if (view_open) drawViewPanel(c, state, commands);
   if (ImGui::CollapsingHeader("Odometry")) drawStepPanel("odometry", c, state, commands);
   for (const char* step : {"posegraph", "refine", "flatten", "plan"}) {
     if (std::string(step) == "flatten" && state.editor.open_map_panel) {
@@ -607,7 +320,8 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   if (state.show_log) {
     ImGui::SetNextWindowPos(ImVec2(0, io.DisplaySize.y - log_height));
     ImGui::SetNextWindowSize(ImVec2(io.DisplaySize.x, log_height));
-    ImGui::Begin("Log", &state.show_log, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+    ImGui::Begin("Log", &state.show_log,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_HorizontalScrollbar);
     drawLogPanel(c, state, commands);
     ImGui::End();
   }
@@ -618,6 +332,8 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);
     ImGui::Begin("Help", &state.show_help);
+    const ImVec2 at = ImGui::GetWindowPos(), size = ImGui::GetWindowSize();
+    state.hit_boxes["help/window"] = {at.x, at.y, at.x + size.x, at.y + size.y};
     drawHelpPanel(c, state, commands);
     ImGui::End();
   }

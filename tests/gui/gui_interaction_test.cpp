@@ -108,34 +108,10 @@ TEST(GuiInteraction, AddLoopByPickingTwoScans) {
   EXPECT_TRUE(d.app->session().loop_closures.empty());
 }
 
-// A step that takes a while and reports as it goes; it moves every pose 1 m up.
-class SlowStep : public pipeline::Step {
- public:
-  std::string name() const override { return "odometry"; }
-  nlohmann::json options() const override { return nlohmann::json::object(); }
-  pipeline::StepResult run(const session::Session& snapshot, pipeline::Progress& progress) override {
-    for (int i = 0; i < 40; ++i) {
-      pipeline::throwIfCancelled(progress);
-      progress.report(i / 40.0, "unit " + std::to_string(i));
-      std::this_thread::sleep_for(std::chrono::milliseconds(15));
-    }
-    session::SessionPatch patch;
-    for (const auto& scan : snapshot.scans) {
-      session::Pose3 p = *scan.odometry;
-      p.translation().z() += 1.0;
-      patch.poses[session::PoseSet::Odometry][scan.id] = p;
-    }
-    pipeline::StepResult result;
-    result.command = session::makePatchCommand("odometry", std::move(patch));
-    result.summary.text = "slow test step";
-    return result;
-  }
-};
-
+// A step that takes a while and reports as it goes; it moves every pose 1 m up. Names only
+// otherwise: the other steps say "not implemented yet".
 pipeline::StepRegistry slowRegistry() {
-  pipeline::StepRegistry registry(pipeline::canonicalStepNames());
-  registry.implement("odometry", [](const nlohmann::json&) { return std::make_unique<SlowStep>(); });
-  return registry;
+  return test::withSlowOdometry(pipeline::StepRegistry(pipeline::canonicalStepNames()));
 }
 
 TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {
@@ -167,7 +143,7 @@ TEST(GuiInteraction, JobProgressAdvancesWhileFramesKeepComing) {
   EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
 }
 
-TEST(GuiInteraction, CancelAndStaleResultsAreNotApplied) {
+TEST(GuiInteraction, ACancelledJobChangesNothing) {
   const auto dir = test::freshTempDir("gui_job_cancel");
   test::makeGuiTestSession(dir, 3, 1);
   Driver d(test::guiTestPipeline(slowRegistry()));
@@ -181,18 +157,8 @@ TEST(GuiInteraction, CancelAndStaleResultsAreNotApplied) {
   EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
   EXPECT_FALSE(d.app->stack().canUndo());
 
-  // An edit while the job runs makes its result stale: refused, logged.
-  ASSERT_EQ(d.app->jobs().start("odometry", d.app->session()), "");
-  d.app->frame();
-  d.click("loops/row/1");
-  d.click("loops/accept");
-  d.app->jobs().wait();
-  d.frames(2);
-  EXPECT_NEAR(d.app->session().scans[0].odometry->translation().z(), 0.5, 1e-12);
-  EXPECT_EQ(d.app->session().findLoop(1)->status, LoopStatus::Accepted);
-  bool refused = false;
-  for (const auto& line : d.app->state().log) refused |= line.text.find("changed while odometry ran") != std::string::npos;
-  EXPECT_TRUE(refused);
+  // An edit while a job runs would make its result stale: the loop buttons wait for the job
+  // (gui_controls_tests), and the refusal itself is tested there on the JobRunner.
 }
 
 TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {
@@ -218,6 +184,27 @@ TEST(GuiInteraction, AlignReRegistersTheSelectedPair) {
   EXPECT_EQ(d.app->stack().undoLabel(), "align loop 1");
   d.key(GLFW_KEY_Z, true);
   EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(guess));
+}
+
+TEST(GuiInteraction, AlignIsAStepRunOnDemandOnly) {
+  const pipeline::StepRegistry registry = pipeline::StepRegistry::standard();
+  EXPECT_TRUE(registry.isImplemented("align"));
+  EXPECT_EQ(registry.names(), pipeline::canonicalStepNames()) << "--batch and 'every step' never run align";
+  EXPECT_THROW(registry.parseStepList("align"), pipeline::UnknownStepError);
+  EXPECT_THROW(registry.create("align", nlohmann::json::object()), std::invalid_argument);  // which loop?
+  EXPECT_THROW(registry.create("align", {{"loop", 1}, {"voxel", 2}}), std::invalid_argument);
+  EXPECT_EQ(registry.create("align", {{"loop", 3}})->options(), (nlohmann::json{{"loop", 3}}));
+  // Through the JobRunner: a loop the session does not have fails the job and changes nothing.
+  const auto dir = test::freshTempDir("gui_align_unknown");
+  session::Session s = test::makeGuiTestSession(dir, 2, 1);
+  JobRunner jobs(test::guiTestPipeline());
+  ASSERT_EQ(jobs.start("align", s, {{"loop", 99}}), "");
+  jobs.wait();
+  auto finished = jobs.takeFinished();
+  ASSERT_TRUE(finished.has_value());
+  EXPECT_EQ(finished->outcome.status, pipeline::StepStatus::Failed);
+  EXPECT_NE(finished->outcome.message.find("no loop 99"), std::string::npos) << finished->outcome.message;
+  EXPECT_EQ(finished->command, nullptr);
 }
 
 TEST(GuiInteraction, ParameterEditsAreUndoable) {

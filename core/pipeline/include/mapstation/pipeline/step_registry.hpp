@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mapstation/options/option_table.hpp"
@@ -40,6 +41,9 @@ class StepRegistry {
   // Sets the implementation of a known name and the specs of its options' field table (what
   // help, the CLI and the GUI show); throws UnknownStepError for an unknown one.
   void implement(const std::string& name, StepFactory factory, std::vector<options::OptionSpec> option_specs = {});
+  // A step run on demand only (the GUI's Align): created and run by name like the others, but not
+  // in names(), so `--batch` and "every step" never run it. Throws if the name exists already.
+  void addOnDemand(const std::string& name, StepFactory factory);
 
   const std::vector<std::string>& names() const { return names_; }
   bool contains(const std::string& name) const;
@@ -64,6 +68,8 @@ class StepRegistry {
   std::vector<std::string> names_;
   std::vector<StepFactory> factories_;  // parallel to names_; empty when not implemented
   std::vector<std::vector<options::OptionSpec>> specs_;  // parallel to names_
+  std::vector<std::pair<std::string, StepFactory>> on_demand_;
+  const StepFactory* onDemand(const std::string& name) const;  // nullptr when not one
 };
 
 }  // namespace mapstation::pipeline
