@@ -6,6 +6,8 @@ add_library(mapstation_geometry STATIC
   src/occupancy_grid.cpp
   src/sweep_deskew.cpp
   src/so3_jacobians.cpp
+  src/robust_kernel.cpp
+  src/voxel_downsample.cpp
 )
 target_include_directories(mapstation_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_geometry PUBLIC Eigen3::Eigen)

@@ -40,6 +40,7 @@ add_library(mapstation_io STATIC
   # grid maps (ROS map_server YAML + PGM/PNG, decoded with OpenCV)
   src/grid_map_io.cpp
   src/image_header.cpp
+  src/png_writer.cpp
 )
 target_include_directories(mapstation_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_io PUBLIC mapstation_geometry)
@@ -47,5 +48,5 @@ target_compile_options(mapstation_io PRIVATE ${MAPSTATION_WARNINGS})
 # PCL stays private: only pcl_clouds.cpp includes it, and only pcl_common + pcl_io are linked.
 target_include_directories(mapstation_io PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(mapstation_io PRIVATE ${PCL_LIBRARIES})
-# OpenCV decodes grid-map images in grid_map_io.cpp only.
+# OpenCV decodes grid-map images in grid_map_io.cpp and encodes PNGs in png_writer.cpp only.
 target_link_libraries(mapstation_io PRIVATE opencv_core opencv_imgcodecs)

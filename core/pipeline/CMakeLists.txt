@@ -8,7 +8,6 @@ add_library(mapstation_pipeline STATIC
   src/step_registry.cpp
   src/pipeline.cpp
   src/pipeline_report.cpp
-  src/voxel_downsample.cpp
   src/pose_export.cpp
   src/map_export.cpp
   src/session_file_export.cpp

@@ -19,4 +19,4 @@ add_library(mapstation_planning STATIC
 target_include_directories(mapstation_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mapstation_planning PUBLIC mapstation_geometry Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(mapstation_planning PRIVATE ${MAPSTATION_WARNINGS})
-target_link_libraries(mapstation_planning PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(mapstation_planning PRIVATE mapstation_io opencv_core opencv_imgproc opencv_imgcodecs)

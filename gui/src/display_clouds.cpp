@@ -5,7 +5,7 @@
 #include <random>
 
 #include "mapstation/io/point_cloud_io.hpp"
-#include "mapstation/pipeline/voxel_downsample.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 
 namespace mapstation::gui {
 
@@ -19,7 +19,7 @@ std::shared_ptr<const DisplayPoints> makeDisplayPoints(const geometry::PointClou
   const std::string problem = options.validate();
   if (!problem.empty()) throw std::invalid_argument("display cloud options: " + problem);
   const geometry::PointCloud reduced =
-      options.voxel_size > 0.0 ? pipeline::voxelDownsample(cloud, options.voxel_size) : geometry::PointCloud{};
+      options.voxel_size > 0.0 ? geometry::voxelDownsample(cloud, options.voxel_size) : geometry::PointCloud{};
   const geometry::PointCloud& source = options.voxel_size > 0.0 ? reduced : cloud;
   auto out = std::make_shared<DisplayPoints>();
   out->reserve(source.size());

@@ -1,1 +1,1 @@
-mapstation_add_test(geometry_tests SOURCES rotation_test.cpp se3_test.cpp se2_test.cpp point_cloud_test.cpp sweep_deskew_test.cpp so3_jacobians_test.cpp LIBS mapstation_geometry)
+mapstation_add_test(geometry_tests SOURCES rotation_test.cpp se3_test.cpp se2_test.cpp point_cloud_test.cpp sweep_deskew_test.cpp so3_jacobians_test.cpp robust_kernel_test.cpp voxel_key_test.cpp voxel_downsample_test.cpp LIBS mapstation_geometry)

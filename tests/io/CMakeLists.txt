@@ -50,3 +50,6 @@ mapstation_add_test(io_laz_oracle_tests
   SOURCES laz_oracle_test.cpp
   LIBS mapstation_io)
 target_compile_definitions(io_laz_oracle_tests PRIVATE MAPSTATION_LAZ_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
+# io::writePng, the one PNG writer (screenshots, grid pictures, masks, plans), decoded by OpenCV
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+mapstation_add_test(io_png_tests SOURCES png_writer_test.cpp LIBS mapstation_io opencv_core opencv_imgcodecs)

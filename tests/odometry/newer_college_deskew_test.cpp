@@ -16,6 +16,7 @@
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/kitti_bin.hpp"
 #include "mapstation/odometry/continuous_scan_alignment.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/odometry/scan_preprocessing.hpp"
 #include "mapstation/odometry/scan_to_map_icp.hpp"
 #include "mapstation/odometry/voxel_hash_map.hpp"
@@ -61,7 +62,7 @@ struct Samples {
 };
 Samples registrationSamples(const Frame& f) {
   Samples s;
-  for (std::size_t j : voxelDownsample(f.raw, selectInRange(f.raw, f.times, 0.5, 100.0), 0.4)) {
+  for (std::size_t j : geometry::voxelFirstPoints(f.raw, selectInRange(f.raw, f.times, 0.5, 100.0), 0.4)) {
     s.points.push_back(f.raw[j]);
     s.times.push_back(f.times[j]);
   }

@@ -1,3 +1,4 @@
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/odometry/scan_preprocessing.hpp"
 
 #include <gtest/gtest.h>
@@ -24,8 +25,8 @@ TEST(ScanPreprocessing, VoxelDownsampleKeepsOnePointPerVoxel) {
       {0.1, 0.1, 0.1}, {0.2, 0.2, 0.2}, {1.1, 0.1, 0.1}, {-0.1, 0.1, 0.1}, {1.9, 0.9, 0.9}};
   const std::vector<std::size_t> all = {0, 1, 2, 3, 4};
   // Voxels of 1 m: {0,1} share one, 2 and 4 share one, 3 is on the other side of x = 0.
-  EXPECT_EQ(voxelDownsample(points, all, 1.0), (std::vector<std::size_t>{0, 2, 3}));
-  EXPECT_EQ(voxelDownsample(points, {1, 4}, 1.0), (std::vector<std::size_t>{1, 4}));
+  EXPECT_EQ(geometry::voxelFirstPoints(points, all, 1.0), (std::vector<std::size_t>{0, 2, 3}));
+  EXPECT_EQ(geometry::voxelFirstPoints(points, {1, 4}, 1.0), (std::vector<std::size_t>{1, 4}));
 }
 
 TEST(ScanPreprocessing, DeskewMatchesTheConstantVelocityModel) {

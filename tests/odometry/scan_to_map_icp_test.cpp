@@ -59,9 +59,21 @@ TEST(IcpResiduals, PlaneFitAcceptsPlanesAndRejectsLines) {
 }
 
 TEST(IcpResiduals, GemanMcClureWeightFallsOffBeyondTheScale) {
-  EXPECT_DOUBLE_EQ(gemanMcClureWeight(0.0, 0.1), 1.0);
-  EXPECT_DOUBLE_EQ(gemanMcClureWeight(0.01, 0.1), 0.25);
-  EXPECT_LT(gemanMcClureWeight(1.0, 0.1), 1e-4);
+  using mapstation::geometry::RobustKernelType;
+  using mapstation::geometry::robustRho;
+  using mapstation::geometry::robustWeight;
+  EXPECT_DOUBLE_EQ(robustWeight(RobustKernelType::GemanMcClure, 0.1, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(robustWeight(RobustKernelType::GemanMcClure, 0.1, 0.01), 0.25);
+  EXPECT_LT(robustWeight(RobustKernelType::GemanMcClure, 0.1, 1.0), 1e-4);
+  // The odometry's numbers before the kernels were shared, to the bit: w = c^4 / (c^2 + s)^2 and
+  // the half cost 0.5 c^2 s / (c^2 + s).
+  for (double c : {0.1, 0.3, 1.7}) {
+    for (double s : {1e-6, 0.004, 0.09, 0.5, 12.0}) {
+      const double c2 = c * c, d = c2 + s;
+      EXPECT_EQ(robustWeight(RobustKernelType::GemanMcClure, c, s), (c2 * c2) / (d * d));
+      EXPECT_EQ(0.5 * robustRho(RobustKernelType::GemanMcClure, c, s), 0.5 * c2 * s / (c2 + s));
+    }
+  }
 }
 
 class ScanToMapIcpTest : public ::testing::Test {

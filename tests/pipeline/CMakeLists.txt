@@ -5,7 +5,6 @@ mapstation_add_test(pipeline_tests
     tiny_session.cpp
     pipeline_test.cpp
     console_progress_test.cpp
-    voxel_downsample_test.cpp
     pose_export_test.cpp
     map_export_test.cpp
     session_file_export_test.cpp

@@ -2,6 +2,8 @@
 // non-positive-definite information, gauge handling, the callback, and bad inputs.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -306,6 +308,27 @@ TEST(RobustKernel, RhoAndWeightAreConsistent) {
     }
     EXPECT_EQ(robustKernelFromName(robustKernelName(type)), type);
   }
+}
+
+// The pose graph's kernels (g2o's convention, no 1/2) as they were before they were shared with
+// registration, odometry and refinement: the values must match to the bit.
+TEST(RobustKernel, KeepsG2oConventionNumbers) {
+  for (double d : {0.5, 1.0, 2.0, 3.0}) {
+    const double d2 = d * d;
+    for (double s : {1e-6, 0.1, 1.0, 4.0, 9.0, 50.0}) {
+      const RobustKernel none{RobustKernelType::None, d}, huber{RobustKernelType::Huber, d},
+          cauchy{RobustKernelType::Cauchy, d};
+      EXPECT_EQ(none.rho(s), s);
+      EXPECT_EQ(none.weight(s), 1.0);
+      EXPECT_EQ(huber.rho(s), s <= d2 ? s : 2.0 * d * std::sqrt(s) - d2);
+      EXPECT_EQ(huber.weight(s), s <= d2 ? 1.0 : d / std::sqrt(s));
+      EXPECT_EQ(cauchy.rho(s), d2 * std::log1p(s / d2));
+      EXPECT_EQ(cauchy.weight(s), 1.0 / (1.0 + s / d2));
+    }
+  }
+  // Tukey and Geman-McClure are geometry's, but not options of the pose graph.
+  EXPECT_FALSE(robustKernelFromName("tukey"));
+  EXPECT_FALSE(robustKernelFromName("geman_mcclure"));
 }
 
 }  // namespace

@@ -19,7 +19,7 @@
 #include <string>
 
 #include "../odometry/balm_keyframes.hpp"
-#include "mapstation/pipeline/voxel_downsample.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/refine/map_quality.hpp"
 #include "mapstation/refine/multiview_ndt.hpp"
 #include "synthetic_scans.hpp"
@@ -80,7 +80,7 @@ std::vector<std::vector<Eigen::Vector3d>> subsampled(const mapstation::test::Bal
     } else {
       mapstation::geometry::PointCloud xyz;
       xyz.points = cloud.points;
-      scans.push_back(mapstation::pipeline::voxelDownsample(xyz, voxel).points);
+      scans.push_back(mapstation::geometry::voxelDownsample(xyz, voxel).points);
     }
   }
   return scans;

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "../odometry/balm_keyframes.hpp"
-#include "mapstation/pipeline/voxel_downsample.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/refine/map_quality.hpp"
 #include "mapstation/refine/multiview_ndt.hpp"
 #include "test_data.hpp"
@@ -20,7 +20,7 @@ TEST(RefineBalm, MapGetsSharperThanTheLioPoses) {
   for (std::size_t i = 0; i < data.scans.size(); ++i) {
     mapstation::geometry::PointCloud xyz;
     xyz.points = data.scans[i].points;
-    problem.scans.push_back(mapstation::pipeline::voxelDownsample(xyz, 0.15).points);
+    problem.scans.push_back(mapstation::geometry::voxelDownsample(xyz, 0.15).points);
     problem.poses.push_back(data.reference[i].pose);
   }
   mr::RefineOptions o;

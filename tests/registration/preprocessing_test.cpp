@@ -81,3 +81,26 @@ TEST(RegistrationPreprocessing, RobustKernelWeightsAreTheCostDerivatives) {
   }
   EXPECT_FALSE(reg::robustKernelFromName("welsch"));
 }
+
+// Registration minimises (1/2) sum rho: its costs are half of geometry's kernels. These are the
+// formulas it had before the kernels were shared; the values must match to the bit.
+TEST(RegistrationPreprocessing, RobustKernelKeepsItsHalfCostConvention) {
+  for (double c : {0.05, 0.1, 0.3, 1.0}) {
+    const double c2 = c * c;
+    for (double s : {1e-6, 0.001, 0.0025, 0.01, 0.09, 0.5, 4.0}) {
+      const reg::RobustKernel none{reg::RobustKernelType::None, c}, huber{reg::RobustKernelType::Huber, c},
+          cauchy{reg::RobustKernelType::Cauchy, c}, tukey{reg::RobustKernelType::Tukey, c};
+      EXPECT_EQ(none.cost(s), 0.5 * s);
+      EXPECT_EQ(none.weight(s), 1.0);
+      EXPECT_EQ(huber.cost(s), s <= c2 ? 0.5 * s : c * std::sqrt(s) - 0.5 * c2);
+      EXPECT_EQ(huber.weight(s), s <= c2 ? 1.0 : c / std::sqrt(s));
+      EXPECT_EQ(cauchy.cost(s), 0.5 * c2 * std::log1p(s / c2));
+      EXPECT_EQ(cauchy.weight(s), 1.0 / (1.0 + s / c2));
+      const double u = 1.0 - s / c2;
+      EXPECT_EQ(tukey.cost(s), s >= c2 ? c2 / 6.0 : c2 / 6.0 * (1.0 - u * u * u));
+      EXPECT_EQ(tukey.weight(s), s >= c2 ? 0.0 : u * u);
+    }
+  }
+  // Geman-McClure is geometry's, but not one of registration's options.
+  EXPECT_FALSE(reg::robustKernelFromName("geman_mcclure"));
+}

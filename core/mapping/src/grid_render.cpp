@@ -1,11 +1,10 @@
 #include "mapstation/mapping/grid_render.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
+#include "mapstation/io/png_writer.hpp"
 #include "mapstation/mapping/grid_edits.hpp"
 
 namespace mapstation::mapping {
@@ -36,9 +35,8 @@ void writeGridPng(const std::filesystem::path& file, const GridLayers& layers, c
                         static_cast<int>((g.height - 1 - cell.y() + 0.5 - offset.y()) * s));
   }
   if (points.size() >= 2) cv::polylines(image, points, false, cv::Scalar(220, 80, 0), std::max(1, s), cv::LINE_AA);
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", image, png)) io::fail(file, "could not encode the picture as PNG");
-  io::writeFileAtomically(file, std::string(png.begin(), png.end()));
+  io::writePng(file, image.cols, image.rows, 3, std::vector<std::uint8_t>(image.datastart, image.dataend),
+               io::ChannelOrder::Bgr);
 }
 
 }  // namespace mapstation::mapping

@@ -6,8 +6,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
+#include "mapstation/io/png_writer.hpp"
 
 namespace mapstation::mapping {
 
@@ -53,15 +53,13 @@ void writeNoGoMaskFor(const std::filesystem::path& yaml, const NoGoMask& mask) {
       mask.nogo.size() != static_cast<std::size_t>(mask.width) * mask.height) {
     io::fail(file, "cannot write an empty or inconsistent no-go mask");
   }
-  cv::Mat image(mask.height, mask.width, CV_8UC1);
+  std::vector<std::uint8_t> image(mask.nogo.size());  // grey, top row first: image top row = grid top row
   for (int r = 0; r < mask.height; ++r) {
     const std::uint8_t* src = mask.nogo.data() + static_cast<std::size_t>(r) * mask.width;
-    std::uint8_t* dst = image.ptr<std::uint8_t>(mask.height - 1 - r);
+    std::uint8_t* dst = image.data() + static_cast<std::size_t>(mask.height - 1 - r) * mask.width;
     for (int c = 0; c < mask.width; ++c) dst[c] = src[c] ? 0 : 255;
   }
-  std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", image, png)) io::fail(file, "could not encode the no-go mask as PNG");
-  io::writeFileAtomically(file, std::string(png.begin(), png.end()));
+  io::writePng(file, mask.width, mask.height, 1, image);
 }
 
 }  // namespace mapstation::mapping

@@ -69,7 +69,7 @@ ContinuousAlignmentResult alignScanContinuous(const std::vector<Eigen::Vector3d>
       const double tau = times[i] - t_end;
       Eigen::Matrix<double, 1, 12> J;
       J << J_end, tau * J_end;
-      const double w = gemanMcClureWeight(r * r, scale);
+      const double w = geometry::robustWeight(geometry::RobustKernelType::GemanMcClure, scale, r * r);
       H.noalias() += w * J.transpose() * J;
       g.noalias() += (w * r) * J.transpose();
       squares += r * r;

@@ -56,10 +56,4 @@ Eigen::Vector3d pointToPointResidual(const geometry::Pose3& T, const Eigen::Vect
   return T * p - q;
 }
 
-double gemanMcClureWeight(double squared_residual, double scale) {
-  const double c2 = scale * scale;
-  const double d = c2 + squared_residual;
-  return (c2 * c2) / (d * d);
-}
-
 }  // namespace mapstation::odometry

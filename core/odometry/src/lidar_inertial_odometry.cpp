@@ -10,6 +10,7 @@
 
 #include "mapstation/geometry/rotation.hpp"
 #include "mapstation/odometry/icp_residuals.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/odometry/scan_preprocessing.hpp"
 #include "mapstation/odometry/scan_to_map_icp.hpp"
 
@@ -221,7 +222,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
     if (!still) warn(init.message);
     s.initialized = true;
 
-    const std::vector<std::size_t> frame_idx = voxelDownsample(points, in_range, 0.5 * o.map_voxel_size);
+    const std::vector<std::size_t> frame_idx = geometry::voxelFirstPoints(points, in_range, 0.5 * o.map_voxel_size);
     std::vector<Vector3d> frame;
     frame.reserve(frame_idx.size());
     for (std::size_t i : frame_idx) frame.push_back(s.initial_pose * points[i]);
@@ -286,7 +287,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
     for (std::size_t i : idx) out.push_back(deskewer ? (*deskewer)(points[i], i) : points[i]);
     return out;
   };
-  const std::vector<std::size_t> source_idx = voxelDownsample(points, in_range, o.voxel_size);
+  const std::vector<std::size_t> source_idx = geometry::voxelFirstPoints(points, in_range, o.voxel_size);
   result.source_points = source_idx.size();
   const std::vector<Vector3d> source_lidar = prepared(source_idx);
   std::vector<Vector3d> source_imu(source_lidar.size());
@@ -333,7 +334,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
       Vector6d J;
       J.head<3>() = source_imu[i].cross(xj.R.transpose() * m.plane.normal);
       J.tail<3>() = m.plane.normal;
-      const double w = gemanMcClureWeight(r * r, o.kernel_scale) * inv_sigma2;
+      const double w = geometry::robustWeight(geometry::RobustKernelType::GemanMcClure, o.kernel_scale, r * r) * inv_sigma2;
       HtWH.noalias() += w * J * J.transpose();
       HtWr.noalias() += (w * r) * J;
       ++matched;
@@ -373,7 +374,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
     RowJacobian J;
     const double r = pointToPlaneResidual(pose, source_lidar[i], m.plane, &J);
     if (std::abs(r) > o.max_correspondence_distance) continue;
-    const double w = gemanMcClureWeight(r * r, o.kernel_scale);
+    const double w = geometry::robustWeight(geometry::RobustKernelType::GemanMcClure, o.kernel_scale, r * r);
     hessian.noalias() += w * J.transpose() * J;
     weighted_squares += w * r * r;
     weights += w;
@@ -393,7 +394,7 @@ LioScanResult LidarInertialOdometry::registerScan(const std::vector<Vector3d>& p
   result.information = hessian / variance;
 
   // --- Map update with the undistorted, thinned points at the updated pose. --------------------
-  const std::vector<std::size_t> frame_idx = voxelDownsample(points, in_range, 0.5 * o.map_voxel_size);
+  const std::vector<std::size_t> frame_idx = geometry::voxelFirstPoints(points, in_range, 0.5 * o.map_voxel_size);
   std::vector<Vector3d> frame = prepared(frame_idx);
   for (Vector3d& p : frame) p = pose * p;
   s.map.insert(frame);

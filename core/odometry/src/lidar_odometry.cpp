@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mapstation/odometry/adaptive_threshold.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/odometry/scan_preprocessing.hpp"
 #include "mapstation/odometry/scan_to_map_icp.hpp"
 #include "mapstation/registration/kdtree.hpp"
@@ -228,7 +229,7 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
       // The first interval, capped like the prediction: a long first gap says nothing about speed.
       s.size(predicted_dt);
       std::vector<Eigen::Vector3d> first;
-      for (std::size_t i : voxelDownsample(s.first_scan, indexRange(s.first_scan.size()), 0.5 * s.map_voxel)) {
+      for (std::size_t i : geometry::voxelFirstPoints(s.first_scan, indexRange(s.first_scan.size()), 0.5 * s.map_voxel)) {
         first.push_back(s.trajectory.front().pose * s.first_scan[i]);
       }
       s.map.insert(first);
@@ -239,8 +240,8 @@ ScanResult LidarOdometry::registerScan(const std::vector<Eigen::Vector3d>& point
   }
   // Two thinnings (as in KISS-ICP): a coarse one for registration speed and a finer one (half a map
   // voxel, so several points land in each voxel) to feed the map.
-  const std::vector<std::size_t> source_idx = voxelDownsample(points, in_range, s.voxel);
-  const std::vector<std::size_t> frame_idx = voxelDownsample(points, in_range, 0.5 * s.map_voxel);
+  const std::vector<std::size_t> source_idx = geometry::voxelFirstPoints(points, in_range, s.voxel);
+  const std::vector<std::size_t> frame_idx = geometry::voxelFirstPoints(points, in_range, 0.5 * s.map_voxel);
   result.source_points = source_idx.size();
   if (source_idx.size() < kMinScanPoints) {
     return failWithPrediction(ScanStatus::TooFewPoints, "only " + std::to_string(source_idx.size()) +

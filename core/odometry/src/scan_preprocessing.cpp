@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "voxel_index.hpp"
 
 namespace mapstation::odometry {
 
@@ -52,21 +51,6 @@ std::string checkScanInput(const std::vector<Eigen::Vector3d>& points, const std
     return "scan end time does not increase (previous scan ended later)";
   }
   return {};
-}
-
-std::vector<std::size_t> voxelDownsample(const std::vector<Eigen::Vector3d>& points,
-                                         const std::vector<std::size_t>& candidates, double voxel_size) {
-  detail::VoxelIndex index;
-  index.reserve(std::min<std::size_t>(candidates.size(), 1u << 20));
-  const double inverse = 1.0 / voxel_size;
-  std::vector<std::size_t> kept;
-  kept.reserve(candidates.size() / 4 + 16);
-  for (std::size_t i : candidates) {
-    bool added = false;
-    index.findOrAdd(detail::voxelKeyOf(points[i], inverse), added);
-    if (added) kept.push_back(i);
-  }
-  return kept;
 }
 
 ScanDeskewer::ScanDeskewer(const std::vector<double>& times, const geometry::Vector6d& velocity) : times_(times) {

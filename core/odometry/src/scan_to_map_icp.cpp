@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/geometry/normal_equations.hpp"
 #include "mapstation/odometry/icp_residuals.hpp"
 
 namespace mapstation::odometry {
@@ -32,33 +33,9 @@ struct Correspondence {
   Eigen::Vector3d target;  // the nearest map point otherwise
 };
 
-// Sums of one linearization: the normal equations H delta = -g of the robust least squares
-// problem min sum rho(r_i), solved by iteratively reweighted least squares (H = sum J^T w J,
-// g = sum J^T w r, with w the kernel weight at the current residual).
-struct NormalEquations {
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
-  double cost = 0.0;                 // sum of rho(r), the robust cost
-  double weighted_squares = 0.0;     // sum w r^2
-  double weighted_dimensions = 0.0;  // sum w * (residual dimension)
-  double squares = 0.0;              // sum r^2 (unweighted, for the rmse)
-  std::size_t dimensions = 0;
-
-  void add(const NormalEquations& o) {
-    H += o.H;
-    g += o.g;
-    cost += o.cost;
-    weighted_squares += o.weighted_squares;
-    weighted_dimensions += o.weighted_dimensions;
-    squares += o.squares;
-    dimensions += o.dimensions;
-  }
-};
-
-double gemanMcClureCost(double squared_residual, double scale) {
-  const double c2 = scale * scale;
-  return 0.5 * c2 * squared_residual / (c2 + squared_residual);
-}
+// Sums of one linearization (geometry's normal equations): H delta = -g of the robust least
+// squares problem min sum rho(r_i), solved by iteratively reweighted least squares.
+using NormalEquations = geometry::PoseNormalEquations;
 
 // Runs body(begin, end) over [0, n), serially or in the arena.
 template <typename Body>
@@ -123,57 +100,48 @@ void linearizeRange(const std::vector<Eigen::Vector3d>& source, const std::vecto
     if (corr.is_plane) {
       RowJacobian J;
       const double r = pointToPlaneResidual(T, p, corr.plane, &J);
-      const double w = gemanMcClureWeight(r * r, c);
+      const double w = geometry::robustWeight(geometry::RobustKernelType::GemanMcClure, c, r * r);
+      // Summed as it always was ((w r) r, not w (r r)), so not through ne.add.
       ne.H.noalias() += w * J.transpose() * J;
       ne.g.noalias() += (w * r) * J.transpose();
-      ne.cost += gemanMcClureCost(r * r, c);
+      ne.cost += 0.5 * geometry::robustRho(geometry::RobustKernelType::GemanMcClure, c, r * r);
       ne.weighted_squares += w * r * r;
       ne.weighted_dimensions += w;
       ne.squares += r * r;
       ne.dimensions += 1;
+      ++ne.count;
     } else {
       // No plane (an edge, a pole, clutter): pull towards the nearest point instead.
       PointJacobian J;
       const Eigen::Vector3d r = pointToPointResidual(T, p, corr.target, &J);
       const double r2 = r.squaredNorm();
-      const double w = gemanMcClureWeight(r2, c);
-      ne.H.noalias() += w * J.transpose() * J;
-      ne.g.noalias() += w * J.transpose() * r;
-      ne.cost += gemanMcClureCost(r2, c);
-      ne.weighted_squares += w * r2;
-      ne.weighted_dimensions += 3.0 * w;
-      ne.squares += r2;
-      ne.dimensions += 3;
+      const double w = geometry::robustWeight(geometry::RobustKernelType::GemanMcClure, c, r2);
+      ne.add(J, r, r2, w, 0.5 * geometry::robustRho(geometry::RobustKernelType::GemanMcClure, c, r2));
     }
   }
 }
 
 // The sums run over fixed blocks of matches, added in block order, whether the blocks are filled
-// serially or by the arena's threads: floating-point addition is not associative, and a reduction
-// whose split depends on work stealing would make threaded poses differ from serial ones (and from
-// run to run) in the last bits, which the iterations then amplify.
+// serially or by the arena's threads (geometry::sumInFixedBlocks says why).
 constexpr std::size_t kLinearizeBlock = 1024;
 
 NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const std::vector<Correspondence>& matches,
                           const Pose3& T, double c, tbb::task_arena* arena) {
-  const std::size_t blocks = (matches.size() + kLinearizeBlock - 1) / kLinearizeBlock;
-  std::vector<NormalEquations> partial(blocks);
-  auto fill = [&](std::size_t b) {
-    linearizeRange(source, matches, b * kLinearizeBlock, std::min(matches.size(), (b + 1) * kLinearizeBlock), T, c,
-                   partial[b]);
-  };
-  if (!arena || blocks < 2) {
-    for (std::size_t b = 0; b < blocks; ++b) fill(b);
-  } else {
+  const auto run = [&](std::size_t blocks, const auto& job) {
+    if (!arena || blocks < 2) {
+      for (std::size_t b = 0; b < blocks; ++b) job(b);
+      return;
+    }
     arena->execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t b = r.begin(); b < r.end(); ++b) fill(b);
+        for (std::size_t b = r.begin(); b < r.end(); ++b) job(b);
       });
     });
-  }
-  NormalEquations total;
-  for (const NormalEquations& p : partial) total.add(p);
-  return total;
+  };
+  return geometry::sumInFixedBlocks<NormalEquations>(
+      matches.size(), kLinearizeBlock, run, [&](std::size_t begin, std::size_t end, NormalEquations& ne) {
+        linearizeRange(source, matches, begin, end, T, c, ne);
+      });
 }
 
 double meanRange(const std::vector<Eigen::Vector3d>& points) {

@@ -5,12 +5,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "voxel_index.hpp"
+#include "mapstation/geometry/voxel_key.hpp"
 
 namespace mapstation::odometry {
 
-using detail::VoxelIndex;
-using detail::VoxelKey;
+using geometry::VoxelIndex;
+using geometry::VoxelKey;
 
 struct VoxelHashMap::Impl {
   double voxel_size = 1.0;
@@ -54,7 +54,7 @@ std::size_t VoxelHashMap::insert(const std::vector<Eigen::Vector3d>& world_point
   for (const Eigen::Vector3d& p : world_points) {
     if (!p.allFinite()) continue;
     bool added = false;
-    const auto slot = static_cast<std::size_t>(m.index.findOrAdd(detail::voxelKeyOf(p, m.inverse_size), added));
+    const auto slot = static_cast<std::size_t>(m.index.findOrAdd(geometry::voxelKeyOf(p, m.inverse_size), added));
     if (added) {
       m.points.resize(m.points.size() + static_cast<std::size_t>(m.max_points));
       m.counts.push_back(0);
@@ -109,7 +109,7 @@ int VoxelHashMap::nearestNeighbours(const Eigen::Vector3d& query, int k, double 
   const Impl& m = *impl_;
   if (k < 1 || m.index.size() == 0 || !query.allFinite()) return 0;
   k = std::min(k, kMaxNeighbours);
-  const VoxelKey centre = detail::voxelKeyOf(query, m.inverse_size);
+  const VoxelKey centre = geometry::voxelKeyOf(query, m.inverse_size);
   double bound = max_distance * max_distance;  // the k-th best so far once k are found
   int found = 0;
 

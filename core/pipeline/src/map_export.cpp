@@ -3,7 +3,7 @@
 #include <cmath>
 #include <optional>
 
-#include "mapstation/pipeline/voxel_downsample.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -46,7 +46,7 @@ geometry::PointCloud buildMergedMap(const Session& session, const MapExportOptio
 
   MapExportReport local;
   MapExportReport& r = report ? *report : local;
-  std::optional<VoxelAccumulator> voxels;
+  std::optional<geometry::VoxelAccumulator> voxels;
   if (options.voxel_size > 0.0) voxels.emplace(options.voxel_size);
   geometry::PointCloud merged;
 

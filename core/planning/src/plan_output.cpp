@@ -1,7 +1,6 @@
 #include "mapstation/planning/plan_output.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -9,6 +8,8 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+
+#include "mapstation/io/png_writer.hpp"
 
 namespace mapstation::planning {
 
@@ -181,13 +182,7 @@ void writePlanImage(const std::filesystem::path& png, const geometry::OccupancyG
     cv::line(img, toImage(plan.path[i - 1]), toImage(plan.path[i]), colour, thick, cv::LINE_AA);
   }
   if (!plan.path.empty()) cv::circle(img, toImage(plan.path.front()), 4 * thick + 2, cv::Scalar(0, 180, 0), cv::FILLED);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(png.string(), img);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw std::runtime_error(png.string() + ": cannot write the plan image");
+  io::writePng(png, img.cols, img.rows, 3, std::vector<std::uint8_t>(img.datastart, img.dataend), io::ChannelOrder::Bgr);
 }
 
 }  // namespace mapstation::planning

@@ -5,41 +5,15 @@
 
 namespace mapstation::posegraph {
 
-const char* robustKernelName(RobustKernelType type) {
-  switch (type) {
-    case RobustKernelType::None: return "none";
-    case RobustKernelType::Huber: return "huber";
-    case RobustKernelType::Cauchy: return "cauchy";
-  }
-  return "none";
-}
-
 std::optional<RobustKernelType> robustKernelFromName(const std::string& name) {
-  if (name == "none") return RobustKernelType::None;
-  if (name == "huber") return RobustKernelType::Huber;
-  if (name == "cauchy") return RobustKernelType::Cauchy;
+  const auto type = geometry::robustKernelFromName(name);
+  if (type == RobustKernelType::None || type == RobustKernelType::Huber || type == RobustKernelType::Cauchy) return type;
   return std::nullopt;
 }
 
-double RobustKernel::rho(double s) const {
-  const double d2 = scale * scale;
-  switch (type) {
-    case RobustKernelType::None: return s;
-    case RobustKernelType::Huber: return s <= d2 ? s : 2.0 * scale * std::sqrt(s) - d2;
-    case RobustKernelType::Cauchy: return d2 * std::log1p(s / d2);
-  }
-  return s;
-}
+double RobustKernel::rho(double s) const { return geometry::robustRho(type, scale, s); }
 
-double RobustKernel::weight(double s) const {
-  const double d2 = scale * scale;
-  switch (type) {
-    case RobustKernelType::None: return 1.0;
-    case RobustKernelType::Huber: return s <= d2 ? 1.0 : scale / std::sqrt(s);
-    case RobustKernelType::Cauchy: return 1.0 / (1.0 + s / d2);
-  }
-  return 1.0;
-}
+double RobustKernel::weight(double s) const { return geometry::robustWeight(type, scale, s); }
 
 void Graph::addVertex(VertexId id, bool fixed) {
   auto [it, inserted] = vertices.emplace(id, fixed);

@@ -13,6 +13,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "mapstation/geometry/normal_equations.hpp"
+#include "mapstation/geometry/robust_kernel.hpp"
 #include "mapstation/geometry/rotation.hpp"
 #include "mapstation/refine/bucket_grid.hpp"
 #include "mapstation/refine/point_to_bucket.hpp"
@@ -26,21 +28,22 @@ using geometry::Vector6d;
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// The normal equations of one scan's point terms (its own 6x6 block: a bucket's mean is held
-// fixed within an iteration, so a point term involves only its scan's pose).
-struct ScanSystem {
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
-  double cost = 0.0;
-  std::size_t points = 0;
-};
+// The normal equations of one scan's point terms (geometry's; its own 6x6 block: a bucket's mean
+// is held fixed within an iteration, so a point term involves only its scan's pose). `count` is
+// the point terms.
+using ScanSystem = geometry::PoseNormalEquations;
 
-// Cauchy: rho(s) = c^2 ln(1 + s / c^2) on the squared Mahalanobis distance s; rho'(s) weighs the
-// point in the normal equations (iteratively reweighted least squares).
+// Cauchy (geometry's robust kernel, rho(s) = c^2 ln(1 + s / c^2)) on the squared Mahalanobis
+// distance s; rho'(s) weighs the point in the normal equations (iteratively reweighted least
+// squares). A zero scale means plain least squares.
 struct Kernel {
-  double c2 = 0.0;  // 0 = plain least squares
-  double cost(double s) const { return c2 > 0.0 ? c2 * std::log1p(s / c2) : s; }
-  double weight(double s) const { return c2 > 0.0 ? 1.0 / (1.0 + s / c2) : 1.0; }
+  geometry::RobustKernelType type = geometry::RobustKernelType::None;
+  double scale = 0.0;
+  static Kernel cauchy(double scale) {
+    return {scale * scale > 0.0 ? geometry::RobustKernelType::Cauchy : geometry::RobustKernelType::None, scale};
+  }
+  double cost(double s) const { return geometry::robustRho(type, scale, s); }
+  double weight(double s) const { return geometry::robustWeight(type, scale, s); }
 };
 
 // The point terms of one scan (point_to_bucket.hpp), cost and optionally normal equations.
@@ -59,7 +62,7 @@ ScanSystem scanTerms(const std::vector<Eigen::Vector3d>& points, const Pose3& po
     const Eigen::Vector3d We = b.information * e;
     const double s = e.dot(We);
     sys.cost += kernel.cost(s);
-    ++sys.points;
+    ++sys.count;
     if (!linearize) continue;
     const double weight = kernel.weight(s);
     const Matrix36d J = pointToBucketJacobian(w);
@@ -114,8 +117,9 @@ double priorCost(const std::vector<RelativePosePrior>& priors, const std::vector
   return cost;
 }
 
-// Everything one iteration needs to try LM steps with different damping.
-struct NormalEquations {
+// The whole problem's block-sparse normal equations: everything one iteration needs to try LM
+// steps with different damping.
+struct BlockSystem {
   std::vector<Matrix6d> diagonal;                            // per scan
   std::vector<Vector6d> gradient;                            // per scan
   std::map<std::pair<std::size_t, std::size_t>, Matrix6d> off;  // (i < j) blocks from priors
@@ -127,7 +131,7 @@ std::ptrdiff_t variableOf(std::size_t i) { return static_cast<std::ptrdiff_t>(6 
 // Solves (H + lambda D) delta = -g with D = diag(H) (Marquardt); false when the factorization fails.
 // Every pose is a variable here: with the bucket means held fixed the system has no gauge freedom
 // (refinePoses puts the fixed scan back afterwards, see there).
-bool solveStep(const NormalEquations& eq, double lambda, std::vector<Vector6d>& delta) {
+bool solveStep(const BlockSystem& eq, double lambda, std::vector<Vector6d>& delta) {
   const std::size_t n = eq.diagonal.size();
   const auto dim = static_cast<Eigen::Index>(6 * n);
   std::vector<Eigen::Triplet<double>> triplets;
@@ -207,7 +211,7 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
     result.message = "one scan only: nothing to refine";
     return result;
   }
-  const Kernel kernel{options.cauchy_scale * options.cauchy_scale};
+  const Kernel kernel = Kernel::cauchy(options.cauchy_scale);
   tbb::task_arena arena(result.threads_used);
   double lambda = options.initial_lambda;
   result.termination = RefineTermination::MaxIterations;
@@ -233,7 +237,7 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
       tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
         systems[s] = scanTerms(problem.scans[s], result.poses[s], grid.assignment[s], grid.gaussians, kernel, true);
       });
-      NormalEquations eq;
+      BlockSystem eq;
       eq.diagonal.resize(n);
       eq.gradient.resize(n);
       double cost = 0.0;
@@ -241,7 +245,7 @@ RefineResult refinePoses(const RefineProblem& problem, const RefineOptions& opti
         eq.diagonal[s] = systems[s].H;
         eq.gradient[s] = systems[s].g;
         cost += systems[s].cost;
-        report.points += systems[s].points;
+        report.points += systems[s].count;
       }
       for (const auto& p : problem.priors) {
         const RelativePoseLinearization lin = linearizeRelativePose(result.poses[p.from], result.poses[p.to], p.measurement);

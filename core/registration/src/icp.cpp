@@ -44,24 +44,23 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const IcpT
             J << m, p.cross(m);
             const double s = r * r;
             const double w = kernel.weight(s);
+            // A 6-vector J, summed as it always was (ne.add would take it as a 1 x 6 block).
             ne.H.noalias() += w * J * J.transpose();
             ne.g.noalias() += (w * r) * J;
             ne.cost += kernel.cost(s);
             ne.weighted_squares += w * s;
             ne.weighted_dimensions += w;
+            ne.squares += s;
+            ne.dimensions += 1;
+            ++ne.count;
           } else {
             const Eigen::Vector3d r = q - tpoints[j];
             const Matrix36d J = transformedPointJacobian(T, p);
             const double s = r.squaredNorm();
             const double w = kernel.weight(s);
-            ne.H.noalias() += w * J.transpose() * J;
-            ne.g.noalias() += w * J.transpose() * r;
-            ne.cost += kernel.cost(s);
-            ne.weighted_squares += w * s;
-            ne.weighted_dimensions += 3.0 * w;
+            ne.add(J, r, s, w, kernel.cost(s));
           }
           ++ne.matched;
-          ++ne.residuals;
         }
       });
 }
@@ -130,27 +129,19 @@ void evaluateFitness(const std::vector<Eigen::Vector3d>& source, const KdTree& t
 
 RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const IcpTarget& target,
                             const Pose3& initial_guess, const IcpOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  RegistrationResult result;
+  const detail::AlignmentClock clock;
   const bool plane = options.variant == IcpVariant::PointToPlane;
-  result.method = plane ? "plane-icp" : "icp";
-  result.T_target_source = initial_guess;
-  const auto finish = [&](RegistrationResult& r) -> RegistrationResult& {
-    r.registration_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return r;
-  };
-  if (std::string problem = options.validate(); !problem.empty()) {
-    result.status = RegistrationStatus::InvalidOptions;
-    result.message = problem;
-    return finish(result);
+  RegistrationResult result;
+  if (!detail::startAlignment(plane ? "plane-icp" : "icp", initial_guess, options.validate(), result)) {
+    return clock.finish(result);
   }
   if (plane && !target.hasNormals() && !target.points().empty()) {
     result.status = RegistrationStatus::InvalidOptions;
     result.message = "point-to-plane ICP needs a target built with normals";
-    return finish(result);
+    return clock.finish(result);
   }
   if (!detail::checkInputs(source, target.points(), options.min_points, options.min_thickness_ratio, result)) {
-    return finish(result);
+    return clock.finish(result);
   }
   detail::Parallel parallel(options.threads);
   result.threads_used = parallel.threads();
@@ -168,13 +159,8 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
     const RobustKernel kernel = stageKernel(options.kernel, distance, final_distance);
     const bool last_stage = stage + 1 == options.correspondence_distances.size();
     const std::vector<Eigen::Vector3d>& points = last_stage ? source : coarse;
-    const std::size_t stage_needed =
-        last_stage ? needed : detail::neededMatches(points.size(), std::min(options.min_points, points.size()),
-                                                    options.min_correspondence_ratio);
-    const double factor = last_stage ? 1.0 : options.coarse_tolerance_factor;
     converged = false;
-    const detail::IterationGate gate{stage_needed, radius, options.degeneracy_ratio,
-                                     factor * options.translation_tolerance, factor * options.rotation_tolerance};
+    const detail::IterationGate gate = detail::stageGate(last_stage, points.size(), needed, options, radius);
     while (result.iterations < options.max_iterations) {
       const NormalEquations ne = linearize(points, target, T, distance, kernel, plane, parallel);
       const auto step = detail::iterate(ne, points.size(), gate,
@@ -185,7 +171,7 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
                       options.correspondence_distances.size(), distance);
         result.message = text + result.message;
         result.T_target_source = initial_guess;
-        return finish(result);
+        return clock.finish(result);
       }
       if (step == detail::Iteration::Converged) {
         converged = true;
@@ -204,9 +190,9 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
                      " source points have a target point within " + std::to_string(final_distance) + " m (at least " +
                      std::to_string(needed) + " needed)";
     result.T_target_source = initial_guess;
-    return finish(result);
+    return clock.finish(result);
   }
-  result.final_cost = ne.cost / static_cast<double>(ne.residuals);
+  result.final_cost = ne.cost / static_cast<double>(ne.count);
   constexpr double kMinVariance = 1e-6;  // (1 mm)^2: LiDAR noise below this is not credible
   const double variance = ne.weighted_dimensions > 0.0 ? ne.weighted_squares / ne.weighted_dimensions : 0.0;
   result.information = ne.H / std::max(variance, kMinVariance);
@@ -214,7 +200,7 @@ RegistrationResult alignIcp(const std::vector<Eigen::Vector3d>& source, const Ic
   result.T_target_source = T;
   result.status = converged ? RegistrationStatus::Converged : RegistrationStatus::MaxIterations;
   result.message = converged ? "converged" : "stopped at the iteration limit (" + std::to_string(options.max_iterations) + ")";
-  return finish(result);
+  return clock.finish(result);
 }
 
 }  // namespace mapstation::registration

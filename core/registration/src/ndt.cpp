@@ -6,13 +6,15 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <utility>
 
+#include "mapstation/geometry/voxel_key.hpp"
 #include "mapstation/registration/icp.hpp"
+#include "mapstation/registration/preprocessing.hpp"
 #include "mapstation/registration/residuals.hpp"
 #include "parallel.hpp"
 #include "solver_support.hpp"
-#include "voxel_key.hpp"
 
 namespace mapstation::registration {
 
@@ -26,7 +28,7 @@ struct NdtLevel {
   double resolution = 1.0;
   std::size_t covered_points = 0;  // target points in the cells kept
   std::vector<NdtCell> cells;
-  detail::VoxelTable table;
+  geometry::VoxelIndex table;  // cell key -> index in cells
 };
 
 struct NdtTarget::Levels {
@@ -48,9 +50,9 @@ NdtLevel buildLevel(const std::vector<Eigen::Vector3d>& points, double resolutio
   NdtLevel level;
   level.resolution = resolution;
   const double inverse = 1.0 / resolution;
-  std::vector<std::uint64_t> keys(points.size());
+  std::vector<std::optional<geometry::VoxelKey>> keys(points.size());
   parallel.forRange(points.size(), 4096, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) keys[i] = detail::voxelOf(points[i], inverse);
+    for (std::size_t i = b; i < e; ++i) keys[i] = geometry::voxelKeyWithin(points[i], inverse, kVoxelLimit);
   });
   // Per cell, the point count, sum and sum of outer products, accumulated in input order (so the
   // same for any thread count). Offsets from the cell's first point keep the sums small, so the
@@ -59,19 +61,19 @@ NdtLevel buildLevel(const std::vector<Eigen::Vector3d>& points, double resolutio
     Eigen::Vector3d origin, sum = Eigen::Vector3d::Zero();
     Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
     std::uint32_t count = 0;
-    std::uint64_t key = 0;
+    geometry::VoxelKey key;
   };
-  detail::VoxelTable table;
+  geometry::VoxelIndex table;
   table.reserve(points.size());
   std::vector<Moments> moments;
   moments.reserve(points.size() / 4 + 16);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (keys[i] == detail::kInvalidVoxel) continue;
-    const auto slot = static_cast<std::size_t>(table.findOrInsert(keys[i], static_cast<std::int32_t>(moments.size())));
+    if (!keys[i]) continue;
+    const auto slot = static_cast<std::size_t>(table.findOrAdd(*keys[i]));
     if (slot == moments.size()) {
       moments.emplace_back();
       moments.back().origin = points[i];
-      moments.back().key = keys[i];
+      moments.back().key = *keys[i];
     }
     Moments& m = moments[slot];
     const Eigen::Vector3d d = points[i] - m.origin;
@@ -104,7 +106,7 @@ NdtLevel buildLevel(const std::vector<Eigen::Vector3d>& points, double resolutio
   level.table.reserve(count);
   for (std::size_t c = 0; c < moments.size(); ++c) {
     if (!ok[c]) continue;
-    level.table.insert(moments[c].key, static_cast<std::int32_t>(level.cells.size()));
+    level.table.findOrAdd(moments[c].key);  // keys are unique: the slot is the cell index
     level.covered_points += moments[c].count;
     level.cells.push_back(cells[c]);
   }
@@ -125,28 +127,20 @@ NormalEquations linearize(const std::vector<Eigen::Vector3d>& source, const NdtL
         for (std::size_t i = b; i < e; ++i) {
           const Eigen::Vector3d& p = source[i];
           const Eigen::Vector3d q = T * p;
-          const std::uint64_t key = detail::voxelOf(q, inverse);
-          if (key == detail::kInvalidVoxel) continue;
+          const std::optional<geometry::VoxelKey> key = geometry::voxelKeyWithin(q, inverse, kVoxelLimit);
+          if (!key) continue;
           const Matrix36d Jq = transformedPointJacobian(T, p);  // d(Tp)/d delta, shared by its cells
           const auto add = [&](const NdtCell& cell, const Eigen::Vector3d& r, double s) {
             const Matrix36d J = cell.sqrt_information * Jq;
-            const double w = kernel.weight(s);
-            ne.H.noalias() += w * J.transpose() * J;
-            ne.g.noalias() += w * J.transpose() * r;
-            ne.cost += kernel.cost(s);
-            ne.weighted_squares += w * s;
-            ne.weighted_dimensions += 3.0 * w;
-            ++ne.residuals;
+            ne.add(J, r, s, kernel.weight(s), kernel.cost(s));
           };
           const NdtCell* best = nullptr;
           Eigen::Vector3d best_r = Eigen::Vector3d::Zero();
           double best_s = INFINITY;
           for (int n = 0; n < neighbour_cells; ++n) {
             const int* o = kNeighbours[n];
-            const std::int32_t c = level.table.find(o[0] == 0 && o[1] == 0 && o[2] == 0
-                                                        ? key
-                                                        : detail::neighbourVoxel(key, o[0], o[1], o[2]));
-            if (c == detail::VoxelTable::kAbsent) continue;
+            const std::int32_t c = level.table.find(key->offset(o[0], o[1], o[2]));
+            if (c == geometry::VoxelIndex::kAbsent) continue;
             const NdtCell& cell = level.cells[static_cast<std::size_t>(c)];
             const Eigen::Vector3d r = cell.sqrt_information * (q - cell.mean);
             const double s = r.squaredNorm();
@@ -255,19 +249,9 @@ std::string coarsenedNote(const NdtTarget::Levels& storage) {
 
 RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const NdtTarget& target,
                             const Pose3& initial_guess, const NdtOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const detail::AlignmentClock clock;
   RegistrationResult result;
-  result.method = "ndt";
-  result.T_target_source = initial_guess;
-  const auto finish = [&](RegistrationResult& r) -> RegistrationResult& {
-    r.registration_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    return r;
-  };
-  if (std::string problem = options.validate(); !problem.empty()) {
-    result.status = RegistrationStatus::InvalidOptions;
-    result.message = problem;
-    return finish(result);
-  }
+  if (!detail::startAlignment("ndt", initial_guess, options.validate(), result)) return clock.finish(result);
   const NdtTarget::Levels& storage = target.storage();
   const bool same = storage.requested == options.resolutions &&
                     storage.min_points_per_cell == options.min_points_per_cell &&
@@ -276,10 +260,10 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
   if (!same && !target.tree().empty()) {
     result.status = RegistrationStatus::InvalidOptions;
     result.message = "the NDT target was built with other resolutions or cell settings than these options";
-    return finish(result);
+    return clock.finish(result);
   }
   if (!detail::checkInputs(source, target.tree().points(), options.min_points, options.min_thickness_ratio, result)) {
-    return finish(result);
+    return clock.finish(result);
   }
   detail::Parallel parallel(options.threads);
   result.threads_used = parallel.threads();
@@ -295,14 +279,9 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
     const NdtLevel& level = storage.levels[l];
     const bool finest = l + 1 == storage.levels.size();
     const std::vector<Eigen::Vector3d>& points = finest ? source : coarse;
-    const std::size_t level_needed =
-        finest ? needed : detail::neededMatches(points.size(), std::min(options.min_points, points.size()),
-                                                options.min_correspondence_ratio);
-    const double factor = finest ? 1.0 : options.coarse_tolerance_factor;
     const int neighbours = finest ? options.neighbour_cells : options.coarse_neighbour_cells;
     converged = false;
-    const detail::IterationGate gate{level_needed, radius, options.degeneracy_ratio,
-                                     factor * options.translation_tolerance, factor * options.rotation_tolerance};
+    const detail::IterationGate gate = detail::stageGate(finest, points.size(), needed, options, radius);
     for (int it = 0; it < options.max_iterations_per_level; ++it) {
       const NormalEquations ne = linearize(points, level, T, options.kernel, neighbours, !finest, parallel);
       const auto step = detail::iterate(ne, points.size(), gate, "fall in an occupied cell", T, result, first);
@@ -313,7 +292,7 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
                       storage.levels.size(), level.resolution, it + 1);
         result.message = stage + coarsenedNote(storage) + "): " + result.message;
         result.T_target_source = initial_guess;
-        return finish(result);
+        return clock.finish(result);
       }
       if (step == detail::Iteration::Converged) {
         converged = true;
@@ -334,16 +313,16 @@ RegistrationResult alignNdt(const std::vector<Eigen::Vector3d>& source, const Nd
                   storage.levels.back().resolution, last.matched, source.size(), needed);
     result.message = text;
     result.T_target_source = initial_guess;
-    return finish(result);
+    return clock.finish(result);
   }
-  result.final_cost = last.residuals ? last.cost / static_cast<double>(last.residuals) : 0.0;
+  result.final_cost = last.count ? last.cost / static_cast<double>(last.count) : 0.0;
   // Sigma^-1 already weighs each residual in m^-2: J^T W J is the information as it stands.
   result.information = last.H;
   evaluateFitness(source, target.tree(), T, options.inlier_distance, options.threads, result);
   result.T_target_source = T;
   result.status = converged ? RegistrationStatus::Converged : RegistrationStatus::MaxIterations;
   result.message = converged ? "converged" : "stopped at the iteration limit of the finest level";
-  return finish(result);
+  return clock.finish(result);
 }
 
 }  // namespace mapstation::registration

@@ -11,6 +11,8 @@
 #include <optional>
 #include <vector>
 
+#include "mapstation/geometry/normal_equations.hpp"
+
 namespace mapstation::registration::detail {
 
 class Parallel {
@@ -36,14 +38,14 @@ class Parallel {
   // value-initialized T; the chunk values are then combined with += in chunk order.
   template <typename T, typename Body>
   T reduce(std::size_t n, std::size_t chunk, const Body& body) {
-    const std::size_t chunks = (n + chunk - 1) / chunk;
-    std::vector<T> partial(chunks);
-    forRange(chunks, 1, [&](std::size_t first, std::size_t last) {
-      for (std::size_t c = first; c < last; ++c) body(c * chunk, std::min(n, (c + 1) * chunk), partial[c]);
-    });
-    T total{};
-    for (const T& p : partial) total += p;
-    return total;
+    return geometry::sumInFixedBlocks<T>(
+        n, chunk,
+        [&](std::size_t chunks, const auto& job) {
+          forRange(chunks, 1, [&](std::size_t first, std::size_t last) {
+            for (std::size_t c = first; c < last; ++c) job(c);
+          });
+        },
+        body);
   }
 
  private:

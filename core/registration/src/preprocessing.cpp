@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <utility>
 
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "parallel.hpp"
-#include "voxel_key.hpp"
 
 namespace mapstation::registration {
 
@@ -36,33 +37,17 @@ std::vector<Eigen::Vector3d> voxelDownsample(const std::vector<Eigen::Vector3d>&
   if (!(voxel_size > 0.0)) return filterRange(points, 0.0, 0.0, threads);
   const double inverse = 1.0 / voxel_size;
   detail::Parallel parallel(threads);
-  // The keys in parallel (the floors and packing are most of the arithmetic) ...
-  std::vector<std::uint64_t> keys(points.size());
+  // The keys in parallel (the floors are most of the arithmetic) ...
+  std::vector<std::optional<geometry::VoxelKey>> keys(points.size());
   parallel.forRange(points.size(), 4096, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) keys[i] = detail::voxelOf(points[i], inverse);
+    for (std::size_t i = b; i < e; ++i) keys[i] = geometry::voxelKeyWithin(points[i], inverse, kVoxelLimit);
   });
-  // ... then one serial pass over a flat hash table: each voxel's sum is accumulated in input
+  // ... then the shared downsampler's one serial pass: each voxel's sum is accumulated in input
   // order and voxels come out in order of their first point, so the output is the same for any
-  // thread count (and a sort of all points is avoided: this pass is a few ns per point).
-  detail::VoxelTable table;
-  table.reserve(points.size());
-  std::vector<Eigen::Vector3d> sums;
-  std::vector<std::uint32_t> counts;
-  sums.reserve(points.size() / 4 + 16);
-  counts.reserve(points.size() / 4 + 16);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (keys[i] == detail::kInvalidVoxel) continue;
-    const std::int32_t slot = table.findOrInsert(keys[i], static_cast<std::int32_t>(sums.size()));
-    if (slot == static_cast<std::int32_t>(sums.size())) {
-      sums.push_back(points[i]);
-      counts.push_back(1);
-    } else {
-      sums[static_cast<std::size_t>(slot)] += points[i];
-      ++counts[static_cast<std::size_t>(slot)];
-    }
-  }
-  for (std::size_t v = 0; v < sums.size(); ++v) sums[v] /= static_cast<double>(counts[v]);
-  return sums;
+  // thread count.
+  geometry::VoxelAccumulator accumulator(voxel_size);
+  accumulator.addKeyed(points, keys);
+  return accumulator.centroidPoints();
 }
 
 }  // namespace mapstation::registration

@@ -10,6 +10,16 @@
 
 namespace mapstation::registration::detail {
 
+bool startAlignment(const std::string& method, const geometry::Pose3& initial_guess, const std::string& options_problem,
+                    RegistrationResult& result) {
+  result.method = method;
+  result.T_target_source = initial_guess;
+  if (options_problem.empty()) return true;
+  result.status = RegistrationStatus::InvalidOptions;
+  result.message = options_problem;
+  return false;
+}
+
 bool checkInputs(const std::vector<Eigen::Vector3d>& source, const std::vector<Eigen::Vector3d>& target,
                  std::size_t min_points, double min_thickness_ratio, RegistrationResult& result) {
   result.source_points = source.size();
@@ -80,7 +90,7 @@ Iteration iterate(const NormalEquations& ne, std::size_t points, const Iteration
     return Iteration::Failed;
   }
   if (first) {
-    result.initial_cost = ne.cost / static_cast<double>(ne.residuals);
+    result.initial_cost = ne.cost / static_cast<double>(ne.count);
     first = false;
   }
   if (conditionRatio(ne.H, gate.radius) < gate.degeneracy_ratio) {

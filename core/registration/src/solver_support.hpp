@@ -1,39 +1,39 @@
 #pragma once
-// Private helper shared by ICP and NDT: the summed normal equations of one linearization, the
+// Private helper shared by ICP and NDT: the normal equations (geometry's) of one linearization, the
 // input checks that turn degenerate clouds into a clear status, and the Gauss-Newton step.
 #include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
 #include <string>
 #include <vector>
 
+#include "mapstation/geometry/normal_equations.hpp"
 #include "mapstation/geometry/se3.hpp"
 #include "mapstation/registration/registration_result.hpp"
 
 namespace mapstation::registration::detail {
 
-// H delta = -g of the robust least squares problem (IRLS: H = sum J^T w J, g = sum J^T w r).
-struct NormalEquations {
-  geometry::Matrix6d H = geometry::Matrix6d::Zero();
-  geometry::Vector6d g = geometry::Vector6d::Zero();
-  double cost = 0.0;                 // sum rho(|r|^2)
-  double weighted_squares = 0.0;     // sum w |r|^2
-  double weighted_dimensions = 0.0;  // sum w * dim(r)
-  std::size_t matched = 0;           // source points with at least one residual
-  std::size_t residuals = 0;
-
-  NormalEquations& operator+=(const NormalEquations& o) {
-    H += o.H;
-    g += o.g;
-    cost += o.cost;
-    weighted_squares += o.weighted_squares;
-    weighted_dimensions += o.weighted_dimensions;
-    matched += o.matched;
-    residuals += o.residuals;
-    return *this;
-  }
-};
+// H delta = -g of the robust least squares problem (IRLS), summed by Parallel::reduce over fixed
+// chunks; `count` is the residual blocks, `matched` the source points with at least one.
+using NormalEquations = geometry::PoseNormalEquations;
 
 // The work of each reduction chunk (fixed, so results do not depend on the thread count).
 constexpr std::size_t kChunk = 512;
+
+// The clock of one alignment, started when it is made; finish() stamps result.registration_ms.
+struct AlignmentClock {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  RegistrationResult& finish(RegistrationResult& result) const {
+    result.registration_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
+};
+
+// How every alignment starts: `result` names `method` and holds the initial guess; when the
+// options' validate() found a problem, its status is InvalidOptions with that message, and false.
+bool startAlignment(const std::string& method, const geometry::Pose3& initial_guess, const std::string& options_problem,
+                    RegistrationResult& result);
 
 // Empty, too small or single-plane clouds: sets status and message of `result` and returns false.
 bool checkInputs(const std::vector<Eigen::Vector3d>& source, const std::vector<Eigen::Vector3d>& target,
@@ -49,6 +49,9 @@ double conditionRatio(const geometry::Matrix6d& H, double radius);
 // delta = -H^-1 g; false when the system is singular or the result is not finite.
 bool gaussNewtonStep(const NormalEquations& ne, geometry::Vector6d& delta);
 
+// The correspondence count a step needs: min_points and min_ratio of the source.
+std::size_t neededMatches(std::size_t source_points, std::size_t min_points, double min_ratio);
+
 // What one Gauss-Newton iteration did.
 enum class Iteration { Continue, Converged, Failed };
 struct IterationGate {
@@ -57,6 +60,20 @@ struct IterationGate {
   double degeneracy_ratio = 0.0;
   double translation_tolerance = 0.0, rotation_tolerance = 0.0;
 };
+
+// The gate of one coarse-to-fine stage of ICP or NDT (`options` has their common fields): the
+// final stage needs `needed` matches and the full tolerances; a coarse one, on its subset of
+// `stage_points`, needs its share and allows tolerances widened by coarse_tolerance_factor.
+template <typename Options>
+IterationGate stageGate(bool final_stage, std::size_t stage_points, std::size_t needed, const Options& options,
+                        double radius) {
+  const std::size_t stage_needed =
+      final_stage ? needed
+                  : neededMatches(stage_points, std::min(options.min_points, stage_points), options.min_correspondence_ratio);
+  const double factor = final_stage ? 1.0 : options.coarse_tolerance_factor;
+  return {stage_needed, radius, options.degeneracy_ratio, factor * options.translation_tolerance,
+          factor * options.rotation_tolerance};
+}
 
 // One iteration on the linearization `ne` of `points` source points: checks that enough points
 // matched and that H is well conditioned, then T <- T exp(delta) (right perturbation) and counts
@@ -68,8 +85,5 @@ Iteration iterate(const NormalEquations& ne, std::size_t points, const Iteration
 
 // An even subset of about `count` points (all of them when count is 0 or not smaller).
 std::vector<Eigen::Vector3d> evenSubset(const std::vector<Eigen::Vector3d>& points, std::size_t count);
-
-// The correspondence count a step needs: min_points and min_ratio of the source.
-std::size_t neededMatches(std::size_t source_points, std::size_t min_points, double min_ratio);
 
 }  // namespace mapstation::registration::detail

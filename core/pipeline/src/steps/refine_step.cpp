@@ -12,7 +12,7 @@
 #include "mapstation/geometry/rotation.hpp"
 #include "mapstation/geometry/sweep_deskew.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
-#include "mapstation/pipeline/voxel_downsample.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 #include "mapstation/refine/map_quality.hpp"
 #include "mapstation/refine/multiview_ndt.hpp"
 #include "mapstation/session/command.hpp"
@@ -156,7 +156,7 @@ class RefineStep : public Step {
       } else {
         xyz.points = std::move(cloud.points);
       }
-      problem.scans.push_back(options_.scan_voxel_size > 0.0 ? voxelDownsample(xyz, options_.scan_voxel_size).points
+      problem.scans.push_back(options_.scan_voxel_size > 0.0 ? geometry::voxelDownsample(xyz, options_.scan_voxel_size).points
                                                              : std::move(xyz.points));
       problem.poses.push_back(*scan.pose(from));
     }

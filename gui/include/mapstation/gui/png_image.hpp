@@ -1,5 +1,5 @@
 #pragma once
-// PNG files of rendered frames (through libstb's stb_image_write).
+// PNG files of rendered frames: the GUI's RGBA8 framebuffer reads handed to io::writePng.
 #include <cstdint>
 #include <filesystem>
 #include <vector>

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <optional>
 
+#include "mapstation/geometry/robust_kernel.hpp"
 #include "mapstation/geometry/se3.hpp"
 
 namespace mapstation::odometry {
@@ -47,9 +48,9 @@ double pointToPlaneResidual(const geometry::Pose3& T, const Eigen::Vector3d& p, 
 Eigen::Vector3d pointToPointResidual(const geometry::Pose3& T, const Eigen::Vector3d& p, const Eigen::Vector3d& q,
                                      PointJacobian* jacobian = nullptr);
 
-// Geman-McClure kernel rho(r) = (c^2 r^2 / 2) / (c^2 + r^2) and its IRLS weight
-// w = rho'(r) / r = c^4 / (c^2 + r^2)^2: 1 for small residuals, 1/4 at r = c, ~ (c/r)^4 beyond, so
-// outliers fade out smoothly instead of being cut at the threshold.
-double gemanMcClureWeight(double squared_residual, double scale);
+// The odometry's robust kernel is Geman-McClure (geometry/robust_kernel.hpp): with c the scale,
+// rho(r) = c^2 r^2 / (c^2 + r^2) and the IRLS weight c^4 / (c^2 + r^2)^2, 1 for small residuals,
+// 1/4 at r = c, ~ (c/r)^4 beyond, so outliers fade out smoothly instead of being cut at the
+// threshold. The odometry minimises (1/2) sum rho.
 
 }  // namespace mapstation::odometry

@@ -1,7 +1,7 @@
 #pragma once
-// The per-scan preparation steps of the odometry, as free functions on plain types: range crop,
-// voxel thinning (both returning indices, so the caller keeps per-point fields aligned) and
-// motion compensation (deskew) with a constant body-frame velocity.
+// The per-scan preparation steps of the odometry, as free functions on plain types: range crop
+// (returning indices, so the caller keeps per-point fields aligned) and motion compensation
+// (deskew) with a constant body-frame velocity. Voxel thinning is geometry::voxelFirstPoints.
 #include <Eigen/Core>
 #include <cstddef>
 #include <functional>
@@ -28,11 +28,6 @@ bool finiteTimeSpan(const std::vector<double>& times, double& first, double& las
 // the problem in a sentence.
 std::string checkScanInput(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
                            double scan_end_time, const double* previous_end);
-
-// One index per occupied voxel of edge `voxel_size` among `candidates` (the first point seen in
-// each voxel: a real measured point, not a centroid, so thin structures are not smeared).
-std::vector<std::size_t> voxelDownsample(const std::vector<Eigen::Vector3d>& points,
-                                         const std::vector<std::size_t>& candidates, double voxel_size);
 
 // Motion compensation. With a constant body-frame velocity v (a twist per second, (rho, phi) as
 // in geometry::se3Exp) the sensor pose at time t is T(t) = T_end * exp((t - t_end) v), so a point

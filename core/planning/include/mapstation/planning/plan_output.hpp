@@ -26,8 +26,8 @@ std::string planRobotPathCsv(const CoveragePlan& plan);
 nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& options);
 
 // PNG: free white, occupied black, unknown gray, no-go red tint, cells in pastel colours, the
-// sweeps in blue, transfers and fill-in runs in orange, the start green. Throws std::runtime_error
-// naming the file when it cannot be written.
+// sweeps in blue, transfers and fill-in runs in orange, the start green. Written by io::writePng
+// (atomically); throws io::IoError (a std::runtime_error) naming the file when it cannot be written.
 void writePlanImage(const std::filesystem::path& png, const geometry::OccupancyGrid& grid,
                     const std::vector<std::uint8_t>& nogo, const CoveragePlan& plan);
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/geometry/robust_kernel.hpp"
 #include "mapstation/geometry/se2.hpp"
 #include "mapstation/geometry/se3.hpp"
 
@@ -19,15 +20,17 @@ using geometry::Pose2;
 using geometry::Pose3;
 using VertexId = long;
 
-enum class RobustKernelType { None, Huber, Cauchy };
-const char* robustKernelName(RobustKernelType type);  // "none", "huber", "cauchy"
-std::optional<RobustKernelType> robustKernelFromName(const std::string& name);
-
-// rho(s) of the squared Mahalanobis norm s = e' Omega e (g2o's convention, no 1/2):
+// The kernels are geometry's (robust_kernel.hpp there, g2o's convention without the 1/2), on the
+// squared Mahalanobis norm s = e' Omega e:
 //   none:   rho = s
 //   huber:  rho = s for s <= d^2, else 2 d sqrt(s) - d^2
 //   cauchy: rho = d^2 log(1 + s / d^2)
 // with d = scale, in units of the whitened residual (so d ~ a few sigmas).
+using geometry::RobustKernelType;
+using geometry::robustKernelName;  // "none", "huber", "cauchy"
+// The kernels the pose graph offers: none, huber, cauchy.
+std::optional<RobustKernelType> robustKernelFromName(const std::string& name);
+
 struct RobustKernel {
   RobustKernelType type = RobustKernelType::None;
   double scale = 1.0;

@@ -3,6 +3,7 @@
 // downsampler. Both give the same output for any thread count (the per-point work runs in
 // parallel, the accumulation in input order).
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 namespace mapstation::registration {
@@ -12,10 +13,14 @@ namespace mapstation::registration {
 std::vector<Eigen::Vector3d> filterRange(const std::vector<Eigen::Vector3d>& points, double min_range,
                                          double max_range, int threads = 1);
 
+// Voxel coordinates registration keeps: within +-2^20 voxels of the origin (over 50 km at 5 cm);
+// points beyond are dropped by the downsampler and never match an NDT cell.
+constexpr std::int64_t kVoxelLimit = std::int64_t{1} << 20;
+
 // One point per occupied voxel of edge `voxel_size`: the mean of the points in it (the centroid
-// represents the surface better than any single point). voxel_size <= 0 returns the finite points
-// unchanged. Voxels come out in the order of their first point; the result does not depend on
-// `threads` (0 = all cores).
+// represents the surface better than any single point), by geometry's downsampler with the keys
+// computed on `threads` (0 = all cores). voxel_size <= 0 returns the finite points unchanged.
+// Voxels come out in the order of their first point; the result does not depend on `threads`.
 std::vector<Eigen::Vector3d> voxelDownsample(const std::vector<Eigen::Vector3d>& points, double voxel_size,
                                              int threads = 1);
 

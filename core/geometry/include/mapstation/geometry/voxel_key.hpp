@@ -1,25 +1,43 @@
 #pragma once
-// Private helper: integer voxel coordinates and an open-addressing index from a voxel to a dense
-// slot number. The voxel map and the downsampler both use it; it replaces std::unordered_map
-// because ICP looks up 27 voxels per point per iteration and node-based maps are too slow for it.
+// The voxel key and voxel index shared by every voxel structure (odometry's voxel map, NDT's
+// cells, the downsampler): integer voxel coordinates, their hash, and an open-addressing index
+// from a voxel to a dense slot number. It replaces std::unordered_map because the solvers look up
+// several voxels per point per iteration and node-based maps are too slow for that.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
-namespace mapstation::odometry::detail {
+namespace mapstation::geometry {
 
 struct VoxelKey {
   std::int32_t x = 0, y = 0, z = 0;
   bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+  bool operator!=(const VoxelKey& o) const { return !(*this == o); }
+  VoxelKey offset(int dx, int dy, int dz) const { return {x + dx, y + dy, z + dz}; }
 };
 
-// floor(p / size) per axis. Callers keep coordinates far inside the int32 range (|p| / size <
-// 2^31); the odometry drops points beyond max_range, and the map is local, so this holds.
+// floor(p * inverse_size) per axis. Callers keep coordinates far inside the int32 range
+// (|p| / size < 2^31), e.g. the odometry drops points beyond max_range and its map is local.
 inline VoxelKey voxelKeyOf(const Eigen::Vector3d& p, double inverse_size) {
   return {static_cast<std::int32_t>(std::floor(p.x() * inverse_size)),
           static_cast<std::int32_t>(std::floor(p.y() * inverse_size)),
           static_cast<std::int32_t>(std::floor(p.z() * inverse_size))};
+}
+
+// The same key for a point that may be anything: none for a non-finite point or one whose voxel
+// coordinates lie outside [-limit, limit) (limit <= 2^30), so callers can drop those points.
+inline std::optional<VoxelKey> voxelKeyWithin(const Eigen::Vector3d& p, double inverse_size, std::int64_t limit) {
+  const Eigen::Vector3d s = p * inverse_size;
+  if (!s.allFinite() || s.cwiseAbs().maxCoeff() > 1e9) return std::nullopt;
+  std::int64_t c[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<std::int64_t>(std::floor(s[a]));
+    if (c[a] < -limit || c[a] >= limit) return std::nullopt;
+  }
+  return VoxelKey{static_cast<std::int32_t>(c[0]), static_cast<std::int32_t>(c[1]), static_cast<std::int32_t>(c[2])};
 }
 
 // A 64-bit mix of the three coordinates (the splitmix64 finalizer), so that neighbouring voxels
@@ -37,15 +55,18 @@ inline std::uint64_t hashVoxelKey(const VoxelKey& k) {
 }
 
 // Maps keys to slots 0..n-1 in insertion order. Linear probing over a power-of-two table kept at
-// most half full. There is no erase: owners compact their slots and call rebuild().
+// most half full; each table entry holds its key, so a probe compares in place. There is no
+// erase: owners compact their slots and call rebuild(). Results never depend on the hash (slots
+// follow insertion order), only the speed does.
 class VoxelIndex {
  public:
   static constexpr std::int32_t kAbsent = -1;
 
   void clear() {
     keys_.clear();
-    table_.assign(table_.size(), kAbsent);
+    table_.assign(table_.size(), Entry{});
   }
+  // Room for `count` keys without growing the table.
   void reserve(std::size_t count) {
     keys_.reserve(count);
     if (table_.size() < 2 * count) rehash(capacityFor(count));
@@ -57,8 +78,8 @@ class VoxelIndex {
     if (table_.empty()) return kAbsent;
     const std::size_t mask = table_.size() - 1;
     for (std::size_t i = hashVoxelKey(key) & mask;; i = (i + 1) & mask) {
-      const std::int32_t slot = table_[i];
-      if (slot == kAbsent || keys_[static_cast<std::size_t>(slot)] == key) return slot;
+      const Entry& e = table_[i];
+      if (e.slot == kAbsent || e.key == key) return e.slot;
     }
   }
 
@@ -67,18 +88,22 @@ class VoxelIndex {
     if (2 * (keys_.size() + 1) > table_.size()) rehash(capacityFor(keys_.size() + 1));
     const std::size_t mask = table_.size() - 1;
     for (std::size_t i = hashVoxelKey(key) & mask;; i = (i + 1) & mask) {
-      const std::int32_t slot = table_[i];
-      if (slot == kAbsent) {
-        table_[i] = static_cast<std::int32_t>(keys_.size());
+      Entry& e = table_[i];
+      if (e.slot == kAbsent) {
+        e = {key, static_cast<std::int32_t>(keys_.size())};
         keys_.push_back(key);
         added = true;
-        return table_[i];
+        return e.slot;
       }
-      if (keys_[static_cast<std::size_t>(slot)] == key) {
+      if (e.key == key) {
         added = false;
-        return slot;
+        return e.slot;
       }
     }
+  }
+  std::int32_t findOrAdd(const VoxelKey& key) {
+    bool added = false;
+    return findOrAdd(key, added);
   }
 
   // Replaces the keys (slot i gets keys[i]) and rebuilds the table.
@@ -88,23 +113,27 @@ class VoxelIndex {
   }
 
  private:
+  struct Entry {
+    VoxelKey key;
+    std::int32_t slot = kAbsent;
+  };
   static std::size_t capacityFor(std::size_t count) {
     std::size_t capacity = 64;
     while (capacity < 2 * count) capacity *= 2;
     return capacity;
   }
   void rehash(std::size_t capacity) {
-    table_.assign(capacity, kAbsent);
+    table_.assign(capacity, Entry{});
     const std::size_t mask = capacity - 1;
     for (std::size_t slot = 0; slot < keys_.size(); ++slot) {
       std::size_t i = hashVoxelKey(keys_[slot]) & mask;
-      while (table_[i] != kAbsent) i = (i + 1) & mask;
-      table_[i] = static_cast<std::int32_t>(slot);
+      while (table_[i].slot != kAbsent) i = (i + 1) & mask;
+      table_[i] = {keys_[slot], static_cast<std::int32_t>(slot)};
     }
   }
 
-  std::vector<VoxelKey> keys_;       // by slot
-  std::vector<std::int32_t> table_;  // hash position -> slot, kAbsent when empty
+  std::vector<VoxelKey> keys_;  // by slot
+  std::vector<Entry> table_;    // hash position -> key and slot, slot kAbsent when empty
 };
 
-}  // namespace mapstation::odometry::detail
+}  // namespace mapstation::geometry

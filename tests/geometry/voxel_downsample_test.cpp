@@ -1,5 +1,5 @@
 // Hash-voxel downsampling: one centroid per voxel, fields averaged, across several clouds.
-#include "mapstation/pipeline/voxel_downsample.hpp"
+#include "mapstation/geometry/voxel_downsample.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +8,9 @@
 #include <map>
 #include <tuple>
 
-namespace mapstation::pipeline {
+namespace mapstation::geometry {
 namespace {
 
-using geometry::PointCloud;
 
 PointCloud cloudOf(const std::vector<Eigen::Vector3d>& points) {
   PointCloud c;
@@ -126,4 +125,4 @@ TEST(VoxelDownsampleTest, BadInputIsRefusedOrSkipped) {
 }
 
 }  // namespace
-}  // namespace mapstation::pipeline
+}  // namespace mapstation::geometry
