@@ -1,7 +1,5 @@
 #include "mapstation/geometry/robust_kernel.hpp"
 
-#include <cmath>
-
 namespace mapstation::geometry {
 
 namespace {
@@ -25,43 +23,6 @@ std::optional<RobustKernelType> robustKernelFromName(const std::string& name) {
     if (name == robustKernelName(type)) return type;
   }
   return std::nullopt;
-}
-
-// The expressions are written in the order the four solvers had them, so each keeps its numbers
-// bit for bit (see the header: the half-cost solvers multiply by 0.5, which is exact).
-double robustRho(RobustKernelType type, double scale, double s) {
-  const double c2 = scale * scale;
-  switch (type) {
-    case RobustKernelType::None: return s;
-    case RobustKernelType::Huber: return s <= c2 ? s : 2.0 * scale * std::sqrt(s) - c2;
-    case RobustKernelType::Cauchy: return c2 * std::log1p(s / c2);
-    case RobustKernelType::Tukey: {
-      if (s >= c2) return c2 / 3.0;
-      const double u = 1.0 - s / c2;
-      return c2 / 3.0 * (1.0 - u * u * u);
-    }
-    case RobustKernelType::GemanMcClure: return c2 * s / (c2 + s);
-  }
-  return s;
-}
-
-double robustWeight(RobustKernelType type, double scale, double s) {
-  const double c2 = scale * scale;
-  switch (type) {
-    case RobustKernelType::None: return 1.0;
-    case RobustKernelType::Huber: return s <= c2 ? 1.0 : scale / std::sqrt(s);
-    case RobustKernelType::Cauchy: return 1.0 / (1.0 + s / c2);
-    case RobustKernelType::Tukey: {
-      if (s >= c2) return 0.0;
-      const double u = 1.0 - s / c2;
-      return u * u;
-    }
-    case RobustKernelType::GemanMcClure: {
-      const double d = c2 + s;
-      return (c2 * c2) / (d * d);
-    }
-  }
-  return 1.0;
 }
 
 }  // namespace mapstation::geometry

@@ -12,6 +12,7 @@
 //   geman_mcclure: rho = c^2 s / (c^2 + s)                           w = c^4 / (c^2 + s)^2
 // Solvers that minimise (1/2) sum rho (registration's ICP/NDT, odometry) report 0.5 * robustRho;
 // scaling by a power of two is exact in floating point, so they keep their numbers to the bit.
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -24,7 +25,43 @@ const char* robustKernelName(RobustKernelType type);
 std::optional<RobustKernelType> robustKernelFromName(const std::string& name);
 
 // rho(s) and rho'(s) of the table above, s = squared residual norm, scale = c > 0 (unused by none).
-double robustRho(RobustKernelType type, double scale, double squared_residual);
-double robustWeight(RobustKernelType type, double scale, double squared_residual);
+// Inline: the solvers call them per residual with a fixed type, which the compiler then folds.
+// The expressions are written in the order the four solvers had them, so each keeps its numbers
+// bit for bit (the half-cost solvers multiply by 0.5, which is exact).
+inline double robustRho(RobustKernelType type, double scale, double s) {
+  const double c2 = scale * scale;
+  switch (type) {
+    case RobustKernelType::None: return s;
+    case RobustKernelType::Huber: return s <= c2 ? s : 2.0 * scale * std::sqrt(s) - c2;
+    case RobustKernelType::Cauchy: return c2 * std::log1p(s / c2);
+    case RobustKernelType::Tukey: {
+      if (s >= c2) return c2 / 3.0;
+      const double u = 1.0 - s / c2;
+      return c2 / 3.0 * (1.0 - u * u * u);
+    }
+    case RobustKernelType::GemanMcClure: return c2 * s / (c2 + s);
+  }
+  return s;
+}
+
+inline double robustWeight(RobustKernelType type, double scale, double s) {
+  const double c2 = scale * scale;
+  switch (type) {
+    case RobustKernelType::None: return 1.0;
+    case RobustKernelType::Huber: return s <= c2 ? 1.0 : scale / std::sqrt(s);
+    case RobustKernelType::Cauchy: return 1.0 / (1.0 + s / c2);
+    case RobustKernelType::Tukey: {
+      if (s >= c2) return 0.0;
+      const double u = 1.0 - s / c2;
+      return u * u;
+    }
+    case RobustKernelType::GemanMcClure: {
+      const double d = c2 + s;
+      return (c2 * c2) / (d * d);
+    }
+  }
+  return 1.0;
+}
+
 
 }  // namespace mapstation::geometry

@@ -55,16 +55,17 @@ inline std::uint64_t hashVoxelKey(const VoxelKey& k) {
 }
 
 // Maps keys to slots 0..n-1 in insertion order. Linear probing over a power-of-two table kept at
-// most half full; each table entry holds its key, so a probe compares in place. There is no
-// erase: owners compact their slots and call rebuild(). Results never depend on the hash (slots
-// follow insertion order), only the speed does.
+// most half full; the table holds 4-byte slot numbers only (the keys sit once, by slot), so the
+// odometry's map, which drops far voxels and rebuilds the table every scan, stays small to rehash.
+// There is no erase: owners compact their slots and call rebuild(). Results never depend on the
+// hash (slots follow insertion order), only the speed does.
 class VoxelIndex {
  public:
   static constexpr std::int32_t kAbsent = -1;
 
   void clear() {
     keys_.clear();
-    table_.assign(table_.size(), Entry{});
+    table_.assign(table_.size(), kAbsent);
   }
   // Room for `count` keys without growing the table.
   void reserve(std::size_t count) {
@@ -78,8 +79,8 @@ class VoxelIndex {
     if (table_.empty()) return kAbsent;
     const std::size_t mask = table_.size() - 1;
     for (std::size_t i = hashVoxelKey(key) & mask;; i = (i + 1) & mask) {
-      const Entry& e = table_[i];
-      if (e.slot == kAbsent || e.key == key) return e.slot;
+      const std::int32_t slot = table_[i];
+      if (slot == kAbsent || keys_[static_cast<std::size_t>(slot)] == key) return slot;
     }
   }
 
@@ -88,16 +89,16 @@ class VoxelIndex {
     if (2 * (keys_.size() + 1) > table_.size()) rehash(capacityFor(keys_.size() + 1));
     const std::size_t mask = table_.size() - 1;
     for (std::size_t i = hashVoxelKey(key) & mask;; i = (i + 1) & mask) {
-      Entry& e = table_[i];
-      if (e.slot == kAbsent) {
-        e = {key, static_cast<std::int32_t>(keys_.size())};
+      const std::int32_t slot = table_[i];
+      if (slot == kAbsent) {
+        table_[i] = static_cast<std::int32_t>(keys_.size());
         keys_.push_back(key);
         added = true;
-        return e.slot;
+        return table_[i];
       }
-      if (e.key == key) {
+      if (keys_[static_cast<std::size_t>(slot)] == key) {
         added = false;
-        return e.slot;
+        return slot;
       }
     }
   }
@@ -113,27 +114,23 @@ class VoxelIndex {
   }
 
  private:
-  struct Entry {
-    VoxelKey key;
-    std::int32_t slot = kAbsent;
-  };
   static std::size_t capacityFor(std::size_t count) {
     std::size_t capacity = 64;
     while (capacity < 2 * count) capacity *= 2;
     return capacity;
   }
   void rehash(std::size_t capacity) {
-    table_.assign(capacity, Entry{});
+    table_.assign(capacity, kAbsent);
     const std::size_t mask = capacity - 1;
     for (std::size_t slot = 0; slot < keys_.size(); ++slot) {
       std::size_t i = hashVoxelKey(keys_[slot]) & mask;
-      while (table_[i].slot != kAbsent) i = (i + 1) & mask;
-      table_[i] = {keys_[slot], static_cast<std::int32_t>(slot)};
+      while (table_[i] != kAbsent) i = (i + 1) & mask;
+      table_[i] = static_cast<std::int32_t>(slot);
     }
   }
 
-  std::vector<VoxelKey> keys_;  // by slot
-  std::vector<Entry> table_;    // hash position -> key and slot, slot kAbsent when empty
+  std::vector<VoxelKey> keys_;       // by slot
+  std::vector<std::int32_t> table_;  // hash position -> slot, kAbsent when empty
 };
 
 }  // namespace mapstation::geometry
