@@ -1,25 +1,43 @@
 #pragma once
-// Private helper: integer voxel coordinates and an open-addressing index from a voxel to a dense
-// slot number. The voxel map and the downsampler both use it; it replaces std::unordered_map
-// because ICP looks up 27 voxels per point per iteration and node-based maps are too slow for it.
+// The voxel key and voxel index shared by every voxel structure (odometry's voxel map, NDT's
+// cells, the downsampler): integer voxel coordinates, their hash, and an open-addressing index
+// from a voxel to a dense slot number. It replaces std::unordered_map because the solvers look up
+// several voxels per point per iteration and node-based maps are too slow for that.
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
-namespace mapstation::odometry::detail {
+namespace mapstation::geometry {
 
 struct VoxelKey {
   std::int32_t x = 0, y = 0, z = 0;
   bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+  bool operator!=(const VoxelKey& o) const { return !(*this == o); }
+  VoxelKey offset(int dx, int dy, int dz) const { return {x + dx, y + dy, z + dz}; }
 };
 
-// floor(p / size) per axis. Callers keep coordinates far inside the int32 range (|p| / size <
-// 2^31); the odometry drops points beyond max_range, and the map is local, so this holds.
+// floor(p * inverse_size) per axis. Callers keep coordinates far inside the int32 range
+// (|p| / size < 2^31), e.g. the odometry drops points beyond max_range and its map is local.
 inline VoxelKey voxelKeyOf(const Eigen::Vector3d& p, double inverse_size) {
   return {static_cast<std::int32_t>(std::floor(p.x() * inverse_size)),
           static_cast<std::int32_t>(std::floor(p.y() * inverse_size)),
           static_cast<std::int32_t>(std::floor(p.z() * inverse_size))};
+}
+
+// The same key for a point that may be anything: none for a non-finite point or one whose voxel
+// coordinates lie outside [-limit, limit) (limit <= 2^30), so callers can drop those points.
+inline std::optional<VoxelKey> voxelKeyWithin(const Eigen::Vector3d& p, double inverse_size, std::int64_t limit) {
+  const Eigen::Vector3d s = p * inverse_size;
+  if (!s.allFinite() || s.cwiseAbs().maxCoeff() > 1e9) return std::nullopt;
+  std::int64_t c[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<std::int64_t>(std::floor(s[a]));
+    if (c[a] < -limit || c[a] >= limit) return std::nullopt;
+  }
+  return VoxelKey{static_cast<std::int32_t>(c[0]), static_cast<std::int32_t>(c[1]), static_cast<std::int32_t>(c[2])};
 }
 
 // A 64-bit mix of the three coordinates (the splitmix64 finalizer), so that neighbouring voxels
@@ -37,7 +55,10 @@ inline std::uint64_t hashVoxelKey(const VoxelKey& k) {
 }
 
 // Maps keys to slots 0..n-1 in insertion order. Linear probing over a power-of-two table kept at
-// most half full. There is no erase: owners compact their slots and call rebuild().
+// most half full; the table holds 4-byte slot numbers only (the keys sit once, by slot), so the
+// odometry's map, which drops far voxels and rebuilds the table every scan, stays small to rehash.
+// There is no erase: owners compact their slots and call rebuild(). Results never depend on the
+// hash (slots follow insertion order), only the speed does.
 class VoxelIndex {
  public:
   static constexpr std::int32_t kAbsent = -1;
@@ -46,6 +67,7 @@ class VoxelIndex {
     keys_.clear();
     table_.assign(table_.size(), kAbsent);
   }
+  // Room for `count` keys without growing the table.
   void reserve(std::size_t count) {
     keys_.reserve(count);
     if (table_.size() < 2 * count) rehash(capacityFor(count));
@@ -80,6 +102,10 @@ class VoxelIndex {
       }
     }
   }
+  std::int32_t findOrAdd(const VoxelKey& key) {
+    bool added = false;
+    return findOrAdd(key, added);
+  }
 
   // Replaces the keys (slot i gets keys[i]) and rebuilds the table.
   void rebuild(std::vector<VoxelKey> keys) {
@@ -107,4 +133,4 @@ class VoxelIndex {
   std::vector<std::int32_t> table_;  // hash position -> slot, kAbsent when empty
 };
 
-}  // namespace mapstation::odometry::detail
+}  // namespace mapstation::geometry
