@@ -124,7 +124,7 @@ planning::KinematicLimits planLimits(const session::Session& session, const nloh
   nlohmann::json from = report.is_object() && report.contains("options") ? report["options"]
                         : settings != session.settings.end()             ? *settings
                                                                          : nlohmann::json::object();
-  lim.v_max = number(from, "v_max", number(from, "vmax", lim.v_max));  // vmax: plan reports, older sessions
+  lim.v_max = number(from, "v_max", number(from, "vmax", lim.v_max));  // vmax: older plan reports and sessions
   lim.a_max = number(from, "a_max", number(from, "amax", lim.a_max));
   lim.sharp_turn_deg = number(from, "sharp_turn_deg", lim.sharp_turn_deg);
   rad = number(from, "radius", rad);

@@ -119,7 +119,7 @@ def main():
                 csv, js = os.path.join(work, "%s.%s.csv" % (name, p)), os.path.join(work, "%s.%s.json" % (name, p))
                 before = resource.getrusage(resource.RUSAGE_CHILDREN)
                 run([a.mapstation, "plan", yaml, "-o", csv, "--json", js, "--planner", p, "--radius", str(RADIUS),
-                     "--vmax", str(VMAX), "--amax", str(AMAX)] + a.plan_flags)
+                     "--v-max", str(VMAX), "--a-max", str(AMAX)] + a.plan_flags)
                 after = resource.getrusage(resource.RUSAGE_CHILDREN)
                 rep = json.load(open(js))
                 row[p] = check(a.python, a.tools, yaml, csv)

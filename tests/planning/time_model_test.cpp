@@ -84,10 +84,10 @@ TEST(TimeModel, RepeatedVerticesTakeNoTime) {
 TEST(TimeModel, ValidateNamesTheField) {
   KinematicLimits lim;
   lim.v_max = 0.0;
-  EXPECT_NE(lim.validate().find("vmax"), std::string::npos);
+  EXPECT_NE(lim.validate().find("v_max"), std::string::npos);
   lim = {};
   lim.a_max = -1.0;
-  EXPECT_NE(lim.validate().find("amax"), std::string::npos);
+  EXPECT_NE(lim.validate().find("a_max"), std::string::npos);
   EXPECT_TRUE(KinematicLimits{}.validate().empty());
 }
 

@@ -128,8 +128,8 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
   for (const auto& [name, s] : plan.timings) timings[name] = s;
   j["timings_s"] = timings;
   j["options"] = {{"radius", options.radius},
-                  {"vmax", options.limits.v_max},
-                  {"amax", options.limits.a_max},
+                  {"v_max", options.limits.v_max},
+                  {"a_max", options.limits.a_max},
                   {"sharp_turn_deg", options.limits.sharp_turn_deg},
                   {"overlap", options.overlap},
                   {"seed", options.seed},

@@ -6,8 +6,8 @@
 namespace mapstation::planning {
 
 std::string KinematicLimits::validate() const {
-  if (!(v_max > 0.0) || !std::isfinite(v_max)) return "vmax must be a positive number";
-  if (!(a_max > 0.0) || !std::isfinite(a_max)) return "amax must be a positive number";
+  if (!(v_max > 0.0) || !std::isfinite(v_max)) return "v_max must be a positive number";
+  if (!(a_max > 0.0) || !std::isfinite(a_max)) return "a_max must be a positive number";
   if (!(sharp_turn_deg >= 0.0 && sharp_turn_deg <= 180.0)) return "sharp_turn_deg must be within [0, 180]";
   return {};
 }
