@@ -9,6 +9,8 @@
 #include "flags.hpp"
 #include "mapstation/pipeline/console_progress.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
+#include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::app {
@@ -84,6 +86,8 @@ int runFlatten(const std::vector<std::string>& args) {
   auto step = pipeline::StepRegistry::standard().create("flatten", options);
   pipeline::ConsoleProgress progress(std::cerr);
   const pipeline::StepResult result = step->run(s, progress);
+  result.command->apply(s);  // the step returns the grid; this command writes only the map
+  io::writeGridMap(output, s.grid_data->grid);
   std::cout << "flatten: " << result.summary.text << "\nwrote " << output << "\n";
   return 0;
 }

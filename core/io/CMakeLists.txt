@@ -39,6 +39,7 @@ add_library(mapstation_io STATIC
   src/posegraph_io.cpp
   # grid maps (ROS map_server YAML + PGM/PNG, decoded with OpenCV)
   src/grid_map_io.cpp
+  src/nogo_mask_io.cpp
   src/image_header.cpp
 )
 target_include_directories(mapstation_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -47,5 +48,5 @@ target_compile_options(mapstation_io PRIVATE ${MAPSTATION_WARNINGS})
 # PCL stays private: only pcl_clouds.cpp includes it, and only pcl_common + pcl_io are linked.
 target_include_directories(mapstation_io PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(mapstation_io PRIVATE ${PCL_LIBRARIES})
-# OpenCV decodes grid-map images in grid_map_io.cpp only.
+# OpenCV decodes grid-map images in grid_map_io.cpp and codes the no-go mask PNG in nogo_mask_io.cpp.
 target_link_libraries(mapstation_io PRIVATE opencv_core opencv_imgcodecs)

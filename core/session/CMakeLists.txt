@@ -1,10 +1,14 @@
-# core/session: the model (Session, its JSON form and crash-safe store), the Commands that change
-# it, HDMapping session import, and the assembly of a new session from scan files or a recording.
+# core/session: the model (Session with its grid and plan, its JSON form and crash-safe store,
+# the SessionDocument with save, autosave and recovery), the Commands that change it, HDMapping
+# session import, and the assembly of a new session from scan files or a recording.
 add_library(mapstation_session STATIC
   src/session.cpp
   src/json_fields.cpp
   src/session_json.cpp
   src/session_store.cpp
+  src/session_parts.cpp
+  src/grid_commands.cpp
+  src/session_document.cpp
   src/autosave.cpp
   src/command.cpp
   src/command_stack.cpp
@@ -16,7 +20,8 @@ add_library(mapstation_session STATIC
   src/bag_session.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapstation_session PUBLIC mapstation_io nlohmann_json::nlohmann_json)
+# mapping for the grid's types and edits (GridLayers, GridDiff): the session owns the grid.
+target_link_libraries(mapstation_session PUBLIC mapstation_io mapstation_mapping nlohmann_json::nlohmann_json)
 # Only bag_session.cpp reads recordings; no public session header includes recording headers.
 target_link_libraries(mapstation_session PRIVATE mapstation_recording)
 target_compile_options(mapstation_session PRIVATE ${MAPSTATION_WARNINGS})

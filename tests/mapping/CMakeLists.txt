@@ -1,4 +1,4 @@
-# core/mapping: the no-go mask layer, flatten, grid edits and their undo.
+# core/mapping: the no-go mask layer, flatten, grid edits and their undo (as session Commands).
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 mapstation_add_test(mapping_tests
   SOURCES
@@ -6,10 +6,10 @@ mapstation_add_test(mapping_tests
     flatten_test.cpp
     grid_edits_test.cpp
     grid_edits_real_maps_test.cpp
-  LIBS mapstation_mapping opencv_core opencv_imgcodecs)
+  LIBS mapstation_mapping mapstation_session opencv_core opencv_imgcodecs)
 
-# Grid edits as session Commands (core/mapping/src/grid_command.cpp).
-mapstation_add_test(grid_command_tests SOURCES grid_command_test.cpp LIBS mapstation_mapping_commands)
+# Grid edits as session Commands (core/session/src/grid_commands.cpp) and the session's grid part.
+mapstation_add_test(grid_command_tests SOURCES grid_command_test.cpp LIBS mapstation_session mapstation_mapping)
 
 # The pipeline step adapter (core/pipeline/src/steps/flatten_step.cpp, in mapstation_pipeline).
 mapstation_add_test(flatten_step_tests SOURCES flatten_step_test.cpp

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/command.hpp"
@@ -57,7 +58,7 @@ ms::pipeline::StepResult runFlatten(const ms::session::Session& s, const nlohman
 
 }  // namespace
 
-TEST(FlattenStep, WritesANewGridAndPatchesTheSession) {
+TEST(FlattenStep, ReturnsANewGridInItsCommandAndSavingWritesIt) {
   ms::session::Session s = writeRoomSession("flatten_step_room");
   ms::pipeline::StepResult first = runFlatten(s);
   ASSERT_TRUE(first.command);
@@ -65,9 +66,15 @@ TEST(FlattenStep, WritesANewGridAndPatchesTheSession) {
   EXPECT_EQ(first.summary.figures["scans"], 2);
   EXPECT_NEAR(first.summary.figures["free_area_m2"].get<double>(), 16.0 - 0.25, 0.8);
   ms::session::CommandStack stack;
+  EXPECT_FALSE(std::filesystem::exists(s.resolve("grid/map_1.yaml")));  // run() writes nothing
   stack.push(s, std::move(first.command));
   EXPECT_EQ(s.grid_map, "grid/map_1.yaml");
+  ASSERT_TRUE(s.grid_data);
+  EXPECT_FALSE(std::filesystem::exists(s.resolve("grid/map_1.yaml")));
+  ms::session::saveSession(s);  // the grid goes with session.json
   const auto grid = ms::io::readGridMap(s.resolve(s.grid_map));
+  EXPECT_EQ(grid.cells, s.grid_data->grid.cells);
+  EXPECT_FALSE(std::filesystem::exists(s.resolve("grid/map_1.nogo.png")));  // a fresh map has no zones
   const auto cell = [&](double x, double y) {
     return grid.at(static_cast<int>((x - grid.origin_x) / grid.resolution), static_cast<int>((y - grid.origin_y) / grid.resolution));
   };
@@ -81,20 +88,35 @@ TEST(FlattenStep, WritesANewGridAndPatchesTheSession) {
   EXPECT_EQ(second.summary.figures["grid"], "grid/map_2.yaml");
   stack.push(s, std::move(second.command));
   EXPECT_EQ(s.grid_map, "grid/map_2.yaml");
+  ms::session::saveSession(s);
   EXPECT_EQ(ms::test::readFileText(s.resolve("grid/map_1.pgm")), before);
+  // Unsaved, a third run still takes a new name: the session names map_2 already.
+  stack.undo(s);
+  stack.redo(s);
   stack.undo(s);
   EXPECT_EQ(s.grid_map, "grid/map_1.yaml");
   stack.undo(s);
   EXPECT_EQ(s.grid_map, "");
 }
 
+TEST(FlattenStep, AnUnsavedGridsNameIsNotTakenAgain) {
+  ms::session::Session s = writeRoomSession("flatten_step_unsaved");
+  ms::session::CommandStack stack;
+  stack.push(s, std::move(runFlatten(s).command));
+  EXPECT_EQ(s.grid_map, "grid/map_1.yaml");
+  ms::pipeline::StepResult again = runFlatten(s);
+  EXPECT_EQ(again.summary.figures["grid"], "grid/map_2.yaml");
+}
+
 TEST(FlattenStep, ExplicitOutputAndItsGuard) {
   ms::session::Session s = writeRoomSession("flatten_step_output");
   const auto out = ms::test::freshTempDir("flatten_step_output_target") / "room.yaml";
   ms::pipeline::StepResult r = runFlatten(s, {{"output", out.string()}, {"poses", "initial"}});
-  EXPECT_TRUE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out));
   ms::session::CommandStack stack;
   stack.push(s, std::move(r.command));
+  ms::session::saveSession(s);
+  EXPECT_TRUE(std::filesystem::exists(out));
   // The session's current grid is never overwritten.
   try {
     runFlatten(s, {{"output", out.string()}});

@@ -1,9 +1,11 @@
-// Every edit operation on tiny grids, with its undo and redo through GridEditor.
+// Every edit operation on tiny grids, with its undo and redo through the session's grid edit
+// Commands (one CommandStack, as in the GUI).
 #include <gtest/gtest.h>
 
 #include "mapstation/io/error.hpp"
-#include "mapstation/mapping/grid_editor.hpp"
 #include "mapstation/mapping/grid_edits.hpp"
+#include "grid_session.hpp"
+#include "mapstation/session/session_parts.hpp"
 #include "test_data.hpp"
 
 namespace mm = mapstation::mapping;
@@ -49,10 +51,10 @@ std::vector<std::string> maskRowsOf(const mm::GridLayers& l) {
   return rows;
 }
 
-// Applies the diff through an editor, checks the result, then undo restores and redo re-applies.
+// Applies the diff as a session Command, checks the result, then undo restores and redo re-applies.
 void expectEditAndUndo(const std::vector<std::string>& before, const mm::GridDiff& diff,
                        const std::vector<std::string>& after) {
-  mm::GridEditor editor(gridFrom(before));
+  mapstation::test::GridSession editor(gridFrom(before));
   ASSERT_EQ(editor.apply(diff), !diff.empty());
   EXPECT_EQ(rowsOf(editor.layers().grid), after) << diff.label;
   if (diff.empty()) return;
@@ -123,7 +125,7 @@ TEST(GridEdits, ShapesFollowOriginAndResolution) {
 }
 
 TEST(GridEdits, NoGoLayerPaintEraseAndUndo) {
-  mm::GridEditor editor(gridFrom(kEmpty5));
+  mapstation::test::GridSession editor(gridFrom(kEmpty5));
   EXPECT_TRUE(editor.layers().nogo.nogo.empty());
   ASSERT_TRUE(editor.apply(mm::fillNoGoPolygon(editor.layers(), {{1, 1}, {4, 1}, {4, 3}, {1, 3}}, true)));
   EXPECT_EQ(maskRowsOf(editor.layers()), (std::vector<std::string>{"-----", "-----", "-XXX-", "-XXX-", "-----"}));
@@ -185,8 +187,8 @@ TEST(GridEdits, KeepLargestFreeRegion) {
   EXPECT_EQ(d.cells.size(), 1u);
 }
 
-TEST(GridEditor, HistoryUndoRedoAndCleanState) {
-  mm::GridEditor editor(gridFrom(kEmpty5));
+TEST(GridEditCommands, HistoryUndoRedoAndCleanState) {
+  mapstation::test::GridSession editor(gridFrom(kEmpty5));
   EXPECT_FALSE(editor.canUndo());
   editor.undo();  // harmless
   EXPECT_FALSE(editor.apply(mm::GridDiff{}));  // empty diffs are not history
@@ -195,7 +197,6 @@ TEST(GridEditor, HistoryUndoRedoAndCleanState) {
   ASSERT_TRUE(editor.apply(mm::paintDisc(editor.layers(), {1.5, 0.5}, 0, Occupancy::Occupied)));
   ASSERT_TRUE(editor.apply(mm::paintDisc(editor.layers(), {2.5, 0.5}, 0, Occupancy::Occupied)));
   EXPECT_EQ(editor.historySize(), 3u);
-  EXPECT_EQ(editor.historyCells(), 3u);
   editor.undo();
   editor.undo();
   EXPECT_TRUE(editor.isClean());
@@ -209,8 +210,8 @@ TEST(GridEditor, HistoryUndoRedoAndCleanState) {
   EXPECT_TRUE(editor.isClean());
 }
 
-TEST(GridEditor, StaleDiffIsRefusedWithoutChange) {
-  mm::GridEditor editor(gridFrom(kEmpty5));
+TEST(GridEditCommands, StaleDiffIsRefusedWithoutChange) {
+  mapstation::test::GridSession editor(gridFrom(kEmpty5));
   const auto diff = mm::paintDisc(editor.layers(), {0.5, 0.5}, 0, Occupancy::Occupied);
   ASSERT_TRUE(editor.apply(diff));
   EXPECT_THROW(editor.apply(diff), std::invalid_argument);  // made for the state before
@@ -222,22 +223,23 @@ TEST(GridEditor, StaleDiffIsRefusedWithoutChange) {
   EXPECT_EQ(rowsOf(editor.layers().grid).back(), "#....");
 }
 
-TEST(GridEditor, SaveAndLoadKeepGridAndMask) {
+TEST(GridEditCommands, SaveAndLoadKeepGridAndMask) {
   const auto dir = mapstation::test::freshTempDir("grid_editor_save");
-  mm::GridEditor editor(gridFrom({"#..", ".?.", "..#"}));
+  mapstation::test::GridSession editor(gridFrom({"#..", ".?.", "..#"}));
   ASSERT_TRUE(editor.apply(mm::paintNoGoDisc(editor.layers(), {1.5, 2.5}, 0, true)));
   editor.save(dir / "m.yaml");
   EXPECT_TRUE(editor.isClean());
-  auto loaded = mm::GridEditor::load(dir / "m.yaml");
+  auto loaded = mapstation::test::GridSession::load(dir / "m.yaml");
   EXPECT_EQ(rowsOf(loaded.layers().grid), (std::vector<std::string>{"#..", ".?.", "..#"}));
   EXPECT_EQ(maskRowsOf(loaded.layers()), (std::vector<std::string>{"-X-", "---", "---"}));
   // Erasing every zone and saving rewrites the mask, so the zone does not come back.
   ASSERT_TRUE(loaded.apply(mm::paintNoGoDisc(loaded.layers(), {1.5, 2.5}, 0, false)));
   loaded.save(dir / "m.yaml");
-  EXPECT_EQ(mm::GridEditor::load(dir / "m.yaml").layers().nogo.count(), 0u);
+  EXPECT_EQ(mapstation::test::GridSession::load(dir / "m.yaml").layers().nogo.count(), 0u);
   // A map without mask loads with an empty mask layer.
-  mm::GridEditor plain(gridFrom({".."}));
+  mapstation::test::GridSession plain(gridFrom({".."}));
   plain.save(dir / "plain.yaml");
   EXPECT_FALSE(std::filesystem::exists(dir / "plain.nogo.png"));
-  EXPECT_TRUE(mm::GridEditor::load(dir / "plain.yaml").layers().nogo.nogo.empty());
+  EXPECT_TRUE(std::filesystem::exists(dir / "plain.pgm"));
+  EXPECT_TRUE(mapstation::test::GridSession::load(dir / "plain.yaml").layers().nogo.nogo.empty());
 }

@@ -1,5 +1,6 @@
-// The pipeline step "plan": reads session.grid_map (and its no-go mask), writes a new plan CSV and
-// report in the session folder, sets session.plan through one undoable command.
+// The pipeline step "plan": plans on the session's grid (and its no-go mask; unsaved edits
+// included), returns the plan CSV and report in one undoable command setting session.plan, which
+// saveSession writes into the session folder.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +8,8 @@
 
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/mapping/nogo_mask.hpp"
+#include "mapstation/session/grid_commands.hpp"
+#include "mapstation/session/session_parts.hpp"
 #include "mapstation/pipeline/pipeline.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/command.hpp"
@@ -32,7 +35,7 @@ session::Session sessionWithMap(const std::string& name) {
   return s;
 }
 
-TEST(PlanStep, WritesAUniquePlanAndSetsSessionPlan) {
+TEST(PlanStep, ReturnsAUniquePlanThatSavingWrites) {
   session::Session s = sessionWithMap("plan_step_unique");
   Progress progress;
   auto step = makePlanStep({{"radius", 0.25}, {"seed", 3}, {"budget", 5.0}});
@@ -40,8 +43,12 @@ TEST(PlanStep, WritesAUniquePlanAndSetsSessionPlan) {
   ASSERT_TRUE(first.command);
   first.command->apply(s);
   EXPECT_EQ(s.plan, "plan.csv");
+  EXPECT_FALSE(std::filesystem::exists(s.folder / "plan.csv"));  // run() writes nothing
+  session::saveSession(s);
   EXPECT_TRUE(std::filesystem::exists(s.folder / "plan.csv"));
   EXPECT_TRUE(std::filesystem::exists(s.folder / "plan.json"));
+  ASSERT_TRUE(s.plan_data);
+  EXPECT_EQ(mapstation::test::readFileText(s.folder / "plan.csv"), s.plan_data->csv);
   EXPECT_EQ(first.summary.figures["collisions"], 0);
   EXPECT_GE(first.summary.figures["covered_fraction"].get<double>(), 0.99);
   EXPECT_GT(first.summary.figures["coverage_time_s"].get<double>(), 0.0);
@@ -71,7 +78,8 @@ TEST(PlanStep, RunsInThePipelineWithTheSessionsSettingsAndNoGoZones) {
   EXPECT_EQ(s.plan, "plan.csv");
   EXPECT_EQ(result.steps[0].summary.figures["nogo_cells"], 800);
   // The path stays left of the no-go band (x < 3.5 m) and starts at the start.
-  const std::string csv = mapstation::test::readFileText(s.folder / "plan.csv");
+  ASSERT_TRUE(s.plan_data);
+  const std::string csv = s.plan_data->csv;
   EXPECT_EQ(csv.rfind("x,y,t\n1.0000,1.0000,0.000\n", 0), 0u) << csv.substr(0, 60);
   std::istringstream lines(csv);
   std::string line;
@@ -80,6 +88,27 @@ TEST(PlanStep, RunsInThePipelineWithTheSessionsSettingsAndNoGoZones) {
   ASSERT_TRUE(stack.canUndo());
   stack.undo(s);
   EXPECT_TRUE(s.plan.empty());
+}
+
+TEST(PlanStep, PlansOnTheUnsavedGridEdits) {
+  session::Session s = sessionWithMap("plan_step_unsaved_edits");
+  session::CommandStack stack;
+  ASSERT_NE(session::loadGrid(s), nullptr);
+  // A no-go band over the right part of the room, not saved: the plan must see it.
+  mapping::GridDiff zone;
+  zone.label = "no-go band";
+  for (int y = 0; y < 80; ++y)
+    for (int x = 70; x < 80; ++x) zone.mask.push_back({static_cast<std::uint32_t>(y * 100 + x), 0, 1});
+  stack.push(s, session::makeGridEditCommand(s, std::move(zone)));
+  Progress progress;
+  StepResult r = makePlanStep({{"radius", 0.2}, {"start", {1.0, 1.0}}})->run(s, progress);
+  EXPECT_EQ(r.summary.figures["nogo_cells"], 800);
+  r.command->apply(s);
+  std::istringstream lines(s.plan_data->csv);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) EXPECT_LT(std::stod(line.substr(0, line.find(','))), 3.5 - 0.2) << line;
+  EXPECT_FALSE(std::filesystem::exists(mapping::noGoMaskPathFor(s.folder / "map.yaml")));  // still unsaved
 }
 
 TEST(PlanStep, TheBudgetOfOlderSessionsIsAcceptedButTheGenerationBudgetDecides) {

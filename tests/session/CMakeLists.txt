@@ -2,7 +2,7 @@
 mapstation_add_test(session_tests
   SOURCES session_model_test.cpp session_json_test.cpp session_store_test.cpp command_test.cpp
           hdmapping_test.cpp new_session_test.cpp new_session_odometry_test.cpp odometry_edges_test.cpp
-          autosave_test.cpp
+          autosave_test.cpp session_document_test.cpp
   LIBS mapstation_session)
 
 # `mapstation new` end to end: runs the built binary (kept apart so the core tests do not wait for

@@ -162,7 +162,7 @@ geometry::OccupancyGrid readGridMap(const std::filesystem::path& yaml_file, Read
   return grid;
 }
 
-void writeGridMap(const std::filesystem::path& yaml_file, const geometry::OccupancyGrid& grid) {
+std::vector<GridMapFile> gridMapFiles(const std::filesystem::path& yaml_file, const geometry::OccupancyGrid& grid) {
   if (grid.width <= 0 || grid.height <= 0 || grid.cells.size() != static_cast<std::size_t>(grid.width) * grid.height) {
     fail(yaml_file, "cannot write an empty or inconsistent grid");
   }
@@ -178,12 +178,16 @@ void writeGridMap(const std::filesystem::path& yaml_file, const geometry::Occupa
           v == geometry::Occupancy::Occupied ? 0 : v == geometry::Occupancy::Free ? 254 : 205);
     }
   }
-  writeFileAtomically(yaml_file.parent_path() / image_name, pgm);
   std::ostringstream yaml;
   yaml << std::setprecision(17) << "image: " << image_name.string() << "\nresolution: " << grid.resolution
        << "\norigin: [" << grid.origin_x << ", " << grid.origin_y << ", " << grid.origin_yaw
        << "]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n";
-  writeFileAtomically(yaml_file, yaml.str());
+  return {{yaml_file.parent_path() / image_name, std::move(pgm)}, {yaml_file, yaml.str()}};
+}
+
+void writeGridMap(const std::filesystem::path& yaml_file, const geometry::OccupancyGrid& grid) {
+  // The image first: a YAML naming an image that is not written yet must never exist.
+  for (const GridMapFile& f : gridMapFiles(yaml_file, grid)) writeFileAtomically(f.path, f.bytes);
 }
 
 }  // namespace mapstation::io

@@ -1,6 +1,9 @@
 // Brush, rectangle and polygon edits of the grid and of the no-go layer.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
 
 #include "mapstation/mapping/grid_edits.hpp"
 
@@ -153,6 +156,42 @@ GridDiff fillNoGoPolygon(const GridLayers& layers, const Polygon2& polygon, bool
   std::vector<std::uint32_t> cells;
   polygonCells(layers.grid, toGridPolygon(layers.grid, polygon), cells);
   return setMask(layers, std::move(cells), nogo, nogo ? "no-go polygon" : "erase no-go polygon");
+}
+
+GridDiff restoreStroke(const GridLayers& layers, const geometry::OccupancyGrid& base, const Polygon2& path, double radius) {
+  GridDiff diff;
+  diff.label = "restore";
+  const auto& g = layers.grid;
+  if (base.width != g.width || base.height != g.height || base.cells.size() != g.cells.size()) return diff;
+  // paintStroke lists the stroke's cells that differ from the value painted; no cell holds both
+  // Occupied and Free, so the two lists together cover the whole stroke.
+  std::unordered_set<std::uint32_t> seen;
+  for (Occupancy probe : {Occupancy::Occupied, Occupancy::Free}) {
+    for (const CellChange& c : paintStroke(layers, path, radius, probe).cells) {
+      if (!seen.insert(c.index).second) continue;
+      if (g.cells[c.index] != base.cells[c.index]) diff.cells.push_back({c.index, g.cells[c.index], base.cells[c.index]});
+    }
+  }
+  std::sort(diff.cells.begin(), diff.cells.end(), [](const CellChange& a, const CellChange& b) { return a.index < b.index; });
+  return diff;
+}
+
+GridDiff diffLayers(const GridLayers& from, const GridLayers& to, std::string label) {
+  if (from.grid.width != to.grid.width || from.grid.height != to.grid.height || from.grid.cells.size() != to.grid.cells.size()) {
+    throw std::invalid_argument("the grids differ in size (" + std::to_string(from.grid.width) + "x" + std::to_string(from.grid.height) +
+                                " vs " + std::to_string(to.grid.width) + "x" + std::to_string(to.grid.height) + ")");
+  }
+  GridDiff diff;
+  diff.label = std::move(label);
+  for (std::size_t i = 0; i < from.grid.cells.size(); ++i) {
+    if (from.grid.cells[i] != to.grid.cells[i]) diff.cells.push_back({static_cast<std::uint32_t>(i), from.grid.cells[i], to.grid.cells[i]});
+  }
+  auto maskAt = [](const GridLayers& l, std::size_t i) -> std::uint8_t { return i < l.nogo.nogo.size() ? l.nogo.nogo[i] : 0; };
+  for (std::size_t i = 0; i < from.grid.cells.size(); ++i) {
+    const std::uint8_t a = maskAt(from, i), b = maskAt(to, i);
+    if (a != b) diff.mask.push_back({static_cast<std::uint32_t>(i), a, b});
+  }
+  return diff;
 }
 
 }  // namespace mapstation::mapping

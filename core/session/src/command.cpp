@@ -60,13 +60,15 @@ void writePatch(Session& s, const SessionPatch& values, SessionPatch* previous) 
     ++s.revisions.loops;
   }
   if (values.grid_map) {
-    if (previous) previous->grid_map = s.grid_map;
+    if (previous) previous->grid_map = s.grid_map, previous->grid_data = s.grid_data;
     s.grid_map = *values.grid_map;
+    s.grid_data = values.grid_data;
     ++s.revisions.grid;
   }
   if (values.plan) {
-    if (previous) previous->plan = s.plan;
+    if (previous) previous->plan = s.plan, previous->plan_data = s.plan_data;
     s.plan = *values.plan;
+    s.plan_data = values.plan_data;
     ++s.revisions.plan;
   }
   if (!values.settings.empty()) {

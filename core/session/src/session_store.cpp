@@ -1,10 +1,11 @@
-// Loading and crash-safe saving of session.json.
+// Loading and crash-safe saving of session.json with the grid and plan files it names.
 //
-// Save order: (1) the new content goes to session.json.tmp and is fsynced; (2) the current
+// Save order: (1) every new file (the grid's image, YAML and mask, the plan's CSV and JSON when
+// they changed in memory, then session.json) goes to `<file>.tmp` and is fsynced; (2) the current
 // session.json is copied to session.json.bak (itself through a temporary and a rename); (3) the
-// temporary is renamed over session.json and the folder fsynced. A failure in (1) or (2) leaves
-// session.json untouched; the rename in (3) is atomic, so at every instant session.json is either
-// the old or the new complete file.
+// temporaries are renamed over their files, session.json last, and the folder fsynced. A failure
+// in (1) or (2) removes the temporaries and leaves every file untouched; each rename in (3) is
+// atomic, so session.json is always either the old or the new complete file.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -12,11 +13,13 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <vector>
 
 #include "json_fields.hpp"
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/session/session.hpp"
+#include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::session {
 namespace {
@@ -33,11 +36,21 @@ std::string rebase(const std::string& relative, const std::filesystem::path& fro
   return pathRelativeTo(from / relative, to);
 }
 
+// The grid and plan held in memory are written into the new folder under their own names; what
+// stays on disk only is rebased so it keeps naming the same files.
 void rebasePaths(Session& s, const std::filesystem::path& from, const std::filesystem::path& to) {
   for (Scan& scan : s.scans) scan.file = rebase(scan.file, from, to);
   s.imu_file = rebase(s.imu_file, from, to);
-  s.grid_map = rebase(s.grid_map, from, to);
-  s.plan = rebase(s.plan, from, to);
+  if (!s.grid_data) s.grid_map = rebase(s.grid_map, from, to);
+  if (!s.plan_data) s.plan = rebase(s.plan, from, to);
+}
+
+struct Staged {
+  std::filesystem::path temporary, file;
+};
+
+void removeStaged(const std::vector<Staged>& staged) {
+  for (const Staged& s : staged) ::unlink(s.temporary.c_str());
 }
 
 }  // namespace
@@ -48,6 +61,8 @@ Session loadSession(const std::filesystem::path& folder_or_file) {
   const std::filesystem::path file = is_folder ? folder_or_file / kSessionFileName : folder_or_file;
   Session s = sessionFromJson(detail::parseJsonFile(file, kMaxJsonDepth), file);
   s.folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  s.on_disk.grid_map = s.grid_map;
+  s.on_disk.plan = s.plan;
   return s;
 }
 
@@ -61,18 +76,40 @@ void saveSession(Session& session, const std::filesystem::path& folder) {
   if (moving) rebasePaths(to_write, absoluteNormal(session.folder), absoluteNormal(folder));
   const std::string content = toJson(to_write).dump(2) + "\n";
 
-  const auto temporary = io::temporaryPathFor(file);
-  io::writeAndSync(temporary, content);
+  // (1) Every file to its temporary; nothing is renamed until all are written.
+  std::vector<io::GridMapFile> files = unsavedPartFiles(session, folder);
+  files.push_back({file, content});
+  std::vector<Staged> staged;
   try {
+    for (const io::GridMapFile& f : files) {
+      std::filesystem::create_directories(f.path.parent_path());
+      const Staged s{io::temporaryPathFor(f.path), f.path};
+      io::writeAndSync(s.temporary, f.bytes);
+      staged.push_back(s);
+    }
+  } catch (const std::filesystem::filesystem_error& e) {
+    removeStaged(staged);
+    io::fail(e.path1(), std::string("cannot create the folder: ") + e.code().message());
+  } catch (...) {
+    removeStaged(staged);
+    throw;
+  }
+  std::size_t committed = 0;
+  try {
+    // (2) The backup of the previous session.json.
     if (std::filesystem::is_regular_file(file, ec)) {
       const auto backup = folder / kSessionBackupFileName;
       const auto backup_temporary = io::temporaryPathFor(backup);
       io::writeAndSync(backup_temporary, io::readWholeFile(file));
       io::commitTemporary(backup_temporary, backup);
     }
-    io::commitTemporary(temporary, file);
+    // (3) The renames, session.json last.
+    for (const Staged& s : staged) {
+      io::commitTemporary(s.temporary, s.file);
+      ++committed;
+    }
   } catch (...) {
-    ::unlink(temporary.c_str());
+    removeStaged(std::vector<Staged>(staged.begin() + static_cast<std::ptrdiff_t>(committed), staged.end()));
     throw;
   }
   if (moving) {
@@ -81,6 +118,10 @@ void saveSession(Session& session, const std::filesystem::path& folder) {
     session.grid_map = to_write.grid_map;
     session.plan = to_write.plan;
   }
+  session.on_disk.grid_revision = session.revisions.grid;
+  session.on_disk.plan_revision = session.revisions.plan;
+  session.on_disk.grid_map = session.grid_map;
+  session.on_disk.plan = session.plan;
   session.folder = folder;
 }
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/session/command.hpp"
 #include "sweep_fractions.hpp"
@@ -75,12 +75,14 @@ std::optional<PoseSet> poseChoice(const std::string& name) {
                               name + "'");
 }
 
-// The first grid/map_<n>.yaml of the session folder whose YAML, image and no-go mask are all new.
-std::filesystem::path freshGridPath(const std::filesystem::path& folder) {
+// The first grid/map_<n>.yaml of the session folder whose YAML, image and no-go mask are all new
+// and that the session does not name already (its grid may be in memory only, not saved yet).
+std::filesystem::path freshGridPath(const Session& session) {
+  const std::filesystem::path& folder = session.folder;
   for (int n = 1;; ++n) {
     const std::filesystem::path yaml = folder / "grid" / ("map_" + std::to_string(n) + ".yaml");
     std::error_code ec;
-    const bool taken = std::filesystem::exists(yaml, ec) ||
+    const bool taken = session.grid_map == session::pathRelativeTo(yaml, folder) || std::filesystem::exists(yaml, ec) ||
                        std::filesystem::exists(folder / "grid" / ("map_" + std::to_string(n) + ".pgm"), ec) ||
                        std::filesystem::exists(folder / "grid" / ("map_" + std::to_string(n) + ".nogo.png"), ec);
     if (!taken) return yaml;
@@ -121,7 +123,7 @@ class FlattenStep : public Step {
                                                       : "flatten: no scan has a " + poses_ +
                                                             " pose; run the odometry first");
     }
-    const std::filesystem::path output = output_.empty()   ? freshGridPath(snapshot.folder)
+    const std::filesystem::path output = output_.empty()   ? freshGridPath(snapshot)
                                          : std::filesystem::path(output_).is_absolute() ? std::filesystem::path(output_)
                                                                                         : snapshot.folder / output_;
     if (!snapshot.grid_map.empty() &&
@@ -156,13 +158,14 @@ class FlattenStep : public Step {
     mapping::FlattenResult result = flattener.finish();
     if (!result.converged) throw std::runtime_error("flatten: " + result.message);
 
-    progress.report(0.95, "writing " + output.string());
-    std::filesystem::create_directories(output.parent_path());
-    io::writeGridMap(output, result.grid);
     progress.report(1.0, "flatten done");
 
+    // The grid is the Command's: saving the session writes it (no mask: a fresh map has no zones).
+    auto grid = std::make_shared<mapping::GridLayers>();
+    grid->grid = result.grid;
     session::SessionPatch patch;
     patch.grid_map = session::pathRelativeTo(output, snapshot.folder);
+    patch.grid_data = std::move(grid);
     StepResult out;
     out.command = session::makePatchCommand("flatten", std::move(patch));
     char text[200];

@@ -5,11 +5,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/grid_map_io.hpp"
-#include "mapstation/mapping/nogo_mask.hpp"
 #include "mapstation/planning/plan_output.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -19,12 +18,16 @@ double numberOption(const std::string& key, const nlohmann::json& value) {
   return value.get<double>();
 }
 
-// plan.csv, plan-2.csv, ... : the first name not taken (with its .json beside it).
-std::filesystem::path uniquePlanPath(const std::filesystem::path& folder) {
+// plan.csv, plan-2.csv, ... : the first name not taken on disk (with its .json beside it) nor by
+// the session's current plan (which may be in memory only, not saved yet).
+std::filesystem::path uniquePlanPath(const session::Session& session) {
   for (int i = 1;; ++i) {
     const std::string stem = i == 1 ? "plan" : "plan-" + std::to_string(i);
-    const auto csv = folder / (stem + ".csv");
-    if (!std::filesystem::exists(csv) && !std::filesystem::exists(folder / (stem + ".json"))) return csv;
+    const auto csv = session.folder / (stem + ".csv");
+    if (session.plan != session::pathRelativeTo(csv, session.folder) && !std::filesystem::exists(csv) &&
+        !std::filesystem::exists(session.folder / (stem + ".json"))) {
+      return csv;
+    }
   }
 }
 
@@ -40,18 +43,17 @@ class PlanStep : public Step {
     }
     if (snapshot.folder.empty()) throw std::runtime_error("the session has no folder to write the plan into");
     const std::filesystem::path yaml = snapshot.resolve(snapshot.grid_map);
+    // The session's grid as it is now, unsaved edits included (read from the map's files when it
+    // is not in memory; gray 205 is unknown either way, see session::readGridFiles).
     progress.report(0.0, "reading " + yaml.string());
-    io::GridLoadOptions load;
-    // Gray 205 read as free would send the robot into unmapped space: plan it as unknown.
-    load.gray205_as_unknown = io::unknownGrayCountsAsFree(io::readGridMapYaml(yaml));
-    io::ReadReport report;
-    const geometry::OccupancyGrid grid = io::readGridMap(yaml, &report, load);
-    std::vector<std::uint8_t> nogo;
-    std::size_t nogo_cells = 0;
-    if (const auto mask = mapping::readNoGoMaskFor(yaml, grid.width, grid.height)) {
-      nogo = mask->nogo;
-      nogo_cells = mask->count();
-    }
+    std::vector<std::string> warnings;
+    const auto layers = session::gridOf(snapshot, &warnings);
+    const geometry::OccupancyGrid& grid = layers->grid;
+    const std::vector<std::uint8_t>& nogo = layers->nogo.nogo;
+    const std::size_t nogo_cells = layers->nogo.count();
+    const bool as_on_disk = !snapshot.grid_data || (snapshot.on_disk.grid_revision == snapshot.revisions.grid &&
+                                                     snapshot.on_disk.grid_map == snapshot.grid_map);
+    const bool gray205_as_unknown = as_on_disk && io::unknownGrayCountsAsFree(io::readGridMapYaml(yaml));
     throwIfCancelled(progress);
     progress.report(0.1, "planning");
     planning::CoveragePlan plan;
@@ -61,24 +63,27 @@ class PlanStep : public Step {
       throw std::runtime_error(yaml.string() + ": " + e.what());
     }
     throwIfCancelled(progress);
-    const std::filesystem::path csv = uniquePlanPath(snapshot.folder);
-    io::writeFileAtomically(csv, planning::planCsv(plan));
+    const std::filesystem::path csv = uniquePlanPath(snapshot);
     auto json_report = planning::planReport(plan, options_);
     json_report["map"] = snapshot.grid_map;
-    io::writeFileAtomically(std::filesystem::path(csv).replace_extension(".json"), json_report.dump(2) + "\n");
-    progress.report(1.0, "plan written");
+    progress.report(1.0, "plan done");
 
+    // The plan is the Command's: saving the session writes the CSV and its JSON report.
+    auto data = std::make_shared<session::PlanData>();
+    data->csv = planning::planCsv(plan);
+    data->report = json_report;
     session::SessionPatch patch;
     patch.plan = session::pathRelativeTo(csv, snapshot.folder);
+    patch.plan_data = std::move(data);
     StepResult out;
     out.command = session::makePatchCommand("plan", std::move(patch));
     out.summary.text = plan.summary() + "; " + plan.uncoveredSummary() + "; wrote " + csv.filename().string() +
-                       (load.gray205_as_unknown ? "; gray 205 planned as unknown (the YAML's thresholds made it free)" : "") +
+                       (gray205_as_unknown ? "; gray 205 planned as unknown (the YAML's thresholds made it free)" : "") +
                        (nogo_cells ? "; " + std::to_string(nogo_cells) + " no-go cells" : "");
     out.summary.figures = json_report;
     out.summary.figures["csv"] = *patch.plan;
     out.summary.figures["nogo_cells"] = nogo_cells;
-    out.summary.figures["warnings"] = report.warnings;
+    out.summary.figures["warnings"] = warnings;
     for (const auto& [phase, seconds] : plan.timings) out.summary.timings.push_back({phase, seconds});
     return out;
   }

@@ -3,6 +3,7 @@
 // occupied_thresh, free_thresh, mode) next to a PGM/PNG image.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "mapstation/geometry/occupancy_grid.hpp"
 #include "mapstation/io/error.hpp"
@@ -37,6 +38,14 @@ struct GridLoadOptions {
 // Warns (in report) when the thresholds make gray 205 count as free.
 geometry::OccupancyGrid readGridMap(const std::filesystem::path& yaml_file, ReadReport* report = nullptr,
                                     const GridLoadOptions& options = {});
+
+// The files writeGridMap writes, image first then YAML, as bytes: for saves that stage every
+// file of a session before renaming any (session::saveSession).
+struct GridMapFile {
+  std::filesystem::path path;
+  std::string bytes;
+};
+std::vector<GridMapFile> gridMapFiles(const std::filesystem::path& yaml_file, const geometry::OccupancyGrid& grid);
 
 // Writes `<stem>.pgm` next to `yaml_file` (occupied 0, free 254, unknown 205) and the YAML,
 // each atomically.

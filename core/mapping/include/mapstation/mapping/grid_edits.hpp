@@ -1,10 +1,11 @@
 #pragma once
 // The operator's edits of a grid map, shared by the GUI and the tests. Each takes the current
-// layers and returns the diff it would make (nothing is changed here); GridEditor applies it
-// and keeps it for undo. Shapes are in map coordinates (metres, the grid's frame incl. its
+// layers and returns the diff it would make (nothing is changed here); the session's grid edit
+// Command (session/grid_commands.hpp) applies it and keeps it for undo. Shapes are in map coordinates (metres, the grid's frame incl. its
 // origin yaw); a cell is inside a shape when its centre is.
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "mapstation/mapping/grid_diff.hpp"
@@ -43,6 +44,14 @@ GridDiff removeSpecks(const GridLayers& layers, int max_cells);
 // other free cell becomes unknown: unreachable free space (behind glass, outside a window)
 // must not be planned into.
 GridDiff keepLargestFreeRegion(const GridLayers& layers, const std::optional<Eigen::Vector2d>& keep_point = {});
+
+// The restore eraser: the cells of a brush stroke (as paintStroke picks them) set back to their
+// value in `base` (same size as the layers' grid, else nothing changes).
+GridDiff restoreStroke(const GridLayers& layers, const geometry::OccupancyGrid& base, const Polygon2& path, double radius);
+
+// Every cell and mask cell that differs from `from` to `to` (same size, else std::invalid_argument);
+// an empty mask counts as all allowed.
+GridDiff diffLayers(const GridLayers& from, const GridLayers& to, std::string label);
 
 // Map coordinates of a cell centre and the cell holding a point (may be outside the grid).
 Eigen::Vector2d cellCenter(const geometry::OccupancyGrid& grid, int x, int y);

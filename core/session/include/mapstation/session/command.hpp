@@ -29,13 +29,18 @@ struct SessionPatch {
   std::map<PoseSet, std::map<ScanId, std::optional<Pose3>>> poses;
   std::optional<std::vector<PoseGraphEdge>> edges;
   std::optional<std::vector<LoopClosure>> loop_closures;
+  // With grid_map / plan: the content (null: the files named hold it, read on demand). A step
+  // returns what it made here instead of writing files; saveSession writes them.
   std::optional<std::string> grid_map;
+  std::shared_ptr<const mapping::GridLayers> grid_data;
   std::optional<std::string> plan;
+  std::shared_ptr<const PlanData> plan_data;
   // Settings keys (step names) replaced as a whole; a null json removes the key.
   std::map<std::string, nlohmann::json> settings;
 };
 
 // Revisions bumped: poses, edges, loops, grid (grid_map), plan, settings, for the parts present.
+// Grid edits: session/grid_commands.hpp.
 std::unique_ptr<Command> makePatchCommand(std::string label, SessionPatch patch);
 // The loop commands bump revisions.loops.
 std::unique_ptr<Command> makeSetLoopStatusCommand(LoopId id, LoopStatus status);

@@ -5,12 +5,17 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "mapstation/geometry/se3.hpp"
+
+namespace mapstation::mapping {
+struct GridLayers;  // mapping/grid_diff.hpp: the occupancy grid and its no-go mask
+}
 
 namespace mapstation::session {
 
@@ -83,6 +88,21 @@ struct Revisions {
   std::uint64_t scans = 0, poses = 0, edges = 0, loops = 0, grid = 0, plan = 0, settings = 0;
 };
 
+// The plan's content as the plan step made it: the path CSV and the JSON report written beside it
+// (`<plan stem>.json`; null when the plan has none).
+struct PlanData {
+  std::string csv;
+  nlohmann::json report;
+};
+
+// Which content of the parts kept in their own files is already on disk, so a save writes only
+// what changed: the revision (Session::revisions) and the path last written or read. nullopt
+// revision: never written from memory (e.g. recovered from an autosave), written on the next save.
+struct PartsOnDisk {
+  std::optional<std::uint64_t> grid_revision = 0, plan_revision = 0;
+  std::string grid_map, plan;  // as named when written or read
+};
+
 struct Session {
   int format_version = kSessionFormatVersion;
   std::string name;
@@ -94,9 +114,20 @@ struct Session {
   std::vector<LoopClosure> loop_closures;
   nlohmann::json settings = nlohmann::json::object();  // step parameters by step name
 
-  // Not stored: the folder the session was loaded from or saved to, and the revisions.
+  // The content of grid_map (grid + no-go mask) and of plan, owned by the session and changed
+  // only by Commands (a step's patch, a grid edit), like everything above. Null: not read yet,
+  // the files named on disk are the content (session/session_parts.hpp reads them on demand).
+  // Shared and immutable once shared, so a snapshot for a step or an autosave costs no copy; a
+  // grid edit copies a grid still shared with a snapshot before changing it. saveSession writes
+  // them with session.json.
+  std::shared_ptr<const mapping::GridLayers> grid_data;
+  std::shared_ptr<const PlanData> plan_data;
+
+  // Not stored: the folder the session was loaded from or saved to, the revisions and what of
+  // grid_data / plan_data is on disk already.
   std::filesystem::path folder;
   Revisions revisions;
+  PartsOnDisk on_disk;
 
   const Scan* findScan(ScanId id) const;
   Scan* findScan(ScanId id);
@@ -113,7 +144,8 @@ struct Session {
 // absolute forms, so symbolic links in the path are kept as given.
 std::string pathRelativeTo(const std::filesystem::path& file, const std::filesystem::path& folder);
 
-// Reads `session.json` from a folder (or the json file itself) and sets `folder`. Fails with
+// Reads `session.json` from a folder (or the json file itself) and sets `folder`; the grid and
+// plan files it names are read on demand (session_parts.hpp). Fails with
 // IoError naming the file, a JSON path (e.g. "scans[3].odometry") and the problem: not JSON (with
 // the byte offset), nesting deeper than kMaxJsonDepth, duplicate object keys, unknown or newer
 // format_version, missing or unknown keys, wrong types, NaN/Inf, non-rotation poses, information
@@ -122,10 +154,14 @@ std::string pathRelativeTo(const std::filesystem::path& file, const std::filesys
 Session loadSession(const std::filesystem::path& folder_or_file);
 
 // Writes `<folder>/session.json` atomically: `session.json.tmp` is written and fsynced, the old
-// file is kept as `session.json.bak`, then the temporary is renamed over `session.json`. Throws
-// IoError and leaves the previous file intact on failure. The folder must exist. When the session
-// already has a different folder, relative paths inside it are rebased onto the new folder so they
-// keep naming the same files ("save as"). Sets session.folder on success.
+// file is kept as `session.json.bak`, then the temporary is renamed over `session.json`. The grid
+// (YAML, PGM, no-go mask) and plan (CSV, JSON) held in memory and not on disk yet are written with
+// it: every file is staged (temporary + fsync) before any is renamed, session.json last, so a
+// failure leaves every previous file intact. Throws IoError naming the file. The folder must
+// exist. When the session already has a different folder ("save as"), the parts in memory are
+// written into the new folder under their relative names, and the other relative paths are
+// rebased onto the new folder so they keep naming the same files. Sets session.folder and
+// session.on_disk on success.
 void saveSession(Session& session, const std::filesystem::path& folder);
 void saveSession(Session& session);  // to session.folder
 

@@ -1,4 +1,4 @@
-#include "mapstation/mapping/nogo_mask.hpp"
+#include "mapstation/io/nogo_mask_io.hpp"
 
 #include <algorithm>
 #include <string>
@@ -9,7 +9,7 @@
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 
-namespace mapstation::mapping {
+namespace mapstation::io {
 
 bool NoGoMask::isNoGo(int col, int row) const {
   return inside(col, row) && nogo[static_cast<std::size_t>(row) * width + col] != 0;
@@ -29,13 +29,13 @@ std::optional<NoGoMask> readNoGoMaskFor(const std::filesystem::path& yaml, int w
   if (!std::filesystem::exists(file, ec)) return std::nullopt;
   // Decode from memory so a missing/unreadable file is reported by our reader, not silently
   // turned into an empty cv::Mat.
-  const std::string bytes = io::readWholeFile(file);
+  const std::string bytes = readWholeFile(file);
   const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
   const cv::Mat image = bytes.empty() ? cv::Mat() : cv::imdecode(encoded, cv::IMREAD_GRAYSCALE);
-  if (image.empty()) io::fail(file, "not a readable PNG image (no-go mask)");
-  if (image.depth() != CV_8U) io::fail(file, "no-go mask must be an 8-bit image");
+  if (image.empty()) fail(file, "not a readable PNG image (no-go mask)");
+  if (image.depth() != CV_8U) fail(file, "no-go mask must be an 8-bit image");
   if (image.cols != width || image.rows != height) {
-    io::fail(file, "no-go mask is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
+    fail(file, "no-go mask is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
                        " pixels but the map is " + std::to_string(width) + " x " + std::to_string(height));
   }
   NoGoMask mask(width, height);
@@ -47,11 +47,10 @@ std::optional<NoGoMask> readNoGoMaskFor(const std::filesystem::path& yaml, int w
   return mask;
 }
 
-void writeNoGoMaskFor(const std::filesystem::path& yaml, const NoGoMask& mask) {
-  const std::filesystem::path file = noGoMaskPathFor(yaml);
+std::string encodeNoGoMask(const NoGoMask& mask, const std::filesystem::path& file) {
   if (mask.width <= 0 || mask.height <= 0 ||
       mask.nogo.size() != static_cast<std::size_t>(mask.width) * mask.height) {
-    io::fail(file, "cannot write an empty or inconsistent no-go mask");
+    fail(file, "cannot write an empty or inconsistent no-go mask");
   }
   cv::Mat image(mask.height, mask.width, CV_8UC1);
   for (int r = 0; r < mask.height; ++r) {
@@ -60,8 +59,13 @@ void writeNoGoMaskFor(const std::filesystem::path& yaml, const NoGoMask& mask) {
     for (int c = 0; c < mask.width; ++c) dst[c] = src[c] ? 0 : 255;
   }
   std::vector<std::uint8_t> png;
-  if (!cv::imencode(".png", image, png)) io::fail(file, "could not encode the no-go mask as PNG");
-  io::writeFileAtomically(file, std::string(png.begin(), png.end()));
+  if (!cv::imencode(".png", image, png)) fail(file, "could not encode the no-go mask as PNG");
+  return std::string(png.begin(), png.end());
 }
 
-}  // namespace mapstation::mapping
+void writeNoGoMaskFor(const std::filesystem::path& yaml, const NoGoMask& mask) {
+  const std::filesystem::path file = noGoMaskPathFor(yaml);
+  writeFileAtomically(file, encodeNoGoMask(mask, file));
+}
+
+}  // namespace mapstation::io
