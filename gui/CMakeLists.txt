@@ -91,7 +91,7 @@ target_link_libraries(mapstation_gui
   PRIVATE mapstation_imgui_backends ${CMAKE_DL_LIBS})
 target_compile_options(mapstation_gui PRIVATE ${MAPSTATION_WARNINGS})
 # The grid editor: core/mapping's edits as session Commands (public: map_editor.hpp uses them).
-target_link_libraries(mapstation_gui PUBLIC mapstation_mapping_commands)
+target_link_libraries(mapstation_gui PUBLIC mapstation_session mapstation_mapping)
 # The edit operations the map editor offers, and registration for "Align" (once they exist).
 # The Plan panel times the path with core/planning's time model.
 if(TARGET mapstation_planning)

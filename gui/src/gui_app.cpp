@@ -140,9 +140,8 @@ void GuiApp::setSession(session::Session session) {
   jobs_->cancel();
   jobs_->wait();
   jobs_->takeFinished();  // a result for the old session is dropped
-  session_ = std::move(session);
+  document_.reset(std::move(session));  // a fresh undo history, clean
   has_session_ = true;
-  stack_ = session::CommandStack();
   files_ = SessionFiles();
   state_.selected_loop.reset();
   state_.selected_scan.reset();
@@ -154,26 +153,24 @@ void GuiApp::setSession(session::Session session) {
   scene_cache_.clear();
   renderer_->clearCaches();
   editor_->reset();
-  shown_grid_ = ~0ull;
   decorated_ = Scene();
   decorated_points_ = ~0ull;
-  recovered_unsaved_ = false;
-  recover_session_ = recover_grid_ = false;
+  recover_possible_ = false;
   state_.close_prompt = state_.recover_prompt = false;
   state_.grid_step_prompt.clear();
   state_.open_after_prompt.clear();
   dirty_timing_ = false;
-  autosaved_serial_ = changeSerial();
   startLoadingClouds();
 }
 
 bool GuiApp::hasUnsavedChanges() const {
-  return has_session_ && (!stack_.isClean() || recovered_unsaved_ || editor_->stroking());
+  return has_session_ && (document_.hasUnsavedChanges() || editor_->stroking());
 }
 
 bool GuiApp::gridHasUnsavedEdits() const {
-  const auto& doc = editor_->document();
-  return has_session_ && doc && (doc->modified || editor_->stroking());
+  const auto& d = session_.on_disk;
+  const bool edited = session_.grid_data && (d.grid_revision != session_.revisions.grid || d.grid_map != session_.grid_map);
+  return has_session_ && (edited || editor_->stroking());
 }
 
 void GuiApp::startStep(const std::string& step) {
@@ -183,37 +180,23 @@ void GuiApp::startStep(const std::string& step) {
 
 bool GuiApp::saveTo(const std::optional<std::filesystem::path>& folder) {
   if (!has_session_) return false;
-  const std::filesystem::path before = session_.folder;
   try {
     editor_->cancelStroke();
-    const std::filesystem::path target = folder ? *folder : session_.folder;
-    if (target.empty()) throw std::runtime_error("the session has no folder yet (use Save as)");
-    std::string grid_note;
-    const auto& doc = editor_->document();
-    if (doc && !session_.grid_map.empty() && (doc->modified || folder)) {
-      // The map first: a session.json naming a map that is not written yet must never exist.
-      const std::filesystem::path rel(session_.grid_map);
-      const std::filesystem::path yaml = rel.is_absolute() ? rel : target / rel;
-      std::filesystem::create_directories(yaml.parent_path());
-      mapping::writeGridDocument(*doc, yaml);
-      grid_note = " and its grid map " + session_.grid_map + " (" + std::to_string(doc->layers.nogo.count()) + " no-go cells)";
-    }
-    if (folder) {
-      std::filesystem::create_directories(*folder);
-      session::saveSession(session_, *folder);
-    } else {
-      session::saveSession(session_);
-    }
-    stack_.markClean();
-    recovered_unsaved_ = false;
-    // The autosave is obsolete now; one still being written is waited for, then removed too.
+    // An autosave being written would come back after the save removes it: finish it first.
     autosaver_.wait();
     autosaver_.takeFinished();
-    discardAutosaves(session_.folder);
-    if (!before.empty() && before != session_.folder) discardAutosaves(before);
-    autosaved_serial_ = changeSerial();
+    autosave_result_.reset();
+    const bool grid_written = gridHasUnsavedEdits() || (folder && session_.grid_data);
+    if (folder) {
+      document_.saveAs(*folder);  // the grid, the plan and session.json, staged then renamed
+    } else {
+      document_.save();
+    }
     dirty_timing_ = false;
     if (folder) rememberRecent(state_, session_.folder.string());
+    const std::string grid_note = grid_written ? " and its grid map " + session_.grid_map + " (" +
+                                                     std::to_string(session_.grid_data->nogo.count()) + " no-go cells)"
+                                               : "";
     state_.addLog(LogLevel::Info, std::string(folder ? "saved as " : "saved ") + session_.folder.string() + grid_note);
     return true;
   } catch (const std::exception& e) {
@@ -352,19 +335,8 @@ void GuiApp::apply(UiCommands& commands) {
   }
   if (commands.undo || commands.redo || !commands.edits.empty()) state_.options_text.clear();  // show the settings in force
   if (commands.cancel_job) jobs_->cancel();
-  for (const auto& step : commands.run_steps) {
-    // Flatten and plan read the map from disk (the job runs on a copy of the session): the
-    // flatten result replaces the edited map, the plan would ignore the unsaved obstacles and
-    // no-go zones. Ask first. (A running job refuses the start anyway, so no question then.)
-    if ((step == "flatten" || step == "plan") && gridHasUnsavedEdits() && !jobs_->running()) {
-      if (state_.grid_step_prompt != step) {
-        state_.addLog(LogLevel::Warning, "the grid has unsaved edits, which " + step + " would not see: save them first, run without them or cancel");
-      }
-      state_.grid_step_prompt = step;
-      continue;
-    }
-    startStep(step);
-  }
+  // The steps read the session's grid, unsaved edits included (flatten's result is undoable).
+  for (const auto& step : commands.run_steps) startStep(step);
   answerGridStepPrompt(commands.grid_step_choice);
   if (commands.save && has_session_) saveTo(std::nullopt);
   if (commands.save_as && has_session_) saveTo(*commands.save_as);
@@ -440,7 +412,7 @@ void GuiApp::frame() {
     handleShortcuts(ctx, state_, commands);
     drawMainPanel(ctx, state_, commands);
     // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
-    const bool editing = has_session_ && editor_->document() && state_.editor.tool != GridTool::Navigate;
+    const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
     if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
     if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   }
@@ -449,24 +421,12 @@ void GuiApp::frame() {
   static const Scene kNoScene;
   const Scene* scene = &kNoScene;
   if (has_session_) {
-    // The grid shown is the editor's document (edits not saved yet included), not the file. The
-    // scene cache gets the document's grid once per read (layout, bounds, height); the cells drawn
-    // are the editor's view layer, updated in place, so a frame that changes nothing copies nothing
-    // and a painting frame recolours only the stroke's cells.
-    const auto& doc = editor_->document();
-    if (doc) {
-      files_.grid_revision = session_.revisions.grid;  // refresh() must not re-read the file
-      files_.grid_file = session_.grid_map;
-    }
+    // The grid shown is the session's (edits not saved yet included). The scene cache gets it once
+    // per grid (layout, bounds, height); the cells drawn are the editor's view layer, updated in
+    // place, so a frame that changes nothing copies nothing and a painting frame recolours only
+    // the stroke's cells.
+    const bool doc = editor_->grid() != nullptr;
     files_.refresh(session_);
-    if (doc) {
-      if (editor_->loads() != shown_grid_ || !files_.grid) {
-        files_.grid = doc->layers.grid;
-        files_.grid_error.clear();
-        shown_grid_ = editor_->loads();
-      }
-      files_.grid_revision = (1ull << 62) | shown_grid_;  // apart from the session's grid revisions
-    }
     SceneOptions options;
     options.view = state_.view;
     options.coloring = state_.coloring;

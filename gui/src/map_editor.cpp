@@ -10,6 +10,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "mapstation/gui/session_scene.hpp"
+#include "mapstation/session/grid_commands.hpp"
+#include "mapstation/session/session_parts.hpp"
+
 namespace mapstation::gui {
 namespace {
 
@@ -22,10 +26,6 @@ constexpr Rgba kPolygonColor = {255, 80, 80, 255};
 constexpr Rgba kBrushColor = {255, 230, 60, 255};
 
 std::string cellsText(std::size_t n) { return std::to_string(n) + (n == 1 ? " cell" : " cells"); }
-
-// The view layer's revisions, apart from the session scene's (small numbers: the session's grid
-// revision times two): the renderer keeps one grid texture for both.
-constexpr std::uint64_t kViewLayerRevision = 1ull << 63;
 
 // A cell as the session scene's grid layer draws it, then the no-go tint over it.
 Rgba cellColor(Occupancy value, bool nogo, bool map_view) {
@@ -79,59 +79,70 @@ Eigen::Vector2f worldToPixels(const OrbitCamera& camera, int width, int height, 
 
 void MapEditor::reset() {
   cancelStroke();
-  content_version_ += (document_ ? document_->version : 0) + 1;
-  document_.reset();
+  ++display_serial_;
+  seen_grid_ = nullptr;
+  seen_grid_revision_ = ~0ull;
+  seen_grid_map_.clear();
   polygon_.clear();
   failed_grid_map_.clear();
   failed_revision_ = ~0ull;
   problem_.clear();
-  seen_grid_revision_ = seen_version_ = 0;
+  base_ = geometry::OccupancyGrid();
+  base_grid_map_.clear();
 }
 
-void MapEditor::sync(const session::Session& session, PanelState& state) {
+const mapping::GridLayers* MapEditor::grid() const { return session_ ? session_->grid_data.get() : nullptr; }
+
+void MapEditor::sync(session::Session& session, PanelState& state) {
+  session_ = &session;
+  const std::uint64_t rev = session.revisions.grid;
   if (session.grid_map.empty()) {
-    if (document_) reset();
+    if (seen_grid_) reset();
     problem_ = "the session has no grid map yet (run Map)";
     return;
   }
-  const std::uint64_t rev = session.revisions.grid;
-  if (document_ && document_->grid_map == session.grid_map &&
-      rev - seen_grid_revision_ == document_->version - seen_version_) {
-    // Nothing changed, or only through this document's commands.
-    seen_grid_revision_ = rev;
-    seen_version_ = document_->version;
-    return;
+  if (!session.grid_data && !(failed_grid_map_ == session.grid_map && failed_revision_ == rev)) {
+    try {
+      session::loadGrid(session);
+      problem_.clear();
+      failed_grid_map_.clear();
+      const auto& g = session.grid_data->grid;
+      state.addLog(LogLevel::Info, "grid map ready for editing: " + session.grid_map + " (" + std::to_string(g.width) + " x " +
+                                       std::to_string(g.height) + " cells, " + std::to_string(session.grid_data->nogo.count()) +
+                                       " no-go)");
+    } catch (const std::exception& e) {
+      problem_ = std::string("the grid map cannot be edited: ") + e.what();
+      failed_grid_map_ = session.grid_map;
+      failed_revision_ = rev;
+      state.addLog(LogLevel::Error, problem_);
+    }
   }
-  if (!document_ && failed_grid_map_ == session.grid_map && failed_revision_ == rev) return;
-  const bool reload = document_ != nullptr;
-  cancelStroke();
-  polygon_.clear();
-  content_version_ += (document_ ? document_->version : 0) + 1;
-  document_.reset();
-  try {
-    document_ = mapping::loadGridDocument(session.resolve(session.grid_map), session.grid_map);
-    ++loads_;
-    problem_.clear();
-    failed_grid_map_.clear();
-    const auto& g = document_->layers.grid;
-    state.addLog(LogLevel::Info, std::string(reload ? "grid map re-read for editing: " : "grid map ready for editing: ") +
-                                     session.grid_map + " (" + std::to_string(g.width) + " x " + std::to_string(g.height) +
-                                     " cells, " + std::to_string(document_->layers.nogo.count()) + " no-go)");
-  } catch (const std::exception& e) {
-    problem_ = std::string("the grid map cannot be edited: ") + e.what();
-    failed_grid_map_ = session.grid_map;
-    failed_revision_ = rev;
-    state.addLog(LogLevel::Error, problem_);
+  const mapping::GridLayers* now = session.grid_data.get();
+  if (now == seen_grid_ && rev == seen_grid_revision_ && session.grid_map == seen_grid_map_) return;
+  // Anything else moved the grid (a command, undo, a flatten result, a copy before an edit): the
+  // stroke in progress was made for the old state.
+  const bool replaced = now != seen_grid_ || session.grid_map != seen_grid_map_;
+  if (replaced) {
+    cancelStroke();
+    polygon_.clear();
+    if (now) ++loads_;
   }
+  if (now && base_grid_map_ != session.grid_map) {
+    base_ = now->grid;
+    base_grid_map_ = session.grid_map;
+  }
+  if (now) problem_.clear();
+  seen_grid_ = now;
   seen_grid_revision_ = rev;
-  seen_version_ = document_ ? document_->version : 0;
+  seen_grid_map_ = session.grid_map;
+  ++display_serial_;
 }
 
 void MapEditor::handleInput(session::Session& session, session::CommandStack& stack, OrbitCamera& camera, int width,
                             int height, PanelState& state, bool mouse_captured, bool keyboard_captured) {
   GridEditorUi& ui = state.editor;
   const GridTool tool = ui.tool;
-  if (!document_ || tool == GridTool::Navigate) {
+  if (!grid() || tool == GridTool::Navigate) {
     if (stroking_) commitStroke(session, stack, state);
     polygon_.clear();
     cursor_.reset();
@@ -158,7 +169,7 @@ void MapEditor::handleInput(session::Session& session, session::CommandStack& st
     if (!stroking_ && !mouse_captured && !io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && cursor_) {
       beginStroke(*cursor_, tool, std::max(0.0f, ui.brush_radius));
     } else if (stroking_ && io.MouseDown[ImGuiMouseButton_Left] && cursor_) {
-      const double step = 0.25 * document_->layers.grid.resolution;
+      const double step = 0.25 * grid()->grid.resolution;
       if ((*cursor_ - last_point_).norm() > step) extendStroke(*cursor_);
     }
     if (stroking_ && !io.MouseDown[ImGuiMouseButton_Left]) commitStroke(session, stack, state);
@@ -190,11 +201,11 @@ void MapEditor::handleInput(session::Session& session, session::CommandStack& st
 }
 
 bool MapEditor::closePolygon(session::Session& session, session::CommandStack& stack, PanelState& state) {
-  if (!document_ || polygon_.size() < 3) {
+  if (!grid() || polygon_.size() < 3) {
     if (!polygon_.empty()) state.addLog(LogLevel::Warning, "a no-go polygon needs at least 3 vertices (it has " + std::to_string(polygon_.size()) + ")");
     return false;
   }
-  mapping::GridDiff diff = mapping::fillNoGoPolygon(document_->layers, polygon_, true);
+  mapping::GridDiff diff = mapping::fillNoGoPolygon(*grid(), polygon_, true);
   diff.label = "no-go polygon, " + std::to_string(polygon_.size()) + " vertices, " + cellsText(diff.mask.size());
   polygon_.clear();
   if (diff.empty()) {
@@ -222,25 +233,21 @@ void MapEditor::extendStroke(const Eigen::Vector2d& p) {
 }
 
 void MapEditor::paintLive(const mapping::Polygon2& path) {
-  mapping::GridLayers& layers = document_->layers;
+  // The edits are computed on the session's grid, which the stroke does not touch; merge() keeps
+  // each cell's first `before`, so the stroke's diff takes the grid to what is shown.
+  const mapping::GridLayers& layers = *grid();
   const double r = stroke_radius_;
   auto run = [&](mapping::GridDiff d) {
     if (d.empty()) return;
-    const bool counted = nogo_counted_at_ == displayRevision();
-    mapping::applyDiff(layers, d);
     merge(d);
     touched(d);
-    ++content_version_;
-    if (counted) {  // the no-go count follows the stroke without a pass over the mask
-      for (const auto& m : d.mask) nogo_count_ = nogo_count_ + (m.after ? 1 : 0) - (m.before ? 1 : 0);
-      nogo_counted_at_ = displayRevision();
-    }
+    ++display_serial_;
   };
   switch (stroke_tool_) {
     case GridTool::Obstacle: run(mapping::paintStroke(layers, path, r, Occupancy::Occupied)); break;
     case GridTool::Free: run(mapping::paintStroke(layers, path, r, Occupancy::Free)); break;
     case GridTool::Unknown: run(mapping::paintStroke(layers, path, r, Occupancy::Unknown)); break;
-    case GridTool::Restore: run(mapping::restoreStroke(layers, document_->base, path, r)); break;
+    case GridTool::Restore: run(mapping::restoreStroke(layers, base_, path, r)); break;
     case GridTool::NoGoBrush:
     case GridTool::NoGoEraser: {
       // Discs every half cell along the segment, as paintStroke does for the grid.
@@ -278,19 +285,35 @@ void MapEditor::merge(const mapping::GridDiff& diff) {
 void MapEditor::cancelStroke() {
   if (!stroking_) return;
   stroking_ = false;
-  if (document_ && !live_.empty()) {
-    mapping::revertDiff(document_->layers, live_);
-    touched(live_);
-    ++content_version_;
+  if (!live_.empty()) {
+    touched(live_);  // shown as the grid again
+    ++display_serial_;
   }
   live_ = mapping::GridDiff();
   live_cells_.clear();
   live_mask_.clear();
 }
 
+Occupancy MapEditor::shownCell(std::uint32_t i) const {
+  if (stroking_) {
+    const auto it = live_cells_.find(i);
+    if (it != live_cells_.end()) return live_.cells[it->second].after;
+  }
+  return grid()->grid.cells[i];
+}
+
+bool MapEditor::shownNoGo(std::uint32_t i) const {
+  if (stroking_) {
+    const auto it = live_mask_.find(i);
+    if (it != live_mask_.end()) return live_.mask[it->second].after != 0;
+  }
+  const auto& nogo = grid()->nogo.nogo;
+  return i < nogo.size() && nogo[i] != 0;
+}
+
 void MapEditor::touched(const mapping::GridDiff& diff) {
   if (dirty_all_) return;
-  const std::size_t cells = document_ ? document_->layers.grid.cells.size() : 0;
+  const std::size_t cells = grid() ? grid()->grid.cells.size() : 0;
   if (dirty_.size() + diff.size() > cells) {
     dirty_all_ = true;
     dirty_.clear();
@@ -301,17 +324,19 @@ void MapEditor::touched(const mapping::GridDiff& diff) {
 }
 
 bool MapEditor::updateViewLayer(GridLayer& layer, const GridLayer& placed, bool map_view) {
-  if (!document_) return false;
-  const mapping::GridLayers& l = document_->layers;
-  const geometry::OccupancyGrid& g = l.grid;
+  if (!grid()) return false;
+  const geometry::OccupancyGrid& g = grid()->grid;
   if (placed.width != g.width || placed.height != g.height) return false;
   const std::size_t n = g.cells.size();
-  const bool masked = l.nogo.nogo.size() == n;
-  auto color = [&](std::size_t i) { return cellColor(g.cells[i], masked && l.nogo.nogo[i] != 0, map_view); };
-  // The layer holds what this editor wrote last unless another layer, a read, a command or the
-  // colouring came in between: then every cell is coloured again.
+  auto color = [&](std::size_t i) {
+    const auto k = static_cast<std::uint32_t>(i);
+    return cellColor(shownCell(k), shownNoGo(k), map_view);
+  };
+  // The layer holds what this editor wrote last unless another layer, another grid, a command or
+  // the colouring came in between: then every cell is coloured again.
+  const std::uint64_t grid_revision = session_->revisions.grid;
   const bool whole = dirty_all_ || &layer != view_layer_ || layer.revision != view_revision_ || layer.cells.size() != n ||
-                     view_loads_ != loads_ || view_version_ != document_->version || view_map_ != map_view;
+                     view_loads_ != loads_ || view_grid_revision_ != grid_revision || view_map_ != map_view;
   bool changed = whole || !dirty_.empty();
   if (whole) {
     layer.cells.resize(n);
@@ -336,11 +361,12 @@ bool MapEditor::updateViewLayer(GridLayer& layer, const GridLayer& placed, bool 
   layer.origin_yaw = placed.origin_yaw;
   layer.z = placed.z;  // the renderer compares the placement itself
   layer.pick_id = placed.pick_id;
-  if (changed) layer.revision = kViewLayerRevision | ++view_serial_;
+  if (changed) layer.revision = nextGridLayerRevision();  // one numbering with the scene's grid layers
+  ++view_serial_;
   view_layer_ = &layer;
   view_revision_ = layer.revision;
   view_loads_ = loads_;
-  view_version_ = document_->version;
+  view_grid_revision_ = grid_revision;
   view_map_ = map_view;
   return true;
 }
@@ -365,9 +391,7 @@ void MapEditor::commitStroke(session::Session& session, session::CommandStack& s
 void MapEditor::push(session::Session& session, session::CommandStack& stack, PanelState& state, mapping::GridDiff diff) {
   const std::string label = diff.label;
   try {
-    stack.push(session, mapping::makeGridEditCommand(document_, std::move(diff)));
-    seen_grid_revision_ = session.revisions.grid;
-    seen_version_ = document_->version;
+    stack.push(session, session::makeGridEditCommand(session, std::move(diff)));
     state.addLog(LogLevel::Info, label);
   } catch (const std::exception& e) {
     state.addLog(LogLevel::Error, label + ": " + e.what());
@@ -375,22 +399,26 @@ void MapEditor::push(session::Session& session, session::CommandStack& stack, Pa
 }
 
 bool MapEditor::decorates(const PanelState& state) const {
-  return document_ && (!polygon_.empty() || (cursor_ && isBrushTool(state.editor.tool)));
+  return grid() && (!polygon_.empty() || (cursor_ && isBrushTool(state.editor.tool)));
 }
 
 std::size_t MapEditor::nogoCells() const {
-  if (!document_) return 0;
-  if (nogo_counted_at_ != displayRevision()) {
-    nogo_count_ = document_->layers.nogo.count();
-    nogo_counted_at_ = displayRevision();
+  if (!grid()) return 0;
+  if (nogo_counted_at_ != session_->revisions.grid) {  // counted once per command, not per frame
+    nogo_count_ = grid()->nogo.count();
+    nogo_counted_at_ = session_->revisions.grid;
   }
-  return nogo_count_;
+  std::size_t n = nogo_count_;
+  if (stroking_) {  // the stroke in progress, without a pass over the mask
+    for (const auto& m : live_.mask) n = n + (m.after ? 1 : 0) - (m.before ? 1 : 0);
+  }
+  return n;
 }
 
 void MapEditor::decorate(Scene& scene, const PanelState& state) {
   if (scene.grid) grid_z_ = scene.grid->z;
-  if (!document_) return;
-  const mapping::GridLayers& layers = document_->layers;
+  if (!grid()) return;
+  const mapping::GridLayers& layers = *grid();
   const float z = static_cast<float>(grid_z_) + 0.03f;
   ++overlay_revision_;
   if (!polygon_.empty()) {
@@ -424,11 +452,11 @@ void MapEditor::decorate(Scene& scene, const PanelState& state) {
 }
 
 void MapEditor::report(GridEditorUi& ui) const {
-  ui.has_grid = document_ != nullptr;
+  ui.has_grid = grid() != nullptr;
   ui.problem = problem_;
-  ui.width = document_ ? document_->layers.grid.width : 0;
-  ui.height = document_ ? document_->layers.grid.height : 0;
-  ui.resolution = document_ ? document_->layers.grid.resolution : 0.0;
+  ui.width = grid() ? grid()->grid.width : 0;
+  ui.height = grid() ? grid()->grid.height : 0;
+  ui.resolution = grid() ? grid()->grid.resolution : 0.0;
   ui.nogo_cells = nogoCells();
   ui.polygon_vertices = polygon_.size();
   ui.stroking = stroking_;

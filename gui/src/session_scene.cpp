@@ -1,6 +1,9 @@
 #include "mapstation/gui/session_scene.hpp"
 
+#include "mapstation/session/session_parts.hpp"
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -93,9 +96,21 @@ double correctionSize(const session::Scan& scan, const std::map<session::ScanId,
   return (best->translation() - scan.odometry->translation()).norm();
 }
 
+std::uint64_t nextGridLayerRevision() {
+  static std::atomic<std::uint64_t> next{1};
+  return next++;
+}
+
 std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw io::IoError(file, "", "cannot open the plan file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parsePlanCsv(text.str(), file);
+}
+
+std::vector<Eigen::Vector3d> parsePlanCsv(const std::string& text, const std::filesystem::path& file) {
+  std::istringstream in(text);
   std::vector<Eigen::Vector3d> points;
   int cx = 0, cy = 1, cz = -1;
   std::string line;
@@ -129,14 +144,25 @@ std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file) {
 }
 
 void SessionFiles::refresh(const Session& session) {
-  if (grid_revision != session.revisions.grid || grid_file != session.grid_map) {
-    grid_revision = session.revisions.grid;
+  const void* source = session.grid_data.get();
+  const bool other_grid = grid_file != session.grid_map || source != grid_source ||
+                          (!source && grid_source_revision != session.revisions.grid);
+  if (other_grid) {
     grid_file = session.grid_map;
+    grid_source = source;
+    grid_source_revision = session.revisions.grid;
+    grid_revision = nextGridLayerRevision();
     grid.reset();
     grid_error.clear();
     if (!session.grid_map.empty()) {
       try {
-        grid = io::readGridMap(session.resolve(session.grid_map));
+        // A grid the session does not hold is read for display only (the editor reads it into
+        // the session when it edits).
+        if (session.grid_data) {
+          grid = session.grid_data->grid;
+        } else {
+          grid = session::gridOf(session)->grid;
+        }
       } catch (const std::exception& e) {
         grid_error = e.what();
       }
@@ -150,14 +176,12 @@ void SessionFiles::refresh(const Session& session) {
     plan_report = nullptr;
     if (!session.plan.empty()) {
       try {
-        plan = readPlanCsv(session.resolve(session.plan));
+        const auto data = session::planOf(session);
+        plan = parsePlanCsv(data->csv, session.resolve(session.plan));
+        plan_report = data->report;
       } catch (const std::exception& e) {
         plan_error = e.what();
       }
-      plan_report = nullptr;
-      std::ifstream report(std::filesystem::path(session.resolve(session.plan)).replace_extension(".json"));
-      if (report) plan_report = nlohmann::json::parse(report, nullptr, /*allow_exceptions=*/false);
-      if (plan_report.is_discarded()) plan_report = nullptr;
     }
   }
 }
@@ -192,9 +216,9 @@ std::string emptyViewReason(const Session& session, const SessionFiles& files, V
 namespace {
 
 // The grid's cells as RGBA (the costly part of a grid view: rebuilt only when the grid moves).
-GridLayer makeGridLayer(const geometry::OccupancyGrid& g, std::uint64_t revision, bool map_view) {
+GridLayer makeGridLayer(const geometry::OccupancyGrid& g, bool map_view) {
   GridLayer layer;
-  layer.revision = revision * 2 + (map_view ? 1 : 0);  // the Map view's cells differ (unknown see-through)
+  layer.revision = nextGridLayerRevision();  // also for the Map view's cells (unknown see-through)
   layer.width = g.width;
   layer.height = g.height;
   layer.resolution = g.resolution;
@@ -432,7 +456,7 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
 
   // The grid as a textured quad under everything, and the plan over it.
   if ((view == View::Grid || view == View::Plan || view == View::Map) && files.grid) {
-    scene.grid = cached_grid ? *cached_grid : makeGridLayer(*files.grid, session.revisions.grid, view == View::Map);
+    scene.grid = cached_grid ? *cached_grid : makeGridLayer(*files.grid, view == View::Map);
     scene.grid->z = z_min <= z_max ? z_min - 1.0 : 0.0;
   }
   if (planShown(view, files) && !options.robot) {
@@ -518,7 +542,7 @@ const Scene& SceneCache::update(const Session& session, const DisplayCloudCache&
       grid_.reset();
       grid_revision_ = ~0ull;
     } else if (!grid_ || grid_revision_ != files.grid_revision || grid_file_ != files.grid_file || grid_map_view_ != map_view) {
-      grid_ = makeGridLayer(*files.grid, session.revisions.grid, map_view);
+      grid_ = makeGridLayer(*files.grid, map_view);
       grid_revision_ = files.grid_revision;
       grid_file_ = files.grid_file;
       grid_map_view_ = map_view;

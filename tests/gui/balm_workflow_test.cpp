@@ -19,6 +19,7 @@
 #include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
 
 #include "gui_test_driver.hpp"
+#include "mapstation/session/session_parts.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/gui/pick_id.hpp"
 #include "mapstation/io/grid_map_io.hpp"
@@ -91,10 +92,6 @@ struct Driver : test::GuiTestDriver {
     const std::uint64_t run_before = app->jobs().progress().run;
     const auto t0 = Clock::now();
     ASSERT_TRUE(click(step + "/run"));
-    if (app->state().grid_step_prompt == step) {
-      // Unsaved grid edits: flatten and plan read the map from disk, so the operator saves first.
-      ASSERT_TRUE(click(step + "/save"));
-    }
     ASSERT_NE(app->jobs().progress().run, run_before) << step << " did not start:\n" << logTail();
     std::vector<double> fractions, frame_ms;
     std::uint64_t reports_first = app->jobs().progress().reports, reports_last = reports_first;
@@ -313,12 +310,12 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   d.app->state().request_top_view = true;
   d.app->state().request_frame = true;
   d.frames(3);
-  ASSERT_TRUE(d.app->mapEditor().document()) << "the flattened grid was not opened for editing";
+  ASSERT_TRUE(d.app->mapEditor().grid()) << "the flattened grid was not opened for editing";
   ASSERT_TRUE(d.click("editor/tool/obstacle"));
   ASSERT_EQ(d.app->state().editor.tool, GridTool::Obstacle);
   d.app->state().editor.brush_radius = 0.3f;
   const Eigen::Vector2d centre = s.scans[s.scans.size() / 2].bestPose()->translation().head<2>();
-  const auto cells_before = d.app->mapEditor().document()->layers.grid.cells;
+  const auto cells_before = d.app->mapEditor().grid()->grid.cells;
   const std::size_t undo_before_stroke = d.app->stack().size();
   {
     StepRow paint;
@@ -339,7 +336,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   EXPECT_EQ(d.app->stack().undoLabel().rfind("brush obstacle", 0), 0u) << d.app->stack().undoLabel();
   std::vector<std::size_t> painted;  // cells the stroke made occupied
   {
-    const auto& cells = d.app->mapEditor().document()->layers.grid.cells;
+    const auto& cells = d.app->mapEditor().grid()->grid.cells;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       if (cells[i] != cells_before[i] && cells[i] == geometry::Occupancy::Occupied) painted.push_back(i);
     }
@@ -356,10 +353,10 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   // The plan must not drive through the obstacle just painted: its segments sampled every 2 cm,
   // the samples on painted cells counted.
   auto samplesOnTheStroke = [&](Eigen::Vector2d* first_hit) {
-    const auto& g = d.app->mapEditor().document()->layers.grid;
+    const auto& g = d.app->mapEditor().grid()->grid;
     std::vector<char> is_painted(g.cells.size(), 0);
     for (const std::size_t i : painted) is_painted[i] = 1;
-    const std::vector<Eigen::Vector3d> plan = readPlanCsv(s.resolve(s.plan));
+    const std::vector<Eigen::Vector3d> plan = parsePlanCsv(session::planOf(s)->csv, s.resolve(s.plan));
     std::size_t on_obstacle = 0;
     for (std::size_t k = 0; k + 1 < plan.size(); ++k) {
       const Eigen::Vector2d a = plan[k].head<2>(), b = plan[k + 1].head<2>();
@@ -376,7 +373,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   Eigen::Vector2d first_hit(0, 0);
   const std::size_t on_obstacle = samplesOnTheStroke(&first_hit);
   std::printf("[balm workflow] plan samples (2 cm) on the obstacle painted before it ran: %zu\n", on_obstacle);
-  // (Run plan after painting asks to save the edits first: the plan step reads the map from disk.)
+  // (The plan step plans on the session's grid, the stroke painted just before included.)
   EXPECT_EQ(on_obstacle, 0u) << "the plan drives through the obstacle painted just before Run plan (first at "
                              << first_hit.transpose() << " m, " << on_obstacle << " samples of 2 cm)";
 

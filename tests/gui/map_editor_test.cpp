@@ -16,6 +16,7 @@
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/session/autosave.hpp"
+#include "mapstation/session/session_parts.hpp"
 #include "test_data.hpp"
 
 namespace mapstation::gui {
@@ -53,9 +54,9 @@ struct Driver : test::GuiTestDriver {
     app->state().request_frame = true;
     waitForClouds();
     frames(2);
-    ASSERT_TRUE(app->mapEditor().document()) << "the grid was not opened for editing";
+    ASSERT_TRUE(app->mapEditor().grid()) << "the grid was not opened for editing";
   }
-  const mapping::GridLayers& layers() { return app->mapEditor().document()->layers; }
+  const mapping::GridLayers& layers() { return *app->mapEditor().grid(); }
   Occupancy cellAt(double x, double y) {
     const Eigen::Vector2i c = mapping::cellOf(layers().grid, {x, y});
     return layers().grid.at(c.x(), c.y());
@@ -95,9 +96,7 @@ struct Driver : test::GuiTestDriver {
 };
 
 // The cells of a grid map as they are on disk.
-std::vector<Occupancy> cellsOnDisk(const std::filesystem::path& yaml, const std::string& grid_map = "map/grid.yaml") {
-  return mapping::loadGridDocument(yaml, grid_map)->layers.grid.cells;
-}
+std::vector<Occupancy> cellsOnDisk(const std::filesystem::path& yaml) { return session::readGridFiles(yaml)->grid.cells; }
 
 std::size_t countColor(const std::vector<std::uint8_t>& image, const Rgba& color) {
   std::size_t n = 0;
@@ -136,8 +135,8 @@ TEST(MapEditor, StrokeIsOneUndoAndTheTextureFollows) {
   d.app->state().editor.tool = GridTool::Obstacle;
   d.app->state().editor.brush_radius = 0.3f;
   {
-    // While the button is held the stroke is painted live (the texture follows the cells, though
-    // the session's grid revision moves only when the stroke becomes a command on mouse up).
+    // While the button is held the stroke is shown live (the texture follows it), but the
+    // session's grid changes only when the stroke becomes a command on mouse up.
     ImGuiIO& io = ImGui::GetIO();
     io.MousePos = d.pixelOf(3.0, 4.0);
     d.frames(1);
@@ -147,7 +146,8 @@ TEST(MapEditor, StrokeIsOneUndoAndTheTextureFollows) {
     d.frames(2);
     EXPECT_TRUE(d.app->mapEditor().stroking());
     EXPECT_EQ(d.app->stack().size(), 0u);
-    EXPECT_EQ(d.cellAt(3.5, 4.0), Occupancy::Occupied);
+    EXPECT_EQ(d.cellAt(3.5, 4.0), Occupancy::Free);
+    EXPECT_EQ(d.app->session().revisions.grid, 0u);
     EXPECT_GT(countColor(d.app->renderer().readColor(), palette::kOccupied), dark_before + 100)
         << "the grid texture must update while painting";
     d.key(GLFW_KEY_Z, /*ctrl=*/true);  // undo mid-stroke drops the stroke, never a half-applied diff
@@ -216,9 +216,9 @@ TEST(MapEditor, EraserRestoresTheOpenedMapAndBrushesShareTheHistoryWithLoops) {
   EXPECT_GT(d.app->renderer().cachedLayers(), 0u);
   d.app->setSession(session::loadSession(dir));
   EXPECT_EQ(d.app->renderer().cachedLayers(), 0u);
-  EXPECT_FALSE(d.app->mapEditor().document());
+  EXPECT_FALSE(d.app->mapEditor().grid());
   d.frames(2);
-  ASSERT_TRUE(d.app->mapEditor().document());
+  ASSERT_TRUE(d.app->mapEditor().grid());
   EXPECT_EQ(d.layers().grid.cells, original);  // re-read from the file: nothing was saved
 }
 
@@ -277,9 +277,9 @@ TEST(MapEditor, NoGoPolygonThenSaveWritesTheMapAndMask) {
   EXPECT_FALSE(d.app->hasUnsavedChanges());
   EXPECT_NE(readText(dir / "map" / "grid.pgm"), pgm_before);
   ASSERT_TRUE(std::filesystem::exists(mapping::noGoMaskPathFor(yaml)));
-  const auto back = mapping::loadGridDocument(yaml, "map/grid.yaml");
-  EXPECT_EQ(back->layers.grid.cells, edited.grid.cells);
-  EXPECT_EQ(back->layers.nogo.nogo, edited.nogo.nogo);
+  const auto back = session::readGridFiles(yaml);
+  EXPECT_EQ(back->grid.cells, edited.grid.cells);
+  EXPECT_EQ(back->nogo.nogo, edited.nogo.nogo);
 
   d.app.reset();  // one ImGui context at a time
   Driver again;
@@ -333,7 +333,7 @@ TEST(MapEditor, AutosaveAfterTheIntervalThenRecoverOnReopen) {
   const auto dir = makeSessionWithGrid("map_editor_autosave");
   const std::string session_json = readText(dir / "session.json");
   const auto autosave_file = dir / session::kAutosaveFileName;
-  const auto grid_autosave = dir / "map" / "grid.autosave.yaml";
+  const auto grid_autosave = dir / session::kGridAutosaveFileName;
   auto now = std::chrono::steady_clock::now();
   mapping::GridLayers edited;
   {
@@ -368,14 +368,14 @@ TEST(MapEditor, AutosaveAfterTheIntervalThenRecoverOnReopen) {
 
   Driver r;
   r.open(dir);
-  EXPECT_TRUE(r.app->state().recover_prompt);
+  EXPECT_TRUE(r.app->state().recover_prompt) << r.app->state().log.back().text;
   EXPECT_EQ(r.layers().grid.cells.size(), edited.grid.cells.size());
   EXPECT_NE(r.layers().grid.cells, edited.grid.cells);  // on disk: not yet recovered
   r.frames(2);
   r.click("recover/recover");
   EXPECT_FALSE(r.app->state().recover_prompt);
   EXPECT_EQ(r.app->session().findLoop(1)->status, session::LoopStatus::Rejected);
-  ASSERT_TRUE(r.app->mapEditor().document());
+  ASSERT_TRUE(r.app->mapEditor().grid());
   EXPECT_EQ(r.layers().grid.cells, edited.grid.cells);
   EXPECT_EQ(r.layers().nogo.count(), edited.nogo.count());
   EXPECT_TRUE(r.app->hasUnsavedChanges());
@@ -396,14 +396,14 @@ TEST(MapEditor, DiscardingTheRecoveryRemovesTheAutosave) {
     d.app->state().editor.tool = GridTool::Obstacle;
     d.stroke({{5.0, 2.0}, {7.0, 3.0}});
     d.finishAutosave();
-    ASSERT_TRUE(std::filesystem::exists(dir / "map" / "grid.autosave.yaml"));
+    ASSERT_TRUE(std::filesystem::exists(dir / session::kGridAutosaveFileName));
   }
   Driver r;
   r.open(dir);
   ASSERT_TRUE(r.app->state().recover_prompt);
   r.frames(2);
   r.click("recover/discard");
-  EXPECT_FALSE(std::filesystem::exists(dir / "map" / "grid.autosave.yaml"));
+  EXPECT_FALSE(std::filesystem::exists(dir / session::kGridAutosaveFileName));
   EXPECT_FALSE(r.app->hasUnsavedChanges());
   r.app.reset();
   Driver again;
@@ -459,7 +459,7 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   d.app->state().autosave_seconds = 0.f;
   d.freeSomeOfTheWall();
   d.finishAutosave();
-  ASSERT_TRUE(std::filesystem::exists(a / "map" / "grid.autosave.yaml"));
+  ASSERT_TRUE(std::filesystem::exists(a / session::kGridAutosaveFileName));
   d.app->state().editor.tool = GridTool::Navigate;
   d.pressOpen(b);
   ASSERT_TRUE(d.app->state().close_prompt);
@@ -468,7 +468,7 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   EXPECT_FALSE(d.app->wantsQuit());
   EXPECT_FALSE(d.app->hasUnsavedChanges());
   EXPECT_EQ(cellsOnDisk(a_map), painted) << "Discard must not write the map";
-  EXPECT_FALSE(std::filesystem::exists(a / "map" / "grid.autosave.yaml"));
+  EXPECT_FALSE(std::filesystem::exists(a / session::kGridAutosaveFileName));
   EXPECT_FALSE(std::filesystem::exists(a / session::kAutosaveFileName));
 
   // A folder that cannot be opened after Discard: the current session stays, unsaved edits too.
@@ -481,7 +481,10 @@ TEST(MapEditor, OpeningAnotherSessionWithUnsavedEditsAsksSaveDiscardCancel) {
   EXPECT_TRUE(d.app->hasUnsavedChanges());
 }
 
-TEST(MapEditor, FlatteningAfterPaintingAsksFirst) {
+// The steps read the session's grid, which holds the unsaved edits: nothing asks before a run.
+// Flatten's result replaces the edited grid as one undoable command, and undo brings the edits
+// back; nothing is written until the operator saves.
+TEST(MapEditor, FlatteningAfterPaintingRunsAtOnceAndUndoBringsTheEditsBack) {
   const auto dir = makeSessionWithGrid("map_editor_flatten");
   const auto old_map = dir / "map" / "grid.yaml";
   const auto on_disk = cellsOnDisk(old_map);
@@ -493,57 +496,31 @@ TEST(MapEditor, FlatteningAfterPaintingAsksFirst) {
   d.app->state().editor.open_map_panel = true;  // the Map (flatten) section with its Run button
   d.frames(3);
 
-  EXPECT_EQ(d.pressRun("flatten"), "flatten");
-  EXPECT_FALSE(d.app->jobs().running()) << "flatten must not start before the answer";
-  d.click("flatten/cancel");
-  EXPECT_FALSE((d.app->state().grid_step_prompt == "flatten"));
-  EXPECT_FALSE(d.app->jobs().running());
-  EXPECT_EQ(d.app->session().grid_map, "map/grid.yaml");
-  EXPECT_EQ(d.layers().grid.cells, painted) << "Cancel keeps the edits";
-  EXPECT_EQ(cellsOnDisk(old_map), on_disk) << "Cancel writes nothing";
-
-  // Save edits first and run: the edited map is written, then the flatten result replaces it.
-  ASSERT_EQ(d.pressRun("flatten"), "flatten");
-  d.click("flatten/save");
-  EXPECT_FALSE((d.app->state().grid_step_prompt == "flatten"));
-  EXPECT_EQ(cellsOnDisk(old_map), painted);
+  EXPECT_EQ(d.pressRun("flatten"), "") << "no question before the run";
+  EXPECT_TRUE(d.app->jobs().running() || d.app->jobs().progress().run > 0);
   d.waitForJob();
   const std::string first = d.app->session().grid_map;
   EXPECT_NE(first, "map/grid.yaml") << "the flatten result did not arrive";
-  ASSERT_TRUE(d.app->mapEditor().document());
-  EXPECT_EQ(d.app->mapEditor().document()->grid_map, first);
-  EXPECT_FALSE(d.app->gridHasUnsavedEdits());
-
-  // No unsaved grid edits: Run starts at once.
+  ASSERT_TRUE(d.app->mapEditor().grid());
+  EXPECT_NE(d.layers().grid.cells, painted);
+  EXPECT_EQ(cellsOnDisk(old_map), on_disk) << "nothing is written before a save";
+  EXPECT_FALSE(std::filesystem::exists(dir / first)) << "the flatten result is written by the save";
   d.frames(2);
-  d.click("flatten/run");
-  EXPECT_FALSE((d.app->state().grid_step_prompt == "flatten"));
-  d.waitForJob();
-  const std::string second = d.app->session().grid_map;
-  EXPECT_NE(second, first);
-
-  // Run and discard edits: the new map replaces the paint, which is written nowhere.
-  d.app->state().editor.tool = GridTool::Obstacle;
+  d.key(GLFW_KEY_Z, /*ctrl=*/true);
   d.frames(2);
-  d.paintAnObstacle();
-  ASSERT_TRUE(d.app->gridHasUnsavedEdits());
-  const auto second_on_disk = cellsOnDisk(dir / second, second);
-  d.app->state().editor.tool = GridTool::Navigate;
+  EXPECT_EQ(d.app->session().grid_map, "map/grid.yaml");
+  EXPECT_EQ(d.layers().grid.cells, painted) << "undo of flatten brings the painted grid back";
+  d.key(GLFW_KEY_Y, /*ctrl=*/true);
   d.frames(2);
-  ASSERT_EQ(d.pressRun("flatten"), "flatten");
-  d.click("flatten/discard");
-  d.waitForJob();
-  const std::string third = d.app->session().grid_map;
-  EXPECT_NE(third, second);
-  EXPECT_EQ(cellsOnDisk(dir / second, second), second_on_disk) << "Discard must not write the map";
-  EXPECT_FALSE(d.app->gridHasUnsavedEdits());
-  EXPECT_EQ(d.layers().grid.cells, cellsOnDisk(dir / third, third));
+  EXPECT_EQ(d.app->session().grid_map, first);
+  d.key(GLFW_KEY_S, /*ctrl=*/true);
+  EXPECT_EQ(d.layers().grid.cells, cellsOnDisk(dir / first));
+  EXPECT_EQ(cellsOnDisk(old_map), on_disk) << "the painted grid was undone away before the save";
 }
 
-// The plan step reads the map and its no-go mask from disk: run after painting, it would ignore the
-// unsaved strokes, so it asks to save them first (the BALM workflow test found the plan driving
-// through a freshly painted obstacle).
-TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
+// The plan step plans on the session's grid: run after painting, it sees the unsaved strokes (the
+// BALM workflow test once found the plan driving through a freshly painted obstacle).
+TEST(MapEditor, PlanningAfterPaintingSeesTheUnsavedEdits) {
   const auto dir = makeSessionWithGrid("map_editor_plan");
   {
     session::Session s = session::loadSession(dir);
@@ -551,9 +528,10 @@ TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
     session::saveSession(s);
   }
   const auto map = dir / "map" / "grid.yaml";
+  const auto on_disk = cellsOnDisk(map);
   Driver d;
   d.open(dir);
-  const auto painted = d.paintAnObstacle();
+  d.paintAnObstacle();
   ASSERT_TRUE(d.app->gridHasUnsavedEdits());
   d.app->state().editor.tool = GridTool::Navigate;
   d.frames(3);
@@ -561,22 +539,15 @@ TEST(MapEditor, PlanningAfterPaintingAsksToSaveFirst) {
   d.click("header/plan");
   d.frames(3);
 
-  EXPECT_EQ(d.pressRun("plan"), "plan");
-  EXPECT_FALSE(d.app->jobs().running()) << "the plan must not start before the answer";
-  d.click("plan/cancel");
-  EXPECT_EQ(d.app->state().grid_step_prompt, "");
-  EXPECT_FALSE(d.app->jobs().running());
-  EXPECT_TRUE(d.app->gridHasUnsavedEdits()) << "Cancel keeps the edits unsaved";
-  EXPECT_TRUE(d.app->session().plan.empty());
-
-  // Save edits first and plan: the painted map is on disk before the job reads it.
-  ASSERT_EQ(d.pressRun("plan"), "plan");
-  d.click("plan/save");
-  EXPECT_EQ(d.app->state().grid_step_prompt, "");
-  EXPECT_FALSE(d.app->gridHasUnsavedEdits());
-  EXPECT_EQ(cellsOnDisk(map), painted);
+  EXPECT_EQ(d.pressRun("plan"), "");
   d.waitForJob();
   EXPECT_FALSE(d.app->session().plan.empty()) << d.app->state().last_summary["plan"];
+  EXPECT_TRUE(d.app->gridHasUnsavedEdits()) << "the edits stay unsaved";
+  EXPECT_EQ(cellsOnDisk(map), on_disk);
+  EXPECT_FALSE(std::filesystem::exists(dir / d.app->session().plan)) << "the plan is written by the save";
+  d.key(GLFW_KEY_S, /*ctrl=*/true);
+  EXPECT_TRUE(std::filesystem::exists(dir / d.app->session().plan));
+  EXPECT_NE(cellsOnDisk(map), on_disk);
 }
 
 TEST(MapEditor, PaintingRecoloursTheStrokeOnlyAndIdleFramesCostNothing) {

@@ -20,6 +20,7 @@
 #include "mapstation/gui/renderer.hpp"
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/session_document.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::gui {
@@ -53,13 +54,13 @@ class GuiApp {
   // The CommandStack is not at its saved position, a recovered autosave is not saved yet, or a
   // brush stroke is in progress.
   bool hasUnsavedChanges() const;
-  // The grid editor's document was changed since it was read or written (or a stroke is in
-  // progress): running flatten asks first ("Flattening replaces the edited map").
+  // The session's grid changed since it was read or saved (or a stroke is in progress). Steps see
+  // the edits (the grid is the session's), so nothing asks about them before a run.
   bool gridHasUnsavedEdits() const;
-  // The grid editor (Map panel) and its document.
+  // The grid editor (Map panel): the stroke in progress over the session's grid.
   MapEditor& mapEditor() { return *editor_; }
   // Autosave: every state().autosave_seconds of unsaved edits the session goes to
-  // session.autosave.json (and an edited grid to <map>.autosave.yaml) on a worker thread.
+  // session.autosave.json (an edited grid beside it) on a worker thread (SessionDocument).
   BackgroundTask& autosaver() { return autosaver_; }
   using Clock = std::function<std::chrono::steady_clock::time_point()>;
   void setClock(Clock clock) { clock_ = std::move(clock); }  // tests
@@ -97,13 +98,14 @@ class GuiApp {
   void discardAutosaves(const std::filesystem::path& folder);
   void offerRecovery();
   void recover();
-  std::uint64_t changeSerial() const;
 
   GlContext& context_;
   GuiPlatform platform_;
-  session::Session session_;
+  // The open session, its undo history, save, autosave and recovery (core/session).
+  session::SessionDocument document_;
+  session::Session& session_ = document_.session();
   bool has_session_ = false;
-  session::CommandStack stack_;
+  session::CommandStack& stack_ = document_.stack();
   std::unique_ptr<JobRunner> jobs_;
   DisplayCloudCache clouds_;
   BackgroundTask loader_;
@@ -128,7 +130,6 @@ class GuiApp {
   bool quit_ = false;
   std::string gl_description_;
   std::unique_ptr<MapEditor> editor_;
-  std::uint64_t shown_grid_ = ~0ull;  // editor document read (loads()) copied into files_.grid
   Scene decorated_;  // the cached scene with the editor's grid layer (edits, no-go tint) and overlays
   std::uint64_t decorated_points_ = ~0ull;  // scene_cache_.builds() its points were copied at
   BackgroundTask autosaver_;
@@ -136,9 +137,7 @@ class GuiApp {
   Clock clock_ = [] { return std::chrono::steady_clock::now(); };
   bool dirty_timing_ = false;
   std::chrono::steady_clock::time_point dirty_since_{};
-  std::uint64_t autosaved_serial_ = 0;
-  bool recovered_unsaved_ = false;
-  bool recover_session_ = false, recover_grid_ = false;  // what the open prompt would recover
+  bool recover_possible_ = false;  // what the open prompt offers can be recovered
 };
 
 // The window: GLFW + ImGui until closed. Returns the exit code (1 when no window could be opened,

@@ -45,7 +45,12 @@ constexpr Rgba kRobot = {0, 255, 170, 255};               // the animated robot 
 Rgba edgeKindColor(const std::string& kind);  // odometry, suspect, anything else = accepted loop
 Rgba loopStatusColor(session::LoopStatus status);
 
-// The grid map and plan files of a session, re-read only when their revision moves.
+// The session's grid map and plan as the scene draws them. The grid is a copy of the session's
+// (Session::grid_data; read from its files when the session holds none), taken when another grid
+// comes (a read, a flatten result, undo, the copy a grid edit makes of a grid a snapshot shares),
+// not at each edit: the map editor's view layer draws the edits (MapEditor::updateViewLayer).
+// `grid_revision` moves with each copy (a number from nextGridLayerRevision()). The plan is
+// parsed from the session's plan (in memory or its CSV) when revisions.plan moves.
 struct SessionFiles {
   std::optional<geometry::OccupancyGrid> grid;
   std::string grid_error;  // why the grid could not be read ("" when fine or absent)
@@ -53,6 +58,9 @@ struct SessionFiles {
   std::string plan_error;
   std::uint64_t grid_revision = ~0ull, plan_revision = ~0ull;
   std::string grid_file, plan_file;  // as last read
+  // Which grid was copied: the session's grid object and revision (compared, never dereferenced).
+  const void* grid_source = nullptr;
+  std::uint64_t grid_source_revision = ~0ull;
   // The plan's report (the .json the plan step writes beside the CSV; null when absent): its
   // options give the kinematic limits and radius the plan was timed with.
   nlohmann::json plan_report;
@@ -63,6 +71,13 @@ struct SessionFiles {
 // Reads a plan CSV: a header naming x and y (and optionally z) columns, or bare numbers with x, y
 // first. Throws io::IoError naming the file and line.
 std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file);
+// The same from the CSV's text; `file` names it in errors.
+std::vector<Eigen::Vector3d> parsePlanCsv(const std::string& text, const std::filesystem::path& file);
+
+// Revisions for grid layers (GridLayer::revision), from one counter for the session scene's
+// layers and the map editor's: the renderer keeps one grid texture for both, so no two layers
+// may ever carry the same number.
+std::uint64_t nextGridLayerRevision();
 
 struct SceneOptions {
   View view = View::Map;
