@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "gui_test_driver.hpp"
+#include "mapstation/session/session_parts.hpp"
 #include "gui_test_session.hpp"
 #include "mapstation/gui/step_panels.hpp"
 #include "mapstation/io/grid_map_io.hpp"
@@ -202,13 +203,14 @@ TEST(StepViews, PlanAnimationMovesTheRobotAtTheModelledSpeed) {
   ASSERT_FALSE(d.app->session().plan.empty()) << d.app->state().last_summary["plan"];
   d.frames(2);
   ASSERT_TRUE(d.app->state().plan_motion);
-  // The plan as written, timed by core/planning directly with the limits the plan step used.
-  const std::vector<Eigen::Vector3d> plan = readPlanCsv(d.app->session().resolve(d.app->session().plan));
+  // The plan as the step made it (the session's, written by the next save), timed by
+  // core/planning directly with the limits the plan step used.
+  const auto plan_data = session::planOf(d.app->session());
+  const std::vector<Eigen::Vector3d> plan = parsePlanCsv(plan_data->csv, d.app->session().plan);
   ASSERT_GE(plan.size(), 4u);
   std::vector<Eigen::Vector2d> xy;
   for (const auto& p : plan) xy.emplace_back(p.x(), p.y());
-  std::ifstream report_file(std::filesystem::path(d.app->session().resolve(d.app->session().plan)).replace_extension(".json"));
-  const nlohmann::json report = nlohmann::json::parse(report_file);
+  const nlohmann::json report = plan_data->report;
   planning::KinematicLimits lim;
   lim.v_max = report["options"]["vmax"].get<double>();
   lim.a_max = report["options"]["amax"].get<double>();
