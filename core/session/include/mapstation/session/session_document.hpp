@@ -7,8 +7,8 @@
 //   SessionDocument doc = SessionDocument::open(folder);
 //   if (doc.inspectAutosave().state is Recoverable or Stale) ask, then doc.recover() or doc.discardAutosave();
 //   doc.stack().push(doc.session(), command) ...           // every change
-//   if (doc.autosaveDue()) write doc.autosaveSnapshot() with session::writeAutosave (any thread);
-//                          then doc.autosaved(snapshot serial)
+//   if (doc.autosaveNeeded() and the interval passed): take doc.autosaveSnapshot() and
+//       doc.autosaved(doc.changeSerial()), then session::writeAutosave(*snapshot) on any thread
 //   doc.save() / doc.saveAs(folder)                         // also removes the autosave
 #include <cstdint>
 #include <filesystem>
