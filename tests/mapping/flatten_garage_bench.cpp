@@ -9,6 +9,7 @@
 
 #include "garage_truth.hpp"
 #include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/mapping/grid_render.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/session.hpp"
@@ -63,7 +64,9 @@ int main(int argc, char** argv) {
     ms::pipeline::Progress progress;
     const auto result = step->run(s, progress);
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto grid = ms::io::readGridMap(out_dir / name);
+    ms::session::Session applied = s;  // the grid is the command's
+    result.command->apply(applied);
+    const ms::geometry::OccupancyGrid grid = applied.grid_data->grid;
     const auto score = ms::test::scoreGarage(grid, world);
     const auto ramp_score = ms::test::scoreGarage(grid, world, 0.1, 1.8, ramp);
     double read = 0, accumulate = 0, classify = 0;

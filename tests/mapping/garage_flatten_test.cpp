@@ -4,6 +4,7 @@
 
 #include "garage_truth.hpp"
 #include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
 #include "mapstation/session/session.hpp"
 #include "test_data.hpp"
@@ -21,7 +22,11 @@ TEST(GarageFlatten, TenSecondDriveMatchesTheWorld) {
   EXPECT_EQ(result.summary.figures["scans"], 100);
   EXPECT_EQ(result.summary.figures["deskewed_scans"], 99);  // all but the first
 
-  const auto grid = ms::io::readGridMap(out);
+  // The grid is the command's (saving the session would write it to `out`).
+  EXPECT_FALSE(std::filesystem::exists(out));
+  ms::session::Session applied = s;
+  result.command->apply(applied);
+  const ms::geometry::OccupancyGrid grid = applied.grid_data->grid;
   const ms::test::GarageScore score = ms::test::scoreGarage(grid, ms::test::loadGarageWorld());
   std::cout << "[ garage 10 s ] " << score.text() << "\n";
   // A 10 s drive facing south-west from the middle sees about a sixth of the garage (measured
