@@ -71,6 +71,7 @@ add_library(mapstation_gui STATIC
   src/png_image.cpp
   src/display_clouds.cpp
   src/session_scene.cpp
+  src/session_files.cpp
   src/screenshot.cpp
   src/job_runner.cpp
   src/panel_state.cpp

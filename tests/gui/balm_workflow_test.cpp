@@ -302,7 +302,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   // Flatten: a grid map.
   d.runStep("flatten", 120);
   ASSERT_FALSE(s.grid_map.empty()) << "flatten set no grid_map:\n" << d.logTail();
-  ASSERT_TRUE(fs::exists(s.resolve(s.grid_map)));
+  ASSERT_TRUE(s.grid_data) << "the flatten result is the session's grid (written by the save)";
 
   // One obstacle stroke in the grid view from the top: a closed 2.4 m square around the middle
   // scan's position, where the robot drove (free space the coverage plan sweeps over).
@@ -349,7 +349,7 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   d.applyParameters("plan", {{"time_limit", 5}});
   d.runStep("plan", 120);
   ASSERT_FALSE(s.plan.empty()) << "plan set no plan:\n" << d.logTail();
-  ASSERT_TRUE(fs::exists(s.resolve(s.plan)));
+  ASSERT_TRUE(s.plan_data) << "the plan is the session's (written by the save)";
   // The plan must not drive through the obstacle just painted: its segments sampled every 2 cm,
   // the samples on painted cells counted.
   auto samplesOnTheStroke = [&](Eigen::Vector2d* first_hit) {
@@ -380,6 +380,8 @@ TEST(BalmWorkflow, TheWholeOperatorWorkflowInTheGui) {
   // Save.
   d.key(GLFW_KEY_S, /*ctrl=*/true);
   d.frames(2);
+  EXPECT_TRUE(fs::exists(s.resolve(s.grid_map)));
+  EXPECT_TRUE(fs::exists(s.resolve(s.plan)));
   EXPECT_TRUE(d.app->stack().isClean()) << d.logTail();
   EXPECT_FALSE(d.app->hasUnsavedChanges());
   EXPECT_EQ(d.newErrors(), "");
