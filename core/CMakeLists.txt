@@ -1,5 +1,8 @@
 # Each capability is a small static library with a short public header set.
-# Dependencies point downwards: pipeline -> session -> recording/io -> geometry.
+# Dependencies point downwards: pipeline -> session -> recording/io -> geometry -> common;
+# options (the field tables) sits beside common at the bottom.
+add_subdirectory(common)
+add_subdirectory(options)
 add_subdirectory(geometry)
 add_subdirectory(io)
 add_subdirectory(recording)

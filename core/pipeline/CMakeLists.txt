@@ -12,17 +12,18 @@ add_library(mapstation_pipeline STATIC
   src/pose_export.cpp
   src/map_export.cpp
   src/session_file_export.cpp
+  src/plan_options.cpp
+  src/console_runner.cpp
+  src/registration_report.cpp
+  src/plan_map_file.cpp
   # Steps: one adapter per algorithm library (src/steps/<name>_step.cpp), registered in
   # StepRegistry::standard().
   ${MAPSTATION_STEP_SOURCES}
 )
 target_include_directories(mapstation_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mapstation_pipeline PUBLIC mapstation_session mapstation_io mapstation_geometry
-  PRIVATE mapstation_odometry)
+target_link_libraries(mapstation_pipeline PUBLIC mapstation_options mapstation_session mapstation_io mapstation_geometry
+  mapstation_planning mapstation_posegraph mapstation_registration
+  PRIVATE mapstation_odometry mapstation_refine mapstation_mapping)
 target_compile_options(mapstation_pipeline PRIVATE ${MAPSTATION_WARNINGS})
-# The algorithm libraries the steps adapt (each exists once its code has landed).
-foreach(lib registration posegraph refine mapping planning)
-  if(TARGET mapstation_${lib})
-    target_link_libraries(mapstation_pipeline PRIVATE mapstation_${lib})
-  endif()
-endforeach()
+# Progress / iterations / cancel and the shared result vocabulary (core/common).
+target_link_libraries(mapstation_pipeline PUBLIC mapstation_common)
