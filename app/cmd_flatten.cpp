@@ -10,6 +10,8 @@
 #include "flags.hpp"
 #include "mapstation/pipeline/console_runner.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
+#include "mapstation/io/grid_map_io.hpp"
+#include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::app {
@@ -74,7 +76,8 @@ int runFlatten(const std::vector<std::string>& args) {
     return 1;
   }
   // The flatten step through the shared console runner, the session's settings.flatten as the
-  // base; the session on disk is not changed.
+  // base; the session on disk is not changed. The step returns the grid in its command; only the
+  // map is written here (YAML + PGM, as `-o` asks).
   flags["output"] = std::filesystem::absolute(output).string();
   pipeline::ConsoleRun run;
   run.program = "mapstation flatten";
@@ -82,9 +85,15 @@ int runFlatten(const std::vector<std::string>& args) {
   run.steps = {"flatten"};
   run.config = {{"flatten", flags}};
   run.save = false;
-  const int exit_code = pipeline::runOnConsole(run, std::cout, std::cerr).exit_code;
-  if (exit_code == 0) std::cout << "wrote " << output << "\n";
-  return exit_code;
+  const pipeline::ConsoleRunResult result = pipeline::runOnConsole(run, std::cout, std::cerr);
+  if (result.exit_code != 0) return result.exit_code;
+  if (!result.session.grid_data) {
+    std::cerr << "mapstation flatten: error: the flatten step returned no grid\n";
+    return 1;
+  }
+  io::writeGridMap(output, result.session.grid_data->grid);
+  std::cout << "wrote " << output << "\n";
+  return 0;
 }
 
 const Command& flattenCommand() {

@@ -74,6 +74,7 @@ add_library(mapstation_gui STATIC
   src/png_image.cpp
   src/display_clouds.cpp
   src/session_scene.cpp
+  src/session_files.cpp
   src/screenshot.cpp
   src/job_runner.cpp
   src/panel_state.cpp
@@ -102,7 +103,7 @@ target_link_libraries(mapstation_gui
   PRIVATE mapstation_imgui_backends ${CMAKE_DL_LIBS})
 target_compile_options(mapstation_gui PRIVATE ${MAPSTATION_WARNINGS})
 # The grid editor: core/mapping's edits as session Commands (public: map_editor.hpp uses them).
-target_link_libraries(mapstation_gui PUBLIC mapstation_mapping_commands)
+target_link_libraries(mapstation_gui PUBLIC mapstation_session mapstation_mapping)
 # The Plan panel times the path with core/planning's time model; "Align" registers with
 # core/registration; the map editor's operations are core/mapping's.
 target_link_libraries(mapstation_gui PUBLIC mapstation_planning PRIVATE mapstation_registration mapstation_mapping)

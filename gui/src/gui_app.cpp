@@ -105,9 +105,8 @@ void GuiApp::setSession(session::Session session) {
   jobs_->cancel();
   jobs_->wait();
   jobs_->takeFinished();  // a result for the old session is dropped
-  session_ = std::move(session);
+  document_.reset(std::move(session));  // a fresh undo history, clean
   has_session_ = true;
-  stack_ = session::CommandStack();
   files_ = SessionFiles();
   state_.selected_loop.reset();
   state_.selected_scan.reset();
@@ -119,26 +118,24 @@ void GuiApp::setSession(session::Session session) {
   scene_cache_.clear();
   renderer_->clearCaches();
   editor_->reset();
-  shown_grid_ = ~0ull;
   decorated_ = Scene();
   decorated_points_ = ~0ull;
-  recovered_unsaved_ = false;
-  recover_session_ = recover_grid_ = false;
+  recover_possible_ = false;
   state_.close_prompt = state_.recover_prompt = false;
   state_.grid_step_prompt.clear();
   state_.open_after_prompt.clear();
   dirty_timing_ = false;
-  autosaved_serial_ = changeSerial();
   startLoadingClouds();
 }
 
 bool GuiApp::hasUnsavedChanges() const {
-  return has_session_ && (!stack_.isClean() || recovered_unsaved_ || editor_->stroking());
+  return has_session_ && (document_.hasUnsavedChanges() || editor_->stroking());
 }
 
 bool GuiApp::gridHasUnsavedEdits() const {
-  const auto& doc = editor_->document();
-  return has_session_ && doc && (doc->modified || editor_->stroking());
+  const auto& d = session_.on_disk;
+  const bool edited = session_.grid_data && (d.grid_revision != session_.revisions.grid || d.grid_map != session_.grid_map);
+  return has_session_ && (edited || editor_->stroking());
 }
 
 void GuiApp::startStep(const std::string& step, const nlohmann::json& run_options) {
@@ -148,37 +145,23 @@ void GuiApp::startStep(const std::string& step, const nlohmann::json& run_option
 
 bool GuiApp::saveTo(const std::optional<std::filesystem::path>& folder) {
   if (!has_session_) return false;
-  const std::filesystem::path before = session_.folder;
   try {
     editor_->cancelStroke();
-    const std::filesystem::path target = folder ? *folder : session_.folder;
-    if (target.empty()) throw std::runtime_error("the session has no folder yet (use Save as)");
-    std::string grid_note;
-    const auto& doc = editor_->document();
-    if (doc && !session_.grid_map.empty() && (doc->modified || folder)) {
-      // The map first: a session.json naming a map that is not written yet must never exist.
-      const std::filesystem::path rel(session_.grid_map);
-      const std::filesystem::path yaml = rel.is_absolute() ? rel : target / rel;
-      std::filesystem::create_directories(yaml.parent_path());
-      mapping::writeGridDocument(*doc, yaml);
-      grid_note = " and its grid map " + session_.grid_map + " (" + std::to_string(doc->layers.nogo.count()) + " no-go cells)";
-    }
-    if (folder) {
-      std::filesystem::create_directories(*folder);
-      session::saveSession(session_, *folder);
-    } else {
-      session::saveSession(session_);
-    }
-    stack_.markClean();
-    recovered_unsaved_ = false;
-    // The autosave is obsolete now; one still being written is waited for, then removed too.
+    // An autosave being written would come back after the save removes it: finish it first.
     autosaver_.wait();
     autosaver_.takeFinished();
-    discardAutosaves(session_.folder);
-    if (!before.empty() && before != session_.folder) discardAutosaves(before);
-    autosaved_serial_ = changeSerial();
+    autosave_result_.reset();
+    const bool grid_written = gridHasUnsavedEdits() || (folder && session_.grid_data);
+    if (folder) {
+      document_.saveAs(*folder);  // the grid, the plan and session.json, staged then renamed
+    } else {
+      document_.save();
+    }
     dirty_timing_ = false;
     if (folder) rememberRecent(state_, session_.folder.string());
+    const std::string grid_note = grid_written ? " and its grid map " + session_.grid_map + " (" +
+                                                     std::to_string(session_.grid_data->nogo.count()) + " no-go cells)"
+                                               : "";
     state_.addLog(LogLevel::Info, std::string(folder ? "saved as " : "saved ") + session_.folder.string() + grid_note);
     return true;
   } catch (const std::exception& e) {
@@ -252,19 +235,8 @@ void GuiApp::apply(UiCommands& commands) {
   }
   if (commands.undo || commands.redo || !commands.edits.empty()) state_.options_text.clear();  // show the settings in force
   if (commands.cancel_job) jobs_->cancel();
-  for (const auto& step : commands.run_steps) {
-    // Flatten and plan read the map from disk (the job runs on a copy of the session): the
-    // flatten result replaces the edited map, the plan would ignore the unsaved obstacles and
-    // no-go zones. Ask first. (A running job refuses the start anyway, so no question then.)
-    if ((step == "flatten" || step == "plan") && gridHasUnsavedEdits() && !jobs_->running()) {
-      if (state_.grid_step_prompt != step) {
-        state_.addLog(LogLevel::Warning, "the grid has unsaved edits, which " + step + " would not see: save them first, run without them or cancel");
-      }
-      state_.grid_step_prompt = step;
-      continue;
-    }
-    startStep(step);
-  }
+  // The steps read the session's grid, unsaved edits included (flatten's result is undoable).
+  for (const auto& step : commands.run_steps) startStep(step);
   answerGridStepPrompt(commands.grid_step_choice);
   if (commands.save && has_session_) saveTo(std::nullopt);
   if (commands.save_as && has_session_) saveTo(*commands.save_as);

@@ -93,7 +93,7 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   drawMainPanel(ctx, state_, commands);
   if (has_session_) drawEmptyViewNote(emptyViewReason(session_, files_, state_.view), state_.map_viewport);
   // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
-  const bool editing = has_session_ && editor_->document() && state_.editor.tool != GridTool::Navigate;
+  const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
   if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
   if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   ImGui::Render();
@@ -104,24 +104,12 @@ const Scene& GuiApp::sceneForFrame() {
   static const Scene kNoScene;
   const Scene* scene = &kNoScene;
   if (has_session_) {
-    // The grid shown is the editor's document (edits not saved yet included), not the file. The
-    // scene cache gets the document's grid once per read (layout, bounds, height); the cells drawn
-    // are the editor's view layer, updated in place, so a frame that changes nothing copies nothing
-    // and a painting frame recolours only the stroke's cells.
-    const auto& doc = editor_->document();
-    if (doc) {
-      files_.grid_revision = session_.revisions.grid;  // refresh() must not re-read the file
-      files_.grid_file = session_.grid_map;
-    }
+    // The grid shown is the session's (edits not saved yet included). The scene cache gets it once
+    // per grid (layout, bounds, height); the cells drawn are the editor's view layer, updated in
+    // place, so a frame that changes nothing copies nothing and a painting frame recolours only
+    // the stroke's cells.
+    const bool doc = editor_->grid() != nullptr;
     files_.refresh(session_);
-    if (doc) {
-      if (editor_->loads() != shown_grid_ || !files_.grid) {
-        files_.grid = doc->layers.grid;
-        files_.grid_error.clear();
-        shown_grid_ = editor_->loads();
-      }
-      files_.grid_revision = (1ull << 62) | shown_grid_;  // apart from the session's grid revisions
-    }
     SceneOptions options;
     options.view = state_.view;
     options.coloring = state_.coloring;

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <unordered_map>
 
 #include "mapstation/io/error.hpp"
@@ -26,25 +24,6 @@ Rgba scanColor(std::size_t index) {
   else if (h < 4) { g = x; b = 1; } else if (h < 5) { r = x; b = 1; } else { r = 1; b = x; }
   auto c = [](float v) { return static_cast<std::uint8_t>(60 + 195 * v); };
   return {c(r), c(g), c(b), 255};
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
-  }
-  return out;
-}
-
-bool parseDouble(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
 }
 
 }  // namespace
@@ -93,75 +72,6 @@ double correctionSize(const session::Scan& scan, const std::map<session::ScanId,
   return (best->translation() - scan.odometry->translation()).norm();
 }
 
-std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw io::IoError(file, "", "cannot open the plan file");
-  std::vector<Eigen::Vector3d> points;
-  int cx = 0, cy = 1, cz = -1;
-  std::string line;
-  int number = 0;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto cells = splitCsv(line);
-    double v = 0;
-    if (!header_seen && points.empty() && !parseDouble(cells[0], v)) {
-      // A header: find the coordinate columns by name.
-      header_seen = true;
-      cx = cy = cz = -1;
-      for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
-        if (cells[i] == "x") cx = i;
-        if (cells[i] == "y") cy = i;
-        if (cells[i] == "z") cz = i;
-      }
-      if (cx < 0 || cy < 0) throw io::IoError(file, "line " + std::to_string(number), "the header names no x and y columns");
-      continue;
-    }
-    Eigen::Vector3d p(0, 0, 0);
-    if (std::max(cx, std::max(cy, cz)) >= static_cast<int>(cells.size()) || !parseDouble(cells[cx], p.x()) ||
-        !parseDouble(cells[cy], p.y()) || (cz >= 0 && !parseDouble(cells[cz], p.z()))) {
-      throw io::IoError(file, "line " + std::to_string(number), "expected numeric x, y columns");
-    }
-    points.push_back(p);
-  }
-  return points;
-}
-
-void SessionFiles::refresh(const Session& session) {
-  if (grid_revision != session.revisions.grid || grid_file != session.grid_map) {
-    grid_revision = session.revisions.grid;
-    grid_file = session.grid_map;
-    grid.reset();
-    grid_error.clear();
-    if (!session.grid_map.empty()) {
-      try {
-        grid = io::readGridMap(session.resolve(session.grid_map));
-      } catch (const std::exception& e) {
-        grid_error = e.what();
-      }
-    }
-  }
-  if (plan_revision != session.revisions.plan || plan_file != session.plan) {
-    plan_revision = session.revisions.plan;
-    plan_file = session.plan;
-    plan.clear();
-    plan_error.clear();
-    plan_report = nullptr;
-    if (!session.plan.empty()) {
-      try {
-        plan = readPlanCsv(session.resolve(session.plan));
-      } catch (const std::exception& e) {
-        plan_error = e.what();
-      }
-      plan_report = nullptr;
-      std::ifstream report(std::filesystem::path(session.resolve(session.plan)).replace_extension(".json"));
-      if (report) plan_report = nlohmann::json::parse(report, nullptr, /*allow_exceptions=*/false);
-      if (plan_report.is_discarded()) plan_report = nullptr;
-    }
-  }
-}
-
 std::string emptyViewReason(const Session& session, const SessionFiles& files, View view) {
   const bool any_pose = std::any_of(session.scans.begin(), session.scans.end(),
                                     [](const session::Scan& s) { return s.bestPose().has_value(); });
@@ -192,9 +102,9 @@ std::string emptyViewReason(const Session& session, const SessionFiles& files, V
 namespace {
 
 // The grid's cells as RGBA (the costly part of a grid view: rebuilt only when the grid moves).
-GridLayer makeGridLayer(const geometry::OccupancyGrid& g, std::uint64_t revision, bool map_view) {
+GridLayer makeGridLayer(const geometry::OccupancyGrid& g, bool map_view) {
   GridLayer layer;
-  layer.revision = revision * 2 + (map_view ? 1 : 0);  // the Map view's cells differ (unknown see-through)
+  layer.revision = nextGridLayerRevision();  // also for the Map view's cells (unknown see-through)
   layer.width = g.width;
   layer.height = g.height;
   layer.resolution = g.resolution;
@@ -432,7 +342,7 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
 
   // The grid as a textured quad under everything, and the plan over it.
   if ((view == View::Grid || view == View::Plan || view == View::Map) && files.grid) {
-    scene.grid = cached_grid ? *cached_grid : makeGridLayer(*files.grid, session.revisions.grid, view == View::Map);
+    scene.grid = cached_grid ? *cached_grid : makeGridLayer(*files.grid, view == View::Map);
     scene.grid->z = z_min <= z_max ? z_min - 1.0 : 0.0;
   }
   if (planShown(view, files) && !options.robot) {
@@ -518,7 +428,7 @@ const Scene& SceneCache::update(const Session& session, const DisplayCloudCache&
       grid_.reset();
       grid_revision_ = ~0ull;
     } else if (!grid_ || grid_revision_ != files.grid_revision || grid_file_ != files.grid_file || grid_map_view_ != map_view) {
-      grid_ = makeGridLayer(*files.grid, session.revisions.grid, map_view);
+      grid_ = makeGridLayer(*files.grid, map_view);
       grid_revision_ = files.grid_revision;
       grid_file_ = files.grid_file;
       grid_map_view_ = map_view;

@@ -9,8 +9,8 @@
 
 namespace mapstation::io {
 
-void writePng(const std::filesystem::path& file, int width, int height, int channels,
-              const std::vector<std::uint8_t>& pixels, ChannelOrder order) {
+std::string encodePng(const std::filesystem::path& file, int width, int height, int channels,
+                      const std::vector<std::uint8_t>& pixels, ChannelOrder order) {
   if (channels != 1 && channels != 3 && channels != 4) {
     fail(file, "a PNG has 1, 3 or 4 channels, not " + std::to_string(channels));
   }
@@ -44,7 +44,12 @@ void writePng(const std::filesystem::path& file, int width, int height, int chan
     fail(file, std::string("could not encode the picture as PNG: ") + e.what());
   }
   if (!encoded) fail(file, "could not encode the picture as PNG");
-  writeFileAtomically(file, std::string(png.begin(), png.end()));
+  return std::string(png.begin(), png.end());
+}
+
+void writePng(const std::filesystem::path& file, int width, int height, int channels,
+              const std::vector<std::uint8_t>& pixels, ChannelOrder order) {
+  writeFileAtomically(file, encodePng(file, width, height, channels, pixels, order));
 }
 
 }  // namespace mapstation::io

@@ -4,6 +4,7 @@
 // failed write never leaves half a PNG or harms the previous file.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace mapstation::io {
@@ -17,5 +18,9 @@ enum class ChannelOrder { Rgb, Bgr };
 // written.
 void writePng(const std::filesystem::path& file, int width, int height, int channels,
               const std::vector<std::uint8_t>& pixels, ChannelOrder order = ChannelOrder::Rgb);
+// The PNG file's bytes, for a save that stages several files before renaming any (the session's
+// grid parts); `file` only names the picture in errors.
+std::string encodePng(const std::filesystem::path& file, int width, int height, int channels,
+                      const std::vector<std::uint8_t>& pixels, ChannelOrder order = ChannelOrder::Rgb);
 
 }  // namespace mapstation::io
