@@ -122,7 +122,6 @@ void GuiApp::setSession(session::Session session) {
   decorated_points_ = ~0ull;
   recover_possible_ = false;
   state_.close_prompt = state_.recover_prompt = false;
-  state_.grid_step_prompt.clear();
   state_.open_after_prompt.clear();
   dirty_timing_ = false;
   startLoadingClouds();
@@ -237,7 +236,6 @@ void GuiApp::apply(UiCommands& commands) {
   if (commands.cancel_job) jobs_->cancel();
   // The steps read the session's grid, unsaved edits included (flatten's result is undoable).
   for (const auto& step : commands.run_steps) startStep(step);
-  answerGridStepPrompt(commands.grid_step_choice);
   if (commands.save && has_session_) saveTo(std::nullopt);
   if (commands.save_as && has_session_) saveTo(*commands.save_as);
   switch (commands.recover_choice) {

@@ -71,23 +71,5 @@ void GuiApp::answerClosePrompt(PromptChoice choice) {
   }
 }
 
-void GuiApp::answerGridStepPrompt(PromptChoice choice) {
-  if (choice == PromptChoice::None) return;
-  const std::string step = std::exchange(state_.grid_step_prompt, std::string());
-  if (step.empty()) return;
-  switch (choice) {
-    case PromptChoice::Save:
-      if (saveTo(std::nullopt)) startStep(step);  // else the error is logged and nothing runs
-      break;
-    case PromptChoice::Discard:
-      state_.addLog(LogLevel::Warning, step == "flatten"
-                                           ? "flatten runs: the unsaved grid edits are dropped when its map replaces the edited one"
-                                           : step + " runs on the saved map: the unsaved grid edits are kept but not used");
-      startStep(step);
-      break;
-    case PromptChoice::Cancel: state_.addLog(LogLevel::Info, step + " not started: the grid edits are kept"); break;
-    default: break;
-  }
-}
 
 }  // namespace mapstation::gui

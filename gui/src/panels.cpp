@@ -327,7 +327,6 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   }
   drawClosePrompt(c, state, commands);
   drawRecoverPrompt(state, commands);
-  drawGridStepPrompt(state, commands);
   if (state.show_help) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);

@@ -42,37 +42,6 @@ void drawClosePrompt(const PanelContext& c, PanelState& state, UiCommands& comma
   ImGui::EndPopup();
 }
 
-// Run flatten or plan while the grid has unsaved edits. Both read the map from disk: flatten's
-// result is a new map file, read in place of the edited one; the plan would ignore the unsaved
-// obstacles and no-go zones. Hit boxes <step>/save, <step>/discard, <step>/cancel.
-void drawGridStepPrompt(PanelState& state, UiCommands& commands) {
-  for (const char* step : {"flatten", "plan"}) {
-    const bool flatten = std::string(step) == "flatten";
-    const char* title = flatten ? "Flattening replaces the edited map" : "The plan reads the saved map";
-    const bool wanted = state.grid_step_prompt == step;
-    if (wanted && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
-    if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) continue;
-    ImGui::TextUnformatted(flatten ? "The grid map has unsaved edits. Flatten writes a new map and the session then shows it,\n"
-                                     "so edits not saved are lost (saved ones stay in the old map file)."
-                                   : "The grid map has unsaved edits (obstacles, free space, no-go zones). The plan is made\n"
-                                     "from the map on disk, so without saving it would not see them.");
-    auto choose = [&](PromptChoice choice) {
-      commands.grid_step_choice = choice;
-      ImGui::CloseCurrentPopup();
-    };
-    const std::string id(step);
-    if (ImGui::Button(flatten ? "Save edits first and run" : "Save edits first and plan")) choose(PromptChoice::Save);
-    record(state, id + "/save");
-    ImGui::SameLine();
-    if (ImGui::Button(flatten ? "Run and discard edits" : "Plan the saved map")) choose(PromptChoice::Discard);
-    record(state, id + "/discard");
-    ImGui::SameLine();
-    if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
-    record(state, id + "/cancel");
-    if (wanted && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
-    ImGui::EndPopup();
-  }
-}
 
 // "Recover unsaved changes?" when the opened session has an autosave. Hit boxes recover/recover,
 // recover/discard, recover/later.

@@ -8,9 +8,6 @@ namespace mapstation::gui {
 // "Save changes?" when closing, or opening another session (state.open_after_prompt), with
 // unsaved edits. Hit boxes close/save, close/discard, close/cancel.
 void drawClosePrompt(const PanelContext& context, PanelState& state, UiCommands& commands);
-// Run flatten or plan while the grid has unsaved edits. Hit boxes <step>/save, <step>/discard,
-// <step>/cancel.
-void drawGridStepPrompt(PanelState& state, UiCommands& commands);
 // "Recover unsaved changes?" when the opened session has an autosave. Hit boxes recover/recover,
 // recover/discard, recover/later.
 void drawRecoverPrompt(PanelState& state, UiCommands& commands);

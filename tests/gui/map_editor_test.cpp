@@ -79,13 +79,13 @@ struct Driver : test::GuiTestDriver {
     click("session/open");
     frames(2);
   }
-  // Presses "<step>/run" and draws two frames; returns the step the grid prompt then asks about
-  // ("" when it asks nothing).
-  std::string pressRun(const std::string& step) {
+  // Presses "<step>/run" and draws two frames; true when the step's job then runs (no question
+  // comes first: the steps read the session's grid, unsaved edits included).
+  bool pressRun(const std::string& step) {
     scrollTo(step + "/run");
     click(step + "/run");
     frames(2);
-    return app->state().grid_step_prompt;
+    return app->jobs().running() || app->jobs().progress().run > 0;
   }
   // A frame for a due autosave to start, its worker waited for, a frame to take its result.
   void finishAutosave() {
@@ -496,8 +496,7 @@ TEST(MapEditor, FlatteningAfterPaintingRunsAtOnceAndUndoBringsTheEditsBack) {
   d.app->state().editor.open_map_panel = true;  // the Map (flatten) section with its Run button
   d.frames(3);
 
-  EXPECT_EQ(d.pressRun("flatten"), "") << "no question before the run";
-  EXPECT_TRUE(d.app->jobs().running() || d.app->jobs().progress().run > 0);
+  EXPECT_TRUE(d.pressRun("flatten")) << "no question before the run";
   d.waitForJob();
   const std::string first = d.app->session().grid_map;
   EXPECT_NE(first, "map/grid.yaml") << "the flatten result did not arrive";
@@ -539,7 +538,7 @@ TEST(MapEditor, PlanningAfterPaintingSeesTheUnsavedEdits) {
   d.click("header/plan");
   d.frames(3);
 
-  EXPECT_EQ(d.pressRun("plan"), "");
+  EXPECT_TRUE(d.pressRun("plan"));
   d.waitForJob();
   EXPECT_FALSE(d.app->session().plan.empty()) << d.app->state().last_summary["plan"];
   EXPECT_TRUE(d.app->gridHasUnsavedEdits()) << "the edits stay unsaved";

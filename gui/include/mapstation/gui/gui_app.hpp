@@ -107,7 +107,6 @@ class GuiApp {
   void adoptOpened(session::Session loaded);  // openSession after the read
   void startStep(const std::string& step, const nlohmann::json& run_options = nlohmann::json::object());
   void answerClosePrompt(PromptChoice choice);
-  void answerGridStepPrompt(PromptChoice choice);
   void autosaveTick();
   void discardAutosaves(const std::filesystem::path& folder);
   void offerRecovery();

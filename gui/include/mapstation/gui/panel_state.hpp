@@ -49,11 +49,10 @@ struct UiCommands {
   PromptChoice recover_choice = PromptChoice::None;  // Recover / Discard / Later
   // The answer to the grid-step prompt (flatten, plan): Save (the edits, then run) / Discard (run
   // without them) / Cancel.
-  PromptChoice grid_step_choice = PromptChoice::None;
 
   bool empty() const {
     return edits.empty() && run_steps.empty() && !undo && !redo && !save && !cancel_job && !quit && !capture && !align_loop && !open && !save_as &&
-           close_choice == PromptChoice::None && recover_choice == PromptChoice::None && grid_step_choice == PromptChoice::None;
+           close_choice == PromptChoice::None && recover_choice == PromptChoice::None;
   }
 };
 
@@ -127,9 +126,6 @@ struct PanelState {
   float autosave_seconds = 60.f;  // of unsaved edits before the side file is written (0: at once)
   bool close_prompt = false;      // "Save changes?" is open
   std::string open_after_prompt;  // it asks before opening this session ("": before closing)
-  // The step (flatten or plan) asked to run while the grid has unsaved edits; "" when no such
-  // prompt is open. Both read the map from disk: see drawGridStepPrompt.
-  std::string grid_step_prompt;
   bool recover_prompt = false;    // "Recover unsaved changes?" is open
   std::string recover_text;       // what the autosave holds and when it was written
   bool recover_possible = true;   // false for an unreadable autosave (Discard / Later only)
