@@ -17,11 +17,7 @@ bool isPositional(const std::string& arg) { return arg.empty() || arg[0] != '-' 
 
 }  // namespace
 
-bool Flags::within(double value, const FlagBounds& b) {
-  if (b.min && (b.min_exclusive ? !(value > *b.min) : !(value >= *b.min))) return false;
-  if (b.max && !(value <= *b.max)) return false;
-  return true;
-}
+bool Flags::within(double value, const FlagBounds& b) { return b.contains(value); }
 
 std::string Flags::describe(FlagKind kind, const FlagBounds& b) {
   const bool integer = kind == FlagKind::Int;

@@ -21,27 +21,9 @@ namespace mapstation::app {
 
 enum class FlagKind { Bool, Int, Double, String, Path };
 
-// Bounds of a numeric flag: min inclusive unless min_exclusive ("positive" is min 0, exclusive).
-struct FlagBounds {
-  std::optional<double> min, max;
-  bool min_exclusive = false;
-
-  static FlagBounds atLeast(double min) {
-    FlagBounds b;
-    b.min = min;
-    return b;
-  }
-  static FlagBounds positive() {
-    FlagBounds b = atLeast(0.0);
-    b.min_exclusive = true;
-    return b;
-  }
-  static FlagBounds between(double min, double max) {
-    FlagBounds b = atLeast(min);
-    b.max = max;
-    return b;
-  }
-};
+// Bounds of a numeric flag: the option tables' range (min inclusive unless min_exclusive;
+// "positive" is min 0, exclusive), so a flag declared by hand and one bound to a table check alike.
+using FlagBounds = options::Range;
 
 class Flags {
  public:
