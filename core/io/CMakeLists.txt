@@ -23,7 +23,9 @@ add_library(mapstation_io STATIC
   src/laz_arithmetic.cpp
   src/laz_items_v2.cpp
   src/laz_pointwise.cpp
-  src/laz.cpp
+  src/laz_open.cpp
+  src/laz_read.cpp
+  src/laz_write.cpp
   # LAZ 1.4 layered items (formats 6-8)
   src/laz_layered.cpp
   src/laz_point14.cpp

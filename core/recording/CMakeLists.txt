@@ -14,6 +14,10 @@ add_library(mapstation_recording STATIC
   src/ros1_index.cpp
   src/mcap_bag.cpp
   src/mcap_records.cpp
+  src/mcap_record_parsers.cpp
+  src/mcap_chunk_decompress.cpp
+  src/mcap_summary.cpp
+  src/mcap_sources.cpp
   src/sqlite_bag.cpp
   src/messages.cpp
   src/message_definition.cpp

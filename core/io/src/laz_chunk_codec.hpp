@@ -1,6 +1,7 @@
 #pragma once
-// One LAZ chunk of point records, compressed and decompressed. The container (laz.cpp: the LASzip
-// VLR, the chunk table, the header) cuts the point data into chunks; these functions code one.
+// One LAZ chunk of point records, compressed and decompressed. The container (laz_open.cpp,
+// laz_read.cpp, laz_write.cpp: the LASzip VLR, the chunk table, the header) cuts the point data
+// into chunks; these functions code one.
 // Records are the raw LAS point records (`record_length` bytes each, laid out as the items say),
 // so a round trip is exact to the byte.
 #include <cstddef>
