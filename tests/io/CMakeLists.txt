@@ -33,7 +33,7 @@ target_include_directories(io_laz_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/sr
 # LAZ 1.4 layered chunks (point formats 6-8: point14, rgb14, rgbnir14, byte14 v3): chunk round
 # trips, damaged chunks, the PDAL COPC file against its LAS twin, writeLaz/readLaz of formats 6-8
 mapstation_add_test(io_laz_layered_tests
-  SOURCES laz_layered_test.cpp
+  SOURCES laz_layered_chunk_test.cpp laz_layered_file_test.cpp
   LIBS mapstation_io)
 target_include_directories(io_laz_layered_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/io/src)
 target_compile_definitions(io_laz_layered_tests PRIVATE MAPSTATION_LAZ_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
