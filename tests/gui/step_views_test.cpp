@@ -239,8 +239,8 @@ TEST(StepViews, PlanAnimationMovesTheRobotAtTheModelledSpeed) {
   for (const auto& p : plan) xy.emplace_back(p.x(), p.y());
   const nlohmann::json report = plan_data->report;
   planning::KinematicLimits lim;
-  lim.v_max = report["options"]["vmax"].get<double>();
-  lim.a_max = report["options"]["amax"].get<double>();
+  lim.v_max = report["options"]["v_max"].get<double>();
+  lim.a_max = report["options"]["a_max"].get<double>();
   lim.sharp_turn_deg = report["options"]["sharp_turn_deg"].get<double>();
   const planning::PathTiming timing = planning::timePath(xy, lim);
   EXPECT_NEAR(d.app->state().plan_motion->total_time, timing.total_time, 1e-9);
