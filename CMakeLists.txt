@@ -55,9 +55,12 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 if(MAPSTATION_FUZZ)
-  # The fuzz build needs only the parsers: geometry, io, session and recording (and configures in seconds).
+  # The fuzz build needs only the parsers and what the session links: common, geometry, io, mapping
+  # (the session owns its grid), session and recording (and configures in seconds).
+  add_subdirectory(core/common)
   add_subdirectory(core/geometry)
   add_subdirectory(core/io)
+  add_subdirectory(core/mapping)
   add_subdirectory(core/session)
   add_subdirectory(core/recording)
   add_subdirectory(tests/reliability/fuzz)
