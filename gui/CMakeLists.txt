@@ -95,6 +95,12 @@ add_library(mapstation_gui STATIC
   src/view_note.cpp
   src/gui_app_prompts.cpp
   src/gui_app_autosave.cpp
+  # Measure and per-scan show / hide / isolate (#18).
+  src/point_pick.cpp
+  src/measure_tool.cpp
+  src/measure_tool_panel.cpp
+  src/scan_visibility.cpp
+  src/scan_visibility_panel.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})

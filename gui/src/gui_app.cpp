@@ -112,6 +112,8 @@ void GuiApp::setSession(session::Session session) {
   state_.selected_scan.reset();
   state_.adding_loop = false;
   state_.options_text.clear();
+  setMeasureActive(state_.measure, false);  // Measure and scan visibility (#18) belong to the old session
+  state_.scan_visibility.showAll();
   state_.request_frame = true;
   clouds_.clear();
   // Revisions and layer keys start again at 0: nothing cached for the old session may match.

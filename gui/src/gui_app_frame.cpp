@@ -18,6 +18,7 @@
 #include "mapstation/gui/gui_app.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/gui/map_view.hpp"
+#include "mapstation/gui/measure_tool_ui.hpp"
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/screenshot.hpp"
@@ -96,6 +97,8 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
   if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
   if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
+  // Measure (#18): in measure mode a click picks a drawn map point; its window and labels.
+  if (has_session_) drawMeasureTool(session_, state_, camera_, w, h, !editing && !io.WantCaptureMouse);
   ImGui::Render();
   return commands;
 }
@@ -120,6 +123,7 @@ const Scene& GuiApp::sceneForFrame() {
     options.point_size = state_.point_size;
     options.clip_above_track = state_.clip_above_track;
     applyStepViewOptions(state_, options);  // ghost trajectory, correction reference, robot
+    options.hidden_scans = state_.scan_visibility.hidden;  // per-scan show / hide (#18)
     scene = &scene_cache_.update(session_, clouds_, files_, options);  // rebuilt only when something moved
     editor_->observe(*scene);
     if (doc && (scene->grid || editor_->decorates(state_))) {
@@ -144,6 +148,7 @@ const Scene& GuiApp::sceneForFrame() {
       editor_->decorate(decorated_, state_);
       scene = &decorated_;
     }
+    scene = &withMeasureOverlay(*scene, state_.measure);  // Measure (#18): markers and line
   }
   return *scene;
 }
@@ -193,6 +198,7 @@ void GuiApp::renderMapView(const Scene& scene_ref, int w, int h) {
     moving_budget_.update(stats_.points_drawn, render_ms_, std::max(5.0, static_cast<double>(state_.move_target_ms)), full);
   }
   state_.moving_budget = moving_budget_.cap();
+  noteDrawnForMeasure(state_.measure, *scene, camera_, w, h, stats_.budget);  // Measure (#18) picks in this frame
 }
 
 void GuiApp::present(int w, int h) {

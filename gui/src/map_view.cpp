@@ -105,6 +105,7 @@ void handleMapViewInput(const session::Session& session, const Renderer& rendere
     camera.zoomAt(io.MouseWheel, io.MousePos.x * sx, io.MousePos.y * sy, renderer.width(), renderer.height());
   }
   // A click is a release close to where the button went down.
+  if (state.measure.active) return;  // Measure (#18) takes the clicks (drawMeasureTool)
   if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.f) {
     const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;
     const float px = io.MousePos.x * sx, py = io.MousePos.y * sy;

@@ -1,6 +1,8 @@
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/map_editor_ui.hpp"
 #include "mapstation/gui/option_widgets.hpp"
+#include "mapstation/gui/measure_tool_ui.hpp"      // Measure (#18)
+#include "mapstation/gui/scan_visibility_ui.hpp"  // per-scan show / hide / isolate (#18)
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -136,6 +138,7 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   const bool scans_open = ImGui::TreeNode("scans");
   record(state, "session/scans");
   if (scans_open) {
+    drawScanVisibilityBar(s, state);  // per-scan show / hide / isolate (#18)
     ImGuiListClipper clipper;
     clipper.Begin(static_cast<int>(s.scans.size()));
     while (clipper.Step()) {
@@ -145,6 +148,7 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
         char label[256];
         std::snprintf(label, sizeof label, "%lld  %s%s", static_cast<long long>(scan.id), scan.file.c_str(),
                       scan.bestPose() ? "" : "  (no pose)");
+        drawScanRowVisibility(s, scan.id, state);  // its show / isolate toggles (#18)
         // A row selects its scan (and no loop, whose colours would hide it) and frames it.
         if (ImGui::Selectable(label, selected)) {
           state.selected_scan = scan.id;
@@ -192,6 +196,7 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
     ImGui::Text("%.1f ms/frame, %zu of %zu points", c.frame_ms, c.points_drawn, c.points_total);
   }
   ImGui::TextDisabled("%s", c.gl_description.c_str());
+  drawMeasureButton(c.has_session, state);  // Measure (#18)
 }
 
 void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& state, UiCommands& commands, bool figures) {

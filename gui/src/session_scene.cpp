@@ -229,6 +229,7 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
       const double z = pose->translation().z();
       z_min = std::min(z_min, z);
       z_max = std::max(z_max, z);
+      if (options.hidden_scans.count(scan.id)) continue;  // hidden in the scan list (#18)
       scene.points.push_back(std::move(layer));
     }
   }
@@ -388,6 +389,7 @@ struct SceneCache::Key {
   float point_size = 0, clip_above_track = 0;
   bool show_points = true, show_before = false, animated = false;
   const void* before = nullptr;
+  std::set<session::ScanId> hidden_scans;  // per-scan show / hide (#18), set after construction
 
   Key(const Session& s, const DisplayCloudCache& c, const SessionFiles& f, const SceneOptions& o)
       : folder(s.folder.string()), revisions(s.revisions), clouds(c.generation()), grid_revision(f.grid_revision),
@@ -398,6 +400,7 @@ struct SceneCache::Key {
         show_before(o.show_before), animated(o.robot.has_value()), before(o.before.get()) {}
 
   bool operator==(const Key& k) const {
+    if (hidden_scans != k.hidden_scans) return false;  // per-scan show / hide (#18)
     const auto& a = revisions;
     const auto& b = k.revisions;
     return folder == k.folder && a.scans == b.scans && a.poses == b.poses && a.edges == b.edges && a.loops == b.loops &&
@@ -422,6 +425,7 @@ void SceneCache::clear() {
 const Scene& SceneCache::update(const Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
                                 const SceneOptions& options) {
   auto key = std::make_shared<Key>(session, clouds, files, options);
+  key->hidden_scans = options.hidden_scans;  // per-scan show / hide (#18)
   if (!key_ || !(*key_ == *key)) {
     const bool map_view = options.view == View::Map;
     if (!files.grid) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "mapstation/gui/panels.hpp"
+#include "mapstation/gui/measure_tool_ui.hpp"  // Measure (#18)
 #include "panel_widgets.hpp"
 
 namespace mapstation::gui {
@@ -23,6 +24,7 @@ const std::vector<Shortcut>& shortcuts() {
       {"F", "frame everything"},
       {"A / R", "accept / reject the selected loop"},
       {"Esc", "leave Add-loop mode, clear the selection"},
+      {"M", "measure: click a map point for its coordinates, a second for the distance; Esc or M leaves"},
       {"F1", "this help"},
       {"F12", "save the window as a PNG ($MAPSTATION_CAPTURE, else mapstation-window.png)"},
       {"Ctrl+Q", "quit"},
@@ -65,6 +67,10 @@ void handleShortcuts(const PanelContext& c, PanelState& state, UiCommands& comma
         state.add_loop_picks.clear();
         state.selected_loop.reset();
         state.selected_scan.reset();
+        setMeasureActive(state.measure, false);  // Measure (#18): leaving clears
+        break;
+      case GLFW_KEY_M:  // Measure (#18)
+        if (c.has_session) toggleMeasureMode(state);
         break;
       case GLFW_KEY_T: state.request_top_view = true; break;
       case GLFW_KEY_F: state.request_frame = true; break;

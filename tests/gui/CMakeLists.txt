@@ -54,3 +54,6 @@ if(MAPSTATION_BUILD_BENCHMARKS)
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.
 mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
+# Measure (point picking, coordinates, distance) and per-scan show / hide / isolate (#18).
+mapstation_add_test(gui_measure_tests SOURCES measure_test.cpp LIBS mapstation_gui_test_driver)
+mapstation_add_test(gui_scan_visibility_tests SOURCES scan_visibility_test.cpp LIBS mapstation_gui_test_driver)

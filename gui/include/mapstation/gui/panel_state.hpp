@@ -12,6 +12,9 @@
 #include <vector>
 
 #include "mapstation/gui/map_editor_ui.hpp"
+// Measure and per-scan show / hide / isolate (#18).
+#include "mapstation/gui/measure_tool.hpp"
+#include "mapstation/gui/scan_visibility.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/command.hpp"
@@ -116,6 +119,10 @@ struct PanelState {
   float plan_speed = 1.0f;                          // multiplier of real time
   std::shared_ptr<const PlanMotion> plan_motion;  // timing of files.plan, rebuilt when the plan moves
   std::uint64_t plan_motion_revision = ~0ull;
+
+  // Measure mode and per-scan show / hide / isolate (#18): display settings, never session edits.
+  MeasureState measure;
+  ScanVisibility scan_visibility;
 
   // Windows shown.
   bool show_help = false, show_log = true;

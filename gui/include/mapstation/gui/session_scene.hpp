@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,9 @@ struct SceneOptions {
     std::size_t segment = 0;  // between plan vertices segment and segment + 1
   };
   std::optional<Robot> robot;
+  // Per-scan show / hide (#18): these scans' points are left out (the colour ranges and the
+  // ceiling cut stay those of the whole map).
+  std::set<session::ScanId> hidden_scans;
 };
 
 Scene buildScene(const session::Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
