@@ -102,8 +102,14 @@ const Scene& withMeasureOverlay(const Scene& scene, MeasureState& measure) {
     return l;
   };
   if (measure.points.size() == 2) {
-    LineLayer line = layer(kMeasureLineKey, Primitive::Lines, 2.f);
-    for (const auto& p : measure.points) line.vertices.push_back({p.world.cast<float>(), measure_palette::kLine, 0});
+    // A yellow line over a wider black one: it reads on every point colour.
+    LineLayer outline = layer(kMeasureLineOutlineKey, Primitive::Lines, 5.f);
+    LineLayer line = layer(kMeasureLineKey, Primitive::Lines, 3.f);
+    for (const auto& p : measure.points) {
+      outline.vertices.push_back({p.world.cast<float>(), measure_palette::kRing, 0});
+      line.vertices.push_back({p.world.cast<float>(), measure_palette::kLine, 0});
+    }
+    out.lines.push_back(std::move(outline));
     out.lines.push_back(std::move(line));
   }
   LineLayer ring = layer(kMeasureRingKey, Primitive::Points, 13.f);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <thread>
@@ -399,17 +400,27 @@ TEST(Measure, DemoScreenshot) {
   d.frames(3);
   d.tap(GLFW_KEY_M);
   d.frames(2);
-  // Two points across the garage: the drawn points nearest two spots of the picture a third and
-  // two thirds along the viewport's diagonal (whatever lies there).
+  // Two points across the garage: drawn points a tenth and nine tenths of the way along the
+  // viewport's diagonal (by x + y on the screen), clicked where they were drawn.
   const auto& vp = d.app->state().map_viewport;
   auto& m = d.app->state().measure;
-  for (const float f : {0.3f, 0.7f}) {
-    const ImVec2 at(vp[0] + f * (vp[2] - vp[0]), vp[1] + (1.f - f) * (vp[3] - vp[1]));
-    for (int tries = 0; tries < 20; ++tries) {
-      const std::size_t before = m.points.size();
-      d.clickAt(ImVec2(at.x + 7.f * tries, at.y));
-      if (m.points.size() > before) break;
+  std::vector<Eigen::Vector2f> seen;
+  for (const auto& layer : m.drawn.layers) {
+    const std::size_t n = drawnPrefix(layer.points->size(), m.drawn.budget, m.drawn.totalPoints());
+    for (std::size_t i = 0; i < n; i += 7) {
+      const Eigen::Vector4f& q = (*layer.points)[i];
+      const Eigen::Vector3f world = (layer.model * Eigen::Vector4f(q.x(), q.y(), q.z(), 1.f)).head<3>();
+      const auto s = projectToScreen(m.drawn.camera, m.drawn.width, m.drawn.height, world);
+      if (s && s->pixel.x() > vp[0] + 20 && s->pixel.x() < vp[2] - 20 && s->pixel.y() > vp[1] + 150 && s->pixel.y() < vp[3] - 20) {
+        seen.push_back(s->pixel);
+      }
     }
+  }
+  ASSERT_GT(seen.size(), 100u);
+  std::sort(seen.begin(), seen.end(), [](const auto& p, const auto& q) { return p.x() + p.y() < q.x() + q.y(); });
+  for (const double f : {0.1, 0.9}) {
+    const Eigen::Vector2f at = seen[static_cast<std::size_t>(f * static_cast<double>(seen.size() - 1))];
+    d.clickAt(ImVec2(at.x(), at.y()));
   }
   ASSERT_EQ(m.points.size(), 2u) << m.note;
   d.frames(3);

@@ -37,7 +37,7 @@ constexpr Rgba kLine = {255, 235, 0, 255};
 
 // Line layer keys of the overlay, apart from the session scene's (1-7, 20-23) and the grid editor's.
 constexpr std::uint64_t kMeasureLineKey = 0x4d45000001ull, kMeasureRingKey = 0x4d45000002ull,
-                        kMeasureMarkerKey = 0x4d45000003ull;
+                        kMeasureMarkerKey = 0x4d45000003ull, kMeasureLineOutlineKey = 0x4d45000004ull;
 
 struct MeasureState {
   bool active = false;
