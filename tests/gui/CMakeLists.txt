@@ -51,6 +51,10 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   add_executable(gui_bench gui_bench.cpp)
   target_link_libraries(gui_bench PRIVATE mapstation_gui)
   target_compile_options(gui_bench PRIVATE ${MAPSTATION_WARNINGS})
+  # What a Measure click costs (#18): point picking over the drawn points.
+  add_executable(point_pick_bench point_pick_bench.cpp)
+  target_link_libraries(point_pick_bench PRIVATE mapstation_gui)
+  target_compile_options(point_pick_bench PRIVATE ${MAPSTATION_WARNINGS})
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.
 mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
