@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -121,6 +122,8 @@ TEST(ScanVisibility, HideIsolateAndShowAllChangeThePixels) {
   EXPECT_EQ(now[1], 0);
   EXPECT_EQ(now[2], all[2]);
   EXPECT_TRUE(d.app->state().scan_visibility.isolated(d.app->session(), 2));
+  // The window at this point, to look at the scan list (MAPSTATION_SCAN_VISIBILITY_SCREENSHOT=<png>).
+  if (const char* shot = std::getenv("MAPSTATION_SCAN_VISIBILITY_SCREENSHOT")) d.captureWindow(shot);
 
   // Show all restores every pixel.
   ASSERT_TRUE(d.click("session/scans/show_all"));
