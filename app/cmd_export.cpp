@@ -1,5 +1,7 @@
 // `mapstation export`: writes what a session holds in standard formats: a pose set (TUM, KITTI,
-// g2o), the merged map (PCD, PLY, LAS, LAZ, KITTI .bin), the grid map (map_server YAML + image) or the plan (CSV).
+// g2o), the merged map (PCD, PLY, LAS, LAZ, KITTI .bin), the grid map (map_server YAML + image) or the plan (CSV,
+// its JSON report, a picture, the robot path). Only parses: pipeline::exportPart (session_export.hpp) writes, the
+// same call the GUI's Export panel makes.
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -12,9 +14,7 @@
 #include "command.hpp"
 #include "flags.hpp"
 #include "mapstation/pipeline/console_progress.hpp"
-#include "mapstation/pipeline/map_export.hpp"
-#include "mapstation/pipeline/pose_export.hpp"
-#include "mapstation/pipeline/session_file_export.hpp"
+#include "mapstation/pipeline/session_export.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::app {
@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 const Command& exportCommand();
 
-enum class What { Poses, Map, Grid, Plan };
+using What = pipeline::ExportPart;
 
 struct ExportArgs {
   fs::path session;
@@ -38,7 +38,10 @@ struct ExportArgs {
 // The flags, writing into `out` (declared once for parsing and the usage text).
 Flags exportFlags(ExportArgs& out, std::string& session) {
   const auto setWhat = [&out](What what, const std::string& flag) -> std::string {
-    if (out.what) return "give only one of --poses, --map, --grid, --plan (" + flag + " is one too many)";
+    if (out.what) {
+      return "give only one of --poses, --map, --grid, --plan, --plan-report, --plan-image, --robot-path (" + flag +
+             " is one too many)";
+    }
     out.what = what;
     return {};
   };
@@ -88,6 +91,17 @@ Flags exportFlags(ExportArgs& out, std::string& session) {
            what(What::Grid, "--grid"))
       .optionalValue();
   f.custom("--plan", FlagKind::Path, "FILE", "the coverage plan's CSV", what(What::Plan, "--plan")).optionalValue();
+  f.custom("--plan-report", FlagKind::Path, "FILE", "the coverage plan's JSON report",
+           what(What::PlanReport, "--plan-report"))
+      .optionalValue();
+  f.custom("--plan-image", FlagKind::Path, "FILE", "a PNG of the grid map with the plan's path",
+           what(What::PlanImage, "--plan-image"))
+      .optionalValue();
+  f.custom("--robot-path", FlagKind::Path, "FILE",
+           "the plan for a robot: FILE.yaml like a nav_msgs/Path or FILE.csv as\n"
+           "x,y,yaw,speed,t (speeds of the time model the plan was made with)",
+           what(What::RobotPath, "--robot-path"))
+      .optionalValue();
   f.custom("-o", FlagKind::Path, "FILE", "the output file (or give it right after --map, --grid or --plan)", setOutput)
       .alias("--output")
       .allowEmpty();
@@ -101,6 +115,8 @@ std::string exportUsage() {
          "       mapstation export SESSION --map [FILE.pcd|.ply|.las|.laz|.bin] [--voxel M] [-o FILE]\n"
          "       mapstation export SESSION --grid [FILE.yaml] [-o FILE]\n"
          "       mapstation export SESSION --plan [FILE.csv] [-o FILE]\n"
+         "       mapstation export SESSION --plan-report [FILE.json] | --plan-image [FILE.png] [-o FILE]\n"
+         "       mapstation export SESSION --robot-path [FILE.yaml|.csv] [-o FILE]\n"
          "\n" +
          exportFlags(unused, session).help();
 }
@@ -112,7 +128,7 @@ std::string parseArgs(const std::vector<std::string>& args, ExportArgs& out) {
   const bool have_session = !session.empty();
   out.session = session;
   if (!have_session) return "missing SESSION (a session folder or its session.json)";
-  if (!out.what) return "say what to export: --poses, --map, --grid or --plan";
+  if (!out.what) return "say what to export: --poses, --map, --grid, --plan, --plan-report, --plan-image or --robot-path";
   if (!out.output) return "missing the output file (-o FILE)";
   if (*out.what == What::Poses && !out.format) return "--poses needs --format tum, kitti or g2o";
   if (*out.what != What::Poses && out.format) return "--format applies to --poses only";
@@ -126,43 +142,28 @@ int runExport(const std::vector<std::string>& args) {
     return usageError(exportCommand(), problem);
   }
   const session::Session session = session::loadSession(parsed.session);
-  const fs::path& output = *parsed.output;
-  switch (*parsed.what) {
-    case What::Poses: {
-      const auto report = pipeline::exportPoses(session, *parsed.pose_set, *parsed.format, output);
-      for (const auto& w : report.warnings) std::cerr << "mapstation export: warning: " << w << "\n";
-      std::cout << "wrote " << output.string() << " (" << pipeline::poseExportFormatName(*parsed.format) << ", "
-                << session::poseSetName(*parsed.pose_set) << "): " << report.summary() << "\n";
-      break;
-    }
-    case What::Map: {
-      pipeline::MapExportOptions options;
-      options.voxel_size = parsed.voxel.value_or(0.0);
-      pipeline::ConsoleProgress progress(std::cerr, pipeline::ConsoleProgressOptions::forStderr());
-      const auto started = std::chrono::steady_clock::now();
-      const auto seconds = [&] {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-      };
-      progress.stepStarted("map", 0, 1);
-      pipeline::MapExportReport report;
-      try {
-        report = pipeline::exportMap(session, output, options, progress);
-      } catch (...) {
-        progress.stepFinished("map", pipeline::StepStatus::Failed, seconds());
-        throw;
-      }
-      progress.stepFinished("map", pipeline::StepStatus::Succeeded, seconds());
-      for (const auto& w : report.warnings) std::cerr << "mapstation export: warning: " << w << "\n";
-      std::cout << "wrote " << output.string() << ": " << report.summary() << "\n";
-      break;
-    }
-    case What::Grid:
-      std::cout << pipeline::exportGridMap(session, output).summary() << "\n";
-      break;
-    case What::Plan:
-      std::cout << pipeline::exportPlan(session, output).summary() << "\n";
-      break;
+  pipeline::ExportRequest request;
+  request.part = *parsed.what;
+  request.output = *parsed.output;
+  if (parsed.pose_set) request.pose_set = *parsed.pose_set;
+  if (parsed.format) request.pose_format = *parsed.format;
+  request.map.voxel_size = parsed.voxel.value_or(0.0);
+  // The map reads every scan: its progress goes to stderr as a step's would.
+  const bool map = request.part == What::Map;
+  pipeline::ConsoleProgress progress(std::cerr, pipeline::ConsoleProgressOptions::forStderr());
+  const auto started = std::chrono::steady_clock::now();
+  const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
+  if (map) progress.stepStarted("map", 0, 1);
+  pipeline::ExportResult result;
+  try {
+    result = pipeline::exportPart(session, request, progress);
+  } catch (...) {
+    if (map) progress.stepFinished("map", pipeline::StepStatus::Failed, seconds());
+    throw;
   }
+  if (map) progress.stepFinished("map", pipeline::StepStatus::Succeeded, seconds());
+  for (const auto& w : result.warnings) std::cerr << "mapstation export: warning: " << w << "\n";
+  std::cout << result.summary << "\n";
   return 0;
 }
 

@@ -11,6 +11,9 @@ add_library(mapstation_pipeline STATIC
   src/pose_export.cpp
   src/map_export.cpp
   src/session_file_export.cpp
+  # One export of any part (mapstation export and the GUI's Export panel) and the plan's derived files.
+  src/session_export.cpp
+  src/plan_export.cpp
   src/plan_options.cpp
   src/console_runner.cpp
   src/registration_report.cpp

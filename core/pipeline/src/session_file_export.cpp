@@ -8,6 +8,7 @@
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/text_reader.hpp"
+#include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -44,6 +45,18 @@ std::optional<std::string> imageEntry(const std::string& line) {
   return std::string(rest);
 }
 
+// The GUI exports a session whose grid or plan may be edited in memory and not saved yet: that
+// content is exported, not the older file it will replace. A session read from disk (the CLI)
+// holds none, so its files are copied.
+bool gridOnlyInMemory(const session::Session& session) {
+  const auto& d = session.on_disk;
+  return session.grid_data && (d.grid_revision != session.revisions.grid || d.grid_map != session.grid_map);
+}
+bool planOnlyInMemory(const session::Session& session) {
+  const auto& d = session.on_disk;
+  return session.plan_data && (d.plan_revision != session.revisions.plan || d.plan != session.plan);
+}
+
 }  // namespace
 
 std::string FileExportReport::summary() const {
@@ -56,6 +69,14 @@ FileExportReport exportGridMap(const session::Session& session, const fs::path& 
   if (session.grid_map.empty()) throw ExportError("the session has no grid map yet (run the flatten step)");
   const fs::path source_yaml = session.resolve(session.grid_map);
   refuseSameFile(source_yaml, output_yaml);
+  if (gridOnlyInMemory(session)) {
+    FileExportReport report;
+    for (const auto& file : session::gridFiles(*session.grid_data, output_yaml, false)) {
+      io::writeFileAtomically(file.path, file.bytes);  // image first, as gridFiles orders them
+      report.written.push_back(file.path);
+    }
+    return report;
+  }
 
   // Copy the YAML line for line, remembering the image it names and pointing it at the new one.
   // The new image sits beside the new YAML under the YAML's stem, so the pair stays together.
@@ -93,7 +114,12 @@ FileExportReport exportGridMap(const session::Session& session, const fs::path& 
 
 FileExportReport exportPlan(const session::Session& session, const fs::path& output_csv) {
   if (session.plan.empty()) throw ExportError("the session has no plan yet (run the plan step)");
-  copyFileAtomically(session.resolve(session.plan), output_csv);
+  if (planOnlyInMemory(session)) {
+    refuseSameFile(session.resolve(session.plan), output_csv);
+    io::writeFileAtomically(output_csv, session.plan_data->csv);
+  } else {
+    copyFileAtomically(session.resolve(session.plan), output_csv);
+  }
   return {{output_csv}};
 }
 
