@@ -180,6 +180,7 @@ void GuiApp::startLoadingClouds() {
 
 void GuiApp::pollJobs() {
   collectIterationCosts(*jobs_, state_);  // every cost of a running posegraph, before its result is taken
+  pollExport(exporter_, state_);  // Export panel
   if (loader_.takeFinished()) {
     for (const auto& e : clouds_.errors()) state_.addLog(LogLevel::Warning, e);
     if (!loader_.error().empty() && loader_.error() != "cancelled") state_.addLog(LogLevel::Error, "loading scans: " + loader_.error());
@@ -238,6 +239,7 @@ void GuiApp::apply(UiCommands& commands) {
   for (const auto& step : commands.run_steps) startStep(step);
   if (commands.save && has_session_) saveTo(std::nullopt);
   if (commands.save_as && has_session_) saveTo(*commands.save_as);
+  if (commands.export_request && has_session_) startExport(exporter_, session_, *commands.export_request, state_);  // Export panel
   switch (commands.recover_choice) {
     case PromptChoice::Recover: recover(); break;
     case PromptChoice::Discard:

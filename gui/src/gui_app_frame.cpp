@@ -81,6 +81,7 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   PanelContext ctx{s, has_session_, stack_, jobs_->pipeline().registry()};
   ctx.job = jobs_->progress();
   ctx.loading = loader_.progress();
+  ctx.exporting = exporter_.progress();  // Export panel
   ctx.clouds_loaded = clouds_.size();
   ctx.gl_description = gl_description_;
   ctx.frame_ms = frame_ms_;
@@ -205,7 +206,7 @@ void GuiApp::noteIdle(const UiCommands& commands) {
   const ImGuiIO& io = ImGui::GetIO();
   bool mouse_down = false;
   for (bool down : io.MouseDown) mouse_down |= down;
-  const bool busy = jobs_->running() || loader_.running() || autosaver_.running() || state_.plan_playing ||
+  const bool busy = jobs_->running() || loader_.running() || autosaver_.running() || exporter_.running() || state_.plan_playing ||
                     !commands.empty() || mouse_down || io.MouseDelta.x != 0.f || io.MouseDelta.y != 0.f ||
                     io.MouseWheel != 0.f || !stats_.reused || editor_->stroking() || state_.request_frame ||
                     state_.request_top_view;

@@ -102,6 +102,21 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   if (ImGui::Button("Save as") && !state.open_path.empty()) commands.save_as = state.open_path;
   tooltip("writes the session into the folder typed above");
   ImGui::EndDisabled();
+  // The file dialog (export_panel.cpp routes its choice to Open / Save as).
+  if (ImGui::Button("Open...")) {
+    openFileDialog(state.file_dialog, FileDialogMode::PickFolder, "Open a session folder", "open",
+                   state.open_path.empty() ? c.session.folder : std::filesystem::path(state.open_path));
+  }
+  record(state, "session/open_dialog");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!c.has_session);
+  if (ImGui::Button("Save as...")) {
+    openFileDialog(state.file_dialog, FileDialogMode::SaveFolder, "Save the session as", "save_as",
+                   c.session.folder.parent_path());
+  }
+  record(state, "session/save_as_dialog");
+  ImGui::EndDisabled();
+  tooltip(c.has_session ? "choose a folder, or name a new one" : "open a session first");
   if (!state.recent.empty() && ImGui::BeginCombo("recent", "open a recent session")) {
     for (const auto& r : state.recent) {
       if (ImGui::Selectable(r.c_str())) commands.open = r;
@@ -307,6 +322,10 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
     else drawStepPanel(step, c, state, commands);
     if (std::string(step) == "flatten" && c.has_session) drawGridEditorPanel(state);
   }
+  // Export panel (GUI issue #18).
+  const bool export_open = ImGui::CollapsingHeader("Export");
+  record(state, "header/export");
+  if (export_open) drawExportPanel(c, state, commands);
   // Any further step a newer core registers gets a generic panel too.
   for (const auto& step : c.registry.names()) {
     if (step == "odometry" || step == "loops" || step == "posegraph" || step == "refine" || step == "flatten" || step == "plan") continue;
@@ -327,6 +346,7 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   }
   drawClosePrompt(c, state, commands);
   drawRecoverPrompt(state, commands);
+  drawFileDialogAndRoute(c, state, commands);  // file dialog (Open..., Save as..., Export)
   if (state.show_help) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);

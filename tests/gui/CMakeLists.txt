@@ -54,3 +54,7 @@ if(MAPSTATION_BUILD_BENCHMARKS)
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.
 mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
+# Export panel and file dialog (GUI issue #18): compared with `mapstation export`'s files.
+mapstation_add_test(gui_export_panel_tests SOURCES export_panel_test.cpp LIBS mapstation_gui_test_driver)
+add_dependencies(gui_export_panel_tests mapstation)
+mapstation_add_test(gui_file_dialog_tests SOURCES file_dialog_test.cpp LIBS mapstation_gui_test_driver)

@@ -81,6 +81,7 @@ class GuiApp {
   const Renderer& renderer() const { return *renderer_; }
   const DisplayCloudCache& clouds() const { return clouds_; }
   BackgroundTask& cloudLoader() { return loader_; }
+  BackgroundTask& exporter() { return exporter_; }  // the Export panel's job
   const FrameStats& lastFrame() const { return stats_; }
   double lastFrameMs() const { return frame_ms_; }
   // The 3D render of the last frame that moved the camera, waited for (ms), and the budget it
@@ -127,6 +128,7 @@ class GuiApp {
   PanelState state_;
   OrbitCamera camera_;
   std::unique_ptr<Renderer> renderer_;
+  BackgroundTask exporter_;  // Export panel: one export at a time, on a snapshot
   FrameStats stats_;
   double frame_ms_ = 0.0;
   // The camera of the last frame (the view moved when this frame's differs) and the adaptive

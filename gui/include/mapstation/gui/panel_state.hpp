@@ -12,6 +12,9 @@
 #include <vector>
 
 #include "mapstation/gui/map_editor_ui.hpp"
+// Export panel and file dialog (GUI issue #18: export).
+#include "mapstation/gui/export_panel.hpp"
+#include "mapstation/gui/file_dialog.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/command.hpp"
@@ -49,10 +52,12 @@ struct UiCommands {
   PromptChoice recover_choice = PromptChoice::None;  // Recover / Discard / Later
   // The answer to the grid-step prompt (flatten, plan): Save (the edits, then run) / Discard (run
   // without them) / Cancel.
+  // Export panel: a part to write (its output chosen in the file dialog), started in the background.
+  std::optional<pipeline::ExportRequest> export_request;
 
   bool empty() const {
     return edits.empty() && run_steps.empty() && !undo && !redo && !save && !cancel_job && !quit && !capture && !align_loop && !open && !save_as &&
-           close_choice == PromptChoice::None && recover_choice == PromptChoice::None;
+           close_choice == PromptChoice::None && recover_choice == PromptChoice::None && !export_request;
   }
 };
 
@@ -133,6 +138,10 @@ struct PanelState {
   // Where named widgets were drawn in the last frame (x0, y0, x1, y1 in pixels), e.g.
   // "loops/accept", "loops/row/3": the synthetic-input tests and the window smoke test click them.
   std::map<std::string, std::array<float, 4>> hit_boxes;
+
+  // Export panel and file dialog (Open, Save as, Export).
+  ExportUi export_ui;
+  FileDialog file_dialog;
 
   std::deque<LogLine> log;
   void addLog(LogLevel level, std::string text);  // keeps the last 500 lines

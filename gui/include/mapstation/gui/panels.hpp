@@ -22,6 +22,7 @@ struct PanelContext {
   const pipeline::StepRegistry& registry;
   TaskProgress job;            // the step job (current or last)
   TaskProgress loading;        // the display-cloud loader
+  TaskProgress exporting;      // the export job (Export panel)
   std::size_t clouds_loaded = 0;
   std::string gl_description;
   double frame_ms = 0.0;
