@@ -35,6 +35,9 @@ ExportPart planPart(int format) {
 std::string defaultName(const session::Session& s, const pipeline::ExportRequest& r, const ExportUi& ui) {
   std::string base = s.name.empty() ? s.folder.filename().string() : s.name;
   if (base.empty()) base = "session";
+  for (char& ch : base) {
+    if (ch == ' ' || ch == '/' || ch == '\\') ch = '-';  // a name that is easy to type in a shell
+  }
   switch (r.part) {
     case ExportPart::Poses:
       return base + "-" + session::poseSetName(r.pose_set) + (r.pose_format == pipeline::PoseExportFormat::G2o ? ".g2o" : ".txt");

@@ -41,6 +41,7 @@ void drawFileDialog(FileDialog& d, PanelState& state) {
   ImGui::SetNextWindowSize(ImVec2(std::max(300.f, std::min(720.f, io.DisplaySize.x - 430.f)), std::min(520.f, io.DisplaySize.y - 200.f)),
                            ImGuiCond_Appearing);
   ImGui::SetNextWindowFocus();  // above the panels while open
+  ImGui::SetNextWindowBgAlpha(1.f);  // opaque: the listing must not show the 3D view through it
   const std::string title = d.title + "###filedialog";
   bool keep_open = true;
   if (!ImGui::Begin(title.c_str(), &keep_open, ImGuiWindowFlags_NoCollapse)) {
@@ -58,7 +59,8 @@ void drawFileDialog(FileDialog& d, PanelState& state) {
   record(state, "filedialog/parent");
   tooltip("the folder above");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(-40.f);
+  const ImGuiStyle& style = ImGui::GetStyle();
+  ImGui::SetNextItemWidth(-(ImGui::CalcTextSize("Go").x + 2.f * style.FramePadding.x + style.ItemSpacing.x));
   if (ImGui::InputText("##path", &d.path_text, ImGuiInputTextFlags_EnterReturnsTrue)) go_typed = true;
   record(state, "filedialog/path");
   tooltip("type a folder (or, when saving, a file) and press Enter");

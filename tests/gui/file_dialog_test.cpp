@@ -250,14 +250,18 @@ TEST(FileDialogGui, Screenshot) {
   touch(root / "exports" / "garage-map.laz", std::string(120000, 'x'));
   touch(root / "exports" / "garage-map.pcd", std::string(900000, 'x'));
   touch(root / "exports" / "garage-refined.txt");
+  touch(root / "garage-map-voxel10cm.pcd", std::string(2400000, 'x'));
+  touch(root / "notes.txt");
   Driver d = makeDriver();
   ASSERT_TRUE(d.app->openSession(root / "garage"));
   d.waitForClouds();
   d.click("header/export");
   d.click("export/map");
   ASSERT_TRUE(d.app->state().file_dialog.open);
-  typeInto(d, "filedialog/path", (root / "exports").string(), true);
+  typeInto(d, "filedialog/path", root.string(), true);
+  ImGui::GetIO().MousePos = ImVec2(900, 880);  // off the widgets: no tooltip in the picture
   d.frames(3);
+  EXPECT_TRUE(d.has("filedialog/entry/garage"));
   const char* env = std::getenv("MAPSTATION_FILE_DIALOG_SHOT");
   const fs::path shot = env && *env ? fs::path(env) : root / "file_dialog.png";
   d.captureWindow(shot.string());
