@@ -102,7 +102,9 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   if (ImGui::Button("Save as") && !state.open_path.empty()) commands.save_as = state.open_path;
   tooltip("writes the session into the folder typed above");
   ImGui::EndDisabled();
-  // The file dialog (export_panel.cpp routes its choice to Open / Save as).
+  // The file dialog (export_panel.cpp routes its choice to Open / Save as), on the same line:
+  // the widgets below keep their place.
+  ImGui::SameLine();
   if (ImGui::Button("Open...")) {
     openFileDialog(state.file_dialog, FileDialogMode::PickFolder, "Open a session folder", "open",
                    state.open_path.empty() ? c.session.folder : std::filesystem::path(state.open_path));
