@@ -33,6 +33,7 @@ struct ExportArgs {
   std::optional<pipeline::PoseExportFormat> format;
   std::optional<double> voxel;
   std::optional<fs::path> output;
+  std::optional<std::string> grid_image;  // ".pgm" / ".png"
 };
 
 // The flags, writing into `out` (declared once for parsing and the usage text).
@@ -90,6 +91,15 @@ Flags exportFlags(ExportArgs& out, std::string& session) {
   f.custom("--grid", FlagKind::Path, "FILE", "the grid map's YAML, with its image copied beside it",
            what(What::Grid, "--grid"))
       .optionalValue();
+  f.custom("--grid-image", FlagKind::String, "FORMAT",
+           "pgm or png: the grid's image in that format, made from the grid\n"
+           "(default: the session's image, copied)",
+           [&out](const std::string& v) -> std::string {
+             if (v != "pgm" && v != "png") return "unknown grid image format '" + v + "'; use pgm or png";
+             out.grid_image = "." + v;
+             return {};
+           })
+      .onlyOnce();
   f.custom("--plan", FlagKind::Path, "FILE", "the coverage plan's CSV", what(What::Plan, "--plan")).optionalValue();
   f.custom("--plan-report", FlagKind::Path, "FILE", "the coverage plan's JSON report",
            what(What::PlanReport, "--plan-report"))
@@ -113,7 +123,7 @@ std::string exportUsage() {
   std::string session;
   return "usage: mapstation export SESSION --poses SET --format FORMAT -o FILE\n"
          "       mapstation export SESSION --map [FILE.pcd|.ply|.las|.laz|.bin] [--voxel M] [-o FILE]\n"
-         "       mapstation export SESSION --grid [FILE.yaml] [-o FILE]\n"
+         "       mapstation export SESSION --grid [FILE.yaml] [--grid-image pgm|png] [-o FILE]\n"
          "       mapstation export SESSION --plan [FILE.csv] [-o FILE]\n"
          "       mapstation export SESSION --plan-report [FILE.json] | --plan-image [FILE.png] [-o FILE]\n"
          "       mapstation export SESSION --robot-path [FILE.yaml|.csv] [-o FILE]\n"
@@ -133,6 +143,7 @@ std::string parseArgs(const std::vector<std::string>& args, ExportArgs& out) {
   if (*out.what == What::Poses && !out.format) return "--poses needs --format tum, kitti or g2o";
   if (*out.what != What::Poses && out.format) return "--format applies to --poses only";
   if (*out.what != What::Map && out.voxel) return "--voxel applies to --map only";
+  if (*out.what != What::Grid && out.grid_image) return "--grid-image applies to --grid only";
   return {};
 }
 
@@ -148,6 +159,7 @@ int runExport(const std::vector<std::string>& args) {
   if (parsed.pose_set) request.pose_set = *parsed.pose_set;
   if (parsed.format) request.pose_format = *parsed.format;
   request.map.voxel_size = parsed.voxel.value_or(0.0);
+  request.grid_image = parsed.grid_image.value_or("");
   // The map reads every scan: its progress goes to stderr as a step's would.
   const bool map = request.part == What::Map;
   pipeline::ConsoleProgress progress(std::cerr, pipeline::ConsoleProgressOptions::forStderr());

@@ -19,6 +19,7 @@ using pipeline::ExportPart;
 
 const char* kPoseSets[] = {"initial", "odometry", "optimized", "refined"};
 const char* kPoseFormats[] = {"tum", "kitti", "g2o"};
+const char* kGridImages[] = {"image as saved", "PGM image", "PNG image"};
 const char* kPlanFormats[] = {"path CSV", "report JSON", "picture PNG", "robot path YAML", "robot path CSV"};
 
 ExportPart planPart(int format) {
@@ -88,6 +89,7 @@ pipeline::ExportRequest exportRequestFor(const ExportUi& ui, ExportPart part) {
                   : ui.pose_format == 2 ? pipeline::PoseExportFormat::G2o
                                         : pipeline::PoseExportFormat::Tum;
   r.map.voxel_size = std::max(0.0, ui.voxel);
+  r.grid_image = ui.grid_image == 1 ? ".pgm" : ui.grid_image == 2 ? ".png" : "";
   return r;
 }
 
@@ -131,9 +133,12 @@ void drawExportPanel(const PanelContext& c, PanelState& state, UiCommands& comma
   ImGui::SameLine();
   exportButton(c, state, "poses", ExportPart::Poses, "Export poses...");
 
-  exportButton(c, state, "grid", ExportPart::Grid, "Export grid...");
+  ImGui::SetNextItemWidth(150.f);
+  ImGui::Combo("##gridimage", &ui.grid_image, kGridImages, 3);
+  record(state, "export/grid_image");
+  tooltip("the map_server YAML with its image beside it: the session's image copied, or made from the grid as PGM or PNG");
   ImGui::SameLine();
-  ImGui::TextDisabled("map_server YAML + its image");
+  exportButton(c, state, "grid", ExportPart::Grid, "Export grid...");
 
   ImGui::SetNextItemWidth(150.f);
   ImGui::Combo("##planformat", &ui.plan_format, kPlanFormats, 5);

@@ -223,6 +223,16 @@ TEST(ExportPanel, GridPlanAndRobotPathEqualTheCliExport) {
   // The grid's image went beside its YAML under the YAML's name.
   EXPECT_EQ(bytes(gui / "grid.pgm"), bytes(cli / "grid.pgm"));
   EXPECT_NE(bytes(gui / "grid.yaml").find("image: grid.pgm"), std::string::npos);
+  // The grid with a PNG image instead: the same cells when read back.
+  d.app->state().export_ui.grid_image = 2;
+  exportThroughDialog(d, "grid", gui, "grid-png.yaml");
+  const auto png_run = test::runMapstation(
+      {"export", session_dir.string(), "--grid", (cli / "grid-png.yaml").string(), "--grid-image", "png"});
+  ASSERT_EQ(png_run.exit_code, 0) << png_run.err;
+  EXPECT_EQ(bytes(gui / "grid-png.yaml"), bytes(cli / "grid-png.yaml"));
+  EXPECT_EQ(bytes(gui / "grid-png.png"), bytes(cli / "grid-png.png"));
+  EXPECT_NE(bytes(gui / "grid-png.yaml").find("image: grid-png.png"), std::string::npos);
+  EXPECT_EQ(io::readGridMap(gui / "grid-png.yaml").cells, io::readGridMap(gui / "grid.yaml").cells);
   EXPECT_NE(bytes(gui / "robot.yaml").find("poses:"), std::string::npos);
   EXPECT_EQ(bytes(gui / "plan.png").substr(1, 3), "PNG");
   EXPECT_FALSE(d.app->hasUnsavedChanges());

@@ -8,6 +8,7 @@ mapstation_add_test(pipeline_tests
     pose_export_test.cpp
     map_export_test.cpp
     session_file_export_test.cpp
+    session_export_test.cpp
     cli_test.cpp
   LIBS mapstation_pipeline)
 add_dependencies(pipeline_tests mapstation)

@@ -1,6 +1,7 @@
 #include "mapstation/pipeline/plan_export.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -65,7 +66,7 @@ planning::KinematicLimits planLimits(const session::Session& session, const nloh
 
 }  // namespace
 
-planning::CoveragePlan storedPlan(const session::Session& session) {
+planning::CoveragePlan storedPlan(const session::Session& session, std::vector<std::string>* warnings) {
   std::shared_ptr<const session::PlanData> keep;
   const session::PlanData& data = requirePlan(session, keep);
   const fs::path csv = session.resolve(session.plan);
@@ -96,20 +97,42 @@ planning::CoveragePlan storedPlan(const session::Session& session) {
   }
   if (plan.path.empty()) throw ExportError(csv.string() + ": the plan has no path");
   const planning::KinematicLimits limits = planLimits(session, data.report);
-  const planning::PathTiming timing = planning::timePath(plan.path, limits);
-  // The CSV keeps times to the millisecond; anything further off is another model's timing, whose
-  // speeds the time model would not give.
-  for (std::size_t i = 0; i < plan.t.size(); ++i) {
-    if (std::abs(timing.t[i] - plan.t[i]) > 2e-3) {
-      char text[256];
-      std::snprintf(text, sizeof text,
-                    ": the time at vertex %zu (%.3f s) is not the time model's (%.3f s with v_max %g m/s, a_max %g m/s²);"
-                    " run the plan step again",
-                    i, plan.t[i], timing.t[i], limits.v_max, limits.a_max);
-      throw ExportError(csv.string() + text);
+  // The session keeps no speeds: they are solved from the stored times, segment by segment from
+  // rest, as the exit speed for which the model's profile takes the segment's stored time
+  // (segmentTime falls as the exit speed rises). Not the model re-run on the stored path: the CSV
+  // rounds positions to 0.1 mm, which turns sub-millimetre segments past the sharp-turn angle and
+  // moves full stops (on the demo plan 99 of 911 speeds then differ, by up to 1 m/s). A segment no
+  // exit speed times within rounding is counted in a warning (its exit speed is the nearest).
+  plan.speed.assign(plan.path.size(), 0.0);
+  std::size_t off = 0, segments = 0, first_off = 0;
+  for (std::size_t k = 0; k + 1 < plan.path.size(); ++k) {
+    const double length = (plan.path[k + 1] - plan.path[k]).norm();
+    const double v0 = plan.speed[k], dt = plan.t[k + 1] - plan.t[k];
+    if (length <= 1e-9) {
+      plan.speed[k + 1] = v0;
+      continue;
+    }
+    ++segments;
+    double lo = 0.0, hi = std::min(limits.v_max, std::sqrt(v0 * v0 + 2.0 * limits.a_max * length));
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (planning::segmentTime(length, v0, mid, limits) > dt ? lo : hi) = mid;
+    }
+    plan.speed[k + 1] = 0.5 * (lo + hi);
+    if (std::abs(planning::segmentTime(length, v0, plan.speed[k + 1], limits) - dt) > 3e-3 + 1e-3 * dt && off++ == 0) {
+      first_off = k + 1;
     }
   }
-  plan.speed = timing.v;
+  if (!plan.speed.empty()) plan.speed.back() = 0.0;
+  if (off > 0 && warnings) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "%zu of %zu segments (the first to vertex %zu) take a time the time model (v_max %g m/s, a_max %g m/s²)"
+                  " does not give; their exit speeds are the nearest it allows",
+                  off, segments, first_off, limits.v_max, limits.a_max);
+    warnings->push_back(csv.string() + ": " + text);
+  }
+  plan.speed.back() = 0.0;
   return plan;
 }
 
@@ -160,12 +183,13 @@ FileExportReport exportPlanImage(const session::Session& session, const fs::path
   return {{output_png}};
 }
 
-FileExportReport exportRobotPath(const session::Session& session, const fs::path& output) {
+FileExportReport exportRobotPath(const session::Session& session, const fs::path& output,
+                                 std::vector<std::string>* warnings) {
   const std::string ext = output.extension().string();
   if (ext != ".yaml" && ext != ".yml" && ext != ".csv") {
     throw ExportError(output.string() + ": the robot path is written as .yaml, .yml or .csv");
   }
-  const planning::CoveragePlan plan = storedPlan(session);
+  const planning::CoveragePlan plan = storedPlan(session, warnings);
   io::writeFileAtomically(output, ext == ".csv" ? planning::planRobotPathCsv(plan) : planning::planRobotPathYaml(plan));
   return {{output}};
 }

@@ -119,11 +119,11 @@ ExportResult exportPart(const session::Session& session, const ExportRequest& re
       result.summary = "wrote " + output.string() + ": " + report.summary();
       break;
     }
-    case ExportPart::Grid: files(exportGridMap(session, output)); break;
+    case ExportPart::Grid: files(exportGridMap(session, output, request.grid_image)); break;
     case ExportPart::Plan: files(exportPlan(session, output)); break;
     case ExportPart::PlanReport: files(exportPlanReport(session, output)); break;
     case ExportPart::PlanImage: files(exportPlanImage(session, output)); break;
-    case ExportPart::RobotPath: files(exportRobotPath(session, output)); break;
+    case ExportPart::RobotPath: files(exportRobotPath(session, output, &result.warnings)); break;
   }
   return result;
 }

@@ -1,5 +1,7 @@
 #include "mapstation/pipeline/session_file_export.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -7,6 +9,7 @@
 
 #include "mapstation/io/atomic_file.hpp"
 #include "mapstation/io/error.hpp"
+#include "mapstation/io/png_writer.hpp"
 #include "mapstation/io/text_reader.hpp"
 #include "mapstation/session/session_parts.hpp"
 
@@ -57,6 +60,35 @@ bool planOnlyInMemory(const session::Session& session) {
   return session.plan_data && (d.plan_revision != session.revisions.plan || d.plan != session.plan);
 }
 
+// The grid's image and YAML as io::gridMapFiles makes them (PGM), or with the image as a grey PNG
+// of the same pixels and the YAML naming it.
+std::vector<io::GridMapFile> convertedGridFiles(const geometry::OccupancyGrid& grid, const fs::path& output_yaml,
+                                                const std::string& image_format) {
+  std::vector<io::GridMapFile> files = io::gridMapFiles(output_yaml, grid);  // image, then YAML
+  if (image_format == ".pgm") return files;
+  const std::string& pgm = files[0].bytes;
+  const std::size_t pixels = static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height);
+  const std::vector<std::uint8_t> grey(pgm.end() - static_cast<std::ptrdiff_t>(pixels), pgm.end());
+  files[0].path.replace_extension(".png");
+  files[0].bytes = io::encodePng(files[0].path, grid.width, grid.height, 1, grey);
+  std::string& yaml = files[1].bytes;
+  const std::string old_entry = "image: " + output_yaml.stem().string() + ".pgm";
+  yaml.replace(yaml.find(old_entry), old_entry.size(), "image: " + files[0].path.filename().string());
+  return files;
+}
+
+// Writes each file atomically in the order given (the image before the YAML naming it); the report
+// names the YAML first, as the copy does.
+FileExportReport writeGridFilesInOrder(const std::vector<io::GridMapFile>& files, const fs::path& output_yaml) {
+  FileExportReport report;
+  for (const auto& file : files) {
+    io::writeFileAtomically(file.path, file.bytes);
+    report.written.push_back(file.path);
+  }
+  std::stable_partition(report.written.begin(), report.written.end(), [&](const fs::path& p) { return p == output_yaml; });
+  return report;
+}
+
 }  // namespace
 
 std::string FileExportReport::summary() const {
@@ -65,17 +97,30 @@ std::string FileExportReport::summary() const {
   return text;
 }
 
-FileExportReport exportGridMap(const session::Session& session, const fs::path& output_yaml) {
+FileExportReport exportGridMap(const session::Session& session, const fs::path& output_yaml,
+                               const std::string& image_format) {
   if (session.grid_map.empty()) throw ExportError("the session has no grid map yet (run the flatten step)");
+  if (!image_format.empty() && image_format != ".pgm" && image_format != ".png") {
+    throw ExportError("the grid image is written as .pgm or .png, not '" + image_format + "'");
+  }
   const fs::path source_yaml = session.resolve(session.grid_map);
   refuseSameFile(source_yaml, output_yaml);
-  if (gridOnlyInMemory(session)) {
-    FileExportReport report;
-    for (const auto& file : session::gridFiles(*session.grid_data, output_yaml, false)) {
-      io::writeFileAtomically(file.path, file.bytes);  // image first, as gridFiles orders them
-      report.written.push_back(file.path);
+  // Another image format than the session's (or the grid edited in memory and a format asked):
+  // the image is made from the grid.
+  if (!image_format.empty()) {
+    std::string source_format;
+    if (!gridOnlyInMemory(session)) {
+      std::string image = io::readGridMapYaml(source_yaml).image;
+      std::transform(image.begin(), image.end(), image.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+      source_format = fs::path(image).extension().string();
     }
-    return report;
+    if (source_format != image_format) {
+      const auto layers = session::gridOf(session);
+      return writeGridFilesInOrder(convertedGridFiles(layers->grid, output_yaml, image_format), output_yaml);
+    }
+  }
+  if (gridOnlyInMemory(session)) {
+    return writeGridFilesInOrder(session::gridFiles(*session.grid_data, output_yaml, false), output_yaml);
   }
 
   // Copy the YAML line for line, remembering the image it names and pointing it at the new one.

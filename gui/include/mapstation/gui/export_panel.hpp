@@ -29,6 +29,7 @@ struct ExportUi {
   double voxel = 0.0;    // m; 0 keeps every point (double: 0.2 typed is the CLI's --voxel 0.2)
   int pose_set = 3;      // initial, odometry, optimized, refined
   int pose_format = 0;   // tum, kitti, g2o
+  int grid_image = 0;    // the session's image as it is, PGM, PNG
   int plan_format = 0;   // csv, json report, png picture, robot path yaml, robot path csv
   // The request the file dialog will complete with its path (part and options chosen above).
   std::optional<pipeline::ExportRequest> awaiting_path;

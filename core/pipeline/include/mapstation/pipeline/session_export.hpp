@@ -39,6 +39,7 @@ struct ExportRequest {
   session::PoseSet pose_set = session::PoseSet::Refined;  // Poses
   PoseExportFormat pose_format = PoseExportFormat::Tum;   // Poses
   MapExportOptions map;                                   // Map
+  std::string grid_image;  // Grid: ".pgm" or ".png" (made from the grid), "" the session's image as it is
 };
 
 struct ExportResult {
