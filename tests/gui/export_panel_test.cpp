@@ -46,7 +46,7 @@ void typeInto(Driver& d, const std::string& widget, const std::string& text, boo
 }
 
 void openExportSection(Driver& d) {
-  if (!d.has("export/map")) d.click("header/export");
+  if (!d.has("export/map")) d.click("export/header");
   d.frames(1);
 }
 

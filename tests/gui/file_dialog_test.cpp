@@ -255,7 +255,7 @@ TEST(FileDialogGui, Screenshot) {
   Driver d = makeDriver();
   ASSERT_TRUE(d.app->openSession(root / "garage"));
   d.waitForClouds();
-  d.click("header/export");
+  d.click("export/header");
   d.click("export/map");
   ASSERT_TRUE(d.app->state().file_dialog.open);
   typeInto(d, "filedialog/path", root.string(), true);
