@@ -107,6 +107,9 @@ TEST(ExportPanel, MapAndPosesThroughTheDialogEqualTheCliExport) {
   exportThroughDialog(d, "map", out, "map.pcd");
   ASSERT_TRUE(fs::exists(out / "map.pcd")) << logText(d.app->state());
   EXPECT_TRUE(logHas(d.app->state(), "exported the map: wrote " + (out / "map.pcd").string(), LogLevel::Info)) << logText(d.app->state());
+  // It ran as a background job that reported its progress (scan by scan).
+  EXPECT_EQ(d.app->exporter().progress().name, "exporting the map");
+  EXPECT_GT(d.app->exporter().progress().reports, 0u);
 
   // The session has odometry poses only: refined (the default set) is disabled, with the reason.
   openExportSection(d);
