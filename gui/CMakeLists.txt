@@ -101,6 +101,10 @@ add_library(mapstation_gui STATIC
   src/measure_tool_panel.cpp
   src/scan_visibility.cpp
   src/scan_visibility_panel.cpp
+  # Export panel and file dialog (GUI issue #18).
+  src/export_panel.cpp
+  src/file_dialog.cpp
+  src/file_dialog_panel.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})

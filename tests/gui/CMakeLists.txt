@@ -61,3 +61,7 @@ mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIB
 # Measure (point picking, coordinates, distance) and per-scan show / hide / isolate (#18).
 mapstation_add_test(gui_measure_tests SOURCES measure_test.cpp LIBS mapstation_gui_test_driver)
 mapstation_add_test(gui_scan_visibility_tests SOURCES scan_visibility_test.cpp LIBS mapstation_gui_test_driver)
+# Export panel and file dialog (GUI issue #18): compared with `mapstation export`'s files.
+mapstation_add_test(gui_export_panel_tests SOURCES export_panel_test.cpp LIBS mapstation_gui_test_driver)
+add_dependencies(gui_export_panel_tests mapstation)
+mapstation_add_test(gui_file_dialog_tests SOURCES file_dialog_test.cpp LIBS mapstation_gui_test_driver)
