@@ -18,6 +18,9 @@ add_library(mapstation_session STATIC
   src/new_session.cpp
   src/odometry_edges.cpp
   src/bag_session.cpp
+  # Plan staleness (#18): the plan checked against the grid as it is now.
+  src/plan_staleness.cpp
+  src/session_backup.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # mapping for the grid's types and edits (GridLayers, GridDiff): the session owns the grid.
@@ -27,3 +30,5 @@ target_link_libraries(mapstation_session PRIVATE mapstation_recording)
 target_compile_options(mapstation_session PRIVATE ${MAPSTATION_WARNINGS})
 # Progress reports (core/common).
 target_link_libraries(mapstation_session PUBLIC mapstation_common)
+# Plan staleness (#18): the collision recheck is planning's (checkPath); no public session header includes it.
+target_link_libraries(mapstation_session PRIVATE mapstation_planning)

@@ -3,8 +3,8 @@
 // state().autosave_seconds of unsaved edits a worker writes the copies: the session to
 // session.autosave.json and an edited grid beside it (session.autosave.grid.yaml); session.json,
 // the map and the plan stay as saved. Opening a session with an autosave asks Recover / Discard /
-// Later (offerRecovery); Recover takes the autosave (grid and plan included), unsaved until the
-// operator saves.
+// Later (offerRecovery); Recover takes the autosave (grid and plan included) as one undoable change,
+// unsaved until the operator saves.
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -100,12 +100,16 @@ void GuiApp::recover() {
   if (!recover_possible_) return;
   recover_possible_ = false;
   try {
-    session::Session recovered = session::loadAutosave(session_.folder);  // checked before anything changes
-    const bool with_grid = recovered.grid_data != nullptr;
-    setSession(std::move(recovered));
-    document_.markRecovered();  // unsaved until the operator saves
+    // The recovered state is a change of its own on the undo stack (the header says "unsaved
+    // changes", Undo returns to the session as saved); a bad autosave changes nothing.
+    editor_->cancelStroke();
+    document_.recover();
+    const bool with_grid = session_.grid_data && session_.on_disk.grid_revision != session_.revisions.grid;
+    state_.selected_loop.reset();
+    state_.options_text.clear();  // show the recovered settings
+    if (!loader_.running()) startLoadingClouds();  // scans the autosave has and the saved session had not
     state_.addLog(LogLevel::Info, std::string("recovered the session's edits") + (with_grid ? " and its grid edits" : "") +
-                                      " from the autosave: save (Ctrl+S) to keep them");
+                                      " from the autosave: save (Ctrl+S) to keep them, undo to go back to the saved session");
   } catch (const std::exception& e) {
     state_.addLog(LogLevel::Error, std::string("recovery failed: ") + e.what());
   }

@@ -22,3 +22,7 @@ add_dependencies(bag_session_cli_tests mapstation)
 mapstation_add_test(hdmapping_session_cli_tests SOURCES hdmapping_laz_cli_test.cpp
   LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(hdmapping_session_cli_tests mapstation)
+# Plan staleness (#18): the plan step's grid fingerprint and the collision recheck after an edit.
+mapstation_add_test(plan_staleness_tests SOURCES plan_staleness_test.cpp LIBS mapstation_session mapstation_pipeline)
+# Recovery as an undoable change, and opening session.json.bak (#18).
+mapstation_add_test(session_recovery_tests SOURCES session_recovery_test.cpp LIBS mapstation_session)

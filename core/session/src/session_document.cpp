@@ -1,9 +1,12 @@
 // The open session with its save, autosave and recovery (see session_document.hpp).
 #include "mapstation/session/session_document.hpp"
 
+#include <algorithm>
 #include <system_error>
+#include <utility>
 
 #include "mapstation/io/error.hpp"
+#include "mapstation/session/session_backup.hpp"
 #include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::session {
@@ -11,6 +14,43 @@ namespace mapstation::session {
 SessionDocument::SessionDocument(Session session) { reset(std::move(session)); }
 
 SessionDocument SessionDocument::open(const std::filesystem::path& folder) { return SessionDocument(loadSession(folder)); }
+
+SessionDocument SessionDocument::openBackup(const std::filesystem::path& folder) {
+  SessionDocument doc(loadBackup(folder));
+  doc.recovered_unsaved_ = true;  // session.json on disk is not this session until a save
+  return doc;
+}
+
+namespace {
+
+// The whole session swapped for another (the recovered autosave) and back. The revisions keep
+// growing across the swap (views and caches compare them), and the parts' on-disk record goes
+// with the content it describes.
+class ReplaceSessionCommand : public Command {
+ public:
+  ReplaceSessionCommand(Session other, std::string label) : other_(std::move(other)), label_(std::move(label)) {}
+  void apply(Session& session) override { swap(session); }
+  void revert(Session& session) override { swap(session); }
+  std::string label() const override { return label_; }
+
+ private:
+  void swap(Session& session) {
+    Revisions r = session.revisions;
+    const Revisions& o = other_.revisions;
+    for (auto [mine, theirs] : {std::pair{&r.scans, o.scans}, {&r.poses, o.poses}, {&r.edges, o.edges},
+                                {&r.loops, o.loops}, {&r.grid, o.grid}, {&r.plan, o.plan}, {&r.settings, o.settings}}) {
+      *mine = std::max(*mine, theirs) + 1;
+    }
+    const std::filesystem::path folder = session.folder;
+    std::swap(session, other_);
+    session.revisions = r;
+    session.folder = folder;
+  }
+  Session other_;
+  std::string label_;
+};
+
+}  // namespace
 
 void SessionDocument::reset(Session session) {
   session_ = std::move(session);
@@ -65,9 +105,17 @@ bool SessionDocument::autosaveNeeded() const {
 AutosaveInfo SessionDocument::inspectAutosave() const { return session::inspectAutosave(session_.folder); }
 
 void SessionDocument::recover() {
-  Session recovered = loadAutosave(session_.folder);
-  reset(std::move(recovered));
-  recovered_unsaved_ = true;  // unsaved until the operator saves, even after an undo
+  Session recovered = loadAutosave(session_.folder);  // first: a bad autosave changes nothing
+  // The saved parts in memory, so undo brings back their content whatever a later save writes.
+  try {
+    loadGrid(session_);
+  } catch (const io::IoError&) {
+  }
+  try {
+    loadPlan(session_);
+  } catch (const io::IoError&) {
+  }
+  stack_.push(session_, std::make_unique<ReplaceSessionCommand>(std::move(recovered), "recover the autosave"));
 }
 
 void SessionDocument::discardAutosave() {

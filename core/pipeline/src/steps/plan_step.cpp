@@ -8,6 +8,7 @@
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/planning/plan_output.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/plan_staleness.hpp"
 #include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::pipeline {
@@ -61,6 +62,8 @@ class PlanStep : public Step {
     const std::filesystem::path csv = uniquePlanPath(snapshot);
     auto json_report = planning::planReport(plan, options_);
     json_report["map"] = snapshot.grid_map;
+    // Plan staleness (#18): which grid this plan was made from (survives save and reopen).
+    json_report[session::kPlanGridFingerprintKey] = session::gridFingerprint(*layers);
     progress.report(1.0, "plan done");
 
     // The plan is the Command's: saving the session writes the CSV and its JSON report.

@@ -26,6 +26,9 @@ class SessionDocument {
   explicit SessionDocument(Session session);  // taken as saved (clean)
   // loadSession(folder); IoError naming the file when it is missing, truncated or malformed.
   static SessionDocument open(const std::filesystem::path& folder);
+  // The folder's session.json.bak as its session (session_backup.hpp), unsaved: nothing is written
+  // until save(), which replaces the unreadable session.json. IoError naming the backup.
+  static SessionDocument openBackup(const std::filesystem::path& folder);
 
   Session& session() { return session_; }
   const Session& session() const { return session_; }
@@ -57,8 +60,9 @@ class SessionDocument {
 
   // Recovery, for the session's folder.
   AutosaveInfo inspectAutosave() const;
-  // The autosaved session replaces this one (fresh undo history), unsaved until the next save.
-  // IoError naming the bad file, this session unchanged, when the autosave cannot be read.
+  // The autosaved session replaces this one as a change of its own ("recover the autosave" on the
+  // undo stack): unsaved until the next save, and undo returns to the session as saved. IoError
+  // naming the bad file, this session unchanged, when the autosave cannot be read.
   void recover();
   // For a caller that read the autosave itself (loadAutosave) and reset() the document with it:
   // it stays unsaved until the next save, even after an undo.
