@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "flags.hpp"
 #include "mapstation/evaluation/path_length.hpp"
+#include "mapstation/io/error.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/imu_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
@@ -17,6 +18,8 @@
 #include "mapstation/io/text_reader.hpp"
 #include "mapstation/io/trajectory_io.hpp"
 #include "mapstation/recording/bag.hpp"
+#include "mapstation/session/plan_staleness.hpp"
+#include "mapstation/session/session_backup.hpp"
 #include "mapstation/session/hdmapping.hpp"
 #include "mapstation/session/session.hpp"
 
@@ -159,6 +162,8 @@ void describeSession(const session::Session& s, const std::string& type) {
                             std::to_string(s.countLoops(session::LoopStatus::Rejected)) + " rejected");
   line("grid map", s.grid_map.empty() ? "none" : s.grid_map);
   line("plan", s.plan.empty() ? "none" : s.plan);
+  // Plan staleness (#18): made from the grid as it is now? Its collisions against it.
+  if (!s.plan.empty() && !s.grid_map.empty()) line("plan status", session::checkSessionPlan(s).summary());
   std::string keys;
   for (const auto& [k, v] : s.settings.items()) keys += (keys.empty() ? "" : ", ") + k;
   line("settings", keys.empty() ? "(defaults)" : keys);
@@ -296,6 +301,11 @@ int run(const std::vector<std::string>& args) {
     std::cout << f.string() << "\n";
     try {
       describe(f, cloud_options);
+    } catch (const io::IoError& e) {
+      // A corrupt session.json beside a readable session.json.bak: the error says so (#18).
+      const bool session_file = fs::path(e.file()).filename() == session::kSessionFileName;
+      std::cerr << "mapstation info: error: " << (session_file ? session::withBackupHint(e.what(), e.file()) : e.what()) << "\n";
+      status = 1;
     } catch (const std::exception& e) {
       std::cerr << "mapstation info: error: " << e.what() << "\n";
       status = 1;

@@ -13,3 +13,8 @@ add_dependencies(loop_closure_claim_tests mapstation)
 # `mapstation convert` as a user runs it: the summary line, the flags, bad input.
 mapstation_add_test(convert_cli_tests SOURCES convert_cli_test.cpp LIBS mapstation_io)
 add_dependencies(convert_cli_tests mapstation)
+# `mapstation PATH` (#18): not a session (exit 1), a session or nothing opens the GUI, the backup
+# of a corrupt session.json named, `info` on a stale plan.
+mapstation_add_test(app_session_argument_tests SOURCES session_argument_cli_test.cpp
+  LIBS mapstation_session mapstation_mapping mapstation_io)
+add_dependencies(app_session_argument_tests mapstation)
