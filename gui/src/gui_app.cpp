@@ -81,6 +81,7 @@ bool GuiApp::openSession(const std::filesystem::path& folder) {
     loaded = session::loadSession(folder);
   } catch (const std::exception& e) {
     state_.addLog(LogLevel::Error, std::string("cannot open the session: ") + e.what());
+    offerBackup(folder, e.what());  // its session.json.bak, when that one reads (#18)
     return false;
   }
   adoptOpened(std::move(loaded));
@@ -248,6 +249,7 @@ void GuiApp::apply(UiCommands& commands) {
     default: break;
   }
   answerClosePrompt(commands.close_choice);
+  answerBackupPrompt(commands.backup_choice);  // #18
   if (commands.open) requestOpen(*commands.open);
   if (commands.quit) requestClose();
 }

@@ -89,6 +89,7 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   ctx.can_align = jobs_->pipeline().registry().isImplemented("align");
   ctx.files = has_session_ ? &files_ : nullptr;
   ctx.keys = std::exchange(key_presses_, {});
+  ctx.unsaved = hasUnsavedChanges();  // the header's "(unsaved changes)" (#18)
   handleShortcuts(ctx, state_, commands);
   drawMainPanel(ctx, state_, commands);
   if (has_session_) drawEmptyViewNote(emptyViewReason(session_, files_, state_.view), state_.map_viewport);

@@ -113,7 +113,7 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
     return;
   }
   const auto& s = c.session;
-  ImGui::Text("%s  %s", s.name.empty() ? "(unnamed)" : s.name.c_str(), c.stack.isClean() ? "" : "(unsaved changes)");
+  ImGui::Text("%s  %s", s.name.empty() ? "(unnamed)" : s.name.c_str(), c.unsaved || !c.stack.isClean() ? "(unsaved changes)" : "");
   ImGui::Checkbox("autosave every", &state.autosave);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90.f);
@@ -327,6 +327,7 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   }
   drawClosePrompt(c, state, commands);
   drawRecoverPrompt(state, commands);
+  drawBackupPrompt(state, commands);  // corrupt session.json, readable backup (#18)
   if (state.show_help) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);

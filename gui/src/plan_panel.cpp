@@ -7,14 +7,11 @@
 
 #include "mapstation/gui/step_panels.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
+#include "mapstation/session/plan_staleness.hpp"
+#include "panel_widgets.hpp"
 
 namespace mapstation::gui {
 namespace {
-
-void record(PanelState& state, const std::string& name) {
-  const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-  state.hit_boxes[name] = {a.x, a.y, b.x, b.y};
-}
 
 double number(const nlohmann::json& j, const char* key, double fallback) {
   if (!j.is_object()) return fallback;
@@ -52,6 +49,18 @@ double speedInSegment(double length, double v0, double v1, double tau, const pla
   if (tau <= t_acc) return v0 + a * tau;
   if (tau <= t_acc + t_cruise) return vp;
   return std::max(v1, vp - a * (tau - t_acc - t_cruise));
+}
+
+// The plan against the grid as it is now (#18), again only when the plan or the grid moved.
+const session::PlanStaleness& planCheck(const PanelContext& c, PanelState& state) {
+  const auto& s = c.session;
+  const std::string key = s.folder.string() + "|" + s.plan + "|" + s.grid_map + "|" + std::to_string(s.revisions.plan) + "|" +
+                          std::to_string(s.revisions.grid) + "|" + std::to_string(reinterpret_cast<std::uintptr_t>(s.grid_data.get()));
+  if (!state.plan_check || state.plan_check_key != key) {
+    state.plan_check = std::make_shared<const session::PlanStaleness>(session::checkSessionPlan(s));
+    state.plan_check_key = key;
+  }
+  return *state.plan_check;
 }
 
 }  // namespace
@@ -194,8 +203,25 @@ void drawPlanPanel(const PanelContext& c, PanelState& state, UiCommands& command
     const nlohmann::json& r = *report;
     ImGui::Text("coverage time %.1f s, path %.1f m, %d turns", number(r, "coverage_time_s", 0), number(r, "length_m", 0),
                 static_cast<int>(number(r, "turns", 0)));
-    ImGui::TextWrapped("covered %.1f %% of the reachable area (%.1f m^2), %d collisions", 100.0 * number(r, "covered_fraction", 0),
+    ImGui::TextWrapped("covered %.1f %% of the reachable area (%.1f m^2), %d collisions when planned", 100.0 * number(r, "covered_fraction", 0),
                 number(r, "reachable_area_m2", 0), static_cast<int>(number(r, "collisions", 0)));
+  }
+  // Stale or not, and the collisions with the grid as it is now (not the report's).
+  if (!c.session.plan.empty() && !c.session.grid_map.empty()) {
+    const session::PlanStaleness& check = planCheck(c, state);
+    const bool bad = check.stale || check.collisions > 0 || !check.error.empty();
+    ImGui::PushStyleColor(ImGuiCol_Text, bad ? ImVec4(1.f, 0.55f, 0.25f, 1.f) : ImVec4(0.6f, 0.9f, 0.6f, 1.f));
+    if (!check.error.empty()) {
+      ImGui::TextWrapped("%s", check.summary().c_str());
+    } else {
+      ImGui::TextWrapped("%s: %zu collisions with the current grid", check.stale ? "STALE (made from an older grid)"
+                                                                    : check.made_from.empty() ? "grid of the plan not recorded"
+                                                                                              : "up to date",
+                         check.collisions);
+    }
+    ImGui::PopStyleColor();
+    record(state, "plan/staleness");
+    if (check.stale) tooltip(("re-run the plan step on the edited grid\n" + check.summary()).c_str());
   }
   const PlanMotion* motion = state.plan_motion.get();
   if (!motion) {

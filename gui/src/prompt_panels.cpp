@@ -70,4 +70,28 @@ void drawRecoverPrompt(PanelState& state, UiCommands& commands) {
   ImGui::EndPopup();
 }
 
+// "Open the backup?" (GuiApp::offerBackup): nothing is written by opening it; the operator's save
+// replaces the unreadable session.json.
+void drawBackupPrompt(PanelState& state, UiCommands& commands) {
+  const char* title = "Session file unreadable";
+  if (state.backup_prompt && !ImGui::IsPopupOpen(title)) ImGui::OpenPopup(title);
+  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::PushTextWrapPos(ImGui::GetFontSize() * 40.f);
+  ImGui::TextUnformatted(state.backup_text.c_str());
+  ImGui::PopTextWrapPos();
+  auto choose = [&](PromptChoice choice) {
+    commands.backup_choice = choice;
+    state.backup_prompt = false;
+    ImGui::CloseCurrentPopup();
+  };
+  if (ImGui::Button("Open the backup")) choose(PromptChoice::Recover);
+  record(state, "backup/open");
+  tooltip("opens session.json.bak as unsaved changes; nothing is written until you save");
+  ImGui::SameLine();
+  if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
+  record(state, "backup/cancel");
+  if (state.backup_prompt && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+  ImGui::EndPopup();
+}
+
 }  // namespace mapstation::gui

@@ -11,5 +11,8 @@ void drawClosePrompt(const PanelContext& context, PanelState& state, UiCommands&
 // "Recover unsaved changes?" when the opened session has an autosave. Hit boxes recover/recover,
 // recover/discard, recover/later.
 void drawRecoverPrompt(PanelState& state, UiCommands& commands);
+// "Open the backup?" when session.json of the folder asked for cannot be read and its
+// session.json.bak can. Hit boxes backup/open, backup/cancel.
+void drawBackupPrompt(PanelState& state, UiCommands& commands);
 
 }  // namespace mapstation::gui

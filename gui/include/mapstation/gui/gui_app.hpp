@@ -107,6 +107,9 @@ class GuiApp {
   void adoptOpened(session::Session loaded);  // openSession after the read
   void startStep(const std::string& step, const nlohmann::json& run_options = nlohmann::json::object());
   void answerClosePrompt(PromptChoice choice);
+  // A session.json that cannot be read beside a readable session.json.bak (#18).
+  void offerBackup(const std::filesystem::path& folder, const std::string& error);
+  void answerBackupPrompt(PromptChoice choice);
   void autosaveTick();
   void discardAutosaves(const std::filesystem::path& folder);
   void offerRecovery();

@@ -15,6 +15,7 @@
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/plan_staleness.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::gui {
@@ -47,12 +48,14 @@ struct UiCommands {
   std::optional<session::LoopId> align_loop;  // re-register the pair (ICP) in the background
   PromptChoice close_choice = PromptChoice::None;    // Save / Discard / Cancel
   PromptChoice recover_choice = PromptChoice::None;  // Recover / Discard / Later
+  PromptChoice backup_choice = PromptChoice::None;   // Recover (open session.json.bak) / Cancel (#18)
   // The answer to the grid-step prompt (flatten, plan): Save (the edits, then run) / Discard (run
   // without them) / Cancel.
 
   bool empty() const {
     return edits.empty() && run_steps.empty() && !undo && !redo && !save && !cancel_job && !quit && !capture && !align_loop && !open && !save_as &&
-           close_choice == PromptChoice::None && recover_choice == PromptChoice::None;
+           close_choice == PromptChoice::None && recover_choice == PromptChoice::None &&
+           backup_choice == PromptChoice::None;
   }
 };
 
@@ -116,6 +119,9 @@ struct PanelState {
   float plan_speed = 1.0f;                          // multiplier of real time
   std::shared_ptr<const PlanMotion> plan_motion;  // timing of files.plan, rebuilt when the plan moves
   std::uint64_t plan_motion_revision = ~0ull;
+  // Plan staleness (#18): the plan checked against the grid as it is now, and what it was checked for.
+  std::shared_ptr<const session::PlanStaleness> plan_check;
+  std::string plan_check_key;
 
   // Windows shown.
   bool show_help = false, show_log = true;
@@ -129,6 +135,9 @@ struct PanelState {
   bool recover_prompt = false;    // "Recover unsaved changes?" is open
   std::string recover_text;       // what the autosave holds and when it was written
   bool recover_possible = true;   // false for an unreadable autosave (Discard / Later only)
+  // "Open the backup?" (#18): session.json of backup_folder cannot be read, its .bak can.
+  bool backup_prompt = false;
+  std::string backup_text, backup_folder;
 
   // Where named widgets were drawn in the last frame (x0, y0, x1, y1 in pixels), e.g.
   // "loops/accept", "loops/row/3": the synthetic-input tests and the window smoke test click them.

@@ -29,6 +29,8 @@ struct PanelContext {
   bool can_align = false;  // the registry has the on-demand step "align"
   const SessionFiles* files = nullptr;  // the grid and plan files (Plan panel); null without a session
   std::vector<KeyPress> keys;           // the keys pressed since the last frame (handleShortcuts)
+  // Unsaved changes (#18): the stack off its saved position, or a session opened from its backup.
+  bool unsaved = false;
 };
 
 // The left column: job bar, then one collapsing section per panel.
