@@ -22,6 +22,7 @@
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/screenshot.hpp"
 #include "mapstation/gui/step_panels.hpp"
+#include "legend.hpp"
 #include "window_pixels.hpp"
 
 namespace mapstation::gui {
@@ -93,6 +94,8 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   handleShortcuts(ctx, state_, commands);
   drawMainPanel(ctx, state_, commands);
   if (has_session_) drawEmptyViewNote(emptyViewReason(session_, files_, state_.view), state_.map_viewport);
+  // The colour legend of the scene last drawn (#18).
+  if (has_session_) state_.hit_boxes["view/legend"] = drawLegend(legendFor(scene_cache_.last(), state_.view), state_.map_viewport);
   // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
   const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
   if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
@@ -120,6 +123,7 @@ const Scene& GuiApp::sceneForFrame() {
     options.point_budget = static_cast<std::size_t>(std::max(0, state_.point_budget));
     options.point_size = state_.point_size;
     options.clip_above_track = state_.clip_above_track;
+    options.overlays = state_.overlays;  // #18
     applyStepViewOptions(state_, options);  // ghost trajectory, correction reference, robot
     scene = &scene_cache_.update(session_, clouds_, files_, options);  // rebuilt only when something moved
     editor_->observe(*scene);

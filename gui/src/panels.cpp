@@ -12,6 +12,7 @@
 
 #include "mapstation/gui/step_panels.hpp"
 #include "panel_widgets.hpp"
+#include "overlay_panel.hpp"
 #include "prompt_panels.hpp"
 
 namespace mapstation::gui {
@@ -168,6 +169,7 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   static const char* colorings[] = {"height", "intensity", "scan", "correction size"};
   int col = static_cast<int>(state.coloring);
   if (ImGui::Combo("colour", &col, colorings, 4)) state.coloring = static_cast<PointColoring>(col);
+  drawOverlayToggles(c, state);  // grid, plan path, trajectory, loop edges (#18)
   // AlwaysClamp: a value typed after Ctrl+click stays in the range too (150000 as a point size
   // froze the GUI for minutes).
   ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp);

@@ -236,7 +236,8 @@ void drawPlanPanel(const PanelContext& c, PanelState& state, UiCommands& command
     if (!state.plan_playing && state.plan_time >= motion->total_time) state.plan_time = 0.0;
     state.plan_playing = !state.plan_playing;
     state.plan_animate = true;
-    if (state.view != View::Plan && state.view != View::Grid && state.view != View::Map) {
+    // The grid view shows the grid alone, and the map view the plan only as an overlay.
+    if (state.view != View::Plan && !(state.view == View::Map && state.overlays.plan)) {
       state.view = View::Plan;
       state.request_frame = true;
     }

@@ -8,6 +8,7 @@
 #include "mapstation/gui/gl_context.hpp"
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/renderer.hpp"
+#include "legend.hpp"
 #include "window_pixels.hpp"
 
 namespace mapstation::gui {
@@ -22,7 +23,8 @@ std::string ScreenshotOptions::validate() const {
 std::string ScreenshotResult::summary() const {
   char text[256];
   std::snprintf(text, sizeof text, "%zu points drawn in %.1f s (%s)", points_drawn, seconds, gl.c_str());
-  return note.empty() ? std::string(text) : std::string(text) + "; note shown: " + note;
+  std::string s = note.empty() ? std::string(text) : std::string(text) + "; note shown: " + note;
+  return legend.empty() ? s : s + "; legend: " + legend;
 }
 
 OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height) {
@@ -91,7 +93,10 @@ ScreenshotResult writeSessionScreenshot(const session::Session& session, const s
   Renderer renderer;
   const OrbitCamera camera = defaultCamera(options.view, scene, options.width, options.height);
   const FrameStats stats = renderer.render(scene, camera, options.width, options.height);
-  const auto pixels = result.note.empty() ? renderer.readColor() : renderWithNote(renderer, options.width, options.height, result.note);
+  // The note (empty states) and the colour legend over the view, as in the window (#18).
+  const Legend legend = legendFor(scene, options.view);
+  result.legend = legend.text();
+  const auto pixels = renderWithNote(renderer, options.width, options.height, result.note, &legend);
   progress.report(0.95, "writing " + png.string());
   writePng(png, options.width, options.height, pixels);
   result.points_drawn = stats.points_drawn;

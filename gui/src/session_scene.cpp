@@ -123,8 +123,9 @@ GridLayer makeGridLayer(const geometry::OccupancyGrid& g, bool map_view) {
   return layer;
 }
 
-bool planShown(View view, const SessionFiles& files) {
-  return (view == View::Plan || view == View::Grid || view == View::Map) && files.plan.size() >= 2;
+// The plan view's subject; an overlay of the map view; never in the grid view (the grid alone).
+bool planShown(const SceneOptions& options, const SessionFiles& files) {
+  return (options.view == View::Plan || (options.view == View::Map && options.overlays.plan)) && files.plan.size() >= 2;
 }
 
 float planHeight(const Scene& scene) { return scene.grid ? static_cast<float>(scene.grid->z) + 0.05f : 0.0f; }
@@ -136,7 +137,7 @@ Eigen::Vector3f planVertex(const Eigen::Vector3d& p, float z) {
 // The animated plan: driven part bright, the rest dim, and the robot (disc, heading triangle,
 // coverage footprint) at its position. Keys 20-23; `revision` moves with the robot.
 void addPlanAnimation(Scene& scene, const SessionFiles& files, const SceneOptions& options, std::uint64_t revision) {
-  if (!options.robot || !planShown(options.view, files)) return;
+  if (!options.robot || !planShown(options, files)) return;
   const SceneOptions::Robot& r = *options.robot;
   const float z = planHeight(scene);
   const std::int32_t id = encodePick(PickKind::Plan, 0);
@@ -243,7 +244,8 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
   const std::uint64_t pose_rev = session.revisions.poses;
   // Best poses by scan id, looked up once (edges and loops name their scans by id).
   std::unordered_map<session::ScanId, std::optional<session::Pose3>> best;
-  if (view == View::Graph || view == View::Loops || selected) {
+  const bool map_loops = view == View::Map && options.overlays.loop_edges;  // overlay (#18)
+  if (view == View::Graph || view == View::Loops || selected || map_loops) {
     best.reserve(session.scans.size());
     for (const auto& scan : session.scans) best.emplace(scan.id, scan.bestPose());
   }
@@ -253,7 +255,7 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
   };
 
   // The trajectory (map view) as one strip through the best poses.
-  if (view == View::Map || view == View::Plan) {
+  if ((view == View::Map || view == View::Plan) && options.overlays.trajectory) {
     LineLayer traj;
     traj.key = 1;
     traj.revision = pose_rev;
@@ -311,14 +313,14 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
   }
 
   // Loop closures by status (graph and loops views; the map view shows the selected one).
-  if (view == View::Graph || view == View::Loops || selected) {
+  if (view == View::Graph || view == View::Loops || selected || map_loops) {
     LineLayer loops;
     loops.key = 4;
     loops.revision = pose_rev * 1000003ull + session.revisions.loops;
     loops.width = 3.0f;
     loops.on_top = true;
     for (const auto& loop : session.loop_closures) {
-      if (view == View::Map && selected && loop.id != selected->id) continue;
+      if (view == View::Map && !map_loops && selected && loop.id != selected->id) continue;
       const auto a = poseOf(loop.from), b = poseOf(loop.to);
       if (!a || !b) continue;
       const std::int32_t id = encodePick(PickKind::Loop, loop.id);
@@ -327,7 +329,7 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
       loops.vertices.push_back({position(*b), c, id});
     }
     scene.lines.push_back(std::move(loops));
-    if (view == View::Loops) {
+    if (view == View::Loops && options.overlays.trajectory) {
       LineLayer traj;
       traj.key = 5;
       traj.revision = pose_rev;
@@ -341,11 +343,11 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
   }
 
   // The grid as a textured quad under everything, and the plan over it.
-  if ((view == View::Grid || view == View::Plan || view == View::Map) && files.grid) {
+  if ((view == View::Grid || view == View::Plan || (view == View::Map && options.overlays.grid)) && files.grid) {
     scene.grid = cached_grid ? *cached_grid : makeGridLayer(*files.grid, view == View::Map);
     scene.grid->z = z_min <= z_max ? z_min - 1.0 : 0.0;
   }
-  if (planShown(view, files) && !options.robot) {
+  if (planShown(options, files) && !options.robot) {
     LineLayer plan;
     plan.key = 6;
     plan.revision = session.revisions.plan;
@@ -388,6 +390,7 @@ struct SceneCache::Key {
   float point_size = 0, clip_above_track = 0;
   bool show_points = true, show_before = false, animated = false;
   const void* before = nullptr;
+  Overlays overlays;  // #18
 
   Key(const Session& s, const DisplayCloudCache& c, const SessionFiles& f, const SceneOptions& o)
       : folder(s.folder.string()), revisions(s.revisions), clouds(c.generation()), grid_revision(f.grid_revision),
@@ -395,7 +398,7 @@ struct SceneCache::Key {
         plan_size(f.plan.size()), view(o.view), coloring(o.coloring), selected_loop(o.selected_loop),
         marked_scans(o.marked_scans), selected_scan(o.selected_scan), point_budget(o.point_budget),
         point_size(o.point_size), clip_above_track(o.clip_above_track), show_points(o.show_points),
-        show_before(o.show_before), animated(o.robot.has_value()), before(o.before.get()) {}
+        show_before(o.show_before), animated(o.robot.has_value()), before(o.before.get()), overlays(o.overlays) {}
 
   bool operator==(const Key& k) const {
     const auto& a = revisions;
@@ -407,7 +410,7 @@ struct SceneCache::Key {
            coloring == k.coloring && selected_loop == k.selected_loop && marked_scans == k.marked_scans &&
            selected_scan == k.selected_scan && point_budget == k.point_budget && point_size == k.point_size &&
            clip_above_track == k.clip_above_track && show_points == k.show_points && show_before == k.show_before &&
-           animated == k.animated && before == k.before;
+           animated == k.animated && before == k.before && overlays == k.overlays;
   }
 };
 

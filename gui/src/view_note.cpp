@@ -1,6 +1,6 @@
 // The note a view shows when it has nothing of its kind to draw ("the session has no loop
 // closures yet"), in the window and in `--screenshot`: text on a dark box at the top of the
-// view's free area, drawn by ImGui over the 3D picture.
+// view's free area, drawn by ImGui over the 3D picture. `--screenshot` gets its legend here too.
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
 
@@ -10,6 +10,7 @@
 
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/renderer.hpp"
+#include "legend.hpp"
 #include "window_pixels.hpp"
 
 namespace mapstation::gui {
@@ -43,7 +44,8 @@ std::vector<std::uint8_t> readWindowPixels(int w, int h, bool back_buffer) {
   return image;
 }
 
-std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int w, int h, const std::string& note) {
+std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int w, int h, const std::string& note,
+                                         const Legend* legend) {
   // A throwaway ImGui context of its own (the GUI's, if any, is put back after).
   ImGuiContext* previous = ImGui::GetCurrentContext();
   ImGuiContext* context = ImGui::CreateContext();
@@ -57,6 +59,7 @@ std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int w, int h,
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
     drawEmptyViewNote(note, {0.f, 0.f, io.DisplaySize.x, io.DisplaySize.y});
+    if (legend) drawLegend(*legend, {0.f, 0.f, io.DisplaySize.x, io.DisplaySize.y});
     ImGui::Render();
     renderer.blitToDefaultFramebuffer(w, h);
     glViewport(0, 0, w, h);
@@ -66,7 +69,7 @@ std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int w, int h,
   }
   ImGui::DestroyContext(context);
   ImGui::SetCurrentContext(previous);
-  if (pixels.empty()) pixels = renderer.readColor();  // no backend: the view without its note
+  if (pixels.empty()) pixels = renderer.readColor();  // no backend: the view without its note and legend
   return pixels;
 }
 

@@ -17,9 +17,12 @@ std::vector<std::uint8_t> readWindowPixels(int width, int height, bool back_buff
 namespace mapstation::gui {
 
 class Renderer;
+struct Legend;
 
-// The renderer's last frame with `note` drawn over it by a throwaway ImGui context
-// (drawEmptyViewNote), read back from the window: `--screenshot` of a view with an empty state.
-std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int width, int height, const std::string& note);
+// The renderer's last frame with `note` (drawEmptyViewNote, none when empty) and `legend` (the
+// colour legend, legend.hpp; none when null or empty) drawn over it by a throwaway ImGui context,
+// read back from the window: what `--screenshot` writes.
+std::vector<std::uint8_t> renderWithNote(const Renderer& renderer, int width, int height, const std::string& note,
+                                         const Legend* legend = nullptr);
 
 }  // namespace mapstation::gui

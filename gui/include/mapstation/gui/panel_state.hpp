@@ -83,6 +83,7 @@ struct PanelState {
   // The part of the window the 3D view shows unobstructed (x0, y0, x1, y1 in pixels): right of
   // the main panel, above the log. "Frame all" and the view's first framing fit the scene in it.
   std::array<float, 4> map_viewport{0.f, 0.f, 0.f, 0.f};
+  Overlays overlays;  // what the 3D view draws over the view's subject (overlays.hpp, #18)
 
   // Selections and the two-pick "Add loop" mode.
   std::optional<session::LoopId> selected_loop;

@@ -30,6 +30,7 @@ struct ScreenshotResult {
   double seconds = 0.0;
   std::vector<std::string> warnings;  // scans that could not be read
   std::string note;  // the empty-state note drawn over the view ("" when the view had its content)
+  std::string legend;  // the legend drawn in the corner, as text (Legend::text(); "" when none) (#18)
   std::string summary() const;
 };
 

@@ -11,6 +11,7 @@
 
 #include "mapstation/geometry/occupancy_grid.hpp"
 #include "mapstation/gui/display_clouds.hpp"
+#include "mapstation/gui/overlays.hpp"
 #include "mapstation/gui/pick_id.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/session/session.hpp"
@@ -103,6 +104,7 @@ struct SceneOptions {
     std::size_t segment = 0;  // between plan vertices segment and segment + 1
   };
   std::optional<Robot> robot;
+  Overlays overlays;  // grid, plan, trajectory, loop edges over the view's subject (overlays.hpp, #18)
 };
 
 Scene buildScene(const session::Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
@@ -117,6 +119,7 @@ class SceneCache {
                       const SceneOptions& options);
   std::uint64_t builds() const { return builds_; }        // full rebuilds so far
   std::uint64_t gridBuilds() const { return grid_builds_; }
+  const Scene& last() const { return scene_; }  // the last update's scene (the legend, #18)
   void clear();
 
  private:
