@@ -115,6 +115,7 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   }
   const auto& s = c.session;
   ImGui::Text("%s  %s", s.name.empty() ? "(unnamed)" : s.name.c_str(), c.unsaved || !c.stack.isClean() ? "(unsaved changes)" : "");
+  if (c.unsaved || !c.stack.isClean()) record(state, "session/unsaved");  // the header's note (#18 tests)
   ImGui::Checkbox("autosave every", &state.autosave);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90.f);

@@ -54,3 +54,6 @@ if(MAPSTATION_BUILD_BENCHMARKS)
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.
 mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
+# Overlay toggles, the colour legend, the stale plan label, the backup prompt and recovery (#18).
+mapstation_add_test(gui_overlays_tests SOURCES gui_overlays_test.cpp LIBS mapstation_gui_test_driver)
+target_include_directories(gui_overlays_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)  # legend.hpp, window_pixels.hpp
