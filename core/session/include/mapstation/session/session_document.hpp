@@ -37,7 +37,8 @@ class SessionDocument {
   // Replaces the session (a new one, or one opened elsewhere): a fresh undo history, clean.
   void reset(Session session);
 
-  // Commands pushed or undone since the last save, or a recovery not saved yet.
+  // Commands pushed or undone since the last save (a recovery is one), or a backup opened and not
+  // saved yet.
   bool hasUnsavedChanges() const { return !stack_.isClean() || recovered_unsaved_; }
   // A number that grows with every change of the session (the sum of its revisions).
   std::uint64_t changeSerial() const;
@@ -64,8 +65,8 @@ class SessionDocument {
   // undo stack): unsaved until the next save, and undo returns to the session as saved. IoError
   // naming the bad file, this session unchanged, when the autosave cannot be read.
   void recover();
-  // For a caller that read the autosave itself (loadAutosave) and reset() the document with it:
-  // it stays unsaved until the next save, even after an undo.
+  // For a caller that reset() the document with content session.json does not hold (the GUI
+  // opening session.json.bak, like openBackup): unsaved until the next save, even after an undo.
   void markRecovered() { recovered_unsaved_ = true; }
   void discardAutosave();
 
