@@ -59,6 +59,7 @@ void GuiApp::answerClosePrompt(PromptChoice choice) {
         loaded = session::loadSession(next);
       } catch (const std::exception& e) {
         state_.addLog(LogLevel::Error, std::string("cannot open the session: ") + e.what() + " (the current one stays open, unsaved)");
+        offerBackup(next, e.what());  // its session.json.bak, when that one reads (#18)
         break;
       }
       state_.addLog(LogLevel::Info, "opening " + next + " without saving: the unsaved changes are dropped");
