@@ -13,6 +13,7 @@
 
 #include "legend.hpp"
 #include "map_editor_test_driver.hpp"
+#include "mapstation/gui/renderer.hpp"
 #include "mapstation/gui/screenshot.hpp"
 #include "mapstation/session/autosave.hpp"
 #include "mapstation/session/plan_staleness.hpp"
@@ -214,6 +215,34 @@ TEST(GuiOverlays, ScreenshotsDrawTheLegendToo) {
   EXPECT_NE(map.summary().find("legend: height"), std::string::npos) << map.summary();
   options.view = View::Grid;
   EXPECT_EQ(writeSessionScreenshot(s, dir / "grid.png", options, progress).legend, "free, occupied, unknown");
+
+  // The pixels --screenshot writes (its render and renderWithNote, as writeSessionScreenshot does):
+  // the colour bar in the bottom-right corner, nothing of it without the legend.
+  SessionFiles files;
+  files.refresh(s);
+  DisplayCloudCache clouds;
+  clouds.loadMissing(s, DisplayCloudOptions{}, progress);
+  const Scene scene = buildScene(s, clouds, files, SceneOptions{});
+  const int w = 640, h = 400;
+  auto context = makeOsMesaContext(w, h);
+  Renderer renderer;
+  renderer.render(scene, defaultCamera(View::Map, scene, w, h), w, h);
+  const Legend legend = legendFor(scene, View::Map);
+  const auto with = renderWithNote(renderer, w, h, "", &legend);
+  const auto without = renderWithNote(renderer, w, h, "", nullptr);
+  auto corner = [&](const std::vector<std::uint8_t>& image, auto match) {
+    std::size_t n = 0;
+    for (int y = h / 2; y < h; ++y)
+      for (int x = w / 2; x < w; ++x) {
+        const std::size_t i = (static_cast<std::size_t>(y) * w + x) * 4;
+        n += match(image[i], image[i + 1], image[i + 2]);
+      }
+    return n;
+  };
+  auto pure_blue = [](std::uint8_t r, std::uint8_t g, std::uint8_t b) { return b > 220 && r < 20 && g < 40; };
+  EXPECT_GT(corner(with, pure_blue), 20u);
+  EXPECT_EQ(corner(without, pure_blue), 0u);
+  EXPECT_NE(with, without);
 }
 
 TEST(GuiOverlays, AnObstaclePaintedAcrossASavedPlanMarksItStaleWithItsCollisions) {
