@@ -51,9 +51,16 @@ if(MAPSTATION_BUILD_BENCHMARKS)
   add_executable(gui_bench gui_bench.cpp)
   target_link_libraries(gui_bench PRIVATE mapstation_gui)
   target_compile_options(gui_bench PRIVATE ${MAPSTATION_WARNINGS})
+  # What a Measure click costs (#18): point picking over the drawn points.
+  add_executable(point_pick_bench point_pick_bench.cpp)
+  target_link_libraries(point_pick_bench PRIVATE mapstation_gui)
+  target_compile_options(point_pick_bench PRIVATE ${MAPSTATION_WARNINGS})
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.
 mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
 # Overlay toggles, the colour legend, the stale plan label, the backup prompt and recovery (#18).
 mapstation_add_test(gui_overlays_tests SOURCES gui_overlays_test.cpp LIBS mapstation_gui_test_driver)
 target_include_directories(gui_overlays_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)  # legend.hpp, window_pixels.hpp
+# Measure (point picking, coordinates, distance) and per-scan show / hide / isolate (#18).
+mapstation_add_test(gui_measure_tests SOURCES measure_test.cpp LIBS mapstation_gui_test_driver)
+mapstation_add_test(gui_scan_visibility_tests SOURCES scan_visibility_test.cpp LIBS mapstation_gui_test_driver)

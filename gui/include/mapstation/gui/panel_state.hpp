@@ -12,6 +12,9 @@
 #include <vector>
 
 #include "mapstation/gui/map_editor_ui.hpp"
+// Measure and per-scan show / hide / isolate (#18).
+#include "mapstation/gui/measure_tool.hpp"
+#include "mapstation/gui/scan_visibility.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/command.hpp"
@@ -123,6 +126,10 @@ struct PanelState {
   // Plan staleness (#18): the plan checked against the grid as it is now, and what it was checked for.
   std::shared_ptr<const session::PlanStaleness> plan_check;
   std::string plan_check_key;
+
+  // Measure mode and per-scan show / hide / isolate (#18): display settings, never session edits.
+  MeasureState measure;
+  ScanVisibility scan_visibility;
 
   // Windows shown.
   bool show_help = false, show_log = true;

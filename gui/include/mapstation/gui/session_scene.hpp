@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -105,6 +106,9 @@ struct SceneOptions {
   };
   std::optional<Robot> robot;
   Overlays overlays;  // grid, plan, trajectory, loop edges over the view's subject (overlays.hpp, #18)
+  // Per-scan show / hide (#18): these scans' points are left out (the colour ranges and the
+  // ceiling cut stay those of the whole map).
+  std::set<session::ScanId> hidden_scans;
 };
 
 Scene buildScene(const session::Session& session, const DisplayCloudCache& clouds, const SessionFiles& files,
