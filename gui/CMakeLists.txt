@@ -95,6 +95,9 @@ add_library(mapstation_gui STATIC
   src/view_note.cpp
   src/gui_app_prompts.cpp
   src/gui_app_autosave.cpp
+  # Overlay toggles and the colour legend (#18).
+  src/overlay_panel.cpp
+  src/legend.cpp
   # Measure and per-scan show / hide / isolate (#18).
   src/point_pick.cpp
   src/measure_tool.cpp

@@ -14,6 +14,7 @@
 
 #include "mapstation/gui/step_panels.hpp"
 #include "panel_widgets.hpp"
+#include "overlay_panel.hpp"
 #include "prompt_panels.hpp"
 
 namespace mapstation::gui {
@@ -132,7 +133,8 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
     return;
   }
   const auto& s = c.session;
-  ImGui::Text("%s  %s", s.name.empty() ? "(unnamed)" : s.name.c_str(), c.stack.isClean() ? "" : "(unsaved changes)");
+  ImGui::Text("%s  %s", s.name.empty() ? "(unnamed)" : s.name.c_str(), c.unsaved || !c.stack.isClean() ? "(unsaved changes)" : "");
+  if (c.unsaved || !c.stack.isClean()) record(state, "session/unsaved");  // the header's note (#18 tests)
   ImGui::Checkbox("autosave every", &state.autosave);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90.f);
@@ -189,6 +191,7 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   static const char* colorings[] = {"height", "intensity", "scan", "correction size"};
   int col = static_cast<int>(state.coloring);
   if (ImGui::Combo("colour", &col, colorings, 4)) state.coloring = static_cast<PointColoring>(col);
+  drawOverlayToggles(c, state);  // grid, plan path, trajectory, loop edges (#18)
   // AlwaysClamp: a value typed after Ctrl+click stays in the range too (150000 as a point size
   // froze the GUI for minutes).
   ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp);
@@ -354,6 +357,7 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   drawClosePrompt(c, state, commands);
   drawRecoverPrompt(state, commands);
   drawFileDialogAndRoute(c, state, commands);  // file dialog (Open..., Save as..., Export)
+  drawBackupPrompt(state, commands);  // corrupt session.json, readable backup (#18)
   if (state.show_help) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);
