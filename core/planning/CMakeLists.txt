@@ -9,6 +9,7 @@ add_library(mapstation_planning STATIC
   src/polygonization.cpp
   src/boustrophedon_decomposition.cpp
   src/grid_paths.cpp
+  src/corner_rounding.cpp
   src/cell_sweeps.cpp
   src/sweep_candidates.cpp
   src/gtsp_memetic.cpp

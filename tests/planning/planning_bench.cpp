@@ -6,6 +6,7 @@
 // Every planner ends with the same fill-in runs up to the same coverage target, so the times are
 // compared at full coverage. Prints the configuration, one row per map and planner, and the means.
 // usage: planning_bench [GRIDMAPS_DIR] [--generations N] [--time-limit S] [--radius R] [--only NAME] [--seed N]
+//                       [--diagnose]   (instead: where the time goes, full vs naive-lanes, plan_time_breakdown.hpp)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +19,7 @@
 
 #include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
+#include "plan_time_breakdown.hpp"
 
 namespace fs = std::filesystem;
 using namespace mapstation;
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
   int generations = planning::CoveragePlanOptions{}.tour_generations;
   std::uint64_t seed = 1;
   std::string only;
+  bool diagnose = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if ((a == "--time-limit" || a == "--budget") && i + 1 < argc) time_limit = std::stod(argv[++i]);
@@ -47,6 +50,7 @@ int main(int argc, char** argv) {
     else if (a == "--radius" && i + 1 < argc) radius = std::stod(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = std::stoull(argv[++i]);
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--diagnose") diagnose = true;
     else root = a;
   }
   if (!fs::is_directory(root)) {
@@ -74,6 +78,22 @@ int main(int argc, char** argv) {
             << "\ncoverage_target=" << base.coverage_target << "\nstart=none (each planner picks its own)"
             << "\nthreads=1\nnote=timings measured on a shared 2-core machine while other builds ran\n\n";
 
+  if (diagnose) {
+    planning::bench::printBreakdownHeader();
+    for (const auto& yaml : yamls) {
+      const std::string name = yaml.parent_path().filename().string();
+      io::GridLoadOptions load;
+      load.gray205_as_unknown = io::unknownGrayCountsAsFree(io::readGridMapYaml(yaml));
+      const geometry::OccupancyGrid grid = io::readGridMap(yaml, nullptr, load);
+      for (auto v : {planning::PlannerVariant::Full, planning::PlannerVariant::NaiveLanes}) {
+        planning::CoveragePlanOptions o = base;
+        o.variant = v;
+        planning::bench::printBreakdown(name, planning::planCoverage(grid, {}, o));
+      }
+      std::fflush(stdout);
+    }
+    return 0;
+  }
   const std::vector<planning::PlannerVariant> variants = {
       planning::PlannerVariant::GlobalGreedy, planning::PlannerVariant::OneDirection, planning::PlannerVariant::Full,
       planning::PlannerVariant::NaiveLanes};

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <optional>
 
+#include "mapstation/planning/corner_rounding.hpp"
+
 namespace mapstation::planning {
 namespace {
 
@@ -105,6 +107,9 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
       }
     }
     if (!ok) continue;
+    // The detours around small obstacles and the links at ragged lane ends, as curves where the
+    // free space allows (with the rounded U-turns: the cost the tour search sees is the real one).
+    if (spacing > 0.0) roundCorners(s.path, nullptr, paths, limits);
     const PathTiming timing = timePath(s.path, limits);
     s.time = timing.total_time;
     s.length = timing.length;

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "mapstation/planning/cell_sweeps.hpp"
+#include "mapstation/planning/corner_rounding.hpp"
 #include "mapstation/planning/coverage_check.hpp"
 #include "mapstation/planning/grid_paths.hpp"
 #include "mapstation/planning/polygonization.hpp"
@@ -300,6 +301,8 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
 
   const double spacing = 2.0 * options.radius * (1.0 - options.overlap);
   GridPaths paths(cs.reachable, cs.resolution);
+  // Sharp corners as curves (corner_rounding.hpp): the full planner, with its rounded turns.
+  const bool round_corners = options.rounded_turns && options.variant == PlannerVariant::Full;
   std::vector<Vec> path;
   std::vector<std::uint8_t> fill;
 
@@ -473,6 +476,15 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       pc.first_vertex = path.size() >= s.path.size() ? path.size() - s.path.size() : 0;
       plan.cell_sweeps.push_back(pc);
     }
+    // The transfers (grid A* paths) and their joints with the sweeps, as curves where the free
+    // space allows: the sweeps are already rounded inside (sweepVariants).
+    if (round_corners) {
+      const CornerRoundingResult r = roundCorners(path, &fill, paths, options.limits);
+      for (PlanCell& pc : plan.cell_sweeps) {
+        pc.first_vertex = r.new_index[pc.first_vertex];
+        pc.last_vertex = r.new_index[pc.last_vertex];
+      }
+    }
     phase("assembly", t);
   }
 
@@ -482,6 +494,16 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     plan.covered_before_fill_in = cs.reachable_cells ? static_cast<double>(disc.addPath(path, cs.reachable)) / cs.reachable_cells : 0.0;
   }
   plan.fill_in_runs = fillIn(cs, paths, path, fill, options.coverage_target);
+  // The fill-in runs' corners rounded too; what the arcs leave uncovered is filled in again (a
+  // few rounds: each adds only the runs the previous rounding cost).
+  for (int round = 0; round < 3 && round_corners && plan.fill_in_runs > 0; ++round) {
+    const auto first_fill = static_cast<std::size_t>(std::find(fill.begin(), fill.end(), 1) - fill.begin());
+    if (first_fill >= path.size()) break;
+    if (roundCorners(path, &fill, paths, options.limits, {}, first_fill).rounded == 0) break;
+    const int more = fillIn(cs, paths, path, fill, options.coverage_target);
+    plan.fill_in_runs += more;
+    if (more == 0) break;
+  }
   // Fill-in and transfer vertices may sit on cell corners (lane ends clipping a corner): keep
   // those next to an obstacle off the grid lines so the written, rounded path lies in the cells
   // checked here.
