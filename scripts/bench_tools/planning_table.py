@@ -90,13 +90,15 @@ def main():
          % (RADIUS, COVER, VMAX, AMAX))
     emit("")
     emit("plan flags: %s; planners: %s; 1 thread per run; wall = the planner's own wall clock (runtime_s); "
-         "cpu = CPU seconds of the whole `mapstation plan` process, per 1000 m2 of the checker's reachable area" % (" ".join(a.plan_flags) or "(none)",
+         "cpu = CPU seconds of the whole `mapstation plan` process (start-up, map reading, writing too), "
+         "plan cpu = CPU seconds of the planning thread (the plan call alone, cpu_s of the report); per 1000 m2 of the "
+         "checker's reachable area" % (" ".join(a.plan_flags) or "(none)",
                                                                                    ", ".join(planners)))
     emit("")
     head = ["map", "reach m2", "LB s", "naive s", "naive cov%"]
     for p in planners:
         head += ["%s s" % p, "%s cov%%" % p, "%s coll" % p]
-    head += ["full/naive", "wall s", "cpu s", "cpu s/1000m2", "stopped by"]
+    head += ["full/naive", "wall s", "cpu s", "cpu s/1000m2", "plan cpu s", "plan cpu s/1000m2", "stopped by"]
     emit("| " + " | ".join(head) + " |")
     emit("|" + "---|" * len(head))
     for name, yaml in maps(a.gridmaps, a.only):
@@ -127,6 +129,7 @@ def main():
                 # CPU seconds of the whole `mapstation plan` process (map reading and writing too):
                 # on a loaded machine the wall clock says more about the neighbours than the planner.
                 row[p]["cpu"] = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+                row[p]["plan_cpu"] = rep.get("cpu_s", float("nan"))
                 row[p]["stop"] = rep.get("termination", rep.get("tour", {}).get("termination", "?"))
         except (RuntimeError, ValueError, OSError) as e:
             emit("| %s | failed: %s |" % (name, str(e).replace("\n", " ")[:300]))
@@ -139,7 +142,8 @@ def main():
         main_p = "full" if "full" in planners else planners[0]
         m = row[main_p]
         cells += ["%.3f" % (m["time"] / row["naive"]["time"]), "%.2f" % m["runtime"], "%.2f" % m["cpu"],
-                  "%.2f" % (m["cpu"] / (row["area"] / 1000.0)), m["stop"]]
+                  "%.2f" % (m["cpu"] / (row["area"] / 1000.0)), "%.2f" % m["plan_cpu"],
+                  "%.2f" % (m["plan_cpu"] / (row["area"] / 1000.0)), m["stop"]]
         emit("| " + " | ".join(cells) + " |")
     if not rows:
         shutil.rmtree(work, ignore_errors=True)
@@ -167,6 +171,10 @@ def main():
     emit("- %s runtime (CPU of the whole process): mean %.2f s per 1000 m2, worst %.2f (%s); maps <= 1 s: %d of %d"
          % (main_p, sum(rates) / n, max(rates), rows[rates.index(max(rates))]["map"],
             sum(1 for x in rates if x <= 1.0), n))
+    prates = [r[main_p]["plan_cpu"] / (r["area"] / 1000.0) for r in rows]
+    emit("- %s runtime (CPU of the plan call alone): mean %.2f s per 1000 m2, worst %.2f (%s); maps <= 1 s: %d of %d"
+         % (main_p, sum(prates) / n, max(prates), rows[prates.index(max(prates))]["map"],
+            sum(1 for x in prates if x <= 1.0), n))
     stops = {}
     for r in rows:
         stops[r[main_p]["stop"]] = stops.get(r[main_p]["stop"], 0) + 1

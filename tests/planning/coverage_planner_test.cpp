@@ -2,6 +2,7 @@
 // checks, determinism for a seed, bad inputs and the written outputs; one real map.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -60,11 +61,18 @@ TEST(CoveragePlanner, NarrowCorridorIsOneStraightLane) {
   EXPECT_EQ(CoveragePlan{}.run().status, mapstation::common::RunStatus::NotRun);
 }
 
+// The rectangle's textbook plan: stop-turn-go lane changes (rounded turns and corners off).
+CoveragePlanOptions squareTurns() {
+  CoveragePlanOptions o = quick();
+  o.rounded_turns = false;
+  return o;
+}
+
 TEST(CoveragePlanner, RectangleIsSweptAlongItsLongSide) {
   // 6 m x 2 m room: lanes along the 6 m side need 2-3 lanes; along the 2 m side about 10.
   auto g = blankGrid(140, 60);
   fillRect(g, 10, 10, 130, 50, Occupancy::Free);
-  const CoveragePlan plan = planCoverage(g, {}, quick());
+  const CoveragePlan plan = planCoverage(g, {}, squareTurns());
   ASSERT_EQ(plan.cell_sweeps.size(), 1u);
   EXPECT_NEAR(std::sin(plan.cell_sweeps[0].angle), 0.0, 1e-9);  // along x
   EXPECT_EQ(plan.collisions, 0u);
@@ -77,6 +85,34 @@ TEST(CoveragePlanner, RectangleIsSweptAlongItsLongSide) {
   const double expected = 4 * restToRestTime(lane, {}) + 3 * restToRestTime(link, {});
   EXPECT_NEAR(plan.coverage_time_s, expected, 0.1);
   EXPECT_EQ(plan.turns, 6);
+}
+
+// The same rectangle with the full planner's defaults: the lanes 0.35 m apart leave no room for
+// the U-turn's half circle, and two corners rounded into small arcs (corner_rounding.hpp) drive
+// slower than the stops and the short link between them, so the planner keeps the square turns:
+// rounding never makes a plan slower. In a hall with pillars the lanes' detours around them and
+// the transfers become curves: fewer stops and less time than stop-turn-go, the same coverage
+// and no collision, timed by the same model.
+TEST(CoveragePlanner, CornersAreRoundedOnlyWhereThatIsFaster) {
+  auto g = blankGrid(140, 60);
+  fillRect(g, 10, 10, 130, 50, Occupancy::Free);
+  const CoveragePlan square = planCoverage(g, {}, squareTurns());
+  const CoveragePlan plan = planCoverage(g, {}, quick());
+  EXPECT_LE(plan.coverage_time_s, square.coverage_time_s + 1e-9);
+
+  auto hall = blankGrid(200, 140);
+  fillRect(hall, 5, 5, 195, 135, Occupancy::Free);
+  for (int k = 0; k < 5; ++k) fillRect(hall, 30 + 30 * k, 60 + 6 * k, 36 + 30 * k, 66 + 6 * k, Occupancy::Occupied);
+  const CoveragePlan hall_square = planCoverage(hall, {}, squareTurns());
+  const CoveragePlan hall_round = planCoverage(hall, {}, quick());
+  EXPECT_EQ(hall_round.collisions, 0u);
+  EXPECT_GE(hall_round.covered_fraction, 0.995);
+  EXPECT_LT(hall_round.turns, hall_square.turns);
+  EXPECT_LT(hall_round.coverage_time_s, hall_square.coverage_time_s);
+  std::printf("pillar hall: square turns %.1f s (%d stops), rounded %.1f s (%d stops)\n", hall_square.coverage_time_s,
+              hall_square.turns, hall_round.coverage_time_s, hall_round.turns);
+  std::vector<Eigen::Vector2d> local = hall_round.path;  // origin 0, yaw 0: map frame = local frame
+  EXPECT_NEAR(timePath(local, {}).total_time, hall_round.coverage_time_s, 1e-9);
 }
 
 TEST(CoveragePlanner, PillarRoomFullCoverageNoCollision) {
@@ -315,11 +351,11 @@ TEST(CoveragePlanner, RealHomeMap) {
 
 
 TEST(CoveragePlanner, RobotPathCarriesHeadingsAndTheTimeModelSpeeds) {
-  // The known rectangle plan (4 lanes along x, joined by 3 short links): every lane end is a full
-  // stop, so the speed is 0 at every vertex but the ends of nothing; headings follow the segments.
+  // The known rectangle plan (4 lanes along x, joined by 3 short links, square turns): every lane
+  // end is a full stop, so the speed is 0 at every vertex; headings follow the segments.
   auto g = blankGrid(140, 60);
   fillRect(g, 10, 10, 130, 50, Occupancy::Free);
-  const CoveragePlan plan = planCoverage(g, {}, quick());
+  const CoveragePlan plan = planCoverage(g, {}, squareTurns());
   ASSERT_EQ(plan.speed.size(), plan.path.size());
   const std::string csv = planRobotPathCsv(plan);
   std::istringstream lines(csv);

@@ -109,7 +109,14 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     if (!ok) continue;
     // The detours around small obstacles and the links at ragged lane ends, as curves where the
     // free space allows (with the rounded U-turns: the cost the tour search sees is the real one).
-    if (spacing > 0.0) roundCorners(s.path, nullptr, paths, limits);
+    // Each corner is judged on a window of the path; the whole sweep keeps the rounding only
+    // when the time model drives it faster.
+    if (spacing > 0.0) {
+      std::vector<Eigen::Vector2d> round = s.path;
+      if (roundCorners(round, nullptr, paths, limits).rounded > 0 &&
+          timePath(round, limits).total_time < timePath(s.path, limits).total_time)
+        s.path = std::move(round);
+    }
     const PathTiming timing = timePath(s.path, limits);
     s.time = timing.total_time;
     s.length = timing.length;

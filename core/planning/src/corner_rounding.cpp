@@ -55,15 +55,37 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
   p_new[0] = 0;
   const auto turnAt = [&](std::size_t k) { return signedTurn(p[k] - p[k - 1], p[k + 1] - p[k]); };
 
+  // The time of a local window: the last two vertices out, `middle`, then p[from..to]; driven
+  // rest to rest at its ends, which both variants of a corner share.
+  std::vector<Vec> window;
+  const auto windowTime = [&](const std::vector<Vec>& middle, std::size_t from, std::size_t to) {
+    window.clear();
+    if (out.size() >= 2) window.push_back(out[out.size() - 2]);
+    window.push_back(out.back());
+    for (const Vec& v : middle) {
+      if ((v - window.back()).norm() > 1e-9) window.push_back(v);
+    }
+    for (std::size_t q = from; q <= to; ++q) window.push_back(p[q]);
+    return timePath(window, limits).total_time;
+  };
+
   std::size_t k = 1;
+  std::vector<Vec> best_arc, arc, corner_pts;
   while (k + 1 < m) {
     const bool in_range = orig[k] >= first && orig[k] < last;
     const double turn0 = turnAt(k);
     bool done = false;
     if (in_range && std::abs(turn0) > sharp) {
-      // Longest run of vertices k..k+j turning the same way whose total turn one arc can take.
-      for (int j = std::min<int>(o.max_merged_vertices - 1, static_cast<int>(m) - 2 - static_cast<int>(k)); j >= 0 && !done;
-           --j) {
+      const int max_j = std::min<int>(o.max_merged_vertices - 1, static_cast<int>(m) - 2 - static_cast<int>(k));
+      const std::size_t wend = std::min(m - 1, k + static_cast<std::size_t>(max_j) + 2);
+      // The corner as it is: the baseline an arc has to beat (a small arc between close lanes
+      // is slower than two stops and the short link between them).
+      corner_pts.clear();
+      double best_time = windowTime(corner_pts, k, wend) - 1e-6;
+      std::size_t best_e = 0;
+      best_arc.clear();
+      // Runs of vertices k..k+j turning the same way whose total turn one arc can take.
+      for (int j = max_j; j >= 0; --j) {
         const std::size_t e = k + static_cast<std::size_t>(j);  // last replaced vertex
         if (orig[e] >= last) continue;
         double total = 0.0;
@@ -96,10 +118,9 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
         const int chords = std::max(1, static_cast<int>(std::ceil(theta / chord_turn)));
         const double step = theta / chords;
         const double r_min = o.min_chord_m / (2.0 * std::sin(step / 2.0));
-        double r = std::min(t_hi / tan_half, r_full_speed);
         const double r_lo = std::max(r_min, t_lo / tan_half);
         const double sign = total > 0 ? 1.0 : -1.0;
-        for (; r >= r_lo && !done; r *= 0.75) {
+        for (double r = std::min(t_hi / tan_half, r_full_speed); r >= r_lo; r *= 0.75) {
           const double t = r * tan_half;
           const Vec t_in = corner - t * din, t_out = corner + t * dout;
           const Vec nrm = sign * Vec(-din.y(), din.x());  // towards the centre
@@ -108,8 +129,7 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
           bool near = true;
           for (std::size_t q = k; q <= e && near; ++q) near = std::abs((p[q] - centre).norm() - r) <= o.max_deviation_m;
           if (!near) continue;
-          std::vector<Vec> arc;
-          arc.reserve(static_cast<std::size_t>(chords) + 1);
+          arc.clear();
           const Vec u = t_in - centre;
           for (int c = 0; c <= chords; ++c) {
             const double phi = sign * step * c;
@@ -120,18 +140,23 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
           bool free = paths.lineOfSight(a_start, t_in);
           for (int c = 1; c <= chords && free; ++c) free = paths.lineOfSight(arc[c - 1], arc[c]);
           if (!free) continue;
-          const std::uint8_t flag = with_flags ? (*flags)[orig[k]] : 0;
-          for (std::size_t q = k; q <= e; ++q) p_new[q] = out.size();
-          for (const Vec& v : arc) {
-            if ((v - out.back()).norm() > 1e-9) {
-              out.push_back(v);
-              if (with_flags) out_flags.push_back(flag);
-            }
-          }
-          ++result.rounded;
-          k = e + 1;
-          done = true;
+          const double time = windowTime(arc, e + 1, wend);
+          if (time < best_time) best_time = time, best_arc = arc, best_e = e;
+          break;  // the largest free radius of this run: smaller ones are slower
         }
+      }
+      if (!best_arc.empty()) {
+        const std::uint8_t flag = with_flags ? (*flags)[orig[k]] : 0;
+        for (std::size_t q = k; q <= best_e; ++q) p_new[q] = out.size();
+        for (const Vec& v : best_arc) {
+          if ((v - out.back()).norm() > 1e-9) {
+            out.push_back(v);
+            if (with_flags) out_flags.push_back(flag);
+          }
+        }
+        ++result.rounded;
+        k = best_e + 1;
+        done = true;
       }
     }
     if (!done) {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -23,6 +24,13 @@ using Vec = Eigen::Vector2d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
+
+// CPU time of the calling thread (s): what the plan costs, whatever else runs on the machine.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // Map frame <-> local frame (metres from the lower-left corner of cell (0, 0), grid axes).
 struct Frame {
@@ -249,6 +257,7 @@ std::string CoveragePlanOptions::validate() const {
   if (max_directions < 1 || max_directions > 12) return "max_directions must be within [1, 12]";
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
   if (searched_decompositions < 1) return "searched_decompositions must be at least 1";
+  if (completed_decompositions < 1) return "completed_decompositions must be at least 1";
   if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
   if (!(min_cell_lane_areas >= 0.0)) return "min_cell_lane_areas must be >= 0";
   if (!(small_obstacle_lane_areas >= 0.0) || !std::isfinite(small_obstacle_lane_areas))
@@ -281,6 +290,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
                           const CoveragePlanOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument(problem);
   const auto t_all = Clock::now();
+  const double cpu_start = threadCpuSeconds();
   CoveragePlan plan;
   plan.variant = plannerVariantName(options.variant);
   plan.width = grid.width, plan.height = grid.height, plan.resolution = grid.resolution;
@@ -305,6 +315,26 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   const bool round_corners = options.rounded_turns && options.variant == PlannerVariant::Full;
   std::vector<Vec> path;
   std::vector<std::uint8_t> fill;
+  // Fill-in up to the coverage target; with rounded corners the fill-in runs' corners are rounded
+  // too and what the arcs leave uncovered is filled in again (a few rounds: each adds only the
+  // runs the previous rounding cost). Returns the runs; `covered_before` gets the fraction the
+  // path covered before.
+  const auto fillInRounded = [&](std::vector<Vec>& p, std::vector<std::uint8_t>& f, double& covered_before) {
+    {
+      SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
+      covered_before = cs.reachable_cells ? static_cast<double>(disc.addPath(p, cs.reachable)) / cs.reachable_cells : 0.0;
+    }
+    int runs = fillIn(cs, paths, p, f, options.coverage_target);
+    for (int round = 0; round < 3 && round_corners && runs > 0; ++round) {
+      const auto first_fill = static_cast<std::size_t>(std::find(f.begin(), f.end(), 1) - f.begin());
+      if (first_fill >= p.size()) break;
+      if (roundCorners(p, &f, paths, options.limits, {}, first_fill).rounded == 0) break;
+      const int more = fillIn(cs, paths, p, f, options.coverage_target);
+      runs += more;
+      if (more == 0) break;
+    }
+    return runs;
+  };
 
   if (options.variant == PlannerVariant::NaiveLanes) {
     t = Clock::now();
@@ -317,6 +347,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       if (time < best) best = time, path = std::move(p), fill = std::move(f), plan.directions = {angle};
     }
     phase("lanes", t);
+    t = Clock::now();
+    plan.fill_in_runs = fillInRounded(path, fill, plan.covered_before_fill_in);
+    phase("fill-in", t);
   } else {
     t = Clock::now();
     const Polygonization poly = polygonize(cs.reachable, options.simplify_tolerance_cells);
@@ -414,101 +447,148 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
         --searches_left;
       }
     }
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < candidates.size(); ++i) {
-      if (candidates[i]->tour.cost < candidates[best]->tour.cost) best = i;
-    }
-    Candidate& chosen = *candidates[best];
-    // The estimates ignore the stops of a winding transfer: replace them by the times of the real
-    // collision-free paths along the tour (cached) and let the solver rework the order, until the
-    // tour keeps its transfers.
-    auto tp = Clock::now();
-    if (options.variant != PlannerVariant::GlobalGreedy) {
-      for (int round = 0; round < 3; ++round) {
-        int added = 0;
-        for (std::size_t p = 1; p < chosen.tour.nodes.size(); ++p) {
-          const int a = chosen.tour.nodes[p - 1], b = chosen.tour.nodes[p];
-          if (chosen.transfers->hasExact(a, b)) continue;
-          const auto link = paths.connect(chosen.nodes.sweeps[a].path.back(), chosen.nodes.sweeps[b].path.front());
-          if (!link) continue;
-          chosen.transfers->setExact(a, b, timePath(*link, options.limits).total_time);
-          ++added;
-        }
-        if (added == 0) break;
-        GtspOptions g;
-        g.seed = options.seed + 1 + round;
-        g.max_generations = options.tour_generations / 3;
-        g.time_limit_s = limit_share(3.0 - round);
-        g.stall_generations = 20;
-        g.warm_start = chosen.tour.order;
-        const GtspResult again = solveGtspMemetic(chosen.instance, g);
-        time_limited |= again.termination == "time limit";
-        const double old_cost = tourCost(chosen.instance, chosen.tour.nodes);
-        if (again.cost < old_cost) {
-          const double initial = chosen.tour.initial_cost;
-          chosen.tour = again;
-          chosen.tour.initial_cost = initial;
-        } else {
-          chosen.tour.cost = old_cost;
+    // The tour costs leave out the fill-in (what a decomposition's lanes miss) and the rounding
+    // of the transfers: the full planner completes the plans of its best few decompositions and
+    // keeps the one the time model drives fastest.
+    std::vector<std::size_t> order(candidates.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return candidates[a]->tour.cost < candidates[b]->tour.cost; });
+    order.resize(options.variant == PlannerVariant::Full ? std::min(order.size(), options.completed_decompositions) : 1);
+    struct Completed {
+      std::vector<Vec> path;
+      std::vector<std::uint8_t> fill;
+      std::vector<PlanCell> cells;
+      int fill_in_runs = 0;
+      double covered_before = 0.0, time = kInf;
+      std::size_t candidate = 0;
+    };
+    Completed winner;
+    double refine_s = 0.0, assembly_s = 0.0, fill_s = 0.0;
+    const auto refine = [&](Candidate& chosen) {
+      // The estimates ignore the stops of a winding transfer: replace them by the times of the real
+      // collision-free paths along the tour (cached) and let the solver rework the order, until the
+      // tour keeps its transfers.
+      auto tp = Clock::now();
+      if (options.variant != PlannerVariant::GlobalGreedy) {
+        for (int round = 0; round < 3; ++round) {
+          int added = 0;
+          for (std::size_t p = 1; p < chosen.tour.nodes.size(); ++p) {
+            const int a = chosen.tour.nodes[p - 1], b = chosen.tour.nodes[p];
+            if (chosen.transfers->hasExact(a, b)) continue;
+            const auto link = paths.connect(chosen.nodes.sweeps[a].path.back(), chosen.nodes.sweeps[b].path.front());
+            if (!link) continue;
+            chosen.transfers->setExact(a, b, timePath(*link, options.limits).total_time);
+            ++added;
+          }
+          if (added == 0) break;
+          GtspOptions g;
+          g.seed = options.seed + 1 + round;
+          g.max_generations = options.tour_generations / 3;
+          g.time_limit_s = limit_share(3.0 - round);
+          g.stall_generations = 20;
+          g.warm_start = chosen.tour.order;
+          const GtspResult again = solveGtspMemetic(chosen.instance, g);
+          time_limited |= again.termination == "time limit";
+          const double old_cost = tourCost(chosen.instance, chosen.tour.nodes);
+          if (again.cost < old_cost) {
+            const double initial = chosen.tour.initial_cost;
+            chosen.tour = again;
+            chosen.tour.initial_cost = initial;
+          } else {
+            chosen.tour.cost = old_cost;
+          }
         }
       }
+      refine_s += seconds(tp);
+    };
+    const auto complete = [&](std::size_t which) {
+      Candidate& chosen = *candidates[which];
+      auto tp = Clock::now();
+      Completed done;
+      done.candidate = which;
+      if (cs.start) done.path.push_back(*cs.start), done.fill.push_back(0);
+      for (int node : chosen.tour.nodes) {
+        const Sweep& s = chosen.nodes.sweeps[node];
+        PlanCell pc;
+        pc.angle = s.angle;
+        pc.variant = s.variant;
+        if (!appendLinked(done.path, done.fill, s.path, paths, 0)) continue;  // cannot happen within one component
+        pc.last_vertex = done.path.size() - 1;
+        pc.first_vertex = done.path.size() >= s.path.size() ? done.path.size() - s.path.size() : 0;
+        done.cells.push_back(pc);
+      }
+      // The transfers (grid A* paths) and their joints with the sweeps, as curves where the free
+      // space allows: the sweeps are already rounded inside (sweepVariants).
+      // Kept only when the time model drives the whole path faster (each corner is judged on a
+      // window of it).
+      if (round_corners) {
+        std::vector<Vec> round = done.path;
+        std::vector<std::uint8_t> round_fill = done.fill;
+        const CornerRoundingResult r = roundCorners(round, &round_fill, paths, options.limits);
+        if (r.rounded > 0 && timePath(round, options.limits).total_time < timePath(done.path, options.limits).total_time) {
+          done.path = std::move(round);
+          done.fill = std::move(round_fill);
+          for (PlanCell& pc : done.cells) {
+            pc.first_vertex = r.new_index[pc.first_vertex];
+            pc.last_vertex = r.new_index[pc.last_vertex];
+          }
+        }
+      }
+      assembly_s += seconds(tp);
+      tp = Clock::now();
+      done.fill_in_runs = fillInRounded(done.path, done.fill, done.covered_before);
+      done.time = timePath(done.path, options.limits).total_time;
+      fill_s += seconds(tp);
+      return done;
+    };
+    // Without the refinement of the transfers (it costs a search each): a ranking of the
+    // decompositions by their completed plans; then the best two refined and completed again,
+    // the fastest of all kept.
+    std::vector<std::size_t> refined = order;
+    if (order.size() > 1) {
+      std::vector<std::pair<double, std::size_t>> ranked;
+      for (std::size_t which : order) {
+        Completed done = complete(which);
+        ranked.emplace_back(done.time, which);
+        if (done.time < winner.time) winner = std::move(done);
+      }
+      std::stable_sort(ranked.begin(), ranked.end());
+      refined.clear();
+      for (std::size_t i = 0; i < ranked.size() && i < 2; ++i) refined.push_back(ranked[i].second);
     }
-    tour_s += seconds(tp);
+    for (std::size_t which : refined) {
+      const GtspResult unrefined = candidates[which]->tour;
+      refine(*candidates[which]);
+      Completed done = complete(which);
+      if (done.time <= winner.time) winner = std::move(done);
+      else candidates[which]->tour = unrefined;  // a plan kept may be the unrefined tour's
+    }
+    Candidate& chosen = *candidates[winner.candidate];
+    tour_s += refine_s;
     plan.termination = time_limited ? "time limit" : chosen.tour.termination;
     plan.timings.emplace_back("decomposition", decompose_s);
     plan.timings.emplace_back("sweeps", sweeps_s);
     plan.timings.emplace_back("transfer costs", transfer_s);
     plan.timings.emplace_back("tour", tour_s);
+    plan.timings.emplace_back("assembly", assembly_s);
+    plan.timings.emplace_back("fill-in", fill_s);
     plan.decomposition = std::move(chosen.decomposition);
     plan.tour = chosen.tour;
     plan.sweep_candidates = chosen.nodes.sweeps.size();
-    const NodeSet& nodes = chosen.nodes;
-
-    t = Clock::now();
-    if (cs.start) path.push_back(*cs.start), fill.push_back(0);
-    for (int node : plan.tour.nodes) {
-      const Sweep& s = nodes.sweeps[node];
-      PlanCell pc;
-      pc.angle = s.angle;
-      pc.variant = s.variant;
-      if (!appendLinked(path, fill, s.path, paths, 0)) continue;  // cannot happen within one component
-      pc.last_vertex = path.size() - 1;
-      pc.first_vertex = path.size() >= s.path.size() ? path.size() - s.path.size() : 0;
-      plan.cell_sweeps.push_back(pc);
-    }
-    // The transfers (grid A* paths) and their joints with the sweeps, as curves where the free
-    // space allows: the sweeps are already rounded inside (sweepVariants).
-    if (round_corners) {
-      const CornerRoundingResult r = roundCorners(path, &fill, paths, options.limits);
-      for (PlanCell& pc : plan.cell_sweeps) {
-        pc.first_vertex = r.new_index[pc.first_vertex];
-        pc.last_vertex = r.new_index[pc.last_vertex];
-      }
-    }
-    phase("assembly", t);
+    plan.cell_sweeps = std::move(winner.cells);
+    plan.fill_in_runs = winner.fill_in_runs;
+    plan.covered_before_fill_in = winner.covered_before;
+    path = std::move(winner.path);
+    fill = std::move(winner.fill);
   }
 
   t = Clock::now();
-  {
-    SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
-    plan.covered_before_fill_in = cs.reachable_cells ? static_cast<double>(disc.addPath(path, cs.reachable)) / cs.reachable_cells : 0.0;
-  }
-  plan.fill_in_runs = fillIn(cs, paths, path, fill, options.coverage_target);
-  // The fill-in runs' corners rounded too; what the arcs leave uncovered is filled in again (a
-  // few rounds: each adds only the runs the previous rounding cost).
-  for (int round = 0; round < 3 && round_corners && plan.fill_in_runs > 0; ++round) {
-    const auto first_fill = static_cast<std::size_t>(std::find(fill.begin(), fill.end(), 1) - fill.begin());
-    if (first_fill >= path.size()) break;
-    if (roundCorners(path, &fill, paths, options.limits, {}, first_fill).rounded == 0) break;
-    const int more = fillIn(cs, paths, path, fill, options.coverage_target);
-    plan.fill_in_runs += more;
-    if (more == 0) break;
-  }
   // Fill-in and transfer vertices may sit on cell corners (lane ends clipping a corner): keep
   // those next to an obstacle off the grid lines so the written, rounded path lies in the cells
   // checked here.
   moveOffCellBoundaries(path, cs, cs.start && !cs.start_snapped ? 1 : 0);
-  phase("fill-in", t);
+  phase("off cell boundaries", t);
 
   t = Clock::now();
   const PathTiming timing = timePath(path, options.limits);
@@ -533,6 +613,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   if (options.variant == PlannerVariant::NaiveLanes) plan.termination = "lanes";
   plan.tour_generations_given = options.tour_generations;
   plan.runtime_s = seconds(t_all);
+  plan.cpu_s = threadCpuSeconds() - cpu_start;
   return plan;
 }
 

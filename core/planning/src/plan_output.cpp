@@ -96,6 +96,7 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
   j["collisions"] = plan.collisions;
   j["min_clearance_m"] = plan.min_clearance_m;
   j["runtime_s"] = plan.runtime_s;
+  j["cpu_s"] = plan.cpu_s;
   j["termination"] = plan.termination;
   j["reachable_area_m2"] = plan.reachable_area_m2;
   j["free_area_m2"] = plan.free_area_m2;

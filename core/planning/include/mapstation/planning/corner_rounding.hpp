@@ -21,7 +21,9 @@ namespace mapstation::planning {
 struct CornerRoundingOptions {
   double max_chord_turn_deg = 4.0;  // below the 5° stop, with room for the CSV's 0.1 mm rounding
   double min_chord_m = 0.012;       // shorter chords would turn too much once rounded to 0.1 mm
-  double max_deviation_m = 0.08;    // how far the arc may pass from a replaced vertex
+  // How far the arc may pass from a replaced vertex: lane ends lose a sliver of coverage that the
+  // fill-in makes up (0.05-0.12 m measured on the grid maps: 0.1 best).
+  double max_deviation_m = 0.10;
   int max_merged_vertices = 4;      // vertices one arc may replace
 };
 

@@ -64,6 +64,11 @@ struct CoveragePlanOptions {
   // Every decomposition gets a greedy tour; the memetic search runs on this many of them, those
   // with the fastest greedy tours.
   std::size_t searched_decompositions = 1;
+  // The full planner completes (transfers, rounded corners, fill-in) the plans of this many
+  // decompositions, those with the fastest tours, and keeps the fastest plan by the time model
+  // (the tour cost leaves out the fill-in a decomposition's lanes need); the best two of those
+  // get their transfers' exact times and a reworked order first.
+  std::size_t completed_decompositions = 4;
   // Besides the map's dominant directions, each cell tries its own outline's strongest edge
   // direction and its perpendicular (full and one-direction planners).
   bool cell_directions = true;
@@ -104,6 +109,7 @@ struct CoveragePlan {
 
   std::string variant;
   double runtime_s = 0.0;
+  double cpu_s = 0.0;  // CPU seconds of the planning thread (the load of other processes left out)
   std::vector<std::pair<std::string, double>> timings;
   std::string termination;  // what stopped the tour search: "generation budget", "stalled", "time limit", ...
   int tour_generations_given = 0;  // options.tour_generations; tour.generations is what ran
