@@ -149,7 +149,8 @@ bool appendLinked(std::vector<Vec>& path, std::vector<std::uint8_t>& fill, const
                   GridPaths& paths, std::uint8_t flag) {
   if (piece.empty()) return true;
   if (!path.empty()) {
-    const auto link = paths.connect(path.back(), piece.front());
+    // Transfers (flag 0) recur in every completed plan; fill-in links do not.
+    const auto link = flag == 0 ? paths.connectCached(path.back(), piece.front()) : paths.connect(path.back(), piece.front());
     if (!link) return false;
     for (std::size_t i = 1; i + 1 < link->size(); ++i) path.push_back((*link)[i]), fill.push_back(flag);
   }
@@ -476,7 +477,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
           for (std::size_t p = 1; p < chosen.tour.nodes.size(); ++p) {
             const int a = chosen.tour.nodes[p - 1], b = chosen.tour.nodes[p];
             if (chosen.transfers->hasExact(a, b)) continue;
-            const auto link = paths.connect(chosen.nodes.sweeps[a].path.back(), chosen.nodes.sweeps[b].path.front());
+            const auto link = paths.connectCached(chosen.nodes.sweeps[a].path.back(), chosen.nodes.sweeps[b].path.front());
             if (!link) continue;
             chosen.transfers->setExact(a, b, timePath(*link, options.limits).total_time);
             ++added;

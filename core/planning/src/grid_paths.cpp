@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <queue>
 
 namespace mapstation::planning {
@@ -89,6 +90,22 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vect
                                                                std::size_t max_expansions) {
   if (lineOfSight(a, b)) return std::vector<Eigen::Vector2d>{a, b};
   return shortestPath(a, b, max_expansions);
+}
+
+std::size_t GridPaths::PairHash::operator()(const std::array<double, 4>& k) const {
+  std::size_t h = 0;
+  for (double v : k) h = h * 1000003u ^ std::hash<double>()(v);
+  return h;
+}
+
+std::optional<std::vector<Eigen::Vector2d>> GridPaths::connectCached(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const std::array<double, 4> key{a.x(), a.y(), b.x(), b.y()};
+  if (const auto it = links_.find(key); it != links_.end()) return it->second;
+  if (const auto it = links_.find({b.x(), b.y(), a.x(), a.y()}); it != links_.end()) {
+    if (!it->second) return std::nullopt;
+    return std::vector<Eigen::Vector2d>(it->second->rbegin(), it->second->rend());
+  }
+  return links_.emplace(key, connect(a, b)).first->second;
 }
 
 CoarseDistances::CoarseDistances(const Mask& passable, double resolution, double target_cell_m, std::size_t max_nodes) {

@@ -4,10 +4,12 @@
 // and a coarse geodesic distance field for the transfer-cost estimates of the tour solver.
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "mapstation/planning/configuration_space.hpp"
@@ -34,6 +36,10 @@ class GridPaths {
   std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                       std::size_t max_expansions = 0);
 
+  // connect() remembered per pair of end points (either way round): the planner links the same
+  // sweep ends again for every decomposition it completes and every refinement of a tour.
+  std::optional<std::vector<Eigen::Vector2d>> connectCached(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
   std::size_t searches() const { return searches_; }
   std::size_t expansions() const { return expansions_; }  // grid cells expanded by all searches
 
@@ -45,6 +51,10 @@ class GridPaths {
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
   std::size_t searches_ = 0, expansions_ = 0;
+  struct PairHash {
+    std::size_t operator()(const std::array<double, 4>& k) const;
+  };
+  std::unordered_map<std::array<double, 4>, std::optional<std::vector<Eigen::Vector2d>>, PairHash> links_;
 };
 
 // Geodesic distances on a coarse copy of the passable mask (a coarse cell is passable when any of
