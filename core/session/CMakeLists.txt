@@ -8,6 +8,8 @@ add_library(mapstation_session STATIC
   src/session_store.cpp
   src/session_parts.cpp
   src/grid_commands.cpp
+  src/point_deletions.cpp
+  src/point_deletions_json.cpp
   src/session_document.cpp
   src/autosave.cpp
   src/command.cpp

@@ -170,7 +170,8 @@ std::optional<FinishedStep> JobRunner::takeFinished() {
 
 bool sameRevisions(const session::Revisions& a, const session::Revisions& b) {
   return a.scans == b.scans && a.poses == b.poses && a.edges == b.edges && a.loops == b.loops &&
-         a.grid == b.grid && a.plan == b.plan && a.settings == b.settings;
+         a.grid == b.grid && a.plan == b.plan && a.settings == b.settings &&
+         a.deletions == b.deletions;  // crop edits
 }
 
 std::string applyFinishedStep(session::Session& session, session::CommandStack& stack, FinishedStep& finished) {

@@ -22,3 +22,9 @@ add_dependencies(bag_session_cli_tests mapstation)
 mapstation_add_test(hdmapping_session_cli_tests SOURCES hdmapping_laz_cli_test.cpp
   LIBS mapstation_session mapstation_io nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(hdmapping_session_cli_tests mapstation)
+
+# Crop edits (point_deletions.hpp): JSON, the Command, and the export and flatten honouring them.
+mapstation_add_test(point_deletion_tests SOURCES point_deletions_test.cpp LIBS mapstation_session mapstation_pipeline)
+# The same through `mapstation export` (exit 1 on a malformed record).
+mapstation_add_test(point_deletion_cli_tests SOURCES point_deletions_cli_test.cpp LIBS mapstation_session mapstation_io)
+add_dependencies(point_deletion_cli_tests mapstation)

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "mapstation/geometry/voxel_downsample.hpp"
+#include "mapstation/session/point_deletions.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -29,6 +30,7 @@ std::string MapExportOptions::validate() const {
 std::string MapExportReport::summary() const {
   std::string text = std::to_string(points_written) + " points from " + std::to_string(scans) + " scans";
   if (points_written != points_read) text += " (" + std::to_string(points_read) + " read)";
+  if (points_deleted > 0) text += "; " + std::to_string(points_deleted) + " points deleted by crop edits left out";
   if (dropped_non_finite > 0) text += "; " + std::to_string(dropped_non_finite) + " NaN/Inf points dropped";
   return text;
 }
@@ -57,7 +59,9 @@ geometry::PointCloud buildMergedMap(const Session& session, const MapExportOptio
     progress.report(static_cast<double>(i) / static_cast<double>(n),
                     "scan " + std::to_string(i + 1) + " of " + std::to_string(n));
     io::ReadReport read;
-    geometry::PointCloud cloud = io::readPointCloud(session.resolve(scan.file), &read);
+    std::size_t deleted = 0;  // the operator's crop edits of this scan
+    geometry::PointCloud cloud = session::readScanCloud(session, scan, &read, &deleted);
+    r.points_deleted += deleted;
     r.dropped_non_finite += read.dropped_non_finite;
     for (const auto& w : read.warnings) r.warnings.push_back(scanLabel(scan) + ": " + w);
     r.points_read += cloud.size();

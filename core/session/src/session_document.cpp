@@ -21,7 +21,7 @@ void SessionDocument::reset(Session session) {
 
 std::uint64_t SessionDocument::changeSerial() const {
   const Revisions& r = session_.revisions;
-  return r.scans + r.poses + r.edges + r.loops + r.grid + r.plan + r.settings;  // each only grows
+  return r.scans + r.poses + r.edges + r.loops + r.grid + r.plan + r.settings + r.deletions;  // each only grows
 }
 
 void SessionDocument::save() {

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "json_fields.hpp"
+#include "point_deletions_json.hpp"
 #include "mapstation/session/session.hpp"
 
 namespace mapstation::session {
@@ -156,6 +157,8 @@ json toJson(const Session& session) {
   }
   j["loop_closures"] = std::move(loops);
   j["settings"] = session.settings.is_object() ? session.settings : json::object();
+  // Crop edits: only when there are some, so sessions without them keep their files as they were.
+  if (!session.point_deletions.empty()) j["point_deletions"] = detail::pointDeletionsToJson(session.point_deletions);
   return j;
 }
 
@@ -163,7 +166,7 @@ Session sessionFromJson(const json& j, const std::filesystem::path& source) {
   const JsonFields f(source);
   f.expectObject(j, "");
   f.rejectUnknownKeys(j, {"format_version", "name", "scans", "imu_file", "grid_map", "plan", "edges",
-                          "loop_closures", "settings"},
+                          "loop_closures", "settings", "point_deletions"},
                       "");
   Session s;
   const std::int64_t version = f.integer(f.require(j, "format_version", ""), "format_version");
@@ -210,6 +213,8 @@ Session sessionFromJson(const json& j, const std::filesystem::path& source) {
     f.expectObject(*settings, "settings");
     s.settings = *settings;
   }
+  // Crop edits (optional; older sessions have none).
+  if (const json* deletions = f.find(j, "point_deletions")) s.point_deletions = detail::pointDeletionsFromJson(f, *deletions, scan_ids);
   return s;
 }
 

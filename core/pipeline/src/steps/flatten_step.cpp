@@ -11,6 +11,7 @@
 #include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/point_deletions.hpp"
 #include "sweep_fractions.hpp"
 
 namespace mapstation::pipeline {
@@ -80,14 +81,16 @@ class FlattenStep : public Step {
 
     mapping::Flattener flattener(options_, mapping::Flattener::areaFor(poses, options_));
     double read_seconds = 0.0;
-    std::size_t dropped = 0, deskewed = 0;
+    std::size_t dropped = 0, deskewed = 0, deleted = 0;
     for (std::size_t j = 0; j < used.size(); ++j) {
       throwIfCancelled(progress);
       const session::Scan& scan = snapshot.scans[used[j]];
       progress.report(0.9 * j / used.size(), "scan " + std::to_string(j + 1) + " of " + std::to_string(used.size()));
       const auto read_start = Clock::now();
       io::ReadReport report;
-      const geometry::PointCloud cloud = io::readPointCloud(snapshot.resolve(scan.file), &report);
+      std::size_t deleted_here = 0;  // the operator's crop edits of this scan
+      const geometry::PointCloud cloud = session::readScanCloud(snapshot, scan, &report, &deleted_here);
+      deleted += deleted_here;
       read_seconds += std::chrono::duration<double>(Clock::now() - read_start).count();
       dropped += report.dropped_non_finite;
 
@@ -138,6 +141,7 @@ class FlattenStep : public Step {
         {"points", result.points_used},
         {"points_out_of_range", result.points_out_of_range},
         {"dropped_non_finite_points", dropped},
+        {"deleted_points", deleted},
         {"voxels", result.voxels},
         {"rays", result.rays},
         {"floor_cells_grown", result.floor_cells_grown},

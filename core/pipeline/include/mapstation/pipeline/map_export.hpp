@@ -1,7 +1,8 @@
 #pragma once
-// The merged map of a session: every scan read, moved into the world by its best pose
-// (refined, optimized, odometry, then initial), optionally voxel-downsampled, written by the
-// output's extension (.pcd, .ply, .las, .bin).
+// The merged map of a session: every scan read (less the points its crop edits deleted,
+// session/point_deletions.hpp), moved into the world by its best pose (refined, optimized,
+// odometry, then initial), optionally voxel-downsampled, written by the output's extension
+// (.pcd, .ply, .las, .bin).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -25,7 +26,8 @@ struct MapExportOptions {
 
 struct MapExportReport {
   std::size_t scans = 0;
-  std::size_t points_read = 0;          // finite points of all scans
+  std::size_t points_read = 0;          // finite points of all scans, less the deleted ones
+  std::size_t points_deleted = 0;       // left out: inside the session's crop edits
   std::size_t points_written = 0;
   std::size_t dropped_non_finite = 0;   // by the readers
   std::vector<std::string> warnings;    // the readers' warnings, prefixed with the scan

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mapstation/geometry/se3.hpp"
+#include "mapstation/session/point_deletion.hpp"
 
 namespace mapstation::mapping {
 struct GridLayers;  // mapping/grid_diff.hpp: the occupancy grid and its no-go mask
@@ -86,6 +87,7 @@ struct LoopClosure {
 // Bumped by Commands whenever a part changes, so views re-upload only what moved.
 struct Revisions {
   std::uint64_t scans = 0, poses = 0, edges = 0, loops = 0, grid = 0, plan = 0, settings = 0;
+  std::uint64_t deletions = 0;  // point_deletions (crop edits)
 };
 
 // The plan's content as the plan step made it: the path CSV and the JSON report written beside it
@@ -113,6 +115,9 @@ struct Session {
   std::vector<PoseGraphEdge> edges;
   std::vector<LoopClosure> loop_closures;
   nlohmann::json settings = nlohmann::json::object();  // step parameters by step name
+  // Crop edits: points deleted by the operator, as removal volumes in each scan's own frame
+  // (session/point_deletions.hpp); every map assembly (export, flatten) leaves them out.
+  std::vector<PointDeletion> point_deletions;
 
   // The content of grid_map (grid + no-go mask) and of plan, owned by the session and changed
   // only by Commands (a step's patch, a grid edit), like everything above. Null: not read yet,
@@ -185,6 +190,9 @@ bool existingSessionMayBeReplaced(const std::filesystem::path& folder, bool forc
 //                   fitness (in [0, 1]), inlier_rmse (>= 0), method (string)}; origin, fitness,
 //                   inlier_rmse and method are optional
 //   settings        object (optional): step parameters by step name
+//   point_deletions array (optional, written only when not empty): the crop edits; each {scan,
+//                   projection (16 numbers), outline ([u, v] pairs), depth ([min, max])}
+//                   (src/point_deletions_json.hpp)
 // A pose is 16 numbers, the 4x4 matrix T_world_scan (or T_from_to) row by row; the last row must
 // be 0 0 0 1 and the rotation orthonormal within 1e-5 (it is re-orthonormalized when not exact).
 // An information matrix is the 21 numbers of its upper triangle row by row ((0,0) (0,1) .. (0,5)
