@@ -95,6 +95,9 @@ add_library(mapstation_gui STATIC
   src/view_note.cpp
   src/gui_app_prompts.cpp
   src/gui_app_autosave.cpp
+  # Select and crop.
+  src/crop_tool.cpp
+  src/crop_tool_panel.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})

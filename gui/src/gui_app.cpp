@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "headless_keys.hpp"
+#include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/step_panels.hpp"
@@ -33,7 +34,7 @@ GuiApp::GuiApp(GlContext& context, GuiPlatform platform) : GuiApp(context, platf
 
 GuiApp::GuiApp(GlContext& context, GuiPlatform platform, pipeline::Pipeline pipeline)
     : context_(context), platform_(platform), jobs_(std::make_unique<JobRunner>(std::move(pipeline))),
-      editor_(std::make_unique<MapEditor>()) {
+      editor_(std::make_unique<MapEditor>()), crop_(std::make_unique<CropTool>()) {
   context_.makeCurrent();
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -118,6 +119,8 @@ void GuiApp::setSession(session::Session session) {
   scene_cache_.clear();
   renderer_->clearCaches();
   editor_->reset();
+  crop_->reset();  // select and crop
+  state_.crop = CropUi();
   decorated_ = Scene();
   decorated_points_ = ~0ull;
   recover_possible_ = false;

@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <utility>
 
+#include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/gui_app.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/gui/map_view.hpp"
@@ -95,7 +96,11 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
   const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
   if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
-  if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
+  // Select and crop: with the Crop tool on the left button draws a box (a drag started in the view).
+  const bool cropping = has_session_ && !editing && state_.crop.active;
+  if (cropping && (!io.WantCaptureMouse || crop_->dragging())) crop_->handleInput(camera_, w, h, state_);
+  if (has_session_) crop_->takeRequests(jobs_->running(), state_, commands);
+  if (has_session_ && !editing && !cropping && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   ImGui::Render();
   return commands;
 }
@@ -144,6 +149,7 @@ const Scene& GuiApp::sceneForFrame() {
       editor_->decorate(decorated_, state_);
       scene = &decorated_;
     }
+    scene = &crop_->decorate(session_, *scene, camera_, context_.width(), context_.height(), state_);  // select and crop
   }
   return *scene;
 }

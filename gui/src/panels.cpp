@@ -1,4 +1,5 @@
 #include "mapstation/gui/panels.hpp"
+#include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/map_editor_ui.hpp"
 #include "mapstation/gui/option_widgets.hpp"
 
@@ -291,6 +292,10 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
   const bool view_open = ImGui::CollapsingHeader("View");
   record(state, "header/view");
   if (view_open) drawViewPanel(c, state, commands);
+  // Select and crop.
+  const bool crop_open = ImGui::CollapsingHeader("Crop");
+  record(state, "header/crop");
+  if (crop_open) drawCropPanel(c, state);
   if (ImGui::CollapsingHeader("Odometry")) drawStepPanel("odometry", c, state, commands);
   for (const char* step : {"posegraph", "refine", "flatten", "plan"}) {
     if (std::string(step) == "flatten" && state.editor.open_map_panel) {

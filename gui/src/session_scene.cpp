@@ -4,6 +4,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/io/grid_map_io.hpp"
 
@@ -206,7 +207,7 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
       PointLayer layer;
       layer.key = static_cast<std::uint64_t>(scan.id);
       layer.revision = session.revisions.scans;
-      layer.points = std::move(pts);
+      layer.points = withoutDeletedPoints(session, scan.id, std::move(pts), layer.revision);  // crop edits
       layer.model = pose->matrix().cast<float>();
       layer.pick_id = encodePick(PickKind::Scan, scan.id);
       layer.point_size = options.point_size;
@@ -401,7 +402,8 @@ struct SceneCache::Key {
     const auto& a = revisions;
     const auto& b = k.revisions;
     return folder == k.folder && a.scans == b.scans && a.poses == b.poses && a.edges == b.edges && a.loops == b.loops &&
-           a.grid == b.grid && a.plan == b.plan && a.settings == b.settings && clouds == k.clouds &&
+           a.grid == b.grid && a.plan == b.plan && a.settings == b.settings && a.deletions == b.deletions &&
+           clouds == k.clouds &&
            grid_revision == k.grid_revision && plan_revision == k.plan_revision && grid_file == k.grid_file &&
            plan_file == k.plan_file && has_grid == k.has_grid && plan_size == k.plan_size && view == k.view &&
            coloring == k.coloring && selected_loop == k.selected_loop && marked_scans == k.marked_scans &&

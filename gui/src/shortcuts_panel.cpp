@@ -33,6 +33,8 @@ const std::vector<Shortcut>& shortcuts() {
       {"left drag (Map panel: a brush tool)", "paint the grid; one stroke is one undo"},
       {"click / double-click (no-go polygon)", "add a vertex / add the last one and close"},
       {"Enter / Esc (no-go polygon)", "close the polygon as no-go / cancel it"},
+      {"C", "Crop tool on / off: left drag selects the points drawn in a box"},
+      {"Del (Crop tool)", "delete the selected points (one undo; export and flatten leave them out)"},
   };
   return all;
 }
@@ -67,6 +69,8 @@ void handleShortcuts(const PanelContext& c, PanelState& state, UiCommands& comma
         state.selected_scan.reset();
         break;
       case GLFW_KEY_T: state.request_top_view = true; break;
+      case GLFW_KEY_C: state.crop.active = !state.crop.active; break;  // select and crop
+      case GLFW_KEY_DELETE: state.crop.delete_requested = state.crop.selected_points > 0; break;
       case GLFW_KEY_F: state.request_frame = true; break;
       case GLFW_KEY_A:
       case GLFW_KEY_R:

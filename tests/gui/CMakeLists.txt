@@ -54,3 +54,5 @@ if(MAPSTATION_BUILD_BENCHMARKS)
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.
 mapstation_add_test(gui_option_widgets_tests SOURCES option_widgets_test.cpp LIBS mapstation_gui mapstation_imgui_backends)
+# Select and crop (#18): box selection in the 3D view, delete, undo, save + reopen, export.
+mapstation_add_test(gui_crop_tests SOURCES crop_test.cpp LIBS mapstation_gui_test_driver)

@@ -27,6 +27,7 @@ namespace mapstation::gui {
 enum class GuiPlatform { Glfw, Headless };
 
 class MapEditor;
+class CropTool;  // select and crop (crop_tool.hpp)
 
 class GuiApp {
  public:
@@ -66,6 +67,8 @@ class GuiApp {
   bool gridHasUnsavedEdits() const;
   // The grid editor (Map panel): the stroke in progress over the session's grid.
   MapEditor& mapEditor() { return *editor_; }
+  // The Crop tool (select and crop): its box selection and highlight.
+  CropTool& cropTool() { return *crop_; }
   // Autosave: every state().autosave_seconds of unsaved edits the session goes to
   // session.autosave.json (an edited grid beside it) on a worker thread (SessionDocument).
   BackgroundTask& autosaver() { return autosaver_; }
@@ -138,6 +141,7 @@ class GuiApp {
   bool quit_ = false;
   std::string gl_description_;
   std::unique_ptr<MapEditor> editor_;
+  std::unique_ptr<CropTool> crop_;  // select and crop
   Scene decorated_;  // the cached scene with the editor's grid layer (edits, no-go tint) and overlays
   std::uint64_t decorated_points_ = ~0ull;  // scene_cache_.builds() its points were copied at
   BackgroundTask autosaver_;

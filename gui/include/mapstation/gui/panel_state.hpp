@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/map_editor_ui.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/gui/session_scene.hpp"
@@ -122,6 +123,8 @@ struct PanelState {
 
   // The grid editor (Map panel), autosave, and the prompts.
   GridEditorUi editor;
+  // Select and crop (crop_tool.hpp).
+  CropUi crop;
   bool autosave = true;
   float autosave_seconds = 60.f;  // of unsaved edits before the side file is written (0: at once)
   bool close_prompt = false;      // "Save changes?" is open
