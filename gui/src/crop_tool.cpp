@@ -5,6 +5,8 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -106,8 +108,17 @@ CropSelection selectInBox(const session::Session& session, const Scene& scene, c
     session::PointDeletion d = prism;
     d.scan = scan->id;
     d.projection = prism.projection * pose->matrix();
+    // PointDeletion::contains for this rectangle, in float and without the division (u0 w <= x <=
+    // u1 w for w > 0): a selection tests every display point of every scan in scope (millions in
+    // the demo garage).
+    const Eigen::Matrix4f f = d.projection.cast<float>();
+    const float u0 = static_cast<float>(d.outline[0].x()), u1 = static_cast<float>(d.outline[2].x());
+    const float v0 = static_cast<float>(d.outline[2].y()), v1 = static_cast<float>(d.outline[0].y());
+    const float z0 = static_cast<float>(d.depth_min), z1 = static_cast<float>(d.depth_max);
     const bool touches = std::any_of(layer.points->begin(), layer.points->end(), [&](const Eigen::Vector4f& p) {
-      return d.contains(p.head<3>().cast<double>());
+      const Eigen::Vector4f q = f * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
+      return q.w() > 1e-6f && q.z() >= z0 && q.z() <= z1 && q.x() >= u0 * q.w() && q.x() <= u1 * q.w() &&
+             q.y() >= v0 * q.w() && q.y() <= v1 * q.w();
     });
     if (touches) out.deletions.push_back(std::move(d));
   }
@@ -215,13 +226,17 @@ const Scene& CropTool::decorate(const session::Session& session, const Scene& sc
       clear(state);
       state.crop.status = "no scan selected: pick one, or select in every scan";
     } else {
+      const auto start = std::chrono::steady_clock::now();
       CropSelection s = selectInBox(session, scene, camera, width, height, drag_release_.first, drag_release_.second, only);
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       state.crop.selected_points = s.points;
       state.crop.selected_scans = s.deletions.size();
       state.crop.status = s.points == 0 ? "no drawn point in the box"
                                         : std::to_string(s.points) + " points selected in " +
                                               std::to_string(s.deletions.size()) + (s.deletions.size() == 1 ? " scan" : " scans");
-      state.addLog(LogLevel::Info, "crop: " + state.crop.status);
+      char took[32];
+      std::snprintf(took, sizeof took, " (%.0f ms)", ms);
+      state.addLog(LogLevel::Info, "crop: " + state.crop.status + took);
       if (s.points > 0) {
         selection_ = std::move(s);
         selected_at_ = session.revisions;
@@ -237,7 +252,7 @@ const Scene& CropTool::decorate(const session::Session& session, const Scene& sc
   layer.key = kHighlightKey;
   layer.revision = highlight_revision_;
   layer.primitive = Primitive::Points;
-  layer.width = 4.f;
+  layer.width = state.point_size + 1.f;  // over the points, a little larger: what is selected stays readable
   layer.on_top = true;
   layer.vertices.reserve(selection_->highlighted.size());
   for (const auto& p : selection_->highlighted) layer.vertices.push_back({p, kHighlight, 0});

@@ -218,7 +218,7 @@ TEST(CropTool, DemoScreenshot) {
   const char* session = std::getenv("MAPSTATION_CROP_SESSION");
   const char* png = std::getenv("MAPSTATION_CROP_SCREENSHOT");
   if (!session || !png) GTEST_SKIP() << "set MAPSTATION_CROP_SESSION (a copy of demo-out/garage) and MAPSTATION_CROP_SCREENSHOT";
-  GuiTestDriver d;
+  GuiTestDriver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
   ASSERT_TRUE(d.app->openSession(session));
   d.waitForClouds(600.0);
   topView(d);
@@ -234,6 +234,7 @@ TEST(CropTool, DemoScreenshot) {
   ASSERT_EQ(d.app->session().point_deletions.empty(), false);
   drag(d, ImVec2(cx + 40.f, cy - 50.f), ImVec2(cx + 150.f, cy + 60.f));
   ASSERT_GT(d.app->state().crop.selected_points, 0u);
+  d.scrollTo("crop/delete");  // the Crop section in view
   d.frames(6);
   d.captureWindow(png);
   EXPECT_TRUE(std::filesystem::exists(png));
