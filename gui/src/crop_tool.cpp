@@ -4,6 +4,9 @@
 
 #include <imgui.h>
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key numbers (the headless platform uses the same)
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -40,9 +43,19 @@ Eigen::Matrix4d screenAndDepth(const OrbitCamera& camera, int width, int height)
 CropSelection selectInBox(const session::Session& session, const Scene& scene, const OrbitCamera& camera, int width,
                           int height, Eigen::Vector2f corner_a, Eigen::Vector2f corner_b,
                           std::optional<session::ScanId> only_scan, double depth_margin) {
-  CropSelection out;
-  const int w = std::max(1, width), h = std::max(1, height);
   const Eigen::Vector2f lo = corner_a.cwiseMin(corner_b), hi = corner_a.cwiseMax(corner_b);
+  return selectInOutline(session, scene, camera, width, height, {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}}, only_scan,
+                         depth_margin);
+}
+
+CropSelection selectInOutline(const session::Session& session, const Scene& scene, const OrbitCamera& camera, int width,
+                              int height, const std::vector<Eigen::Vector2f>& outline,
+                              std::optional<session::ScanId> only_scan, double depth_margin) {
+  CropSelection out;
+  if (outline.size() < 3) return out;
+  const int w = std::max(1, width), h = std::max(1, height);
+  Eigen::Vector2f lo = outline[0], hi = outline[0];
+  for (const auto& p : outline) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Matrix4f m = screenAndDepth(camera, w, h).cast<float>();
   // The renderer's thinning: every layer draws the same leading fraction of its shuffled points.
   const std::size_t total = scene.totalPoints();
@@ -57,7 +70,16 @@ CropSelection selectInBox(const session::Session& session, const Scene& scene, c
     depth = q.z();
     return true;
   };
-  const auto inBox = [&](const Eigen::Vector2f& p) { return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all(); };
+  const auto inBox = [&](const Eigen::Vector2f& p) {
+    if (!(p.array() >= lo.array()).all() || !(p.array() <= hi.array()).all()) return false;
+    bool inside = false;  // even-odd, as PointDeletion::contains
+    for (std::size_t i = 0, j = outline.size() - 1; i < outline.size(); j = i++) {
+      const Eigen::Vector2f& a = outline[i];
+      const Eigen::Vector2f& b = outline[j];
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) inside = !inside;
+    }
+    return inside;
+  };
   const auto cropped = [&](const PointLayer& layer) {
     if (!layer.points || decodePick(layer.pick_id).kind != PickKind::Scan) return false;
     return !only_scan || static_cast<session::ScanId>(layer.key) == *only_scan;
@@ -97,7 +119,7 @@ CropSelection selectInBox(const session::Session& session, const Scene& scene, c
   const auto ndc = [&](float px, float py) {
     return Eigen::Vector2d(2.0 * px / w - 1.0, 1.0 - 2.0 * py / h);
   };
-  prism.outline = {ndc(lo.x(), lo.y()), ndc(hi.x(), lo.y()), ndc(hi.x(), hi.y()), ndc(lo.x(), hi.y())};
+  for (const auto& p : outline) prism.outline.push_back(ndc(p.x(), p.y()));
   prism.depth_min = static_cast<double>(near) - depth_margin;
   prism.depth_max = static_cast<double>(far) + depth_margin;
   for (const PointLayer& layer : scene.points) {
@@ -112,13 +134,15 @@ CropSelection selectInBox(const session::Session& session, const Scene& scene, c
     // u1 w for w > 0): a selection tests every display point of every scan in scope (millions in
     // the demo garage).
     const Eigen::Matrix4f f = d.projection.cast<float>();
-    const float u0 = static_cast<float>(d.outline[0].x()), u1 = static_cast<float>(d.outline[2].x());
-    const float v0 = static_cast<float>(d.outline[2].y()), v1 = static_cast<float>(d.outline[0].y());
+    // The outline's bounding rectangle first, the exact (polygon) test only for what lies in it.
+    const Eigen::Vector2d n0 = ndc(lo.x(), hi.y()), n1 = ndc(hi.x(), lo.y());
+    const float u0 = static_cast<float>(n0.x()), u1 = static_cast<float>(n1.x());
+    const float v0 = static_cast<float>(n0.y()), v1 = static_cast<float>(n1.y());
     const float z0 = static_cast<float>(d.depth_min), z1 = static_cast<float>(d.depth_max);
     const bool touches = std::any_of(layer.points->begin(), layer.points->end(), [&](const Eigen::Vector4f& p) {
       const Eigen::Vector4f q = f * Eigen::Vector4f(p.x(), p.y(), p.z(), 1.f);
       return q.w() > 1e-6f && q.z() >= z0 && q.z() <= z1 && q.x() >= u0 * q.w() && q.x() <= u1 * q.w() &&
-             q.y() >= v0 * q.w() && q.y() <= v1 * q.w();
+             q.y() >= v0 * q.w() && q.y() <= v1 * q.w() && d.contains(p.head<3>().cast<double>());
     });
     if (touches) out.deletions.push_back(std::move(d));
   }
@@ -146,6 +170,8 @@ std::shared_ptr<const DisplayPoints> withoutDeletedPoints(const session::Session
 }
 
 void CropTool::reset() {
+  polygon_.clear();
+  skip_release_ = false;
   drag_start_.reset();
   drag_end_.reset();
   pending_ = false;
@@ -170,6 +196,31 @@ void CropTool::handleInput(OrbitCamera& camera, int framebuffer_width, int frame
                    (io.KeyShift && ImGui::IsMouseDragging(ImGuiMouseButton_Left));
   if (pan && moved) camera.pan(d.x, d.y, framebuffer_height);
   if (io.MouseWheel != 0.f) camera.zoomAt(io.MouseWheel, mouse.x(), mouse.y(), framebuffer_width, framebuffer_height);
+  if (state.crop.polygon) {
+    drag_start_.reset();
+    if (!io.KeyShift && ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left)) {
+      state.crop.close_polygon = true;
+      skip_release_ = true;
+    } else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[ImGuiMouseButton_Left] < 16.f) {
+      if (skip_release_) {
+        skip_release_ = false;
+      } else if (!io.KeyShift) {
+        polygon_.push_back(mouse);
+      }
+    }
+    if (ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER, false)) state.crop.close_polygon = true;
+    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) polygon_.clear();
+    // The polygon so far and the edge that follows the mouse.
+    ImDrawList* draw = ImGui::GetForegroundDrawList();
+    for (std::size_t i = 0; i < polygon_.size(); ++i) {
+      const Eigen::Vector2f& a = polygon_[i];
+      const Eigen::Vector2f& b = i + 1 < polygon_.size() ? polygon_[i + 1] : mouse;
+      draw->AddLine(ImVec2(a.x() / sx, a.y() / sy), ImVec2(b.x() / sx, b.y() / sy), IM_COL32(210, 255, 0, 255), 1.5f);
+    }
+    state.crop.polygon_vertices = polygon_.size();
+    return;
+  }
+  polygon_.clear();
   if (io.KeyShift) return;
   if (ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
     drag_start_ = mouse;
@@ -191,13 +242,24 @@ void CropTool::handleInput(OrbitCamera& camera, int framebuffer_width, int frame
     } else {
       state.crop.status = "drag a box over the points to select them";
     }
-    drag_release_ = {*drag_start_, *drag_end_};
+    const Eigen::Vector2f lo = drag_start_->cwiseMin(*drag_end_), hi = drag_start_->cwiseMax(*drag_end_);
+    pending_outline_ = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
     drag_start_.reset();
   }
 }
 
 void CropTool::takeRequests(bool job_running, PanelState& state, UiCommands& commands) {
   if (std::exchange(state.crop.clear_requested, false)) clear(state);
+  if (std::exchange(state.crop.close_polygon, false)) {
+    if (polygon_.size() >= 3) {
+      pending_outline_ = polygon_;
+      pending_ = true;  // selected against this frame's scene (decorate)
+    } else {
+      state.crop.status = "a polygon needs at least 3 vertices";
+    }
+    polygon_.clear();
+    state.crop.polygon_vertices = 0;
+  }
   if (!std::exchange(state.crop.delete_requested, false)) return;
   if (job_running) {
     state.addLog(LogLevel::Warning, "a job is running: the crop waits until it ends or is cancelled");
@@ -227,7 +289,7 @@ const Scene& CropTool::decorate(const session::Session& session, const Scene& sc
       state.crop.status = "no scan selected: pick one, or select in every scan";
     } else {
       const auto start = std::chrono::steady_clock::now();
-      CropSelection s = selectInBox(session, scene, camera, width, height, drag_release_.first, drag_release_.second, only);
+      CropSelection s = selectInOutline(session, scene, camera, width, height, pending_outline_, only);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
       state.crop.selected_points = s.points;
       state.crop.selected_scans = s.deletions.size();

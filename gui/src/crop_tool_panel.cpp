@@ -23,6 +23,21 @@ void drawCropPanel(const PanelContext& c, PanelState& state) {
   ImGui::Checkbox("selected scan only", &crop.selected_scan_only);
   record(state, "crop/selected_only");
   tooltip("select only in the scan picked in the view or the scan list (else in every scan)");
+  int shape = crop.polygon ? 1 : 0;
+  ImGui::RadioButton("box", &shape, 0);
+  record(state, "crop/box");
+  ImGui::SameLine();
+  ImGui::RadioButton("polygon", &shape, 1);
+  record(state, "crop/polygon");
+  tooltip("click the vertices; double-click, Enter or Close polygon selects, Esc cancels");
+  crop.polygon = shape == 1;
+  if (crop.polygon && crop.polygon_vertices > 0) {
+    ImGui::SameLine();
+    if (ImGui::Button("Close polygon")) crop.close_polygon = true;
+    record(state, "crop/close_polygon");
+    ImGui::SameLine();
+    ImGui::Text("%zu vertices", crop.polygon_vertices);
+  }
   if (crop.selected_points > 0) {
     ImGui::Text("%zu points selected in %zu %s", crop.selected_points, crop.selected_scans,
                 crop.selected_scans == 1 ? "scan" : "scans");

@@ -35,6 +35,7 @@ const std::vector<Shortcut>& shortcuts() {
       {"Enter / Esc (no-go polygon)", "close the polygon as no-go / cancel it"},
       {"C", "Crop tool on / off: left drag selects the points drawn in a box"},
       {"Del (Crop tool)", "delete the selected points (one undo; export and flatten leave them out)"},
+      {"click / double-click, Enter / Esc (Crop polygon)", "add a vertex / close the polygon and select / cancel it"},
   };
   return all;
 }

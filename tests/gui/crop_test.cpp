@@ -213,6 +213,45 @@ TEST(CropTool, SelectedScanOnlyLeavesTheOtherScansAlone) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(d.app->session().point_deletions[i].scan, i);
 }
 
+TEST(CropTool, PolygonSelectsOnlyInsideItsOutline) {
+  const auto dir = test::freshTempDir("gui_crop_polygon");
+  test::makeGuiTestSession(dir, 4, 0);
+  GuiTestDriver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.app->state().point_size = 3.f;
+  topView(d);
+  ASSERT_TRUE(d.click("header/crop"));
+  d.key(GLFW_KEY_C);
+  ASSERT_TRUE(d.click("crop/polygon"));
+  ASSERT_TRUE(d.app->state().crop.polygon);
+  // A triangle over the lower-left half of the floor rectangle: corners (x0, y0), (x1, y0), (x0, y1).
+  const auto at = [&](double x, double y) {
+    const PixelBox p = pixelsOf(d, x, y, x, y);
+    return ImVec2(float(p.x0), float(p.y0));
+  };
+  const std::size_t lower_left = countPixels(d, pixelsOf(d, kX0 + 0.05, kY0 + 0.05, kX0 + 0.35, kY0 + 0.35));
+  const std::size_t upper_right = countPixels(d, pixelsOf(d, kX1 - 0.35, kY1 - 0.35, kX1 - 0.05, kY1 - 0.05));
+  ASSERT_GT(lower_left, 10u);
+  ASSERT_GT(upper_right, 10u);
+  d.clickAt(at(kX0, kY0));
+  d.clickAt(at(kX1, kY0));
+  d.clickAt(at(kX0, kY1));
+  EXPECT_EQ(d.app->state().crop.polygon_vertices, 3u);
+  EXPECT_EQ(d.app->state().crop.selected_points, 0u);
+  d.key(GLFW_KEY_ENTER);  // closes it: the points inside are selected
+  d.frames(2);
+  ASSERT_TRUE(d.app->cropTool().selection());
+  EXPECT_GT(d.app->state().crop.selected_points, 10u);
+  ASSERT_EQ(d.app->cropTool().selection()->deletions.size(), 1u);
+  EXPECT_EQ(d.app->cropTool().selection()->deletions[0].outline.size(), 3u);
+  ASSERT_TRUE(d.click("crop/delete"));
+  d.frames(3);
+  ASSERT_EQ(d.app->session().point_deletions.size(), 1u);
+  EXPECT_EQ(countPixels(d, pixelsOf(d, kX0 + 0.05, kY0 + 0.05, kX0 + 0.35, kY0 + 0.35)), 0u);  // inside: gone
+  EXPECT_EQ(countPixels(d, pixelsOf(d, kX1 - 0.35, kY1 - 0.35, kX1 - 0.05, kY1 - 0.05)), upper_right);  // outside: kept
+}
+
 // The screenshot of screenshots/crop.png over the demo garage (skipped unless asked for).
 TEST(CropTool, DemoScreenshot) {
   const char* session = std::getenv("MAPSTATION_CROP_SESSION");

@@ -29,6 +29,10 @@ struct UiCommands;
 struct CropUi {
   bool active = false;               // the left button draws a box (C, or the Crop button)
   bool selected_scan_only = false;   // select in PanelState::selected_scan only
+  bool polygon = false;              // the shape: a box (drag), or a polygon (clicks, closed by a
+                                     // double-click, Enter or "Close polygon"; Esc cancels it)
+  bool close_polygon = false;        // asked by the panel or the input, done by CropTool
+  std::size_t polygon_vertices = 0;  // reported: the polygon being drawn
   bool delete_requested = false;     // "Delete selected" or the Delete key, done by CropTool
   bool clear_requested = false;
   // Reported by the tool.
@@ -53,6 +57,10 @@ struct CropSelection {
 CropSelection selectInBox(const session::Session& session, const Scene& scene, const OrbitCamera& camera, int width,
                           int height, Eigen::Vector2f corner_a, Eigen::Vector2f corner_b,
                           std::optional<session::ScanId> only_scan, double depth_margin = 0.15);
+// The same for any simple polygon (pixels, at least 3 vertices; even-odd inside test).
+CropSelection selectInOutline(const session::Session& session, const Scene& scene, const OrbitCamera& camera, int width,
+                              int height, const std::vector<Eigen::Vector2f>& outline,
+                              std::optional<session::ScanId> only_scan, double depth_margin = 0.15);
 
 class CropTool {
  public:
@@ -60,7 +68,8 @@ class CropTool {
 
   // The 3D view's mouse with the tool active (call only then, and when ImGui does not want the
   // mouse): left drag draws the box (its outline on ImGui's foreground), release selects it on
-  // the next scene(); right/middle drag or Shift+left drag pan, the wheel zooms about the cursor.
+  // the next scene(); in polygon mode clicks add vertices and a double-click or Enter closes it;
+  // right/middle drag or Shift+left drag pan, the wheel zooms about the cursor.
   void handleInput(OrbitCamera& camera, int framebuffer_width, int framebuffer_height, PanelState& state);
   // The panel's and the keys' requests: a Delete becomes the crop Command (into commands.edits),
   // refused with a log line while a job runs (its result would be stale).
@@ -79,7 +88,9 @@ class CropTool {
 
   std::optional<Eigen::Vector2f> drag_start_, drag_end_;
   bool pending_ = false;  // a box released, selected at the next decorate()
-  std::pair<Eigen::Vector2f, Eigen::Vector2f> drag_release_;  // its corners (framebuffer pixels)
+  std::vector<Eigen::Vector2f> pending_outline_;  // its outline (framebuffer pixels)
+  std::vector<Eigen::Vector2f> polygon_;          // the polygon being drawn
+  bool skip_release_ = false;                     // the release of a double-click adds no vertex
   std::optional<CropSelection> selection_;
   session::Revisions selected_at_;  // the session revisions the selection was made at
   std::uint64_t highlight_revision_ = 0;
@@ -88,7 +99,7 @@ class CropTool {
 
 // The Crop section of the main panel (src/crop_tool_panel.cpp): the tool button, the scope, the
 // selection, "Delete selected" (disabled while a job runs) and "Clear". Hit boxes "crop/tool",
-// "crop/selected_only", "crop/delete", "crop/clear".
+// "crop/selected_only", "crop/box", "crop/polygon", "crop/close_polygon", "crop/delete", "crop/clear".
 struct PanelContext;
 void drawCropPanel(const PanelContext& context, PanelState& state);
 
