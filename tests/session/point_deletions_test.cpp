@@ -13,6 +13,7 @@
 #include "mapstation/mapping/grid_diff.hpp"
 #include "mapstation/pipeline/map_export.hpp"
 #include "mapstation/pipeline/step_registry.hpp"
+#include "mapstation/session/autosave.hpp"
 #include "mapstation/session/session_document.hpp"
 #include "test_data.hpp"
 
@@ -196,7 +197,10 @@ TEST(PointDeletion, TheCommandIsOneUndoWithRedo) {
   doc.stack().redo(doc.session());
   ASSERT_EQ(doc.session().point_deletions.size(), 2u);
   EXPECT_TRUE(doc.session().point_deletions[1] == personDeletion(s, 1));
-  // Saved and opened again: the edit is there.
+  // The autosave holds it (a crash before the save loses no crop edit), and so does the save.
+  ASSERT_TRUE(doc.autosaveNeeded());
+  ms::session::writeAutosave(*doc.autosaveSnapshot());
+  EXPECT_EQ(ms::session::loadAutosave(s.folder).point_deletions.size(), 2u);
   doc.save();
   EXPECT_EQ(ms::session::loadSession(s.folder).point_deletions.size(), 2u);
 
