@@ -95,6 +95,12 @@ add_library(mapstation_gui STATIC
   src/view_note.cpp
   src/gui_app_prompts.cpp
   src/gui_app_autosave.cpp
+  # Measure and per-scan show / hide / isolate (#18).
+  src/point_pick.cpp
+  src/measure_tool.cpp
+  src/measure_tool_panel.cpp
+  src/scan_visibility.cpp
+  src/scan_visibility_panel.cpp
   # Select and crop.
   src/crop_tool.cpp
   src/crop_tool_panel.cpp
