@@ -108,6 +108,9 @@ add_library(mapstation_gui STATIC
   src/export_panel.cpp
   src/file_dialog.cpp
   src/file_dialog_panel.cpp
+  # Select and crop.
+  src/crop_tool.cpp
+  src/crop_tool_panel.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})

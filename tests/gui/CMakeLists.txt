@@ -68,3 +68,5 @@ mapstation_add_test(gui_scan_visibility_tests SOURCES scan_visibility_test.cpp L
 mapstation_add_test(gui_export_panel_tests SOURCES export_panel_test.cpp LIBS mapstation_gui_test_driver)
 add_dependencies(gui_export_panel_tests mapstation)
 mapstation_add_test(gui_file_dialog_tests SOURCES file_dialog_test.cpp LIBS mapstation_gui_test_driver)
+# Select and crop (#18): box selection in the 3D view, delete, undo, save + reopen, export.
+mapstation_add_test(gui_crop_tests SOURCES crop_test.cpp LIBS mapstation_gui_test_driver)

@@ -26,3 +26,9 @@ add_dependencies(hdmapping_session_cli_tests mapstation)
 mapstation_add_test(plan_staleness_tests SOURCES plan_staleness_test.cpp LIBS mapstation_session mapstation_pipeline)
 # Recovery as an undoable change, and opening session.json.bak (#18).
 mapstation_add_test(session_recovery_tests SOURCES session_recovery_test.cpp LIBS mapstation_session)
+
+# Crop edits (point_deletions.hpp): JSON, the Command, and the export and flatten honouring them.
+mapstation_add_test(point_deletion_tests SOURCES point_deletions_test.cpp LIBS mapstation_session mapstation_pipeline)
+# The same through `mapstation export` (exit 1 on a malformed record).
+mapstation_add_test(point_deletion_cli_tests SOURCES point_deletions_cli_test.cpp LIBS mapstation_session mapstation_io)
+add_dependencies(point_deletion_cli_tests mapstation)
