@@ -81,6 +81,9 @@ add_library(mapstation_gui STATIC
   src/panels.cpp
   src/option_widgets.cpp
   src/loop_panel.cpp
+  src/loop_workbench.cpp
+  src/loop_workbench_view.cpp
+  src/loop_workbench_pick.cpp
   src/shortcuts_panel.cpp
   src/prompt_panels.cpp
   src/posegraph_panel.cpp

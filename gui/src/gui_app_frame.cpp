@@ -101,7 +101,9 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
   const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
   if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
-  if (has_session_ && !editing && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
+  // Loop workbench (#18): Ctrl+drag nudges its source scan instead of moving the camera.
+  const bool nudging = has_session_ && !editing && !io.WantCaptureMouse && handleLoopWorkbenchDrag(session_, state_, camera_, h);
+  if (has_session_ && !editing && !io.WantCaptureMouse && !nudging) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   // Measure (#18): in measure mode a click picks a drawn map point; its window and labels.
   if (has_session_) drawMeasureTool(session_, state_, camera_, w, h, !editing && !io.WantCaptureMouse);
   ImGui::Render();
@@ -111,6 +113,10 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
 const Scene& GuiApp::sceneForFrame() {
   static const Scene kNoScene;
   const Scene* scene = &kNoScene;
+  // Loop workbench (#18): while a loop is open in it, its two scans alone replace the map.
+  if (has_session_) {
+    if (const Scene* workbench = workbench_view_.update(session_, clouds_, state_, camera_)) return *workbench;
+  }
   if (has_session_) {
     // The grid shown is the session's (edits not saved yet included). The scene cache gets it once
     // per grid (layout, bounds, height); the cells drawn are the editor's view layer, updated in

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "mapstation/gui/loop_workbench.hpp"
 #include "mapstation/gui/panels.hpp"
 #include "panel_widgets.hpp"
 
@@ -138,6 +139,14 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
     ImGui::SameLine();
     ImGui::TextDisabled("(%s)", sel->method.c_str());
   }
+  // The selected scan's number, in its colour in the view (magenta; cyan beside a first pick).
+  if (state.selected_scan) {
+    const bool beside_pick = state.adding_loop && !state.add_loop_picks.empty();
+    ImGui::TextColored(beside_pick ? ImVec4(0, 0.9f, 1, 1) : ImVec4(1, 0.24f, 0.78f, 1), "selected scan %lld",
+                       static_cast<long long>(*state.selected_scan));
+    record(state, "loops/selected_scan");
+  }
+  drawLoopWorkbenchPanel(c, state, commands);
   // Add loop: two picks in the 3D view, then the pair measured at the current estimate.
   if (!state.adding_loop) {
     ImGui::BeginDisabled(job);
@@ -152,7 +161,7 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
     if (state.add_loop_picks.empty()) {
       ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: click scan 1 of 2 in the view");
     } else {
-      ImGui::TextColored(ImVec4(1, 0.8f, 0.2f, 1), "Add loop: scan %lld picked, click scan 2 of 2 in the view",
+      ImGui::TextColored(ImVec4(1, 0.24f, 0.78f, 1), "Add loop: scan %lld picked (magenta), click scan 2 of 2 in the view",
                          static_cast<long long>(state.add_loop_picks.front()));
       record(state, "loops/picked");
     }

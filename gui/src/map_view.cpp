@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "mapstation/gui/loop_workbench_pick.hpp"  // pick display (#18)
 #include "mapstation/gui/panels.hpp"
 
 namespace mapstation::gui {
@@ -113,6 +114,8 @@ void handleMapViewInput(const session::Session& session, const Renderer& rendere
     if (pick.kind == PickKind::Edge && state.adding_loop) {
       pick = nearerEndOfEdge(session, camera, renderer.width(), renderer.height(), pick, px, py);
     }
+    // Pick display (#18): a click on the trajectory means the nearest scan along it.
+    pick = nearestScanOnTrajectory(session, camera, renderer.width(), renderer.height(), pick, px, py);
     applyPick(session, pick, state, commands);
   }
 }

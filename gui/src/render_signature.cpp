@@ -49,7 +49,7 @@ std::uint64_t signatureOf(const Scene& scene, const Eigen::Matrix4f& vp, int wid
   for (const auto& l : scene.points) {
     s.values(l.key, l.revision, reinterpret_cast<std::uintptr_t>(l.points.get()), l.points ? l.points->size() : std::size_t{0});
     s.bytes(l.model.data(), 16 * sizeof(float));
-    s.values(l.color, l.override_color, l.value, l.point_size, l.pick_id);
+    s.values(l.color, l.override_color, l.value, l.point_size, l.pick_id, l.on_top);
   }
   s.value(scene.lines.size());
   for (const auto& l : scene.lines) {

@@ -104,6 +104,38 @@ struct Renderer::Impl {
     tex_height = g.height;
   }
 
+  // Pick display (#18): the on-top point layers' colour, whole and without depth test, after
+  // the others (also on a refinement frame: its new points would cover them). Their pick ids
+  // were drawn in the others' pass as without the highlight (budget, depth), so a highlighted
+  // scan does not hide the scans under it from the next pick.
+  void drawOnTopPoints(const Scene& scene, FrameStats& stats) {
+    const GLenum color_only[] = {GL_COLOR_ATTACHMENT0};
+    glDrawBuffers(1, color_only);
+    glDisable(GL_DEPTH_TEST);
+    for (const auto& layer : scene.points) {
+      if (!layer.on_top || !layer.points || layer.points->empty()) continue;
+      GpuBuffer& b = point_buffers[layer.key];
+      if (!b.vao || b.revision != layer.revision || b.count != layer.points->size()) {
+        uploadPoints(b, *layer.points);
+        b.revision = layer.revision;
+        ++stats.layers_uploaded;
+      }
+      b.used = true;
+      glUniform1i(points.at("u_coloring"), layer.override_color ? 2 : static_cast<int>(scene.coloring));
+      const Eigen::Vector4f c = toFloatColor(layer.color);
+      glUniform4f(points.at("u_color"), c.x(), c.y(), c.z(), c.w());
+      glUniform1f(points.at("u_value"), layer.value);
+      glUniform1f(points.at("u_point_size"), layer.point_size);
+      glUniform1i(points.at("u_pick_id"), layer.pick_id);
+      glUniformMatrix4fv(points.at("u_model"), 1, GL_FALSE, layer.model.data());
+      glBindVertexArray(b.vao);
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(b.count));
+      stats.points_drawn += b.count;
+      stats.points_on_top += b.count;
+    }
+    glEnable(GL_DEPTH_TEST);
+  }
+
   void placeGrid(const GridLayer& g) {
     // The quad: the cells' corners rotated by origin_yaw about the origin (map_server's pose).
     const float c = static_cast<float>(std::cos(g.origin_yaw)), s = static_cast<float>(std::sin(g.origin_yaw));
@@ -170,7 +202,11 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
   if (options.max_points > 0 && (budget == 0 || options.max_points < budget)) budget = options.max_points;
   const std::uint64_t signature = signatureOf(scene, camera.viewProjection(w, h), w, h, options.write_pick_ids);
   const std::size_t total = scene.totalPoints();
-  double keep = (budget > 0 && total > budget) ? static_cast<double>(budget) / static_cast<double>(total) : 1.0;
+  // Pick display (#18): on-top layers are drawn whole; the budget thins the rest.
+  std::size_t on_top_points = 0;
+  for (const auto& layer : scene.points) on_top_points += layer.on_top && layer.points ? layer.points->size() : 0;
+  const std::size_t thinned = total - on_top_points;
+  double keep = (budget > 0 && thinned > budget) ? static_cast<double>(budget) / static_cast<double>(thinned) : 1.0;
   const bool same_base = d.has_last && d.fbo && d.width == w && d.height == h && signature == d.last_signature;
   if (options.reuse_unchanged && same_base && keep == d.last_keep) {
     stats = d.last_stats;
@@ -183,10 +219,10 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
   // A refinement: the same picture with more of every layer's points, drawn on top of the last
   // frame (no clear, no grid, no depth-tested lines), then the on-top lines again over them.
   bool refine = false;
-  if (options.refine_step > 0 && same_base && keep > d.last_keep && total > 0) {
-    const double points = d.last_keep * static_cast<double>(total) + static_cast<double>(options.refine_step);
-    if (points < keep * static_cast<double>(total)) {  // else the step reaches the budget: exactly it
-      keep = points / static_cast<double>(total);
+  if (options.refine_step > 0 && same_base && keep > d.last_keep && thinned > 0) {
+    const double points = d.last_keep * static_cast<double>(thinned) + static_cast<double>(options.refine_step);
+    if (points < keep * static_cast<double>(thinned)) {  // else the step reaches the budget: exactly it
+      keep = points / static_cast<double>(thinned);
       budget = static_cast<std::size_t>(points);
     }
     refine = true;
@@ -249,7 +285,7 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
   glUniform2f(d.points.at("u_range"), range->x(), range->y());
   glUniform1f(d.points.at("u_clip_above"), scene.clip_above);
   for (const auto& layer : scene.points) {
-    if (!layer.points || layer.points->empty()) continue;
+    if (!layer.points || layer.points->empty() || (layer.on_top && !options.write_pick_ids)) continue;
     GpuBuffer& b = d.point_buffers[layer.key];
     if (!b.vao || b.revision != layer.revision || b.count != layer.points->size()) {
       d.uploadPoints(b, *layer.points);
@@ -269,9 +305,18 @@ FrameStats Renderer::render(const Scene& scene, const OrbitCamera& camera, int w
     glBindVertexArray(b.vao);
     const std::size_t first = refine ? std::min(b.count, static_cast<std::size_t>(std::ceil(d.last_keep * static_cast<double>(b.count)))) : 0;
     const std::size_t last = std::min(n, b.count);
+    // Pick display (#18): an on-top layer's ids only here (its colour comes whole, at the end).
+    const GLenum id_only[] = {GL_NONE, GL_COLOR_ATTACHMENT1};
+    if (layer.on_top) glDrawBuffers(2, id_only);
     if (last > first) glDrawArrays(GL_POINTS, static_cast<GLint>(first), static_cast<GLsizei>(last - first));
+    if (layer.on_top) {
+      glDrawBuffers(2, buffers);
+      continue;
+    }
     stats.points_drawn += std::min(n, b.count);
   }
+  d.drawOnTopPoints(scene, stats);
+  glDrawBuffers(options.write_pick_ids ? 2 : 1, buffers);
 
   // Lines and markers; the "on top" layers last, without depth test.
   glUseProgram(d.lines.id);

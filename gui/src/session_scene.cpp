@@ -26,6 +26,15 @@ Rgba scanColor(std::size_t index) {
   return {c(r), c(g), c(b), 255};
 }
 
+// Pick display (#18): the first pick of "Add loop" magenta, the second (or the selected scan
+// beside a pick) cyan; a selected scan alone magenta. Everything else is dimmed.
+bool pickDisplayActive(const SceneOptions& o) { return !o.marked_scans.empty() || o.selected_scan.has_value(); }
+Rgba pickDisplayColor(const SceneOptions& o, session::ScanId id) {
+  const auto it = std::find(o.marked_scans.begin(), o.marked_scans.end(), id);
+  if (it != o.marked_scans.end()) return it == o.marked_scans.begin() ? palette::kSelectionFrom : palette::kSelectionTo;
+  return o.marked_scans.empty() ? palette::kSelectionFrom : palette::kSelectionTo;
+}
+
 }  // namespace
 
 const char* viewName(View view) {
@@ -222,11 +231,13 @@ Scene buildStaticScene(const Session& session, const DisplayCloudCache& clouds, 
       } else if (std::find(options.marked_scans.begin(), options.marked_scans.end(), scan.id) != options.marked_scans.end() ||
                  (options.selected_scan && *options.selected_scan == scan.id)) {
         layer.override_color = true;
-        layer.color = palette::kSelectionFrom;
-      } else if (selected) {
+        layer.color = pickDisplayColor(options, scan.id);
+      } else if (selected || pickDisplayActive(options)) {
         layer.override_color = true;  // the rest recedes so the pair stands out
         layer.color = palette::kDimmedPoints;
       }
+      // Pick display (#18): the selected loop's pair, the picks and the selected scan drawn whole, on top.
+      layer.on_top = layer.override_color && layer.color != palette::kDimmedPoints;
       const double z = pose->translation().z();
       z_min = std::min(z_min, z);
       z_max = std::max(z_max, z);

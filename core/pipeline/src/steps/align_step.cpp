@@ -37,6 +37,9 @@ class AlignStep : public Step {
     StepResult result;
     result.summary.figures = {{"loop", loop_},           {"usable", r.usable()},  {"fitness", r.fitness},
                               {"inlier_rmse", r.inlier_rmse}, {"iterations", r.iterations}, {"method", r.method}};
+    // What the GUI's loop workbench shows beside fitness and RMSE (#18).
+    result.summary.figures["inliers"] = r.inliers;
+    result.summary.figures["information_diagonal"] = std::vector<double>(r.information.diagonal().data(), r.information.diagonal().data() + 6);
     if (!r.usable()) {
       // Nothing to change: the loop keeps its measurement, and the summary says why.
       result.summary.text = label + " not applied: " + r.summary();

@@ -152,6 +152,7 @@ class GuiApp {
   std::chrono::steady_clock::time_point dirty_since_{};
   bool recover_possible_ = false;  // what the open prompt offers can be recovered
   std::vector<KeyPress> key_presses_;  // onKey's presses since the last frame
+  LoopWorkbenchView workbench_view_;   // loop workbench (#18): its scene and the camera it restores
   int quiet_frames_ = 0;               // frames in a row that changed nothing (wantsToWait)
 };
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mapstation/gui/loop_workbench.hpp"  // loop workbench (#18)
 #include "mapstation/gui/map_editor_ui.hpp"
 // Measure and per-scan show / hide / isolate (#18).
 #include "mapstation/gui/measure_tool.hpp"
@@ -97,6 +98,8 @@ struct PanelState {
   bool adding_loop = false;
   std::vector<session::ScanId> add_loop_picks;
   int loop_filter = 0;  // 0 all, 1 proposed, 2 accepted, 3 rejected
+  // Loop workbench (#18): the loop open in it, its nudge, Align run and figures.
+  LoopWorkbenchState workbench;
 
   // Session panel.
   std::string open_path;

@@ -20,6 +20,7 @@ struct FrameStats {
   bool reused = false;  // nothing changed (RenderOptions::reuse_unchanged): the last frame was kept
   std::size_t budget = 0;  // the point budget drawn with (0: every point)
   bool refined = false;    // RenderOptions::refine_step: only points added to the last frame were drawn
+  std::size_t points_on_top = 0;  // of points_drawn, in PointLayer::on_top layers (drawn whole)
 };
 
 struct RenderOptions {

@@ -35,6 +35,9 @@ struct PointLayer {
   float value = 0.0f;                  // PointColoring::Correction: metres
   float point_size = 2.0f;
   std::int32_t pick_id = 0;
+  // Pick display (#18): drawn whole whatever the point budget (the budget thins the other
+  // layers only) and over them (no depth test): the picked and the selected scans.
+  bool on_top = false;
 };
 
 struct LineVertex {
