@@ -169,6 +169,7 @@ void drawLoopPanel(const PanelContext& c, PanelState& state, UiCommands& command
       state.adding_loop = false;
       state.add_loop_picks.clear();
     }
+    record(state, "loops/cancel_add");
   }
   ImGui::PopID();
 }

@@ -159,10 +159,10 @@ void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands
     ImGui::SetNextItemWidth(120.f);
     const std::string id = std::string("##nudge") + std::to_string(i);
     ImGui::InputFloat(id.c_str(), &wb.nudge[i], steps[i], steps[i] * 10.f, i == 3 ? "%.1f" : "%.3f");
+    record(state, std::string("workbench/nudge_") + "xyzw"[i]);  // the field and its - + buttons
     wb.nudge[i] = std::clamp(wb.nudge[i], i == 3 ? -180.f : -20.f, i == 3 ? 180.f : 20.f);
     ImGui::SameLine();
     ImGui::TextUnformatted(names[i]);
-    record(state, std::string("workbench/nudge_") + "xyzw"[i]);
   }
   if (ImGui::Button("Reset nudge")) wb.nudge = {0.f, 0.f, 0.f, 0.f};
   record(state, "workbench/reset_nudge");
