@@ -88,7 +88,7 @@ void drawFigures(const LoopWorkbenchState& wb) {
     return;
   }
   const auto& f = wb.figures;
-  ImGui::Text("%s: fitness %.3f, inlier RMSE %.4f m, %d iterations (%s)",
+  ImGui::TextWrapped("%s: fitness %.3f, inlier RMSE %.4f m, %d iterations (%s)",
               f.value("usable", false) ? "usable" : "not usable", f.value("fitness", 0.0), f.value("inlier_rmse", 0.0),
               f.value("iterations", 0), f.value("method", std::string("?")).c_str());
   if (f.contains("inliers")) ImGui::Text("inliers %lld", static_cast<long long>(f.value("inliers", 0ll)));

@@ -280,7 +280,8 @@ TEST(LoopWorkbench, ANudgeMovesTheAlignStartAndTheFiguresShowBeforeAccept) {
   EXPECT_GT(wb.figures.value("fitness", 0.0), 0.5);
   EXPECT_LT(wb.figures.value("inlier_rmse", 1.0), 0.05);
   ASSERT_TRUE(wb.figures.contains("information_diagonal"));
-  EXPECT_GT(wb.figures["information_diagonal"][0].get<double>(), 0.0);
+  ASSERT_EQ(wb.figures["information_diagonal"].size(), 6u);
+  for (const auto& v : wb.figures["information_diagonal"]) EXPECT_GT(v.get<double>(), 0.0) << "an information matrix's diagonal";
   EXPECT_TRUE(d.has("workbench/figures"));
   const auto& m = d.app->session().findLoop(1)->measurement;
   EXPECT_LT(m.translation().norm(), 0.01);
@@ -362,8 +363,8 @@ TEST(LoopWorkbench, CtrlDragNudgesTheSourceAndAcceptAppliesIt) {
 }
 
 // screenshots/loop_workbench.png: the workbench on a copy of the demo garage session
-// (MAPSTATION_WORKBENCH_DEMO=<copy>, MAPSTATION_WORKBENCH_SCREENSHOT=<png>): its first loop,
-// nudged, aligned, the result shown.
+// (MAPSTATION_WORKBENCH_DEMO=<copy>, MAPSTATION_WORKBENCH_SCREENSHOT=<png>): its accepted loop,
+// nudged 10 cm, aligned, the result shown.
 TEST(LoopWorkbench, DemoScreenshot) {
   const char* demo = std::getenv("MAPSTATION_WORKBENCH_DEMO");
   const char* png = std::getenv("MAPSTATION_WORKBENCH_SCREENSHOT");
@@ -376,7 +377,14 @@ TEST(LoopWorkbench, DemoScreenshot) {
   }
   d.frames(2);
   ASSERT_FALSE(d.app->session().loop_closures.empty());
-  const session::LoopId id = d.app->session().loop_closures.front().id;
+  // The first accepted loop (the demo's real one), else the first.
+  session::LoopId id = d.app->session().loop_closures.front().id;
+  for (const auto& loop : d.app->session().loop_closures) {
+    if (loop.status == LoopStatus::Accepted) {
+      id = loop.id;
+      break;
+    }
+  }
   ASSERT_TRUE(d.click("loops/row/" + std::to_string(id)));
   ASSERT_TRUE(d.click("workbench/open"));
   d.frames(3);

@@ -39,7 +39,8 @@ class AlignStep : public Step {
                               {"inlier_rmse", r.inlier_rmse}, {"iterations", r.iterations}, {"method", r.method}};
     // What the GUI's loop workbench shows beside fitness and RMSE (#18).
     result.summary.figures["inliers"] = r.inliers;
-    result.summary.figures["information_diagonal"] = std::vector<double>(r.information.diagonal().data(), r.information.diagonal().data() + 6);
+    const geometry::Vector6d information_diagonal = r.information.diagonal();
+    result.summary.figures["information_diagonal"] = std::vector<double>(information_diagonal.data(), information_diagonal.data() + 6);
     if (!r.usable()) {
       // Nothing to change: the loop keeps its measurement, and the summary says why.
       result.summary.text = label + " not applied: " + r.summary();
