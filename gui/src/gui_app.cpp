@@ -112,6 +112,7 @@ void GuiApp::setSession(session::Session session) {
   state_.selected_loop.reset();
   state_.selected_scan.reset();
   state_.adding_loop = false;
+  state_.workbench = LoopWorkbenchState{};  // loop workbench (#18): closed with the old session
   state_.options_text.clear();
   setMeasureActive(state_.measure, false);  // Measure and scan visibility (#18) belong to the old session
   state_.scan_visibility.showAll();

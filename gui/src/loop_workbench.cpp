@@ -3,6 +3,8 @@
 #include "mapstation/gui/loop_workbench.hpp"
 
 #include <imgui.h>
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key numbers (Esc leaves the workbench)
 
 #include <algorithm>
 #include <cmath>
@@ -139,6 +141,13 @@ void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands
   ImGui::SameLine();
   ImGui::TextColored(ImVec4(0, 0.9f, 1, 1), "source scan %lld", static_cast<long long>(open->to));
   followAlign(c, state, commands, *open);
+  // An undo (or redo) took the aligned measurement away: the result no longer describes the loop.
+  if (wb.align_result && !wb.align_requested && !open->measurement.matrix().isApprox(
+                                                     Eigen::Map<const Eigen::Matrix4d>(wb.align_result->data()), 1e-12)) {
+    wb.align_result.reset();
+    wb.figures = nullptr;
+    wb.align_message = "the aligned measurement was undone";
+  }
 
   // Before / after the ICP: the start guess or the result (only once there is one).
   const bool has_result = wb.align_result.has_value();
@@ -199,8 +208,10 @@ void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands
   record(state, "workbench/reject");
   ImGui::EndDisabled();
   ImGui::SameLine();
-  if (ImGui::Button("Leave")) close(wb);  // the nudge not applied is dropped
+  const bool escape = std::any_of(c.keys.begin(), c.keys.end(), [](const KeyPress& k) { return k.key == GLFW_KEY_ESCAPE; });
+  if (ImGui::Button("Leave") || escape) close(wb);  // the nudge not applied is dropped
   record(state, "workbench/leave");
+  tooltip("back to the map, the view as it was (Esc); a nudge not applied is dropped");
   ImGui::Separator();
   ImGui::PopID();
 }

@@ -318,6 +318,37 @@ TEST(LoopWorkbench, ANudgeMovesTheAlignStartAndTheFiguresShowBeforeAccept) {
   EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(guess));
 }
 
+TEST(LoopWorkbench, UndoingTheAlignDropsItsFiguresAndEscLeaves) {
+  const auto dir = test::freshTempDir("wb_undo_esc");
+  const session::Pose3 guess = offGuess();
+  test::makeGuiTestSession(dir, 3, 1, [&guess](session::Session& s) { s.loop_closures[0].measurement = guess; });
+  Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.click("loops/row/1");
+  const OrbitCamera before = d.app->camera();
+  ASSERT_TRUE(d.click("workbench/open"));
+  d.frames(3);
+  ASSERT_TRUE(d.click("workbench/align"));  // no nudge: from the loop's measurement, one undo
+  waitForAlign(d);
+  ASSERT_TRUE(d.app->state().workbench.figures.is_object());
+  ASSERT_TRUE(d.app->state().workbench.align_result);
+  const Eigen::Matrix4d start = Eigen::Map<const Eigen::Matrix4d>(d.app->state().workbench.align_start->data());
+  EXPECT_TRUE(start.isApprox(guess.matrix(), 1e-12));
+  EXPECT_EQ(d.app->stack().undoLabel(), "align loop 1");
+  d.key(GLFW_KEY_Z, true);
+  d.frames(1);
+  EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(guess));
+  EXPECT_FALSE(d.app->state().workbench.align_result) << "the figures no longer describe the loop";
+  EXPECT_FALSE(d.app->state().workbench.figures.is_object());
+  EXPECT_TRUE(d.app->state().workbench.loop);
+  d.key(GLFW_KEY_ESCAPE);
+  d.frames(2);
+  EXPECT_FALSE(d.app->state().workbench.loop);
+  EXPECT_TRUE(d.app->camera().target.isApprox(before.target));
+  EXPECT_FLOAT_EQ(d.app->camera().distance, before.distance);
+}
+
 TEST(LoopWorkbench, CtrlDragNudgesTheSourceAndAcceptAppliesIt) {
   const auto dir = test::freshTempDir("wb_drag");
   test::makeGuiTestSession(dir, 3, 1);
