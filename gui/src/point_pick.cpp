@@ -7,7 +7,8 @@ namespace mapstation::gui {
 
 std::size_t DrawnPoints::totalPoints() const {
   std::size_t n = 0;
-  for (const auto& layer : layers) n += layer.points ? layer.points->size() : 0;
+  // Pick display (#18): on-top layers are drawn whole, outside the budget (renderer.cpp).
+  for (const auto& layer : layers) n += layer.points && !layer.on_top ? layer.points->size() : 0;
   return n;
 }
 
@@ -56,7 +57,7 @@ std::optional<PointPick> pickDrawnPoint(const DrawnPoints& drawn, const Eigen::V
     const PointLayer& layer = drawn.layers[li];
     if (!layer.points || layer.points->empty()) continue;
     const DisplayPoints& pts = *layer.points;
-    const std::size_t n = drawnPrefix(pts.size(), drawn.budget, total);
+    const std::size_t n = layer.on_top ? pts.size() : drawnPrefix(pts.size(), drawn.budget, total);  // pick display (#18)
     const Eigen::Matrix4f mvp = vp * layer.model;
     const float half = 0.5f * std::max(1.f, layer.point_size);
     for (std::size_t i = 0; i < n; ++i) {

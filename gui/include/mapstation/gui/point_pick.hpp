@@ -26,7 +26,7 @@ struct DrawnPoints {
   int width = 0, height = 0;  // framebuffer pixels
 
   bool empty() const { return layers.empty() || width <= 0 || height <= 0; }
-  std::size_t totalPoints() const;
+  std::size_t totalPoints() const;  // of the layers the budget thins (not PointLayer::on_top)
 };
 
 DrawnPoints drawnPointsOf(const Scene& scene, const OrbitCamera& camera, int width, int height, std::size_t budget);
