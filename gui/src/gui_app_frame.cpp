@@ -106,7 +106,9 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   const bool cropping = has_session_ && !editing && state_.crop.active;
   if (cropping && (!io.WantCaptureMouse || crop_->dragging())) crop_->handleInput(camera_, w, h, state_);
   if (has_session_) crop_->takeRequests(jobs_->running(), state_, commands);
-  if (has_session_ && !editing && !cropping && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
+  // Loop workbench (#18): Ctrl+drag nudges its source scan instead of moving the camera.
+  const bool nudging = has_session_ && !editing && !cropping && !io.WantCaptureMouse && handleLoopWorkbenchDrag(session_, state_, camera_, h);
+  if (has_session_ && !editing && !cropping && !nudging && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   // Measure (#18): in measure mode a click picks a drawn map point; its window and labels (not while cropping).
   if (has_session_) drawMeasureTool(session_, state_, camera_, w, h, !editing && !cropping && !io.WantCaptureMouse);
   ImGui::Render();
@@ -116,6 +118,10 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
 const Scene& GuiApp::sceneForFrame() {
   static const Scene kNoScene;
   const Scene* scene = &kNoScene;
+  // Loop workbench (#18): while a loop is open in it, its two scans alone replace the map.
+  if (has_session_) {
+    if (const Scene* workbench = workbench_view_.update(session_, clouds_, state_, camera_)) return *workbench;
+  }
   if (has_session_) {
     // The grid shown is the session's (edits not saved yet included). The scene cache gets it once
     // per grid (layout, bounds, height); the cells drawn are the editor's view layer, updated in

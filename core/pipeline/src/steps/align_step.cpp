@@ -37,6 +37,10 @@ class AlignStep : public Step {
     StepResult result;
     result.summary.figures = {{"loop", loop_},           {"usable", r.usable()},  {"fitness", r.fitness},
                               {"inlier_rmse", r.inlier_rmse}, {"iterations", r.iterations}, {"method", r.method}};
+    // What the GUI's loop workbench shows beside fitness and RMSE (#18).
+    result.summary.figures["inliers"] = r.inliers;
+    const geometry::Vector6d information_diagonal = r.information.diagonal();
+    result.summary.figures["information_diagonal"] = std::vector<double>(information_diagonal.data(), information_diagonal.data() + 6);
     if (!r.usable()) {
       // Nothing to change: the loop keeps its measurement, and the summary says why.
       result.summary.text = label + " not applied: " + r.summary();
