@@ -50,8 +50,8 @@ endif()
 add_dependencies(gui_make_test_session mapstation)
 
 if(MAPSTATION_BUILD_BENCHMARKS)
-  add_executable(gui_bench gui_bench.cpp)
-  target_link_libraries(gui_bench PRIVATE mapstation_gui)
+  add_executable(gui_bench gui_bench.cpp gui_bench_response.cpp)
+  target_link_libraries(gui_bench PRIVATE mapstation_gui mapstation_imgui_backends)
   target_compile_options(gui_bench PRIVATE ${MAPSTATION_WARNINGS})
 endif()
 # The option widgets drawn from the steps' option tables, on a headless ImGui context.

@@ -23,6 +23,11 @@
 
 using namespace mapstation::gui;
 
+// gui_bench_response.cpp: input to visible change, idle CPU (window and headless loop).
+void benchClickToVisible(GuiApp& app, const OrbitCamera& start);
+std::string benchIdleWindow(const std::filesystem::path& session, double settle_s, double sample_s);
+void benchIdleHeadless(GuiApp& app, double sample_s);
+
 namespace {
 
 // A garage-like map: `total` points in scans of 24k (the Avia scan size), spread over 40 x 30 m.
@@ -233,6 +238,8 @@ void benchGuiFrames(mapstation::gui::GlContext& context) {
                 app.lastFrame().points_drawn, app.lastFrame().layers_uploaded);
   }
   benchGuiOnDemand(app, start, scans);
+  benchClickToVisible(app, start);
+  benchIdleHeadless(app, 10.0);
   app.state().adaptive_budget = false;
   app.state().render_on_demand = false;
   // The scene on its own: rebuilt every frame (before the cache) and through the cache.
@@ -342,6 +349,8 @@ int main(int argc, char** argv) {
   const int width = 1280, height = 720;
   const std::vector<std::size_t> budgets = {0, 1500000, 300000, 150000};  // 0: every point; 150k is the GUI default
   const std::vector<std::size_t> sizes = {150000, 1000000, 10000000};
+  // The idle window first: it forks, before this process starts any thread (printed at the end).
+  const std::string idle_window = benchIdleWindow(makeBenchSession(12), 12.0, 10.0);
   auto context = makeOsMesaContext(width, height);
   Renderer renderer;
   std::printf("renderer=%s\nsize=%dx%d\npoint_size=2\nbudgets=0(all),1500000,300000,150000\n"
@@ -432,5 +441,6 @@ int main(int argc, char** argv) {
                 rest_frames > 0 ? rest_sum / rest_frames : 0.0, "-", rest.points_drawn, rest_frames, rest_worst);
   }
   benchGuiFrames(*context);
+  std::printf("%s", idle_window.c_str());
   return 0;
 }
