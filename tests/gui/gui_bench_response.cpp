@@ -24,6 +24,7 @@
 #include <GLFW/glfw3.h>  // key numbers (the headless platform maps keys like the GLFW backend)
 
 #include "mapstation/gui/gui_app.hpp"
+#include "mapstation/gui/pick_id.hpp"
 
 using namespace mapstation::gui;
 using Clock = std::chrono::steady_clock;
@@ -120,9 +121,20 @@ void benchClickToVisible(GuiApp& app, const OrbitCamera& start) {
   printLatency("colouring height -> intensity", colour, "set between frames as the colour combo's choice does");
   // A click on the map (press, then release a frame later): the scan under it is selected and
   // drawn in the selection colour.
+  // Where a scan's point is drawn (not the grid under the points): the first such pixel right of the panel.
+  ImVec2 at(840.f, 300.f);
+  bool found = false;
+  for (int y = 100; y < 500 && !found; y += 10) {
+    for (int x = 520; x < 1200 && !found; x += 10) {
+      if (app.renderer().pick(x, y).kind == PickKind::Scan) {
+        at = ImVec2(static_cast<float>(x), static_cast<float>(y));
+        found = true;
+      }
+    }
+  }
   for (int i = 0; i < trials; ++i) {
     trial(app, pick, [&] {
-      io.MousePos = ImVec2(840.f, 300.f);
+      io.MousePos = at;
       io.MouseDown[0] = true;
       app.frame();
       io.MouseDown[0] = false;
@@ -130,7 +142,7 @@ void benchClickToVisible(GuiApp& app, const OrbitCamera& start) {
     key(GLFW_KEY_ESCAPE);  // selection cleared
     settle(app);
   }
-  printLatency("click on the map: scan selected", pick, "mouse press, release the next frame");
+  printLatency("click on the map: scan selected", pick, "mouse press (one frame), then release; frames after the press");
 }
 
 namespace {
