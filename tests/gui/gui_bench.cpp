@@ -25,6 +25,7 @@ using namespace mapstation::gui;
 
 // gui_bench_response.cpp: input to visible change, idle CPU (window and headless loop).
 void benchClickToVisible(GuiApp& app, const OrbitCamera& start);
+void benchOrbitBudgets(GuiApp& app, const OrbitCamera& start);
 std::string benchIdleWindow(const std::filesystem::path& session, double settle_s, double sample_s);
 void benchIdleHeadless(GuiApp& app, double sample_s);
 
@@ -239,6 +240,7 @@ void benchGuiFrames(mapstation::gui::GlContext& context) {
   }
   benchGuiOnDemand(app, start, scans);
   benchClickToVisible(app, start);
+  benchOrbitBudgets(app, start);
   benchIdleHeadless(app, 10.0);
   app.state().adaptive_budget = false;
   app.state().render_on_demand = false;

@@ -145,6 +145,60 @@ void benchClickToVisible(GuiApp& app, const OrbitCamera& start) {
   printLatency("click on the map: scan selected", pick, "mouse press (one frame), then release; frames after the press");
 }
 
+// Orbiting the GUI (5 px a frame) at the default budget (150k, adaptive while moving, as the GUI
+// starts) and at the full budget (every point: the slider's 20 M, adaptive off), with nothing else
+// running and while a job (odometry) runs on the worker thread beside it.
+void benchOrbitBudgets(GuiApp& app, const OrbitCamera& start) {
+  std::printf("\n%-44s %-26s %9s %9s %9s %9s %16s\n", "orbit (gui, 287k pts)", "budget", "frame_ms", "p90_ms", "worst_ms", "fps",
+              "drawn");
+  const int frames = 20;
+  for (const bool job : {false, true}) {
+    for (const bool full : {false, true}) {
+      app.state().render_on_demand = true;
+      app.state().adaptive_budget = !full;
+      app.state().point_budget = full ? 20000000 : 150000;
+      app.camera() = start;
+      settle(app);
+      for (int i = 0; i < 6; ++i) {  // the adaptive budget settles over the first moving frames
+        app.camera().orbit(-5.f, 0.f);
+        app.frame();
+      }
+      if (job && !app.jobs().start("odometry", app.session()).empty()) {
+        std::printf("%-44s (no job could start)\n", "");
+        continue;
+      }
+      std::vector<double> times;
+      std::size_t drawn_min = ~std::size_t{0}, drawn_max = 0;
+      for (int f = 0; f < frames; ++f) {
+        const auto t = Clock::now();
+        app.camera().orbit(5.f, 0.f);
+        app.frame();
+        (void)app.renderer().pick(0, 0);
+        times.push_back(msBetween(t, Clock::now()));
+        drawn_min = std::min(drawn_min, app.lastFrame().points_drawn);
+        drawn_max = std::max(drawn_max, app.lastFrame().points_drawn);
+      }
+      const bool still = !job || app.jobs().running();
+      app.jobs().cancel();
+      app.jobs().wait();
+      for (int i = 0; i < 3; ++i) app.frame();
+      double sum = 0;
+      for (double t : times) sum += t;
+      std::sort(times.begin(), times.end());
+      const double mean = sum / frames;
+      char label[64], drawn[48];
+      std::snprintf(label, sizeof label, "%s%s", full ? "full: every point (20M), fixed" : "default: 150k, adaptive 35 ms",
+                    job ? ", job runs" : "");
+      std::snprintf(drawn, sizeof drawn, "%zu-%zu", drawn_min, drawn_max);
+      std::printf("%-44s %-26s %9.1f %9.1f %9.1f %9.1f %16s%s\n", job ? "while odometry runs" : "nothing else running", label, mean,
+                  times[static_cast<std::size_t>(0.9 * (frames - 1))], times.back(), 1000.0 / mean, drawn,
+                  still ? "" : "  (the job ended within the row)");
+    }
+  }
+  app.state().point_budget = 150000;
+  app.state().adaptive_budget = true;
+}
+
 namespace {
 
 // utime + stime of a process, in clock ticks (/proc/PID/stat fields 14 and 15).
