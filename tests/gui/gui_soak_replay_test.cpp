@@ -71,7 +71,9 @@ TEST(GuiSoakReplay, TheIssueSequenceBeforeTheCrash) {
   EXPECT_EQ(st.point_size, 6.0f) << "clamped to the slider's range";
   soak.checkConsistent();
 
-  // Posegraph, then refine three times: applied, refused (a stroke while it runs), cancelled.
+  // Posegraph, then refine three times: applied, refused (a stroke while it runs), cancelled. The
+  // runs to apply start at once; the one to refuse 2 s late, the one to cancel when cancelled.
+  setStepDelay(0);
   ASSERT_TRUE(soak.runStep("posegraph"));
   soak.waitForJob();
   soak.scanLog();
@@ -80,6 +82,7 @@ TEST(GuiSoakReplay, TheIssueSequenceBeforeTheCrash) {
   soak.waitForJob();
   soak.scanLog();
   const int applied = soak.counts.jobs_applied;
+  setStepDelay(2000);
   soak.refuseJob("refine");
   soak.scanLog();
   EXPECT_EQ(soak.counts.jobs_refused, 1) << "the refine under a grid stroke";
