@@ -170,7 +170,10 @@ void Soak::scanLog() {
     if (t.find(" done in ") != std::string::npos) ++counts.jobs_applied;
     if (t.find(" was cancelled") != std::string::npos) ++counts.jobs_cancelled;
     if (t.find("its result was not applied") != std::string::npos) ++counts.jobs_refused;
-    if (t.find(" failed: ") != std::string::npos && t.rfind("autosave", 0) != 0) ++counts.jobs_failed;
+    if (t.find(" failed: ") != std::string::npos && t.rfind("autosave", 0) != 0) {
+      ++counts.jobs_failed;
+      std::printf("[gui soak] after \"%s\": %s\n", last_action.c_str(), t.c_str());  // what failed, and why
+    }
     if (t.rfind("recovered the session", 0) == 0) ++counts.recovered;
   }
 }
