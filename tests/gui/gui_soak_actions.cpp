@@ -582,10 +582,14 @@ void Soak::randomAction() {
     case 6: {
       const std::string step = steps[pick(static_cast<int>(std::size(steps)))];
       last_action = "run " + step;
+      // One run in three is cancelled: posegraph and refine then wait until it reaches them.
+      const bool cancel = pick(3) == 0;
+      if (cancel) setStepDelay(30000);
       runStep(step);
-      if (pick(3) == 0) {
+      if (cancel) {
         timePasses(pick(4));
         cancelJob();
+        setStepDelay(2000);
       }
       break;
     }
