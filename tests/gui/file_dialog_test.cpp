@@ -140,9 +140,13 @@ TEST(FileDialogModel, MissingAndUnreadableFoldersAreMessagesAndKeepTheListing) {
   // Root reads a folder of mode 000: the check then runs as "nobody" for the call (seteuid keeps
   // the saved uid, so root comes back).
   const bool as_root = geteuid() == 0;
-  if (as_root) ASSERT_EQ(seteuid(65534), 0);
+  if (as_root) {
+    ASSERT_EQ(seteuid(65534), 0);
+  }
   const bool listed = navigateTo(d, root / "locked");
-  if (as_root) ASSERT_EQ(seteuid(0), 0);
+  if (as_root) {
+    ASSERT_EQ(seteuid(0), 0);
+  }
   EXPECT_FALSE(listed);
   EXPECT_NE(d.error.find("cannot read " + (root / "locked").string()), std::string::npos) << d.error;
   EXPECT_EQ(d.folder, root / "b");
