@@ -7,26 +7,46 @@
 namespace mapstation::planning {
 
 SweptDisc::SweptDisc(int width, int height, double resolution, double radius)
-    : covered_(width, height), res_(resolution), r_cells_(radius / resolution) {}
+    : covered_(width, height), stamped_(width, height), res_(resolution), r_cells_(radius / resolution) {
+  // The disc as one span of cells per row, |dx| <= half_width_[dy + reach]: the same cells the
+  // per-cell test dx^2 + dy^2 <= r^2 selects, computed once instead of at every stamp.
+  const double r = r_cells_ + 0.5;
+  reach_ = static_cast<int>(std::floor(r));
+  const double r2 = r * r + 1e-9;
+  half_width_.resize(2 * reach_ + 1);
+  for (int dy = -reach_; dy <= reach_; ++dy) {
+    int hw = -1;
+    for (int dx = 0; dx <= reach_; ++dx)
+      if (static_cast<double>(dx) * dx + static_cast<double>(dy) * dy <= r2) hw = dx;
+    half_width_[dy + reach_] = hw;
+  }
+}
 
 // The checker's convention: the cell holding the point is marked, and every cell whose centre lies
 // within the radius plus half a cell of a marked cell's centre counts as covered.
 std::size_t SweptDisc::stamp(const Eigen::Vector2d& p, const Mask& count_in) {
-  std::size_t added = 0;
   const int cx = static_cast<int>(std::floor(p.x())), cy = static_cast<int>(std::floor(p.y()));
-  const double r = r_cells_ + 0.5;
-  const int reach = static_cast<int>(std::floor(r));
-  const double r2 = r * r + 1e-9;
-  for (int y = std::max(0, cy - reach); y <= std::min(covered_.height - 1, cy + reach); ++y) {
-    const double dy = y - cy;
-    for (int x = std::max(0, cx - reach); x <= std::min(covered_.width - 1, cx + reach); ++x) {
-      const double dx = x - cx;
-      if (dx * dx + dy * dy > r2) continue;
-      std::uint8_t& c = covered_.at(x, y);
-      if (!c) {
-        c = 1;
-        added += count_in.on(x, y);
-      }
+  // The stamp depends on the marked cell only and marking twice adds nothing: samples half a cell
+  // apart mark most cells several times, so each cell is stamped once.
+  if (stamped_.inside(cx, cy)) {
+    std::uint8_t& s = stamped_.at(cx, cy);
+    if (s) return 0;
+    s = 1;
+  }
+  std::size_t added = 0;
+  const int w = covered_.width;
+  for (int y = std::max(0, cy - reach_); y <= std::min(covered_.height - 1, cy + reach_); ++y) {
+    const int hw = half_width_[y - cy + reach_];
+    if (hw < 0) continue;
+    const int x0 = std::max(0, cx - hw), x1 = std::min(w - 1, cx + hw);
+    if (x0 > x1) continue;
+    std::uint8_t* row = covered_.v.data() + static_cast<std::size_t>(y) * w;
+    const bool same = count_in.width == w && count_in.height == covered_.height;
+    const std::uint8_t* in = same ? count_in.v.data() + static_cast<std::size_t>(y) * w : nullptr;
+    for (int x = x0; x <= x1; ++x) {
+      if (row[x]) continue;
+      row[x] = 1;
+      added += in ? (in[x] != 0) : count_in.on(x, y);
     }
   }
   return added;

@@ -36,18 +36,26 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
     const double dx = std::abs(x - bx), dy = std::abs(y - by);
     return static_cast<float>(std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy));
   };
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  // The open list is a binary heap in a member vector (the same operations as std::priority_queue,
+  // so the same order of expansion) whose memory serves every search.
+  auto& open = open_;
+  open.clear();
+  const std::greater<OpenItem> later;
+  const auto push = [&](OpenItem item) {
+    open.push_back(item);
+    std::push_heap(open.begin(), open.end(), later);
+  };
   const int start = ay * w + ax, goal = by * w + bx;
   stamp_[start] = current_;
   g_[start] = 0.f;
   parent_[start] = -1;
-  open.push({h(ax, ay), start});
+  push({h(ax, ay), start});
   bool found = false;
   std::size_t expanded = 0;
   while (!open.empty()) {
-    const auto [f, idx] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const auto [f, idx] = open.back();
+    open.pop_back();
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
@@ -64,7 +72,7 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
       stamp_[n] = current_;
       g_[n] = ng;
       parent_[n] = idx;
-      open.push({ng + h(nx, ny), n});
+      push({ng + h(nx, ny), n});
     }
   }
   expansions_ += expanded;

@@ -21,7 +21,10 @@ class SweptDisc {
  private:
   std::size_t stamp(const Eigen::Vector2d& p_cells, const Mask& count_in);
   Mask covered_;
+  Mask stamped_;  // cells already stamped as a disc centre
   double res_, r_cells_;
+  int reach_ = 0;
+  std::vector<int> half_width_;  // per row dy of the disc, the largest |dx| in it (-1: none)
 };
 
 struct PathCheck {

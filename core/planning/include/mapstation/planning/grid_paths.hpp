@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "mapstation/planning/configuration_space.hpp"
@@ -50,6 +51,8 @@ class GridPaths {
   std::vector<int> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
+  using OpenItem = std::pair<float, int>;  // (f = g + h, cell)
+  std::vector<OpenItem> open_;
   std::size_t searches_ = 0, expansions_ = 0;
   struct PairHash {
     std::size_t operator()(const std::array<double, 4>& k) const;
