@@ -114,7 +114,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     if (spacing > 0.0) {
       std::vector<Eigen::Vector2d> round = s.path;
       if (roundCorners(round, nullptr, paths, limits).rounded > 0 &&
-          timePath(round, limits).total_time < timePath(s.path, limits).total_time)
+          pathTime(round, limits) < pathTime(s.path, limits))
         s.path = std::move(round);
     }
     const PathTiming timing = timePath(s.path, limits);

@@ -66,7 +66,7 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
       if ((v - window.back()).norm() > 1e-9) window.push_back(v);
     }
     for (std::size_t q = from; q <= to; ++q) window.push_back(p[q]);
-    return timePath(window, limits).total_time;
+    return pathTime(window, limits);
   };
 
   std::size_t k = 1;

@@ -344,7 +344,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       std::vector<std::uint8_t> f;
       std::vector<Vec> p = naiveLanes(cs, paths, angle, spacing, cs.start, f);
       fillIn(cs, paths, p, f, 0.0);
-      const double time = timePath(p, options.limits).total_time;
+      const double time = pathTime(p, options.limits);
       if (time < best) best = time, path = std::move(p), fill = std::move(f), plan.directions = {angle};
     }
     phase("lanes", t);
@@ -479,7 +479,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
             if (chosen.transfers->hasExact(a, b)) continue;
             const auto link = paths.connectCached(chosen.nodes.sweeps[a].path.back(), chosen.nodes.sweeps[b].path.front());
             if (!link) continue;
-            chosen.transfers->setExact(a, b, timePath(*link, options.limits).total_time);
+            chosen.transfers->setExact(a, b, pathTime(*link, options.limits));
             ++added;
           }
           if (added == 0) break;
@@ -527,7 +527,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
         std::vector<Vec> round = done.path;
         std::vector<std::uint8_t> round_fill = done.fill;
         const CornerRoundingResult r = roundCorners(round, &round_fill, paths, options.limits);
-        if (r.rounded > 0 && timePath(round, options.limits).total_time < timePath(done.path, options.limits).total_time) {
+        if (r.rounded > 0 && pathTime(round, options.limits) < pathTime(done.path, options.limits)) {
           done.path = std::move(round);
           done.fill = std::move(round_fill);
           for (PlanCell& pc : done.cells) {
@@ -539,7 +539,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       assembly_s += seconds(tp);
       tp = Clock::now();
       done.fill_in_runs = fillInRounded(done.path, done.fill, done.covered_before);
-      done.time = timePath(done.path, options.limits).total_time;
+      done.time = pathTime(done.path, options.limits);
       fill_s += seconds(tp);
       return done;
     };

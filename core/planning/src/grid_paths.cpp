@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <functional>
 #include <queue>
@@ -36,26 +37,33 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
     const double dx = std::abs(x - bx), dy = std::abs(y - by);
     return static_cast<float>(std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy));
   };
-  // The open list is a binary heap in a member vector (the same operations as std::priority_queue,
-  // so the same order of expansion) whose memory serves every search.
+  // The open list is a binary heap in a member vector whose memory serves every search. An entry
+  // (f, cell) is one 64-bit key, f's bits above the cell: for f >= 0 the integer order is the
+  // (f, cell) order, and no two entries share both, so every heap pops them in the same order.
   auto& open = open_;
   open.clear();
-  const std::greater<OpenItem> later;
-  const auto push = [&](OpenItem item) {
-    open.push_back(item);
+  const std::greater<std::uint64_t> later;
+  const auto push = [&](float f, int cell) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
     std::push_heap(open.begin(), open.end(), later);
   };
   const int start = ay * w + ax, goal = by * w + bx;
   stamp_[start] = current_;
   g_[start] = 0.f;
   parent_[start] = -1;
-  push({h(ax, ay), start});
+  push(h(ax, ay), start);
   bool found = false;
   std::size_t expanded = 0;
   while (!open.empty()) {
     std::pop_heap(open.begin(), open.end(), later);
-    const auto [f, idx] = open.back();
+    const std::uint64_t key = open.back();
     open.pop_back();
+    const int idx = static_cast<int>(key & 0xffffffffu);
+    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
@@ -72,7 +80,7 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
       stamp_[n] = current_;
       g_[n] = ng;
       parent_[n] = idx;
-      push({ng + h(nx, ny), n});
+      push(ng + h(nx, ny), n);
     }
   }
   expansions_ += expanded;

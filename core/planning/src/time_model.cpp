@@ -28,54 +28,88 @@ double segmentTime(double length, double v0, double v1, const KinematicLimits& l
   return (vm - v0) / a + (vm - v1) / a + (length - d_acc - d_dec) / vm;
 }
 
-PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& lim) {
-  PathTiming out;
-  const std::size_t n = path.size();
-  out.t.assign(n, 0.0);
-  out.v.assign(n, 0.0);
-  if (n < 2) return out;
-  // Drop zero-length segments for the geometry, keep the mapping to the original vertices.
+namespace {
+
+// The speed profile of a path: the kept vertices (zero-length segments dropped), their segment
+// lengths and speeds, and the time at each. Buffers are the caller's, so the many small windows
+// the corner rounding times do not allocate.
+struct Profile {
   std::vector<std::size_t> keep;
+  std::vector<double> seg, v, tk;
+  int sharp_turns = 0;
+  double length = 0.0;
+};
+
+void computeProfile(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& lim, Profile& pr) {
+  const std::size_t n = path.size();
+  pr.keep.clear();
+  pr.sharp_turns = 0;
+  pr.length = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (keep.empty() || (path[i] - path[keep.back()]).norm() > 1e-9) keep.push_back(i);
+    if (pr.keep.empty() || (path[i] - path[pr.keep.back()]).norm() > 1e-9) pr.keep.push_back(i);
   }
+  const auto& keep = pr.keep;
   const std::size_t m = keep.size();
-  std::vector<double> seg(m > 0 ? m - 1 : 0);
+  auto& seg = pr.seg;
+  seg.resize(m > 0 ? m - 1 : 0);
   for (std::size_t k = 0; k + 1 < m; ++k) seg[k] = (path[keep[k + 1]] - path[keep[k]]).norm();
   // Speed limit at each kept vertex: 0 at the ends and at sharp turns.
-  std::vector<double> vlim(m, lim.v_max);
-  if (m > 0) vlim[0] = vlim[m - 1] = 0.0;
+  auto& v = pr.v;
+  v.assign(m, lim.v_max);
+  if (m > 0) v[0] = v[m - 1] = 0.0;
   const double sharp = lim.sharp_turn_deg * M_PI / 180.0;
   for (std::size_t k = 1; k + 1 < m; ++k) {
     const Eigen::Vector2d a = path[keep[k]] - path[keep[k - 1]];
     const Eigen::Vector2d b = path[keep[k + 1]] - path[keep[k]];
     const double turn = std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));
     if (turn > sharp) {
-      vlim[k] = 0.0;
-      ++out.sharp_turns;
+      v[k] = 0.0;
+      ++pr.sharp_turns;
     } else if (turn > 1e-6) {
       // The checker's curvature: the turn over the mean of the neighbouring segments (a polyline
       // of equal chords around a circle of radius ρ gives exactly 1/ρ).
       const double curvature = turn / (0.5 * (seg[k - 1] + seg[k]));
-      vlim[k] = std::min(lim.v_max, std::sqrt(lim.a_max / curvature));
+      v[k] = std::min(lim.v_max, std::sqrt(lim.a_max / curvature));
     }
   }
   // Forward (acceleration) and backward (braking) passes.
-  std::vector<double> v = vlim;
   for (std::size_t k = 1; k < m; ++k) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * lim.a_max * seg[k - 1]));
   for (std::size_t k = m - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * lim.a_max * seg[k]));
-  std::vector<double> tk(m, 0.0);
+  auto& tk = pr.tk;
+  tk.assign(m, 0.0);
   for (std::size_t k = 0; k + 1 < m; ++k) {
     tk[k + 1] = tk[k] + segmentTime(seg[k], v[k], v[k + 1], lim);
-    out.length += seg[k];
+    pr.length += seg[k];
   }
+}
+
+}  // namespace
+
+PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& lim) {
+  PathTiming out;
+  const std::size_t n = path.size();
+  out.t.assign(n, 0.0);
+  out.v.assign(n, 0.0);
+  if (n < 2) return out;
+  Profile pr;
+  computeProfile(path, lim, pr);
+  const std::size_t m = pr.keep.size();
   for (std::size_t k = 0, j = 0; k < n; ++k) {
-    while (j + 1 < m && keep[j + 1] <= k) ++j;
-    out.t[k] = tk[j];
-    out.v[k] = v[j];
+    while (j + 1 < m && pr.keep[j + 1] <= k) ++j;
+    out.t[k] = pr.tk[j];
+    out.v[k] = pr.v[j];
   }
-  out.total_time = m > 0 ? tk[m - 1] : 0.0;
+  out.sharp_turns = pr.sharp_turns;
+  out.length = pr.length;
+  out.total_time = m > 0 ? pr.tk[m - 1] : 0.0;
   return out;
+}
+
+double pathTime(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& lim) {
+  if (path.size() < 2) return 0.0;
+  thread_local Profile pr;
+  computeProfile(path, lim, pr);
+  return pr.tk.empty() ? 0.0 : pr.tk.back();
 }
 
 }  // namespace mapstation::planning

@@ -10,7 +10,6 @@
 #include <limits>
 #include <optional>
 #include <unordered_map>
-#include <utility>
 #include <vector>
 
 #include "mapstation/planning/configuration_space.hpp"
@@ -51,8 +50,7 @@ class GridPaths {
   std::vector<int> parent_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t current_ = 0;
-  using OpenItem = std::pair<float, int>;  // (f = g + h, cell)
-  std::vector<OpenItem> open_;
+  std::vector<std::uint64_t> open_;  // A* open list: (f = g + h, cell) packed, see shortestPath
   std::size_t searches_ = 0, expansions_ = 0;
   struct PairHash {
     std::size_t operator()(const std::array<double, 4>& k) const;

@@ -36,5 +36,8 @@ struct PathTiming {
 
 // Times along a polyline (metres). Repeated vertices are allowed (zero-length segments take no time).
 PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& limits);
+// timePath(path, limits).total_time, the same number, without allocating per call (the planner
+// times many small windows and candidate paths).
+double pathTime(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& limits);
 
 }  // namespace mapstation::planning
