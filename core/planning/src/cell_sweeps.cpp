@@ -111,13 +111,17 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     // free space allows (with the rounded U-turns: the cost the tour search sees is the real one).
     // Each corner is judged on a window of the path; the whole sweep keeps the rounding only
     // when the time model drives it faster.
+    PathTiming timing = timePath(s.path, limits);
     if (spacing > 0.0) {
       std::vector<Eigen::Vector2d> round = s.path;
-      if (roundCorners(round, nullptr, paths, limits).rounded > 0 &&
-          pathTime(round, limits) < pathTime(s.path, limits))
-        s.path = std::move(round);
+      if (roundCorners(round, nullptr, paths, limits).rounded > 0) {
+        PathTiming round_timing = timePath(round, limits);
+        if (round_timing.total_time < timing.total_time) {
+          s.path = std::move(round);
+          timing = std::move(round_timing);
+        }
+      }
     }
-    const PathTiming timing = timePath(s.path, limits);
     s.time = timing.total_time;
     s.length = timing.length;
     out.push_back(std::move(s));

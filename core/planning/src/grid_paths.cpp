@@ -25,7 +25,8 @@ bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b
 std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                                     std::size_t max_expansions) {
   ++searches_;
-  const int w = passable_.width;
+  const int w = passable_.width, hgt = passable_.height;
+  const std::uint8_t* pass = passable_.v.data();
   const int ax = static_cast<int>(std::floor(a.x() / res_)), ay = static_cast<int>(std::floor(a.y() / res_));
   const int bx = static_cast<int>(std::floor(b.x() / res_)), by = static_cast<int>(std::floor(b.y() / res_));
   if (!passable_.on(ax, ay) || !passable_.on(bx, by)) return std::nullopt;
@@ -68,14 +69,25 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
     if (++expanded > max_expansions && max_expansions > 0) break;
+    // The 3 x 3 neighbourhood's passability read once (bit k = cell (k % 3 - 1, k / 3 - 1)),
+    // without bounds checks away from the border.
+    unsigned around = 0;
+    if (x > 0 && y > 0 && x + 1 < w && y + 1 < hgt) {
+      const std::uint8_t* row = pass + (idx - w - 1);
+      for (int k = 0; k < 9; ++k) around |= (row[(k / 3) * w + k % 3] != 0 ? 1u : 0u) << k;
+    } else {
+      for (int k = 0; k < 9; ++k) around |= (passable_.on(x + k % 3 - 1, y + k / 3 - 1) ? 1u : 0u) << k;
+    }
+    const float g_here = g_[idx];
     for (int k = 0; k < 9; ++k) {
+      if (k == 4 || !(around >> k & 1u)) continue;
       const int dx = k % 3 - 1, dy = k / 3 - 1;
-      if (dx == 0 && dy == 0) continue;
+      const bool diagonal = dx != 0 && dy != 0;
+      // No corner cutting: both side cells (dx, 0) and (0, dy) passable.
+      if (diagonal && (!(around >> (4 + dx) & 1u) || !(around >> (4 + 3 * dy) & 1u))) continue;
       const int nx = x + dx, ny = y + dy;
-      if (!passable_.on(nx, ny)) continue;
-      if (dx != 0 && dy != 0 && (!passable_.on(x + dx, y) || !passable_.on(x, y + dy))) continue;
       const int n = ny * w + nx;
-      const float ng = g_[idx] + ((dx != 0 && dy != 0) ? static_cast<float>(M_SQRT2) : 1.f);
+      const float ng = g_here + (diagonal ? static_cast<float>(M_SQRT2) : 1.f);
       if (stamp_[n] == current_ && g_[n] <= ng) continue;
       stamp_[n] = current_;
       g_[n] = ng;
