@@ -160,16 +160,30 @@ int CoarseDistances::nodeOf(const Eigen::Vector2d& p) const {
 std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources, float cutoff_m) const {
   std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
   const bool cut = std::isfinite(cutoff_m);
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  // Entries (d, cell) packed as one 64-bit key (d >= 0: the integer order is the pair order, and
+  // no entry is pushed twice), the cheaper comparison of the same Dijkstra.
+  std::vector<std::uint64_t> open;
+  open.reserve(1024);
+  const std::greater<std::uint64_t> later;
+  const auto push = [&](float d, int cell) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
+    std::push_heap(open.begin(), open.end(), later);
+  };
   for (const auto& s : sources) {
     const int n = nodeOf(s);
-    if (n >= 0 && dist[n] > 0.f) dist[n] = 0.f, open.push({0.f, n});
+    if (n >= 0 && dist[n] > 0.f) dist[n] = 0.f, push(0.f, n);
   }
   const float diag = static_cast<float>(cell_m_ * M_SQRT2), straight = static_cast<float>(cell_m_);
   while (!open.empty()) {
-    const auto [d, idx] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const std::uint64_t key = open.back();
+    open.pop_back();
+    const int idx = static_cast<int>(key & 0xffffffffu);
+    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
+    float d;
+    std::memcpy(&d, &bits, sizeof d);
     if (d > dist[idx]) continue;
     if (d >= cutoff_m) break;
     const int x = idx % w_, y = idx / w_;
@@ -180,7 +194,7 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
       const int n = ny * w_ + nx;
       if (!passable_[n]) continue;
       const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
-      if (nd < dist[n]) dist[n] = nd, open.push({nd, n});
+      if (nd < dist[n]) dist[n] = nd, push(nd, n);
     }
   }
   if (cut) {
