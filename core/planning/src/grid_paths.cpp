@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <limits>
 #include <functional>
 #include <queue>
@@ -11,9 +13,14 @@ namespace mapstation::planning {
 
 GridPaths::GridPaths(const Mask& passable, double resolution) : passable_(passable), res_(resolution) {
   const std::size_t n = passable.v.size();
-  g_.resize(n);
-  parent_.resize(n);
-  stamp_.assign(n, 0);
+  // Left uninitialised (g_, parent_) or zeroed by calloc (stamp_, fresh zero pages for a large
+  // grid): a search reads g_ and parent_ only where stamp_ marks them written, and the pages of
+  // cells no search reaches are never touched.
+  cells_ = n;
+  g_.reset(new float[n]);
+  parent_.reset(new int[n]);
+  stamp_.reset(static_cast<std::uint32_t*>(std::calloc(n == 0 ? 1 : n, sizeof(std::uint32_t))));
+  if (!stamp_) throw std::bad_alloc();
 }
 
 bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const {
@@ -31,7 +38,7 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   const int bx = static_cast<int>(std::floor(b.x() / res_)), by = static_cast<int>(std::floor(b.y() / res_));
   if (!passable_.on(ax, ay) || !passable_.on(bx, by)) return std::nullopt;
   if (++current_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    std::fill(stamp_.get(), stamp_.get() + cells_, 0u);
     current_ = 1;
   }
   const auto h = [&](int x, int y) {

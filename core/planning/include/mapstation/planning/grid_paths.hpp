@@ -7,7 +7,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -46,9 +48,13 @@ class GridPaths {
  private:
   const Mask& passable_;
   double res_;
-  std::vector<float> g_;
-  std::vector<int> parent_;
-  std::vector<std::uint32_t> stamp_;
+  struct FreeDeleter {
+    void operator()(std::uint32_t* p) const { std::free(p); }
+  };
+  std::size_t cells_ = 0;
+  std::unique_ptr<float[]> g_;
+  std::unique_ptr<int[]> parent_;
+  std::unique_ptr<std::uint32_t[], FreeDeleter> stamp_;
   std::uint32_t current_ = 0;
   std::vector<std::uint64_t> open_;  // A* open list: (f = g + h, cell) packed, see shortestPath
   std::size_t searches_ = 0, expansions_ = 0;
