@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
 #include <limits>
 #include <functional>
 #include <queue>
@@ -10,9 +13,14 @@ namespace mapstation::planning {
 
 GridPaths::GridPaths(const Mask& passable, double resolution) : passable_(passable), res_(resolution) {
   const std::size_t n = passable.v.size();
-  g_.resize(n);
-  parent_.resize(n);
-  stamp_.assign(n, 0);
+  // Left uninitialised (g_, parent_) or zeroed by calloc (stamp_, fresh zero pages for a large
+  // grid): a search reads g_ and parent_ only where stamp_ marks them written, and the pages of
+  // cells no search reaches are never touched.
+  cells_ = n;
+  g_.reset(new float[n]);
+  parent_.reset(new int[n]);
+  stamp_.reset(static_cast<std::uint32_t*>(std::calloc(n == 0 ? 1 : n, sizeof(std::uint32_t))));
+  if (!stamp_) throw std::bad_alloc();
 }
 
 bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const {
@@ -24,47 +32,74 @@ bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b
 std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                                     std::size_t max_expansions) {
   ++searches_;
-  const int w = passable_.width;
+  const int w = passable_.width, hgt = passable_.height;
+  const std::uint8_t* pass = passable_.v.data();
   const int ax = static_cast<int>(std::floor(a.x() / res_)), ay = static_cast<int>(std::floor(a.y() / res_));
   const int bx = static_cast<int>(std::floor(b.x() / res_)), by = static_cast<int>(std::floor(b.y() / res_));
   if (!passable_.on(ax, ay) || !passable_.on(bx, by)) return std::nullopt;
   if (++current_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
+    std::fill(stamp_.get(), stamp_.get() + cells_, 0u);
     current_ = 1;
   }
   const auto h = [&](int x, int y) {
     const double dx = std::abs(x - bx), dy = std::abs(y - by);
     return static_cast<float>(std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy));
   };
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  // The open list is a binary heap in a member vector whose memory serves every search. An entry
+  // (f, cell) is one 64-bit key, f's bits above the cell: for f >= 0 the integer order is the
+  // (f, cell) order, and no two entries share both, so every heap pops them in the same order.
+  auto& open = open_;
+  open.clear();
+  const std::greater<std::uint64_t> later;
+  const auto push = [&](float f, int cell) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
+    std::push_heap(open.begin(), open.end(), later);
+  };
   const int start = ay * w + ax, goal = by * w + bx;
   stamp_[start] = current_;
   g_[start] = 0.f;
   parent_[start] = -1;
-  open.push({h(ax, ay), start});
+  push(h(ax, ay), start);
   bool found = false;
   std::size_t expanded = 0;
   while (!open.empty()) {
-    const auto [f, idx] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const std::uint64_t key = open.back();
+    open.pop_back();
+    const int idx = static_cast<int>(key & 0xffffffffu);
+    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
     if (++expanded > max_expansions && max_expansions > 0) break;
+    // The 3 x 3 neighbourhood's passability read once (bit k = cell (k % 3 - 1, k / 3 - 1)),
+    // without bounds checks away from the border.
+    unsigned around = 0;
+    if (x > 0 && y > 0 && x + 1 < w && y + 1 < hgt) {
+      const std::uint8_t* row = pass + (idx - w - 1);
+      for (int k = 0; k < 9; ++k) around |= (row[(k / 3) * w + k % 3] != 0 ? 1u : 0u) << k;
+    } else {
+      for (int k = 0; k < 9; ++k) around |= (passable_.on(x + k % 3 - 1, y + k / 3 - 1) ? 1u : 0u) << k;
+    }
+    const float g_here = g_[idx];
     for (int k = 0; k < 9; ++k) {
+      if (k == 4 || !(around >> k & 1u)) continue;
       const int dx = k % 3 - 1, dy = k / 3 - 1;
-      if (dx == 0 && dy == 0) continue;
+      const bool diagonal = dx != 0 && dy != 0;
+      // No corner cutting: both side cells (dx, 0) and (0, dy) passable.
+      if (diagonal && (!(around >> (4 + dx) & 1u) || !(around >> (4 + 3 * dy) & 1u))) continue;
       const int nx = x + dx, ny = y + dy;
-      if (!passable_.on(nx, ny)) continue;
-      if (dx != 0 && dy != 0 && (!passable_.on(x + dx, y) || !passable_.on(x, y + dy))) continue;
       const int n = ny * w + nx;
-      const float ng = g_[idx] + ((dx != 0 && dy != 0) ? static_cast<float>(M_SQRT2) : 1.f);
+      const float ng = g_here + (diagonal ? static_cast<float>(M_SQRT2) : 1.f);
       if (stamp_[n] == current_ && g_[n] <= ng) continue;
       stamp_[n] = current_;
       g_[n] = ng;
       parent_[n] = idx;
-      open.push({ng + h(nx, ny), n});
+      push(ng + h(nx, ny), n);
     }
   }
   expansions_ += expanded;
@@ -132,16 +167,30 @@ int CoarseDistances::nodeOf(const Eigen::Vector2d& p) const {
 std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources, float cutoff_m) const {
   std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
   const bool cut = std::isfinite(cutoff_m);
-  using Item = std::pair<float, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  // Entries (d, cell) packed as one 64-bit key (d >= 0: the integer order is the pair order, and
+  // no entry is pushed twice), the cheaper comparison of the same Dijkstra.
+  std::vector<std::uint64_t> open;
+  open.reserve(1024);
+  const std::greater<std::uint64_t> later;
+  const auto push = [&](float d, int cell) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
+    std::push_heap(open.begin(), open.end(), later);
+  };
   for (const auto& s : sources) {
     const int n = nodeOf(s);
-    if (n >= 0 && dist[n] > 0.f) dist[n] = 0.f, open.push({0.f, n});
+    if (n >= 0 && dist[n] > 0.f) dist[n] = 0.f, push(0.f, n);
   }
   const float diag = static_cast<float>(cell_m_ * M_SQRT2), straight = static_cast<float>(cell_m_);
   while (!open.empty()) {
-    const auto [d, idx] = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const std::uint64_t key = open.back();
+    open.pop_back();
+    const int idx = static_cast<int>(key & 0xffffffffu);
+    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
+    float d;
+    std::memcpy(&d, &bits, sizeof d);
     if (d > dist[idx]) continue;
     if (d >= cutoff_m) break;
     const int x = idx % w_, y = idx / w_;
@@ -152,7 +201,7 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
       const int n = ny * w_ + nx;
       if (!passable_[n]) continue;
       const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
-      if (nd < dist[n]) dist[n] = nd, open.push({nd, n});
+      if (nd < dist[n]) dist[n] = nd, push(nd, n);
     }
   }
   if (cut) {
