@@ -13,6 +13,7 @@
 #include "mapstation/planning/corner_rounding.hpp"
 #include "mapstation/planning/coverage_check.hpp"
 #include "mapstation/planning/grid_paths.hpp"
+#include "mapstation/planning/plan_output.hpp"
 #include "mapstation/planning/polygonization.hpp"
 #include "sweep_candidates.hpp"
 
@@ -592,7 +593,13 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   phase("off cell boundaries", t);
 
   t = Clock::now();
-  const PathTiming timing = timePath(path, options.limits);
+  // The path in the map frame as the CSV writes it, timed as written (asWrittenInCsv).
+  plan.path.reserve(path.size());
+  for (const Vec& p : path) {
+    const Vec w = frame.toWorld(p);
+    plan.path.emplace_back(asWrittenInCsv(w.x()), asWrittenInCsv(w.y()));
+  }
+  const PathTiming timing = timePath(plan.path, options.limits);
   const PathCheck check = checkPath(cs, path);
   {
     SweptDisc disc(cs.free.width, cs.free.height, cs.resolution, cs.radius);
@@ -609,8 +616,6 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   plan.t = timing.t;
   plan.speed = timing.v;
   plan.fill_in = fill;
-  plan.path.reserve(path.size());
-  for (const Vec& p : path) plan.path.push_back(frame.toWorld(p));
   if (options.variant == PlannerVariant::NaiveLanes) plan.termination = "lanes";
   plan.tour_generations_given = options.tour_generations;
   plan.runtime_s = seconds(t_all);

@@ -7,11 +7,18 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "mapstation/io/png_writer.hpp"
 
 namespace mapstation::planning {
+
+double asWrittenInCsv(double metres) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4f", metres);
+  return std::strtod(text, nullptr);
+}
 
 std::string planCsv(const CoveragePlan& plan) {
   std::string out = "x,y,t\n";

@@ -13,6 +13,12 @@ namespace mapstation::planning {
 // "x,y,t" header, one vertex a line (map frame metres, seconds).
 std::string planCsv(const CoveragePlan& plan);
 
+// A coordinate as planCsv writes it (%.4f: 0.1 mm) and a reader parses it back. The planner keeps
+// its path in these values, so that the time it reports is the time of the path as written: the
+// CSV re-timed (the GUI's animation, the checker) gives the same time, not one off by the rounding
+// of the short chords of a rounded corner.
+double asWrittenInCsv(double metres);
+
 // The path for a robot: one pose per vertex with its heading (the direction of the segment the
 // robot drives next; the last keeps the one it arrived with), the time-model speed it passes the
 // vertex at (0 at the ends and at every full stop, where it turns in place) and the time.
