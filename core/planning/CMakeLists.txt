@@ -17,6 +17,7 @@ add_library(mapstation_planning STATIC
   src/uncovered_area.cpp
   src/coverage_planner.cpp
   src/plan_output.cpp
+  src/transfer_estimator.cpp
   src/plan_run_summary.cpp
 )
 target_include_directories(mapstation_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

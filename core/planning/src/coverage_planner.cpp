@@ -16,6 +16,7 @@
 #include "mapstation/planning/plan_output.hpp"
 #include "mapstation/planning/polygonization.hpp"
 #include "sweep_candidates.hpp"
+#include "transfer_estimator.hpp"
 
 namespace mapstation::planning {
 namespace {
@@ -43,106 +44,6 @@ struct Frame {
     return {c * d.x() + s * d.y(), -s * d.x() + c * d.y()};
   }
   Vec toWorld(const Vec& p) const { return {ox + c * p.x() - s * p.y(), oy + s * p.x() + c * p.y()}; }
-};
-
-// Beyond this the geodesic lower bounds stop growing: the tour search links neighbouring cells,
-// a far jump's estimate only has to be large, and one search per cell over the whole map was most
-// of the transfer-cost phase on large maps.
-constexpr float kGeodesicCutoffM = 10.f;
-
-// Transfer-time estimates between sweep ends: the largest of the straight distance and two
-// coarse geodesic lower bounds (from the whole source cell to the target point and from the whole
-// target cell to the source point), driven rest to rest.
-class TransferEstimator {
- public:
-  TransferEstimator(const ConfigurationSpace& cs, const Decomposition& d, const NodeSet& nodes,
-                    const std::optional<Vec>& start, const KinematicLimits& limits)
-      : nodes_(nodes), limits_(limits), coarse_(cs.reachable, cs.resolution, 0.25, 40000) {
-    ports_ = 2 * nodes.sweeps.size();
-    exact_.resize(nodes.sweeps.size());
-    cells_ = nodes.clusters.size();
-    cell_of_node_.resize(nodes.sweeps.size());
-    for (std::size_t c = 0; c < nodes.clusters.size(); ++c)
-      for (int n : nodes.clusters[c]) cell_of_node_[n] = static_cast<int>(c);
-    port_node_.resize(ports_);
-    for (std::size_t n = 0; n < nodes.sweeps.size(); ++n) {
-      port_node_[2 * n] = coarse_.nodeOf(nodes.sweeps[n].path.front());
-      port_node_[2 * n + 1] = coarse_.nodeOf(nodes.sweeps[n].path.back());
-    }
-    geodesic_ = cells_ * ports_ <= 60'000'000;
-    if (geodesic_) {
-      // Cluster index -> decomposition cell (clusters skip empty cells).
-      std::vector<std::vector<Vec>> sources(cells_);
-      std::vector<int> cluster_of_cell(d.cell_count, -1);
-      for (std::size_t c = 0; c < nodes.clusters.size(); ++c) cluster_of_cell[nodes.sweeps[nodes.clusters[c][0]].cell] = static_cast<int>(c);
-      const int w = cs.reachable.width;
-      for (std::size_t i = 0; i < d.label.size(); ++i) {
-        const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
-        if (d.label[i] < 0) continue;
-        const int c = cluster_of_cell[d.label[i]];
-        if (c >= 0) sources[c].push_back(cs.centre(x, y));
-      }
-      table_.resize(cells_ * ports_);
-      for (std::size_t c = 0; c < cells_; ++c) {
-        for (int n : nodes.clusters[c]) sources[c].push_back(nodes.sweeps[n].path.front());
-        const std::vector<float> dist = coarse_.distancesFrom(sources[c], kGeodesicCutoffM);
-        for (std::size_t p = 0; p < ports_; ++p) table_[c * ports_ + p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
-      }
-    }
-    if (start) {
-      start_ = *start;
-      const std::vector<float> dist = coarse_.distancesFrom({*start});
-      start_table_.resize(ports_);
-      for (std::size_t p = 0; p < ports_; ++p) start_table_[p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
-    }
-  }
-
-  double distance(int from, int to) const {
-    const Vec& a = nodes_.sweeps[from].path.back();
-    const Vec& b = nodes_.sweeps[to].path.front();
-    double d = (a - b).norm();
-    if (geodesic_) {
-      const double g1 = table_[cell_of_node_[from] * ports_ + 2 * to];
-      const double g2 = table_[cell_of_node_[to] * ports_ + 2 * from + 1];
-      d = std::max({d, g1, g2});
-      if (!std::isfinite(d)) d = 3.0 * (a - b).norm();
-    }
-    return d;
-  }
-  double time(int from, int to) const {
-    // The solver asks for millions of transfers and only the tour's few have exact times: a short
-    // list per source node is much cheaper to scan than a hash lookup (a profile's 9 %).
-    for (const auto& [t, seconds] : exact_[from]) if (t == to) return seconds;
-    return restToRestTime(distance(from, to), limits_);
-  }
-  // Replaces the estimate of a transfer by the time of the real collision-free path.
-  void setExact(int from, int to, double seconds) {
-    for (auto& [t, s] : exact_[from]) if (t == to) { s = seconds; return; }
-    exact_[from].emplace_back(to, seconds);
-  }
-  bool hasExact(int from, int to) const {
-    for (const auto& e : exact_[from]) if (e.first == to) return true;
-    return false;
-  }
-  double startTime(int to) const {
-    if (!start_) return 0.0;
-    double d = (*start_ - nodes_.sweeps[to].path.front()).norm();
-    const double g = start_table_[2 * to];
-    d = std::isfinite(g) ? std::max(d, g) : 3.0 * d;
-    return restToRestTime(d, limits_);
-  }
-  bool geodesic() const { return geodesic_; }
-
- private:
-  std::vector<std::vector<std::pair<int, double>>> exact_;  // per source node: (target node, seconds)
-  const NodeSet& nodes_;
-  KinematicLimits limits_;
-  CoarseDistances coarse_;
-  std::size_t ports_ = 0, cells_ = 0;
-  std::vector<int> cell_of_node_, port_node_;
-  std::vector<float> table_, start_table_;
-  std::optional<Vec> start_;
-  bool geodesic_ = false;
 };
 
 // Appends `piece` to `path` joined by a collision-free link from path.back().
