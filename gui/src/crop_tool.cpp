@@ -17,6 +17,7 @@
 #include "mapstation/gui/panel_state.hpp"
 #include "mapstation/gui/pick_id.hpp"
 #include "mapstation/session/point_deletions.hpp"
+#include "panel_widgets.hpp"
 
 namespace mapstation::gui {
 namespace {
@@ -208,8 +209,8 @@ void CropTool::handleInput(OrbitCamera& camera, int framebuffer_width, int frame
         polygon_.push_back(mouse);
       }
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER, false)) state.crop.close_polygon = true;
-    if (ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) polygon_.clear();
+    if (keyPressedThisFrame(state, GLFW_KEY_ENTER) || keyPressedThisFrame(state, GLFW_KEY_KP_ENTER)) state.crop.close_polygon = true;
+    if (keyPressedThisFrame(state, GLFW_KEY_ESCAPE)) polygon_.clear();
     // The polygon so far and the edge that follows the mouse.
     ImDrawList* draw = ImGui::GetForegroundDrawList();
     for (std::size_t i = 0; i < polygon_.size(); ++i) {

@@ -93,6 +93,7 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   ctx.can_align = jobs_->pipeline().registry().isImplemented("align");
   ctx.files = has_session_ ? &files_ : nullptr;
   ctx.keys = std::exchange(key_presses_, {});
+  state_.keys_this_frame = ctx.keys;  // Enter / Esc for the grid editor, crop tool and prompts
   ctx.unsaved = hasUnsavedChanges();  // the header's "(unsaved changes)" (#18)
   handleShortcuts(ctx, state_, commands);
   drawMainPanel(ctx, state_, commands);

@@ -13,6 +13,7 @@
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/session/grid_commands.hpp"
 #include "mapstation/session/session_parts.hpp"
+#include "panel_widgets.hpp"
 
 namespace mapstation::gui {
 namespace {
@@ -186,10 +187,10 @@ void MapEditor::handleInput(session::Session& session, session::CommandStack& st
         polygon_.push_back(*cursor_);
       }
     }
-    if (!keyboard_captured && (ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_KP_ENTER, false))) {
+    if (!keyboard_captured && (keyPressedThisFrame(state, GLFW_KEY_ENTER) || keyPressedThisFrame(state, GLFW_KEY_KP_ENTER))) {
       ui.close_polygon = true;
     }
-    if (!keyboard_captured && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) ui.cancel_polygon = true;
+    if (!keyboard_captured && keyPressedThisFrame(state, GLFW_KEY_ESCAPE)) ui.cancel_polygon = true;
   }
   if (ui.cancel_polygon) {
     if (!polygon_.empty()) state.addLog(LogLevel::Info, "no-go polygon cancelled");

@@ -38,7 +38,7 @@ void drawClosePrompt(const PanelContext& c, PanelState& state, UiCommands& comma
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
   record(state, "close/cancel");
-  if (state.close_prompt && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+  if (state.close_prompt && keyPressedThisFrame(state, GLFW_KEY_ESCAPE)) choose(PromptChoice::Cancel);
   ImGui::EndPopup();
 }
 
@@ -90,7 +90,7 @@ void drawBackupPrompt(PanelState& state, UiCommands& commands) {
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) choose(PromptChoice::Cancel);
   record(state, "backup/cancel");
-  if (state.backup_prompt && ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) choose(PromptChoice::Cancel);
+  if (state.backup_prompt && keyPressedThisFrame(state, GLFW_KEY_ESCAPE)) choose(PromptChoice::Cancel);
   ImGui::EndPopup();
 }
 

@@ -141,6 +141,29 @@ TEST(MapEditor, EraserRestoresTheOpenedMapAndBrushesShareTheHistoryWithLoops) {
   EXPECT_EQ(d.layers().grid.cells, original);  // re-read from the file: nothing was saved
 }
 
+// Enter and Esc tapped between two frames (never down at frame time) still close and cancel the
+// polygon: the editor reads the key events, not only ImGui's key state (#18, quick taps).
+TEST(MapEditor, QuickTapsOfEnterAndEscCloseAndCancelThePolygon) {
+  const auto dir = makeSessionWithGrid("map_editor_nogo_taps");
+  Driver d;
+  d.open(dir);
+  d.app->state().editor.tool = GridTool::NoGoPolygon;
+  d.clickAt(d.pixelOf(5.0, 1.0));
+  d.clickAt(d.pixelOf(8.0, 1.0));
+  ASSERT_EQ(d.app->mapEditor().polygon().size(), 2u);
+  d.tap(GLFW_KEY_ESCAPE);
+  EXPECT_TRUE(d.app->mapEditor().polygon().empty());
+  EXPECT_EQ(d.app->stack().size(), 0u);
+  d.clickAt(d.pixelOf(5.0, 1.0));
+  d.clickAt(d.pixelOf(8.0, 1.0));
+  d.clickAt(d.pixelOf(8.0, 3.0));
+  ASSERT_EQ(d.app->mapEditor().polygon().size(), 3u);
+  d.tap(GLFW_KEY_ENTER);
+  EXPECT_TRUE(d.app->mapEditor().polygon().empty());
+  EXPECT_EQ(d.app->stack().size(), 1u);
+  EXPECT_GT(d.layers().nogo.count(), 200u);  // the 3 m^2 triangle, as with a held Enter
+}
+
 TEST(MapEditor, NoGoPolygonThenSaveWritesTheMapAndMask) {
   const auto dir = makeSessionWithGrid("map_editor_nogo_save");
   const auto yaml = dir / "map" / "grid.yaml";

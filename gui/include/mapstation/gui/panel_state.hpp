@@ -134,6 +134,10 @@ struct PanelState {
   std::shared_ptr<const session::PlanStaleness> plan_check;
   std::string plan_check_key;
 
+  // The key presses of this frame (GuiApp::onKey's events, taps between frames included), for the
+  // tools that read Enter / Esc outside the shortcuts panel: see keyPressedThisFrame.
+  std::vector<KeyPress> keys_this_frame;
+
   // Measure mode and per-scan show / hide / isolate (#18): display settings, never session edits.
   MeasureState measure;
   ScanVisibility scan_visibility;
