@@ -107,12 +107,13 @@ std::filesystem::path makeSoakSession(const std::string& name) {
 void setStepDelay(int milliseconds) { g_step_delay_ms.store(milliseconds); }
 
 std::string SoakCounts::summary() const {
-  char text[512];
+  char text[768];
   std::snprintf(text, sizeof text,
                 "%d actions: %d jobs started (%d applied, %d cancelled, %d refused, %d failed), %d strokes, %d no-go polygons, "
-                "%d values typed, %d loops added, %d reopens, %d recoveries, %d edits undone at the end",
+                "%d values typed, %d loops added, %d reopens, %d recoveries, %d edits undone at the end; workbench %d, measure %d, "
+                "visibility %d, crops %d (%d deleted), exports %d, overlays %d, backup prompts %d",
                 actions, jobs_started, jobs_applied, jobs_cancelled, jobs_refused, jobs_failed, strokes, polygons, typed,
-                loops_added, reopened, recovered, undone);
+                loops_added, reopened, recovered, undone, workbench, measured, visibility, crops, crops_deleted, exports, overlays, backups);
   return text;
 }
 
@@ -137,6 +138,14 @@ std::string fingerprint(const session::Session& s) {
   }
   text += "|plan " + s.plan + " " + (s.plan_data ? std::to_string(hashBytes(s.plan_data->csv.data(), s.plan_data->csv.size())) : "-");
   text += "|" + s.settings.dump();
+  // The crop edits (#18): each deletion's scan, outline and depths.
+  text += "|deleted";
+  for (const auto& d : s.point_deletions) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %lld:%zu:%.6f:%.6f", static_cast<long long>(d.scan), d.outline.size(), d.depth_min, d.depth_max);
+    text += buf;
+    for (const auto& p : d.outline) text += std::to_string(hashBytes(p.data(), sizeof(double) * 2) % 1000003);
+  }
   return text;
 }
 
@@ -523,6 +532,7 @@ void Soak::reopen() {
   }
   ++counts.reopened;
   d_.waitForClouds();
+  expectOpenedDisplay();
   opened_ = fingerprint(d_.app->session());
 }
 
@@ -542,6 +552,7 @@ void Soak::recoverAutosave() {
   if (!app.openSession(folder_)) return;
   d_.waitForClouds();
   ++counts.reopened;
+  expectOpenedDisplay();
   opened_ = fingerprint(app.session());
   if (!app.state().recover_prompt) return;
   static const char* answers[] = {"recover/recover", "recover/recover", "recover/discard", "recover/later"};
@@ -567,9 +578,10 @@ void Soak::timePasses(int frames) {
 void Soak::randomAction() {
   static const char* steps[] = {"posegraph", "posegraph", "refine", "plan", "plan", "flatten", "loops", "odometry"};
   static const char* buttons[] = {"accept", "reject", "delete", "align", "align"};
-  // Weights out of 48: clicks and time most, reopen and recover least (they cost a reload).
-  static const int weights[] = {6, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 3};
-  int r = pick(48), action = 0;
+  // Weights out of 64: clicks and time most, reopen, recover and the backup prompt least (they
+  // cost a reload); 19 to 25 are the tools of #18.
+  static const int weights[] = {6, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 3, 2, 2, 3, 3, 2, 1, 3};
+  int r = pick(64), action = 0;
   while (r >= weights[action]) r -= weights[action++];
   ++counts.actions;
   switch (action) {
@@ -614,6 +626,13 @@ void Soak::randomAction() {
     case 15: last_action = "view"; switchView(); break;
     case 16: last_action = "reopen"; reopen(); break;
     case 17: last_action = "recover"; recoverAutosave(); break;
+    case 18: last_action = "workbench"; loopWorkbench(); break;
+    case 19: last_action = "measure"; measure(); break;
+    case 20: last_action = "scan visibility"; scanVisibility(); break;
+    case 21: last_action = "crop"; crop(); break;
+    case 22: last_action = "export"; exportPart(); break;
+    case 23: last_action = "overlay"; overlayToggle(); break;
+    case 24: last_action = "backup prompt"; backupPrompt(); break;
     default: last_action = "time passes"; timePasses(1 + pick(6)); break;
   }
   scanLog();

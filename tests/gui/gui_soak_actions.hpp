@@ -6,7 +6,11 @@
 // session changed under them, Add loop by two picks, accept / reject / delete, typed values far
 // out of range (point budget, point size, plan time and speed), grid strokes and no-go polygons
 // with their undo, the plan animation (play, pause, seek, 50x), view switches, session reopened
-// and recovered from its autosave. gui_soak_test.cpp runs them at random with a fixed seed;
+// and recovered from its autosave; and the tools of #18 (gui_soak_tools.cpp): the loop workbench
+// (open, nudge by buttons, typed values and Ctrl+drag, Align, before / after, accept / reject /
+// leave), Measure, per-scan show / hide / isolate, Crop (box and polygon, delete, clear), the
+// Export panel through the file dialog into a temp folder, overlay toggles and the legend, and the
+// backup prompt of an unreadable session.json. gui_soak_test.cpp runs them at random with a fixed seed;
 // gui_soak_replay_test.cpp replays the sequence with them.
 #include <cstdint>
 #include <filesystem>
@@ -39,6 +43,8 @@ std::filesystem::path makeSoakSession(const std::string& name);
 struct SoakCounts {
   int actions = 0, jobs_started = 0, jobs_applied = 0, jobs_cancelled = 0, jobs_refused = 0, jobs_failed = 0;
   int strokes = 0, polygons = 0, typed = 0, loops_added = 0, reopened = 0, recovered = 0, undone = 0;
+  // The tools of #18.
+  int workbench = 0, measured = 0, visibility = 0, crops = 0, crops_deleted = 0, exports = 0, overlays = 0, backups = 0;
   std::string summary() const;
 };
 
@@ -75,6 +81,14 @@ class Soak {
   void reopen();                                // the session opened again (its undo history starts anew)
   void recoverAutosave();                       // an autosave written, reopened, Recover / Discard / Later
   void timePasses(int frames);                  // frames drawn (jobs end, results are taken)
+  // The tools of #18 (gui_soak_tools.cpp).
+  void loopWorkbench();                         // opened on a loop, then one of its controls
+  void measure();                               // M or the View button, clicks on the map, Clear / Done
+  void scanVisibility();                        // a scan's shown toggle, isolate, show all: no session edit
+  void crop();                                  // C or the button, a box drag or polygon clicks, delete / clear
+  void exportPart();                            // an Export button, the dialog into a temp folder, Save or Cancel
+  void overlayToggle();                         // an overlay checkbox of the View panel or a click on the legend
+  void backupPrompt();                          // session.json made unreadable beside its .bak, reopened, answered
   void waitForJob() { d_.waitForJob(); }
 
   // Counts the job outcomes in the log lines written since the last call.
@@ -94,12 +108,16 @@ class Soak {
   bool drawn(const std::string& widget);  // drawn in a fresh frame (not a stale hit box)
   void openSectionOf(const std::string& step);
   void ensureGridView();
+  void ctrlDrag(bool ctrl);                  // a left drag in the view (Ctrl held: the workbench nudge)
+  bool noJobs();                             // neither a step nor an export runs
+  void expectOpenedDisplay();                // after an open: every scan shown again
 
   GuiTestDriver& d_;
   std::filesystem::path folder_;
   std::mt19937 rng_;
   std::string opened_;               // fingerprint of the session as last opened
   const void* last_log_ = nullptr;   // the last log line scanLog() saw
+  std::filesystem::path export_dir_;  // where exportPart() writes (a temp folder of its own)
 };
 
 // The parts of a session the actions can change, as text: loops, every pose set, grid and no-go
