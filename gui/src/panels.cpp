@@ -11,6 +11,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key codes only (the headless platform uses the same numbers)
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "mapstation/gui/step_panels.hpp"
@@ -197,8 +198,13 @@ void drawViewPanel(const PanelContext& c, PanelState& state, UiCommands& command
   // froze the GUI for minutes).
   ImGui::SliderFloat("ceiling cut (m)", &state.clip_above_track, 0.0f, 5.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp);
   tooltip("points higher than this above the highest pose are hidden; 0 shows all");
-  ImGui::SliderInt("point budget", &state.point_budget, 50000, 20000000, "%d",
-                   ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  // A float slider: ImGui 1.86's logarithmic SliderInt gives values below its minimum on a click
+  // (41703 for a click at the middle of 50000..20000000, the GUI soak's seed 2).
+  float point_budget = static_cast<float>(state.point_budget);
+  if (ImGui::SliderFloat("point budget", &point_budget, 50000.f, 20000000.f, "%.0f",
+                         ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp)) {
+    state.point_budget = std::clamp(static_cast<int>(std::lround(point_budget)), 50000, 20000000);
+  }
   record(state, "view/point_budget");
   ImGui::SliderFloat("point size", &state.point_size, 1.0f, 6.0f, "%.0f", ImGuiSliderFlags_AlwaysClamp);
   record(state, "view/point_size");

@@ -29,7 +29,7 @@ int envInt(const char* name, int fallback) {
 
 // Runs `actions` random actions with `seed`; false (and a failure naming the action) when the
 // session stopped holding together.
-void runSoak(const std::string& name, int seed, int actions) {
+void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = true) {
   const auto dir = makeSoakSession(name);
   GuiTestDriver d(guiTestPipeline(soakRegistry()), ClickScroll::AsDrawn);
   Soak soak(d, dir, static_cast<std::uint32_t>(seed));
@@ -44,13 +44,18 @@ void runSoak(const std::string& name, int seed, int actions) {
   }
   soak.undoAllAndCompare();
   EXPECT_GT(soak.counts.undone + soak.counts.reopened, 0) << "the run changed nothing: the actions do not reach the session";
-  EXPECT_GT(soak.counts.jobs_started, 0);
+  if (expect_jobs) EXPECT_GT(soak.counts.jobs_started, 0);
   std::printf("[gui soak] seed %d: %s\n", seed, soak.counts.summary().c_str());
 }
 
 TEST(GuiSoak, RandomizedInteractionHoldsTogether) {
   runSoak("gui_soak", envInt("MAPSTATION_SOAK_SEED", 1), envInt("MAPSTATION_SOAK_ACTIONS", 60));
 }
+
+// Seeds that found something, kept at the length that found it.
+// Seed 2, action 12: a click on the point budget slider set 41703 (range 50000..20000000):
+// ImGui 1.86's logarithmic SliderInt; the panel now uses a float slider (panels.cpp).
+TEST(GuiSoak, Seed2PointBudgetClickStaysInRange) { runSoak("gui_soak_seed2", 2, 13, /*expect_jobs=*/false); }
 
 }  // namespace
 }  // namespace mapstation::test::soak
