@@ -13,6 +13,7 @@
 // scripts/bench_tools/gui_soak.sh runs many seeds and writes bench-results/gui_soak.md.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -34,8 +35,11 @@ void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = 
   GuiTestDriver d(guiTestPipeline(soakRegistry()), ClickScroll::AsDrawn);
   Soak soak(d, dir, static_cast<std::uint32_t>(seed));
   soak.open();
+  const bool times = std::getenv("MAPSTATION_SOAK_TIMES") != nullptr;  // each action's wall time
   for (int a = 0; a < actions; ++a) {
+    const auto t0 = std::chrono::steady_clock::now();
     soak.randomAction();
+    if (times) std::printf("[gui soak] %d %s: %.2f s\n", a, soak.last_action.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     soak.checkConsistent();
     if (::testing::Test::HasFailure()) {
       ADD_FAILURE() << "seed " << seed << " failed at action " << a << " (" << soak.last_action << ")";
