@@ -580,7 +580,7 @@ void Soak::randomAction() {
   static const char* buttons[] = {"accept", "reject", "delete", "align", "align"};
   // Weights out of 64: clicks and time most, reopen, recover and the backup prompt least (they
   // cost a reload); 19 to 25 are the tools of #18.
-  static const int weights[] = {6, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 3, 2, 2, 3, 3, 2, 1, 3};
+  static const int weights[] = {4, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 5, 2, 2, 3, 3, 2, 1, 3};
   int r = pick(64), action = 0;
   while (r >= weights[action]) r -= weights[action++];
   ++counts.actions;
