@@ -30,6 +30,14 @@ void Soak::expectOpenedDisplay() {
 void Soak::ctrlDrag(bool ctrl) {
   ImGuiIO& io = ImGui::GetIO();
   io.MousePos = inView();
+  // Half the drags start beside a scan's origin (where its points are), the others anywhere.
+  const auto& scans = d_.app->session().scans;
+  const auto pose = scans.empty() ? std::nullopt : scans[static_cast<std::size_t>(pick(static_cast<int>(scans.size())))].bestPose();
+  if (pose && pick(2)) {
+    const Eigen::Vector2f px = gui::worldToPixels(d_.app->camera(), GuiTestDriver::kWidth, GuiTestDriver::kHeight,
+                                                  Eigen::Vector3f(pose->translation().cast<float>()));
+    io.MousePos = ImVec2(px.x() - 40.f, px.y() - 40.f);
+  }
   io.KeyCtrl = ctrl;
   d_.frame();
   io.MouseDown[0] = true;
