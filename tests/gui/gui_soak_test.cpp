@@ -13,6 +13,7 @@
 // scripts/bench_tools/gui_soak.sh runs many seeds and writes bench-results/gui_soak.md.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -29,13 +30,16 @@ int envInt(const char* name, int fallback) {
 
 // Runs `actions` random actions with `seed`; false (and a failure naming the action) when the
 // session stopped holding together.
-void runSoak(const std::string& name, int seed, int actions) {
+void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = true) {
   const auto dir = makeSoakSession(name);
   GuiTestDriver d(guiTestPipeline(soakRegistry()), ClickScroll::AsDrawn);
   Soak soak(d, dir, static_cast<std::uint32_t>(seed));
   soak.open();
+  const bool times = std::getenv("MAPSTATION_SOAK_TIMES") != nullptr;  // each action's wall time
   for (int a = 0; a < actions; ++a) {
+    const auto t0 = std::chrono::steady_clock::now();
     soak.randomAction();
+    if (times) std::printf("[gui soak] %d %s: %.2f s\n", a, soak.last_action.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     soak.checkConsistent();
     if (::testing::Test::HasFailure()) {
       ADD_FAILURE() << "seed " << seed << " failed at action " << a << " (" << soak.last_action << ")";
@@ -44,13 +48,18 @@ void runSoak(const std::string& name, int seed, int actions) {
   }
   soak.undoAllAndCompare();
   EXPECT_GT(soak.counts.undone + soak.counts.reopened, 0) << "the run changed nothing: the actions do not reach the session";
-  EXPECT_GT(soak.counts.jobs_started, 0);
+  if (expect_jobs) EXPECT_GT(soak.counts.jobs_started, 0);
   std::printf("[gui soak] seed %d: %s\n", seed, soak.counts.summary().c_str());
 }
 
 TEST(GuiSoak, RandomizedInteractionHoldsTogether) {
   runSoak("gui_soak", envInt("MAPSTATION_SOAK_SEED", 1), envInt("MAPSTATION_SOAK_ACTIONS", 60));
 }
+
+// Seeds that found something, kept at the length that found it.
+// Seed 2, action 12: a click on the point budget slider set 41703 (range 50000..20000000):
+// ImGui 1.86's logarithmic SliderInt; the panel now uses a float slider (panels.cpp).
+TEST(GuiSoak, Seed2PointBudgetClickStaysInRange) { runSoak("gui_soak_seed2", 2, 13, /*expect_jobs=*/false); }
 
 }  // namespace
 }  // namespace mapstation::test::soak
