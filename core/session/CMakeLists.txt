@@ -22,6 +22,7 @@ add_library(mapstation_session STATIC
   src/bag_session.cpp
   # Plan staleness (#18): the plan checked against the grid as it is now.
   src/plan_staleness.cpp
+  src/plan_csv.cpp
   src/session_backup.cpp
 )
 target_include_directories(mapstation_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -10,33 +10,11 @@
 
 #include "mapstation/gui/session_scene.hpp"
 #include "mapstation/io/error.hpp"
+#include "mapstation/session/plan_csv.hpp"
 #include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::gui {
-namespace {
-
 using session::Session;
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::stringstream ss(line);
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
-  }
-  return out;
-}
-
-bool parseDouble(const std::string& s, double& v) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(v);
-}
-
-}  // namespace
 
 std::uint64_t nextGridLayerRevision() {
   static std::atomic<std::uint64_t> next{1};
@@ -52,36 +30,10 @@ std::vector<Eigen::Vector3d> readPlanCsv(const std::filesystem::path& file) {
 }
 
 std::vector<Eigen::Vector3d> parsePlanCsv(const std::string& text, const std::filesystem::path& file) {
-  std::istringstream in(text);
+  const session::PlanCsvRows rows = session::parsePlanCsv(text, file);
   std::vector<Eigen::Vector3d> points;
-  int cx = 0, cy = 1, cz = -1;
-  std::string line;
-  int number = 0;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto cells = splitCsv(line);
-    double v = 0;
-    if (!header_seen && points.empty() && !parseDouble(cells[0], v)) {
-      // A header: find the coordinate columns by name.
-      header_seen = true;
-      cx = cy = cz = -1;
-      for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
-        if (cells[i] == "x") cx = i;
-        if (cells[i] == "y") cy = i;
-        if (cells[i] == "z") cz = i;
-      }
-      if (cx < 0 || cy < 0) throw io::IoError(file, "line " + std::to_string(number), "the header names no x and y columns");
-      continue;
-    }
-    Eigen::Vector3d p(0, 0, 0);
-    if (std::max(cx, std::max(cy, cz)) >= static_cast<int>(cells.size()) || !parseDouble(cells[cx], p.x()) ||
-        !parseDouble(cells[cy], p.y()) || (cz >= 0 && !parseDouble(cells[cz], p.z()))) {
-      throw io::IoError(file, "line " + std::to_string(number), "expected numeric x, y columns");
-    }
-    points.push_back(p);
-  }
+  points.reserve(rows.xy.size());
+  for (std::size_t i = 0; i < rows.xy.size(); ++i) points.emplace_back(rows.xy[i].x(), rows.xy[i].y(), rows.z.empty() ? 0.0 : rows.z[i]);
   return points;
 }
 

@@ -10,6 +10,7 @@
 #include "mapstation/io/error.hpp"
 #include "mapstation/planning/plan_output.hpp"
 #include "mapstation/planning/time_model.hpp"
+#include "mapstation/session/plan_csv.hpp"
 #include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::pipeline {
@@ -22,25 +23,6 @@ const session::PlanData& requirePlan(const session::Session& session, std::share
   keep = session::planOf(session);
   if (!keep) throw ExportError("the session has no plan yet (run the plan step)");
   return *keep;
-}
-
-std::vector<std::string> cells(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? std::string() : cell.substr(b, e - b + 1));
-  }
-  return out;
-}
-
-bool number(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(value);
 }
 
 double option(const nlohmann::json& j, const char* key, double fallback) {
@@ -71,30 +53,10 @@ planning::CoveragePlan storedPlan(const session::Session& session, std::vector<s
   const session::PlanData& data = requirePlan(session, keep);
   const fs::path csv = session.resolve(session.plan);
   planning::CoveragePlan plan;
-  std::istringstream in(data.csv);
-  std::string line;
-  int cx = -1, cy = -1, ct = -1, number_of_line = 0;
-  while (std::getline(in, line)) {
-    ++number_of_line;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const auto row = cells(line);
-    if (cx < 0) {
-      for (int i = 0; i < static_cast<int>(row.size()); ++i) {
-        if (row[i] == "x") cx = i;
-        if (row[i] == "y") cy = i;
-        if (row[i] == "t") ct = i;
-      }
-      if (cx < 0 || cy < 0 || ct < 0) throw io::IoError(csv, "line " + std::to_string(number_of_line), "the header names no x, y and t columns");
-      continue;
-    }
-    double x = 0, y = 0, t = 0;
-    const int last = std::max(cx, std::max(cy, ct));
-    if (last >= static_cast<int>(row.size()) || !number(row[cx], x) || !number(row[cy], y) || !number(row[ct], t)) {
-      throw io::IoError(csv, "line " + std::to_string(number_of_line), "expected numeric x, y, t columns");
-    }
-    plan.path.emplace_back(x, y);
-    plan.t.push_back(t);
-  }
+  session::PlanCsvRows rows = session::parsePlanCsv(data.csv, csv);
+  if (!rows.xy.empty() && rows.t.empty()) throw io::IoError(csv, "", "the header names no t column (the times the speeds are solved from)");
+  plan.path = std::move(rows.xy);
+  plan.t = std::move(rows.t);
   if (plan.path.empty()) throw ExportError(csv.string() + ": the plan has no path");
   const planning::KinematicLimits limits = planLimits(session, data.report);
   // The session keeps no speeds: they are solved from the stored times, segment by segment from
@@ -151,26 +113,7 @@ FileExportReport exportPlanImage(const session::Session& session, const fs::path
   const auto layers = session::gridOf(session);
   planning::CoveragePlan plan;
   // Only the path: the picture needs no times (so any plan CSV draws, timed by the model or not).
-  std::istringstream in(data.csv);
-  std::string line;
-  int cx = -1, cy = -1;
-  while (std::getline(in, line)) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const auto row = cells(line);
-    if (cx < 0) {
-      for (int i = 0; i < static_cast<int>(row.size()); ++i) {
-        if (row[i] == "x") cx = i;
-        if (row[i] == "y") cy = i;
-      }
-      if (cx < 0 || cy < 0) throw io::IoError(session.resolve(session.plan), "", "the header names no x and y columns");
-      continue;
-    }
-    double x = 0, y = 0;
-    if (std::max(cx, cy) >= static_cast<int>(row.size()) || !number(row[cx], x) || !number(row[cy], y)) {
-      throw io::IoError(session.resolve(session.plan), "", "expected numeric x, y columns");
-    }
-    plan.path.emplace_back(x, y);
-  }
+  plan.path = session::parsePlanCsv(data.csv, session.resolve(session.plan)).xy;
   const geometry::OccupancyGrid& grid = layers->grid;
   plan.width = grid.width;
   plan.height = grid.height;

@@ -9,6 +9,7 @@
 #include "mapstation/io/error.hpp"
 #include "mapstation/planning/coverage_check.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
+#include "mapstation/session/plan_csv.hpp"
 #include "mapstation/session/session_parts.hpp"
 
 namespace mapstation::session {
@@ -33,24 +34,6 @@ double number(const nlohmann::json& j, const char* key, double fallback) {
   if (!j.is_object()) return fallback;
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->get<double>() : fallback;
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) {
-    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-    cells.push_back(a == std::string::npos ? std::string() : cell.substr(a, b - a + 1));
-  }
-  return cells;
-}
-
-bool parseDouble(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(out);
 }
 
 }  // namespace
@@ -154,34 +137,7 @@ PlanStaleness checkSessionPlan(const Session& session) {
 }
 
 std::vector<Eigen::Vector2d> planPathFromCsv(const std::string& csv, const std::filesystem::path& file) {
-  std::istringstream in(csv);
-  std::vector<Eigen::Vector2d> path;
-  int cx = 0, cy = 1;
-  std::string line;
-  std::size_t number = 0;
-  bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    const auto cells = splitCsv(line);
-    double v = 0;
-    if (!header_seen && path.empty() && !parseDouble(cells[0], v)) {
-      header_seen = true;
-      cx = cy = -1;
-      for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
-        if (cells[i] == "x") cx = i;
-        if (cells[i] == "y") cy = i;
-      }
-      if (cx < 0 || cy < 0) io::failAtLine(file, number, "the header names no x and y columns");
-      continue;
-    }
-    Eigen::Vector2d p;
-    if (std::max(cx, cy) >= static_cast<int>(cells.size()) || !parseDouble(cells[cx], p.x()) || !parseDouble(cells[cy], p.y())) {
-      io::failAtLine(file, number, "expected numeric x, y columns");
-    }
-    path.push_back(p);
-  }
-  return path;
+  return parsePlanCsv(csv, file).xy;
 }
 
 }  // namespace mapstation::session
