@@ -15,21 +15,9 @@
 #include "mapstation/gui/gui_app.hpp"
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/session/autosave.hpp"
+#include "mapstation/session/session_backup.hpp"
 
 namespace mapstation::gui {
-namespace {
-
-// "2024-05-01 14:03:59" in the local time zone, for the recovery prompt.
-std::string localTime(std::int64_t unix_ms) {
-  const std::time_t t = static_cast<std::time_t>(unix_ms / 1000);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char text[64];
-  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S", &tm);
-  return text;
-}
-
-}  // namespace
 
 void GuiApp::discardAutosaves(const std::filesystem::path& folder) {
   autosaver_.wait();  // one being written would come back after the removal
@@ -79,7 +67,7 @@ void GuiApp::offerRecovery() {
   recover_possible_ = info.state == session::AutosaveState::Recoverable || info.state == session::AutosaveState::Stale;
   std::string text;
   if (recover_possible_) {
-    text = "Unsaved changes of this session were autosaved at " + localTime(info.written_unix_ms) + " (" +
+    text = "Unsaved changes of this session were autosaved at " + session::localTimeText(info.written_unix_ms) + " (" +
            std::to_string(info.scan_count) + " scans, " + std::to_string(info.loop_count) + " loops" +
            (info.has_grid ? ", grid edits" : "") + (info.has_plan ? ", a plan" : "") + ").";
     if (info.state == session::AutosaveState::Stale) text += "\nsession.json was saved again after them.";

@@ -15,7 +15,9 @@ std::filesystem::path folderOf(const std::filesystem::path& folder_or_file) {
   return parent.empty() ? std::filesystem::path(".") : parent;
 }
 
-std::string localTime(std::int64_t unix_ms) {
+}  // namespace
+
+std::string localTimeText(std::int64_t unix_ms) {
   const std::time_t t = static_cast<std::time_t>(unix_ms / 1000);
   std::tm tm{};
   localtime_r(&t, &tm);
@@ -23,8 +25,6 @@ std::string localTime(std::int64_t unix_ms) {
   std::strftime(text, sizeof text, "%Y-%m-%d %H:%M:%S", &tm);
   return text;
 }
-
-}  // namespace
 
 BackupInfo inspectBackup(const std::filesystem::path& folder_or_file) {
   BackupInfo info;
@@ -64,7 +64,7 @@ std::string withBackupHint(const std::string& message, const std::filesystem::pa
   if (!info.readable) return message;
   const std::filesystem::path folder = folderOf(folder_or_file);
   return message + "; its backup " + info.file.string() + " can be read (" + std::to_string(info.scan_count) +
-         " scans, saved " + localTime(info.written_unix_ms) + "): open the folder in the GUI (`mapstation " +
+         " scans, saved " + localTimeText(info.written_unix_ms) + "): open the folder in the GUI (`mapstation " +
          folder.string() + "`) to take it, or copy it over " + kSessionFileName;
 }
 

@@ -23,6 +23,9 @@ struct BackupInfo {
 
 // `folder_or_file`: a session folder or its session.json. Changes nothing.
 BackupInfo inspectBackup(const std::filesystem::path& folder_or_file);
+
+// "2024-05-01 14:03:59" in the local time zone: when a backup or an autosave was written.
+std::string localTimeText(std::int64_t unix_ms);
 // The backup as the session of its folder (Session::folder is the folder, so a save writes
 // session.json there). IoError naming the backup when it does not load.
 Session loadBackup(const std::filesystem::path& folder_or_file);
