@@ -100,18 +100,29 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   if (has_session_) drawEmptyViewNote(emptyViewReason(session_, files_, state_.view), state_.map_viewport);
   // The colour legend of the scene last drawn (#18).
   if (has_session_) state_.hit_boxes["view/legend"] = drawLegend(legendFor(scene_cache_.last(), state_.view), state_.map_viewport);
+  // The legend lies over the 3D view: a press on it is no press on the map, and neither is what
+  // follows until the release (as ImGui keeps the mouse for its own windows). A drag begun on the
+  // map still ends there when released over the legend.
+  const auto& legend = state_.hit_boxes["view/legend"];
+  const bool over_legend = legend[2] > legend[0] && io.MousePos.x >= legend[0] && io.MousePos.x <= legend[2] &&
+                           io.MousePos.y >= legend[1] && io.MousePos.y <= legend[3];
+  bool pressed = false, down = false, released = false;
+  for (int b = 0; b < 3; ++b) pressed |= ImGui::IsMouseClicked(b), down |= ImGui::IsMouseDown(b), released |= ImGui::IsMouseReleased(b);
+  if (pressed) press_on_legend_ = over_legend;
+  const bool mouse_captured = io.WantCaptureMouse || press_on_legend_ || (over_legend && !down && !released);
   // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
   const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
-  if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, io.WantCaptureMouse, io.WantCaptureKeyboard);
+  if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, mouse_captured, io.WantCaptureKeyboard);
   // Select and crop: with the Crop tool on the left button draws a box (a drag started in the view).
   const bool cropping = has_session_ && !editing && state_.crop.active;
-  if (cropping && (!io.WantCaptureMouse || crop_->dragging())) crop_->handleInput(camera_, w, h, state_);
+  if (cropping && (!mouse_captured || crop_->dragging())) crop_->handleInput(camera_, w, h, state_);
   if (has_session_) crop_->takeRequests(jobs_->running(), state_, commands);
   // Loop workbench (#18): Ctrl+drag nudges its source scan instead of moving the camera.
-  const bool nudging = has_session_ && !editing && !cropping && !io.WantCaptureMouse && handleLoopWorkbenchDrag(session_, state_, camera_, h);
-  if (has_session_ && !editing && !cropping && !nudging && !io.WantCaptureMouse) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
+  const bool nudging = has_session_ && !editing && !cropping && !mouse_captured && handleLoopWorkbenchDrag(session_, state_, camera_, h);
+  if (has_session_ && !editing && !cropping && !nudging && !mouse_captured) handleMapViewInput(session_, *renderer_, camera_, state_, commands);
   // Measure (#18): in measure mode a click picks a drawn map point; its window and labels (not while cropping).
-  if (has_session_) drawMeasureTool(session_, state_, camera_, w, h, !editing && !cropping && !io.WantCaptureMouse);
+  if (has_session_) drawMeasureTool(session_, state_, camera_, w, h, !editing && !cropping && !mouse_captured);
+  if (!down) press_on_legend_ = false;  // after the release frame, which stays off the map too
   ImGui::Render();
   return commands;
 }

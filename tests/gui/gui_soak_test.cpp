@@ -48,7 +48,9 @@ void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = 
   }
   soak.undoAllAndCompare();
   EXPECT_GT(soak.counts.undone + soak.counts.reopened, 0) << "the run changed nothing: the actions do not reach the session";
-  if (expect_jobs) EXPECT_GT(soak.counts.jobs_started, 0);
+  if (expect_jobs) {
+    EXPECT_GT(soak.counts.jobs_started, 0);
+  }
   std::printf("[gui soak] seed %d: %s\n", seed, soak.counts.summary().c_str());
 }
 

@@ -164,6 +164,26 @@ TEST(MapEditor, QuickTapsOfEnterAndEscCloseAndCancelThePolygon) {
   EXPECT_GT(d.layers().nogo.count(), 200u);  // the 3 m^2 triangle, as with a held Enter
 }
 
+// The legend is drawn over the map: a click on it adds no polygon vertex (the soak's seed 11 closed a
+// pending no-go polygon through it), a click beside it still does.
+TEST(MapEditor, AClickOnTheLegendIsNoClickOnTheMap) {
+  const auto dir = makeSessionWithGrid("map_editor_legend_click");
+  Driver d;
+  d.open(dir);
+  d.app->state().editor.tool = GridTool::NoGoPolygon;
+  d.clickAt(d.pixelOf(5.0, 1.0));
+  d.clickAt(d.pixelOf(8.0, 1.0));
+  ASSERT_EQ(d.app->mapEditor().polygon().size(), 2u);
+  const auto box = d.app->state().hit_boxes["view/legend"];
+  ASSERT_GT(box[2], box[0]) << "no legend drawn";
+  d.clickAt(ImVec2(0.5f * (box[0] + box[2]), 0.5f * (box[1] + box[3])));
+  d.clickAt(ImVec2(0.5f * (box[0] + box[2]), 0.5f * (box[1] + box[3])));
+  EXPECT_EQ(d.app->mapEditor().polygon().size(), 2u);
+  EXPECT_EQ(d.app->stack().size(), 0u);
+  d.clickAt(d.pixelOf(8.0, 3.0));
+  EXPECT_EQ(d.app->mapEditor().polygon().size(), 3u);
+}
+
 TEST(MapEditor, NoGoPolygonThenSaveWritesTheMapAndMask) {
   const auto dir = makeSessionWithGrid("map_editor_nogo_save");
   const auto yaml = dir / "map" / "grid.yaml";

@@ -158,6 +158,7 @@ class GuiApp {
   std::vector<KeyPress> key_presses_;  // onKey's presses since the last frame
   LoopWorkbenchView workbench_view_;   // loop workbench (#18): its scene and the camera it restores
   int quiet_frames_ = 0;               // frames in a row that changed nothing (wantsToWait)
+  bool press_on_legend_ = false;       // the mouse went down on the legend: not the map's until released
 };
 
 // The window: GLFW + ImGui until closed. Returns the exit code (1 when no window could be opened,
