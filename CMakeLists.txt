@@ -56,11 +56,13 @@ find_package(nlohmann_json 3 REQUIRED)
 
 if(MAPSTATION_FUZZ)
   # The fuzz build needs only the parsers and what the session links: common, geometry, io, mapping
-  # (the session owns its grid), session and recording (and configures in seconds).
+  # (the session owns its grid), planning (a plan's collisions against the current grid), session
+  # and recording (and configures in seconds).
   add_subdirectory(core/common)
   add_subdirectory(core/geometry)
   add_subdirectory(core/io)
   add_subdirectory(core/mapping)
+  add_subdirectory(core/planning)
   add_subdirectory(core/session)
   add_subdirectory(core/recording)
   add_subdirectory(tests/reliability/fuzz)
