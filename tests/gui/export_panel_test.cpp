@@ -28,22 +28,7 @@ using Driver = test::GuiTestDriver;
 
 Driver makeDriver() { return Driver(test::guiTestPipeline(), test::ClickScroll::IntoPanel); }
 
-// Click a text field, select all (Ctrl+A) and type `text`; Enter when asked.
-void typeInto(Driver& d, const std::string& widget, const std::string& text, bool enter = false) {
-  d.click(widget);
-  d.key(GLFW_KEY_A, /*ctrl=*/true);
-  ImGuiIO& io = ImGui::GetIO();
-  for (const char ch : text) {
-    io.AddInputCharacter(static_cast<unsigned>(ch));
-    d.frame();
-  }
-  if (enter) {
-    io.KeysDown[GLFW_KEY_ENTER] = true;
-    d.frame();
-    io.KeysDown[GLFW_KEY_ENTER] = false;
-    d.frames(2);
-  }
-}
+using test::typeInto;
 
 void openExportSection(Driver& d) {
   if (!d.has("export/map")) d.click("export/header");

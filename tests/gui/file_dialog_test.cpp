@@ -155,21 +155,7 @@ TEST(FileDialogModel, MissingAndUnreadableFoldersAreMessagesAndKeepTheListing) {
 
 Driver makeDriver() { return Driver(test::guiTestPipeline(), test::ClickScroll::IntoPanel); }
 
-void typeInto(Driver& d, const std::string& widget, const std::string& text, bool enter = false) {
-  d.click(widget);
-  d.key(GLFW_KEY_A, /*ctrl=*/true);
-  ImGuiIO& io = ImGui::GetIO();
-  for (const char ch : text) {
-    io.AddInputCharacter(static_cast<unsigned>(ch));
-    d.frame();
-  }
-  if (enter) {
-    io.KeysDown[GLFW_KEY_ENTER] = true;
-    d.frame();
-    io.KeysDown[GLFW_KEY_ENTER] = false;
-    d.frames(2);
-  }
-}
+using test::typeInto;
 
 TEST(FileDialogGui, OpensASessionByNavigatingTheDialog) {
   const auto root = test::freshTempDir("file_dialog_open");

@@ -224,4 +224,20 @@ int GuiTestDriver::stroke(const std::vector<Eigen::Vector2d>& path, double* max_
   return n;
 }
 
+void typeInto(GuiTestDriver& d, const std::string& widget, const std::string& text, bool enter) {
+  d.click(widget);
+  d.key(GLFW_KEY_A, /*ctrl=*/true);
+  ImGuiIO& io = ImGui::GetIO();
+  for (const char ch : text) {
+    io.AddInputCharacter(static_cast<unsigned>(ch));
+    d.frame();
+  }
+  if (enter) {
+    io.KeysDown[GLFW_KEY_ENTER] = true;
+    d.frame();
+    io.KeysDown[GLFW_KEY_ENTER] = false;
+    d.frames(2);
+  }
+}
+
 }  // namespace mapstation::test

@@ -95,4 +95,7 @@ struct GuiTestDriver {
   ClickScroll click_scroll;
 };
 
+// Clicks a text field, selects all (Ctrl+A), types `text` a character a frame; Enter when asked.
+void typeInto(GuiTestDriver& d, const std::string& widget, const std::string& text, bool enter = false);
+
 }  // namespace mapstation::test
