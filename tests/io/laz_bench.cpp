@@ -91,8 +91,23 @@ int main(int argc, char** argv) {
   fs::path data = "../shared/data/laz", work = fs::temp_directory_path() / "mapstation_laz_bench";
   std::size_t points = 5'000'000;
   int repeat = 3;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  const char* usage =
+      "usage: laz_bench [--data DIR] [--points N] [--work DIR] [--repeat R]\n"
+      "  LAZ decode/encode speed on 1 and 2 threads: autzen_trim.laz of DIR (default\n"
+      "  ../shared/data/laz) and a synthetic scan of N points (default 5000000) written in the\n"
+      "  scratch folder DIR of --work (removed after); the best of R runs (default 3)\n";
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::fputs(usage, stdout);
+      return 0;
+    }
+  }
+  for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "laz_bench: option %s needs a value\n%s", a.c_str(), usage);
+      return 2;
+    }
     if (a == "--data") data = argv[i + 1];
     else if (a == "--points") points = std::stoul(argv[i + 1]);
     else if (a == "--work") work = argv[i + 1];
