@@ -84,6 +84,7 @@ add_library(mapstation_gui STATIC
   src/loop_workbench.cpp
   src/loop_workbench_view.cpp
   src/loop_workbench_pick.cpp
+  src/loop_workbench_gizmo.cpp  # the loop workbench's move / rotate handle (#18)
   src/shortcuts_panel.cpp
   src/prompt_panels.cpp
   src/posegraph_panel.cpp

@@ -101,6 +101,32 @@ void drawFigures(const LoopWorkbenchState& wb) {
   }
 }
 
+// The handle: hover, a press on a part, the drag, the release (the nudge stays). True while it
+// has the mouse. Pixels as ImGui's (the window the camera's projection spans).
+bool handleGizmo(const session::Session& session, LoopWorkbenchState& wb, const OrbitCamera& camera) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const int w = std::max(1, static_cast<int>(io.DisplaySize.x)), h = std::max(1, static_cast<int>(io.DisplaySize.y));
+  const GizmoScreen screen{camera.viewProjection(w, h), w, h};
+  const Eigen::Vector2f mouse(io.MousePos.x, io.MousePos.y);
+  if (wb.gizmo_drag.part != GizmoPart::None) {
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left) || wb.align_queued || wb.align_requested) {
+      wb.gizmo_drag = GizmoDrag{};  // released
+    } else {
+      wb.nudge = dragGizmo(wb.gizmo_drag, screen, mouse);
+    }
+    return true;
+  }
+  wb.gizmo_hover = GizmoPart::None;
+  if (io.KeyCtrl || wb.align_queued || wb.align_requested || !ImGui::IsMousePosValid()) return false;
+  if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && !ImGui::IsMouseClicked(ImGuiMouseButton_Left)) return false;  // an orbit
+  const auto frame = workbenchGizmoFrame(session, wb, camera);
+  if (!frame) return false;
+  wb.gizmo_hover = hitGizmo(*frame, screen, mouse);
+  if (wb.gizmo_hover == GizmoPart::None || !ImGui::IsMouseClicked(ImGuiMouseButton_Left)) return false;
+  wb.gizmo_drag = beginGizmoDrag(wb.gizmo_hover, *frame, screen, mouse, wb.nudge);
+  return wb.gizmo_drag.part != GizmoPart::None;
+}
+
 }  // namespace
 
 session::Pose3 nudgedMeasurement(const session::Pose3& measurement, const std::array<float, 4>& nudge) {
@@ -117,6 +143,7 @@ bool hasNudge(const LoopWorkbenchState& wb) {
 void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
   LoopWorkbenchState& wb = state.workbench;
   const auto& s = c.session;
+  if (wb.gizmo_drag.part == GizmoPart::None) wb.gizmo_hover = GizmoPart::None;  // set again if the view has the mouse
   const session::LoopClosure* open = wb.loop ? s.findLoop(*wb.loop) : nullptr;
   if (wb.loop && !open) close(wb);  // deleted (or undone away) under it
   const bool job = c.job.running;
@@ -175,7 +202,8 @@ void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands
   }
   if (ImGui::Button("Reset nudge")) wb.nudge = {0.f, 0.f, 0.f, 0.f};
   record(state, "workbench/reset_nudge");
-  tooltip("Ctrl+drag in the view moves the source, Ctrl+Shift+drag turns it");
+  tooltip("drag an arrow of the handle to move the source along it, the ring to turn it; "
+          "Ctrl+drag in the view moves it, Ctrl+Shift+drag turns it");
   ImGui::SameLine();
   ImGui::BeginDisabled(!c.can_align);
   if (ImGui::Button("Align")) {
@@ -220,6 +248,7 @@ bool handleLoopWorkbenchDrag(const session::Session& session, PanelState& state,
                              int viewport_height) {
   LoopWorkbenchState& wb = state.workbench;
   const ImGuiIO& io = ImGui::GetIO();
+  if (wb.loop && handleGizmo(session, wb, camera)) return true;
   if (!wb.loop || !io.KeyCtrl || wb.align_queued || wb.align_requested) return false;
   const session::LoopClosure* loop = session.findLoop(*wb.loop);
   const session::Scan* target = loop ? session.findScan(loop->from) : nullptr;

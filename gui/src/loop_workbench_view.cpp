@@ -24,7 +24,19 @@ session::Pose3 shownMeasurement(const session::LoopClosure& loop, const LoopWork
   return nudgedMeasurement(loop.measurement, wb.nudge);
 }
 
+constexpr std::uint64_t kGizmoKeyBase = 0x6a720000;  // the handle's three line layers
+
 }  // namespace
+
+std::optional<GizmoFrame> workbenchGizmoFrame(const session::Session& session, const LoopWorkbenchState& wb,
+                                              const OrbitCamera& camera) {
+  const session::LoopClosure* loop = wb.loop ? session.findLoop(*wb.loop) : nullptr;
+  const session::Scan* target = loop ? session.findScan(loop->from) : nullptr;
+  const auto target_pose = target ? target->bestPose() : std::nullopt;
+  if (!target_pose) return std::nullopt;
+  const session::Pose3 world_source = *target_pose * shownMeasurement(*loop, wb);
+  return makeGizmoFrame(world_source.translation().cast<float>(), target_pose->linear().cast<float>(), camera);
+}
 
 const Scene* LoopWorkbenchView::update(const session::Session& session, const DisplayCloudCache& clouds,
                                        PanelState& state, OrbitCamera& camera) {
@@ -79,6 +91,20 @@ const Scene* LoopWorkbenchView::update(const session::Session& session, const Di
   link_ends_ = ends;
   link.revision = link_revision_;
   scene_.lines.push_back(std::move(link));
+  // The move / rotate handle over the source, the part under the cursor (or dragged) lit. Not in
+  // a frame that frames the camera: its size follows the camera, so it would widen the framing.
+  const auto frame = state.request_frame ? std::nullopt : workbenchGizmoFrame(session, wb, camera);
+  if (frame) {
+    const GizmoPart lit = wb.gizmo_drag.part != GizmoPart::None ? wb.gizmo_drag.part : wb.gizmo_hover;
+    std::array<float, 14> drawn{};
+    std::copy_n(frame->centre.data(), 3, drawn.begin());
+    std::copy_n(frame->axes.data(), 9, drawn.begin() + 3);
+    drawn[12] = frame->arrow_length;
+    drawn[13] = static_cast<float>(lit);
+    if (drawn != gizmo_drawn_) ++gizmo_revision_;
+    gizmo_drawn_ = drawn;
+    for (auto& layer : gizmoLayers(*frame, lit, kGizmoKeyBase, gizmo_revision_)) scene_.lines.push_back(std::move(layer));
+  }
   return &scene_;
 }
 

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mapstation/gui/camera.hpp"
+#include "mapstation/gui/loop_workbench_gizmo.hpp"
 #include "mapstation/gui/scene.hpp"
 #include "mapstation/session/session.hpp"
 
@@ -45,6 +46,10 @@ struct LoopWorkbenchState {
   nlohmann::json figures;     // the align step's figures for this loop (null before a run)
   std::string align_message;  // its summary, or why it did not run
 
+  // The move / rotate handle at the source: the part under the cursor, the drag in progress.
+  GizmoPart gizmo_hover = GizmoPart::None;
+  GizmoDrag gizmo_drag;  // part None: no drag
+
   // The view to put back when the workbench closes.
   bool was_open = false;
   OrbitCamera saved_camera;
@@ -53,13 +58,18 @@ struct LoopWorkbenchState {
 // The guess the workbench shows and Align starts from: the loop's measurement with the nudge.
 session::Pose3 nudgedMeasurement(const session::Pose3& measurement, const std::array<float, 4>& nudge);
 bool hasNudge(const LoopWorkbenchState& wb);
+// Where the handle is drawn: the source scan's origin as shown (the pivot of the yaw nudge), along
+// the target scan's axes (the nudge's frame), sized for the camera. Nullopt: nothing to place it by.
+std::optional<GizmoFrame> workbenchGizmoFrame(const session::Session& session, const LoopWorkbenchState& wb,
+                                              const OrbitCamera& camera);
 
 // The workbench section of the Loops panel: Open for the selected loop, then (while open) the
 // before/after toggle, the nudge widgets, Align, the figures, Accept / Reject and Leave.
 void drawLoopWorkbenchPanel(const PanelContext& context, PanelState& state, UiCommands& commands);
 
-// Ctrl+left drag in the 3D view moves the source in the ground plane (screen directions),
-// Ctrl+Shift+left drag turns it (yaw). True when it took the mouse (the camera must not move).
+// The handle in the 3D view: a left drag on an arrow moves the source along that axis, on the
+// ring turns it (yaw); Ctrl+left drag moves it in the ground plane (screen directions),
+// Ctrl+Shift+left drag turns it. True when it took the mouse (the camera must not move).
 bool handleLoopWorkbenchDrag(const session::Session& session, PanelState& state, const OrbitCamera& camera,
                              int viewport_height);
 
@@ -76,6 +86,8 @@ class LoopWorkbenchView {
   Scene scene_;
   std::array<float, 6> link_ends_{};  // the line joining the two origins, as last drawn
   std::uint64_t link_revision_ = 0;
+  std::array<float, 14> gizmo_drawn_{};  // the handle's centre, axes, size and highlight, as last drawn
+  std::uint64_t gizmo_revision_ = 0;
 };
 
 }  // namespace mapstation::gui
