@@ -129,10 +129,15 @@ bool handleGizmo(const session::Session& session, LoopWorkbenchState& wb, const 
 
 }  // namespace
 
-session::Pose3 nudgedMeasurement(const session::Pose3& measurement, const std::array<float, 4>& nudge) {
+session::Pose3 nudgedMeasurement(const session::Pose3& measurement, const std::array<float, 4>& nudge,
+                                 const std::array<float, 3>& pivot) {
+  // A source point q = R p + t turns about the pivot's place P = R c + t, then moves:
+  // q' = Rz (q - P) + P + d, so R' = Rz R and t' = t + (I - Rz) R c + d.
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(static_cast<double>(nudge[3] * kDegrees), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d centre = measurement.linear() * Eigen::Vector3d(pivot[0], pivot[1], pivot[2]);
   session::Pose3 m = measurement;
-  m.translation() += Eigen::Vector3d(nudge[0], nudge[1], nudge[2]);
-  m.linear() = Eigen::AngleAxisd(static_cast<double>(nudge[3] * kDegrees), Eigen::Vector3d::UnitZ()).toRotationMatrix() * m.linear();
+  m.translation() += centre - turn * centre + Eigen::Vector3d(nudge[0], nudge[1], nudge[2]);
+  m.linear() = turn * m.linear();
   return m;
 }
 
@@ -209,7 +214,7 @@ void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands
   if (ImGui::Button("Align")) {
     if (hasNudge(wb)) {
       // The nudged guess becomes the loop's measurement (its own undo), then Align next frame.
-      commands.edits.push_back(makeNudgeCommand(s, open->id, nudgedMeasurement(open->measurement, wb.nudge)));
+      commands.edits.push_back(makeNudgeCommand(s, open->id, nudgedMeasurement(open->measurement, wb.nudge, wb.pivot)));
       wb.nudge = {0.f, 0.f, 0.f, 0.f};
     }
     wb.align_queued = true;
@@ -225,7 +230,7 @@ void drawLoopWorkbenchPanel(const PanelContext& c, PanelState& state, UiCommands
   // Accept / Reject (with a pending nudge: it goes in first), then the workbench closes.
   ImGui::BeginDisabled(job || wb.align_queued || wb.align_requested);
   auto decide = [&](session::LoopStatus status) {
-    if (hasNudge(wb)) commands.edits.push_back(makeNudgeCommand(s, open->id, nudgedMeasurement(open->measurement, wb.nudge)));
+    if (hasNudge(wb)) commands.edits.push_back(makeNudgeCommand(s, open->id, nudgedMeasurement(open->measurement, wb.nudge, wb.pivot)));
     commands.edits.push_back(session::makeSetLoopStatusCommand(open->id, status));
     close(wb);
   };

@@ -21,7 +21,7 @@ session::Pose3 fromArray(const std::array<double, 16>& a) {
 // started from ("before ICP"), or without a result the loop's measurement with the live nudge.
 session::Pose3 shownMeasurement(const session::LoopClosure& loop, const LoopWorkbenchState& wb) {
   if (wb.align_result && !hasNudge(wb)) return fromArray(wb.show_after ? *wb.align_result : *wb.align_start);
-  return nudgedMeasurement(loop.measurement, wb.nudge);
+  return nudgedMeasurement(loop.measurement, wb.nudge, wb.pivot);
 }
 
 constexpr std::uint64_t kGizmoKeyBase = 0x6a720000;  // the handle's three line layers
@@ -35,7 +35,8 @@ std::optional<GizmoFrame> workbenchGizmoFrame(const session::Session& session, c
   const auto target_pose = target ? target->bestPose() : std::nullopt;
   if (!target_pose) return std::nullopt;
   const session::Pose3 world_source = *target_pose * shownMeasurement(*loop, wb);
-  return makeGizmoFrame(world_source.translation().cast<float>(), target_pose->linear().cast<float>(), camera);
+  const Eigen::Vector3d centre = world_source * Eigen::Vector3d(wb.pivot[0], wb.pivot[1], wb.pivot[2]);
+  return makeGizmoFrame(centre.cast<float>(), target_pose->linear().cast<float>(), camera);
 }
 
 const Scene* LoopWorkbenchView::update(const session::Session& session, const DisplayCloudCache& clouds,
@@ -43,6 +44,7 @@ const Scene* LoopWorkbenchView::update(const session::Session& session, const Di
   LoopWorkbenchState& wb = state.workbench;
   const session::LoopClosure* loop = wb.loop ? session.findLoop(*wb.loop) : nullptr;
   if (!loop) {
+    pivot_of_ = nullptr;  // the next opening takes its source's centre again
     if (wb.was_open) {
       camera = wb.saved_camera;  // leaving puts the view back
       wb.was_open = false;
@@ -61,6 +63,15 @@ const Scene* LoopWorkbenchView::update(const session::Session& session, const Di
   scene_.coloring = state.coloring;
   scene_.point_budget = 0;  // both scans whole, whatever the budget
   if (!target_pose) return &scene_;  // nothing to place them by: an empty view
+  // The source's centre, once per cloud (the nudge's yaw pivot, the handle's place). Taken while no
+  // nudge is pending, so a guess on the screen never jumps when the cloud arrives.
+  if (const auto points = source ? clouds.get(source->id) : nullptr; points && points.get() != pivot_of_ && !hasNudge(wb)) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const auto& p : *points) sum += p.head<3>().cast<double>();
+    const Eigen::Vector3f mean = (sum / static_cast<double>(std::max<std::size_t>(1, points->size()))).cast<float>();
+    wb.pivot = {mean.x(), mean.y(), mean.z()};
+    pivot_of_ = points.get();
+  }
   const session::Pose3 world_source = *target_pose * shownMeasurement(*loop, wb);
   auto add = [&](const session::Scan* scan, const session::Pose3& pose, const Rgba& color) {
     auto points = scan ? clouds.get(scan->id) : nullptr;

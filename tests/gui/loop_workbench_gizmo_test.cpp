@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "mapstation/gui/loop_workbench.hpp"
 #include "mapstation/gui/loop_workbench_gizmo.hpp"
 
 namespace mapstation::gui {
@@ -194,6 +195,25 @@ TEST(WorkbenchGizmo, TheLitPartIsDrawnInTheHighlightAndTheRestInItsColours) {
   for (const auto& l : plain) {
     for (const auto& v : l.vertices) EXPECT_LE((v.position - f.centre).norm(), kGizmoRingScale * f.arrow_length * 1.001f);
   }
+}
+
+// The yaw nudge turns the source about its centre: that point stays where the translation puts
+// it, and every other point turns about it by the yaw.
+TEST(WorkbenchGizmo, TheYawNudgeTurnsTheSourceAboutItsCentre) {
+  session::Pose3 m = session::Pose3::Identity();
+  m.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+               Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  m.translation() = Eigen::Vector3d(2.0, -1.0, 0.3);
+  const std::array<float, 3> pivot{6.f, 1.f, -0.5f};  // ahead of the sensor, as a forward LiDAR's points
+  const Eigen::Vector3d c(6.0, 1.0, -0.5), other(9.0, -2.0, 1.0);
+  const session::Pose3 turned = nudgedMeasurement(m, {0.f, 0.f, 0.f, 30.f}, pivot);
+  EXPECT_TRUE((turned * c).isApprox(m * c, 1e-9)) << "the centre stays";
+  const Eigen::Matrix3d rz = Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_TRUE((turned * other).isApprox(m * c + rz * (m * other - m * c), 1e-6));  // the yaw is a float
+  const session::Pose3 moved = nudgedMeasurement(m, {0.5f, -0.25f, 0.125f, 30.f}, pivot);
+  EXPECT_TRUE((moved * c).isApprox(m * c + Eigen::Vector3d(0.5, -0.25, 0.125), 1e-6));
+  // Without a pivot: about the source's origin, as before.
+  EXPECT_TRUE(nudgedMeasurement(m, {0.f, 0.f, 0.f, 30.f}).translation().isApprox(m.translation(), 1e-12));
 }
 
 }  // namespace

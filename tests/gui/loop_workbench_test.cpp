@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 
@@ -271,7 +272,7 @@ TEST(LoopWorkbench, ANudgeMovesTheAlignStartAndTheFiguresShowBeforeAccept) {
   waitForAlign(d);
   const auto& wb = d.app->state().workbench;
   ASSERT_TRUE(wb.align_start.has_value()) << wb.align_message;
-  const session::Pose3 expected_start = nudgedMeasurement(guess, {0.1f, 0.f, 0.f, 1.f});
+  const session::Pose3 expected_start = nudgedMeasurement(guess, {0.1f, 0.f, 0.f, 1.f}, wb.pivot);
   const Eigen::Matrix4d start = Eigen::Map<const Eigen::Matrix4d>(wb.align_start->data());
   EXPECT_TRUE(start.isApprox(expected_start.matrix(), 1e-6)) << "Align started from the nudged guess";
   EXPECT_FALSE(start.isApprox(guess.matrix(), 1e-3));
@@ -385,11 +386,12 @@ TEST(LoopWorkbench, CtrlDragNudgesTheSourceAndAcceptAppliesIt) {
   EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(measurement));
 
   // Accept with the nudge pending: the nudge, then the status (two undos).
+  const auto pivot = d.app->state().workbench.pivot;
   ASSERT_TRUE(d.click("workbench/accept"));
   d.frames(2);
   const auto& loop = *d.app->session().findLoop(1);
   EXPECT_EQ(loop.status, LoopStatus::Accepted);
-  EXPECT_TRUE(loop.measurement.matrix().isApprox(nudgedMeasurement(measurement, nudge).matrix(), 1e-9));
+  EXPECT_TRUE(loop.measurement.matrix().isApprox(nudgedMeasurement(measurement, nudge, pivot).matrix(), 1e-9));
   d.key(GLFW_KEY_Z, true);
   EXPECT_EQ(d.app->stack().undoLabel(), "nudge loop 1");
 }
@@ -460,10 +462,17 @@ TEST(LoopWorkbench, TheHandleIsDrawnAtTheSourceAndLightsUnderTheCursor) {
   Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
   openWorkbenchOn(d, dir);
   const GizmoFrame f = handleFrame(d);
-  // At the source's origin as drawn (the target's pose times the loop's measurement).
+  // At the source's centre as drawn: the mean of its points, placed by the target's pose times the
+  // loop's measurement.
   const auto& s = d.app->session();
   const auto loop = *s.findLoop(1);
-  EXPECT_TRUE(f.centre.isApprox((*s.findScan(loop.from)->bestPose() * loop.measurement).translation().cast<float>(), 1e-4f));
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  const auto points = d.app->clouds().get(loop.to);
+  for (const auto& p : *points) mean += p.head<3>().cast<double>();
+  mean /= static_cast<double>(points->size());
+  const Eigen::Vector3d drawn = *s.findScan(loop.from)->bestPose() * loop.measurement * mean;
+  EXPECT_TRUE(f.centre.isApprox(drawn.cast<float>(), 1e-4f)) << f.centre.transpose() << " vs " << drawn.transpose();
+  EXPECT_GT(mean.norm(), 0.1) << "the centre is not the sensor's origin";
   const ImVec2 c = windowPixel(d, f.centre);
   ASSERT_TRUE(inView(d, c)) << c.x << "," << c.y;
   const Renderer& r = d.app->renderer();
@@ -608,7 +617,7 @@ TEST(LoopWorkbench, TheRingTurnsTheSourceAndAlignStartsFromTheHandlesGuess) {
   waitForAlign(d);
   const auto& wb = d.app->state().workbench;
   ASSERT_TRUE(wb.align_start.has_value()) << wb.align_message;
-  const session::Pose3 expected_start = nudgedMeasurement(guess, nudge);
+  const session::Pose3 expected_start = nudgedMeasurement(guess, nudge, wb.pivot);
   const Eigen::Matrix4d start = Eigen::Map<const Eigen::Matrix4d>(wb.align_start->data());
   EXPECT_TRUE(start.isApprox(expected_start.matrix(), 1e-6)) << "Align started from the handle's guess";
   EXPECT_FALSE(start.isApprox(guess.matrix(), 1e-3));
@@ -624,7 +633,8 @@ TEST(LoopWorkbench, TheRingTurnsTheSourceAndAlignStartsFromTheHandlesGuess) {
 
 // screenshots/loop_workbench.png: the workbench on a copy of the demo garage session
 // (MAPSTATION_WORKBENCH_DEMO=<copy>, MAPSTATION_WORKBENCH_SCREENSHOT=<png>): its accepted loop,
-// nudged 10 cm, aligned, the result shown.
+// nudged 10 cm along x by dragging the handle's x arrow, aligned, the result shown, the cursor
+// on the x arrow (lit).
 TEST(LoopWorkbench, DemoScreenshot) {
   const char* demo = std::getenv("MAPSTATION_WORKBENCH_DEMO");
   const char* png = std::getenv("MAPSTATION_WORKBENCH_SCREENSHOT");
@@ -648,12 +658,22 @@ TEST(LoopWorkbench, DemoScreenshot) {
   ASSERT_TRUE(d.click("loops/row/" + std::to_string(id)));
   ASSERT_TRUE(d.click("workbench/open"));
   d.frames(3);
-  stepUp(d, "workbench/nudge_x", 2);
+  ImGui::GetIO().MousePos = ImVec2(1270.f, 20.f);
+  d.frames(2);
+  dragArrow(d, 0, 0.1f / handleFrame(d).arrow_length);
+  const float nudged = d.app->state().workbench.nudge[0];
+  EXPECT_NEAR(nudged, 0.1f, 0.02f);
   ASSERT_TRUE(d.click("workbench/align"));
   waitForAlign(d);
   ASSERT_TRUE(d.app->state().workbench.figures.is_object()) << d.app->state().workbench.align_message;
   d.scrollTo("workbench/accept");
   d.frames(3);
+  const GizmoFrame f = handleFrame(d);
+  ImGui::GetIO().MousePos = windowPixel(d, f.centre + 0.6f * f.arrow_length * f.axes.col(0));
+  d.frames(3);
+  EXPECT_EQ(d.app->state().workbench.gizmo_hover, GizmoPart::AxisX);
+  std::printf("handle: x nudge %.4f m by the arrow, at pixel %.0f,%.0f, arrow %.3f m\n", nudged,
+              windowPixel(d, f.centre).x, windowPixel(d, f.centre).y, f.arrow_length);
   d.captureWindow(png);
 }
 

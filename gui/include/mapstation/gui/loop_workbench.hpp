@@ -31,8 +31,12 @@ struct LoopWorkbenchState {
   std::optional<session::LoopId> loop;  // open on this loop (nullopt: closed)
   bool show_after = true;               // with a result: the ICP result, else the start guess
   // The hand nudge of the source (the loop's `to` scan), in the target (`from`) scan's frame:
-  // x, y, z in metres added to its position, yaw in degrees about its own origin.
+  // x, y, z in metres added to its position, yaw in degrees about its centre (`pivot`).
   std::array<float, 4> nudge{0.f, 0.f, 0.f, 0.f};
+  // The source scan's centre in its own frame (the mean of its display points, set by the view):
+  // where the handle is drawn and what the yaw turns about, so a scan seen from its sensor's
+  // edge (a forward-looking LiDAR) turns in place instead of swinging round the sensor.
+  std::array<float, 3> pivot{0.f, 0.f, 0.f};
 
   // Align: queued (the nudge edit goes first, the step starts on the next frame), then running.
   bool align_queued = false;
@@ -55,10 +59,12 @@ struct LoopWorkbenchState {
   OrbitCamera saved_camera;
 };
 
-// The guess the workbench shows and Align starts from: the loop's measurement with the nudge.
-session::Pose3 nudgedMeasurement(const session::Pose3& measurement, const std::array<float, 4>& nudge);
+// The guess the workbench shows and Align starts from: the loop's measurement with the nudge,
+// the yaw about `pivot` (a point of the source's frame, which only the translation moves).
+session::Pose3 nudgedMeasurement(const session::Pose3& measurement, const std::array<float, 4>& nudge,
+                                 const std::array<float, 3>& pivot = {0.f, 0.f, 0.f});
 bool hasNudge(const LoopWorkbenchState& wb);
-// Where the handle is drawn: the source scan's origin as shown (the pivot of the yaw nudge), along
+// Where the handle is drawn: the source scan's centre as shown (the pivot of the yaw nudge), along
 // the target scan's axes (the nudge's frame), sized for the camera. Nullopt: nothing to place it by.
 std::optional<GizmoFrame> workbenchGizmoFrame(const session::Session& session, const LoopWorkbenchState& wb,
                                               const OrbitCamera& camera);
@@ -86,6 +92,7 @@ class LoopWorkbenchView {
   Scene scene_;
   std::array<float, 6> link_ends_{};  // the line joining the two origins, as last drawn
   std::uint64_t link_revision_ = 0;
+  const DisplayPoints* pivot_of_ = nullptr;  // the source cloud `pivot` was taken from
   std::array<float, 14> gizmo_drawn_{};  // the handle's centre, axes, size and highlight, as last drawn
   std::uint64_t gizmo_revision_ = 0;
 };
