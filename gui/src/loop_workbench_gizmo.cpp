@@ -208,14 +208,16 @@ std::array<float, 4> dragGizmo(const GizmoDrag& drag, const GizmoScreen& s, cons
 }
 
 std::vector<LineLayer> gizmoLayers(const GizmoFrame& f, GizmoPart highlighted, std::uint64_t key_base, std::uint64_t revision) {
-  LineLayer normal, lit, markers;
+  LineLayer outline, normal, lit, markers;
+  outline.key = key_base + 3;
   normal.key = key_base;
   lit.key = key_base + 1;
   markers.key = key_base + 2;
-  for (LineLayer* l : {&normal, &lit, &markers}) {
+  for (LineLayer* l : {&outline, &normal, &lit, &markers}) {
     l->revision = revision;
     l->on_top = true;
   }
+  outline.width = 7.f;
   normal.width = 3.f;
   lit.width = 5.f;
   markers.primitive = Primitive::Points;
@@ -226,6 +228,8 @@ std::vector<LineLayer> gizmoLayers(const GizmoFrame& f, GizmoPart highlighted, s
     LineLayer& l = is_lit ? lit : normal;
     l.vertices.push_back({a, color, 0});
     l.vertices.push_back({b, color, 0});
+    outline.vertices.push_back({a, gizmo_color::kOutline, 0});
+    outline.vertices.push_back({b, gizmo_color::kOutline, 0});
   };
   const float L = f.arrow_length, head = 0.22f * L, head_radius = 0.07f * L;
   for (int i = 0; i < 3; ++i) {
@@ -249,7 +253,7 @@ std::vector<LineLayer> gizmoLayers(const GizmoFrame& f, GizmoPart highlighted, s
             ringPoint(f, 2.f * kPi * static_cast<float>(k + 1) / kRingSamples));
   }
   markers.vertices.push_back({f.centre, Rgba{240, 240, 240, 255}, 0});  // the pivot
-  return {std::move(normal), std::move(lit), std::move(markers)};
+  return {std::move(outline), std::move(normal), std::move(lit), std::move(markers)};
 }
 
 }  // namespace mapstation::gui

@@ -24,7 +24,7 @@ session::Pose3 shownMeasurement(const session::LoopClosure& loop, const LoopWork
   return nudgedMeasurement(loop.measurement, wb.nudge, wb.pivot);
 }
 
-constexpr std::uint64_t kGizmoKeyBase = 0x6a720000;  // the handle's three line layers
+constexpr std::uint64_t kGizmoKeyBase = 0x6a720000;  // the handle's four line layers
 
 }  // namespace
 

@@ -178,19 +178,23 @@ TEST(WorkbenchGizmo, TheLitPartIsDrawnInTheHighlightAndTheRestInItsColours) {
     return std::count_if(l.vertices.begin(), l.vertices.end(), [&](const LineVertex& v) { return v.color == c; });
   };
   const auto plain = gizmoLayers(f, GizmoPart::None, 100, 7);
-  ASSERT_EQ(plain.size(), 3u);
+  ASSERT_EQ(plain.size(), 4u);  // outline, lines, lit lines, markers
   for (const auto& l : plain) {
     EXPECT_TRUE(l.on_top);
     EXPECT_EQ(l.revision, 7u);
   }
-  EXPECT_TRUE(plain[1].vertices.empty());
-  EXPECT_GT(count(plain[0], gizmo_color::kAxisX), 0);
-  EXPECT_GT(count(plain[0], gizmo_color::kYawRing), 100);
-  EXPECT_EQ(count(plain[0], gizmo_color::kHighlight), 0);
+  EXPECT_EQ(plain[0].vertices.size(), plain[1].vertices.size()) << "every line outlined";
+  EXPECT_EQ(count(plain[0], gizmo_color::kOutline), static_cast<long>(plain[0].vertices.size()));
+  EXPECT_GT(plain[0].width, plain[1].width);
+  EXPECT_TRUE(plain[2].vertices.empty());
+  EXPECT_GT(count(plain[1], gizmo_color::kAxisX), 0);
+  EXPECT_GT(count(plain[1], gizmo_color::kYawRing), 100);
+  EXPECT_EQ(count(plain[1], gizmo_color::kHighlight), 0);
   const auto lit = gizmoLayers(f, GizmoPart::YawRing, 100, 8);
-  EXPECT_EQ(count(lit[0], gizmo_color::kYawRing), 0);
-  EXPECT_EQ(count(lit[1], gizmo_color::kHighlight), count(plain[0], gizmo_color::kYawRing));
-  EXPECT_EQ(count(lit[0], gizmo_color::kAxisX), count(plain[0], gizmo_color::kAxisX));
+  EXPECT_EQ(count(lit[1], gizmo_color::kYawRing), 0);
+  EXPECT_EQ(count(lit[2], gizmo_color::kHighlight), count(plain[1], gizmo_color::kYawRing));
+  EXPECT_EQ(count(lit[1], gizmo_color::kAxisX), count(plain[1], gizmo_color::kAxisX));
+  EXPECT_EQ(lit[0].vertices.size(), plain[0].vertices.size());
   // Every vertex lies within the ring's radius of the centre.
   for (const auto& l : plain) {
     for (const auto& v : l.vertices) EXPECT_LE((v.position - f.centre).norm(), kGizmoRingScale * f.arrow_length * 1.001f);

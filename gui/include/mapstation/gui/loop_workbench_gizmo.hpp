@@ -23,7 +23,8 @@ namespace gizmo_color {
 constexpr Rgba kAxisX = {235, 50, 50, 255};
 constexpr Rgba kAxisY = {50, 215, 70, 255};
 constexpr Rgba kAxisZ = {50, 90, 255, 255};
-constexpr Rgba kYawRing = {110, 175, 255, 255};
+constexpr Rgba kYawRing = {70, 120, 255, 255};   // about z: blue as the z arrow, a shade apart
+constexpr Rgba kOutline = {10, 10, 14, 255};     // a dark edge round every part: readable over points
 constexpr Rgba kHighlight = {255, 250, 110, 255};  // the part under the cursor, or the one dragged
 }  // namespace gizmo_color
 
@@ -35,7 +36,7 @@ struct GizmoFrame {
 };
 constexpr float kGizmoRingScale = 1.3f;
 // The arrow length as a share of the view's half height, whatever the zoom.
-constexpr float kGizmoScreenShare = 0.16f;
+constexpr float kGizmoScreenShare = 0.2f;
 
 // A window of `width` x `height` pixels seen through `view_projection` (camera.viewProjection).
 struct GizmoScreen {
@@ -72,8 +73,9 @@ GizmoDrag beginGizmoDrag(GizmoPart part, const GizmoFrame& frame, const GizmoScr
 // only (wrapped to [-180, 180]); translations kept within +-20 m as the panel's fields are.
 std::array<float, 4> dragGizmo(const GizmoDrag& drag, const GizmoScreen& screen, const Eigen::Vector2f& mouse);
 
-// The handle as on-top line layers (shafts and heads, ring, tip markers); `highlighted` drawn in
-// kHighlight. Keys from `key_base` on (three of them), all with `revision`.
+// The handle as on-top line layers, in drawing order: the dark outline of every line, the lines
+// (shafts and heads, ring), `highlighted`'s lines in kHighlight and wider, the tip and pivot
+// markers. Keys from `key_base` on (four of them), all with `revision`.
 std::vector<LineLayer> gizmoLayers(const GizmoFrame& frame, GizmoPart highlighted, std::uint64_t key_base,
                                    std::uint64_t revision);
 
