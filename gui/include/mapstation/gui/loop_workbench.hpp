@@ -1,8 +1,8 @@
 #pragma once
 // The loop closure workbench (#18): one loop's two scans alone in the 3D view (the map hidden),
 // the source scan placed by the start guess ("before ICP") or by the registration result ("after
-// ICP"), a hand nudge of the source before Align (numeric x / y / z / yaw widgets and Ctrl+drag
-// in the view), Align through the on-demand "align" step from the nudged guess, and the result's
+// ICP"), a hand nudge of the source before Align (numeric x / y / z / yaw widgets, the move /
+// rotate handle over the source (loop_workbench_gizmo.hpp) and Ctrl+drag in the view), Align through the on-demand "align" step from the nudged guess, and the result's
 // figures (fitness, inlier RMSE, information, ...) shown before Accept / Reject.
 //
 // The nudge is only UI state until Align or Accept: then it becomes one undoable edit ("nudge

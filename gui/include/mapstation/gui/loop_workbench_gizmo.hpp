@@ -1,6 +1,6 @@
 #pragma once
 // The loop workbench's move / rotate handle (#18), as pure math: three axis arrows (x red, y
-// green, z blue) and a yaw ring about z, drawn at the source scan's origin (the pivot of the yaw
+// green, z blue) and a yaw ring about z, drawn at the source scan's centre (the pivot of the yaw
 // nudge) along the nudge's axes (the target scan's frame), at a constant size on the screen.
 // Hit testing and dragging work in window pixels (top-left origin) through the view-projection
 // matrix, so every camera (perspective, orthographic, any yaw and pitch) is handled alike.
