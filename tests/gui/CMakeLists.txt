@@ -25,7 +25,7 @@ mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp gui_soak_actions.cp
 mapstation_add_test(gui_step_views_tests SOURCES step_views_test.cpp
   LIBS mapstation_gui_test_driver mapstation_planning)
 # The pick display and the loop workbench (#18).
-mapstation_add_test(gui_loop_workbench_tests SOURCES loop_workbench_test.cpp LIBS mapstation_gui_test_driver)
+mapstation_add_test(gui_loop_workbench_tests SOURCES loop_workbench_test.cpp loop_workbench_handle_test.cpp LIBS mapstation_gui_test_driver)
 # The loop workbench's move / rotate handle (#18): its hit testing and drag math, no GL.
 mapstation_add_test(gui_loop_workbench_gizmo_tests SOURCES loop_workbench_gizmo_test.cpp LIBS mapstation_gui)
 mapstation_add_test(gui_map_editor_tests SOURCES map_editor_editing_test.cpp map_editor_unsaved_test.cpp LIBS mapstation_gui_test_driver)
