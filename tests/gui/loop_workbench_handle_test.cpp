@@ -135,6 +135,23 @@ TEST(LoopWorkbench, TheRingTurnsTheSourceAndAlignStartsFromTheHandlesGuess) {
   };
   ASSERT_TRUE(inView(d, ringPixel(150.f)) && inView(d, ringPixel(170.f)));
   const OrbitCamera camera = d.app->camera();
+  // Live while the button is still down: halfway, the yaw (its field) reads 10 degrees and the
+  // source is drawn turned.
+  const auto image_start = d.app->renderer().readColor();
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = ringPixel(150.f);
+  d.frame();
+  io.MouseDown[0] = true;
+  d.frame();
+  io.MousePos = ringPixel(160.f);
+  d.frames(2);
+  EXPECT_NEAR(d.app->state().workbench.nudge[3], 10.f, 0.5f);
+  EXPECT_EQ(d.app->state().workbench.gizmo_drag.part, GizmoPart::YawRing);
+  EXPECT_NE(d.app->renderer().readColor(), image_start);
+  io.MouseDown[0] = false;
+  d.frame();
+  d.app->state().workbench.nudge = {0.f, 0.f, 0.f, 0.f};
+  d.frames(2);
   dragMouse(d, ringPixel(150.f), ringPixel(170.f));
   auto nudge = d.app->state().workbench.nudge;
   EXPECT_NEAR(nudge[3], 20.f, 0.5f);
