@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 
@@ -13,6 +14,8 @@
 
 #include "gui_test_driver.hpp"
 #include "gui_test_session.hpp"
+#include "loop_workbench_test_support.hpp"
+#include "mapstation/gui/loop_workbench_gizmo.hpp"
 #include "mapstation/gui/loop_workbench_pick.hpp"
 #include "mapstation/gui/pick_id.hpp"
 #include "test_data.hpp"
@@ -23,18 +26,7 @@ namespace {
 using Driver = test::GuiTestDriver;
 using session::LoopStatus;
 
-std::size_t countColor(const std::vector<std::uint8_t>& image, const Rgba& color) {
-  std::size_t n = 0;
-  for (std::size_t i = 0; i + 3 < image.size(); i += 4) {
-    n += image[i] == color[0] && image[i + 1] == color[1] && image[i + 2] == color[2];
-  }
-  return n;
-}
-
-Rgba pixelAt(const std::vector<std::uint8_t>& image, int width, int x, int y) {
-  const std::size_t i = (static_cast<std::size_t>(y) * width + x) * 4;
-  return {image[i], image[i + 1], image[i + 2], image[i + 3]};
-}
+using namespace workbench_test;
 
 // Window pixel of a world point in the last frame's camera (nullopt: behind or outside).
 std::optional<std::pair<int, int>> project(Driver& d, const Eigen::Vector3f& p) {
@@ -179,24 +171,6 @@ TEST(LoopWorkbench, APickOnTheTrajectoryChoosesTheNearestScan) {
   ADD_FAILURE() << "no trajectory pixel whose raw id is the farther scan";
 }
 
-// A loop 20 cm and a few degrees off (the scans see one room, so the true T_from_to is the identity).
-session::Pose3 offGuess() {
-  session::Pose3 guess = session::Pose3::Identity();
-  guess.translation() = Eigen::Vector3d(0.2, -0.1, 0.05);
-  guess.linear() = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return guess;
-}
-
-void waitForAlign(Driver& d) {
-  for (int i = 0; i < 3000; ++i) {
-    d.app->frame();
-    const auto& wb = d.app->state().workbench;
-    if (!wb.align_queued && !wb.align_requested && !d.app->jobs().running()) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  d.frames(2);
-}
-
 TEST(LoopWorkbench, TheWorkbenchShowsThePairAloneAndLeavingRestoresTheView) {
   const auto dir = test::freshTempDir("wb_alone");
   test::makeGuiTestSession(dir, 4, 1);
@@ -270,7 +244,7 @@ TEST(LoopWorkbench, ANudgeMovesTheAlignStartAndTheFiguresShowBeforeAccept) {
   waitForAlign(d);
   const auto& wb = d.app->state().workbench;
   ASSERT_TRUE(wb.align_start.has_value()) << wb.align_message;
-  const session::Pose3 expected_start = nudgedMeasurement(guess, {0.1f, 0.f, 0.f, 1.f});
+  const session::Pose3 expected_start = nudgedMeasurement(guess, {0.1f, 0.f, 0.f, 1.f}, wb.pivot);
   const Eigen::Matrix4d start = Eigen::Map<const Eigen::Matrix4d>(wb.align_start->data());
   EXPECT_TRUE(start.isApprox(expected_start.matrix(), 1e-6)) << "Align started from the nudged guess";
   EXPECT_FALSE(start.isApprox(guess.matrix(), 1e-3));
@@ -384,18 +358,20 @@ TEST(LoopWorkbench, CtrlDragNudgesTheSourceAndAcceptAppliesIt) {
   EXPECT_TRUE(d.app->session().findLoop(1)->measurement.isApprox(measurement));
 
   // Accept with the nudge pending: the nudge, then the status (two undos).
+  const auto pivot = d.app->state().workbench.pivot;
   ASSERT_TRUE(d.click("workbench/accept"));
   d.frames(2);
   const auto& loop = *d.app->session().findLoop(1);
   EXPECT_EQ(loop.status, LoopStatus::Accepted);
-  EXPECT_TRUE(loop.measurement.matrix().isApprox(nudgedMeasurement(measurement, nudge).matrix(), 1e-9));
+  EXPECT_TRUE(loop.measurement.matrix().isApprox(nudgedMeasurement(measurement, nudge, pivot).matrix(), 1e-9));
   d.key(GLFW_KEY_Z, true);
   EXPECT_EQ(d.app->stack().undoLabel(), "nudge loop 1");
 }
 
 // screenshots/loop_workbench.png: the workbench on a copy of the demo garage session
 // (MAPSTATION_WORKBENCH_DEMO=<copy>, MAPSTATION_WORKBENCH_SCREENSHOT=<png>): its accepted loop,
-// nudged 10 cm, aligned, the result shown.
+// nudged 10 cm along x by dragging the handle's x arrow, aligned, the result shown, the cursor
+// on the x arrow (lit).
 TEST(LoopWorkbench, DemoScreenshot) {
   const char* demo = std::getenv("MAPSTATION_WORKBENCH_DEMO");
   const char* png = std::getenv("MAPSTATION_WORKBENCH_SCREENSHOT");
@@ -419,12 +395,22 @@ TEST(LoopWorkbench, DemoScreenshot) {
   ASSERT_TRUE(d.click("loops/row/" + std::to_string(id)));
   ASSERT_TRUE(d.click("workbench/open"));
   d.frames(3);
-  stepUp(d, "workbench/nudge_x", 2);
+  ImGui::GetIO().MousePos = ImVec2(1270.f, 20.f);
+  d.frames(2);
+  dragArrow(d, 0, 0.1f / handleFrame(d).arrow_length);
+  const float nudged = d.app->state().workbench.nudge[0];
+  EXPECT_NEAR(nudged, 0.1f, 0.02f);
   ASSERT_TRUE(d.click("workbench/align"));
   waitForAlign(d);
   ASSERT_TRUE(d.app->state().workbench.figures.is_object()) << d.app->state().workbench.align_message;
   d.scrollTo("workbench/accept");
   d.frames(3);
+  const GizmoFrame f = handleFrame(d);
+  ImGui::GetIO().MousePos = windowPixel(d, f.centre + 0.6f * f.arrow_length * f.axes.col(0));
+  d.frames(3);
+  EXPECT_EQ(d.app->state().workbench.gizmo_hover, GizmoPart::AxisX);
+  std::printf("handle: x nudge %.4f m by the arrow, at pixel %.0f,%.0f, arrow %.3f m\n", nudged,
+              windowPixel(d, f.centre).x, windowPixel(d, f.centre).y, f.arrow_length);
   d.captureWindow(png);
 }
 
