@@ -114,6 +114,9 @@ add_library(mapstation_gui STATIC
   # Select and crop.
   src/crop_tool.cpp
   src/crop_tool_panel.cpp
+  # Step parameters as widgets and the last run as a table (#18).
+  src/step_parameters.cpp
+  src/run_summary_table.cpp
   ${MAPSTATION_EMBEDDED_SHADERS})
 target_include_directories(mapstation_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${MAPSTATION_OSMESA_INCLUDE})

@@ -41,13 +41,13 @@ std::string label(const OptionSpec& spec) {
 }
 
 void tooltipFor(const OptionSpec& spec) {
-  if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", spec.helpText().c_str());
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) ImGui::SetTooltip("%s", spec.helpText().c_str());
 }
 
 // Lists and points as the text a user types ("1.5,0.5"); a problem keeps the last good value.
 bool textWidget(const OptionSpec& spec, nlohmann::json& value) {
   std::string text = value.is_string() ? value.get<std::string>() : OptionSpec::valueText(value);
-  if (!ImGui::InputText(label(spec).c_str(), &text, ImGuiInputTextFlags_EnterReturnsTrue)) return false;
+  if (!ImGui::InputText("##value", &text, ImGuiInputTextFlags_EnterReturnsTrue)) return false;
   nlohmann::json parsed;
   if (!spec.parse(text, &parsed).empty()) return false;
   value = parsed;
@@ -80,12 +80,31 @@ nlohmann::json keepWithinSpec(const OptionSpec& spec, const nlohmann::json& type
   }
 }
 
-bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& values) {
+bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& values, const OptionWidgetBoxes& record) {
   if (!values.is_object()) values = nlohmann::json::object();
+  auto recordItem = [&record](const std::string& name) {
+    if (!record.boxes) return;
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    (*record.boxes)[record.prefix + name] = {a.x, a.y, b.x, b.y};
+  };
+  // The names take what the values leave: a 400 px panel shows "max_floor_slope_deg [deg]" and a
+  // slider beside it; the reset button keeps its own width.
+  if (!ImGui::BeginTable("option_widgets", 3, ImGuiTableFlags_SizingStretchProp | ImGuiTableFlags_RowBg)) return false;
+  ImGui::TableSetupColumn("option", ImGuiTableColumnFlags_WidthStretch, 0.48f);
+  ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 0.52f);
+  ImGui::TableSetupColumn("reset", ImGuiTableColumnFlags_WidthFixed);
   bool changed = false;
   for (const OptionSpec& spec : specs) {
     if (spec.ignored) continue;
     ImGui::PushID(spec.name.c_str());
+    ImGui::TableNextRow();
+    ImGui::TableSetColumnIndex(0);
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextUnformatted(label(spec).c_str());
+    tooltipFor(spec);
+    recordItem(spec.name + "/name");
+    ImGui::TableSetColumnIndex(1);
+    ImGui::SetNextItemWidth(-FLT_MIN);
     const nlohmann::json* stored = find(values, spec.name);
     nlohmann::json value = stored ? *stored : spec.default_value;
     // A value out of bounds (a hand-edited file) is shown, and kept, within them.
@@ -96,7 +115,7 @@ bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& val
     switch (spec.kind) {
       case Kind::Bool: {
         bool v = value.get<bool>();
-        if (ImGui::Checkbox(label(spec).c_str(), &v)) {
+        if (ImGui::Checkbox("##value", &v)) {
           value = v;
           edited = true;
         }
@@ -104,9 +123,9 @@ bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& val
       }
       case Kind::Integer: {
         int v = static_cast<int>(value.get<long long>());
-        const bool used = both_ends ? ImGui::SliderInt(label(spec).c_str(), &v, static_cast<int>(*spec.range.min),
+        const bool used = both_ends ? ImGui::SliderInt("##value", &v, static_cast<int>(*spec.range.min),
                                                        static_cast<int>(*spec.range.max), "%d", ImGuiSliderFlags_AlwaysClamp)
-                                    : ImGui::InputInt(label(spec).c_str(), &v);
+                                    : ImGui::InputInt("##value", &v);
         if (used) {
           value = keepWithinSpec(spec, v);
           edited = true;
@@ -118,10 +137,9 @@ bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& val
         bool used = false;
         if (both_ends) {
           const double lo = *spec.range.min, hi = *spec.range.max;
-          used = ImGui::SliderScalar(label(spec).c_str(), ImGuiDataType_Double, &v, &lo, &hi, "%.4g",
-                                     ImGuiSliderFlags_AlwaysClamp);
+          used = ImGui::SliderScalar("##value", ImGuiDataType_Double, &v, &lo, &hi, "%.4g", ImGuiSliderFlags_AlwaysClamp);
         } else {
-          used = ImGui::InputDouble(label(spec).c_str(), &v, 0.0, 0.0, "%.6g");
+          used = ImGui::InputDouble("##value", &v, 0.0, 0.0, "%.6g");
         }
         if (used) {
           value = keepWithinSpec(spec, v);
@@ -131,7 +149,7 @@ bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& val
       }
       case Kind::Choice: {
         const std::string current = value.get<std::string>();
-        if (ImGui::BeginCombo(label(spec).c_str(), current.c_str())) {
+        if (ImGui::BeginCombo("##value", current.c_str())) {
           for (const std::string& option : spec.choices) {
             if (ImGui::Selectable(option.c_str(), option == current) && option != current) {
               value = option;
@@ -144,7 +162,7 @@ bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& val
       }
       case Kind::Text: {
         std::string v = value.is_string() ? value.get<std::string>() : std::string();
-        if (ImGui::InputText(label(spec).c_str(), &v)) {
+        if (ImGui::InputText("##value", &v)) {
           value = v;
           edited = true;
         }
@@ -156,12 +174,28 @@ bool drawOptionWidgets(const std::vector<OptionSpec>& specs, nlohmann::json& val
         break;
     }
     tooltipFor(spec);
+    recordItem(spec.name);
+    // Reset to the default: stored as the default value itself, so the JSON shows what runs.
+    ImGui::TableSetColumnIndex(2);
+    const bool at_default = value == spec.default_value;
+    ImGui::BeginDisabled(at_default);
+    if (ImGui::SmallButton("reset")) {
+      value = spec.default_value;
+      edited = true;
+    }
+    ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
+      const std::string tip = (at_default ? "at the default, " : "back to the default, ") + OptionSpec::valueText(spec.default_value);
+      ImGui::SetTooltip("%s", tip.c_str());
+    }
+    recordItem(spec.name + "/reset");
     if (edited) {
       store(values, spec.name, value);
       changed = true;
     }
     ImGui::PopID();
   }
+  ImGui::EndTable();
   return changed;
 }
 

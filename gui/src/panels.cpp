@@ -1,7 +1,7 @@
 #include "mapstation/gui/panels.hpp"
 #include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/map_editor_ui.hpp"
-#include "mapstation/gui/option_widgets.hpp"
+#include "mapstation/gui/run_summary_table.hpp"  // the last run as a table (#18)
 #include "mapstation/gui/measure_tool_ui.hpp"      // Measure (#18)
 #include "mapstation/gui/scan_visibility_ui.hpp"  // per-scan show / hide / isolate (#18)
 
@@ -18,6 +18,7 @@
 #include "panel_widgets.hpp"
 #include "overlay_panel.hpp"
 #include "prompt_panels.hpp"
+#include "step_parameters.hpp"  // parameters as widgets (#18)
 
 namespace mapstation::gui {
 namespace {
@@ -30,21 +31,6 @@ const char* stepTitle(const std::string& step) {
   if (step == "flatten") return "Map";
   if (step == "plan") return "Plan";
   return step.c_str();
-}
-
-// The figures of a step's summary: numbers as text, number arrays as a plot (cost per
-// iteration and the like), anything else as JSON.
-void drawFigures(const nlohmann::json& figures) {
-  if (!figures.is_object()) return;
-  for (const auto& [key, value] : figures.items()) {
-    if (value.is_array() && !value.empty() && value.front().is_number()) {
-      std::vector<float> ys;
-      for (const auto& v : value) ys.push_back(v.is_number() ? v.get<float>() : 0.f);
-      ImGui::PlotLines(key.c_str(), ys.data(), static_cast<int>(ys.size()), 0, nullptr, FLT_MAX, FLT_MAX, ImVec2(0, 60));
-    } else {
-      ImGui::TextWrapped("%s: %s", key.c_str(), value.dump().c_str());
-    }
-  }
 }
 
 bool stepRunnable(const PanelContext& c, const std::string& step, std::string& why) {
@@ -95,28 +81,19 @@ void drawJobBar(const PanelContext& c, PanelState& state, UiCommands& commands) 
 void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& commands) {
   ImGui::InputText("folder", &state.open_path);
   record(state, "session/path");
-  if (ImGui::Button("Open")) {
-    if (!state.open_path.empty()) commands.open = state.open_path;
-  }
-  record(state, "session/open");
-  ImGui::SameLine();
-  ImGui::BeginDisabled(!c.has_session);
-  if (ImGui::Button("Save")) commands.save = true;
-  record(state, "session/save");
-  ImGui::SameLine();
-  if (ImGui::Button("Save as") && !state.open_path.empty()) commands.save_as = state.open_path;
-  tooltip("writes the session into the folder typed above");
-  ImGui::EndDisabled();
-  // The file dialog (export_panel.cpp routes its choice to Open / Save as), on the same line:
-  // the widgets below keep their place.
-  ImGui::SameLine();
+  tooltip("the folder Open... starts in");
+  // One Open and one Save as, through the file dialog (export_panel.cpp routes its choice).
   if (ImGui::Button("Open...")) {
     openFileDialog(state.file_dialog, FileDialogMode::PickFolder, "Open a session folder", "open",
                    state.open_path.empty() ? c.session.folder : std::filesystem::path(state.open_path));
   }
   record(state, "session/open_dialog");
+  tooltip("choose a session folder");
   ImGui::SameLine();
   ImGui::BeginDisabled(!c.has_session);
+  if (ImGui::Button("Save")) commands.save = true;
+  record(state, "session/save");
+  ImGui::SameLine();
   if (ImGui::Button("Save as...")) {
     openFileDialog(state.file_dialog, FileDialogMode::SaveFolder, "Save the session as", "save_as",
                    c.session.folder.parent_path());
@@ -234,64 +211,16 @@ void drawStepPanel(const std::string& step, const PanelContext& c, PanelState& s
     ImGui::TextColored(ImVec4(1, 0.7f, 0.3f, 1), "not built yet");
     tooltip(why.c_str());
   }
-  // Parameters: the session's settings for the step as JSON; applying them is an undoable edit.
-  if (c.has_session) {
-    auto& text = state.options_text[step];
-    // The settings as text, dumped once per settings revision (not every frame).
-    auto& dumped = state.settings_dump[step];
-    const std::string revision = c.session.folder.string() + "#" + std::to_string(c.session.revisions.settings);
-    if (dumped.first != revision || dumped.second.empty()) {
-      const auto it = c.session.settings.find(step);
-      dumped = {revision, it == c.session.settings.end() ? "{}" : it->dump(2)};
-    }
-    const std::string& current = dumped.second;
-    if (text.empty()) text = current;
-    ImGui::InputTextMultiline("parameters", &text, ImVec2(-1, ImGui::GetTextLineHeight() * 5));
-    // The same parameters as widgets from the step's option table; an edit lands in the text.
-    if (nlohmann::json edited = nlohmann::json::parse(text.empty() ? "{}" : text, nullptr, false);
-        edited.is_object() && ImGui::TreeNode("options")) {
-      if (drawOptionWidgets(c.registry.optionSpecs(step), edited)) text = edited.dump(2);
-      ImGui::TreePop();
-    }
-    // A settings change while a job runs would make its result stale: Apply waits for it.
-    ImGui::BeginDisabled(c.job.running);
-    if (ImGui::Button("Apply parameters")) {
-      try {
-        nlohmann::json parsed = text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
-        if (!parsed.is_object()) throw std::invalid_argument("parameters must be a JSON object");
-        // Validate by building the step, so a typo is refused here rather than at Run.
-        if (c.registry.isImplemented(step)) c.registry.create(step, parsed);
-        const auto it = c.session.settings.find(step);
-        const bool unchanged = it == c.session.settings.end() ? parsed.empty() : *it == parsed;
-        if (unchanged) {
-          state.addLog(LogLevel::Info, "parameters of " + step + " unchanged: nothing to apply");
-        } else {
-          session::SessionPatch patch;
-          patch.settings[step] = parsed;
-          commands.edits.push_back(session::makePatchCommand("parameters of " + step, std::move(patch)));
-        }
-        state.options_error.erase(step);
-      } catch (const std::exception& e) {
-        state.options_error[step] = e.what();
-      }
-    }
-    record(state, step + "/apply");
-    ImGui::EndDisabled();
-    if (c.job.running) tooltip("a job is running: parameters apply when it has ended");
-    ImGui::SameLine();
-    if (ImGui::Button("Revert text")) text = current;
-    if (state.options_error.count(step)) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", state.options_error[step].c_str());
-  }
+  // Parameters: the option widgets, the JSON under "advanced"; applying is an undoable edit (#18).
+  if (c.has_session) drawStepParameters(step, c, state, commands);
   ImGui::BeginDisabled(!runnable);
   const std::string run_label = "Run " + step;
   if (ImGui::Button(run_label.c_str())) commands.run_steps.push_back(step);
   record(state, step + "/run");
   ImGui::EndDisabled();
   if (!runnable) tooltip(why.c_str());
-  if (figures && state.last_summary.count(step)) {
-    ImGui::TextWrapped("last run: %s", state.last_summary[step].c_str());
-    drawFigures(state.last_figures[step]);
-  }
+  // The last run's summary line and its figures as a table (#18).
+  if (figures && state.last_summary.count(step)) drawRunSummary(step, state.last_summary[step], state.last_figures[step], state);
   ImGui::PopID();
 }
 

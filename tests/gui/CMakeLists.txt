@@ -74,3 +74,5 @@ add_dependencies(gui_export_panel_tests mapstation)
 mapstation_add_test(gui_file_dialog_tests SOURCES file_dialog_test.cpp LIBS mapstation_gui_test_driver)
 # Select and crop (#18): box selection in the 3D view, delete, undo, save + reopen, export.
 mapstation_add_test(gui_crop_tests SOURCES crop_test.cpp LIBS mapstation_gui_test_driver)
+# Step parameters as widgets, the last run as a table, the session panel's one Open / Save as (#18).
+mapstation_add_test(gui_step_parameters_tests SOURCES step_parameters_test.cpp LIBS mapstation_gui_test_driver)

@@ -518,11 +518,13 @@ void Soak::orbitOrZoom() {
 
 void Soak::reopen() {
   if (d_.app->jobs().running() && pick(2)) cancelJob();
-  // The Session panel's Open: with unsaved edits it asks first (Discard, or Cancel and stay).
+  // The Session panel's Open... (the file dialog starts at the folder typed, its Open takes it):
+  // with unsaved edits it asks first (Discard, or Cancel and stay).
   d_.app->state().open_path = folder_.string();
-  if (!drawn("session/open")) return;
-  d_.scrollTo("session/open");
-  d_.click("session/open");
+  if (!drawn("session/open_dialog")) return;
+  d_.scrollTo("session/open_dialog");
+  d_.click("session/open_dialog");
+  d_.click("filedialog/ok");
   d_.frames(2);
   if (d_.app->state().close_prompt) {
     const bool discard = pick(3) != 0;

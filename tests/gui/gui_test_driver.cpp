@@ -125,7 +125,9 @@ void GuiTestDriver::scrollTo(const std::string& widget) {
     } else {
       io.MouseWheel = -1.0f;
     }
-    io.MousePos = ImVec2(200, 300);
+    // Over the panel's right margin (its scrollbar): a scrolling box under the cursor (a step's
+    // parameter widgets, a table) would take the wheel for itself.
+    io.MousePos = ImVec2(395, 300);
     frame();
     io.MouseWheel = 0;
     frame();

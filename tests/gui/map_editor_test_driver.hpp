@@ -69,11 +69,13 @@ struct Driver : test::GuiTestDriver {
     app->state().editor.tool = GridTool::Free;
     stroke({{5.0, -4.0}, {7.0, -4.0}});
   }
-  // The Session panel's Open for `folder`, and two frames for a prompt to show.
+  // The Session panel's Open... for `folder` (the file dialog starts there; its Open takes it),
+  // and two frames for a prompt to show.
   void pressOpen(const std::filesystem::path& folder) {
     app->state().open_path = folder.string();
     frames(1);
-    click("session/open");
+    click("session/open_dialog");
+    click("filedialog/ok");
     frames(2);
   }
   // Presses "<step>/run" and draws two frames; true when the step's job then runs (no question

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include <array>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -34,15 +36,21 @@ class Imgui : public ::testing::Test {
 
   // One frame with the widgets in a window at the origin; returns whether a value changed.
   bool frame(const std::vector<OptionSpec>& specs, nlohmann::json& values) {
+    boxes.clear();
     ImGui::NewFrame();
     ImGui::SetNextWindowPos(ImVec2(0, 0));
     ImGui::SetNextWindowSize(ImVec2(600, 400));
     ImGui::Begin("options", nullptr, ImGuiWindowFlags_NoDecoration);
-    const bool changed = ms::gui::drawOptionWidgets(specs, values);
+    const bool changed = ms::gui::drawOptionWidgets(specs, values, {&boxes, "w/"});
     ImGui::End();
     ImGui::Render();
     return changed;
   }
+  ImVec2 centre(const std::string& name) const {
+    const auto& b = boxes.at("w/" + name);
+    return ImVec2(0.5f * (b[0] + b[2]), 0.5f * (b[1] + b[3]));
+  }
+  std::map<std::string, std::array<float, 4>> boxes;  // the widgets' hit boxes of the last frame
 };
 
 OptionSpec slider() {
@@ -59,8 +67,9 @@ TEST_F(Imgui, CtrlClickTypingIntoASliderEndsWithinItsBounds) {
   nlohmann::json values = nlohmann::json::object();
   ImGuiIO& io = ImGui::GetIO();
   frame(specs, values);
-  // The slider is the window's first item, at its padding: Ctrl+click it to type a value.
-  io.MousePos = ImVec2(40, 15);
+  // Ctrl+click the slider (its recorded box) to type a value.
+  ASSERT_TRUE(boxes.count("w/count"));
+  io.MousePos = centre("count");
   frame(specs, values);
   io.KeyCtrl = true;
   io.MouseDown[0] = true;
@@ -79,6 +88,31 @@ TEST_F(Imgui, CtrlClickTypingIntoASliderEndsWithinItsBounds) {
   EXPECT_TRUE(changed);
   ASSERT_TRUE(values.contains("count")) << values.dump();
   EXPECT_EQ(values["count"], 6) << values.dump();
+}
+
+TEST_F(Imgui, EachRowHasItsNameUnitAndAResetToTheDefault) {
+  const std::vector<OptionSpec> specs = {slider()};
+  nlohmann::json values = {{"count", 5}};
+  frame(specs, values);
+  frame(specs, values);  // a table sizes its columns in its first frame
+  ASSERT_TRUE(boxes.count("w/count/name") && boxes.count("w/count") && boxes.count("w/count/reset"));
+  // Name, value, reset from left to right on one row.
+  EXPECT_LT(boxes["w/count/name"][2], boxes["w/count"][0] + 1.f);
+  EXPECT_LT(boxes["w/count"][2], boxes["w/count/reset"][0] + 1.f);
+  EXPECT_NEAR(boxes["w/count/name"][1], boxes["w/count"][1], 4.f);
+  ImGuiIO& io = ImGui::GetIO();
+  io.MousePos = centre("count/reset");
+  frame(specs, values);
+  io.MouseDown[0] = true;
+  frame(specs, values);
+  io.MouseDown[0] = false;
+  EXPECT_TRUE(frame(specs, values));
+  EXPECT_EQ(values["count"], 3);  // the default
+  // At the default the button is disabled: a click changes nothing.
+  io.MouseDown[0] = true;
+  EXPECT_FALSE(frame(specs, values));
+  io.MouseDown[0] = false;
+  EXPECT_FALSE(frame(specs, values));
 }
 
 TEST_F(Imgui, OutOfBoundValuesAreKeptWithinAndUnsetOnesShowTheDefault) {
