@@ -14,6 +14,9 @@ Options of a marker (all optional):
   where="C=V"    only the rows whose column C equals V (several conditions separated by ';')
   notes=yes      also the paragraphs after the table (up to the next table or heading)
   provenance=no  leave out the provenance lines (a second block from the same file)
+  relabel="A=>B" a cell that reads A exactly reads B (several separated by ';'): a label a benchmark
+                 printed before it was renamed, for results measured before the rename; figures are
+                 never relabelled (a cell that parses as a number is refused)
 
 The copy always starts with the file's "Measured by ..." and "Machine: ..." lines (revision, date, load)
 and, when the file has one, its "Command: ..." line, so a reader sees where the figures come from.
@@ -69,7 +72,24 @@ def tables_of(lines):
     return tables
 
 
-def select(rows, columns, where, source):
+def relabelled(cells, relabel, source):
+    """The cells with each label of relabel ("A=>B;C=>D") replaced; a number is never a label."""
+    pairs = []
+    for item in [r for r in relabel.split(";") if r.strip()]:
+        if "=>" not in item:
+            raise FiguresError(f"{source}: relabel '{item}' is not OLD=>NEW")
+        old, new = (x.strip() for x in item.split("=>", 1))
+        try:
+            float(old)
+            raise FiguresError(f"{source}: relabel '{old}' is a number: figures are copied, never rewritten")
+        except ValueError:
+            pass
+        pairs.append((old, new))
+    mapping = dict(pairs)
+    return [mapping.get(c, c) for c in cells]
+
+
+def select(rows, columns, where, source, relabel=""):
     header = split_row(rows[0])
     body = rows[2:]
     keep_rows = []
@@ -84,7 +104,7 @@ def select(rows, columns, where, source):
     for row in body:
         cells = split_row(row)
         if all(i < len(cells) and cells[i] == v for i, v in conditions):
-            keep_rows.append(cells)
+            keep_rows.append(relabelled(cells, relabel, source) if relabel else cells)
     if not columns:
         picked = list(range(len(header)))
     else:
@@ -130,7 +150,7 @@ def render(repo, path, options):
         for headings, rows, notes in tables:
             for h in headings:  # a file's "## section" becomes an italic line, not a README heading
                 out += ["*" + h.lstrip("#").strip() + "*", ""]
-            out += select(rows, options.get("columns", ""), options.get("where", ""), path) + [""]
+            out += select(rows, options.get("columns", ""), options.get("where", ""), path, options.get("relabel", "")) + [""]
             if options.get("notes") == "yes" and notes:
                 out += notes + [""]
         out.pop()
@@ -138,7 +158,7 @@ def render(repo, path, options):
         n = int(which)
         if not 1 <= n <= len(tables):
             raise FiguresError(f"{path}: table={n} but the file has {len(tables)} table(s)")
-        out += select(tables[n - 1][1], options.get("columns", ""), options.get("where", ""), path)
+        out += select(tables[n - 1][1], options.get("columns", ""), options.get("where", ""), path, options.get("relabel", ""))
         if options.get("notes") == "yes" and tables[n - 1][2]:
             out += [""] + tables[n - 1][2]
     return out

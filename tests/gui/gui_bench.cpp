@@ -192,7 +192,12 @@ void benchGuiOnDemand(GuiApp& app, const OrbitCamera& start, int scans) {
     }
     const Row r = timeFrames(app, frames, [&](int) { app.camera().orbit(5.f, 0.f); });
     char mode[48];
-    std::snprintf(mode, sizeof mode, adaptive ? "orbit, adaptive %.0f ms" : "orbit, full budget", static_cast<double>(app.state().move_target_ms));
+    // "fixed": every orbiting frame at the panel's point budget (150 k by default), not every point.
+    if (adaptive) {
+      std::snprintf(mode, sizeof mode, "orbit, adaptive %.0f ms", static_cast<double>(app.state().move_target_ms));
+    } else {
+      std::snprintf(mode, sizeof mode, "orbit, fixed %d k budget", app.state().point_budget / 1000);
+    }
     printRow(label, mode, r, frames);
     if (adaptive) {
       std::printf("%-34s   moving budget %zu points, 3D render %.1f ms (glFinish'ed)\n", "", app.movingBudget(),
