@@ -9,6 +9,8 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 
@@ -287,6 +289,32 @@ TEST(SessionPanel, OneOpenAndOneSaveAsThroughTheFileDialog) {
   ASSERT_TRUE(d.click("session/open_dialog"));
   EXPECT_TRUE(d.app->state().file_dialog.open);
   EXPECT_EQ(d.app->state().file_dialog.purpose, "open");
+}
+
+// Not a check: the picture for screenshots/ on a real session. MAPSTATION_STEP_PARAMETERS_DEMO=<a
+// copy of demo-out/garage> (flatten writes its grid there) and MAPSTATION_STEP_PARAMETERS_SHOT=out.png.
+TEST(StepParameters, DemoScreenshot) {
+  const char* demo = std::getenv("MAPSTATION_STEP_PARAMETERS_DEMO");
+  const char* out = std::getenv("MAPSTATION_STEP_PARAMETERS_SHOT");
+  if (!demo || !out) GTEST_SKIP() << "set MAPSTATION_STEP_PARAMETERS_DEMO and MAPSTATION_STEP_PARAMETERS_SHOT";
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(demo));
+  d.waitForClouds(600.0);
+  ASSERT_TRUE(d.openSection("flatten"));
+  ASSERT_TRUE(d.click("flatten/run"));
+  d.waitForJob(600.0);
+  d.frames(2);
+  ASSERT_TRUE(d.app->state().last_figures.count("flatten"));
+  d.scrollToOption("flatten", "max_floor_slope_deg");
+  d.ctrlClickAndType("flatten/option/max_floor_slope_deg", "25");  // edited, not applied yet
+  d.app->state().view = View::Grid;
+  d.app->state().request_frame = true;
+  d.scrollTo("flatten/summary");
+  d.frames(3);
+  ImGui::GetIO().MousePos = d.centre("flatten/option/max_floor_slope_deg/name");  // its tooltip
+  d.frames(3);
+  d.captureWindow(out);
+  EXPECT_TRUE(std::filesystem::exists(out));
 }
 
 }  // namespace
