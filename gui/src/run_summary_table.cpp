@@ -134,7 +134,7 @@ void drawRunSummary(const std::string& step, const std::string& text, const nloh
                                 ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchProp;
   if (!ImGui::BeginTable("run_summary", 3, flags, ImVec2(0, height))) return;
   ImGui::TableSetupScrollFreeze(0, 1);
-  ImGui::TableSetupColumn("figure", ImGuiTableColumnFlags_WidthStretch, 0.5f);
+  ImGui::TableSetupColumn("figure", ImGuiTableColumnFlags_WidthStretch, 0.6f);
   ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 0.4f);
   ImGui::TableSetupColumn("unit", ImGuiTableColumnFlags_WidthFixed);
   ImGui::TableHeadersRow();

@@ -58,7 +58,7 @@ void apply(const std::string& step, const PanelContext& c, PanelState& state, Ui
 
 }  // namespace
 
-float stepParameterBoxHeight() { return ImGui::GetTextLineHeight() * 5; }
+float stepParameterBoxHeight(const std::string& step) { return ImGui::GetTextLineHeight() * (step == "loops" ? 5.f : 10.f); }
 
 void drawStepParameters(const std::string& step, const PanelContext& c, PanelState& state, UiCommands& commands) {
   const std::string& current = settingsText(step, c, state);
@@ -66,7 +66,7 @@ void drawStepParameters(const std::string& step, const PanelContext& c, PanelSta
   nlohmann::json edited = parseObject(text);
 
   // The widgets: one row per option of the step's table, in a box that scrolls.
-  ImGui::BeginChild("options", ImVec2(-1, stepParameterBoxHeight()), true);
+  ImGui::BeginChild("options", ImVec2(-1, stepParameterBoxHeight(step)), true);
   if (edited.is_object()) {
     if (drawOptionWidgets(c.registry.optionSpecs(step), edited, {&state.hit_boxes, step + "/option/"})) text = edited.dump(2);
   } else {

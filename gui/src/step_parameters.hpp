@@ -9,9 +9,11 @@
 
 namespace mapstation::gui {
 
-// The height of the widgets' scrolling box: that of the five-line JSON box it replaced, so the
-// panels below keep their place (tests and the soak click by recorded position).
-float stepParameterBoxHeight();
+// The height of the widgets' scrolling box. Loops (its section open from the start, the loop
+// table under it): that of the five-line JSON box it replaced, so the table and the sections below
+// keep their place (operators, tests and the soak click where they were). The other steps'
+// sections open on demand: ten lines.
+float stepParameterBoxHeight(const std::string& step);
 
 // Hit boxes: "<step>/options" (the widgets' box), "<step>/option/<name>" (+ "/reset", "/name"),
 // "<step>/advanced" (the JSON node), "<step>/json" (its text, when open), "<step>/apply",
