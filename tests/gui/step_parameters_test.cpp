@@ -31,10 +31,11 @@ struct Driver : test::GuiTestDriver {
     frame();
     return has(widget);
   }
-  bool inside(const std::string& widget, const std::string& area) const {
+  // Inside the area's box less `margin` (a scrolling box clips within its padding).
+  bool inside(const std::string& widget, const std::string& area, float margin = 0.f) const {
     if (!has(widget) || !has(area)) return false;
     const auto w = box(widget), a = box(area);
-    return w[1] >= a[1] && w[3] <= a[3] && w[0] >= a[0] && w[2] <= a[2];
+    return w[1] >= a[1] + margin && w[3] <= a[3] - margin && w[0] >= a[0] && w[2] <= a[2];
   }
   // The main panel scrolled to the step's widgets, then the widgets' box scrolled (the wheel
   // over it) until the option's row lies inside it.
@@ -42,7 +43,7 @@ struct Driver : test::GuiTestDriver {
     const std::string row = step + "/option/" + option, area = step + "/options";
     scrollTo(area);
     ImGuiIO& io = ImGui::GetIO();
-    for (int i = 0; i < 60 && !inside(row, area); ++i) {
+    for (int i = 0; i < 60 && !inside(row, area, 8.f); ++i) {
       const auto r = box(row), a = box(area);
       io.MousePos = centre(area);
       io.MouseWheel = r[1] < a[1] ? 0.5f : -0.5f;
@@ -50,7 +51,7 @@ struct Driver : test::GuiTestDriver {
       io.MouseWheel = 0.f;
       frame();
     }
-    ASSERT_TRUE(inside(row, area)) << row << " not shown inside " << area;
+    ASSERT_TRUE(inside(row, area, 8.f)) << row << " not shown inside " << area;
   }
   // Ctrl+click on a slider opens its text field; `text` typed over its value, then Enter.
   void ctrlClickAndType(const std::string& widget, const std::string& text) {
