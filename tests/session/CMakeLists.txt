@@ -32,3 +32,12 @@ mapstation_add_test(point_deletion_tests SOURCES point_deletions_test.cpp LIBS m
 # The same through `mapstation export` (exit 1 on a malformed record).
 mapstation_add_test(point_deletion_cli_tests SOURCES point_deletions_cli_test.cpp LIBS mapstation_session mapstation_io)
 add_dependencies(point_deletion_cli_tests mapstation)
+# Crop edits honoured by the steps (#18): odometry, loops, align and refine on a scan whose
+# outlier cluster was deleted give the result of the scan without it (synthetic room sweeps and
+# simulated garage scans, the odometry's and the registration tests' helpers).
+mapstation_add_test(point_deletion_steps_tests
+  SOURCES point_deletion_steps_test.cpp ${PROJECT_SOURCE_DIR}/tests/odometry/synthetic_lidar_world.cpp
+          ${PROJECT_SOURCE_DIR}/tests/registration/garage_scan.cpp
+  LIBS mapstation_pipeline mapstation_registration mapstation_simulation mapstation_session mapstation_io)
+target_include_directories(point_deletion_steps_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/odometry
+                           ${PROJECT_SOURCE_DIR}/tests/registration)

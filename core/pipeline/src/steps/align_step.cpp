@@ -7,6 +7,7 @@
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/registration/register_clouds.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/point_deletions.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -27,7 +28,7 @@ class AlignStep : public Step {
     auto read = [&](session::ScanId scan) {
       const session::Scan* s = snapshot.findScan(scan);
       if (!s) throw std::runtime_error("loop " + std::to_string(start.id) + " names unknown scan " + std::to_string(scan));
-      return io::readPointCloud(snapshot.resolve(s->file)).points;
+      return session::readScanCloud(snapshot, *s).points;  // less the crop edits
     };
     const auto target = read(start.from), source = read(start.to);
     throwIfCancelled(progress);

@@ -14,6 +14,7 @@
 #include "mapstation/geometry/sweep_deskew.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/point_deletions.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -60,7 +61,7 @@ class LoopsStep : public Step {
     const registration::LoopCloudLoader load = [&](std::size_t i) {
       throwIfCancelled(progress);
       io::ReadReport report;
-      auto cloud = io::readPointCloud(snapshot.resolve(sources[i]->file), &report);
+      auto cloud = session::readScanCloud(snapshot, *sources[i], &report);  // less the crop edits
       dropped += report.dropped_non_finite;
       // Raw sweeps are deskewed with the poses of consecutive scans (a turning robot smears a
       // sweep by metres at 20 m: the same place seen twice would not match).

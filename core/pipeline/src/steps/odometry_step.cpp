@@ -18,6 +18,7 @@
 #include "mapstation/odometry/lidar_inertial_odometry.hpp"
 #include "mapstation/odometry/lidar_odometry.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/point_deletions.hpp"
 
 namespace mapstation::pipeline {
 namespace {
@@ -196,7 +197,8 @@ class OdometryStep : public Step {
       progress.report(static_cast<double>(i) / n, "scan " + std::to_string(i + 1) + " of " + std::to_string(n));
       const auto read_start = Clock::now();
       io::ReadReport report;
-      const geometry::PointCloud cloud = io::readPointCloud(snapshot.resolve(scan.file), &report);
+      // Less the crop edits: volumes in the file's own frame, so taken out before deskew and downsampling.
+      const geometry::PointCloud cloud = session::readScanCloud(snapshot, scan, &report);
       tally.read_seconds += std::chrono::duration<double>(Clock::now() - read_start).count();
       tally.dropped += report.dropped_non_finite;
       const std::vector<double> point_times = cloud.hasTime() ? timeOffsets(cloud.time) : std::vector<double>{};

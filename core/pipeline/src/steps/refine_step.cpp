@@ -16,6 +16,7 @@
 #include "mapstation/refine/map_quality.hpp"
 #include "mapstation/refine/multiview_ndt.hpp"
 #include "mapstation/session/command.hpp"
+#include "mapstation/session/point_deletions.hpp"
 #include "sweep_fractions.hpp"
 
 namespace mapstation::pipeline {
@@ -85,7 +86,7 @@ class RefineStep : public Step {
       throwIfCancelled(progress);
       const session::Scan& scan = snapshot.scans[i];
       progress.report(0.2 * i / n, "reading scan " + std::to_string(i + 1) + " of " + std::to_string(n));
-      geometry::PointCloud cloud = io::readPointCloud(snapshot.resolve(scan.file));
+      geometry::PointCloud cloud = session::readScanCloud(snapshot, scan);  // less the crop edits
       points_read += cloud.size();
       geometry::PointCloud xyz;
       const session::Scan* previous = i > 0 ? &snapshot.scans[i - 1] : nullptr;

@@ -1,7 +1,8 @@
 #pragma once
 // Crop edits: the points operators deleted (moving objects, people), as removal volumes per scan
 // (point_deletion.hpp), the Command that adds them to the one undo history, and the reading of a
-// scan's cloud with them taken out, which every map assembly (export, flatten) goes through.
+// scan's cloud with them taken out: the one read of a scan's points for processing, which every
+// step (odometry, loops, align, refine, flatten) and the map export go through.
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,8 +25,11 @@ std::vector<const PointDeletion*> deletionsOf(const Session& session, ScanId sca
 // point inside one of `deletions`; returns how many went.
 std::size_t removeDeletedPoints(const std::vector<const PointDeletion*>& deletions, geometry::PointCloud& cloud);
 
-// What the map assemblies read for a scan: io::readPointCloud of its file, then the session's
-// deletions of that scan removed. `removed` (optional) receives how many were deleted. IoError as
+// What every step and the map export read for a scan: io::readPointCloud of its file, then the
+// session's deletions of that scan removed, before anything else (deskew, downsampling) touches
+// the points: the volumes are in the file's own frame, as the view draws it, so they name the
+// same points whatever the processing does after. Per-point fields (time, intensity, rgb) stay
+// with their points. `removed` (optional) receives how many were deleted. IoError as
 // io::readPointCloud.
 geometry::PointCloud readScanCloud(const Session& session, const Scan& scan, io::ReadReport* report = nullptr,
                                    std::size_t* removed = nullptr);
