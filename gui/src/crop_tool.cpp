@@ -58,15 +58,20 @@ CropSelection selectInOutline(const session::Session& session, const Scene& scen
   Eigen::Vector2f lo = outline[0], hi = outline[0];
   for (const auto& p : outline) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   const Eigen::Matrix4f m = screenAndDepth(camera, w, h).cast<float>();
+  // The clip depth row: what lies before the near or beyond the far plane is not drawn.
+  const Eigen::Vector4f clip_z = camera.viewProjection(w, h).row(2).transpose();
   // The renderer's thinning: every layer draws the same leading fraction of its shuffled points.
   const std::size_t total = scene.totalPoints();
   const double keep = scene.point_budget > 0 && total > scene.point_budget
                           ? static_cast<double>(scene.point_budget) / static_cast<double>(total)
                           : 1.0;
-  // Screen position (pixels) and depth of a world point; false behind the eye.
+  // Screen position (pixels) and depth of a world point; false when not drawn (behind the eye,
+  // outside the near and far planes).
   const auto project = [&](const Eigen::Vector3f& world, Eigen::Vector2f& pixel, float& depth) {
     const Eigen::Vector4f q = m * world.homogeneous();
     if (!(q.w() > 1e-6f)) return false;
+    const float z = clip_z.dot(world.homogeneous());
+    if (z < -q.w() || z > q.w()) return false;
     pixel = Eigen::Vector2f((q.x() / q.w() + 1.f) * 0.5f * static_cast<float>(w), (1.f - q.y() / q.w()) * 0.5f * static_cast<float>(h));
     depth = q.z();
     return true;
@@ -123,6 +128,9 @@ CropSelection selectInOutline(const session::Session& session, const Scene& scen
   for (const auto& p : outline) prism.outline.push_back(ndc(p.x(), p.y()));
   prism.depth_min = static_cast<double>(near) - depth_margin;
   prism.depth_max = static_cast<double>(far) + depth_margin;
+  // The view's ceiling cut: nothing above it was drawn, so nothing above it is deleted, however
+  // far the box and the depth span reach (each scan gets the cut in its own frame below).
+  const bool ceiling_cut = scene.clip_above < Scene().clip_above;
   for (const PointLayer& layer : scene.points) {
     if (!cropped(layer)) continue;
     const session::Scan* scan = session.findScan(static_cast<session::ScanId>(layer.key));
@@ -131,6 +139,10 @@ CropSelection selectInOutline(const session::Session& session, const Scene& scen
     session::PointDeletion d = prism;
     d.scan = scan->id;
     d.projection = prism.projection * pose->matrix();
+    if (ceiling_cut) {  // world z = row 2 of the pose applied to the scan's point
+      d.ceiling = pose->matrix().row(2).transpose();
+      d.ceiling->w() -= static_cast<double>(scene.clip_above);
+    }
     // PointDeletion::contains for this rectangle, in float and without the division (u0 w <= x <=
     // u1 w for w > 0): a selection tests every display point of every scan in scope (millions in
     // the demo garage).

@@ -18,6 +18,7 @@
 #include "mapstation/gui/map_editor.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/pipeline/map_export.hpp"
+#include "mapstation/session/point_deletions.hpp"
 #include "run_mapstation.hpp"
 #include "test_data.hpp"
 
@@ -250,6 +251,118 @@ TEST(CropTool, PolygonSelectsOnlyInsideItsOutline) {
   ASSERT_EQ(d.app->session().point_deletions.size(), 1u);
   EXPECT_EQ(countPixels(d, pixelsOf(d, kX0 + 0.05, kY0 + 0.05, kX0 + 0.35, kY0 + 0.35)), 0u);  // inside: gone
   EXPECT_EQ(countPixels(d, pixelsOf(d, kX1 - 0.35, kY1 - 0.35, kX1 - 0.05, kY1 - 0.05)), upper_right);  // outside: kept
+}
+
+// World points of scan `id` as the steps read it (crop edits taken out) near the x = 2 id + 3 wall
+// in y (-1.4, -0.6), above or below `height`.
+struct WallCount {
+  std::size_t above = 0, below = 0;
+};
+WallCount wallPoints(const session::Session& s, session::ScanId id, double height, bool with_deletions = true) {
+  const session::Scan& scan = *s.findScan(id);
+  const geometry::PointCloud cloud =
+      with_deletions ? session::readScanCloud(s, scan) : io::readPointCloud(s.resolve(scan.file));
+  WallCount n;
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3d w = *scan.bestPose() * p;
+    if (std::abs(w.x() - (2.0 * id + 3.0)) > 0.01 || w.y() < -1.4 || w.y() > -0.6) continue;
+    (w.z() > height ? n.above : n.below) += 1;
+  }
+  return n;
+}
+
+// The crop-depth bug: in the top view a box over scan 0's x = 3 wall selects the wall up to the
+// ceiling cut (1.7 m: the highest pose 0.5 m plus the 1.2 m cut); its depth span then reached
+// 0.15 m above the cut and deleted wall points the view never drew. The crop takes only what the
+// operator could see: nothing above the cut goes.
+TEST(CropTool, TheCropKeepsThePointsAboveTheCeilingCut) {
+  const auto dir = test::freshTempDir("gui_crop_ceiling");
+  test::makeGuiTestSession(dir, 4, 0);
+  GuiTestDriver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.app->state().clip_above_track = 1.2f;
+  topView(d);
+  const double cut = 1.7 + 1e-4;  // the cut in float, and the wall's rows at 0.05 m in float
+  const WallCount raw = wallPoints(d.app->session(), 0, cut, false);
+  ASSERT_GT(raw.above, 10u) << "wall rows above the cut (1.75 to 1.95 m)";
+  ASSERT_GT(raw.below, 100u);
+  d.app->state().crop.active = true;
+  const PixelBox b = pixelsOf(d, 2.8, -1.5, 3.2, -0.5);
+  drag(d, ImVec2(float(b.x0), float(b.y0)), ImVec2(float(b.x1), float(b.y1)));
+  ASSERT_TRUE(d.app->cropTool().selection()) << d.app->state().crop.status;
+  d.key(GLFW_KEY_DELETE);
+  d.frames(2);
+  const auto deletions = session::deletionsOf(d.app->session(), 0);
+  ASSERT_EQ(deletions.size(), 1u);
+  ASSERT_TRUE(deletions[0]->ceiling.has_value());
+  // In scan 0's frame (0.5 m up): z + 0.5 <= 1.7.
+  EXPECT_TRUE(deletions[0]->ceiling->isApprox(Eigen::Vector4d(0, 0, 1, 0.5 - 1.7), 1e-6)) << deletions[0]->ceiling->transpose();
+  // The wall below the cut is gone, every point above it stays.
+  const WallCount after = wallPoints(d.app->session(), 0, cut);
+  EXPECT_EQ(after.below, 0u);
+  EXPECT_EQ(after.above, raw.above);
+  // Without the cut the same volume would have taken some of them (what the test guards).
+  session::PointDeletion uncut = *deletions[0];
+  uncut.ceiling.reset();
+  const session::Scan& scan0 = *d.app->session().findScan(0);
+  std::size_t taken_above = 0;
+  for (const auto& p : io::readPointCloud(d.app->session().resolve(scan0.file)).points) {
+    taken_above += (*scan0.bestPose() * p).z() > cut && uncut.contains(p);
+  }
+  EXPECT_GT(taken_above, 0u);
+  // The cut lowered to nothing: the wall's top rows are drawn again over it (pixels in the top
+  // view where the wall stands), and the operator sees they were kept.
+  d.app->state().clip_above_track = 0.f;
+  d.frames(3);
+  EXPECT_GT(countPixels(d, pixelsOf(d, 2.95, -1.4, 3.05, -0.6)), 0u);
+}
+
+// Hidden scans and an isolated scan are not drawn, so a box over them deletes none of their points.
+TEST(CropTool, HiddenAndIsolatedScansLimitTheCrop) {
+  const auto dir = test::freshTempDir("gui_crop_visibility");
+  test::makeGuiTestSession(dir, 4, 0);
+  GuiTestDriver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  topView(d);
+  d.app->state().crop.active = true;
+  const auto sizes = [&] {
+    std::vector<std::size_t> n;
+    for (const auto& scan : d.app->session().scans) n.push_back(session::readScanCloud(d.app->session(), scan).size());
+    return n;
+  };
+  const std::vector<std::size_t> full = sizes();
+  // Over the floors of scans 0, 1 and 2 (x in [1.2, 2.8]) with scan 2 hidden: scans 0 and 1 only.
+  const PixelBox b = pixelsOf(d, 1.2, -1.5, 2.8, -0.5);
+  d.app->state().scan_visibility.setShown(2, false);
+  d.frames(2);
+  drag(d, ImVec2(float(b.x0), float(b.y0)), ImVec2(float(b.x1), float(b.y1)));
+  ASSERT_TRUE(d.app->cropTool().selection());
+  ASSERT_EQ(d.app->cropTool().selection()->deletions.size(), 2u);
+  d.key(GLFW_KEY_DELETE);
+  d.frames(2);
+  std::vector<std::size_t> now = sizes();
+  EXPECT_LT(now[0], full[0]);
+  EXPECT_LT(now[1], full[1]);
+  EXPECT_EQ(now[2], full[2]);
+  EXPECT_EQ(now[3], full[3]);
+  // Scan 2 isolated: the same box now takes its floor, and no more of the others'.
+  d.app->state().scan_visibility.isolate(d.app->session(), 2);
+  d.frames(2);
+  const std::vector<std::size_t> before_isolated = sizes();
+  drag(d, ImVec2(float(b.x0), float(b.y0)), ImVec2(float(b.x1), float(b.y1)));
+  ASSERT_TRUE(d.app->cropTool().selection());
+  ASSERT_EQ(d.app->cropTool().selection()->deletions.size(), 1u);
+  EXPECT_EQ(d.app->cropTool().selection()->deletions[0].scan, 2);
+  d.key(GLFW_KEY_DELETE);
+  d.frames(2);
+  now = sizes();
+  EXPECT_EQ(now[0], before_isolated[0]);
+  EXPECT_EQ(now[1], before_isolated[1]);
+  EXPECT_LT(now[2], full[2]);
+  EXPECT_EQ(now[3], full[3]);
+  EXPECT_EQ(d.app->session().point_deletions.size(), 3u);
 }
 
 // The screenshot of screenshots/crop.png over the demo garage (skipped unless asked for).

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "io_error_expectations.hpp"
@@ -122,6 +123,24 @@ TEST(PointDeletion, ContainsTheOutlinedPrismWithinItsDepthSpan) {
   EXPECT_FALSE(d.contains({-0.5, -0.5, 0.0}));
 }
 
+TEST(PointDeletion, TheCeilingCutKeepsWhatLiesAboveIt) {
+  PointDeletion d;
+  d.projection = Eigen::Matrix4d::Identity();  // u = x, v = y, depth = z
+  d.outline = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  d.depth_min = -5.0;
+  d.depth_max = 5.0;
+  EXPECT_TRUE(d.contains({1.0, 1.0, 1.5}));
+  d.ceiling = Eigen::Vector4d(0, 0, 1, -1.0);  // z <= 1
+  EXPECT_TRUE(d.contains({1.0, 1.0, 0.5}));
+  EXPECT_TRUE(d.contains({1.0, 1.0, 1.0}));
+  EXPECT_FALSE(d.contains({1.0, 1.0, 1.5}));  // in the prism, above the cut
+  EXPECT_EQ(ms::session::pointDeletionProblem(d), "");
+  d.ceiling = Eigen::Vector4d(0, 0, 0, 1.0);
+  EXPECT_NE(ms::session::pointDeletionProblem(d).find("no normal"), std::string::npos);
+  d.ceiling = Eigen::Vector4d(0, 0, std::nan(""), 1.0);
+  EXPECT_NE(ms::session::pointDeletionProblem(d).find("NaN"), std::string::npos);
+}
+
 TEST(PointDeletion, SavedInSessionJsonAndReadBack) {
   std::size_t person = 0;
   Session s = writeRoomWithPerson("crop_round_trip", &person);
@@ -129,6 +148,7 @@ TEST(PointDeletion, SavedInSessionJsonAndReadBack) {
   EXPECT_EQ(ms::test::readFileText(s.folder / "session.json").find("point_deletions"), std::string::npos);
   s.point_deletions = {personDeletion(s, 0), personDeletion(s, 1)};
   s.point_deletions[1].outline.push_back({1.9, 1.8});  // five corners
+  s.point_deletions[1].ceiling = Eigen::Vector4d(0.01, -0.02, 0.9997, -1.25);  // made under a ceiling cut
   ms::session::saveSession(s);
   const Session back = ms::session::loadSession(s.folder);
   ASSERT_EQ(back.point_deletions.size(), 2u);
@@ -138,7 +158,9 @@ TEST(PointDeletion, SavedInSessionJsonAndReadBack) {
     EXPECT_TRUE(back.point_deletions[i].projection.isApprox(s.point_deletions[i].projection, 1e-15));
     EXPECT_EQ(back.point_deletions[i].depth_min, s.point_deletions[i].depth_min);
     EXPECT_EQ(back.point_deletions[i].depth_max, s.point_deletions[i].depth_max);
+    EXPECT_EQ(back.point_deletions[i].ceiling, s.point_deletions[i].ceiling);
   }
+  EXPECT_FALSE(back.point_deletions[0].ceiling.has_value());  // no key: no cut
 }
 
 TEST(PointDeletion, AnOldSessionWithoutTheFieldLoads) {
@@ -171,6 +193,10 @@ TEST(PointDeletion, MalformedRecordsFailNamingTheFileAndTheRecord) {
        "point_deletions[0].colour"},
       {R"({"scan": 0, )" + projection + R"(, "outline": [[0,0],[1,"x"],[1,1]], "depth": [0, 1]})", "number",
        "point_deletions[0].outline[1][1]"},
+      {R"({"scan": 0, )" + projection + ", " + outline + R"(, "depth": [0, 1], "ceiling": [0, 0, 1]})", "4 numbers",
+       "point_deletions[0].ceiling"},
+      {R"({"scan": 0, )" + projection + ", " + outline + R"(, "depth": [0, 1], "ceiling": [0, 0, 0, 2]})", "no normal",
+       "point_deletions[0].ceiling"},
   };
   for (const auto& c : cases) {
     writeText(dir / "session.json", head + c.record + "]}");

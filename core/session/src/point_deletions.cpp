@@ -11,6 +11,7 @@ namespace mapstation::session {
 bool PointDeletion::contains(const Eigen::Vector3d& p) const {
   const Eigen::Vector4d q = projection * p.homogeneous();
   if (!(q.w() > 1e-12) || q.z() < depth_min || q.z() > depth_max) return false;
+  if (ceiling && ceiling->dot(p.homogeneous()) > 0.0) return false;  // above the cut: never drawn
   const double u = q.x() / q.w(), v = q.y() / q.w();
   // Even-odd rule: a horizontal ray from (u, v) crosses the outline an odd number of times.
   bool inside = false;
@@ -25,7 +26,7 @@ bool PointDeletion::contains(const Eigen::Vector3d& p) const {
 
 bool PointDeletion::operator==(const PointDeletion& o) const {
   return scan == o.scan && projection == o.projection && outline == o.outline && depth_min == o.depth_min &&
-         depth_max == o.depth_max;
+         depth_max == o.depth_max && ceiling == o.ceiling;
 }
 
 std::string pointDeletionProblem(const PointDeletion& d) {
@@ -36,6 +37,8 @@ std::string pointDeletionProblem(const PointDeletion& d) {
   }
   if (!std::isfinite(d.depth_min) || !std::isfinite(d.depth_max)) return "the depth span is NaN/Inf";
   if (d.depth_min > d.depth_max) return "the depth span is empty (depth_min > depth_max)";
+  if (d.ceiling && !d.ceiling->allFinite()) return "the ceiling plane has NaN/Inf entries";
+  if (d.ceiling && d.ceiling->head<3>().norm() < 1e-9) return "the ceiling plane has no normal";
   return {};
 }
 

@@ -25,7 +25,7 @@ std::vector<double> numbers(const JsonFields& f, const json& value, std::size_t 
 PointDeletion deletionFromJson(const JsonFields& f, const json& j, const std::string& path,
                                const std::set<ScanId>& scan_ids) {
   f.expectObject(j, path);
-  f.rejectUnknownKeys(j, {"scan", "projection", "outline", "depth"}, path);
+  f.rejectUnknownKeys(j, {"scan", "projection", "outline", "depth", "ceiling"}, path);
   PointDeletion d;
   d.scan = f.integer(f.require(j, "scan", path), childPath(path, "scan"));
   if (!scan_ids.count(d.scan)) f.fail(childPath(path, "scan"), "unknown scan id " + std::to_string(d.scan));
@@ -48,6 +48,12 @@ PointDeletion deletionFromJson(const JsonFields& f, const json& j, const std::st
   d.depth_min = depth[0];
   d.depth_max = depth[1];
   if (d.depth_min > d.depth_max) f.fail(depth_path, "min is greater than max");
+  if (const auto it = j.find("ceiling"); it != j.end()) {  // optional: crops made under a ceiling cut
+    const std::string ceiling_path = childPath(path, "ceiling");
+    const auto c = numbers(f, *it, 4, ceiling_path, "4 numbers (a plane a x + b y + c z + d)");
+    d.ceiling = Eigen::Vector4d(c[0], c[1], c[2], c[3]);
+    if (d.ceiling->head<3>().norm() < 1e-9) f.fail(ceiling_path, "the plane has no normal (a, b, c all zero)");
+  }
   return d;
 }
 
@@ -61,8 +67,10 @@ json pointDeletionsToJson(const std::vector<PointDeletion>& deletions) {
       for (int c = 0; c < 4; ++c) m.push_back(d.projection(r, c));
     json outline = json::array();
     for (const auto& v : d.outline) outline.push_back({v.x(), v.y()});
-    out.push_back({{"scan", d.scan}, {"projection", std::move(m)}, {"outline", std::move(outline)},
-                   {"depth", {d.depth_min, d.depth_max}}});
+    json record = {{"scan", d.scan}, {"projection", std::move(m)}, {"outline", std::move(outline)},
+                   {"depth", {d.depth_min, d.depth_max}}};
+    if (d.ceiling) record["ceiling"] = {d.ceiling->x(), d.ceiling->y(), d.ceiling->z(), d.ceiling->w()};
+    out.push_back(std::move(record));
   }
   return out;
 }

@@ -5,7 +5,9 @@
 //   point_deletions  array (optional; written only when not empty, so sessions without crop
 //                    edits keep their files as they were); each
 //                    {scan (a scan id), projection (16 numbers, the 4x4 matrix row by row),
-//                     outline (at least 3 [u, v] pairs), depth ([min, max], min <= max)}
+//                     outline (at least 3 [u, v] pairs), depth ([min, max], min <= max),
+//                     ceiling (optional: 4 numbers, the plane a x + b y + c z + d <= 0 of the
+//                     points kept in the volume; a crop made under the view's ceiling cut)}
 #include <nlohmann/json.hpp>
 #include <set>
 #include <vector>

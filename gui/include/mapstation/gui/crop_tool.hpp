@@ -2,11 +2,13 @@
 // The Crop tool of the 3D view (#18 "select and crop"): drag a box, the points drawn inside it
 // (every scan, or the selected scan only) are highlighted, "Delete selected" turns the box into a
 // crop edit of each scan it touched (session/point_deletions.hpp: a removal volume in the scan's
-// own frame, one undoable Command), so export and flatten leave those points out and the view
+// own frame, one undoable Command), so export and every step leave those points out and the view
 // stops drawing them.
 //
 // Box selection projects the points the renderer draws (the budget's prefix of each layer, under
-// the ceiling cut) to the screen and tests the box; it is not a pick through the id buffer.
+// the ceiling cut, between the near and far planes; hidden scans are not in the scene) to the
+// screen and tests the box; it is not a pick through the id buffer. The removal volume carries the
+// ceiling cut too, so it takes nothing the view did not draw above it.
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>

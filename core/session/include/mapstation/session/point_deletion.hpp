@@ -5,6 +5,7 @@
 // optional "point_deletions"); the functions and the Command are in point_deletions.hpp.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace mapstation::session {
@@ -14,12 +15,17 @@ namespace mapstation::session {
 // the depth along the view q.z (metres, not divided). A point is deleted when q.w > 0, the screen
 // position lies inside `outline` (a simple polygon: a box has 4 corners) and depth_min <= q.z <=
 // depth_max (the depth span of the points the operator selected, so nothing far behind or in
-// front of them goes too).
+// front of them goes too) and, when the view cut its ceiling, the point lies at or below that cut.
 struct PointDeletion {
   std::int64_t scan = 0;  // ScanId
   Eigen::Matrix4d projection = Eigen::Matrix4d::Identity();
   std::vector<Eigen::Vector2d> outline;
   double depth_min = 0.0, depth_max = 0.0;
+  // The view's ceiling cut when the crop was made, as a plane in the scan's frame: only points with
+  // ceiling.dot((x, y, z, 1)) <= 0 (world height at or below the cut, under the pose the scan had
+  // then) are deleted. The view drew none above it, so the operator selected none of them. Absent:
+  // the view had no cut (and older files).
+  std::optional<Eigen::Vector4d> ceiling;
 
   bool contains(const Eigen::Vector3d& point_in_scan) const;
   bool operator==(const PointDeletion& other) const;

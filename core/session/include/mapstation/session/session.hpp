@@ -116,7 +116,7 @@ struct Session {
   std::vector<LoopClosure> loop_closures;
   nlohmann::json settings = nlohmann::json::object();  // step parameters by step name
   // Crop edits: points deleted by the operator, as removal volumes in each scan's own frame
-  // (session/point_deletions.hpp); every map assembly (export, flatten) leaves them out.
+  // (session/point_deletions.hpp); every step and the map export leave them out.
   std::vector<PointDeletion> point_deletions;
 
   // The content of grid_map (grid + no-go mask) and of plan, owned by the session and changed
@@ -191,7 +191,8 @@ bool existingSessionMayBeReplaced(const std::filesystem::path& folder, bool forc
 //                   inlier_rmse and method are optional
 //   settings        object (optional): step parameters by step name
 //   point_deletions array (optional, written only when not empty): the crop edits; each {scan,
-//                   projection (16 numbers), outline ([u, v] pairs), depth ([min, max])}
+//                   projection (16 numbers), outline ([u, v] pairs), depth ([min, max]),
+//                   ceiling (4 numbers, a plane; optional)}
 //                   (src/point_deletions_json.hpp)
 // A pose is 16 numbers, the 4x4 matrix T_world_scan (or T_from_to) row by row; the last row must
 // be 0 0 0 1 and the rotation orthonormal within 1e-5 (it is re-orthonormalized when not exact).
