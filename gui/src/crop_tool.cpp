@@ -134,13 +134,17 @@ CropSelection selectInOutline(const session::Session& session, const Scene& scen
   for (const PointLayer& layer : scene.points) {
     if (!cropped(layer)) continue;
     const session::Scan* scan = session.findScan(static_cast<session::ScanId>(layer.key));
-    const auto pose = scan ? scan->bestPose() : std::nullopt;
-    if (!pose) continue;
+    if (!scan) continue;
+    // The scan placed where the view drew it: its best pose in the map (in double), but the loop
+    // workbench draws its source scan at the loop's (nudged) measurement instead.
+    const auto pose = scan->bestPose();
+    const Eigen::Matrix4d model =
+        pose && pose->matrix().cast<float>() == layer.model ? pose->matrix() : layer.model.cast<double>();
     session::PointDeletion d = prism;
     d.scan = scan->id;
-    d.projection = prism.projection * pose->matrix();
-    if (ceiling_cut) {  // world z = row 2 of the pose applied to the scan's point
-      d.ceiling = pose->matrix().row(2).transpose();
+    d.projection = prism.projection * model;
+    if (ceiling_cut) {  // world z = row 2 of the model applied to the scan's point
+      d.ceiling = model.row(2).transpose();
       d.ceiling->w() -= static_cast<double>(scene.clip_above);
     }
     // PointDeletion::contains for this rectangle, in float and without the division (u0 w <= x <=

@@ -1,7 +1,9 @@
 // Select and crop (#18), driven headlessly like an operator: the Crop tool on (C), a box dragged
 // over the floor of one scan in the top view, the points there highlighted, "Delete selected"
 // makes them vanish from the picture (one undo, unsaved changes), undo brings them back, redo,
-// save and reopen keep the deletion, and the map export leaves those points out.
+// save and reopen keep the deletion, and the map export leaves those points out. The crop takes
+// only what the operator could see: nothing above the ceiling cut, nothing of hidden scans or of
+// scans an isolated one hides, and a scan's points where the view drew it.
 // MAPSTATION_CROP_SESSION=<a copy of demo-out/garage> MAPSTATION_CROP_SCREENSHOT=<png> also
 // renders the screenshot of screenshots/crop.png.
 #include <gtest/gtest.h>
@@ -16,6 +18,7 @@
 #include "gui_test_session.hpp"
 #include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/map_editor.hpp"
+#include "mapstation/gui/pick_id.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/pipeline/map_export.hpp"
 #include "mapstation/session/point_deletions.hpp"
@@ -363,6 +366,49 @@ TEST(CropTool, HiddenAndIsolatedScansLimitTheCrop) {
   EXPECT_LT(now[2], full[2]);
   EXPECT_EQ(now[3], full[3]);
   EXPECT_EQ(d.app->session().point_deletions.size(), 3u);
+}
+
+// A scan drawn somewhere else than at its best pose (as the loop workbench draws its source scan
+// at the loop's nudged measurement): the volume is made in the scan's frame from where the view
+// drew it, so it takes the points the operator saw in the box. (The workbench's scene does not
+// offer the Crop tool yet; this is the selection itself.)
+TEST(CropSelection, TheVolumeFollowsTheScanWhereItIsDrawn) {
+  const auto dir = test::freshTempDir("gui_crop_drawn_pose");
+  const session::Session s = test::makeGuiTestSession(dir, 1, 0);  // scan 0 at (0, 0, 0.5)
+  const geometry::PointCloud raw = io::readPointCloud(s.resolve(s.scans[0].file));
+  auto points = std::make_shared<DisplayPoints>();
+  for (const auto& p : raw.points) points->emplace_back(float(p.x()), float(p.y()), float(p.z()), 0.f);
+  Scene scene;
+  PointLayer layer;
+  layer.key = 0;
+  layer.pick_id = encodePick(PickKind::Scan, 0);
+  layer.points = points;
+  session::Pose3 drawn = *s.scans[0].bestPose();
+  drawn.translation().x() += 1.0;  // drawn 1 m further along x
+  layer.model = drawn.matrix().cast<float>();
+  scene.points.push_back(layer);
+  OrbitCamera camera;
+  camera.topView();
+  camera.target = Eigen::Vector3f(1.f, 0.f, 0.f);
+  camera.distance = 12.f;
+  const int w = 800, h = 600;
+  // World x in [0.2, 0.8] as drawn is the scan's own x in [-0.8, -0.2] (at its pose: [0.2, 0.8]).
+  const Eigen::Vector2f a = worldToPixels(camera, w, h, Eigen::Vector3f(0.2f, -1.5f, 0.f));
+  const Eigen::Vector2f b = worldToPixels(camera, w, h, Eigen::Vector3f(0.8f, -0.5f, 0.f));
+  const CropSelection selection = selectInBox(s, scene, camera, w, h, a, b, std::nullopt);
+  ASSERT_EQ(selection.deletions.size(), 1u);
+  ASSERT_GT(selection.points, 10u);
+  const auto floorIn = [&](double x0, double x1, const session::PointDeletion* d) {
+    std::size_t n = 0;
+    for (const auto& p : raw.points) {
+      n += p.z() == -0.5 && p.x() > x0 && p.x() < x1 && p.y() > -1.4 && p.y() < -0.6 && (!d || d->contains(p));
+    }
+    return n;
+  };
+  const session::PointDeletion& d = selection.deletions[0];
+  ASSERT_GT(floorIn(-0.7, -0.3, nullptr), 10u);
+  EXPECT_EQ(floorIn(-0.7, -0.3, &d), floorIn(-0.7, -0.3, nullptr));  // where it was drawn in the box: all taken
+  EXPECT_EQ(floorIn(0.3, 0.7, &d), 0u);                             // where its pose would put the box: none
 }
 
 // The screenshot of screenshots/crop.png over the demo garage (skipped unless asked for).
