@@ -1,7 +1,9 @@
 // Select and crop (#18), driven headlessly like an operator: the Crop tool on (C), a box dragged
 // over the floor of one scan in the top view, the points there highlighted, "Delete selected"
 // makes them vanish from the picture (one undo, unsaved changes), undo brings them back, redo,
-// save and reopen keep the deletion, and the map export leaves those points out.
+// save and reopen keep the deletion, and the map export leaves those points out. The crop takes
+// only what the operator could see: nothing above the ceiling cut, nothing of hidden scans or of
+// scans an isolated one hides, and a scan's points where the view drew it.
 // MAPSTATION_CROP_SESSION=<a copy of demo-out/garage> MAPSTATION_CROP_SCREENSHOT=<png> also
 // renders the screenshot of screenshots/crop.png.
 #include <gtest/gtest.h>
@@ -16,8 +18,10 @@
 #include "gui_test_session.hpp"
 #include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/map_editor.hpp"
+#include "mapstation/gui/pick_id.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 #include "mapstation/pipeline/map_export.hpp"
+#include "mapstation/session/point_deletions.hpp"
 #include "run_mapstation.hpp"
 #include "test_data.hpp"
 
@@ -250,6 +254,161 @@ TEST(CropTool, PolygonSelectsOnlyInsideItsOutline) {
   ASSERT_EQ(d.app->session().point_deletions.size(), 1u);
   EXPECT_EQ(countPixels(d, pixelsOf(d, kX0 + 0.05, kY0 + 0.05, kX0 + 0.35, kY0 + 0.35)), 0u);  // inside: gone
   EXPECT_EQ(countPixels(d, pixelsOf(d, kX1 - 0.35, kY1 - 0.35, kX1 - 0.05, kY1 - 0.05)), upper_right);  // outside: kept
+}
+
+// World points of scan `id` as the steps read it (crop edits taken out) near the x = 2 id + 3 wall
+// in y (-1.4, -0.6), above or below `height`.
+struct WallCount {
+  std::size_t above = 0, below = 0;
+};
+WallCount wallPoints(const session::Session& s, session::ScanId id, double height, bool with_deletions = true) {
+  const session::Scan& scan = *s.findScan(id);
+  const geometry::PointCloud cloud =
+      with_deletions ? session::readScanCloud(s, scan) : io::readPointCloud(s.resolve(scan.file));
+  WallCount n;
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3d w = *scan.bestPose() * p;
+    if (std::abs(w.x() - (2.0 * id + 3.0)) > 0.01 || w.y() < -1.4 || w.y() > -0.6) continue;
+    (w.z() > height ? n.above : n.below) += 1;
+  }
+  return n;
+}
+
+// The crop-depth bug: in the top view a box over scan 0's x = 3 wall selects the wall up to the
+// ceiling cut (1.7 m: the highest pose 0.5 m plus the 1.2 m cut); its depth span then reached
+// 0.15 m above the cut and deleted wall points the view never drew. The crop takes only what the
+// operator could see: nothing above the cut goes.
+TEST(CropTool, TheCropKeepsThePointsAboveTheCeilingCut) {
+  const auto dir = test::freshTempDir("gui_crop_ceiling");
+  test::makeGuiTestSession(dir, 4, 0);
+  GuiTestDriver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  d.app->state().clip_above_track = 1.2f;
+  topView(d);
+  const double cut = 1.7 + 1e-4;  // the cut in float, and the wall's rows at 0.05 m in float
+  const WallCount raw = wallPoints(d.app->session(), 0, cut, false);
+  ASSERT_GT(raw.above, 10u) << "wall rows above the cut (1.75 to 1.95 m)";
+  ASSERT_GT(raw.below, 100u);
+  d.app->state().crop.active = true;
+  const PixelBox b = pixelsOf(d, 2.8, -1.5, 3.2, -0.5);
+  drag(d, ImVec2(float(b.x0), float(b.y0)), ImVec2(float(b.x1), float(b.y1)));
+  ASSERT_TRUE(d.app->cropTool().selection()) << d.app->state().crop.status;
+  d.key(GLFW_KEY_DELETE);
+  d.frames(2);
+  const auto deletions = session::deletionsOf(d.app->session(), 0);
+  ASSERT_EQ(deletions.size(), 1u);
+  ASSERT_TRUE(deletions[0]->ceiling.has_value());
+  // In scan 0's frame (0.5 m up): z + 0.5 <= 1.7.
+  EXPECT_TRUE(deletions[0]->ceiling->isApprox(Eigen::Vector4d(0, 0, 1, 0.5 - 1.7), 1e-6)) << deletions[0]->ceiling->transpose();
+  // The wall below the cut is gone, every point above it stays.
+  const WallCount after = wallPoints(d.app->session(), 0, cut);
+  EXPECT_EQ(after.below, 0u);
+  EXPECT_EQ(after.above, raw.above);
+  // Without the cut the same volume would have taken some of them (what the test guards).
+  session::PointDeletion uncut = *deletions[0];
+  uncut.ceiling.reset();
+  const session::Scan& scan0 = *d.app->session().findScan(0);
+  std::size_t taken_above = 0;
+  for (const auto& p : io::readPointCloud(d.app->session().resolve(scan0.file)).points) {
+    taken_above += (*scan0.bestPose() * p).z() > cut && uncut.contains(p);
+  }
+  EXPECT_GT(taken_above, 0u);
+  // The cut lowered to nothing: the wall's top rows are drawn again over it (pixels in the top
+  // view where the wall stands), and the operator sees they were kept.
+  d.app->state().clip_above_track = 0.f;
+  d.frames(3);
+  EXPECT_GT(countPixels(d, pixelsOf(d, 2.95, -1.4, 3.05, -0.6)), 0u);
+}
+
+// Hidden scans and an isolated scan are not drawn, so a box over them deletes none of their points.
+TEST(CropTool, HiddenAndIsolatedScansLimitTheCrop) {
+  const auto dir = test::freshTempDir("gui_crop_visibility");
+  test::makeGuiTestSession(dir, 4, 0);
+  GuiTestDriver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  topView(d);
+  d.app->state().crop.active = true;
+  const auto sizes = [&] {
+    std::vector<std::size_t> n;
+    for (const auto& scan : d.app->session().scans) n.push_back(session::readScanCloud(d.app->session(), scan).size());
+    return n;
+  };
+  const std::vector<std::size_t> full = sizes();
+  // Over the floors of scans 0, 1 and 2 (x in [1.2, 2.8]) with scan 2 hidden: scans 0 and 1 only.
+  const PixelBox b = pixelsOf(d, 1.2, -1.5, 2.8, -0.5);
+  d.app->state().scan_visibility.setShown(2, false);
+  d.frames(2);
+  drag(d, ImVec2(float(b.x0), float(b.y0)), ImVec2(float(b.x1), float(b.y1)));
+  ASSERT_TRUE(d.app->cropTool().selection());
+  ASSERT_EQ(d.app->cropTool().selection()->deletions.size(), 2u);
+  d.key(GLFW_KEY_DELETE);
+  d.frames(2);
+  std::vector<std::size_t> now = sizes();
+  EXPECT_LT(now[0], full[0]);
+  EXPECT_LT(now[1], full[1]);
+  EXPECT_EQ(now[2], full[2]);
+  EXPECT_EQ(now[3], full[3]);
+  // Scan 2 isolated: the same box now takes its floor, and no more of the others'.
+  d.app->state().scan_visibility.isolate(d.app->session(), 2);
+  d.frames(2);
+  const std::vector<std::size_t> before_isolated = sizes();
+  drag(d, ImVec2(float(b.x0), float(b.y0)), ImVec2(float(b.x1), float(b.y1)));
+  ASSERT_TRUE(d.app->cropTool().selection());
+  ASSERT_EQ(d.app->cropTool().selection()->deletions.size(), 1u);
+  EXPECT_EQ(d.app->cropTool().selection()->deletions[0].scan, 2);
+  d.key(GLFW_KEY_DELETE);
+  d.frames(2);
+  now = sizes();
+  EXPECT_EQ(now[0], before_isolated[0]);
+  EXPECT_EQ(now[1], before_isolated[1]);
+  EXPECT_LT(now[2], full[2]);
+  EXPECT_EQ(now[3], full[3]);
+  EXPECT_EQ(d.app->session().point_deletions.size(), 3u);
+}
+
+// A scan drawn somewhere else than at its best pose (as the loop workbench draws its source scan
+// at the loop's nudged measurement): the volume is made in the scan's frame from where the view
+// drew it, so it takes the points the operator saw in the box. (The workbench's scene does not
+// offer the Crop tool yet; this is the selection itself.)
+TEST(CropSelection, TheVolumeFollowsTheScanWhereItIsDrawn) {
+  const auto dir = test::freshTempDir("gui_crop_drawn_pose");
+  const session::Session s = test::makeGuiTestSession(dir, 1, 0);  // scan 0 at (0, 0, 0.5)
+  const geometry::PointCloud raw = io::readPointCloud(s.resolve(s.scans[0].file));
+  auto points = std::make_shared<DisplayPoints>();
+  for (const auto& p : raw.points) points->emplace_back(float(p.x()), float(p.y()), float(p.z()), 0.f);
+  Scene scene;
+  PointLayer layer;
+  layer.key = 0;
+  layer.pick_id = encodePick(PickKind::Scan, 0);
+  layer.points = points;
+  session::Pose3 drawn = *s.scans[0].bestPose();
+  drawn.translation().x() += 1.0;  // drawn 1 m further along x
+  layer.model = drawn.matrix().cast<float>();
+  scene.points.push_back(layer);
+  OrbitCamera camera;
+  camera.topView();
+  camera.target = Eigen::Vector3f(1.f, 0.f, 0.f);
+  camera.distance = 12.f;
+  const int w = 800, h = 600;
+  // World x in [0.2, 0.8] as drawn is the scan's own x in [-0.8, -0.2] (at its pose: [0.2, 0.8]).
+  const Eigen::Vector2f a = worldToPixels(camera, w, h, Eigen::Vector3f(0.2f, -1.5f, 0.f));
+  const Eigen::Vector2f b = worldToPixels(camera, w, h, Eigen::Vector3f(0.8f, -0.5f, 0.f));
+  const CropSelection selection = selectInBox(s, scene, camera, w, h, a, b, std::nullopt);
+  ASSERT_EQ(selection.deletions.size(), 1u);
+  ASSERT_GT(selection.points, 10u);
+  const auto floorIn = [&](double x0, double x1, const session::PointDeletion* d) {
+    std::size_t n = 0;
+    for (const auto& p : raw.points) {
+      n += p.z() == -0.5 && p.x() > x0 && p.x() < x1 && p.y() > -1.4 && p.y() < -0.6 && (!d || d->contains(p));
+    }
+    return n;
+  };
+  const session::PointDeletion& d = selection.deletions[0];
+  ASSERT_GT(floorIn(-0.7, -0.3, nullptr), 10u);
+  EXPECT_EQ(floorIn(-0.7, -0.3, &d), floorIn(-0.7, -0.3, nullptr));  // where it was drawn in the box: all taken
+  EXPECT_EQ(floorIn(0.3, 0.7, &d), 0u);                             // where its pose would put the box: none
 }
 
 // The screenshot of screenshots/crop.png over the demo garage (skipped unless asked for).
