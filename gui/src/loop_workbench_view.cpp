@@ -3,6 +3,7 @@
 // point of both (no budget). Opening saves the camera and frames the pair; closing restores it.
 #include <algorithm>
 
+#include "mapstation/gui/crop_tool.hpp"
 #include "mapstation/gui/display_clouds.hpp"
 #include "mapstation/gui/loop_workbench.hpp"
 #include "mapstation/gui/panel_state.hpp"
@@ -79,7 +80,7 @@ const Scene* LoopWorkbenchView::update(const session::Session& session, const Di
     PointLayer layer;
     layer.key = static_cast<std::uint64_t>(scan->id);
     layer.revision = session.revisions.scans;
-    layer.points = std::move(points);
+    layer.points = withoutDeletedPoints(session, scan->id, std::move(points), layer.revision);  // crop edits, as Align sees them
     layer.model = pose.matrix().cast<float>();
     layer.color = color;
     layer.override_color = true;
