@@ -10,6 +10,7 @@ add_library(mapstation_planning STATIC
   src/boustrophedon_decomposition.cpp
   src/grid_paths.cpp
   src/corner_rounding.cpp
+  src/ramped_uturn.cpp
   src/cell_sweeps.cpp
   src/sweep_candidates.cpp
   src/gtsp_memetic.cpp

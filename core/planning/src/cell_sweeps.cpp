@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "mapstation/planning/corner_rounding.hpp"
+#include "mapstation/planning/ramped_uturn.hpp"
 
 namespace mapstation::planning {
 namespace {
@@ -78,6 +79,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     links.push_back({{a, b}, paths.connect(a, b, max_link_expansions)});
     return links.back().second;
   };
+  RampedUTurns ramped(limits);
   for (int variant = 0; variant < 4; ++variant) {
     const bool reverse_order = variant & 1;
     const bool first_backwards = variant & 2;
@@ -97,7 +99,8 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
         const Eigen::Vector2d to = backwards ? seg.first : seg.second;
         if (s.path.empty()) {
           s.path.push_back(from);
-        } else if (!(spacing > 0.0 && roundedUTurn(s.path, run_start, from, to, spacing, paths))) {
+        } else if (!(spacing > 0.0 && (appendRampedUTurn(s.path, run_start, from, to, spacing, paths, ramped) ||
+                                       roundedUTurn(s.path, run_start, from, to, spacing, paths)))) {
           const auto link = connect(s.path.back(), from);
           if (!link) { ok = false; break; }
           s.path.insert(s.path.end(), link->begin() + 1, link->end());

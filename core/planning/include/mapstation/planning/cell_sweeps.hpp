@@ -39,8 +39,9 @@ struct Sweep {
 };
 
 // The four variants of sweeping `lanes` (empty when the cell has no lane). With a lane `spacing`
-// (m, > 0) neighbouring lanes are joined by rounded U-turns where the free space allows and the
-// other sharp corners are rounded (corner_rounding.hpp). With
+// (m, > 0) neighbouring lanes are joined by ramped U-turns (ramped_uturn.hpp: the apex at the lane
+// ends, braking inside the curve), else by a half circle beyond the lane ends, where the free
+// space allows, and the other sharp corners are rounded (corner_rounding.hpp). With
 // max_link_expansions > 0 a variant whose run-to-run link is not found within that many grid
 // cells of search is left out.
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
