@@ -77,6 +77,7 @@ add_library(mapstation_gui STATIC
   src/session_files.cpp
   src/screenshot.cpp
   src/job_runner.cpp
+  src/step_inputs.cpp  # what each step reads: the stale-result check and the grid lock (#18)
   src/panel_state.cpp
   src/panels.cpp
   src/option_widgets.cpp

@@ -24,6 +24,7 @@
 #include "mapstation/gui/png_image.hpp"
 #include "mapstation/gui/screenshot.hpp"
 #include "mapstation/gui/step_panels.hpp"
+#include "mapstation/gui/step_inputs.hpp"  // grid lock (#18)
 #include "legend.hpp"
 #include "window_pixels.hpp"
 
@@ -74,6 +75,8 @@ void GuiApp::beginImGuiFrame(int w, int h) {
   ImGui::NewFrame();
   if (has_session_) editor_->sync(session_, state_);
   editor_->report(state_.editor);
+  // Grid lock (#18): no grid edit while a job that reads or replaces the grid runs.
+  state_.editor.locked = gridLockReason(jobs_->progress());
 }
 
 UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
@@ -111,7 +114,8 @@ UiCommands GuiApp::drawPanelsAndTakeInput(int w, int h) {
   if (pressed) press_on_legend_ = over_legend;
   const bool mouse_captured = io.WantCaptureMouse || press_on_legend_ || (over_legend && !down && !released);
   // With a grid tool the left button edits the grid (MapEditor); otherwise it orbits and picks.
-  const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate;
+  const bool editing = has_session_ && editor_->grid() && state_.editor.tool != GridTool::Navigate &&
+                       state_.editor.locked.empty();  // grid lock (#18): the mouse navigates
   if (has_session_) editor_->handleInput(session_, stack_, camera_, w, h, state_, mouse_captured, io.WantCaptureKeyboard);
   // Select and crop: with the Crop tool on the left button draws a box (a drag started in the view).
   const bool cropping = has_session_ && !editing && state_.crop.active;

@@ -1,5 +1,7 @@
 #include "mapstation/gui/job_runner.hpp"
 
+#include "mapstation/gui/step_inputs.hpp"
+
 namespace mapstation::gui {
 namespace {
 constexpr std::size_t kMaxTexts = 100000;  // progress texts kept per task (a few MB at most)
@@ -138,13 +140,16 @@ std::string JobRunner::start(const std::string& step, const session::Session& se
     copy->settings[step].merge_patch(run_options);
   }
   std::shared_ptr<const session::Session> snapshot = std::move(copy);
+  // The settings the step reads as the session holds them (not merged with the run's options), so
+  // the check on its return compares like with like.
+  nlohmann::json settings = settingsRead(step, session);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     result_.reset();
   }
-  task_.start(step, [this, step, snapshot](pipeline::Progress& progress) {
+  task_.start(step, [this, step, snapshot, settings = std::move(settings)](pipeline::Progress& progress) {
     pipeline::StepRun run = pipeline_.runStep(step, *snapshot, progress);
-    FinishedStep finished{std::move(run.outcome), std::move(run.command), snapshot->revisions};
+    FinishedStep finished{std::move(run.outcome), std::move(run.command), snapshot->revisions, settings};
     std::lock_guard<std::mutex> lock(mutex_);
     result_ = std::move(finished);
   });
@@ -168,18 +173,13 @@ std::optional<FinishedStep> JobRunner::takeFinished() {
   return out;
 }
 
-bool sameRevisions(const session::Revisions& a, const session::Revisions& b) {
-  return a.scans == b.scans && a.poses == b.poses && a.edges == b.edges && a.loops == b.loops &&
-         a.grid == b.grid && a.plan == b.plan && a.settings == b.settings &&
-         a.deletions == b.deletions;  // crop edits
-}
-
 std::string applyFinishedStep(session::Session& session, session::CommandStack& stack, FinishedStep& finished) {
   const auto& o = finished.outcome;
   if (o.status == pipeline::StepStatus::Cancelled) return o.name + " was cancelled";
   if (o.status != pipeline::StepStatus::Succeeded) return o.name + " failed: " + o.message;
-  if (!sameRevisions(finished.inputs, session.revisions)) {
-    return "the session changed while " + o.name + " ran; its result was not applied (run it again)";
+  // Refused only when something the step read (or replaces) changed meanwhile (step_inputs.hpp).
+  if (const std::string changed = changedInputs(o.name, finished.inputs, finished.settings_read, session); !changed.empty()) {
+    return changed + " changed while " + o.name + " ran; its result was not applied (run it again)";
   }
   if (!finished.command) return {};
   try {

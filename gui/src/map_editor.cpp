@@ -143,6 +143,14 @@ void MapEditor::handleInput(session::Session& session, session::CommandStack& st
                             int height, PanelState& state, bool mouse_captured, bool keyboard_captured) {
   GridEditorUi& ui = state.editor;
   const GridTool tool = ui.tool;
+  // Grid lock (#18): a running job reads or replaces the grid. Nothing is edited (a stroke begun
+  // before the job is committed), the polygon keeps its vertices for after the job.
+  if (grid() && !ui.locked.empty()) {
+    if (stroking_) commitStroke(session, stack, state);
+    cursor_.reset();
+    ui.close_polygon = ui.cancel_polygon = false;
+    return;
+  }
   if (!grid() || tool == GridTool::Navigate) {
     if (stroking_) commitStroke(session, stack, state);
     polygon_.clear();

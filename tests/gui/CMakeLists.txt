@@ -17,7 +17,9 @@ target_compile_options(mapstation_gui_test_driver PRIVATE ${MAPSTATION_WARNINGS}
 mapstation_add_test(gui_render_tests SOURCES render_pixel_test.cpp LIBS mapstation_gui)
 mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp LIBS mapstation_gui_test_driver)
 # Controls that do what they say (#18): key taps, top view, framing, zoom, job guards, layouts.
-mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp LIBS mapstation_gui_test_driver)
+mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp
+  gui_job_inputs_test.cpp  # a job refused only when what it read changed; the grid lock (#18)
+  LIBS mapstation_gui_test_driver)
 # A randomized interaction (fixed seed; MAPSTATION_SOAK_ACTIONS / MAPSTATION_SOAK_SEED for longer runs),
 # the seeds that found bugs, and the replay of issue #18's crash sequence.
 mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp gui_soak_actions.cpp gui_soak_replay_test.cpp gui_soak_tools.cpp

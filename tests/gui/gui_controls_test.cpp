@@ -180,20 +180,40 @@ TEST(GuiControls, ControlsThatWouldSpoilARunningJobWaitAndUnchangedParametersAre
 }
 
 TEST(GuiControls, AStaleResultIsRefused) {
-  // The guard behind the disabled controls: an edit pushed while a step ran makes its result stale.
+  // The guard behind the disabled controls: an edit of something the step read (here its own
+  // parameters) pushed while it ran makes its result stale; an edit of what it does not read
+  // (a loop's status, another step's parameters: odometry reads neither) is kept beside it.
   const auto dir = test::freshTempDir("gui_stale");
   session::Session s = test::makeGuiTestSession(dir, 3, 1);
   session::CommandStack stack;
   JobRunner jobs(test::guiTestPipeline(slowRegistry()));
   ASSERT_EQ(jobs.start("odometry", s), "");
   stack.push(s, session::makeSetLoopStatusCommand(1, LoopStatus::Accepted));
+  session::SessionPatch other;
+  other.settings["refine"] = {{"max_iterations", 3}};
+  stack.push(s, session::makePatchCommand("refine parameters", other));
+  session::SessionPatch own;
+  own.settings["odometry"] = {{"voxel_size", 0.5}};
+  stack.push(s, session::makePatchCommand("odometry parameters", own));
   jobs.wait();
   auto finished = jobs.takeFinished();
   ASSERT_TRUE(finished.has_value());
   const std::string refused = applyFinishedStep(s, stack, *finished);
-  EXPECT_NE(refused.find("changed while odometry ran"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("its parameters changed while odometry ran"), std::string::npos) << refused;
   EXPECT_NEAR(s.scans[0].odometry->translation().z(), 0.5, 1e-12);
-  EXPECT_EQ(stack.undoLabel(), "accept loop 1") << "only the edit is on the stack";
+  EXPECT_EQ(stack.undoLabel(), "odometry parameters") << "only the edits are on the stack";
+
+  // Without the change of its own parameters the result is applied over the other edits.
+  stack.undo(s);
+  ASSERT_EQ(jobs.start("odometry", s), "");
+  stack.push(s, session::makeSetLoopStatusCommand(1, LoopStatus::Rejected));
+  jobs.wait();
+  finished = jobs.takeFinished();
+  ASSERT_TRUE(finished.has_value());
+  EXPECT_EQ(applyFinishedStep(s, stack, *finished), "");
+  EXPECT_NEAR(s.scans[0].odometry->translation().z(), 1.5, 1e-12);
+  EXPECT_EQ(s.findLoop(1)->status, LoopStatus::Rejected);
+  EXPECT_EQ(stack.undoLabel(), "odometry");
 }
 
 TEST(GuiControls, TheIdleWindowWaitsForEvents) {

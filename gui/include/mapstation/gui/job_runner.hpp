@@ -72,6 +72,7 @@ struct FinishedStep {
   pipeline::StepOutcome outcome;                // status, message, summary, seconds
   std::unique_ptr<session::Command> command;    // null unless it succeeded with a change
   session::Revisions inputs;                    // the revisions of the snapshot it ran on
+  nlohmann::json settings_read;                 // the settings it read, as they were (step_inputs.hpp)
 };
 
 class JobRunner {
@@ -106,10 +107,9 @@ class JobRunner {
 };
 
 // Pushes a finished step's Command on the UI thread. Returns "" when applied (or when there was
-// nothing to apply), else why it was refused: the step failed or was cancelled, or the session
-// changed since the step's snapshot ("the session changed while odometry ran; run it again").
+// nothing to apply), else why it was refused: the step failed or was cancelled, or a part of the
+// session it read or replaces changed since its snapshot ("the grid changed while flatten ran;
+// its result was not applied (run it again)"). Edits of other parts are kept beside its result.
 std::string applyFinishedStep(session::Session& session, session::CommandStack& stack, FinishedStep& finished);
-
-bool sameRevisions(const session::Revisions& a, const session::Revisions& b);
 
 }  // namespace mapstation::gui

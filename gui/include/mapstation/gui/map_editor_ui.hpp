@@ -38,6 +38,10 @@ struct GridEditorUi {
   std::size_t polygon_vertices = 0;
   bool stroking = false;
   std::optional<Eigen::Vector2d> cursor;  // map coordinates under the mouse
+  // Grid lock (#18): why the grid cannot be edited now (a running job reads or replaces it; see
+  // gridLockReason in step_inputs.hpp); "" when it can. While set, the tools wait and the mouse
+  // navigates.
+  std::string locked;
 };
 
 struct PanelState;
