@@ -141,7 +141,9 @@ void drawSessionPanel(const PanelContext& c, PanelState& state, UiCommands& comm
   ImGui::SameLine();
   ImGui::SetNextItemWidth(90.f);
   ImGui::InputFloat("s##autosave", &state.autosave_seconds, 0.f, 0.f, "%.0f");
-  state.autosave_seconds = std::max(0.f, state.autosave_seconds);
+  // Typed values clamped (#18): 0 writes at once, more than an hour is no autosave.
+  state.autosave_seconds = std::clamp(std::isfinite(state.autosave_seconds) ? state.autosave_seconds : 60.f, 0.f, 3600.f);
+  record(state, "session/autosave");
   tooltip("unsaved edits go to session.autosave.json beside session.json (never over it)");
   ImGui::TextWrapped("%s", s.folder.string().c_str());
   ImGui::Text("%zu scans (%zu shown), %zu edges, %zu loops", s.scans.size(), c.clouds_loaded, s.edges.size(), s.loop_closures.size());

@@ -13,6 +13,9 @@
 namespace mapstation::gui {
 namespace {
 
+// The animation's speed-up: slower than a tenth is a still picture, faster than 100x a jump.
+constexpr float kMinSpeed = 0.1f, kMaxSpeed = 100.0f;
+
 double number(const nlohmann::json& j, const char* key, double fallback) {
   if (!j.is_object()) return fallback;
   const auto it = j.find(key);
@@ -253,12 +256,14 @@ void drawPlanPanel(const PanelContext& c, PanelState& state, UiCommands& command
   ImGui::Checkbox("show robot", &state.plan_animate);
   record(state, "plan/show_robot");
   float t = static_cast<float>(state.plan_time);
-  if (ImGui::SliderFloat("time (s)", &t, 0.0f, static_cast<float>(motion->total_time), "%.1f")) {
-    state.plan_time = t;
+  // AlwaysClamp: values typed after Ctrl+click stay in the ranges too (#18: a speed of 1e6 was taken).
+  if (ImGui::SliderFloat("time (s)", &t, 0.0f, static_cast<float>(motion->total_time), "%.1f", ImGuiSliderFlags_AlwaysClamp)) {
+    state.plan_time = std::clamp(static_cast<double>(t), 0.0, motion->total_time);
     state.plan_animate = true;
   }
   record(state, "plan/time");
-  ImGui::SliderFloat("speed x", &state.plan_speed, 0.1f, 100.0f, "%.1f", ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderFloat("speed x", &state.plan_speed, kMinSpeed, kMaxSpeed, "%.1f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+  state.plan_speed = std::clamp(state.plan_speed, kMinSpeed, kMaxSpeed);
   record(state, "plan/speed");
   const RobotPose pose = robotAt(*motion, state.plan_time);
   ImGui::TextWrapped("robot at (%.2f, %.2f) m, %.2f m/s, %.1f of %.1f m", pose.position.x(), pose.position.y(), pose.speed,

@@ -17,6 +17,8 @@
 #include "gui_test_session.hpp"
 #include "mapstation/gui/map_editor.hpp"  // worldToPixels
 #include "mapstation/gui/panels.hpp"      // shortcuts()
+#include "mapstation/gui/step_panels.hpp"  // PlanMotion
+#include "mapstation/io/grid_map_io.hpp"  // the typed-values test's grid
 #include "test_data.hpp"
 
 namespace mapstation::gui {
@@ -287,8 +289,20 @@ TEST(GuiControls, AScanListRowSelectsAndFramesItsScan) {
 }
 
 TEST(GuiControls, TypedValuesStayInTheSliderRanges) {
+  // A grid (the brush radius) and a plan (the animation's time and speed) beside the scans, a loop
+  // for the workbench's nudge fields.
   const auto dir = test::freshTempDir("gui_typed_clamp");
-  test::makeGuiTestSession(dir, 3, 0);
+  test::makeGuiTestSession(dir, 3, 1, [&dir](session::Session& s) {
+    geometry::OccupancyGrid grid(100, 60, 0.1, geometry::Occupancy::Free);
+    grid.origin_x = -2.0;
+    grid.origin_y = -3.0;
+    io::writeGridMap(dir / "grid.yaml", grid);
+    s.grid_map = "grid.yaml";
+    auto plan = std::make_shared<session::PlanData>();
+    plan->csv = "x,y,t\n-1.0000,1.0000,0.000\n6.0000,1.0000,14.000\n6.0000,2.0000,17.000\n";
+    s.plan = "plan.csv";
+    s.plan_data = plan;
+  });
   Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
@@ -320,6 +334,36 @@ TEST(GuiControls, TypedValuesStayInTheSliderRanges) {
   EXPECT_GT(d.app->state().point_size, 5.0f) << "the typed value, clamped (" << d.app->state().point_size << ")";
   type("view/point_budget", "999999999");
   EXPECT_EQ(d.app->state().point_budget, 20000000);
+  // The grid editor's brush radius (0 to 3 m).
+  ASSERT_TRUE(d.openSection("flatten"));
+  type("editor/radius", "150000");
+  EXPECT_FLOAT_EQ(d.app->state().editor.brush_radius, 3.0f);
+  type("editor/radius", "-7");
+  EXPECT_FLOAT_EQ(d.app->state().editor.brush_radius, 0.0f);
+  // The plan animation's speed (0.1 to 100 x) and time (0 to the plan's time).
+  ASSERT_TRUE(d.openSection("plan"));
+  ASSERT_TRUE(d.app->state().plan_motion);
+  type("plan/speed", "1000000");
+  EXPECT_FLOAT_EQ(d.app->state().plan_speed, 100.0f);
+  type("plan/speed", "0");
+  EXPECT_FLOAT_EQ(d.app->state().plan_speed, 0.1f);
+  type("plan/time", "1e9");
+  EXPECT_NEAR(d.app->state().plan_time, d.app->state().plan_motion->total_time, 1e-3);
+  type("plan/time", "-50");
+  EXPECT_EQ(d.app->state().plan_time, 0.0);
+  // The autosave interval (0: at once, to an hour), a text field.
+  test::typeInto(d, "session/autosave", "99999999", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().autosave_seconds, 3600.f);
+  test::typeInto(d, "session/autosave", "-5", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().autosave_seconds, 0.f);
+  // The workbench's nudge fields (+-20 m, +-180 degrees).
+  d.click("loops/row/1");
+  ASSERT_TRUE(d.click("workbench/open"));
+  d.frames(2);
+  test::typeInto(d, "workbench/nudge_x", "1000", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().workbench.nudge[0], 20.f);
+  test::typeInto(d, "workbench/nudge_w", "-9999", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().workbench.nudge[3], -180.f);
 }
 
 TEST(GuiControls, AddLoopPicksOnAnEdgeChooseItsNearerScan) {
