@@ -107,4 +107,39 @@ void OrbitCamera::frame(const Eigen::AlignedBox3f& box, float aspect) {
   distance = std::max(0.5f, 1.08f * half_h / std::tan(fov_y * 0.5f));
 }
 
+void OrbitCamera::fitPerspective(const Eigen::AlignedBox3f& box, int width, int height, const Viewport& viewport, float margin) {
+  if (box.isEmpty()) return;
+  const float w = static_cast<float>(std::max(1, width)), h = static_cast<float>(std::max(1, height));
+  // The camera's axes (the orientation does not depend on where the eye is).
+  const Eigen::Matrix4f v = view();
+  const Eigen::Vector3f right = v.block<1, 3>(0, 0).transpose(), up = v.block<1, 3>(1, 0).transpose();
+  const Eigen::Vector3f forward = -v.block<1, 3>(2, 0).transpose();
+  // The viewport's edges as slopes x / depth and y / depth of rays from the eye.
+  const float x0 = std::clamp(viewport.x0 + margin, 0.f, w), x1 = std::clamp(viewport.x1 - margin, 0.f, w);
+  const float y0 = std::clamp(viewport.y0 + margin, 0.f, h), y1 = std::clamp(viewport.y1 - margin, 0.f, h);
+  if (x1 - x0 < 1.f || y1 - y0 < 1.f) return;
+  const float t = std::tan(fov_y * 0.5f), aspect = w / h;
+  const float left = (2.f * x0 / w - 1.f) * t * aspect, rightmost = (2.f * x1 / w - 1.f) * t * aspect;
+  const float bottom = (1.f - 2.f * y1 / h) * t, top = (1.f - 2.f * y0 / h) * t;
+  // With the eye at a right + b up + c forward, a corner p lies inside when
+  //   left (d - c) <= x - a <= rightmost (d - c), and the same for y, b, bottom and top,
+  // where x, y, d are p's coordinates on the axes. Each pair of edges touching the box gives c
+  // (and a); the farther of the two fits both, the other pair is centred in its slack.
+  float l_min = INFINITY, r_max = -INFINITY, b_min = INFINITY, t_max = -INFINITY;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3f p = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(i));
+    const float x = right.dot(p), y = up.dot(p), d = forward.dot(p);
+    l_min = std::min(l_min, x - left * d);
+    r_max = std::max(r_max, x - rightmost * d);
+    b_min = std::min(b_min, y - bottom * d);
+    t_max = std::max(t_max, y - top * d);
+  }
+  const float c = std::min((l_min - r_max) / (rightmost - left), (b_min - t_max) / (top - bottom));
+  const float a = 0.5f * ((r_max + rightmost * c) + (l_min + left * c));
+  const float b = 0.5f * ((t_max + top * c) + (b_min + bottom * c));
+  const Eigen::Vector3f eye_at = a * right + b * up + c * forward;
+  distance = std::max(0.5f, forward.dot(box.center()) - c);
+  target = eye_at + distance * forward;
+}
+
 }  // namespace mapstation::gui

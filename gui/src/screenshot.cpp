@@ -34,8 +34,7 @@ OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height) 
 OrbitCamera defaultCamera(View view, const Scene& scene, int width, int height, const Viewport& viewport) {
   OrbitCamera camera;
   if (view != View::Map) camera.topView();
-  // In the map view the diagonal fit leaves a wide margin.
-  frameCamera(camera, scene, width, height, viewport, view == View::Map ? 0.6f : 1.f);
+  frameCamera(camera, scene, width, height, viewport);
   return camera;
 }
 
@@ -49,6 +48,13 @@ void frameCamera(OrbitCamera& camera, Eigen::AlignedBox3f box, int width, int he
   const float w = static_cast<float>(std::max(1, width)), h = static_cast<float>(std::max(1, height));
   const float vw = std::clamp(viewport.width(), 1.f, w), vh = std::clamp(viewport.height(), 1.f, h);
   if (box.isEmpty()) box = Eigen::AlignedBox3f(Eigen::Vector3f(-10, -10, 0), Eigen::Vector3f(10, 10, 2));
+  if (!camera.orthographic) {
+    // The box's corners fitted into the viewport (#18: the diagonal fit about the window's centre
+    // left part of the map under the panel and the log). A margin for the points' size.
+    camera.fitPerspective(box, width, height, viewport, 6.f + 0.02f * std::min(vw, vh));
+    if (distance_scale != 1.f) camera.distance *= distance_scale;
+    return;
+  }
   camera.frame(box, vw / vh);
   // The projection spans the whole window: the fit in vh pixels needs h / vh times the distance.
   camera.distance *= distance_scale * (h / vh);

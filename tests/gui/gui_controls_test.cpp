@@ -113,6 +113,51 @@ TEST(GuiControls, FrameAllFitsTheSceneBesideThePanelAndAboveTheLog) {
   EXPECT_EQ(outside, 0u) << "pixels drawn under the panel or the log";
 }
 
+// The map view's perspective camera too: the box's corners fitted into the viewport (#18: the
+// diagonal fit left 1968 pixels under the panel and 136 under the log).
+TEST(GuiControls, FrameAllInTheMapViewFitsTheSceneBesideThePanelAndAboveTheLog) {
+  const auto dir = test::freshTempDir("gui_frame_all_map");
+  test::makeGuiTestSession(dir, 6, 2);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_EQ(d.app->state().view, View::Map);
+  for (const bool button : {true, false}) {
+    SCOPED_TRACE(button ? "the button" : "the key, after an orbit");
+    if (button) {
+      d.click("header/view");
+      ASSERT_TRUE(d.click("view/frame"));  // the button, then the key
+    } else {
+      d.app->camera().orbit(300.f, -40.f);
+      d.app->camera().distance *= 3.f;
+      d.key(GLFW_KEY_F);
+    }
+    d.frames(2);
+    ASSERT_FALSE(d.app->camera().orthographic);
+    const auto viewport = d.app->state().map_viewport;
+    ASSERT_FLOAT_EQ(viewport[0], 400.f);
+    const auto [inside, outside] = drawnPixels(d.app->renderer(), static_cast<int>(viewport[0]), static_cast<int>(viewport[1]),
+                                               static_cast<int>(viewport[2]), static_cast<int>(viewport[3]));
+    EXPECT_GT(inside, 2000u);
+    EXPECT_EQ(outside, 0u) << "pixels drawn under the panel or the log";
+    // And the fit is close: the drawn pixels reach near two opposite edges of the viewport.
+    const Renderer& r = d.app->renderer();
+    const auto image = r.readColor();
+    const std::size_t corner = (static_cast<std::size_t>(r.height() - 1) * r.width() + (r.width() - 1)) * 4;
+    Eigen::Vector2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+    for (int y = 0; y < r.height(); ++y) {
+      for (int x = 0; x < r.width(); ++x) {
+        const std::size_t i = (static_cast<std::size_t>(y) * r.width() + x) * 4;
+        if (std::equal(image.begin() + i, image.begin() + i + 3, image.begin() + corner)) continue;
+        lo = lo.cwiseMin(Eigen::Vector2f(x, y));
+        hi = hi.cwiseMax(Eigen::Vector2f(x, y));
+      }
+    }
+    const float slack_x = (viewport[2] - viewport[0]) - (hi.x() - lo.x()), slack_y = (viewport[3] - viewport[1]) - (hi.y() - lo.y());
+    EXPECT_LT(std::min(slack_x, slack_y), 80.f) << "the scene fills the viewport in one direction";
+  }
+}
+
 TEST(GuiControls, TheWheelZoomsAboutTheCursor) {
   const auto dir = test::freshTempDir("gui_zoom_cursor");
   test::makeGuiTestSession(dir, 6, 0);
@@ -148,6 +193,41 @@ TEST(GuiControls, TheWheelZoomsAboutTheCursor) {
   const Eigen::Vector2f after = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
   EXPECT_LT((after - before).norm(), 1.0f) << "the point under the cursor moved from " << before.transpose() << " to "
                                            << after.transpose();
+}
+
+// The same in the map view's perspective camera, where the scan under the cursor lies off the
+// target's plane: the eye moves along the ray through the cursor, so any depth stays put.
+TEST(GuiControls, TheWheelZoomsAboutTheCursorInThePerspectiveMapView) {
+  const auto dir = test::freshTempDir("gui_zoom_cursor_map");
+  test::makeGuiTestSession(dir, 6, 0);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_EQ(d.app->state().view, View::Map);
+  ASSERT_FALSE(d.app->camera().orthographic);
+  // Each scan's position, and a point 3 m above the last one (off the target's plane).
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& scan : d.app->session().scans) points.push_back(scan.bestPose()->translation().cast<float>());
+  points.push_back(points.back() + Eigen::Vector3f(0.f, 0.f, 3.f));
+  for (const Eigen::Vector3f& world : {points.front(), points.back()}) {
+    const Eigen::Vector2f before = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
+    ASSERT_GT(before.x(), 400.f);
+    ASSERT_LT(before.y(), Driver::kHeight - Driver::kLogHeight);
+    const float distance = d.app->camera().distance;
+    const float depth_before = (d.app->camera().eye() - world).norm();
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(before.x(), before.y());
+    d.frame();
+    io.MouseWheel = 2.f;
+    d.frame();
+    io.MouseWheel = 0.f;
+    d.frame();
+    EXPECT_LT(d.app->camera().distance, 0.8f * distance);
+    EXPECT_LT((d.app->camera().eye() - world).norm(), 0.9f * depth_before) << "the eye came closer to the point";
+    const Eigen::Vector2f after = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
+    EXPECT_LT((after - before).norm(), 2.0f) << "the point under the cursor moved from " << before.transpose() << " to "
+                                             << after.transpose();
+  }
 }
 
 TEST(GuiControls, ControlsThatWouldSpoilARunningJobWaitAndUnchangedParametersAreNoChange) {

@@ -39,6 +39,10 @@ struct OrbitCamera {
   void topView();
   // Centres the box and backs off until it fits the viewport.
   void frame(const Eigen::AlignedBox3f& box, float aspect);
+  // Perspective (#18): keeps the orientation and moves the eye until the box's 8 corners project
+  // inside `viewport` (window pixels, of a projection spanning width x height), `margin` pixels
+  // in from its edges, as close as that allows; the target becomes the box centre's depth.
+  void fitPerspective(const Eigen::AlignedBox3f& box, int width, int height, const Viewport& viewport, float margin);
 };
 
 }  // namespace mapstation::gui
