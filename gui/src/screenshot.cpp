@@ -71,15 +71,16 @@ ScreenshotResult writeSessionScreenshot(const session::Session& session, const s
   SessionFiles files;
   files.refresh(session);
   const std::string empty = emptyViewReason(session, files, options.view);
-  // The loops view without loop closures still shows the trajectory, with a note saying so; the
-  // other views have nothing at all to draw then.
-  const bool note_only = options.view == View::Loops && !empty.empty() && session.loop_closures.empty();
-  if (!empty.empty() && !note_only) {
+  // A view with nothing of its kind yet (no scans, no grid map, no plan, ...) is drawn with the
+  // note the window shows there (#18); a part the session names that cannot be read is an error.
+  const bool unreadable = (options.view == View::Grid && !session.grid_map.empty() && !files.grid) ||
+                          (options.view == View::Plan && !session.plan.empty() && !files.plan_error.empty());
+  if (!empty.empty() && unreadable) {
     throw EmptyViewError("nothing to show in the " + std::string(viewName(options.view)) + " view: " + empty);
   }
 
   ScreenshotResult result;
-  if (note_only) result.note = empty;
+  result.note = empty;
   DisplayCloudCache clouds;
   if (options.view != View::Grid && options.view != View::Plan) {
     DisplayCloudOptions cloud_options;

@@ -37,7 +37,10 @@ mapstation_add_test(gui_imported_odometry_tests SOURCES imported_odometry_test.c
   LIBS mapstation_gui_test_driver mapstation_simulation TIMEOUT 1200)
 mapstation_add_test(gui_render_on_demand_tests SOURCES render_on_demand_test.cpp
   LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
-mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)
+# The notes' pixels are read with OpenCV (#18).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session
+  opencv_core opencv_imgcodecs)
 add_dependencies(gui_screenshot_cli_tests mapstation)
 
 add_executable(gui_make_test_session make_test_session.cpp)

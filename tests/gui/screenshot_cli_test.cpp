@@ -1,7 +1,9 @@
-// `mapstation --screenshot` end to end: a PNG for a view with something in it (the loops view
-// without loops: with a note), a clear error and exit 1 for a bad session or an empty view, exit 2
-// for bad usage.
+// `mapstation --screenshot` end to end: a PNG for a view with something in it, a PNG with a note
+// for a view with nothing of its kind yet, a clear error and exit 1 for a bad session, exit 2 for
+// bad usage.
 #include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>  // the PNGs' pixels
 
 #include <cstdlib>
 #include <fstream>
@@ -42,19 +44,67 @@ TEST(ScreenshotCli, WritesAPngForEachViewWithContent) {
   }
 }
 
-TEST(ScreenshotCli, EmptyViewsAndBadSessionsFailClearly) {
+// The note's pixels: light text on its dark box (darker than the views' backgrounds, 24 26 30 at
+// the darkest) near the top of the picture, centred.
+struct NoteBand {
+  std::size_t text = 0, box = 0;
+};
+NoteBand noteBand(const std::filesystem::path& png) {
+  NoteBand band;
+  const cv::Mat image = cv::imread(png.string(), cv::IMREAD_COLOR);
+  if (image.empty()) return band;
+  for (int y = 16; y < 48 && y < image.rows; ++y) {
+    for (int x = image.cols / 4; x < 3 * image.cols / 4; ++x) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+      band.text += p[0] >= 200 && p[1] >= 200 && p[2] >= 200;
+      band.box += p[0] < 15 && p[1] < 15 && p[2] < 15;  // darker than any view's background
+    }
+  }
+  return band;
+}
+
+TEST(ScreenshotCli, EmptyViewsShowANoteAndBadSessionsFailClearly) {
   const auto dir = test::freshTempDir("screenshot_cli_errors");
   test::makeGuiTestSession(dir / "session", 2, 0);
-  auto run = test::runMapstation({"--screenshot", (dir / "g.png").string(), (dir / "session").string(), "--view", "grid"});
-  EXPECT_EQ(run.exit_code, 1);
-  EXPECT_TRUE(contains(run.err, "no grid map yet")) << run.err;
-  EXPECT_FALSE(std::filesystem::exists(dir / "g.png"));
-  // The loops view without loop closures still shows the trajectory, with a note saying why.
-  run = test::runMapstation({"--screenshot", (dir / "l.png").string(), (dir / "session").string(), "--view", "loops",
-                             "--size", "320x200"});
+  // Every view with nothing of its kind is drawn with the note the window shows (#18), exit 0.
+  test::makeGuiTestSession(dir / "no_poses", 2, 0, [](session::Session& s) {
+    for (auto& scan : s.scans) scan.odometry.reset();
+    s.edges.clear();
+  });
+  struct Case {
+    std::string session, view, note;
+  };
+  for (const Case& c : {Case{"session", "grid", "the session has no grid map yet (run the flatten step)"},
+                        Case{"session", "plan", "the session has no plan yet (run the plan step)"},
+                        Case{"session", "loops", "the session has no loop closures yet (run the loops step)"},
+                        Case{"no_poses", "map", "no scan has a pose yet (run the odometry step)"},
+                        Case{"no_poses", "graph", "the session has no pose-graph edges yet (run the odometry step)"}}) {
+    SCOPED_TRACE(c.session + " " + c.view);
+    const auto png = dir / (c.session + "-" + c.view + ".png");
+    const auto run = test::runMapstation({"--screenshot", png.string(), (dir / c.session).string(), "--view", c.view,
+                                          "--size", "640x200"});
+    EXPECT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_TRUE(contains(run.out, "note shown: " + c.note)) << run.out;
+    EXPECT_EQ(pngSize(png), std::make_pair(640, 200));
+    const NoteBand band = noteBand(png);
+    EXPECT_GT(band.text, 60u) << "the note's letters";
+    EXPECT_GT(band.box, 1000u) << "the note's box";
+  }
+  // A view with its content has no note there.
+  auto run = test::runMapstation({"--screenshot", (dir / "m.png").string(), (dir / "session").string(), "--view", "map",
+                                  "--size", "640x200"});
   EXPECT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_TRUE(contains(run.out, "note shown: the session has no loop closures yet")) << run.out;
-  EXPECT_EQ(pngSize(dir / "l.png"), std::make_pair(320, 200));
+  EXPECT_FALSE(contains(run.out, "note shown")) << run.out;
+  EXPECT_LT(noteBand(dir / "m.png").box, 1000u);
+  // A grid map the session names that cannot be read: exit 1, the message says why, no picture.
+  test::makeGuiTestSession(dir / "bad_grid", 2, 0, [&dir](session::Session& s) {
+    std::ofstream(dir / "bad_grid" / "grid.yaml") << "this is not a map: [\n";
+    s.grid_map = "grid.yaml";
+  });
+  run = test::runMapstation({"--screenshot", (dir / "g.png").string(), (dir / "bad_grid").string(), "--view", "grid"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_TRUE(contains(run.err, "grid")) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "g.png"));
   run = test::runMapstation({"--screenshot", (dir / "x.png").string(), (dir / "missing").string()});
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_TRUE(contains(run.err, "missing")) << run.err;

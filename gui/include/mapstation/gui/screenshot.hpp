@@ -34,7 +34,8 @@ struct ScreenshotResult {
   std::string summary() const;
 };
 
-// The view has nothing to draw (e.g. grid without a grid map); the message says why.
+// The view's part cannot be read (a grid map or plan the session names but that is unreadable);
+// the message says why. A view with nothing of its kind yet is drawn with a note instead.
 class EmptyViewError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
