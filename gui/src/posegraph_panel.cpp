@@ -141,7 +141,9 @@ void drawPosegraphPanel(const PanelContext& c, PanelState& state, UiCommands& co
   }
   if (ours) {
     const CostPlot plot = costPlot(state.cost_history, state.cost_log_scale);
-    ImGui::TextWrapped("robust chi2 per iteration, y = %s", plot.axis.c_str());
+    state.cost_axis_label = "robust chi2 per iteration, y = " + plot.axis;
+    ImGui::TextWrapped("%s", state.cost_axis_label.c_str());
+    record(state, "posegraph/axis");
     ImGui::PlotLines("##cost", plot.values.data(), static_cast<int>(plot.values.size()), 0, plot.range.c_str(),
                      plot.scale_min, plot.scale_max, ImVec2(ImGui::GetContentRegionAvail().x, 90));
     record(state, "posegraph/plot");

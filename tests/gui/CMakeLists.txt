@@ -19,7 +19,9 @@ mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp LIBS 
 # Controls that do what they say (#18): key taps, top view, framing, zoom, job guards, layouts.
 mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp
   gui_job_inputs_test.cpp  # a job refused only when what it read changed; the grid lock (#18)
+  gui_cost_plot_test.cpp   # the cost plot's label and curve on the screen (#18)
   LIBS mapstation_gui_test_driver)
+target_include_directories(gui_controls_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)  # window_pixels.hpp
 # A randomized interaction (fixed seed; MAPSTATION_SOAK_ACTIONS / MAPSTATION_SOAK_SEED for longer runs),
 # the seeds that found bugs, and the replay of issue #18's crash sequence.
 mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp gui_soak_actions.cpp gui_soak_replay_test.cpp gui_soak_tools.cpp

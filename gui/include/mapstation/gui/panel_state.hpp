@@ -123,6 +123,8 @@ struct PanelState {
   std::string before_step;
   bool show_before = false;
   bool cost_log_scale = true;
+  // The cost plot's axis label as last drawn ("posegraph/axis"; the GUI tests read it) (#18).
+  std::string cost_axis_label;
   // The settings text of each step panel, dumped once per settings revision, not every frame.
   std::map<std::string, std::pair<std::string, std::string>> settings_dump;  // step -> (folder#revision, JSON)
   bool plan_animate = false, plan_playing = false;  // animate: robot marker and split path shown
