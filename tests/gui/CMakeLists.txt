@@ -17,7 +17,11 @@ target_compile_options(mapstation_gui_test_driver PRIVATE ${MAPSTATION_WARNINGS}
 mapstation_add_test(gui_render_tests SOURCES render_pixel_test.cpp LIBS mapstation_gui)
 mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp LIBS mapstation_gui_test_driver)
 # Controls that do what they say (#18): key taps, top view, framing, zoom, job guards, layouts.
-mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp LIBS mapstation_gui_test_driver)
+mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp
+  gui_job_inputs_test.cpp  # a job refused only when what it read changed; the grid lock (#18)
+  gui_cost_plot_test.cpp   # the cost plot's label and curve on the screen (#18)
+  LIBS mapstation_gui_test_driver)
+target_include_directories(gui_controls_tests PRIVATE ${PROJECT_SOURCE_DIR}/gui/src)  # window_pixels.hpp
 # A randomized interaction (fixed seed; MAPSTATION_SOAK_ACTIONS / MAPSTATION_SOAK_SEED for longer runs),
 # the seeds that found bugs, and the replay of issue #18's crash sequence.
 mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp gui_soak_actions.cpp gui_soak_replay_test.cpp gui_soak_tools.cpp
@@ -37,7 +41,10 @@ mapstation_add_test(gui_imported_odometry_tests SOURCES imported_odometry_test.c
   LIBS mapstation_gui_test_driver mapstation_simulation TIMEOUT 1200)
 mapstation_add_test(gui_render_on_demand_tests SOURCES render_on_demand_test.cpp
   LIBS mapstation_gui mapstation_gui_test_session mapstation_imgui_backends)
-mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session)
+# The notes' pixels are read with OpenCV (#18).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+mapstation_add_test(gui_screenshot_cli_tests SOURCES screenshot_cli_test.cpp LIBS mapstation_gui_test_session
+  opencv_core opencv_imgcodecs)
 add_dependencies(gui_screenshot_cli_tests mapstation)
 
 add_executable(gui_make_test_session make_test_session.cpp)

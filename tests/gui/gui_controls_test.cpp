@@ -17,6 +17,8 @@
 #include "gui_test_session.hpp"
 #include "mapstation/gui/map_editor.hpp"  // worldToPixels
 #include "mapstation/gui/panels.hpp"      // shortcuts()
+#include "mapstation/gui/step_panels.hpp"  // PlanMotion
+#include "mapstation/io/grid_map_io.hpp"  // the typed-values test's grid
 #include "test_data.hpp"
 
 namespace mapstation::gui {
@@ -111,6 +113,51 @@ TEST(GuiControls, FrameAllFitsTheSceneBesideThePanelAndAboveTheLog) {
   EXPECT_EQ(outside, 0u) << "pixels drawn under the panel or the log";
 }
 
+// The map view's perspective camera too: the box's corners fitted into the viewport (#18: the
+// diagonal fit left 1968 pixels under the panel and 136 under the log).
+TEST(GuiControls, FrameAllInTheMapViewFitsTheSceneBesideThePanelAndAboveTheLog) {
+  const auto dir = test::freshTempDir("gui_frame_all_map");
+  test::makeGuiTestSession(dir, 6, 2);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_EQ(d.app->state().view, View::Map);
+  for (const bool button : {true, false}) {
+    SCOPED_TRACE(button ? "the button" : "the key, after an orbit");
+    if (button) {
+      d.click("header/view");
+      ASSERT_TRUE(d.click("view/frame"));  // the button, then the key
+    } else {
+      d.app->camera().orbit(300.f, -40.f);
+      d.app->camera().distance *= 3.f;
+      d.key(GLFW_KEY_F);
+    }
+    d.frames(2);
+    ASSERT_FALSE(d.app->camera().orthographic);
+    const auto viewport = d.app->state().map_viewport;
+    ASSERT_FLOAT_EQ(viewport[0], 400.f);
+    const auto [inside, outside] = drawnPixels(d.app->renderer(), static_cast<int>(viewport[0]), static_cast<int>(viewport[1]),
+                                               static_cast<int>(viewport[2]), static_cast<int>(viewport[3]));
+    EXPECT_GT(inside, 2000u);
+    EXPECT_EQ(outside, 0u) << "pixels drawn under the panel or the log";
+    // And the fit is close: the drawn pixels reach near two opposite edges of the viewport.
+    const Renderer& r = d.app->renderer();
+    const auto image = r.readColor();
+    const std::size_t corner = (static_cast<std::size_t>(r.height() - 1) * r.width() + (r.width() - 1)) * 4;
+    Eigen::Vector2f lo(1e9f, 1e9f), hi(-1e9f, -1e9f);
+    for (int y = 0; y < r.height(); ++y) {
+      for (int x = 0; x < r.width(); ++x) {
+        const std::size_t i = (static_cast<std::size_t>(y) * r.width() + x) * 4;
+        if (std::equal(image.begin() + i, image.begin() + i + 3, image.begin() + corner)) continue;
+        lo = lo.cwiseMin(Eigen::Vector2f(x, y));
+        hi = hi.cwiseMax(Eigen::Vector2f(x, y));
+      }
+    }
+    const float slack_x = (viewport[2] - viewport[0]) - (hi.x() - lo.x()), slack_y = (viewport[3] - viewport[1]) - (hi.y() - lo.y());
+    EXPECT_LT(std::min(slack_x, slack_y), 80.f) << "the scene fills the viewport in one direction";
+  }
+}
+
 TEST(GuiControls, TheWheelZoomsAboutTheCursor) {
   const auto dir = test::freshTempDir("gui_zoom_cursor");
   test::makeGuiTestSession(dir, 6, 0);
@@ -148,6 +195,41 @@ TEST(GuiControls, TheWheelZoomsAboutTheCursor) {
                                            << after.transpose();
 }
 
+// The same in the map view's perspective camera, where the scan under the cursor lies off the
+// target's plane: the eye moves along the ray through the cursor, so any depth stays put.
+TEST(GuiControls, TheWheelZoomsAboutTheCursorInThePerspectiveMapView) {
+  const auto dir = test::freshTempDir("gui_zoom_cursor_map");
+  test::makeGuiTestSession(dir, 6, 0);
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_EQ(d.app->state().view, View::Map);
+  ASSERT_FALSE(d.app->camera().orthographic);
+  // Each scan's position, and a point 3 m above the last one (off the target's plane).
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& scan : d.app->session().scans) points.push_back(scan.bestPose()->translation().cast<float>());
+  points.push_back(points.back() + Eigen::Vector3f(0.f, 0.f, 3.f));
+  for (const Eigen::Vector3f& world : {points.front(), points.back()}) {
+    const Eigen::Vector2f before = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
+    ASSERT_GT(before.x(), 400.f);
+    ASSERT_LT(before.y(), Driver::kHeight - Driver::kLogHeight);
+    const float distance = d.app->camera().distance;
+    const float depth_before = (d.app->camera().eye() - world).norm();
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(before.x(), before.y());
+    d.frame();
+    io.MouseWheel = 2.f;
+    d.frame();
+    io.MouseWheel = 0.f;
+    d.frame();
+    EXPECT_LT(d.app->camera().distance, 0.8f * distance);
+    EXPECT_LT((d.app->camera().eye() - world).norm(), 0.9f * depth_before) << "the eye came closer to the point";
+    const Eigen::Vector2f after = worldToPixels(d.app->camera(), Driver::kWidth, Driver::kHeight, world);
+    EXPECT_LT((after - before).norm(), 2.0f) << "the point under the cursor moved from " << before.transpose() << " to "
+                                             << after.transpose();
+  }
+}
+
 TEST(GuiControls, ControlsThatWouldSpoilARunningJobWaitAndUnchangedParametersAreNoChange) {
   const auto dir = test::freshTempDir("gui_job_controls");
   test::makeGuiTestSession(dir, 3, 1);
@@ -180,20 +262,40 @@ TEST(GuiControls, ControlsThatWouldSpoilARunningJobWaitAndUnchangedParametersAre
 }
 
 TEST(GuiControls, AStaleResultIsRefused) {
-  // The guard behind the disabled controls: an edit pushed while a step ran makes its result stale.
+  // The guard behind the disabled controls: an edit of something the step read (here its own
+  // parameters) pushed while it ran makes its result stale; an edit of what it does not read
+  // (a loop's status, another step's parameters: odometry reads neither) is kept beside it.
   const auto dir = test::freshTempDir("gui_stale");
   session::Session s = test::makeGuiTestSession(dir, 3, 1);
   session::CommandStack stack;
   JobRunner jobs(test::guiTestPipeline(slowRegistry()));
   ASSERT_EQ(jobs.start("odometry", s), "");
   stack.push(s, session::makeSetLoopStatusCommand(1, LoopStatus::Accepted));
+  session::SessionPatch other;
+  other.settings["refine"] = {{"max_iterations", 3}};
+  stack.push(s, session::makePatchCommand("refine parameters", other));
+  session::SessionPatch own;
+  own.settings["odometry"] = {{"voxel_size", 0.5}};
+  stack.push(s, session::makePatchCommand("odometry parameters", own));
   jobs.wait();
   auto finished = jobs.takeFinished();
   ASSERT_TRUE(finished.has_value());
   const std::string refused = applyFinishedStep(s, stack, *finished);
-  EXPECT_NE(refused.find("changed while odometry ran"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("its parameters changed while odometry ran"), std::string::npos) << refused;
   EXPECT_NEAR(s.scans[0].odometry->translation().z(), 0.5, 1e-12);
-  EXPECT_EQ(stack.undoLabel(), "accept loop 1") << "only the edit is on the stack";
+  EXPECT_EQ(stack.undoLabel(), "odometry parameters") << "only the edits are on the stack";
+
+  // Without the change of its own parameters the result is applied over the other edits.
+  stack.undo(s);
+  ASSERT_EQ(jobs.start("odometry", s), "");
+  stack.push(s, session::makeSetLoopStatusCommand(1, LoopStatus::Rejected));
+  jobs.wait();
+  finished = jobs.takeFinished();
+  ASSERT_TRUE(finished.has_value());
+  EXPECT_EQ(applyFinishedStep(s, stack, *finished), "");
+  EXPECT_NEAR(s.scans[0].odometry->translation().z(), 1.5, 1e-12);
+  EXPECT_EQ(s.findLoop(1)->status, LoopStatus::Rejected);
+  EXPECT_EQ(stack.undoLabel(), "odometry");
 }
 
 TEST(GuiControls, TheIdleWindowWaitsForEvents) {
@@ -267,8 +369,20 @@ TEST(GuiControls, AScanListRowSelectsAndFramesItsScan) {
 }
 
 TEST(GuiControls, TypedValuesStayInTheSliderRanges) {
+  // A grid (the brush radius) and a plan (the animation's time and speed) beside the scans, a loop
+  // for the workbench's nudge fields.
   const auto dir = test::freshTempDir("gui_typed_clamp");
-  test::makeGuiTestSession(dir, 3, 0);
+  test::makeGuiTestSession(dir, 3, 1, [&dir](session::Session& s) {
+    geometry::OccupancyGrid grid(100, 60, 0.1, geometry::Occupancy::Free);
+    grid.origin_x = -2.0;
+    grid.origin_y = -3.0;
+    io::writeGridMap(dir / "grid.yaml", grid);
+    s.grid_map = "grid.yaml";
+    auto plan = std::make_shared<session::PlanData>();
+    plan->csv = "x,y,t\n-1.0000,1.0000,0.000\n6.0000,1.0000,14.000\n6.0000,2.0000,17.000\n";
+    s.plan = "plan.csv";
+    s.plan_data = plan;
+  });
   Driver d(test::guiTestPipeline(), test::ClickScroll::IntoPanel);
   ASSERT_TRUE(d.app->openSession(dir));
   d.waitForClouds();
@@ -300,6 +414,36 @@ TEST(GuiControls, TypedValuesStayInTheSliderRanges) {
   EXPECT_GT(d.app->state().point_size, 5.0f) << "the typed value, clamped (" << d.app->state().point_size << ")";
   type("view/point_budget", "999999999");
   EXPECT_EQ(d.app->state().point_budget, 20000000);
+  // The grid editor's brush radius (0 to 3 m).
+  ASSERT_TRUE(d.openSection("flatten"));
+  type("editor/radius", "150000");
+  EXPECT_FLOAT_EQ(d.app->state().editor.brush_radius, 3.0f);
+  type("editor/radius", "-7");
+  EXPECT_FLOAT_EQ(d.app->state().editor.brush_radius, 0.0f);
+  // The plan animation's speed (0.1 to 100 x) and time (0 to the plan's time).
+  ASSERT_TRUE(d.openSection("plan"));
+  ASSERT_TRUE(d.app->state().plan_motion);
+  type("plan/speed", "1000000");
+  EXPECT_FLOAT_EQ(d.app->state().plan_speed, 100.0f);
+  type("plan/speed", "0");
+  EXPECT_FLOAT_EQ(d.app->state().plan_speed, 0.1f);
+  type("plan/time", "1e9");
+  EXPECT_NEAR(d.app->state().plan_time, d.app->state().plan_motion->total_time, 1e-3);
+  type("plan/time", "-50");
+  EXPECT_EQ(d.app->state().plan_time, 0.0);
+  // The autosave interval (0: at once, to an hour), a text field.
+  test::typeInto(d, "session/autosave", "99999999", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().autosave_seconds, 3600.f);
+  test::typeInto(d, "session/autosave", "-5", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().autosave_seconds, 0.f);
+  // The workbench's nudge fields (+-20 m, +-180 degrees).
+  d.click("loops/row/1");
+  ASSERT_TRUE(d.click("workbench/open"));
+  d.frames(2);
+  test::typeInto(d, "workbench/nudge_x", "1000", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().workbench.nudge[0], 20.f);
+  test::typeInto(d, "workbench/nudge_w", "-9999", /*enter=*/true);
+  EXPECT_FLOAT_EQ(d.app->state().workbench.nudge[3], -180.f);
 }
 
 TEST(GuiControls, AddLoopPicksOnAnEdgeChooseItsNearerScan) {
