@@ -124,10 +124,21 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
 std::optional<std::vector<Eigen::Vector2d>> GridPaths::connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                                std::size_t max_expansions) {
   if (lineOfSight(a, b)) return std::vector<Eigen::Vector2d>{a, b};
-  return shortestPath(a, b, max_expansions);
+  // The searches are deterministic: the same query gives the same answer, so it is remembered
+  // (the full planner generates the sweeps of the cells several decompositions share once per
+  // decomposition, the same links between the same lane ends each time).
+  const std::array<double, 5> key{a.x(), a.y(), b.x(), b.y(), static_cast<double>(max_expansions)};
+  if (const auto it = searched_.find(key); it != searched_.end()) return it->second;
+  return searched_.emplace(key, shortestPath(a, b, max_expansions)).first->second;
 }
 
 std::size_t GridPaths::PairHash::operator()(const std::array<double, 4>& k) const {
+  std::size_t h = 0;
+  for (double v : k) h = h * 1000003u ^ std::hash<double>()(v);
+  return h;
+}
+
+std::size_t GridPaths::QueryHash::operator()(const std::array<double, 5>& k) const {
   std::size_t h = 0;
   for (double v : k) h = h * 1000003u ^ std::hash<double>()(v);
   return h;

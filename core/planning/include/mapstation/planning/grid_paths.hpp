@@ -34,7 +34,8 @@ class GridPaths {
   // max_expansions > 0) not within that many expanded grid cells.
   std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                            std::size_t max_expansions = 0);
-  // The straight segment when it is free, else shortestPath.
+  // The straight segment when it is free, else shortestPath (remembered: the same query again
+  // costs a lookup).
   std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                       std::size_t max_expansions = 0);
 
@@ -62,6 +63,11 @@ class GridPaths {
     std::size_t operator()(const std::array<double, 4>& k) const;
   };
   std::unordered_map<std::array<double, 4>, std::optional<std::vector<Eigen::Vector2d>>, PairHash> links_;
+  struct QueryHash {
+    std::size_t operator()(const std::array<double, 5>& k) const;
+  };
+  // connect()'s grid searches by (a, b, max_expansions): every answer, to give it again.
+  std::unordered_map<std::array<double, 5>, std::optional<std::vector<Eigen::Vector2d>>, QueryHash> searched_;
 };
 
 // Geodesic distances on a coarse copy of the passable mask (a coarse cell is passable when any of
