@@ -27,12 +27,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
+
 // CPU time of the calling thread (s): what the plan costs, whatever else runs on the machine.
 double threadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
+
+// The phases are timed in CPU seconds of the planning thread too: on a loaded machine the wall
+// clock says more about the other processes than about where the plan's time goes.
+double cpuSince(double since) { return threadCpuSeconds() - since; }
 
 // Map frame <-> local frame (metres from the lower-left corner of cell (0, 0), grid axes).
 struct Frame {
@@ -161,6 +166,7 @@ std::string CoveragePlanOptions::validate() const {
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
   if (searched_decompositions < 1) return "searched_decompositions must be at least 1";
   if (completed_decompositions < 1) return "completed_decompositions must be at least 1";
+  if (!std::isfinite(complete_slack)) return "complete_slack must be a number (negative: complete all)";
   if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
   if (!(min_cell_lane_areas >= 0.0)) return "min_cell_lane_areas must be >= 0";
   if (!(small_obstacle_lane_areas >= 0.0) || !std::isfinite(small_obstacle_lane_areas))
@@ -199,9 +205,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   plan.width = grid.width, plan.height = grid.height, plan.resolution = grid.resolution;
   plan.origin_x = grid.origin_x, plan.origin_y = grid.origin_y, plan.origin_yaw = grid.origin_yaw;
   const Frame frame(grid);
-  const auto phase = [&](const char* name, Clock::time_point since) { plan.timings.emplace_back(name, seconds(since)); };
+  const auto phase = [&](const char* name, double since) { plan.timings.emplace_back(name, cpuSince(since)); };
 
-  auto t = Clock::now();
+  double t = threadCpuSeconds();
   std::optional<Vec> start_local;
   if (options.start) start_local = frame.toLocal(*options.start);
   const ConfigurationSpace cs = buildConfigurationSpace(grid, nogo, options.radius, start_local);
@@ -240,7 +246,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   };
 
   if (options.variant == PlannerVariant::NaiveLanes) {
-    t = Clock::now();
+    t = threadCpuSeconds();
     double best = kInf;
     for (double angle : {0.0, M_PI / 2.0}) {
       std::vector<std::uint8_t> f;
@@ -250,17 +256,17 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       if (time < best) best = time, path = std::move(p), fill = std::move(f), plan.directions = {angle};
     }
     phase("lanes", t);
-    t = Clock::now();
+    t = threadCpuSeconds();
     plan.fill_in_runs = fillInRounded(path, fill, plan.covered_before_fill_in);
     phase("fill-in", t);
   } else {
-    t = Clock::now();
+    t = threadCpuSeconds();
     const Polygonization poly = polygonize(cs.reachable, options.simplify_tolerance_cells);
     plan.polygon_vertices = static_cast<int>(poly.vertices);
     plan.directions = dominantDirections(poly, options.max_directions);
     phase("polygonization", t);
 
-    t = Clock::now();
+    t = threadCpuSeconds();
     const auto min_cells = static_cast<std::size_t>(options.min_cell_lane_areas * spacing * spacing / cell_area);
     Mask shape = poly.simplified;
     plan.small_obstacles_ignored = fillSmallHoles(
@@ -305,15 +311,15 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     for (const Way& way : ways) {
       const double angle = way.angle;
       auto c = std::make_unique<Candidate>();
-      auto tp = Clock::now();
+      double tp = threadCpuSeconds();
       c->decomposition = decompose(shape, cs.reachable, angle, min_cells, way.continuing);
-      decompose_s += seconds(tp);
-      tp = Clock::now();
+      decompose_s += cpuSince(tp);
+      tp = threadCpuSeconds();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
                              options.rounded_turns && options.variant == PlannerVariant::Full,
                              options.sweep_keep_slack, options.cell_directions);
-      sweeps_s += seconds(tp);
-      tp = Clock::now();
+      sweeps_s += cpuSince(tp);
+      tp = threadCpuSeconds();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
       const TransferEstimator* tr = c->transfers.get();
       const NodeSet* ns = &c->nodes;
@@ -322,10 +328,10 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       c->instance.transfer = [tr](int a, int b) { return tr->time(a, b); };
       c->instance.start_transfer = [tr](int b) { return tr->startTime(b); };
       c->instance.node_cost = [ns](int b) { return ns->sweeps[b].time; };
-      transfer_s += seconds(tp);
-      tp = Clock::now();
+      transfer_s += cpuSince(tp);
+      tp = threadCpuSeconds();
       c->tour = solveGtspGreedy(c->instance);
-      tour_s += seconds(tp);
+      tour_s += cpuSince(tp);
       candidates.push_back(std::move(c));
     }
     // The memetic search (most of the planning time) only for the decompositions whose greedy
@@ -338,7 +344,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       rank.resize(std::min(rank.size(), options.searched_decompositions));
       std::size_t searches_left = rank.size() + 1;
       for (std::size_t i : rank) {
-        auto tp = Clock::now();
+        double tp = threadCpuSeconds();
         GtspOptions g;
         g.seed = options.seed;
         g.max_generations = options.tour_generations;
@@ -346,7 +352,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
         GtspResult r = solveGtspMemetic(candidates[i]->instance, g);
         time_limited |= r.termination == "time limit";
         if (r.cost <= candidates[i]->tour.cost) candidates[i]->tour = std::move(r);
-        tour_s += seconds(tp);
+        tour_s += cpuSince(tp);
         --searches_left;
       }
     }
@@ -358,6 +364,18 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     std::stable_sort(order.begin(), order.end(),
                      [&](std::size_t a, std::size_t b) { return candidates[a]->tour.cost < candidates[b]->tour.cost; });
     order.resize(options.variant == PlannerVariant::Full ? std::min(order.size(), options.completed_decompositions) : 1);
+    // With more than one decomposition in the running, the unrefined plans compete too (a
+    // refinement can lose), even when the slack below leaves one.
+    const bool rank_completed = order.size() > 1;
+    // A decomposition whose tour is far slower than the best one's does not win once completed
+    // (on the 32 benchmark maps none more than 8 % slower ever did): its completion, a third of the
+    // planning time, is left out.
+    if (options.complete_slack >= 0.0 && !order.empty()) {
+      const double limit = candidates[order.front()]->tour.cost * (1.0 + options.complete_slack);
+      order.erase(std::remove_if(order.begin() + 1, order.end(),
+                                 [&](std::size_t i) { return candidates[i]->tour.cost > limit; }),
+                  order.end());
+    }
     struct Completed {
       std::vector<Vec> path;
       std::vector<std::uint8_t> fill;
@@ -372,7 +390,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       // The estimates ignore the stops of a winding transfer: replace them by the times of the real
       // collision-free paths along the tour (cached) and let the solver rework the order, until the
       // tour keeps its transfers.
-      auto tp = Clock::now();
+      double tp = threadCpuSeconds();
       if (options.variant != PlannerVariant::GlobalGreedy) {
         for (int round = 0; round < 3; ++round) {
           int added = 0;
@@ -403,11 +421,11 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
           }
         }
       }
-      refine_s += seconds(tp);
+      refine_s += cpuSince(tp);
     };
     const auto complete = [&](std::size_t which) {
       Candidate& chosen = *candidates[which];
-      auto tp = Clock::now();
+      double tp = threadCpuSeconds();
       Completed done;
       done.candidate = which;
       if (cs.start) done.path.push_back(*cs.start), done.fill.push_back(0);
@@ -438,18 +456,18 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
           }
         }
       }
-      assembly_s += seconds(tp);
-      tp = Clock::now();
+      assembly_s += cpuSince(tp);
+      tp = threadCpuSeconds();
       done.fill_in_runs = fillInRounded(done.path, done.fill, done.covered_before);
       done.time = pathTime(done.path, options.limits);
-      fill_s += seconds(tp);
+      fill_s += cpuSince(tp);
       return done;
     };
     // Without the refinement of the transfers (it costs a search each): a ranking of the
     // decompositions by their completed plans; then the best two refined and completed again,
     // the fastest of all kept.
     std::vector<std::size_t> refined = order;
-    if (order.size() > 1) {
+    if (rank_completed) {
       std::vector<std::pair<double, std::size_t>> ranked;
       for (std::size_t which : order) {
         Completed done = complete(which);
@@ -486,14 +504,14 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     fill = std::move(winner.fill);
   }
 
-  t = Clock::now();
+  t = threadCpuSeconds();
   // Fill-in and transfer vertices may sit on cell corners (lane ends clipping a corner): keep
   // those next to an obstacle off the grid lines so the written, rounded path lies in the cells
   // checked here.
   moveOffCellBoundaries(path, cs, cs.start && !cs.start_snapped ? 1 : 0);
   phase("off cell boundaries", t);
 
-  t = Clock::now();
+  t = threadCpuSeconds();
   // The path in the map frame as the CSV writes it, timed as written (asWrittenInCsv).
   plan.path.reserve(path.size());
   for (const Vec& p : path) {

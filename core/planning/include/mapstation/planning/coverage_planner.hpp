@@ -69,6 +69,9 @@ struct CoveragePlanOptions {
   // (the tour cost leaves out the fill-in a decomposition's lanes need); the best two of those
   // get their transfers' exact times and a reworked order first.
   std::size_t completed_decompositions = 4;
+  // Of those, only the ones whose tour costs at most (1 + slack) x the best tour's are completed
+  // (negative: all of them).
+  double complete_slack = 0.10;
   // Besides the map's dominant directions, each cell tries its own outline's strongest edge
   // direction and its perpendicular (full and one-direction planners).
   bool cell_directions = true;
