@@ -9,6 +9,7 @@ mapstation_add_test(planning_tests
     planner_variants_test.cpp
     lane_merging_test.cpp
     corner_rounding_test.cpp
+    plan_speed_test.cpp
   LIBS mapstation_planning mapstation_io)
 
 if(MAPSTATION_BUILD_BENCHMARKS)

@@ -497,6 +497,8 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     plan.decomposition = std::move(chosen.decomposition);
     plan.tour = chosen.tour;
     plan.sweep_candidates = chosen.nodes.sweeps.size();
+    plan.decompositions_tried = candidates.size();
+    plan.decompositions_completed = order.size();
     plan.cell_sweeps = std::move(winner.cells);
     plan.fill_in_runs = winner.fill_in_runs;
     plan.covered_before_fill_in = winner.covered_before;

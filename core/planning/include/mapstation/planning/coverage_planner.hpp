@@ -106,6 +106,9 @@ struct CoveragePlan {
   Decomposition decomposition;       // the decomposition used (empty for NaiveLanes)
   std::vector<PlanCell> cell_sweeps; // in visiting order
   std::size_t sweep_candidates = 0;  // E-GTSP nodes
+  // Decompositions compared by their tours, and how many of them were completed into plans (the
+  // others' tours were more than complete_slack slower than the best).
+  std::size_t decompositions_tried = 0, decompositions_completed = 0;
   int polygon_vertices = 0;
   std::size_t small_obstacles_ignored = 0;  // holes that did not split cells (lanes bend around them)
   GtspResult tour;
