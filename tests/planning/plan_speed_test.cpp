@@ -1,6 +1,7 @@
 // The planner's speed-ups must not change what it plans: the remembered grid searches give the
 // answers a fresh search gives, and completing only the decompositions within complete_slack of
-// the best tour plans what completing all of them plans (on a real map).
+// the best tour (and refining the runner-up only within refine_slack) plans what completing all of
+// them plans (on a real map).
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -60,11 +61,14 @@ TEST(PlanSpeed, RememberedSearchesAnswerAsAFreshSearch) {
   EXPECT_FALSE(remembered.connect({1.0, 1.0}, {3.0, 1.0}, 5).has_value());
 }
 
-TEST(PlanSpeed, CompleteSlackIsValidated) {
+TEST(PlanSpeed, SlacksAreValidated) {
   auto g = test::blankGrid(40, 40);
   test::fillRect(g, 5, 5, 35, 35, Occupancy::Free);
   CoveragePlanOptions o;
   o.complete_slack = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
+  o = {};
+  o.refine_slack = std::numeric_limits<double>::infinity();
   EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
 }
 
@@ -74,6 +78,7 @@ TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
   CoveragePlanOptions likely;
   CoveragePlanOptions all;
   all.complete_slack = -1.0;
+  all.refine_slack = -1.0;
   const CoveragePlan a = planCoverage(g, {}, likely), b = planCoverage(g, {}, all);
   // The slack left decompositions out here (three of the four, when the map was measured).
   EXPECT_EQ(b.decompositions_completed, b.decompositions_tried);

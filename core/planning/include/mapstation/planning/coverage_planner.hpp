@@ -72,6 +72,9 @@ struct CoveragePlanOptions {
   // Of those, only the ones whose tour costs at most (1 + slack) x the best tour's are completed
   // (negative: all of them).
   double complete_slack = 0.10;
+  // The runner-up plan is refined only when it takes at most (1 + slack) x the best plan's time
+  // (negative: always).
+  double refine_slack = 0.05;
   // Besides the map's dominant directions, each cell tries its own outline's strongest edge
   // direction and its perpendicular (full and one-direction planners).
   bool cell_directions = true;
