@@ -119,7 +119,7 @@ struct CoveragePlan {
   std::string variant;
   double runtime_s = 0.0;
   double cpu_s = 0.0;  // CPU seconds of the planning thread (the load of other processes left out)
-  std::vector<std::pair<std::string, double>> timings;
+  std::vector<std::pair<std::string, double>> timings;  // per phase: CPU seconds of the planning thread
   std::string termination;  // what stopped the tour search: "generation budget", "stalled", "time limit", ...
   int tour_generations_given = 0;  // options.tour_generations; tour.generations is what ran
   std::string summary() const;
