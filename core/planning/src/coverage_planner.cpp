@@ -368,9 +368,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     // With more than one decomposition in the running, the unrefined plans compete too (a
     // refinement can lose), even when the slack below leaves one.
     const bool rank_completed = order.size() > 1;
-    // A decomposition whose tour is far slower than the best one's does not win once completed
-    // (on the 32 benchmark maps none more than 8 % slower ever did): its completion, a third of the
-    // planning time, is left out.
+    // A decomposition whose tour is far slower than the best one's does not win once completed:
+    // its completion is left out. On the 32 benchmark maps 15 % kept every plan as it was, with
+    // the lane changes of issue 21 merged too (10 % lost three maps there).
     if (options.complete_slack >= 0.0 && !order.empty()) {
       const double limit = candidates[order.front()]->tour.cost * (1.0 + options.complete_slack);
       order.erase(std::remove_if(order.begin() + 1, order.end(),

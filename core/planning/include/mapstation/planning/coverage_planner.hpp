@@ -71,7 +71,7 @@ struct CoveragePlanOptions {
   std::size_t completed_decompositions = 4;
   // Of those, only the ones whose tour costs at most (1 + slack) x the best tour's are completed
   // (negative: all of them).
-  double complete_slack = 0.10;
+  double complete_slack = 0.15;
   // The runner-up plan is refined only when it takes at most (1 + slack) x the best plan's time
   // (negative: always).
   double refine_slack = 0.05;
