@@ -10,6 +10,7 @@ mapstation_add_test(planning_tests
     lane_merging_test.cpp
     corner_rounding_test.cpp
     ramped_uturn_test.cpp
+    plan_speed_test.cpp
   LIBS mapstation_planning mapstation_io)
 
 if(MAPSTATION_BUILD_BENCHMARKS)

@@ -69,6 +69,12 @@ struct CoveragePlanOptions {
   // (the tour cost leaves out the fill-in a decomposition's lanes need); the best two of those
   // get their transfers' exact times and a reworked order first.
   std::size_t completed_decompositions = 4;
+  // Of those, only the ones whose tour costs at most (1 + slack) x the best tour's are completed
+  // (negative: all of them).
+  double complete_slack = 0.15;
+  // The runner-up plan is refined only when it takes at most (1 + slack) x the best plan's time
+  // (negative: always).
+  double refine_slack = 0.05;
   // Besides the map's dominant directions, each cell tries its own outline's strongest edge
   // direction and its perpendicular (full and one-direction planners).
   bool cell_directions = true;
@@ -103,6 +109,9 @@ struct CoveragePlan {
   Decomposition decomposition;       // the decomposition used (empty for NaiveLanes)
   std::vector<PlanCell> cell_sweeps; // in visiting order
   std::size_t sweep_candidates = 0;  // E-GTSP nodes
+  // Decompositions compared by their tours, and how many of them were completed into plans (the
+  // others' tours were more than complete_slack slower than the best).
+  std::size_t decompositions_tried = 0, decompositions_completed = 0;
   int polygon_vertices = 0;
   std::size_t small_obstacles_ignored = 0;  // holes that did not split cells (lanes bend around them)
   GtspResult tour;
@@ -110,7 +119,7 @@ struct CoveragePlan {
   std::string variant;
   double runtime_s = 0.0;
   double cpu_s = 0.0;  // CPU seconds of the planning thread (the load of other processes left out)
-  std::vector<std::pair<std::string, double>> timings;
+  std::vector<std::pair<std::string, double>> timings;  // per phase: CPU seconds of the planning thread
   std::string termination;  // what stopped the tour search: "generation budget", "stalled", "time limit", ...
   int tour_generations_given = 0;  // options.tour_generations; tour.generations is what ran
   std::string summary() const;
