@@ -18,6 +18,11 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SUPP/ubsa
 export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
 EXE="$BUILD_DIR/tests/gui/gui_soak_tests"
 mkdir -p "$OUT"
+# The runs' session folders (test::freshTempDir) in a temp folder of their own: a cleanup of /tmp by
+# anything else on the machine during the half hour cannot delete a session under a running seed.
+export TMPDIR="$OUT/tmp"
+rm -rf "$TMPDIR"
+mkdir -p "$TMPDIR"
 
 run() {  # run NAME FILTER [ENV...]: one process, its log in OUT/NAME.log; prints "status seconds"
   local name="$1" filter="$2"

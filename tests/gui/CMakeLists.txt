@@ -20,7 +20,9 @@ mapstation_add_test(gui_interaction_tests SOURCES gui_interaction_test.cpp LIBS 
 mapstation_add_test(gui_controls_tests SOURCES gui_controls_test.cpp LIBS mapstation_gui_test_driver)
 # A randomized interaction (fixed seed; MAPSTATION_SOAK_ACTIONS / MAPSTATION_SOAK_SEED for longer runs),
 # the seeds that found bugs, and the replay of issue #18's crash sequence.
-mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp gui_soak_actions.cpp gui_soak_replay_test.cpp gui_soak_tools.cpp
+mapstation_add_test(gui_soak_tests SOURCES gui_soak_test.cpp gui_soak_replay_test.cpp gui_soak_actions.cpp gui_soak_session.cpp
+  gui_soak_input.cpp gui_soak_steps.cpp gui_soak_loops.cpp gui_soak_editor.cpp gui_soak_session_panel.cpp gui_soak_view.cpp
+  gui_soak_crop.cpp gui_soak_export.cpp
   LIBS mapstation_gui_test_driver mapstation_planning TIMEOUT 900)
 mapstation_add_test(gui_step_views_tests SOURCES step_views_test.cpp
   LIBS mapstation_gui_test_driver mapstation_planning)

@@ -6,12 +6,20 @@
 // session changed under them, Add loop by two picks, accept / reject / delete, typed values far
 // out of range (point budget, point size, plan time and speed), grid strokes and no-go polygons
 // with their undo, the plan animation (play, pause, seek, 50x), view switches, session reopened
-// and recovered from its autosave; and the tools of #18 (gui_soak_tools.cpp): the loop workbench
-// (open, nudge by buttons, typed values and Ctrl+drag, Align, before / after, accept / reject /
-// leave), Measure, per-scan show / hide / isolate, Crop (box and polygon, delete, clear), the
-// Export panel through the file dialog into a temp folder, overlay toggles and the legend, and the
-// backup prompt of an unreadable session.json. gui_soak_test.cpp runs them at random with a fixed seed;
-// gui_soak_replay_test.cpp replays the sequence with them.
+// and recovered from its autosave; and the tools of #18: the loop workbench (open, nudge by
+// buttons, typed values and Ctrl+drag, Align, before / after, accept / reject / leave), Measure,
+// per-scan show / hide / isolate, Crop (box and polygon around drawn points, delete, undo of the
+// deletion, clear), the Export panel through the file dialog into a temp folder, overlay toggles
+// and the legend, and the backup prompt of an unreadable session.json. gui_soak_test.cpp runs them
+// at random with a fixed seed; gui_soak_replay_test.cpp replays the sequence with them.
+//
+// The code, one file a panel: gui_soak_actions.cpp (the random choice, the checks after every
+// action, the undo at the end), gui_soak_session.cpp (the session, its steps, the fingerprint),
+// gui_soak_input.cpp (clicks, keys, drags, typed values), gui_soak_steps.cpp (Run, Cancel, refused
+// results, the plan animation), gui_soak_loops.cpp (the loop table and the workbench),
+// gui_soak_editor.cpp (grid strokes, no-go polygons), gui_soak_session_panel.cpp (reopen, recover,
+// backup, scan visibility), gui_soak_view.cpp (views, Measure, overlays), gui_soak_crop.cpp,
+// gui_soak_export.cpp.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -44,7 +52,11 @@ struct SoakCounts {
   int actions = 0, jobs_started = 0, jobs_applied = 0, jobs_cancelled = 0, jobs_refused = 0, jobs_failed = 0;
   int strokes = 0, polygons = 0, typed = 0, loops_added = 0, reopened = 0, recovered = 0, undone = 0;
   // The tools of #18.
-  int workbench = 0, measured = 0, visibility = 0, crops = 0, crops_deleted = 0, exports = 0, overlays = 0, backups = 0;
+  int workbench = 0, measured = 0, visibility = 0, crops = 0, overlays = 0, backups = 0;
+  int crop_selections = 0, crops_deleted = 0, crops_undone = 0;  // boxes that selected points; deletions; their undos
+  // Exports written through the file dialog, by part (map, poses, grid, plan), and dialogs cancelled.
+  int exports_map = 0, exports_poses = 0, exports_grid = 0, exports_plan = 0, exports_cancelled = 0;
+  int exports() const { return exports_map + exports_poses + exports_grid + exports_plan; }
   std::string summary() const;
 };
 
@@ -81,7 +93,7 @@ class Soak {
   void reopen();                                // the session opened again (its undo history starts anew)
   void recoverAutosave();                       // an autosave written, reopened, Recover / Discard / Later
   void timePasses(int frames);                  // frames drawn (jobs end, results are taken)
-  // The tools of #18 (gui_soak_tools.cpp).
+  // The tools of #18.
   void loopWorkbench();                         // opened on a loop, then one of its controls
   void measure();                               // M or the View button, clicks on the map, Clear / Done
   void scanVisibility();                        // a scan's shown toggle, isolate, show all: no session edit
@@ -111,6 +123,7 @@ class Soak {
   void ctrlDrag(bool ctrl);                  // a left drag in the view (Ctrl held: the workbench nudge)
   bool noJobs();                             // neither a step nor an export runs
   void expectOpenedDisplay();                // after an open: every scan shown again
+  std::optional<ImVec2> drawnPointPixel();   // a drawn point of a shown scan in the visible view (crop)
 
   GuiTestDriver& d_;
   std::filesystem::path folder_;

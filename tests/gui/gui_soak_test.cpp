@@ -58,6 +58,40 @@ TEST(GuiSoak, RandomizedInteractionHoldsTogether) {
   runSoak("gui_soak", envInt("MAPSTATION_SOAK_SEED", 1), envInt("MAPSTATION_SOAK_ACTIONS", 60));
 }
 
+// The crop and export actions reach their effects (the random soak counts them, this asserts them):
+// boxes aimed at drawn points select and delete (the scene then draws fewer points), deletions are
+// undone, and every part goes through the Export panel and the file dialog into a file.
+TEST(GuiSoak, CropAndExportActionsReachTheirEffects) {
+  const auto dir = makeSoakSession("gui_soak_tools");
+  GuiTestDriver d(guiTestPipeline(soakRegistry()), ClickScroll::AsDrawn);
+  Soak soak(d, dir, 5);
+  soak.open();
+  setStepDelay(0);
+  ASSERT_TRUE(soak.runStep("plan"));  // the plan to export
+  soak.waitForJob();
+  soak.timePasses(2);
+  ASSERT_FALSE(d.app->session().plan.empty());
+  auto& c = soak.counts;
+  for (int i = 0; i < 60 && (c.crops_deleted < 2 || c.crops_undone < 1) && !::testing::Test::HasFailure(); ++i) {
+    soak.last_action = "crop " + std::to_string(i);
+    soak.crop();
+  }
+  d.app->state().export_ui.pose_set = 1;  // odometry (the session has no refined poses, the default set)
+  for (int i = 0; i < 60 && (!c.exports_map || !c.exports_poses || !c.exports_grid || !c.exports_plan) && !::testing::Test::HasFailure(); ++i) {
+    soak.last_action = "export " + std::to_string(i);
+    soak.exportPart();
+  }
+  setStepDelay(2000);
+  std::printf("[gui soak tools] %s\n", c.summary().c_str());
+  EXPECT_GE(c.crops_deleted, 2);
+  EXPECT_GE(c.crops_undone, 1);
+  EXPECT_GE(c.exports_map, 1);
+  EXPECT_GE(c.exports_poses, 1);
+  EXPECT_GE(c.exports_grid, 1);
+  EXPECT_GE(c.exports_plan, 1);
+  soak.undoAllAndCompare();
+}
+
 // Seeds that found something, kept at the length that found it.
 // Seed 2, action 12: a click on the point budget slider set 41703 (range 50000..20000000):
 // ImGui 1.86's logarithmic SliderInt; the panel now uses a float slider (panels.cpp).
