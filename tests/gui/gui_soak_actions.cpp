@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,8 +23,8 @@ namespace mapstation::test::soak {
 
 using gui::GridTool;
 
-Soak::Soak(GuiTestDriver& driver, std::filesystem::path folder, std::uint32_t seed)
-    : d_(driver), folder_(std::move(folder)), rng_(seed) {}
+Soak::Soak(GuiTestDriver& driver, std::filesystem::path folder, std::uint32_t seed, ActionWeights weights)
+    : d_(driver), folder_(std::move(folder)), rng_(seed), weights_(weights) {}
 
 int Soak::pick(int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng_); }
 
@@ -145,13 +146,18 @@ std::string SoakCounts::summary() const {
   return text;
 }
 
+// Weights out of 64: clicks and time most, reopen, recover and the backup prompt least (they cost a
+// reload); 18 to 24 are the tools of #18, 25 is time passing.
+const std::array<int, 26> kActionWeights = {4, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 4, 2, 2, 4, 4, 2, 1, 2};
+// As they were before the crop boxes were aimed at drawn points (workbench 5, crop 3, export 3,
+// time 3): the seeds that found something replay the actions that found it.
+const std::array<int, 26> kActionWeightsBeforeCropAim = {4, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 5, 2, 2, 3, 3, 2, 1, 3};
+
 void Soak::randomAction() {
   static const char* steps[] = {"posegraph", "posegraph", "refine", "plan", "plan", "flatten", "loops", "odometry"};
   static const char* buttons[] = {"accept", "reject", "delete", "align", "align"};
-  // Weights out of 64: clicks and time most, reopen, recover and the backup prompt least (they
-  // cost a reload); 19 to 25 are the tools of #18.
-  static const int weights[] = {4, 2, 2, 2, 2, 2, 4, 2, 2, 2, 3, 2, 4, 2, 4, 2, 1, 1, 4, 2, 2, 4, 4, 2, 1, 2};
   int r = pick(64), action = 0;
+  const auto& weights = weights_ == ActionWeights::BeforeCropAim ? kActionWeightsBeforeCropAim : kActionWeights;
   while (r >= weights[action]) r -= weights[action++];
   ++counts.actions;
   switch (action) {

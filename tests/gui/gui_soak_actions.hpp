@@ -60,9 +60,12 @@ struct SoakCounts {
   std::string summary() const;
 };
 
+// The table randomAction() draws from: the current one, or the one a kept seed was found with.
+enum class ActionWeights { Current, BeforeCropAim };
+
 class Soak {
  public:
-  Soak(GuiTestDriver& driver, std::filesystem::path folder, std::uint32_t seed);
+  Soak(GuiTestDriver& driver, std::filesystem::path folder, std::uint32_t seed, ActionWeights weights = ActionWeights::Current);
 
   // Opens the session (waits for its clouds) and remembers it as the state to undo back to.
   void open();
@@ -128,6 +131,7 @@ class Soak {
   GuiTestDriver& d_;
   std::filesystem::path folder_;
   std::mt19937 rng_;
+  ActionWeights weights_;
   std::string opened_;               // fingerprint of the session as last opened
   const void* last_log_ = nullptr;   // the last log line scanLog() saw
   std::filesystem::path export_dir_;  // where exportPart() writes (a temp folder of its own)

@@ -30,10 +30,11 @@ int envInt(const char* name, int fallback) {
 
 // Runs `actions` random actions with `seed`; false (and a failure naming the action) when the
 // session stopped holding together.
-void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = true) {
+void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = true,
+             ActionWeights weights = ActionWeights::Current) {
   const auto dir = makeSoakSession(name);
   GuiTestDriver d(guiTestPipeline(soakRegistry()), ClickScroll::AsDrawn);
-  Soak soak(d, dir, static_cast<std::uint32_t>(seed));
+  Soak soak(d, dir, static_cast<std::uint32_t>(seed), weights);
   soak.open();
   const bool times = std::getenv("MAPSTATION_SOAK_TIMES") != nullptr;  // each action's wall time
   for (int a = 0; a < actions; ++a) {
@@ -92,10 +93,12 @@ TEST(GuiSoak, CropAndExportActionsReachTheirEffects) {
   soak.undoAllAndCompare();
 }
 
-// Seeds that found something, kept at the length that found it.
+// Seeds that found something, kept at the length and with the action weights that found them.
 // Seed 2, action 12: a click on the point budget slider set 41703 (range 50000..20000000):
 // ImGui 1.86's logarithmic SliderInt; the panel now uses a float slider (panels.cpp).
-TEST(GuiSoak, Seed2PointBudgetClickStaysInRange) { runSoak("gui_soak_seed2", 2, 13, /*expect_jobs=*/false); }
+TEST(GuiSoak, Seed2PointBudgetClickStaysInRange) {
+  runSoak("gui_soak_seed2", 2, 13, /*expect_jobs=*/false, ActionWeights::BeforeCropAim);
+}
 
 }  // namespace
 }  // namespace mapstation::test::soak
