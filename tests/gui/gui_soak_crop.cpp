@@ -15,6 +15,7 @@
 
 #include "gui_soak_actions.hpp"
 #include "mapstation/gui/map_editor.hpp"
+#include "mapstation/gui/map_editor_ui.hpp"
 #include "mapstation/gui/pick_id.hpp"
 
 namespace mapstation::test::soak {
@@ -66,6 +67,8 @@ void Soak::crop() {
   // that draws the scans' points.
   if (st.workbench.loop && pick(4) != 0) press("workbench/leave");
   if (pick(2) && st.view != gui::View::Map) d_.tap(GLFW_KEY_1);
+  // With a grid tool the left button paints: the Map section's Navigate first (most of the time).
+  if (st.editor.tool != gui::GridTool::Navigate && pick(4) != 0) st.editor.tool = gui::GridTool::Navigate;
   if (!drawn("crop/tool") && d_.has("header/crop")) press("header/crop");
   if (!st.crop.active) {
     if (pick(2)) {
@@ -76,7 +79,8 @@ void Soak::crop() {
   }
   if (!st.crop.active) return;
   if (pick(3) == 0) press(pick(2) ? "crop/box" : "crop/polygon");
-  if (pick(6) == 0) press("crop/selected_only");
+  // "Selected scan only" on now and then, and mostly off again the next time.
+  if (st.crop.selected_scan_only ? pick(3) != 0 : pick(6) == 0) press("crop/selected_only");
   // Around a drawn point (most shapes), or anywhere in the view.
   const std::optional<ImVec2> at = pick(5) != 0 ? drawnPointPixel() : std::nullopt;
   const float r = 4.f + static_cast<float>(pick(40));

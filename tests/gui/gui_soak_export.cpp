@@ -39,9 +39,15 @@ void Soak::exportPart() {
   const bool unsaved = d_.app->hasUnsavedChanges();
   if (!press(widget)) return;
   d_.frame();
-  EXPECT_TRUE(st.file_dialog.open) << last_action << ": an enabled Export button opens the file dialog (button at "
-                                   << d_.box(widget)[1] << ".." << d_.box(widget)[3] << ", log: "
-                                   << (st.log.empty() ? std::string() : st.log.back().text) << ")";
+  // The click reached the button when the panel showed it (its box inside the panel's visible
+  // part; a very long panel can keep it below, under the log) and no prompt lay over it.
+  const auto b = d_.box(widget);
+  const bool prompted = st.close_prompt || st.recover_prompt || st.backup_prompt;
+  const bool reached = b[1] > 30.f && b[3] < st.map_viewport[3] - 10.f && !prompted;
+  if (reached) {
+    EXPECT_TRUE(st.file_dialog.open) << last_action << ": an enabled Export button opens the file dialog (button at " << b[1]
+                                     << ".." << b[3] << ", log: " << (st.log.empty() ? std::string() : st.log.back().text) << ")";
+  }
   if (!st.file_dialog.open) return;
   typeInto("filedialog/path", export_dir_.string());
   const std::string name = "soak-" + std::to_string(counts.actions) + "-" + part;  // new at every export
