@@ -14,6 +14,8 @@ CMAKE_EXTRA_ARGS=(-DMAPSTATION_SANITIZE=address\;undefined -DMAPSTATION_BUILD_BE
 configure_and_build gui_soak_tests >&2
 SUPP="$REPO_ROOT/tests/reliability/sanitizers"
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:max_allocation_size_mb=4096:allocator_may_return_null=0:detect_stack_use_after_return=0:strict_string_checks=0"
+# intercept_tls_get_addr=0: GCC 12's runtime misreads Mesa's dynamic TLS and crashes the leak check (see lsan.supp).
+ASAN_OPTIONS+=":intercept_tls_get_addr=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$SUPP/ubsan.supp"
 export LSAN_OPTIONS="suppressions=$SUPP/lsan.supp:print_suppressions=0"
 EXE="$BUILD_DIR/tests/gui/gui_soak_tests"
