@@ -2,9 +2,13 @@
 // into the soak's temp folder, Save or Cancel, and the checks that the file is written and the
 // session unchanged.
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <string>
 #include <vector>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
 
 #include "gui_soak_actions.hpp"
 #include "test_data.hpp"
@@ -37,13 +41,17 @@ void Soak::exportPart() {
   const bool idle = noJobs();
   const std::string before = fingerprint(d_.app->session());
   const bool unsaved = d_.app->hasUnsavedChanges();
+  // A popup left open (a combo's list) takes the wheel and the next click: Esc closes it first.
+  const auto popupOpen = [] { return ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel); };
+  if (popupOpen()) d_.key(GLFW_KEY_ESCAPE);
+  const bool popup = popupOpen();
   if (!press(widget)) return;
   d_.frame();
   // The click reached the button when the panel showed it (its box inside the panel's visible
   // part; a very long panel can keep it below, under the log) and no prompt lay over it.
   const auto b = d_.box(widget);
   const bool prompted = st.close_prompt || st.recover_prompt || st.backup_prompt;
-  const bool reached = b[1] > 30.f && b[3] < st.map_viewport[3] - 10.f && !prompted;
+  const bool reached = b[1] > 30.f && b[3] < st.map_viewport[3] - 10.f && !prompted && !popup;
   if (reached) {
     EXPECT_TRUE(st.file_dialog.open) << last_action << ": an enabled Export button opens the file dialog (button at " << b[1]
                                      << ".." << b[3] << ", log: " << (st.log.empty() ? std::string() : st.log.back().text) << ")";
