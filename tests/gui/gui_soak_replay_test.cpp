@@ -1,7 +1,7 @@
 // Issue #18's crash, replayed action by action through the GUI test driver: the operator's last
 // actions before the segfault in glibc's unlink_chunk (two loops added and aligned, accept /
 // reject / undo / redo / delete, point budget 7 M and point size typed as 150000, posegraph,
-// refine three times with one result refused and one cancelled, paint, plan, the plan animation
+// refine three times (one under a grid stroke, once refused, now kept with the stroke; one cancelled), paint, plan, the plan animation
 // at 50x, Pause, and the ~7 s after Pause in which it died, with the autosave that 28 minutes of
 // unsaved edits make due). Under ASan+UBSan (the sanitizer stage) any heap error on the way stops
 // the run. Each step asserts its visible effect, so the replay cannot pass by doing nothing.
@@ -83,9 +83,12 @@ TEST(GuiSoakReplay, TheIssueSequenceBeforeTheCrash) {
   soak.scanLog();
   const int applied = soak.counts.jobs_applied;
   setStepDelay(2000);
-  soak.refuseJob("refine");
-  soak.scanLog();
-  EXPECT_EQ(soak.counts.jobs_refused, 1) << "the refine under a grid stroke";
+  const std::uint64_t grid_before = session.revisions.grid;
+  soak.strokeDuringJob("refine");  // the issue's refused refine: a grid stroke spoils it no more
+  EXPECT_EQ(soak.counts.jobs_refused, 0) << "the refine under a grid stroke is kept";
+  EXPECT_EQ(soak.counts.jobs_applied, applied + 1) << "the refine under a grid stroke is applied";
+  EXPECT_NE(session.revisions.grid, grid_before) << "and the stroke is kept beside it";
+  const int applied_with_stroke = soak.counts.jobs_applied;
   setStepDelay(30000);  // the panel scrolls to the job bar's Cancel before this refine begins
   ASSERT_TRUE(soak.runStep("refine"));
   soak.cancelJob();
@@ -93,7 +96,7 @@ TEST(GuiSoakReplay, TheIssueSequenceBeforeTheCrash) {
   soak.waitForJob();
   soak.scanLog();
   EXPECT_EQ(soak.counts.jobs_cancelled, 1);
-  EXPECT_EQ(soak.counts.jobs_applied, applied);
+  EXPECT_EQ(soak.counts.jobs_applied, applied_with_stroke);
 
   // Paint, plan.
   soak.paintStroke(gui::GridTool::Obstacle);
