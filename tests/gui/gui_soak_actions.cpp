@@ -60,7 +60,8 @@ bool Soak::press(const std::string& widget) {
   return d_.click(widget);
 }
 
-bool Soak::noJobs() { return !d_.app->jobs().running() && !d_.app->exporter().running(); }
+// A finished job whose result the next frame applies counts as busy: it still changes the session.
+bool Soak::noJobs() { return !d_.app->jobs().busy() && !d_.app->exporter().running(); }
 
 void Soak::open() {
   ASSERT_TRUE(d_.app->openSession(folder_));

@@ -24,7 +24,8 @@ void Soak::reopen() {
   d_.app->state().open_path = folder_.string();
   if (!drawn("session/open_dialog")) return;
   d_.scrollTo("session/open_dialog");
-  d_.click("session/open_dialog");
+  // The dialog may not open (the click can land under an open popup): then nothing to confirm.
+  if (!d_.click("session/open_dialog") || !drawn("filedialog/ok")) return;
   d_.click("filedialog/ok");
   d_.frames(2);
   if (d_.app->state().close_prompt) {

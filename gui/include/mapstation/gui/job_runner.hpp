@@ -44,6 +44,7 @@ class BackgroundTask {
   bool running() const { return running_.load(); }
   // True once after a task ended (the UI thread's cue to collect its result).
   bool takeFinished();
+  bool hasFinished() const { return finished_.load(); }  // finished, not yet taken
   void cancel() { cancel_.store(true); }
   void wait();
   TaskProgress progress() const;
@@ -89,6 +90,8 @@ class JobRunner {
   // snapshot keeps the session's revisions, so a result is still refused when the session moved.
   std::string start(const std::string& step, const session::Session& session, const nlohmann::json& run_options);
   bool running() const { return task_.running(); }
+  // Running, or finished with its result waiting for the next frame to apply (or refuse) it.
+  bool busy() const { return task_.running() || task_.hasFinished(); }
   TaskProgress progress() const { return task_.progress(); }
   std::vector<std::string> reportsSince(std::size_t first) const { return task_.reportsSince(first); }
   std::vector<common::Iteration> iterationsSince(std::size_t first) const { return task_.iterationsSince(first); }
