@@ -55,22 +55,9 @@ pipeline::Pipeline slowPipeline() {
   return test::guiTestPipeline(std::move(registry));
 }
 
-// The grid editor's session, open in the grid view with the slow steps.
-struct Driver : test::GuiTestDriver {
-  Driver() : GuiTestDriver(slowPipeline(), test::ClickScroll::IntoPanel) {}
-  void open(const std::filesystem::path& dir) {
-    ASSERT_TRUE(app->openSession(dir));
-    app->state().view = View::Grid;
-    app->state().request_frame = true;
-    waitForClouds();
-    frames(2);
-    ASSERT_TRUE(app->mapEditor().grid());
-  }
-  Occupancy cellAt(double x, double y) {
-    const auto& grid = app->mapEditor().grid()->grid;
-    const Eigen::Vector2i c = mapping::cellOf(grid, {x, y});
-    return grid.at(c.x(), c.y());
-  }
+// The grid editor's session (the map editor tests' driver), open in the grid view with the slow steps.
+struct Driver : map_editor_test::Driver {
+  Driver() : map_editor_test::Driver(slowPipeline(), test::ClickScroll::IntoPanel) {}
   double firstZ() { return app->session().scans[0].odometry->translation().z(); }
 };
 

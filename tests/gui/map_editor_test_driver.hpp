@@ -45,6 +45,7 @@ inline std::filesystem::path makeSessionWithGrid(const std::string& name) {
 
 // The shared driver, opening sessions in the grid view with the grid loaded for editing.
 struct Driver : test::GuiTestDriver {
+  using test::GuiTestDriver::GuiTestDriver;  // a pipeline of the test's own (e.g. slow steps)
   void open(const std::filesystem::path& dir) {
     ASSERT_TRUE(app->openSession(dir));
     app->state().view = View::Grid;
