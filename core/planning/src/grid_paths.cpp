@@ -223,4 +223,59 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
   return dist;
 }
 
+void CoarseDistances::distancesAt(const std::vector<Eigen::Vector2d>& sources, float cutoff_m,
+                                  const std::vector<int>& targets, float* out) {
+  constexpr float kInfF = std::numeric_limits<float>::infinity();
+  if (scratch_.size() != passable_.size()) scratch_.assign(passable_.size(), kInfF);
+  std::vector<float>& dist = scratch_;
+  written_.clear();
+  // The Dijkstra of distancesFrom, step for step (the same pops in the same order: the same values).
+  std::vector<std::uint64_t>& open = open_;
+  open.clear();
+  const std::greater<std::uint64_t> later;
+  const auto push = [&](float d, int cell) {
+    std::uint32_t bits;
+    std::memcpy(&bits, &d, sizeof bits);
+    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
+    std::push_heap(open.begin(), open.end(), later);
+  };
+  const auto set = [&](int n, float d) {
+    if (dist[n] == kInfF) written_.push_back(n);
+    dist[n] = d;
+  };
+  for (const auto& s : sources) {
+    const int n = nodeOf(s);
+    if (n >= 0 && dist[n] > 0.f) set(n, 0.f), push(0.f, n);
+  }
+  const float diag = static_cast<float>(cell_m_ * M_SQRT2), straight = static_cast<float>(cell_m_);
+  while (!open.empty()) {
+    std::pop_heap(open.begin(), open.end(), later);
+    const std::uint64_t key = open.back();
+    open.pop_back();
+    const int idx = static_cast<int>(key & 0xffffffffu);
+    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
+    float d;
+    std::memcpy(&d, &bits, sizeof d);
+    if (d > dist[idx]) continue;
+    if (d >= cutoff_m) break;
+    const int x = idx % w_, y = idx / w_;
+    for (int k = 0; k < 9; ++k) {
+      const int dx = k % 3 - 1, dy = k / 3 - 1;
+      const int nx = x + dx, ny = y + dy;
+      if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w_ || ny >= h_) continue;
+      const int n = ny * w_ + nx;
+      if (!passable_[n]) continue;
+      const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
+      if (nd < dist[n]) set(n, nd), push(nd, n);
+    }
+  }
+  const bool cut = std::isfinite(cutoff_m);
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    if (targets[i] < 0) { out[i] = 0.f; continue; }
+    const float d = dist[targets[i]];
+    out[i] = cut ? std::min(d, cutoff_m) : d;
+  }
+  for (int n : written_) dist[n] = kInfF;
+}
+
 }  // namespace mapstation::planning

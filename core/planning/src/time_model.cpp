@@ -58,10 +58,18 @@ void computeProfile(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   v.assign(m, lim.v_max);
   if (m > 0) v[0] = v[m - 1] = 0.0;
   const double sharp = lim.sharp_turn_deg * M_PI / 180.0;
+  // The arc cosine only where its value matters: a cosine clearly below cos(sharp) is a sharp
+  // turn, one clearly above cos(1e-6) a straight joint (margins far beyond acos's rounding, so
+  // the speeds are those of the plain formula; most of a plan's vertices are one or the other).
+  const double cos_sharp_margin = std::cos(sharp) - 1e-9;
+  constexpr double kCosStraight = 1.0 - 4e-13;  // acos(1 - 4e-13) = 8.9e-7 < 1e-6
   for (std::size_t k = 1; k + 1 < m; ++k) {
     const Eigen::Vector2d a = path[keep[k]] - path[keep[k - 1]];
     const Eigen::Vector2d b = path[keep[k + 1]] - path[keep[k]];
-    const double turn = std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));
+    // seg[k - 1] and seg[k] are a.norm() and b.norm(), the same expressions.
+    const double cosine = std::clamp(a.dot(b) / (seg[k - 1] * seg[k]), -1.0, 1.0);
+    if (cosine >= kCosStraight) continue;
+    const double turn = cosine < cos_sharp_margin ? M_PI : std::acos(cosine);
     if (turn > sharp) {
       v[k] = 0.0;
       ++pr.sharp_turns;
@@ -91,7 +99,7 @@ PathTiming timePath(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   out.t.assign(n, 0.0);
   out.v.assign(n, 0.0);
   if (n < 2) return out;
-  Profile pr;
+  thread_local Profile pr;  // its buffers serve every call (sweep generation times thousands)
   computeProfile(path, lim, pr);
   const std::size_t m = pr.keep.size();
   for (std::size_t k = 0, j = 0; k < n; ++k) {

@@ -40,15 +40,13 @@ TransferEstimator::TransferEstimator(const ConfigurationSpace& cs, const Decompo
     table_.resize(cells_ * ports_);
     for (std::size_t c = 0; c < cells_; ++c) {
       for (int n : nodes.clusters[c]) sources[c].push_back(nodes.sweeps[n].path.front());
-      const std::vector<float> dist = coarse_.distancesFrom(sources[c], kGeodesicCutoffM);
-      for (std::size_t p = 0; p < ports_; ++p) table_[c * ports_ + p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
+      coarse_.distancesAt(sources[c], kGeodesicCutoffM, port_node_, table_.data() + c * ports_);
     }
   }
   if (start) {
     start_ = *start;
-    const std::vector<float> dist = coarse_.distancesFrom({*start});
     start_table_.resize(ports_);
-    for (std::size_t p = 0; p < ports_; ++p) start_table_[p] = port_node_[p] >= 0 ? dist[port_node_[p]] : 0.f;
+    coarse_.distancesAt({*start}, std::numeric_limits<float>::infinity(), port_node_, start_table_.data());
   }
 }
 

@@ -81,6 +81,11 @@ class CoarseDistances {
   // holds cutoff_m: still a lower bound of its distance, for a fraction of the work.
   std::vector<float> distancesFrom(const std::vector<Eigen::Vector2d>& sources,
                                    float cutoff_m = std::numeric_limits<float>::infinity()) const;
+  // distancesFrom(sources, cutoff_m) read at `targets` (coarse cells, -1: gives 0) only: the
+  // same values, without a pass over the whole coarse grid per call (the transfer estimates ask
+  // one search per cell of every decomposition and read only the sweep ends).
+  void distancesAt(const std::vector<Eigen::Vector2d>& sources, float cutoff_m, const std::vector<int>& targets,
+                   float* out);
   int nodeOf(const Eigen::Vector2d& p) const;  // coarse cell index, -1 outside the grid
   int factor() const { return factor_; }
 
@@ -88,6 +93,10 @@ class CoarseDistances {
   int factor_ = 1, w_ = 0, h_ = 0;
   double cell_m_ = 0.0;
   std::vector<std::uint8_t> passable_;
+  // distancesAt's scratch: +inf everywhere between calls, the cells a search wrote listed.
+  std::vector<float> scratch_;
+  std::vector<int> written_;
+  std::vector<std::uint64_t> open_;
 };
 
 template <class Visit>
