@@ -166,6 +166,7 @@ std::string CoveragePlanOptions::validate() const {
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
   if (searched_decompositions < 1) return "searched_decompositions must be at least 1";
   if (completed_decompositions < 1) return "completed_decompositions must be at least 1";
+  if (non_continuing_decompositions < 1) return "non_continuing_decompositions must be at least 1";
   if (!std::isfinite(complete_slack)) return "complete_slack must be a number (negative: complete all)";
   if (!std::isfinite(refine_slack)) return "refine_slack must be a number (negative: refine the best two)";
   if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
@@ -304,10 +305,18 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
       double angle;
       bool continuing;
     };
+    // The textbook (non-continuing) decomposition wins on floor plans of rooms and doors, whose
+    // walls follow the dominant direction: only the strongest directions get one (on the 32
+    // benchmark maps the one along the second direction never gave the plan kept, and with
+    // twice the cells of a continuing one it cost a third of the sweep generation).
     std::vector<Way> ways;
-    for (double angle : decomposition_angles) {
+    for (std::size_t k = 0; k < decomposition_angles.size(); ++k) {
+      const double angle = decomposition_angles[k];
       if (options.variant != PlannerVariant::Full || !options.continue_cells) ways.push_back({angle, options.continue_cells});
-      else ways.push_back({angle, false}), ways.push_back({angle, true});
+      else {
+        if (k < options.non_continuing_decompositions) ways.push_back({angle, false});
+        ways.push_back({angle, true});
+      }
     }
     for (const Way& way : ways) {
       const double angle = way.angle;

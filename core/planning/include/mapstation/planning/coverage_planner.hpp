@@ -61,6 +61,9 @@ struct CoveragePlanOptions {
   // cell at every critical point, the textbook decomposition).
   double small_obstacle_lane_areas = 4.0;
   bool continue_cells = true;
+  // With continue_cells, the full planner also decomposes the textbook way (a new cell at every
+  // critical point) along this many of its strongest directions.
+  std::size_t non_continuing_decompositions = 1;
   // Every decomposition gets a greedy tour; the memetic search runs on this many of them, those
   // with the fastest greedy tours.
   std::size_t searched_decompositions = 1;
