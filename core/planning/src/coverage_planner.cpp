@@ -68,10 +68,9 @@ bool appendLinked(std::vector<Vec>& path, std::vector<std::uint8_t>& fill, const
 }
 
 // Short runs to the nearest uncovered cell until `target` of the reachable cells are covered.
+// `disc` holds what `path` covers (`covered` reachable cells of it).
 int fillIn(const ConfigurationSpace& cs, GridPaths& paths, std::vector<Vec>& path, std::vector<std::uint8_t>& fill,
-           double target) {
-  SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
-  std::size_t covered = disc.addPath(path, cs.reachable);
+           double target, SweptDisc& disc, std::size_t covered) {
   const auto need = static_cast<std::size_t>(std::ceil(target * static_cast<double>(cs.reachable_cells)));
   std::vector<int> open;
   const int w = cs.reachable.width;
@@ -231,16 +230,26 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   // runs the previous rounding cost). Returns the runs; `covered_before` gets the fraction the
   // path covered before.
   const auto fillInRounded = [&](std::vector<Vec>& p, std::vector<std::uint8_t>& f, double& covered_before) {
-    {
-      SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
-      covered_before = cs.reachable_cells ? static_cast<double>(disc.addPath(p, cs.reachable)) / cs.reachable_cells : 0.0;
-    }
-    int runs = fillIn(cs, paths, p, f, options.coverage_target);
+    // What the path covers before the fill-in: swept once. The rounding below changes the path
+    // from the first fill-in vertex on only (the vertices before it stay), so each round sweeps
+    // the new tail onto a copy of it instead of the whole path again (the same cells).
+    SweptDisc before(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
+    const std::size_t before_cells = before.addPath(p, cs.reachable);
+    covered_before = cs.reachable_cells ? static_cast<double>(before_cells) / cs.reachable_cells : 0.0;
+    SweptDisc disc = before;
+    int runs = fillIn(cs, paths, p, f, options.coverage_target, disc, before_cells);
     for (int round = 0; round < 3 && round_corners && runs > 0; ++round) {
       const auto first_fill = static_cast<std::size_t>(std::find(f.begin(), f.end(), 1) - f.begin());
       if (first_fill >= p.size()) break;
       if (roundCorners(p, &f, paths, options.limits, {}, first_fill).rounded == 0) break;
-      const int more = fillIn(cs, paths, p, f, options.coverage_target);
+      const auto tail_from = static_cast<std::size_t>(std::find(f.begin(), f.end(), 1) - f.begin());
+      disc = before;
+      std::size_t covered = before_cells;
+      if (tail_from < p.size()) {
+        const std::vector<Vec> tail(p.begin() + static_cast<long>(tail_from > 0 ? tail_from - 1 : 0), p.end());
+        covered += disc.addPath(tail, cs.reachable);
+      }
+      const int more = fillIn(cs, paths, p, f, options.coverage_target, disc, covered);
       runs += more;
       if (more == 0) break;
     }
@@ -253,7 +262,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     for (double angle : {0.0, M_PI / 2.0}) {
       std::vector<std::uint8_t> f;
       std::vector<Vec> p = naiveLanes(cs, paths, angle, spacing, cs.start, f);
-      fillIn(cs, paths, p, f, 0.0);
+      SweptDisc disc(cs.reachable.width, cs.reachable.height, cs.resolution, cs.radius);
+      const std::size_t covered = disc.addPath(p, cs.reachable);
+      fillIn(cs, paths, p, f, 0.0, disc, covered);
       const double time = pathTime(p, options.limits);
       if (time < best) best = time, path = std::move(p), fill = std::move(f), plan.directions = {angle};
     }
