@@ -547,12 +547,9 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     plan.path.emplace_back(asWrittenInCsv(w.x()), asWrittenInCsv(w.y()));
   }
   const PathTiming timing = timePath(plan.path, options.limits);
-  const PathCheck check = checkPath(cs, path);
-  {
-    SweptDisc disc(cs.free.width, cs.free.height, cs.resolution, cs.radius);
-    disc.addPath(path, cs.free);
-    plan.uncovered = classifyUncovered(cs, disc.covered(), cs.radius);
-  }
+  Mask covered;
+  const PathCheck check = checkPath(cs, path, &covered);
+  plan.uncovered = classifyUncovered(cs, covered, cs.radius);
   phase("checks", t);
   plan.coverage_time_s = timing.total_time;
   plan.length_m = timing.length;
