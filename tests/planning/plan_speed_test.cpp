@@ -80,12 +80,56 @@ TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
   all.complete_slack = -1.0;
   all.refine_slack = -1.0;
   const CoveragePlan a = planCoverage(g, {}, likely), b = planCoverage(g, {}, all);
-  // The slack left decompositions out here (three of the four, when the map was measured).
+  // The slack left decompositions out here (two of the three, when the map was measured; three
+  // of four before cluttered textbook decompositions were left out, textbook_cell_ratio).
   EXPECT_EQ(b.decompositions_completed, b.decompositions_tried);
   EXPECT_LT(a.decompositions_completed, b.decompositions_completed);
   EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
   ASSERT_EQ(a.path.size(), b.path.size());
   for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+}
+
+TEST(PlanSpeed, CoarseDistancesAtTargetsAreTheFieldsValues) {
+  // distancesAt (the transfer estimates) reads distancesFrom's field at the targets, also when
+  // called again and again on the same scratch.
+  const Mask m = wallRoom();
+  CoarseDistances coarse(m, 0.05, 0.25, 40000);
+  std::vector<int> targets{-1};
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 16; ++x) targets.push_back(coarse.nodeOf({(x + 0.5) * 0.25, (y + 0.5) * 0.25}));
+  const std::vector<std::vector<Eigen::Vector2d>> sources = {
+      {{0.5, 0.5}}, {{3.5, 0.5}, {3.6, 0.6}}, {{1.0, 2.0}, {3.0, 2.0}, {0.2, 2.8}}};
+  for (const float cutoff : {std::numeric_limits<float>::infinity(), 1.0f, 2.5f}) {
+    for (const auto& src : sources) {
+      const std::vector<float> field = coarse.distancesFrom(src, cutoff);
+      std::vector<float> at(targets.size(), -7.f);
+      coarse.distancesAt(src, cutoff, targets, at.data());
+      for (std::size_t i = 0; i < targets.size(); ++i) {
+        EXPECT_EQ(at[i], targets[i] < 0 ? 0.f : field[targets[i]]) << "target " << i << ", cutoff " << cutoff;
+      }
+    }
+  }
+}
+
+TEST(PlanSpeed, ClutteredTextbookDecompositionsAreLeftOut) {
+  // A textbook (non-continuing) decomposition with more than textbook_cell_ratio times the cells
+  // of the continuing one is split by clutter: on the 32 benchmark maps such ones never gave the
+  // plan kept. Here (3.2 times along the first direction, 1.75 along the second, when measured)
+  // leaving it out plans the same path as keeping every decomposition.
+  MAPSTATION_SHARED_DATA_OR_SKIP(yaml, "gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml");
+  const geometry::OccupancyGrid g = io::readGridMap(yaml);
+  CoveragePlanOptions ratio;
+  CoveragePlanOptions all;
+  all.textbook_cell_ratio = -1.0;
+  const CoveragePlan a = planCoverage(g, {}, ratio), b = planCoverage(g, {}, all);
+  EXPECT_EQ(b.decompositions_tried, 4u);
+  EXPECT_EQ(a.decompositions_tried, 3u);
+  EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+  CoveragePlanOptions bad;
+  bad.textbook_cell_ratio = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
 }
 
 }  // namespace

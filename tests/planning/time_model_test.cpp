@@ -1,7 +1,10 @@
 // The rest-to-rest time model against hand-computed values (a_max 0.3 m/s², v_max 1 m/s).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "mapstation/planning/time_model.hpp"
 
@@ -89,6 +92,62 @@ TEST(TimeModel, ValidateNamesTheField) {
   lim.a_max = -1.0;
   EXPECT_NE(lim.validate().find("a_max"), std::string::npos);
   EXPECT_TRUE(KinematicLimits{}.validate().empty());
+}
+
+// The model written out plainly (an arc cosine at every vertex): timePath skips the arc cosine
+// where the cosine alone decides (straight and sharp joints) and must give exactly these numbers.
+double plainTotalTime(const std::vector<Eigen::Vector2d>& path, const KinematicLimits& lim, int& sharp_turns) {
+  std::vector<Eigen::Vector2d> p;
+  for (const auto& q : path) if (p.empty() || (q - p.back()).norm() > 1e-9) p.push_back(q);
+  const std::size_t m = p.size();
+  sharp_turns = 0;
+  if (m < 2) return 0.0;
+  std::vector<double> seg(m - 1), v(m, lim.v_max);
+  for (std::size_t k = 0; k + 1 < m; ++k) seg[k] = (p[k + 1] - p[k]).norm();
+  v[0] = v[m - 1] = 0.0;
+  const double sharp = lim.sharp_turn_deg * M_PI / 180.0;
+  for (std::size_t k = 1; k + 1 < m; ++k) {
+    const Eigen::Vector2d a = p[k] - p[k - 1], b = p[k + 1] - p[k];
+    const double turn = std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));
+    if (turn > sharp) {
+      v[k] = 0.0;
+      ++sharp_turns;
+    } else if (turn > 1e-6) {
+      v[k] = std::min(lim.v_max, std::sqrt(lim.a_max / (turn / (0.5 * (seg[k - 1] + seg[k])))));
+    }
+  }
+  for (std::size_t k = 1; k < m; ++k) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * lim.a_max * seg[k - 1]));
+  for (std::size_t k = m - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * lim.a_max * seg[k]));
+  double t = 0.0;
+  for (std::size_t k = 0; k + 1 < m; ++k) t += segmentTime(seg[k], v[k], v[k + 1], lim);
+  return t;
+}
+
+TEST(TimeModel, EqualsThePlainFormulaAtEveryKindOfJoint) {
+  // Random polylines whose joints are straight, nearly straight (turns around the 1e-6 rad
+  // threshold), gentle, just below and above the sharp-turn threshold, and sharp.
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double sharp = 5.0 * M_PI / 180.0;
+  const std::vector<double> turns = {0.0, 5e-7, 1e-6, 2e-6, 1e-3, 4.0 * M_PI / 180.0, sharp - 1e-10, sharp + 1e-10,
+                                     0.3, M_PI / 2.0, M_PI - 1e-3};
+  for (int run = 0; run < 200; ++run) {
+    std::vector<Eigen::Vector2d> path{{0.0, 0.0}};
+    double heading = 2.0 * M_PI * u(rng);
+    for (int k = 0; k < 30; ++k) {
+      const double turn = turns[static_cast<std::size_t>(u(rng) * turns.size()) % turns.size()];
+      heading += u(rng) < 0.5 ? turn : -turn;
+      const double len = 0.05 + 3.0 * u(rng);
+      path.push_back(path.back() + len * Eigen::Vector2d(std::cos(heading), std::sin(heading)));
+      if (u(rng) < 0.05) path.push_back(path.back());  // a repeated vertex
+    }
+    int sharp_turns = 0;
+    const double expected = plainTotalTime(path, {}, sharp_turns);
+    const PathTiming t = timePath(path, {});
+    EXPECT_EQ(t.total_time, expected) << "run " << run;
+    EXPECT_EQ(t.sharp_turns, sharp_turns) << "run " << run;
+    EXPECT_EQ(pathTime(path, {}), expected) << "run " << run;
+  }
 }
 
 }  // namespace

@@ -165,7 +165,7 @@ std::string CoveragePlanOptions::validate() const {
   if (max_decompositions < 1) return "max_decompositions must be at least 1";
   if (searched_decompositions < 1) return "searched_decompositions must be at least 1";
   if (completed_decompositions < 1) return "completed_decompositions must be at least 1";
-  if (non_continuing_decompositions < 1) return "non_continuing_decompositions must be at least 1";
+  if (!std::isfinite(textbook_cell_ratio)) return "textbook_cell_ratio must be a number (negative: always)";
   if (!std::isfinite(complete_slack)) return "complete_slack must be a number (negative: complete all)";
   if (!std::isfinite(refine_slack)) return "refine_slack must be a number (negative: refine the best two)";
   if (!(simplify_tolerance_cells >= 0.0)) return "simplify_tolerance must be >= 0";
@@ -315,27 +315,32 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
     struct Way {
       double angle;
       bool continuing;
+      Decomposition decomposition;
     };
-    // The textbook (non-continuing) decomposition wins on floor plans of rooms and doors, whose
-    // walls follow the dominant direction: only the strongest directions get one (on the 32
-    // benchmark maps the one along the second direction never gave the plan kept, and with
-    // twice the cells of a continuing one it cost a third of the sweep generation).
     std::vector<Way> ways;
-    for (std::size_t k = 0; k < decomposition_angles.size(); ++k) {
-      const double angle = decomposition_angles[k];
-      if (options.variant != PlannerVariant::Full || !options.continue_cells) ways.push_back({angle, options.continue_cells});
-      else {
-        if (k < options.non_continuing_decompositions) ways.push_back({angle, false});
-        ways.push_back({angle, true});
-      }
-    }
-    for (const Way& way : ways) {
-      const double angle = way.angle;
-      auto c = std::make_unique<Candidate>();
+    for (double angle : decomposition_angles) {
       double tp = threadCpuSeconds();
-      c->decomposition = decompose(shape, cs.reachable, angle, min_cells, way.continuing);
+      if (options.variant != PlannerVariant::Full || !options.continue_cells) {
+        ways.push_back({angle, options.continue_cells, decompose(shape, cs.reachable, angle, min_cells, options.continue_cells)});
+      } else {
+        Decomposition textbook = decompose(shape, cs.reachable, angle, min_cells, false);
+        Decomposition continuing = decompose(shape, cs.reachable, angle, min_cells, true);
+        // A textbook decomposition with many more cells than the continuing one is split by
+        // clutter, not by rooms: its sweeps (twice the cells, the most costly part of a
+        // candidate) are not made. On the 32 benchmark maps the textbook ones kept had at most
+        // 1.87 times the cells of the continuing one; on the cluttered maps 2.2 to 4 times, and
+        // those never gave the plan kept.
+        if (options.textbook_cell_ratio < 0.0 ||
+            textbook.cell_count <= options.textbook_cell_ratio * continuing.cell_count)
+          ways.push_back({angle, false, std::move(textbook)});
+        ways.push_back({angle, true, std::move(continuing)});
+      }
       decompose_s += cpuSince(tp);
-      tp = threadCpuSeconds();
+    }
+    for (Way& way : ways) {
+      auto c = std::make_unique<Candidate>();
+      c->decomposition = std::move(way.decomposition);
+      double tp = threadCpuSeconds();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
                              options.rounded_turns && options.variant == PlannerVariant::Full,
                              options.sweep_keep_slack, options.cell_directions);

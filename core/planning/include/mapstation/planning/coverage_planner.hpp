@@ -62,8 +62,9 @@ struct CoveragePlanOptions {
   double small_obstacle_lane_areas = 4.0;
   bool continue_cells = true;
   // With continue_cells, the full planner also decomposes the textbook way (a new cell at every
-  // critical point) along this many of its strongest directions.
-  std::size_t non_continuing_decompositions = 1;
+  // critical point) along each direction, and plans on that decomposition only when it has at
+  // most this many times the cells of the continuing one (negative: always).
+  double textbook_cell_ratio = 2.0;
   // Every decomposition gets a greedy tour; the memetic search runs on this many of them, those
   // with the fastest greedy tours.
   std::size_t searched_decompositions = 1;
