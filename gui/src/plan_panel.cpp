@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mapstation/gui/run_summary_table.hpp"
 #include "mapstation/gui/step_panels.hpp"
 #include "mapstation/planning/coverage_planner.hpp"
 #include "mapstation/session/plan_staleness.hpp"
@@ -225,6 +226,13 @@ void drawPlanPanel(const PanelContext& c, PanelState& state, UiCommands& command
     ImGui::PopStyleColor();
     record(state, "plan/staleness");
     if (check.stale) tooltip(("re-run the plan step on the edited grid\n" + check.summary()).c_str());
+  }
+  // Every figure of the last run, as the other steps show theirs (#18); without a run in this
+  // sitting, the report of the plan on show.
+  if (state.last_figures.count("plan") && state.last_figures["plan"].is_object()) {
+    drawSummaryTable("plan", state.last_figures["plan"], state);
+  } else if (report) {
+    drawSummaryTable("plan", *report, state);
   }
   const PlanMotion* motion = state.plan_motion.get();
   if (!motion) {

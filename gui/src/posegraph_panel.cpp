@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "mapstation/gui/run_summary_table.hpp"
 #include "mapstation/gui/step_panels.hpp"
 
 namespace mapstation::gui {
@@ -163,6 +164,8 @@ void drawPosegraphPanel(const PanelContext& c, PanelState& state, UiCommands& co
                 static_cast<int>(number(f, "edges")), static_cast<int>(number(f, "suspect_count")));
     const auto seconds = f.find("seconds");
     if (seconds != f.end() && seconds->is_object()) ImGui::Text("%.3f s in the solver", number(*seconds, "total"));
+    // Every figure of the run, as the other steps show theirs (#18).
+    drawSummaryTable("posegraph", f, state);
   } else if (!running && state.last_summary.count("posegraph")) {
     ImGui::TextWrapped("last run: %s", state.last_summary["posegraph"].c_str());
   }

@@ -126,6 +126,10 @@ std::vector<SummaryRow> summaryRows(const nlohmann::json& figures) {
 
 void drawRunSummary(const std::string& step, const std::string& text, const nlohmann::json& figures, PanelState& state) {
   ImGui::TextWrapped("last run: %s", text.c_str());
+  drawSummaryTable(step, figures, state);
+}
+
+void drawSummaryTable(const std::string& step, const nlohmann::json& figures, PanelState& state) {
   const std::vector<SummaryRow> rows = summaryRows(figures);
   if (rows.empty()) return;
   const float row_height = ImGui::GetTextLineHeightWithSpacing() + 2.f;

@@ -112,6 +112,13 @@ void Soak::checkConsistent() {
     EXPECT_LE(st.plan_time, st.plan_motion->total_time) << last_action;
   }
   EXPECT_TRUE(std::isfinite(st.plan_time)) << last_action;
+  // The other typed values (brush radius 0-3 m, animation speed 0.1-100x, autosave 0-3600 s).
+  EXPECT_GE(st.editor.brush_radius, 0.0f) << last_action;
+  EXPECT_LE(st.editor.brush_radius, 3.0f) << last_action;
+  EXPECT_GE(st.plan_speed, 0.1f) << last_action;
+  EXPECT_LE(st.plan_speed, 100.0f) << last_action;
+  EXPECT_GE(st.autosave_seconds, 0.0f) << last_action;
+  EXPECT_LE(st.autosave_seconds, 3600.0f) << last_action;
 }
 
 void Soak::undoAllAndCompare() {

@@ -17,6 +17,8 @@
 #include "gui_test_driver.hpp"
 #include "gui_test_session.hpp"
 #include "mapstation/gui/run_summary_table.hpp"
+#include "mapstation/geometry/occupancy_grid.hpp"
+#include "mapstation/io/grid_map_io.hpp"
 #include "test_data.hpp"
 
 namespace mapstation::gui {
@@ -223,6 +225,56 @@ TEST(StepParameters, TheLastRunIsATableOfFiguresWithUnits) {
   EXPECT_EQ(find("free_area_m2").value, formatFigure(figures["free_area_m2"].get<double>()));
   EXPECT_EQ(find("resolution").value, formatFigure(figures["resolution"].get<double>()));
   EXPECT_EQ(find("seconds").unit, "s");
+}
+
+// Every row of `figures` drawn in the table of `step`'s panel, with the value the table formats.
+void expectTableOf(Driver& d, const std::string& step, const nlohmann::json& figures) {
+  d.scrollTo(step + "/summary");
+  ASSERT_TRUE(d.drawnNow(step + "/summary")) << step;
+  const auto rows = summaryRows(figures);
+  ASSERT_GE(rows.size(), 5u) << figures.dump();
+  for (const SummaryRow& row : rows) EXPECT_TRUE(d.has(step + "/summary/" + row.key)) << step << ": " << row.key;
+  const auto table = d.box(step + "/summary"), first = d.box(step + "/summary/" + rows.front().key);
+  EXPECT_GE(first[1], table[1]);
+  EXPECT_GT(first[2] - first[0], 200.f) << "the row spans name, value and unit";
+}
+
+TEST(StepParameters, PoseGraphAndPlanPanelsShowTheLastRunAsATableToo) {
+  // Five scans with odometry wandering sideways (the solver has work) in an 8 x 5 m room (the
+  // plan has a grid), and a quick plan setting.
+  const auto dir = test::freshTempDir("step_parameters_summary_pg_plan");
+  test::makeGuiTestSession(dir, 5, 0, [&dir](session::Session& s) {
+    for (auto& scan : s.scans) scan.odometry->translation().y() = scan.id % 2 ? 0.8 : 0.0;
+    s.settings["posegraph"] = {{"init", "poses"}};
+    geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);
+    for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
+    for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
+    grid.origin_x = -1.0;
+    grid.origin_y = -2.5;
+    io::writeGridMap(dir / "map.yaml", grid);
+    s.grid_map = "map.yaml";
+    s.settings["plan"] = {{"time_limit", 0.5}, {"radius", 0.3}};
+  });
+  Driver d;
+  ASSERT_TRUE(d.app->openSession(dir));
+  d.waitForClouds();
+  ASSERT_TRUE(d.openSection("posegraph"));
+  ASSERT_FALSE(d.has("posegraph/summary")) << "no table before a run";
+  ASSERT_TRUE(d.click("posegraph/run"));
+  d.waitForJob();
+  d.frames(2);
+  const auto& pg = d.app->state().last_figures["posegraph"];
+  ASSERT_TRUE(pg.is_object() && pg.contains("final_chi2")) << pg.dump();
+  expectTableOf(d, "posegraph", pg);
+
+  ASSERT_TRUE(d.openSection("plan"));
+  ASSERT_TRUE(d.click("plan/run"));
+  d.waitForJob();
+  d.frames(2);
+  ASSERT_FALSE(d.app->session().plan.empty());
+  const auto& plan = d.app->state().last_figures["plan"];
+  ASSERT_TRUE(plan.is_object() && plan.contains("coverage_time_s")) << plan.dump();
+  expectTableOf(d, "plan", plan);
 }
 
 TEST(RunSummaryTable, RowsFlattenObjectsSummariseArraysAndFormatNumbers) {

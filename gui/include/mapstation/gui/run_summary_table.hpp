@@ -32,5 +32,7 @@ std::vector<SummaryRow> summaryRows(const nlohmann::json& figures);
 // "last run: <text>" and the table. Hit boxes: "<step>/summary" (the table),
 // "<step>/summary/<key>" (a row, name cell to unit cell).
 void drawRunSummary(const std::string& step, const std::string& text, const nlohmann::json& figures, PanelState& state);
+// The table alone, for panels that write their own headline above it (Pose graph, Plan).
+void drawSummaryTable(const std::string& step, const nlohmann::json& figures, PanelState& state);
 
 }  // namespace mapstation::gui
