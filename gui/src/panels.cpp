@@ -296,10 +296,13 @@ void drawMainPanel(const PanelContext& c, PanelState& state, UiCommands& command
     drawLogPanel(c, state, commands);
     ImGui::End();
   }
+  // One modal prompt at a time (#18, found by the soak): ImGui keeps one popup per level, so two
+  // prompts opened at the root replaced each other every frame and a click landed on either one.
+  // A later prompt waits until the earlier ones are answered (close, then recover, then backup).
   drawClosePrompt(c, state, commands);
-  drawRecoverPrompt(state, commands);
+  if (!state.close_prompt) drawRecoverPrompt(state, commands);
   drawFileDialogAndRoute(c, state, commands);  // file dialog (Open..., Save as..., Export)
-  drawBackupPrompt(state, commands);  // corrupt session.json, readable backup (#18)
+  if (!state.close_prompt && !state.recover_prompt) drawBackupPrompt(state, commands);  // corrupt session.json, readable backup (#18)
   if (state.show_help) {
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 460.f, 20.f), ImGuiCond_FirstUseEver);
     ImGui::SetNextWindowSize(ImVec2(440.f, 420.f), ImGuiCond_FirstUseEver);

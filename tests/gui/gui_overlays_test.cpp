@@ -8,6 +8,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>  // key numbers
 
+#include <array>
 #include <cstdlib>
 #include <fstream>
 
@@ -314,6 +315,56 @@ TEST(GuiOverlays, ACorruptSessionFileOffersItsBackupAndWritesNothingUntilSaved) 
   d.key(GLFW_KEY_S, /*ctrl=*/true);
   EXPECT_FALSE(d.app->hasUnsavedChanges());
   EXPECT_EQ(session::loadSession(dir).name, "gui test");
+}
+
+// Two prompts at once (found by the soak, seed 2): an autosave's recover prompt still open when
+// another open finds session.json unreadable beside its backup. ImGui keeps one popup per level,
+// so the two modals used to replace each other every frame and a click landed on either; now the
+// backup prompt waits until the recover prompt is answered, and each one's buttons work.
+TEST(GuiOverlays, TwoPromptsAtOnceAreShownOneAfterTheOther) {
+  const auto dir = plannedSession("overlays_two_prompts");
+  const session::LoopId loop = session::loadSession(dir).loop_closures.front().id;
+  {
+    PanelDriver d;
+    d.open(dir, View::Map);
+    d.app->state().autosave_seconds = 0.f;
+    ASSERT_TRUE(d.click("loops/row/" + std::to_string(loop)));
+    ASSERT_TRUE(d.click("loops/accept"));
+    d.frames(1);
+    d.app->autosaver().wait();
+    d.frames(1);
+    ASSERT_TRUE(fs::exists(dir / session::kAutosaveFileName));
+  }
+  PanelDriver r;
+  r.open(dir, View::Map);
+  ASSERT_TRUE(r.app->state().recover_prompt);
+  // session.json cut short beside a readable backup, and opened again: the recover prompt stays.
+  fs::copy_file(dir / "session.json", dir / "session.json.bak", fs::copy_options::overwrite_existing);
+  const std::string saved = readText(dir / "session.json");
+  { std::ofstream(dir / "session.json", std::ios::trunc) << saved.substr(0, saved.size() / 2); }
+  EXPECT_FALSE(r.app->openSession(dir));
+  ASSERT_TRUE(r.app->state().backup_prompt);
+  ASSERT_TRUE(r.app->state().recover_prompt);
+  // Frame after frame, the recover prompt alone, where it was.
+  std::array<float, 4> first{};
+  for (int i = 0; i < 6; ++i) {
+    r.app->state().hit_boxes.clear();
+    r.frames(1);
+    if (i < 2) continue;  // a modal sizes itself in its first frames
+    EXPECT_TRUE(r.has("recover/later")) << "frame " << i;
+    EXPECT_FALSE(r.has("backup/open")) << "frame " << i << ": two modal prompts at once";
+    if (i == 2) first = r.box("recover/later");
+    EXPECT_EQ(r.box("recover/later"), first) << "frame " << i;
+  }
+  ASSERT_TRUE(r.click("recover/later"));
+  EXPECT_FALSE(r.app->state().recover_prompt);
+  // Then the backup prompt, and its button opens the backup.
+  r.frames(2);
+  ASSERT_TRUE(r.has("backup/open"));
+  ASSERT_TRUE(r.click("backup/open"));
+  r.frames(1);
+  EXPECT_FALSE(r.app->state().backup_prompt);
+  EXPECT_TRUE(r.app->hasUnsavedChanges()) << "the backup opens as unsaved changes";
 }
 
 TEST(GuiOverlays, AfterRecoverTheHeaderSaysUnsavedAndUndoGoesBackToTheSavedSession) {

@@ -21,6 +21,7 @@
 // backup, scan visibility), gui_soak_view.cpp (views, Measure, overlays), gui_soak_crop.cpp,
 // gui_soak_export.cpp.
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -116,6 +117,12 @@ class Soak {
   GuiTestDriver& driver() { return d_; }
   SoakCounts counts;
   std::string last_action;  // named in failures
+  // The last few actions, oldest first (printed with a failure).
+  std::deque<std::string> recent_actions;
+  void rememberAction() {
+    recent_actions.push_back(last_action);
+    if (recent_actions.size() > 8) recent_actions.pop_front();
+  }
 
  private:
   int pick(int n);

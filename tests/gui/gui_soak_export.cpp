@@ -46,12 +46,16 @@ void Soak::exportPart() {
   if (popupOpen()) d_.key(GLFW_KEY_ESCAPE);
   const bool popup = popupOpen();
   if (!press(widget)) return;
+  const ImVec2 clicked = ImGui::GetIO().MousePos;  // where the driver pressed: the box's centre as last drawn
   d_.frame();
   // The click reached the button when the panel showed it (its box inside the panel's visible
-  // part; a very long panel can keep it below, under the log) and no prompt lay over it.
+  // part; a very long panel can keep it below, under the log), no prompt lay over it, and the
+  // button was still under the cursor: a job that starts or ends can move the panel's lower part
+  // by a row between the frame that placed the cursor and the frame of the click.
   const auto b = d_.box(widget);
   const bool prompted = st.close_prompt || st.recover_prompt || st.backup_prompt;
-  const bool reached = b[1] > 30.f && b[3] < st.map_viewport[3] - 10.f && !prompted && !popup;
+  const bool under = clicked.x >= b[0] && clicked.x <= b[2] && clicked.y >= b[1] && clicked.y <= b[3];
+  const bool reached = b[1] > 30.f && b[3] < st.map_viewport[3] - 10.f && !prompted && !popup && under;
   if (reached) {
     EXPECT_TRUE(st.file_dialog.open) << last_action << ": an enabled Export button opens the file dialog (button at " << b[1]
                                      << ".." << b[3] << ", log: " << (st.log.empty() ? std::string() : st.log.back().text) << ")";

@@ -88,12 +88,23 @@ void Soak::backupPrompt() {
   d_.frames(2);
   const bool prompted = app.state().backup_prompt;
   EXPECT_TRUE(prompted) << last_action << ": an unreadable session.json beside a readable .bak offers the backup";
+  // An autosave's recover prompt of the session still open comes first (one modal at a time):
+  // the backup prompt waits for its answer. Later keeps the autosave and changes nothing.
+  if (prompted && app.state().recover_prompt) {
+    EXPECT_FALSE(drawn("backup/open")) << last_action << ": two modal prompts at once";
+    last_action += " recover/later";
+    EXPECT_TRUE(press("recover/later")) << last_action;
+    d_.frames(2);
+  }
   std::string answer;
   if (prompted) {
     answer = pick(3) ? "backup/open" : "backup/cancel";
     last_action += " " + answer;
-    press(answer);
+    const bool pressed = press(answer);
     d_.frames(2);
+    // The prompt's buttons are drawn over everything: the press lands and the prompt closes.
+    EXPECT_TRUE(pressed) << last_action << ": the prompt's button was not drawn";
+    EXPECT_FALSE(app.state().backup_prompt) << last_action << ": the prompt stayed open after " << answer;
   }
   // session.json as it was (what a save of the backup would write).
   {
@@ -103,7 +114,9 @@ void Soak::backupPrompt() {
   ++counts.backups;
   if (answer == "backup/open") {
     d_.waitForClouds();
-    EXPECT_TRUE(app.hasUnsavedChanges()) << last_action << ": the backup opens as unsaved changes";
+    EXPECT_TRUE(app.hasUnsavedChanges()) << last_action << ": the backup opens as unsaved changes (the session has "
+                                         << app.session().scans.size() << " scans, recover prompt " << app.state().recover_prompt
+                                         << ", close prompt " << app.state().close_prompt << ")";
     expectOpenedDisplay();
     if (!app.stack().canUndo()) opened_ = fingerprint(app.session());
   } else if (!app.hasSession()) {

@@ -43,9 +43,17 @@ void runSoak(const std::string& name, int seed, int actions, bool expect_jobs = 
     if (times) std::printf("[gui soak] %d %s: %.2f s\n", a, soak.last_action.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     soak.checkConsistent();
     if (::testing::Test::HasFailure()) {
-      ADD_FAILURE() << "seed " << seed << " failed at action " << a << " (" << soak.last_action << ")";
+      // What led there: the last actions and the GUI's last log lines (a failure must be
+      // diagnosable from the log of a half-hour run alone).
+      std::string recent, log;
+      for (const auto& action : soak.recent_actions) recent += "\n  " + action;
+      const auto& lines = d.app->state().log;
+      for (std::size_t i = lines.size() > 15 ? lines.size() - 15 : 0; i < lines.size(); ++i) log += "\n  " + lines[i].text;
+      ADD_FAILURE() << "seed " << seed << " failed at action " << a << " (" << soak.last_action << ")\nthe actions before it:" << recent
+                    << "\nthe GUI's log:" << log;
       return;
     }
+    soak.rememberAction();
   }
   soak.undoAllAndCompare();
   EXPECT_GT(soak.counts.undone + soak.counts.reopened, 0) << "the run changed nothing: the actions do not reach the session";
