@@ -5,6 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(mapstation_planning STATIC
   src/time_model.cpp
+  src/grid_distance.cpp
   src/configuration_space.cpp
   src/polygonization.cpp
   src/boustrophedon_decomposition.cpp

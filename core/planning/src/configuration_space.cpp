@@ -1,11 +1,10 @@
 #include "mapstation/planning/configuration_space.hpp"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "grid_distance.hpp"
 
 namespace mapstation::planning {
 
@@ -41,22 +40,16 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
   }
   if (cs.free.count() == 0) throw PlanningError("the map has no free space (no free cell outside the no-go zones)");
 
-  // Distance transform over a one-cell border of obstacles: outside the grid is not drivable.
-  cv::Mat padded(h + 2, w + 2, CV_8U, cv::Scalar(0));
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) padded.at<std::uint8_t>(y + 1, x + 1) = cs.free.v[static_cast<std::size_t>(y) * w + x] ? 255 : 0;
-  }
-  cv::Mat dist;
-  cv::distanceTransform(padded, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  // Distance transform over a one-cell border of obstacles: outside the grid is not drivable. On
+  // the calling thread (grid_distance.hpp): the plan is measured on one thread.
+  const DistanceField dist = exactDistance(cs.free);
   cs.clearance.resize(static_cast<std::size_t>(w) * h);
   const double need = radius / grid.resolution + kClearanceMarginCells;
   cs.cspace = Mask(w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const float d = dist.at<float>(y + 1, x + 1);
-      cs.clearance[static_cast<std::size_t>(y) * w + x] = d;
-      cs.cspace.at(x, y) = d >= need;
-    }
+  for (std::size_t i = 0; i < cs.clearance.size(); ++i) {
+    const float d = dist.distance(i);
+    cs.clearance[i] = d;
+    cs.cspace.v[i] = d >= need;
   }
   cs.cspace_cells = cs.cspace.count();
 
@@ -80,9 +73,7 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
 
   // 4-connected components: the path search never cuts a corner, so two parts touching only
   // diagonally are not one drivable region.
-  cv::Mat cmask(h, w, CV_8U, cs.cspace.v.data());
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(cmask, labels, stats, centroids, 4, CV_32S);
+  const Components comps = components4(cs.cspace);
   int chosen = -1;
   if (start_cell) {
     // The start's component; a start a little too close to a wall snaps to the nearest cell
@@ -103,19 +94,17 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
       throw PlanningError("the start is too close to an obstacle: the robot (radius " + std::to_string(radius) +
                           " m) does not fit there");
     }
-    chosen = labels.at<int>(snap.y(), snap.x());
+    chosen = comps.label[static_cast<std::size_t>(snap.y()) * w + snap.x()];
     cs.start_snapped = snap != *start_cell;
     cs.start = cs.start_snapped ? cs.centre(snap.x(), snap.y()) : *start_local;
   } else {
-    int best_area = 0;
-    for (int i = 1; i < n; ++i) {
-      if (stats.at<int>(i, cv::CC_STAT_AREA) > best_area) best_area = stats.at<int>(i, cv::CC_STAT_AREA), chosen = i;
+    std::size_t best_area = 0;
+    for (std::size_t i = 1; i < comps.area.size(); ++i) {
+      if (comps.area[i] > best_area) best_area = comps.area[i], chosen = static_cast<int>(i);
     }
   }
   cs.reachable = Mask(w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) cs.reachable.at(x, y) = labels.at<int>(y, x) == chosen;
-  }
+  for (std::size_t i = 0; i < cs.reachable.v.size(); ++i) cs.reachable.v[i] = comps.label[i] == chosen;
   cs.reachable_cells = cs.reachable.count();
   return cs;
 }

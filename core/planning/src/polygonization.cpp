@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "grid_distance.hpp"
+
 namespace mapstation::planning {
 namespace {
 
@@ -62,23 +64,22 @@ Polygonization polygonize(const Mask& region, double tolerance_cells) {
 
 std::size_t fillSmallHoles(Mask& shape, std::size_t max_cells) {
   if (max_cells == 0 || shape.width == 0 || shape.height == 0) return 0;
-  cv::Mat outside(shape.height, shape.width, CV_8U);
-  for (int y = 0; y < shape.height; ++y)
-    for (int x = 0; x < shape.width; ++x) outside.at<std::uint8_t>(y, x) = shape.on(x, y) ? 0 : 255;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(outside, labels, stats, centroids, 4, CV_32S);
-  std::vector<char> fill(n, 0);
+  // The holes: 4-connected components of the cells outside the shape that do not touch the grid's
+  // border (on the calling thread, grid_distance.hpp).
+  Mask outside(shape.width, shape.height);
+  for (std::size_t i = 0; i < shape.v.size(); ++i) outside.v[i] = shape.v[i] ? 0 : 1;
+  const Components comps = components4(outside);
+  std::vector<char> border(comps.area.size(), 0), fill(comps.area.size(), 0);
+  const int w = shape.width, h = shape.height;
+  for (int x = 0; x < w; ++x) border[comps.label[x]] = border[comps.label[static_cast<std::size_t>(h - 1) * w + x]] = 1;
+  for (int y = 0; y < h; ++y) border[comps.label[static_cast<std::size_t>(y) * w]] = border[comps.label[static_cast<std::size_t>(y) * w + w - 1]] = 1;
   std::size_t filled = 0;
-  for (int i = 1; i < n; ++i) {
-    const int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const bool border = x == 0 || y == 0 || x + w == shape.width || y + h == shape.height;
-    if (!border && static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) <= max_cells) fill[i] = 1, ++filled;
+  for (std::size_t i = 1; i < comps.area.size(); ++i) {
+    if (!border[i] && comps.area[i] <= max_cells) fill[i] = 1, ++filled;
   }
   if (filled == 0) return 0;
-  for (int y = 0; y < shape.height; ++y)
-    for (int x = 0; x < shape.width; ++x)
-      if (fill[labels.at<int>(y, x)]) shape.at(x, y) = 1;
+  for (std::size_t i = 0; i < shape.v.size(); ++i)
+    if (fill[comps.label[i]]) shape.v[i] = 1;
   return filled;
 }
 

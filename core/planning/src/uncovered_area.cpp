@@ -1,19 +1,16 @@
 #include "mapstation/planning/uncovered_area.hpp"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
+#include "grid_distance.hpp"
 
 namespace mapstation::planning {
 namespace {
 
-// Distance (cells, centre to centre, exact Euclidean) from every cell to the nearest cell of `m`.
-cv::Mat distanceTo(const Mask& m) {
-  cv::Mat outside(m.height, m.width, CV_8U);
-  for (int y = 0; y < m.height; ++y)
-    for (int x = 0; x < m.width; ++x) outside.at<std::uint8_t>(y, x) = m.on(x, y) ? 0 : 255;
-  cv::Mat dist;
-  cv::distanceTransform(outside, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  return dist;
+// Distance (cells, centre to centre, exact Euclidean) from every cell to the nearest cell of `m`,
+// on the calling thread (grid_distance.hpp).
+DistanceField distanceTo(const Mask& m) {
+  Mask outside(m.width, m.height);
+  for (std::size_t i = 0; i < m.v.size(); ++i) outside.v[i] = m.v[i] ? 0 : 1;
+  return exactDistance(outside, false);
 }
 
 }  // namespace
@@ -23,17 +20,17 @@ UncoveredArea classifyUncovered(const ConfigurationSpace& cs, const Mask& covere
   const double cell_area = cs.resolution * cs.resolution;
   // The same reach as SweptDisc's stamp: centres within radius + half a cell.
   const double reach = cover_radius / cs.resolution + 0.5 + 1e-6;
-  const cv::Mat to_reachable = distanceTo(cs.reachable);
+  const DistanceField to_reachable = distanceTo(cs.reachable);
   const bool any_cspace = cs.cspace_cells > 0;
-  const cv::Mat to_cspace = any_cspace ? distanceTo(cs.cspace) : cv::Mat();
+  const DistanceField to_cspace = any_cspace ? distanceTo(cs.cspace) : DistanceField();
   for (int y = 0; y < cs.free.height; ++y) {
     for (int x = 0; x < cs.free.width; ++x) {
       if (!cs.free.on(x, y) || covered.on(x, y)) continue;
       if (cs.reachable.on(x, y)) {
         out.missed_reachable_m2 += cell_area;
-      } else if (to_reachable.at<float>(y, x) <= reach) {
+      } else if (to_reachable.distance(static_cast<std::size_t>(y) * cs.free.width + x) <= reach) {
         out.missed_within_reach_m2 += cell_area;
-      } else if (any_cspace && to_cspace.at<float>(y, x) <= reach) {
+      } else if (any_cspace && to_cspace.distance(static_cast<std::size_t>(y) * cs.free.width + x) <= reach) {
         out.disconnected_m2 += cell_area;
       } else {
         out.too_narrow_m2 += cell_area;
