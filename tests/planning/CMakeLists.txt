@@ -11,6 +11,7 @@ mapstation_add_test(planning_tests
     corner_rounding_test.cpp
     ramped_uturn_test.cpp
     plan_speed_test.cpp
+    working_grid_test.cpp
   LIBS mapstation_planning mapstation_io)
 
 if(MAPSTATION_BUILD_BENCHMARKS)

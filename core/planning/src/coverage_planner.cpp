@@ -15,6 +15,7 @@
 #include "mapstation/planning/grid_paths.hpp"
 #include "mapstation/planning/plan_output.hpp"
 #include "mapstation/planning/polygonization.hpp"
+#include "mapstation/planning/working_grid.hpp"  // working grid (issue 21)
 #include "sweep_candidates.hpp"
 #include "transfer_estimator.hpp"
 
@@ -199,6 +200,8 @@ std::string CoveragePlan::uncoveredSummary() const {
 CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
                           const CoveragePlanOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument(problem);
+  // Working grid (issue 21, fine maps; working_grid.hpp): planned on a coarser grid, judged on this one.
+  if (auto on_working_grid = planOnWorkingGrid(grid, nogo, options)) return std::move(*on_working_grid);
   const auto t_all = Clock::now();
   const double cpu_start = threadCpuSeconds();
   CoveragePlan plan;

@@ -108,6 +108,8 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
   j["reachable_area_m2"] = plan.reachable_area_m2;
   j["free_area_m2"] = plan.free_area_m2;
   j["cspace_area_m2"] = plan.cspace_area_m2;
+  // Working grid (issue 21): the grid the plan was made on.
+  j["working_resolution_m"] = plan.working_resolution > 0.0 ? plan.working_resolution : plan.resolution;
   // The free area left uncovered, by reason (categories in uncovered_area.hpp; they sum to total).
   j["uncovered_m2"] = {{"total", plan.uncovered.total_m2()},
                        {"missed_reachable", plan.uncovered.missed_reachable_m2},

@@ -78,6 +78,9 @@ struct CoveragePlanOptions {
   // Besides the map's dominant directions, each cell tries its own outline's strongest edge
   // direction and its perpendicular (full and one-direction planners).
   bool cell_directions = true;
+  // Working grid (issue 21, fine maps; working_grid.hpp): a map finer than a quarter of the radius
+  // is planned on a coarser grid built conservatively from it and judged on it.
+  bool working_grid = true;
   std::string validate() const;
 };
 
@@ -132,6 +135,8 @@ struct CoveragePlan {
   // Grid geometry, for drawing and for map<->grid conversions.
   int width = 0, height = 0;
   double resolution = 0.05, origin_x = 0.0, origin_y = 0.0, origin_yaw = 0.0;
+  // Working grid (issue 21): the resolution the plan was made on; 0 when it is the map's own.
+  double working_resolution = 0.0;
 };
 
 // `nogo` is empty or one byte per grid cell (row 0 = bottom, 1 = no-go). Throws PlanningError for
