@@ -27,8 +27,8 @@ namespace mapstation::planning {
 // which the construction needs. An eighth of the radius: the cells per m² fall with the square of
 // the factor while the working grid's coarser coverage count (half a working cell of tolerance)
 // and its configuration space (up to a working cell short of the map's along the walls) cost
-// coverage on the map that the lanes have to make up; at 0.06 m from 0.02 m the planned time rose
-// 8 % on sim_aws_small_warehouse with the lanes closed up, at 0.04 m 1 %.
+// coverage on the map that the lanes have to make up: sim_aws_small_warehouse (0.02 m) took
+// 905 s planned on the map, 1056 s at 0.06 m and 1002 s at 0.04 m with the lanes closed up.
 // Returns 1 when the map is planned as it is.
 int workingGridFactor(double map_resolution, double radius);
 
