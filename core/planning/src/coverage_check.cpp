@@ -69,7 +69,7 @@ std::size_t SweptDisc::addPath(const std::vector<Eigen::Vector2d>& path, const M
   return added;
 }
 
-PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vector2d>& path) {
+PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vector2d>& path, Mask* covered) {
   PathCheck out;
   const int w = cs.free.width, h = cs.free.height;
   SweptDisc disc(w, h, cs.resolution, cs.radius);
@@ -78,6 +78,7 @@ PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vecto
   for (std::size_t i = 0; i < cs.reachable.v.size(); ++i) out.covered_cells += cs.reachable.v[i] && disc.covered().v[i];
   out.covered_fraction = out.reachable_cells ? static_cast<double>(out.covered_cells) / out.reachable_cells : 0.0;
   out.covered_area_m2 = out.covered_cells * cs.resolution * cs.resolution;
+  if (covered) *covered = disc.covered();
   // Collision, the checker's convention: a sample (half a cell apart) whose cell lies outside the
   // grid or closer than the radius less one cell (the tolerance) to a non-free cell centre.
   const double r_cells = cs.radius / cs.resolution;

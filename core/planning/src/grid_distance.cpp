@@ -19,30 +19,35 @@ DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero, bool with
   const int w = nonzero.width, h = nonzero.height, pad = outside_is_zero ? 1 : 0;
   const int W = w + 2 * pad, H = h + 2 * pad;
   constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::max();
-  const auto zeroAt = [&](int X, int Y) {
-    const int x = X - pad, y = Y - pad;
-    if (x < 0 || y < 0 || x >= w || y >= h) return true;
-    return nonzero.v[static_cast<std::size_t>(y) * w + x] == 0;
-  };
-  // Column pass: gy[Y * W + X] = |Y - row of the nearest zero in column X| (kNone: none), ry = that row.
+  // The zero cells of the padded grid, row-major.
+  std::vector<std::uint8_t> zero(static_cast<std::size_t>(W) * H, 1);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* in = nonzero.v.data() + static_cast<std::size_t>(y) * w;
+    std::uint8_t* row = zero.data() + static_cast<std::size_t>(y + pad) * W + pad;
+    for (int x = 0; x < w; ++x) row[x] = in[x] == 0;
+  }
+  // Column pass, row by row for all columns at once (the memory order): gy[Y * W + X] = |Y - row
+  // of the nearest zero in column X| (kNone: none), ry = that row.
   std::vector<std::int32_t> gy(static_cast<std::size_t>(W) * H, kNone), ry(with_nearest ? gy.size() : 0, -1);
-  for (int X = 0; X < W; ++X) {
-    int last = -1;
-    for (int Y = 0; Y < H; ++Y) {
-      if (zeroAt(X, Y)) last = Y;
-      if (last >= 0) {
-        gy[static_cast<std::size_t>(Y) * W + X] = Y - last;
-        if (with_nearest) ry[static_cast<std::size_t>(Y) * W + X] = last;
+  std::vector<std::int32_t> last(W, -1);
+  for (int Y = 0; Y < H; ++Y) {
+    const std::size_t row = static_cast<std::size_t>(Y) * W;
+    for (int X = 0; X < W; ++X) {
+      if (zero[row + X]) last[X] = Y;
+      if (last[X] >= 0) {
+        gy[row + X] = Y - last[X];
+        if (with_nearest) ry[row + X] = last[X];
       }
     }
-    last = -1;
-    for (int Y = H - 1; Y >= 0; --Y) {
-      if (zeroAt(X, Y)) last = Y;
-      if (last < 0) continue;
-      std::int32_t& g = gy[static_cast<std::size_t>(Y) * W + X];
-      if (last - Y < g) {  // ties keep the lower row: deterministic
-        g = last - Y;
-        if (with_nearest) ry[static_cast<std::size_t>(Y) * W + X] = last;
+  }
+  last.assign(W, -1);
+  for (int Y = H - 1; Y >= 0; --Y) {
+    const std::size_t row = static_cast<std::size_t>(Y) * W;
+    for (int X = 0; X < W; ++X) {
+      if (zero[row + X]) last[X] = Y;
+      if (last[X] >= 0 && last[X] - Y < gy[row + X]) {  // ties keep the lower row: deterministic
+        gy[row + X] = last[X] - Y;
+        if (with_nearest) ry[row + X] = last[X];
       }
     }
   }

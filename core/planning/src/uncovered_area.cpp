@@ -22,7 +22,10 @@ UncoveredArea classifyUncovered(const ConfigurationSpace& cs, const Mask& covere
   const double reach = cover_radius / cs.resolution + 0.5 + 1e-6;
   const DistanceField to_reachable = distanceTo(cs.reachable);
   const bool any_cspace = cs.cspace_cells > 0;
-  const DistanceField to_cspace = any_cspace ? distanceTo(cs.cspace) : DistanceField();
+  // One component (the usual case): the configuration space is the reachable part, same distances.
+  const bool one_component = cs.cspace_cells == cs.reachable_cells;
+  const DistanceField to_cspace = any_cspace && !one_component ? distanceTo(cs.cspace) : DistanceField();
+  const DistanceField& to_any = one_component ? to_reachable : to_cspace;
   for (int y = 0; y < cs.free.height; ++y) {
     for (int x = 0; x < cs.free.width; ++x) {
       if (!cs.free.on(x, y) || covered.on(x, y)) continue;
@@ -30,7 +33,7 @@ UncoveredArea classifyUncovered(const ConfigurationSpace& cs, const Mask& covere
         out.missed_reachable_m2 += cell_area;
       } else if (to_reachable.distance(static_cast<std::size_t>(y) * cs.free.width + x) <= reach) {
         out.missed_within_reach_m2 += cell_area;
-      } else if (any_cspace && to_cspace.distance(static_cast<std::size_t>(y) * cs.free.width + x) <= reach) {
+      } else if (any_cspace && to_any.distance(static_cast<std::size_t>(y) * cs.free.width + x) <= reach) {
         out.disconnected_m2 += cell_area;
       } else {
         out.too_narrow_m2 += cell_area;

@@ -183,13 +183,10 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   std::vector<Eigen::Vector2d> local;
   local.reserve(plan.path.size());
   for (const Eigen::Vector2d& p : plan.path) local.push_back(toLocal(p));
-  const PathCheck check = checkPath(cs, local);
+  Mask covered;
+  const PathCheck check = checkPath(cs, local, &covered);
   if (check.collisions > 0) return std::nullopt;
-  {
-    SweptDisc disc(cs.free.width, cs.free.height, cs.resolution, cs.radius);
-    disc.addPath(local, cs.free);
-    plan.uncovered = classifyUncovered(cs, disc.covered(), cs.radius);
-  }
+  plan.uncovered = classifyUncovered(cs, covered, cs.radius);
   plan.covered_fraction = check.covered_fraction;
   plan.collisions = check.collisions;
   plan.min_clearance_m = check.min_clearance_m;

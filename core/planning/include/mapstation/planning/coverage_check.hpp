@@ -41,7 +41,8 @@ constexpr double kBoundaryToleranceCells = 0.02;
 
 // Collisions count every cell a sample within kBoundaryToleranceCells of a grid line could fall in,
 // so a vertex on a cell corner next to an obstacle is a collision here as it is for the checker.
-PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vector2d>& path);
+// `covered` (optional) receives the cells the path covers (SweptDisc::covered).
+PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vector2d>& path, Mask* covered = nullptr);
 
 // Repairs vertices (local metres) that lie within kBoundaryToleranceCells of a grid line where a
 // cell they could be rounded into is too close to an obstacle (the checker's collision): each
