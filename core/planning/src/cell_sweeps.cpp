@@ -114,19 +114,22 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     // free space allows (with the rounded U-turns: the cost the tour search sees is the real one).
     // Each corner is judged on a window of the path; the whole sweep keeps the rounding only
     // when the time model drives it faster.
-    PathTiming timing = timePath(s.path, limits);
+    // pathTime: the same total as timePath without its per-vertex vectors (every variant is timed
+    // twice).
+    double time = pathTime(s.path, limits);
     if (spacing > 0.0) {
       std::vector<Eigen::Vector2d> round = s.path;
       if (roundCorners(round, nullptr, paths, limits).rounded > 0) {
-        PathTiming round_timing = timePath(round, limits);
-        if (round_timing.total_time < timing.total_time) {
+        const double round_time = pathTime(round, limits);
+        if (round_time < time) {
           s.path = std::move(round);
-          timing = std::move(round_timing);
+          time = round_time;
         }
       }
     }
-    s.time = timing.total_time;
-    s.length = timing.length;
+    s.time = time;
+    s.length = 0.0;
+    for (std::size_t i = 1; i < s.path.size(); ++i) s.length += (s.path[i] - s.path[i - 1]).norm();
     out.push_back(std::move(s));
   }
   return out;

@@ -142,37 +142,128 @@ WorkingGrid buildWorkingGrid(const geometry::OccupancyGrid& map, const Configura
   return wg;
 }
 
+namespace {
+
+// The bounding box of the free (not no-go) cells, in map cells.
+struct Box {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+};
+Box freeBox(const geometry::OccupancyGrid& map, const std::vector<std::uint8_t>& nogo) {
+  int x0 = map.width, y0 = map.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * map.width + x;
+      if (map.cells[i] != geometry::Occupancy::Free || (!nogo.empty() && nogo[i])) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+  }
+  if (x1 < 0) return {0, 0, map.width, map.height};  // no free cell: the map's own error
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+
+}  // namespace
+
 std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map, const std::vector<std::uint8_t>& nogo,
                                               const CoveragePlanOptions& options) {
   if (!options.working_grid || !options.validate().empty()) return std::nullopt;
   const int k = workingGridFactor(map.resolution, options.radius);
-  if (k <= 1) return std::nullopt;
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = threadCpuSeconds();
-  // Map frame <-> local metres (grid axes from the lower-left corner of cell (0, 0)); the working
-  // grid shares the origin, so one local frame serves both.
+  // Cropped to the free cells' bounding box: every cell outside it is an obstacle, as the grid's
+  // outside is, so the configuration space, its components (in the same raster order) and the
+  // uncovered area are the same cell for cell; the phases that scan the whole grid (distance
+  // transforms, decompositions, coverage masks) scan only the box. Only when it saves a tenth.
+  Box box = freeBox(map, nogo);
+  if (k <= 1) return std::nullopt;
+  const bool crop = static_cast<double>(box.w) * box.h <= 0.9 * static_cast<double>(map.width) * map.height;
+  if (!crop) box = {0, 0, map.width, map.height};
+  // On multiples of the working cell, so the working grid's cells are those of the whole map's.
+  if (crop) {
+    const int x1 = std::min(map.width, (box.x0 + box.w + k - 1) / k * k);
+    const int y1 = std::min(map.height, (box.y0 + box.h + k - 1) / k * k);
+    box.x0 -= box.x0 % k, box.y0 -= box.y0 % k;
+    box.w = x1 - box.x0, box.h = y1 - box.y0;
+  }
   const double c = std::cos(map.origin_yaw), s = std::sin(map.origin_yaw);
-  const auto toLocal = [&](const Eigen::Vector2d& p) {
+  const auto toLocal = [&](const Eigen::Vector2d& p) {  // map frame -> metres from the map's cell (0, 0)
     const Eigen::Vector2d d = p - Eigen::Vector2d(map.origin_x, map.origin_y);
     return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   };
-  std::optional<Eigen::Vector2d> start_local;
-  if (options.start) start_local = toLocal(*options.start);
-  // The map's own configuration space: the judge, and the errors a map that cannot be planned on
-  // gets (the same as without a working grid).
-  const ConfigurationSpace cs = buildConfigurationSpace(map, nogo, options.radius, start_local);
-  const WorkingGrid wg = buildWorkingGrid(map, cs, options.radius, k);
-  const double working_grid_s = threadCpuSeconds() - cpu_start;
+  if (options.start && crop) {
+    // A start outside the box is on no free cell: planned on the map, which says why it refuses.
+    const Eigen::Vector2d l = toLocal(*options.start) / map.resolution;
+    if (!(l.x() >= box.x0 && l.y() >= box.y0 && l.x() < box.x0 + box.w && l.y() < box.y0 + box.h)) return std::nullopt;
+  }
+  geometry::OccupancyGrid cropped;
+  std::vector<std::uint8_t> cropped_nogo;
+  if (crop) {
+    cropped = geometry::OccupancyGrid(box.w, box.h, map.resolution);
+    const double ox = box.x0 * map.resolution, oy = box.y0 * map.resolution;
+    cropped.origin_x = map.origin_x + c * ox - s * oy, cropped.origin_y = map.origin_y + s * ox + c * oy;
+    cropped.origin_yaw = map.origin_yaw;
+    if (!nogo.empty()) cropped_nogo.resize(cropped.cells.size());
+    for (int y = 0; y < box.h; ++y) {
+      for (int x = 0; x < box.w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y + box.y0) * map.width + x + box.x0;
+        cropped.cells[static_cast<std::size_t>(y) * box.w + x] = map.cells[i];
+        if (!nogo.empty()) cropped_nogo[static_cast<std::size_t>(y) * box.w + x] = nogo[i];
+      }
+    }
+  }
+  const geometry::OccupancyGrid& fine = crop ? cropped : map;
+  const std::vector<std::uint8_t>& fine_nogo = crop ? cropped_nogo : nogo;
 
   CoveragePlanOptions inner = options;
   inner.working_grid = false;
+  CoveragePlan plan;
+  // The decomposition's labels from the planning grid's cells to the map's (drawn over the map).
+  const auto labelsOnMap = [&](int planned_width) {
+    if (plan.decomposition.label.empty()) return;
+    std::vector<int> label(static_cast<std::size_t>(map.width) * map.height, -1);
+    std::fill(plan.decomposition.cell_size.begin(), plan.decomposition.cell_size.end(), 0);
+    for (int y = 0; y < box.h; ++y) {
+      for (int x = 0; x < box.w; ++x) {
+        const int l = plan.decomposition.label[static_cast<std::size_t>((y + box.y0) / k) * planned_width + (x + box.x0) / k];
+        label[static_cast<std::size_t>(y + box.y0) * map.width + x + box.x0] = l;
+        if (l >= 0 && static_cast<std::size_t>(l) < plan.decomposition.cell_size.size()) ++plan.decomposition.cell_size[l];
+      }
+    }
+    plan.decomposition.label = std::move(label);
+  };
+  const auto onMap = [&] {
+    plan.width = map.width, plan.height = map.height, plan.resolution = map.resolution;
+    plan.origin_x = map.origin_x, plan.origin_y = map.origin_y, plan.origin_yaw = map.origin_yaw;
+    plan.cpu_s = threadCpuSeconds() - cpu_start;
+    plan.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  // The map's own configuration space (cropped): the judge, and the errors a map that cannot be
+  // planned on gets (the same as without a working grid).
+  const auto toFine = [&](const Eigen::Vector2d& p) {
+    return Eigen::Vector2d(toLocal(p) - Eigen::Vector2d(box.x0, box.y0) * map.resolution);
+  };
+  std::optional<Eigen::Vector2d> start_local;
+  if (options.start) start_local = toFine(*options.start);
+  const ConfigurationSpace cs = buildConfigurationSpace(fine, fine_nogo, options.radius, start_local);
+  WorkingGrid wg = buildWorkingGrid(fine, cs, options.radius, k);
+  if (crop) {
+    // Planned on the working grid of the whole map: outside the box every working cell is an
+    // obstacle, as it is there, and the box lies on working cells, so the grid is that of the
+    // uncropped map cell for cell and the plan the same to the last bit.
+    geometry::OccupancyGrid whole((map.width + k - 1) / k, (map.height + k - 1) / k, wg.grid.resolution,
+                                  geometry::Occupancy::Unknown);
+    whole.origin_x = map.origin_x, whole.origin_y = map.origin_y, whole.origin_yaw = map.origin_yaw;
+    for (int y = 0; y < wg.grid.height; ++y)
+      for (int x = 0; x < wg.grid.width; ++x) whole.at(x + box.x0 / k, y + box.y0 / k) = wg.grid.at(x, y);
+    wg.grid = std::move(whole);
+  }
+  const double working_grid_s = threadCpuSeconds() - cpu_start;
   // The checker counts a cell covered within the radius plus half a cell of a marked cell: half a
   // working cell on the working grid, half a map cell on the map. Lanes the working grid spaces by
-  // its own count leave thin strips between them on the map (sim_nav2_warehouse: 98.6 % covered);
-  // the lanes close up by half that difference on each side (sim_nav2_warehouse 99.1 %, at about
-  // the time it took on the map; the full difference cost 7 % more time there for 0.1 % more).
-  inner.overlap = std::min(0.9, options.overlap + (wg.grid.resolution - map.resolution) / (4.0 * options.radius));
-  CoveragePlan plan;
+  // its own count leave thin strips between them on the map (sim_nav2_warehouse: 98.6 % covered).
+  // The lanes close up by two thirds of that difference, (R - r) / 3 per pair of neighbours:
+  // sim_nav2_warehouse 99.2 % in 3745 s (the map itself: 3857 s); by half of it 99.1 % in 3674 s,
+  // by all of it 99.8 % in 4051 s (0.85 of the naive lanes: too slow).
+  inner.overlap = std::min(0.9, options.overlap + (wg.grid.resolution - map.resolution) / (3.0 * options.radius));
   try {
     plan = planCoverage(wg.grid, {}, inner);
   } catch (const PlanningError&) {
@@ -182,7 +273,7 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   const double judge_start = threadCpuSeconds();
   std::vector<Eigen::Vector2d> local;
   local.reserve(plan.path.size());
-  for (const Eigen::Vector2d& p : plan.path) local.push_back(toLocal(p));
+  for (const Eigen::Vector2d& p : plan.path) local.push_back(toFine(p));
   Mask covered;
   const PathCheck check = checkPath(cs, local, &covered);
   if (check.collisions > 0) return std::nullopt;
@@ -194,25 +285,11 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   plan.free_area_m2 = cs.free.count() * cell_area;
   plan.cspace_area_m2 = cs.cspace_cells * cell_area;
   plan.reachable_area_m2 = cs.reachable_cells * cell_area;
-  // The decomposition's labels in map cells (drawn over the map).
-  if (!plan.decomposition.label.empty()) {
-    std::vector<int> label(static_cast<std::size_t>(map.width) * map.height, -1);
-    std::fill(plan.decomposition.cell_size.begin(), plan.decomposition.cell_size.end(), 0);
-    for (int y = 0; y < map.height; ++y) {
-      for (int x = 0; x < map.width; ++x) {
-        const int l = plan.decomposition.label[static_cast<std::size_t>(y / k) * wg.grid.width + x / k];
-        label[static_cast<std::size_t>(y) * map.width + x] = l;
-        if (l >= 0 && static_cast<std::size_t>(l) < plan.decomposition.cell_size.size()) ++plan.decomposition.cell_size[l];
-      }
-    }
-    plan.decomposition.label = std::move(label);
-  }
-  plan.width = map.width, plan.height = map.height, plan.resolution = map.resolution;
+  labelsOnMap(wg.grid.width);
   plan.working_resolution = wg.grid.resolution;
   plan.timings.insert(plan.timings.begin(), {"working grid", working_grid_s});
   plan.timings.emplace_back("checks on the map", threadCpuSeconds() - judge_start);
-  plan.cpu_s = threadCpuSeconds() - cpu_start;
-  plan.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  onMap();
   return plan;
 }
 

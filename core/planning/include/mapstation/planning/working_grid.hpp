@@ -44,11 +44,14 @@ struct WorkingGrid {
 WorkingGrid buildWorkingGrid(const geometry::OccupancyGrid& map, const ConfigurationSpace& map_cs, double radius,
                              int factor);
 
-// planCoverage's front end for fine maps: with options.working_grid and a factor above 1, plans on
-// the working grid and returns that plan judged on `map` (collisions, coverage, clearance and the
-// uncovered area on the map's configuration space; grid geometry and decomposition labels in map
-// cells; covered_before_fill_in stays the working grid's figure). Returns nullopt to plan on the
-// map itself: a coarse enough map, a start the working grid has no room for, or a plan that would
+// planCoverage's front end for fine maps: with options.working_grid and a factor above 1, plans
+// on the working grid and returns that plan judged on `map` (collisions, coverage, clearance and
+// the uncovered area on the map's configuration space; covered_before_fill_in stays the working
+// grid's figure; grid geometry and decomposition labels in map cells). The map's configuration
+// space (the judge) and the working grid are built on the bounding box of the free cells, on
+// working-cell boundaries, when that saves a tenth of the cells: the same cells as on the whole
+// map, so the same plan. Returns nullopt to plan on the map itself: a coarse enough map, a start
+// outside the free cells' box or one the working grid has no room for, or a plan that would
 // collide on the map (none seen on the benchmark maps; the fallback keeps the guarantee).
 // Throws what planCoverage throws for a map that cannot be planned on.
 std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map, const std::vector<std::uint8_t>& nogo,
