@@ -25,7 +25,7 @@ double angularDistance(double a, double b) {
 
 }  // namespace
 
-Polygonization polygonize(const Mask& region, double tolerance_cells) {
+Polygonization polygonize(const Mask& region, double tolerance_cells, bool rasterize) {
   Polygonization out;
   cv::Mat m(region.height, region.width, CV_8U);
   for (int y = 0; y < region.height; ++y) {
@@ -39,15 +39,18 @@ Polygonization polygonize(const Mask& region, double tolerance_cells) {
     cv::approxPolyDP(contours[i], simplified[i], tolerance_cells, true);
     out.vertices += simplified[i].size();
   }
-  cv::Mat raster(region.height, region.width, CV_8U, cv::Scalar(0));
   // RETR_CCOMP: top-level contours are outer boundaries, their children the holes.
   for (std::size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] >= 0) continue;
     PolygonWithHoles poly;
     poly.outer = toPoints(simplified[i]);
-    cv::fillPoly(raster, std::vector<std::vector<cv::Point>>{simplified[i]}, cv::Scalar(255));
     for (int c = hierarchy[i][2]; c >= 0; c = hierarchy[c][0]) poly.holes.push_back(toPoints(simplified[c]));
     out.polygons.push_back(std::move(poly));
+  }
+  if (!rasterize) return out;
+  cv::Mat raster(region.height, region.width, CV_8U, cv::Scalar(0));
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] < 0) cv::fillPoly(raster, std::vector<std::vector<cv::Point>>{simplified[i]}, cv::Scalar(255));
   }
   for (std::size_t i = 0; i < contours.size(); ++i) {
     if (hierarchy[i][3] < 0) continue;

@@ -40,7 +40,7 @@ std::vector<double> cellEdgeDirections(const std::vector<Eigen::Vector2i>& pixel
   for (const auto& p : pixels) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
   Mask m(x1 - x0 + 3, y1 - y0 + 3);  // a free border so the outline is closed
   for (const auto& p : pixels) m.at(p.x() - x0 + 1, p.y() - y0 + 1) = 1;
-  return dominantDirections(polygonize(m, 1.5), 2);
+  return dominantDirections(polygonize(m, 1.5, false), 2);  // the outline only, not rasterized again
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ struct Polygonization {
 };
 
 // `tolerance_cells` is the Douglas-Peucker tolerance; 1.5 cells removes 1-cell staircases.
-Polygonization polygonize(const Mask& region, double tolerance_cells = 1.5);
+// Without `rasterize` the simplified mask is left empty (the outlines alone, for their directions).
+Polygonization polygonize(const Mask& region, double tolerance_cells = 1.5, bool rasterize = true);
 
 // `shape` with its small holes filled: every 4-connected part outside the shape that does not
 // touch the grid border and has at most `max_cells` cells. A small obstacle then no longer makes
