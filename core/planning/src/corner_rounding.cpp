@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mapstation::planning {
 namespace {
@@ -31,6 +32,7 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
   if (last == 0 || last > n) last = n;
   const bool with_flags = flags && flags->size() == n;
   const double sharp = limits.sharp_turn_deg * M_PI / 180.0;
+  const double tan_sharp = sharp < M_PI / 2.0 ? std::tan(sharp) : std::numeric_limits<double>::infinity();
   const double chord_turn = std::min(o.max_chord_turn_deg, 0.9 * limits.sharp_turn_deg) * M_PI / 180.0;
   // Beyond this radius the curve is driven at v_max: a larger one only cuts more of the corner.
   const double r_full_speed = limits.v_max * limits.v_max / limits.a_max;
@@ -73,7 +75,13 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
   std::vector<Vec> best_arc, arc, corner_pts;
   while (k + 1 < m) {
     const bool in_range = orig[k] >= first && orig[k] < last;
-    const double turn0 = turnAt(k);
+    // Most vertices (the chords of curves, straight lane pieces) turn clearly less than the sharp
+    // angle: told so without the arctangent (a relative margin far beyond its rounding), which
+    // decides only the vertices near or above it, as before.
+    const Vec in = p[k] - p[k - 1], out_dir = p[k + 1] - p[k];
+    const double dot = in.dot(out_dir);
+    const bool surely_gentle = dot > 0.0 && std::abs(cross(in, out_dir)) < dot * tan_sharp * (1.0 - 1e-6);
+    const double turn0 = in_range && !surely_gentle ? turnAt(k) : 0.0;
     bool done = false;
     if (in_range && std::abs(turn0) > sharp) {
       const int max_j = std::min<int>(o.max_merged_vertices - 1, static_cast<int>(m) - 2 - static_cast<int>(k));
