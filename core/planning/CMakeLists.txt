@@ -5,6 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_library(mapstation_planning STATIC
   src/time_model.cpp
+  src/grid_distance.cpp
   src/configuration_space.cpp
   src/polygonization.cpp
   src/boustrophedon_decomposition.cpp
@@ -16,6 +17,7 @@ add_library(mapstation_planning STATIC
   src/gtsp_memetic.cpp
   src/coverage_check.cpp
   src/uncovered_area.cpp
+  src/working_grid.cpp
   src/coverage_planner.cpp
   src/plan_output.cpp
   src/transfer_estimator.cpp
