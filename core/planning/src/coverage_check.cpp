@@ -76,9 +76,9 @@ PathCheck checkPath(const ConfigurationSpace& cs, const std::vector<Eigen::Vecto
   disc.addPath(path, cs.reachable);
   out.reachable_cells = cs.reachable_cells;
   for (std::size_t i = 0; i < cs.reachable.v.size(); ++i) out.covered_cells += cs.reachable.v[i] && disc.covered().v[i];
-  if (covered) *covered = disc.covered();
   out.covered_fraction = out.reachable_cells ? static_cast<double>(out.covered_cells) / out.reachable_cells : 0.0;
   out.covered_area_m2 = out.covered_cells * cs.resolution * cs.resolution;
+  if (covered) *covered = disc.covered();
   // Collision, the checker's convention: a sample (half a cell apart) whose cell lies outside the
   // grid or closer than the radius less one cell (the tolerance) to a non-free cell centre.
   const double r_cells = cs.radius / cs.resolution;
