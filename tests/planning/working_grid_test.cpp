@@ -154,8 +154,11 @@ TEST(WorkingGrid, AMapMostlyUnknownIsPlannedOnItsFreeBox) {
   EXPECT_NEAR(plan.covered_fraction, check.covered_fraction, 1e-9);
   EXPECT_NEAR(plan.reachable_area_m2, fine.reachable_cells * map.resolution * map.resolution, 1e-9);
   // Every labelled cell is a reachable one (labels landed where the cells are).
-  for (std::size_t i = 0; i < map.cells.size(); ++i)
-    if (plan.decomposition.label[i] >= 0) ASSERT_EQ(map.cells[i], Occupancy::Free) << i;
+  for (std::size_t i = 0; i < map.cells.size(); ++i) {
+    if (plan.decomposition.label[i] >= 0) {
+      ASSERT_EQ(map.cells[i], Occupancy::Free) << i;
+    }
+  }
 }
 
 TEST(WorkingGrid, ACoarseMapIsPlannedAsItIs) {
