@@ -317,24 +317,31 @@ TEST(GuiOverlays, ACorruptSessionFileOffersItsBackupAndWritesNothingUntilSaved) 
   EXPECT_EQ(session::loadSession(dir).name, "gui test");
 }
 
+// A GUI that accepts the session's first loop and autosaves it, then closes without saving: the
+// folder holds an autosave that the next open offers to recover. Returns that loop.
+session::LoopId autosaveAnAcceptedLoop(const fs::path& dir) {
+  const session::LoopId loop = session::loadSession(dir).loop_closures.front().id;
+  PanelDriver d;
+  d.open(dir, View::Map);
+  d.app->state().autosave_seconds = 0.f;
+  EXPECT_TRUE(d.click("loops/row/" + std::to_string(loop)));
+  EXPECT_TRUE(d.click("loops/accept"));
+  EXPECT_EQ(d.app->session().findLoop(loop)->status, session::LoopStatus::Accepted);
+  d.frames(1);
+  d.app->autosaver().wait();
+  d.frames(1);
+  EXPECT_TRUE(fs::exists(dir / session::kAutosaveFileName));
+  return loop;
+}
+
 // Two prompts at once (found by the soak, seed 2): an autosave's recover prompt still open when
 // another open finds session.json unreadable beside its backup. ImGui keeps one popup per level,
 // so the two modals used to replace each other every frame and a click landed on either; now the
 // backup prompt waits until the recover prompt is answered, and each one's buttons work.
 TEST(GuiOverlays, TwoPromptsAtOnceAreShownOneAfterTheOther) {
   const auto dir = plannedSession("overlays_two_prompts");
-  const session::LoopId loop = session::loadSession(dir).loop_closures.front().id;
-  {
-    PanelDriver d;
-    d.open(dir, View::Map);
-    d.app->state().autosave_seconds = 0.f;
-    ASSERT_TRUE(d.click("loops/row/" + std::to_string(loop)));
-    ASSERT_TRUE(d.click("loops/accept"));
-    d.frames(1);
-    d.app->autosaver().wait();
-    d.frames(1);
-    ASSERT_TRUE(fs::exists(dir / session::kAutosaveFileName));
-  }
+  autosaveAnAcceptedLoop(dir);
+  ASSERT_FALSE(::testing::Test::HasFailure());
   PanelDriver r;
   r.open(dir, View::Map);
   ASSERT_TRUE(r.app->state().recover_prompt);
@@ -369,19 +376,8 @@ TEST(GuiOverlays, TwoPromptsAtOnceAreShownOneAfterTheOther) {
 
 TEST(GuiOverlays, AfterRecoverTheHeaderSaysUnsavedAndUndoGoesBackToTheSavedSession) {
   const auto dir = plannedSession("overlays_recover");
-  const session::LoopId loop = session::loadSession(dir).loop_closures.front().id;
-  {
-    PanelDriver d;
-    d.open(dir, View::Map);
-    d.app->state().autosave_seconds = 0.f;
-    ASSERT_TRUE(d.click("loops/row/" + std::to_string(loop)));
-    ASSERT_TRUE(d.click("loops/accept"));
-    ASSERT_EQ(d.app->session().findLoop(loop)->status, session::LoopStatus::Accepted);
-    d.frames(1);
-    d.app->autosaver().wait();
-    d.frames(1);
-    ASSERT_TRUE(fs::exists(dir / session::kAutosaveFileName));
-  }
+  const session::LoopId loop = autosaveAnAcceptedLoop(dir);
+  ASSERT_FALSE(::testing::Test::HasFailure());
   PanelDriver r;
   r.open(dir, View::Map);
   ASSERT_TRUE(r.app->state().recover_prompt);

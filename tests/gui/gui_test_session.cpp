@@ -1,5 +1,7 @@
 #include "gui_test_session.hpp"
 
+#include "mapstation/geometry/occupancy_grid.hpp"
+#include "mapstation/io/grid_map_io.hpp"
 #include "mapstation/io/point_cloud_io.hpp"
 
 namespace mapstation::test {
@@ -62,6 +64,17 @@ session::Session makeGuiTestSession(const std::filesystem::path& folder, int sca
   change(s);
   session::saveSession(s, folder);
   return s;
+}
+
+void addRoomGridAndQuickPlan(const std::filesystem::path& folder, session::Session& s) {
+  geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);
+  for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
+  for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
+  grid.origin_x = -1.0;
+  grid.origin_y = -2.5;
+  io::writeGridMap(folder / "map.yaml", grid);
+  s.grid_map = "map.yaml";
+  s.settings["plan"] = {{"time_limit", 0.5}, {"radius", 0.3}};
 }
 
 }  // namespace mapstation::test

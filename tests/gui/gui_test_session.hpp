@@ -15,5 +15,8 @@ session::Session makeGuiTestSession(const std::filesystem::path& folder, int sca
 // written beside it) and saved again. Returns the saved session.
 session::Session makeGuiTestSession(const std::filesystem::path& folder, int scans, int loops,
                                     const std::function<void(session::Session&)>& change);
+// For a `change`: an 8 x 5 m room with walls around written as `folder`/map.yaml (0.1 m cells,
+// origin (-1, -2.5), the test scans inside), the session's grid, and a quick plan setting.
+void addRoomGridAndQuickPlan(const std::filesystem::path& folder, session::Session& s);
 
 }  // namespace mapstation::test

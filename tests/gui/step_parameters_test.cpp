@@ -246,14 +246,7 @@ TEST(StepParameters, PoseGraphAndPlanPanelsShowTheLastRunAsATableToo) {
   test::makeGuiTestSession(dir, 5, 0, [&dir](session::Session& s) {
     for (auto& scan : s.scans) scan.odometry->translation().y() = scan.id % 2 ? 0.8 : 0.0;
     s.settings["posegraph"] = {{"init", "poses"}};
-    geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);
-    for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
-    for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
-    grid.origin_x = -1.0;
-    grid.origin_y = -2.5;
-    io::writeGridMap(dir / "map.yaml", grid);
-    s.grid_map = "map.yaml";
-    s.settings["plan"] = {{"time_limit", 0.5}, {"radius", 0.3}};
+    test::addRoomGridAndQuickPlan(dir, s);
   });
   Driver d;
   ASSERT_TRUE(d.app->openSession(dir));

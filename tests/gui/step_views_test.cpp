@@ -209,14 +209,7 @@ TEST(StepViews, PlanMotionFollowsTheTimeModel) {
 std::filesystem::path plannedSession(const std::string& name) {
   const auto dir = test::freshTempDir(name);
   test::makeGuiTestSession(dir, 3, 0, [&dir](session::Session& s) {
-    geometry::OccupancyGrid grid(80, 50, 0.1, geometry::Occupancy::Free);
-    for (int x = 0; x < grid.width; ++x) grid.at(x, 0) = grid.at(x, grid.height - 1) = geometry::Occupancy::Occupied;
-    for (int y = 0; y < grid.height; ++y) grid.at(0, y) = grid.at(grid.width - 1, y) = geometry::Occupancy::Occupied;
-    grid.origin_x = -1.0;
-    grid.origin_y = -2.5;
-    io::writeGridMap(dir / "map.yaml", grid);
-    s.grid_map = "map.yaml";
-    s.settings["plan"] = {{"time_limit", 0.5}, {"radius", 0.3}};
+    test::addRoomGridAndQuickPlan(dir, s);
   });
   return dir;
 }
