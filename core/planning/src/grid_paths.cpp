@@ -175,13 +175,18 @@ int CoarseDistances::nodeOf(const Eigen::Vector2d& p) const {
   return y * w_ + x;
 }
 
-std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources, float cutoff_m) const {
-  std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
-  const bool cut = std::isfinite(cutoff_m);
-  // Entries (d, cell) packed as one 64-bit key (d >= 0: the integer order is the pair order, and
-  // no entry is pushed twice), the cheaper comparison of the same Dijkstra.
-  std::vector<std::uint64_t> open;
-  open.reserve(1024);
+namespace {
+
+// The coarse Dijkstra of both queries: 8-connected over `passable` (w x h cells of cell_m), from
+// the cells in `sources`, until the nearest open entry is cutoff_m away; `set(n, d)` stores a
+// cell's distance in `dist` (which starts +inf where nothing was set). Entries (d, cell) are packed
+// as one 64-bit key (d >= 0: the integer order is the pair order), the cheaper comparison of the
+// same search.
+template <class Set>
+void coarseDijkstra(const std::vector<int>& sources, float cutoff_m, int w, int h, double cell_m,
+                    const std::vector<std::uint8_t>& passable, const std::vector<float>& dist,
+                    std::vector<std::uint64_t>& open, Set set) {
+  open.clear();
   const std::greater<std::uint64_t> later;
   const auto push = [&](float d, int cell) {
     std::uint32_t bits;
@@ -189,11 +194,10 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
     open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
     std::push_heap(open.begin(), open.end(), later);
   };
-  for (const auto& s : sources) {
-    const int n = nodeOf(s);
-    if (n >= 0 && dist[n] > 0.f) dist[n] = 0.f, push(0.f, n);
+  for (const int n : sources) {
+    if (n >= 0 && dist[n] > 0.f) set(n, 0.f), push(0.f, n);
   }
-  const float diag = static_cast<float>(cell_m_ * M_SQRT2), straight = static_cast<float>(cell_m_);
+  const float diag = static_cast<float>(cell_m * M_SQRT2), straight = static_cast<float>(cell_m);
   while (!open.empty()) {
     std::pop_heap(open.begin(), open.end(), later);
     const std::uint64_t key = open.back();
@@ -204,18 +208,29 @@ std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vecto
     std::memcpy(&d, &bits, sizeof d);
     if (d > dist[idx]) continue;
     if (d >= cutoff_m) break;
-    const int x = idx % w_, y = idx / w_;
+    const int x = idx % w, y = idx / w;
     for (int k = 0; k < 9; ++k) {
       const int dx = k % 3 - 1, dy = k / 3 - 1;
       const int nx = x + dx, ny = y + dy;
-      if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w_ || ny >= h_) continue;
-      const int n = ny * w_ + nx;
-      if (!passable_[n]) continue;
+      if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+      const int n = ny * w + nx;
+      if (!passable[n]) continue;
       const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
-      if (nd < dist[n]) dist[n] = nd, push(nd, n);
+      if (nd < dist[n]) set(n, nd), push(nd, n);
     }
   }
-  if (cut) {
+}
+
+}  // namespace
+
+std::vector<float> CoarseDistances::distancesFrom(const std::vector<Eigen::Vector2d>& sources, float cutoff_m) const {
+  std::vector<float> dist(passable_.size(), std::numeric_limits<float>::infinity());
+  std::vector<int> cells;
+  for (const auto& s : sources) cells.push_back(nodeOf(s));
+  std::vector<std::uint64_t> open;
+  open.reserve(1024);
+  coarseDijkstra(cells, cutoff_m, w_, h_, cell_m_, passable_, dist, open, [&dist](int n, float d) { dist[n] = d; });
+  if (std::isfinite(cutoff_m)) {
     // Cells the search did not settle are at least cutoff_m away (or unreachable: any lower
     // bound holds for those).
     for (float& d : dist) d = std::min(d, cutoff_m);
@@ -229,49 +244,20 @@ void CoarseDistances::distancesAt(const std::vector<Eigen::Vector2d>& sources, f
   if (scratch_.size() != passable_.size()) scratch_.assign(passable_.size(), kInfF);
   std::vector<float>& dist = scratch_;
   written_.clear();
-  // The Dijkstra of distancesFrom, step for step (the same pops in the same order: the same values).
-  std::vector<std::uint64_t>& open = open_;
-  open.clear();
-  const std::greater<std::uint64_t> later;
-  const auto push = [&](float d, int cell) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &d, sizeof bits);
-    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
-    std::push_heap(open.begin(), open.end(), later);
-  };
-  const auto set = [&](int n, float d) {
+  std::vector<int> cells;
+  for (const auto& s : sources) cells.push_back(nodeOf(s));
+  // The search of distancesFrom, step for step (the same pops in the same order: the same
+  // values), remembering the cells it wrote so that the scratch is reset cheaply.
+  coarseDijkstra(cells, cutoff_m, w_, h_, cell_m_, passable_, dist, open_, [&](int n, float d) {
     if (dist[n] == kInfF) written_.push_back(n);
     dist[n] = d;
-  };
-  for (const auto& s : sources) {
-    const int n = nodeOf(s);
-    if (n >= 0 && dist[n] > 0.f) set(n, 0.f), push(0.f, n);
-  }
-  const float diag = static_cast<float>(cell_m_ * M_SQRT2), straight = static_cast<float>(cell_m_);
-  while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), later);
-    const std::uint64_t key = open.back();
-    open.pop_back();
-    const int idx = static_cast<int>(key & 0xffffffffu);
-    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
-    float d;
-    std::memcpy(&d, &bits, sizeof d);
-    if (d > dist[idx]) continue;
-    if (d >= cutoff_m) break;
-    const int x = idx % w_, y = idx / w_;
-    for (int k = 0; k < 9; ++k) {
-      const int dx = k % 3 - 1, dy = k / 3 - 1;
-      const int nx = x + dx, ny = y + dy;
-      if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w_ || ny >= h_) continue;
-      const int n = ny * w_ + nx;
-      if (!passable_[n]) continue;
-      const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
-      if (nd < dist[n]) set(n, nd), push(nd, n);
-    }
-  }
+  });
   const bool cut = std::isfinite(cutoff_m);
   for (std::size_t i = 0; i < targets.size(); ++i) {
-    if (targets[i] < 0) { out[i] = 0.f; continue; }
+    if (targets[i] < 0) {
+      out[i] = 0.f;
+      continue;
+    }
     const float d = dist[targets[i]];
     out[i] = cut ? std::min(d, cutoff_m) : d;
   }
