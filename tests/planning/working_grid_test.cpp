@@ -120,23 +120,23 @@ TEST(WorkingGrid, PlanOnAFineMapStaysInTheMapsFreeSpaceAndCoversIt) {
   for (std::size_t i = 0; i < plan.path.size(); ++i) ASSERT_EQ(again.path[i], plan.path[i]);
 }
 
-// A fine map inside a wide unknown margin (most of the grid): the judge and the working grid are
-// built on the free cells' box, the plan still lies in the map's free space, covers it, and is
-// reported in the whole map's cells.
-TEST(WorkingGrid, AMapMostlyUnknownIsPlannedOnItsFreeBox) {
+// A fine map inside a wide unknown margin (most of the grid), the hall placed (dx, dy) map cells
+// in: the plan lies in the map's free space, covers 99 % of it or more, and is reported in the
+// whole map's cells. Returns the plan.
+CoveragePlan planHallInUnknownMargin(int dx, int dy) {
   const OccupancyGrid hall = fineHall();
   OccupancyGrid map(hall.width + 401, hall.height + 333, hall.resolution, Occupancy::Unknown);
   map.origin_x = 3.0, map.origin_y = -7.0, map.origin_yaw = 0.3;
   for (int y = 0; y < hall.height; ++y)
-    for (int x = 0; x < hall.width; ++x) map.at(x + 211, y + 97) = hall.at(x, y);
+    for (int x = 0; x < hall.width; ++x) map.at(x + dx, y + dy) = hall.at(x, y);
   CoveragePlanOptions options;
   options.tour_generations = 40;
   const CoveragePlan plan = planCoverage(map, {}, options);
-  EXPECT_DOUBLE_EQ(plan.working_resolution, 0.04);
   EXPECT_EQ(plan.width, map.width);
   EXPECT_EQ(plan.height, map.height);
   EXPECT_DOUBLE_EQ(plan.origin_x, map.origin_x);
-  ASSERT_EQ(plan.decomposition.label.size(), map.cells.size());
+  EXPECT_EQ(plan.decomposition.label.size(), map.cells.size());
+  if (plan.decomposition.label.size() != map.cells.size()) return plan;
   EXPECT_EQ(plan.decomposition.label[0], -1);
   const ConfigurationSpace fine = buildConfigurationSpace(map, {}, options.radius, std::nullopt);
   const double c = std::cos(map.origin_yaw), s = std::sin(map.origin_yaw);
@@ -147,18 +147,27 @@ TEST(WorkingGrid, AMapMostlyUnknownIsPlannedOnItsFreeBox) {
   }
   const PathCheck check = checkPath(fine, local);
   EXPECT_EQ(check.collisions, 0u);
-  // Placed an odd number of map cells off the working cells, this small hall is covered 98.7 %:
-  // short of the 99 % (which the benchmark maps meet, lowest 99.2 %); aligned as in the
-  // test above, 99 % and more. The working grid's lanes leave thin strips on the map there.
-  EXPECT_GE(check.covered_fraction, 0.985);
+  EXPECT_GE(check.covered_fraction, 0.99);
   EXPECT_NEAR(plan.covered_fraction, check.covered_fraction, 1e-9);
   EXPECT_NEAR(plan.reachable_area_m2, fine.reachable_cells * map.resolution * map.resolution, 1e-9);
   // Every labelled cell is a reachable one (labels landed where the cells are).
+  std::size_t labelled_not_free = 0;
   for (std::size_t i = 0; i < map.cells.size(); ++i) {
-    if (plan.decomposition.label[i] >= 0) {
-      ASSERT_EQ(map.cells[i], Occupancy::Free) << i;
-    }
+    if (plan.decomposition.label[i] >= 0 && map.cells[i] != Occupancy::Free) ++labelled_not_free;
   }
+  EXPECT_EQ(labelled_not_free, 0u);
+  return plan;
+}
+
+TEST(WorkingGrid, AMapMostlyUnknownIsPlannedOnItsFreeBox) {
+  // Placed an even number of map cells in, on the working cells: the working grid's plan.
+  EXPECT_DOUBLE_EQ(planHallInUnknownMargin(210, 96).working_resolution, 0.04);
+}
+
+TEST(WorkingGrid, APlanThatWouldCoverUnder99PercentOfTheMapIsMadeOnTheMap) {
+  // Placed an odd number of map cells in, the working grid's lanes leave thin strips on the map
+  // (98.7 % covered): the map itself is planned, and covers 99 % and more.
+  EXPECT_DOUBLE_EQ(planHallInUnknownMargin(211, 97).working_resolution, 0.0);
 }
 
 TEST(WorkingGrid, ACoarseMapIsPlannedAsItIs) {

@@ -11,6 +11,10 @@
 #include "mapstation/planning/uncovered_area.hpp"
 
 namespace mapstation::planning {
+
+// The least coverage on the map a working-grid plan may have; below it the map is planned itself.
+constexpr double kWorkingGridCoverageFloor = 0.99;
+
 namespace {
 
 double threadCpuSeconds() {
@@ -277,6 +281,10 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   Mask covered;
   const PathCheck check = checkPath(cs, local, &covered);
   if (check.collisions > 0) return std::nullopt;
+  // The working grid's coarser count can leave thin strips on the map (a hall placed an odd number
+  // of map cells off the working cells: 98.7 %). Under the 99 % that issue 21 asks for, the map
+  // itself is planned: slower, never less covered for the speed.
+  if (check.covered_fraction < kWorkingGridCoverageFloor) return std::nullopt;
   plan.uncovered = classifyUncovered(cs, covered, cs.radius);
   plan.covered_fraction = check.covered_fraction;
   plan.collisions = check.collisions;

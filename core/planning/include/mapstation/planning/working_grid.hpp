@@ -51,8 +51,9 @@ WorkingGrid buildWorkingGrid(const geometry::OccupancyGrid& map, const Configura
 // space (the judge) and the working grid are built on the bounding box of the free cells, on
 // working-cell boundaries, when that saves a tenth of the cells: the same cells as on the whole
 // map, so the same plan. Returns nullopt to plan on the map itself: a coarse enough map, a start
-// outside the free cells' box or one the working grid has no room for, or a plan that would
-// collide on the map (none seen on the benchmark maps; the fallback keeps the guarantee).
+// outside the free cells' box or one the working grid has no room for, a plan that would
+// collide on the map (none seen on the benchmark maps; the fallback keeps the guarantee), or one
+// that would cover under 99 % of the map (a hall an odd number of map cells off the working cells).
 // Throws what planCoverage throws for a map that cannot be planned on.
 std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map, const std::vector<std::uint8_t>& nogo,
                                               const CoveragePlanOptions& options);
