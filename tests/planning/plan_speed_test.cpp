@@ -72,6 +72,13 @@ TEST(PlanSpeed, SlacksAreValidated) {
   EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
 }
 
+// The same coverage time and the same path, point for point.
+void expectSamePlan(const CoveragePlan& a, const CoveragePlan& b) {
+  EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+}
+
 TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
   MAPSTATION_SHARED_DATA_OR_SKIP(yaml, "gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml");
   const geometry::OccupancyGrid g = io::readGridMap(yaml);
@@ -84,9 +91,7 @@ TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
   // of four before cluttered textbook decompositions were left out, textbook_cell_ratio).
   EXPECT_EQ(b.decompositions_completed, b.decompositions_tried);
   EXPECT_LT(a.decompositions_completed, b.decompositions_completed);
-  EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
-  ASSERT_EQ(a.path.size(), b.path.size());
-  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+  expectSamePlan(a, b);
 }
 
 TEST(PlanSpeed, CoarseDistancesAtTargetsAreTheFieldsValues) {
@@ -124,9 +129,7 @@ TEST(PlanSpeed, ClutteredTextbookDecompositionsAreLeftOut) {
   const CoveragePlan a = planCoverage(g, {}, ratio), b = planCoverage(g, {}, all);
   EXPECT_EQ(b.decompositions_tried, 4u);
   EXPECT_EQ(a.decompositions_tried, 3u);
-  EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
-  ASSERT_EQ(a.path.size(), b.path.size());
-  for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+  expectSamePlan(a, b);
   CoveragePlanOptions bad;
   bad.textbook_cell_ratio = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
