@@ -17,6 +17,7 @@ add_library(mapstation_planning STATIC
   src/gtsp_memetic.cpp
   src/coverage_check.cpp
   src/uncovered_area.cpp
+  src/free_box.cpp
   src/working_grid.cpp
   src/coverage_planner.cpp
   src/plan_output.cpp

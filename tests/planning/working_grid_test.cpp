@@ -123,7 +123,7 @@ TEST(WorkingGrid, PlanOnAFineMapStaysInTheMapsFreeSpaceAndCoversIt) {
 // A fine map inside a wide unknown margin (most of the grid), the hall placed (dx, dy) map cells
 // in: the plan lies in the map's free space, covers 99 % of it or more, and is reported in the
 // whole map's cells. Returns the plan.
-CoveragePlan planHallInUnknownMargin(int dx, int dy) {
+CoveragePlan planHallInUnknownMargin(int dx, int dy, double coverage_floor = CoveragePlanOptions{}.working_grid_coverage_floor) {
   const OccupancyGrid hall = fineHall();
   OccupancyGrid map(hall.width + 401, hall.height + 333, hall.resolution, Occupancy::Unknown);
   map.origin_x = 3.0, map.origin_y = -7.0, map.origin_yaw = 0.3;
@@ -131,6 +131,7 @@ CoveragePlan planHallInUnknownMargin(int dx, int dy) {
     for (int x = 0; x < hall.width; ++x) map.at(x + dx, y + dy) = hall.at(x, y);
   CoveragePlanOptions options;
   options.tour_generations = 40;
+  options.working_grid_coverage_floor = coverage_floor;
   const CoveragePlan plan = planCoverage(map, {}, options);
   EXPECT_EQ(plan.width, map.width);
   EXPECT_EQ(plan.height, map.height);
@@ -164,10 +165,11 @@ TEST(WorkingGrid, AMapMostlyUnknownIsPlannedOnItsFreeBox) {
   EXPECT_DOUBLE_EQ(planHallInUnknownMargin(210, 96).working_resolution, 0.04);
 }
 
-TEST(WorkingGrid, APlanThatWouldCoverUnder99PercentOfTheMapIsMadeOnTheMap) {
-  // Placed an odd number of map cells in, the working grid's lanes leave thin strips on the map
-  // (98.7 % covered): the map itself is planned, and covers 99 % and more.
-  EXPECT_DOUBLE_EQ(planHallInUnknownMargin(211, 97).working_resolution, 0.0);
+TEST(WorkingGrid, APlanUnderTheCoverageFloorIsMadeOnTheMap) {
+  // The working grid's lanes may leave thin strips on the map (its coverage count is half a
+  // working cell, the map's half a map cell): here it covers 99.2 % of the map. With the floor
+  // above that, the map itself is planned, and covers 99 % and more.
+  EXPECT_DOUBLE_EQ(planHallInUnknownMargin(211, 97, 0.995).working_resolution, 0.0);
 }
 
 TEST(WorkingGrid, ACoarseMapIsPlannedAsItIs) {

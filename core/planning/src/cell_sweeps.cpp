@@ -1,5 +1,6 @@
 #include "mapstation/planning/cell_sweeps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -61,7 +62,7 @@ bool roundedUTurn(std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& pre
 }  // namespace
 
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
-                                 double spacing, std::size_t max_link_expansions) {
+                                 double spacing, std::size_t max_link_expansions, RampedUTurns* turns) {
   std::vector<Sweep> out;
   if (lanes.lanes.empty()) return out;
   const int n = static_cast<int>(lanes.lanes.size());
@@ -79,8 +80,28 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     links.push_back({{a, b}, paths.connect(a, b, max_link_expansions)});
     return links.back().second;
   };
-  RampedUTurns ramped(limits);
+  std::optional<RampedUTurns> own;
+  RampedUTurns& ramped = turns ? *turns : own.emplace(limits);
+  // Two of the four variants are the other two driven backwards: with an even number of lanes
+  // 1 is 0 reversed and 3 is 2 reversed, with an odd number 3 is 0 and 2 is 1. A reversed path
+  // takes the same time (the time model, like the checker's, is the same both ways: braking
+  // mirrors accelerating) and covers the same cells, and its turns and links are the same
+  // curves, so those two are not built again (half of the sweep generation).
+  const auto reverseOf = [n](int variant) {
+    if (n % 2 == 0) return variant == 1 ? 0 : variant == 3 ? 2 : -1;
+    return variant == 3 ? 0 : variant == 2 ? 1 : -1;
+  };
+  std::vector<int> built(4, -1);  // variant -> index in `out`
   for (int variant = 0; variant < 4; ++variant) {
+    if (const int twin = reverseOf(variant); twin >= 0) {
+      if (built[twin] < 0) continue;  // its twin has no path either
+      Sweep s = out[built[twin]];
+      s.variant = variant;
+      std::reverse(s.path.begin(), s.path.end());
+      built[variant] = static_cast<int>(out.size());
+      out.push_back(std::move(s));
+      continue;
+    }
     const bool reverse_order = variant & 1;
     const bool first_backwards = variant & 2;
     Sweep s;
@@ -130,6 +151,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     s.time = time;
     s.length = 0.0;
     for (std::size_t i = 1; i < s.path.size(); ++i) s.length += (s.path[i] - s.path[i - 1]).norm();
+    built[variant] = static_cast<int>(out.size());
     out.push_back(std::move(s));
   }
   return out;

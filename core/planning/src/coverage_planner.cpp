@@ -16,6 +16,7 @@
 #include "mapstation/planning/plan_output.hpp"
 #include "mapstation/planning/polygonization.hpp"
 #include "mapstation/planning/working_grid.hpp"  // working grid (issue 21)
+#include "free_box.hpp"
 #include "sweep_candidates.hpp"
 #include "transfer_estimator.hpp"
 
@@ -144,6 +145,42 @@ std::vector<Vec> naiveLanes(const ConfigurationSpace& cs, GridPaths& paths, doub
 
 }  // namespace
 
+CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
+                          const CoveragePlanOptions& options);
+
+namespace {
+
+// planCoverage's front end: the map cropped to its free cells' box (free_box.hpp: the same
+// configuration space cell for cell) when that saves a tenth of the cells, the plan's grid
+// geometry and decomposition labels put back on the map. nullopt: plan on the map as it is.
+std::optional<CoveragePlan> planOnFreeBox(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
+                                          const CoveragePlanOptions& options) {
+  if (!options.crop_to_free_box) return std::nullopt;
+  const auto t_all = Clock::now();
+  const double cpu_start = threadCpuSeconds();
+  const GridBox box = freeBox(grid, nogo);
+  if (static_cast<double>(box.w) * box.h > 0.9 * static_cast<double>(grid.width) * grid.height) return std::nullopt;
+  if (options.start) {
+    const Vec l = Frame(grid).toLocal(*options.start) / grid.resolution;
+    if (!box.contains(l.x(), l.y())) return std::nullopt;  // on no free cell: the map's own error
+  }
+  CoveragePlanOptions inner = options;
+  inner.crop_to_free_box = false;
+  const geometry::OccupancyGrid cropped = cropGrid(grid, box);
+  const std::vector<std::uint8_t> cropped_nogo = cropMask(nogo, grid.width, box);
+  const double crop_s = cpuSince(cpu_start);
+  CoveragePlan plan = planCoverage(cropped, cropped_nogo, inner);
+  plan.decomposition.label = uncropLabels(plan.decomposition.label, box, grid.width, grid.height);
+  plan.width = grid.width, plan.height = grid.height, plan.resolution = grid.resolution;
+  plan.origin_x = grid.origin_x, plan.origin_y = grid.origin_y, plan.origin_yaw = grid.origin_yaw;
+  plan.timings.insert(plan.timings.begin(), {"crop to the free cells", crop_s});
+  plan.cpu_s = threadCpuSeconds() - cpu_start;
+  plan.runtime_s = seconds(t_all);
+  return plan;
+}
+
+}  // namespace
+
 const char* plannerVariantName(PlannerVariant v) {
   switch (v) {
     case PlannerVariant::Full: return "full";
@@ -174,6 +211,8 @@ std::string CoveragePlanOptions::validate() const {
   if (!(small_obstacle_lane_areas >= 0.0) || !std::isfinite(small_obstacle_lane_areas))
     return "small_obstacle_lane_areas must be >= 0";
   if (!std::isfinite(sweep_keep_slack)) return "sweep_keep_slack must be a number (negative: keep all)";
+  if (!(working_grid_coverage_floor >= 0.0 && working_grid_coverage_floor <= 1.0))
+    return "working_grid_coverage_floor must be within [0, 1]";
   return {};
 }
 
@@ -202,6 +241,7 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument(problem);
   // Working grid (issue 21, fine maps; working_grid.hpp): planned on a coarser grid, judged on this one.
   if (auto on_working_grid = planOnWorkingGrid(grid, nogo, options)) return std::move(*on_working_grid);
+  if (auto on_box = planOnFreeBox(grid, nogo, options)) return std::move(*on_box);
   const auto t_all = Clock::now();
   const double cpu_start = threadCpuSeconds();
   CoveragePlan plan;
@@ -214,12 +254,23 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   double t = threadCpuSeconds();
   std::optional<Vec> start_local;
   if (options.start) start_local = frame.toLocal(*options.start);
-  const ConfigurationSpace cs = buildConfigurationSpace(grid, nogo, options.radius, start_local);
-  plan.start_snapped = cs.start_snapped;
+  const ConfigurationSpace map_cs = buildConfigurationSpace(grid, nogo, options.radius, start_local);
+  plan.start_snapped = map_cs.start_snapped;
   const double cell_area = grid.resolution * grid.resolution;
-  plan.free_area_m2 = cs.free.count() * cell_area;
-  plan.cspace_area_m2 = cs.cspace_cells * cell_area;
-  plan.reachable_area_m2 = cs.reachable_cells * cell_area;
+  plan.free_area_m2 = map_cs.free.count() * cell_area;
+  plan.cspace_area_m2 = map_cs.cspace_cells * cell_area;
+  plan.reachable_area_m2 = map_cs.reachable_cells * cell_area;
+  // Planned on the box of the reachable cells (free_box.hpp) when that saves a tenth of the cells:
+  // free specks and rooms the robot cannot reach may lie far from the part it covers, and the
+  // phases below scan and allocate their whole grid. Two cells of margin: nothing is reachable
+  // beyond it. The path comes back into the map's frame for the checks, made on the whole map.
+  const GridBox reach_box = reachableBox(map_cs, 2);
+  const bool reach_crop =
+      static_cast<double>(reach_box.w) * reach_box.h <= 0.9 * static_cast<double>(grid.width) * grid.height;
+  ConfigurationSpace cropped_cs;
+  if (reach_crop) cropped_cs = cropConfigurationSpace(map_cs, reach_box);
+  const ConfigurationSpace& cs = reach_crop ? cropped_cs : map_cs;
+  const Vec crop_offset = reach_crop ? Vec(Vec(reach_box.x0, reach_box.y0) * grid.resolution) : Vec(Vec::Zero());
   phase("configuration space", t);
 
   const double spacing = 2.0 * options.radius * (1.0 - options.overlap);
@@ -541,10 +592,14 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   }
 
   t = threadCpuSeconds();
+  if (reach_crop) {
+    for (Vec& p : path) p += crop_offset;
+    plan.decomposition.label = uncropLabels(plan.decomposition.label, reach_box, grid.width, grid.height);
+  }
   // Fill-in and transfer vertices may sit on cell corners (lane ends clipping a corner): keep
   // those next to an obstacle off the grid lines so the written, rounded path lies in the cells
   // checked here.
-  moveOffCellBoundaries(path, cs, cs.start && !cs.start_snapped ? 1 : 0);
+  moveOffCellBoundaries(path, map_cs, map_cs.start && !map_cs.start_snapped ? 1 : 0);
   phase("off cell boundaries", t);
 
   t = threadCpuSeconds();
@@ -556,8 +611,8 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   }
   const PathTiming timing = timePath(plan.path, options.limits);
   Mask covered;
-  const PathCheck check = checkPath(cs, path, &covered);
-  plan.uncovered = classifyUncovered(cs, covered, cs.radius);
+  const PathCheck check = checkPath(map_cs, path, &covered);
+  plan.uncovered = classifyUncovered(map_cs, covered, map_cs.radius);
   phase("checks", t);
   plan.coverage_time_s = timing.total_time;
   plan.length_m = timing.length;

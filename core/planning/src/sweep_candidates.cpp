@@ -51,6 +51,7 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
+  RampedUTurns turns(limits);  // every cell's lanes have the same spacing: the same few shapes
   for (int c = 0; c < d.cell_count; ++c) {
     if (pixels[c].empty()) continue;
     const auto inside = [&](int x, int y) {
@@ -84,7 +85,7 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       // locally: a link that needs a long search around an obstacle drops the variant (such
       // searches were most of the sweep generation's time on cluttered maps).
       for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0,
-                                    natural ? 0 : kMaxLinkExpansions)) {
+                                    natural ? 0 : kMaxLinkExpansions, &turns)) {
         if (s.time < best_time) best_time = s.time, best_angle = angle;
         candidates.push_back(std::move(s));
       }

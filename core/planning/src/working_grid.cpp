@@ -6,14 +6,12 @@
 #include <ctime>
 #include <limits>
 
+#include "free_box.hpp"
 #include "grid_distance.hpp"
 #include "mapstation/planning/coverage_check.hpp"
 #include "mapstation/planning/uncovered_area.hpp"
 
 namespace mapstation::planning {
-
-// The least coverage on the map a working-grid plan may have; below it the map is planned itself.
-constexpr double kWorkingGridCoverageFloor = 0.99;
 
 namespace {
 
@@ -146,26 +144,6 @@ WorkingGrid buildWorkingGrid(const geometry::OccupancyGrid& map, const Configura
   return wg;
 }
 
-namespace {
-
-// The bounding box of the free (not no-go) cells, in map cells.
-struct Box {
-  int x0 = 0, y0 = 0, w = 0, h = 0;
-};
-Box freeBox(const geometry::OccupancyGrid& map, const std::vector<std::uint8_t>& nogo) {
-  int x0 = map.width, y0 = map.height, x1 = -1, y1 = -1;
-  for (int y = 0; y < map.height; ++y) {
-    for (int x = 0; x < map.width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * map.width + x;
-      if (map.cells[i] != geometry::Occupancy::Free || (!nogo.empty() && nogo[i])) continue;
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-    }
-  }
-  if (x1 < 0) return {0, 0, map.width, map.height};  // no free cell: the map's own error
-  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
-}
-
-}  // namespace
 
 std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map, const std::vector<std::uint8_t>& nogo,
                                               const CoveragePlanOptions& options) {
@@ -177,7 +155,7 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   // outside is, so the configuration space, its components (in the same raster order) and the
   // uncovered area are the same cell for cell; the phases that scan the whole grid (distance
   // transforms, decompositions, coverage masks) scan only the box. Only when it saves a tenth.
-  Box box = freeBox(map, nogo);
+  GridBox box = freeBox(map, nogo);
   if (k <= 1) return std::nullopt;
   const bool crop = static_cast<double>(box.w) * box.h <= 0.9 * static_cast<double>(map.width) * map.height;
   if (!crop) box = {0, 0, map.width, map.height};
@@ -196,23 +174,13 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   if (options.start && crop) {
     // A start outside the box is on no free cell: planned on the map, which says why it refuses.
     const Eigen::Vector2d l = toLocal(*options.start) / map.resolution;
-    if (!(l.x() >= box.x0 && l.y() >= box.y0 && l.x() < box.x0 + box.w && l.y() < box.y0 + box.h)) return std::nullopt;
+    if (!box.contains(l.x(), l.y())) return std::nullopt;
   }
   geometry::OccupancyGrid cropped;
   std::vector<std::uint8_t> cropped_nogo;
   if (crop) {
-    cropped = geometry::OccupancyGrid(box.w, box.h, map.resolution);
-    const double ox = box.x0 * map.resolution, oy = box.y0 * map.resolution;
-    cropped.origin_x = map.origin_x + c * ox - s * oy, cropped.origin_y = map.origin_y + s * ox + c * oy;
-    cropped.origin_yaw = map.origin_yaw;
-    if (!nogo.empty()) cropped_nogo.resize(cropped.cells.size());
-    for (int y = 0; y < box.h; ++y) {
-      for (int x = 0; x < box.w; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y + box.y0) * map.width + x + box.x0;
-        cropped.cells[static_cast<std::size_t>(y) * box.w + x] = map.cells[i];
-        if (!nogo.empty()) cropped_nogo[static_cast<std::size_t>(y) * box.w + x] = nogo[i];
-      }
-    }
+    cropped = cropGrid(map, box);
+    cropped_nogo = cropMask(nogo, map.width, box);
   }
   const geometry::OccupancyGrid& fine = crop ? cropped : map;
   const std::vector<std::uint8_t>& fine_nogo = crop ? cropped_nogo : nogo;
@@ -284,7 +252,7 @@ std::optional<CoveragePlan> planOnWorkingGrid(const geometry::OccupancyGrid& map
   // The working grid's coarser count can leave thin strips on the map (a hall placed an odd number
   // of map cells off the working cells: 98.7 %). Under the 99 % that issue 21 asks for, the map
   // itself is planned: slower, never less covered for the speed.
-  if (check.covered_fraction < kWorkingGridCoverageFloor) return std::nullopt;
+  if (check.covered_fraction < options.working_grid_coverage_floor) return std::nullopt;
   plan.uncovered = classifyUncovered(cs, covered, cs.radius);
   plan.covered_fraction = check.covered_fraction;
   plan.collisions = check.collisions;

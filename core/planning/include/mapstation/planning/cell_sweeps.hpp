@@ -11,6 +11,7 @@
 
 #include "mapstation/planning/configuration_space.hpp"
 #include "mapstation/planning/grid_paths.hpp"
+#include "mapstation/planning/ramped_uturn.hpp"
 #include "mapstation/planning/time_model.hpp"
 
 namespace mapstation::planning {
@@ -43,9 +44,11 @@ struct Sweep {
 // ends, braking inside the curve), else by a half circle beyond the lane ends, where the free
 // space allows, and the other sharp corners are rounded (corner_rounding.hpp). With
 // max_link_expansions > 0 a variant whose run-to-run link is not found within that many grid
-// cells of search is left out.
+// cells of search is left out. `turns` (made for `limits`; none: a cache of this call's own) keeps
+// the U-turn shapes for the next call.
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
-                                 double spacing = 0.0, std::size_t max_link_expansions = 0);
+                                 double spacing = 0.0, std::size_t max_link_expansions = 0,
+                                 RampedUTurns* turns = nullptr);
 
 }  // namespace mapstation::planning
 

@@ -85,6 +85,13 @@ struct CoveragePlanOptions {
   // Working grid (issue 21, fine maps; working_grid.hpp): a map finer than a quarter of the radius
   // is planned on a coarser grid built conservatively from it and judged on it.
   bool working_grid = true;
+  // The least coverage on the map a working-grid plan may have; below it the map itself is planned
+  // (slower, never less covered for the speed).
+  double working_grid_coverage_floor = 0.99;
+  // Planned on the bounding box of the free cells (issue 21: most real maps are mostly unknown
+  // around the floor, and every phase scans or allocates the whole grid) when that saves a tenth
+  // of the cells; the plan says so in map cells, as if planned on the whole map.
+  bool crop_to_free_box = true;
   std::string validate() const;
 };
 

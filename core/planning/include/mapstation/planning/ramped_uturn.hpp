@@ -34,7 +34,8 @@ struct RampedUTurnShape {
 };
 RampedUTurnShape rampedUTurnShape(double gap, const KinematicLimits& limits, const RampedUTurnOptions& options = {});
 
-// The shapes of one sweep's turns, by gap (the lanes of a cell share one spacing).
+// The shapes of the turns of many sweeps, by gap (the lanes of a plan share one spacing): each is
+// a bisection over the entry radius, made once.
 class RampedUTurns {
  public:
   explicit RampedUTurns(const KinematicLimits& limits, RampedUTurnOptions options = {})
