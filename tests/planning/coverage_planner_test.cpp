@@ -267,6 +267,59 @@ TEST(CoveragePlanner, SameSeedSamePlan) {
   EXPECT_EQ(a.coverage_time_s, b.coverage_time_s);
 }
 
+TEST(CoveragePlanner, AMapMostlyUnknownIsPlannedOnTheBoxOfWhatTheRobotReaches) {
+  // A room with pillars in a wide unknown margin (the free cells' box: a tenth of the grid), and a
+  // free speck and a closed-off room far from it (the reachable cells' box: a part of that box).
+  // Planned on the boxes, reported on the map: the same areas, uncovered figures and coverage as
+  // the plan on the whole grid, labels in the map's cells. Not the same plan to the bit: the
+  // decomposition's rotated sample lattice starts at the grid's corner, so the cells shift by a
+  // fraction of a grid cell (measured: 123.2 s on the boxes, 120.0 s on the whole grid).
+  auto g = blankGrid(700, 500, 0.05, Occupancy::Unknown);
+  g.origin_x = -4.0, g.origin_y = 2.5, g.origin_yaw = 0.2;
+  fillRect(g, 300, 200, 300 + 150, 200 + 110, Occupancy::Occupied);
+  fillRect(g, 305, 205, 300 + 145, 200 + 105, Occupancy::Free);
+  fillRect(g, 340, 230, 360, 250, Occupancy::Occupied);
+  fillRect(g, 400, 260, 420, 290, Occupancy::Occupied);
+  fillRect(g, 520, 380, 560, 420, Occupancy::Free);  // the closed-off room
+  fillRect(g, 250, 150, 252, 152, Occupancy::Free);  // a speck
+  CoveragePlanOptions whole = quick();
+  whole.crop_to_free_box = false;
+  CoveragePlanOptions boxed = quick();
+  const CoveragePlan a = planCoverage(g, {}, whole);
+  const CoveragePlan b = planCoverage(g, {}, boxed);
+  for (const CoveragePlan* p : {&a, &b}) {
+    EXPECT_EQ(p->collisions, 0u);
+    EXPECT_GE(p->covered_fraction, 0.99);
+    EXPECT_EQ(p->width, g.width);
+    EXPECT_EQ(p->height, g.height);
+    EXPECT_DOUBLE_EQ(p->origin_x, g.origin_x);
+    ASSERT_EQ(p->decomposition.label.size(), g.cells.size());
+    std::size_t labelled_not_free = 0, labelled = 0;
+    for (std::size_t i = 0; i < g.cells.size(); ++i) {
+      labelled += p->decomposition.label[i] >= 0;
+      labelled_not_free += p->decomposition.label[i] >= 0 && g.cells[i] != Occupancy::Free;
+    }
+    EXPECT_EQ(labelled_not_free, 0u);
+    EXPECT_GT(labelled, 0u);
+  }
+  // The whole-grid plan checked on itself; the boxed one's figures match it.
+  EXPECT_DOUBLE_EQ(b.reachable_area_m2, a.reachable_area_m2);
+  EXPECT_DOUBLE_EQ(b.free_area_m2, a.free_area_m2);
+  EXPECT_DOUBLE_EQ(b.cspace_area_m2, a.cspace_area_m2);
+  EXPECT_NEAR(b.uncovered.disconnected_m2, a.uncovered.disconnected_m2, 1e-9);
+  EXPECT_NEAR(b.uncovered.too_narrow_m2, a.uncovered.too_narrow_m2, 1e-9);
+  EXPECT_GT(b.uncovered.disconnected_m2 + b.uncovered.too_narrow_m2, 40 * 40 * 0.05 * 0.05);
+  EXPECT_NEAR(b.coverage_time_s, a.coverage_time_s, 0.05 * a.coverage_time_s);
+  bool cropped = false;
+  for (const auto& [name, s] : b.timings) cropped |= name == "crop to the free cells";
+  EXPECT_TRUE(cropped);
+  for (const auto& [name, s] : a.timings) EXPECT_NE(name, "crop to the free cells");
+  // A start outside every free cell is refused as on the whole map.
+  CoveragePlanOptions outside = boxed;
+  outside.start = Eigen::Vector2d(g.origin_x + 0.3, g.origin_y + 0.3);
+  EXPECT_THROW(planCoverage(g, {}, outside), PlanningError);
+}
+
 TEST(CoveragePlanner, FullIsNoSlowerThanItsBaselinesOnARoomWithPillars) {
   auto g = blankGrid(200, 120);
   fillRect(g, 5, 5, 195, 115, Occupancy::Free);

@@ -127,5 +127,45 @@ TEST(RampedUTurn, LanesEndingAtTheWallsOfARoomTurnWithoutAStop) {
   }
 }
 
+TEST(RampedUTurn, TwoOfTheFourVariantsAreTheOtherTwoDrivenBackwards) {
+  // 12 lanes (even): variant 1 is variant 0 reversed, 3 is 2 reversed; 11 lanes (odd): 3 is 0
+  // reversed, 2 is 1 reversed. Same time (the time model is the same both ways), same length.
+  for (const int width : {130, 120}) {
+    auto g = test::blankGrid(width, 90);
+    test::fillRect(g, 5, 5, width - 5, 85, geometry::Occupancy::Free);
+    const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, std::nullopt);
+    std::vector<Eigen::Vector2i> pixels;
+    for (int y = 0; y < cs.reachable.height; ++y)
+      for (int x = 0; x < cs.reachable.width; ++x)
+        if (cs.reachable.on(x, y)) pixels.emplace_back(x, y);
+    const CellLanes lanes =
+        computeLanes(pixels, [&](int x, int y) { return cs.reachable.on(x, y); }, M_PI / 2.0, 0.5, cs.resolution);
+    const bool even = lanes.lanes.size() % 2 == 0;
+    EXPECT_EQ(lanes.lanes.size(), width == 130 ? 12u : 11u);
+    GridPaths paths(cs.reachable, cs.resolution);
+    const KinematicLimits limits;
+    const std::vector<Sweep> sweeps = sweepVariants(0, lanes, paths, limits, 0.5);
+    ASSERT_EQ(sweeps.size(), 4u);
+    const auto byVariant = [&](int v) -> const Sweep& {
+      for (const Sweep& s : sweeps)
+        if (s.variant == v) return s;
+      ADD_FAILURE() << "no variant " << v;
+      return sweeps.front();
+    };
+    for (const auto& [twin, of] : even ? std::vector<std::pair<int, int>>{{1, 0}, {3, 2}}
+                                       : std::vector<std::pair<int, int>>{{3, 0}, {2, 1}}) {
+      const Sweep& a = byVariant(twin);
+      const Sweep& b = byVariant(of);
+      ASSERT_EQ(a.path.size(), b.path.size()) << width;
+      for (std::size_t k = 0; k < a.path.size(); ++k) ASSERT_EQ(a.path[k], b.path[b.path.size() - 1 - k]);
+      EXPECT_DOUBLE_EQ(a.time, b.time);
+      EXPECT_NEAR(timePath(a.path, limits).total_time, a.time, 1e-9 * a.time);
+      EXPECT_DOUBLE_EQ(a.length, b.length);
+    }
+    // The other two differ: they start at the other side of the cell.
+    EXPECT_NE(byVariant(0).path.front(), byVariant(even ? 2 : 1).path.front());
+  }
+}
+
 }  // namespace
 }  // namespace mapstation::planning

@@ -143,12 +143,9 @@ std::vector<Vec> naiveLanes(const ConfigurationSpace& cs, GridPaths& paths, doub
   return path;
 }
 
-}  // namespace
-
-CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
-                          const CoveragePlanOptions& options);
-
-namespace {
+// The planner itself, on the grid as it is given (planCoverage's front ends crop or coarsen it).
+CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
+                        const CoveragePlanOptions& options);
 
 // planCoverage's front end: the map cropped to its free cells' box (free_box.hpp: the same
 // configuration space cell for cell) when that saves a tenth of the cells, the plan's grid
@@ -164,12 +161,10 @@ std::optional<CoveragePlan> planOnFreeBox(const geometry::OccupancyGrid& grid, c
     const Vec l = Frame(grid).toLocal(*options.start) / grid.resolution;
     if (!box.contains(l.x(), l.y())) return std::nullopt;  // on no free cell: the map's own error
   }
-  CoveragePlanOptions inner = options;
-  inner.crop_to_free_box = false;
   const geometry::OccupancyGrid cropped = cropGrid(grid, box);
   const std::vector<std::uint8_t> cropped_nogo = cropMask(nogo, grid.width, box);
   const double crop_s = cpuSince(cpu_start);
-  CoveragePlan plan = planCoverage(cropped, cropped_nogo, inner);
+  CoveragePlan plan = planOnGrid(cropped, cropped_nogo, options);
   plan.decomposition.label = uncropLabels(plan.decomposition.label, box, grid.width, grid.height);
   plan.width = grid.width, plan.height = grid.height, plan.resolution = grid.resolution;
   plan.origin_x = grid.origin_x, plan.origin_y = grid.origin_y, plan.origin_yaw = grid.origin_yaw;
@@ -242,6 +237,13 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   // Working grid (issue 21, fine maps; working_grid.hpp): planned on a coarser grid, judged on this one.
   if (auto on_working_grid = planOnWorkingGrid(grid, nogo, options)) return std::move(*on_working_grid);
   if (auto on_box = planOnFreeBox(grid, nogo, options)) return std::move(*on_box);
+  return planOnGrid(grid, nogo, options);
+}
+
+namespace {
+
+CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
+                        const CoveragePlanOptions& options) {
   const auto t_all = Clock::now();
   const double cpu_start = threadCpuSeconds();
   CoveragePlan plan;
@@ -265,8 +267,8 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   // phases below scan and allocate their whole grid. Two cells of margin: nothing is reachable
   // beyond it. The path comes back into the map's frame for the checks, made on the whole map.
   const GridBox reach_box = reachableBox(map_cs, 2);
-  const bool reach_crop =
-      static_cast<double>(reach_box.w) * reach_box.h <= 0.9 * static_cast<double>(grid.width) * grid.height;
+  const bool reach_crop = options.crop_to_free_box && static_cast<double>(reach_box.w) * reach_box.h <=
+                                                         0.9 * static_cast<double>(grid.width) * grid.height;
   ConfigurationSpace cropped_cs;
   if (reach_crop) cropped_cs = cropConfigurationSpace(map_cs, reach_box);
   const ConfigurationSpace& cs = reach_crop ? cropped_cs : map_cs;
@@ -630,4 +632,5 @@ CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector
   return plan;
 }
 
+}  // namespace
 }  // namespace mapstation::planning

@@ -88,9 +88,10 @@ struct CoveragePlanOptions {
   // The least coverage on the map a working-grid plan may have; below it the map itself is planned
   // (slower, never less covered for the speed).
   double working_grid_coverage_floor = 0.99;
-  // Planned on the bounding box of the free cells (issue 21: most real maps are mostly unknown
-  // around the floor, and every phase scans or allocates the whole grid) when that saves a tenth
-  // of the cells; the plan says so in map cells, as if planned on the whole map.
+  // Planned on the bounding box of the free cells, then on that of the reachable ones (issue 21:
+  // most real maps are mostly unknown around the floor, free specks and rooms the robot cannot
+  // reach lie far from the rest, and every phase scans or allocates the whole grid), each when it
+  // saves a tenth of the cells; the plan is reported on the map as if planned on the whole of it.
   bool crop_to_free_box = true;
   std::string validate() const;
 };
