@@ -10,6 +10,7 @@ add_library(mapstation_planning STATIC
   src/polygonization.cpp
   src/boustrophedon_decomposition.cpp
   src/grid_paths.cpp
+  src/grid_jump_search.cpp
   src/corner_rounding.cpp
   src/ramped_uturn.cpp
   src/cell_sweeps.cpp

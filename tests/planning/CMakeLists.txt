@@ -12,6 +12,7 @@ mapstation_add_test(planning_tests
     ramped_uturn_test.cpp
     plan_speed_test.cpp
     working_grid_test.cpp
+    grid_paths_test.cpp
   LIBS mapstation_planning mapstation_io)
 
 if(MAPSTATION_BUILD_BENCHMARKS)

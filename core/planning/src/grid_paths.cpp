@@ -31,12 +31,28 @@ bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b
 
 std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                                     std::size_t max_expansions) {
+  const Eigen::Vector2i ca(static_cast<int>(std::floor(a.x() / res_)), static_cast<int>(std::floor(a.y() / res_)));
+  const Eigen::Vector2i cb(static_cast<int>(std::floor(b.x() / res_)), static_cast<int>(std::floor(b.y() / res_)));
+  const auto grid_cells = cellPath(ca, cb, max_expansions);
+  if (!grid_cells) return std::nullopt;
+  std::vector<Eigen::Vector2d> cells;
+  cells.reserve(grid_cells->size());
+  for (const auto& c : *grid_cells) cells.emplace_back((c.x() + 0.5) * res_, (c.y() + 0.5) * res_);
+  return pulledTight(std::move(cells), a, b);
+}
+
+std::optional<std::vector<Eigen::Vector2i>> GridPaths::cellPath(const Eigen::Vector2i& from, const Eigen::Vector2i& to,
+                                                                std::size_t max_expansions) {
   ++searches_;
   const int w = passable_.width, hgt = passable_.height;
   const std::uint8_t* pass = passable_.v.data();
-  const int ax = static_cast<int>(std::floor(a.x() / res_)), ay = static_cast<int>(std::floor(a.y() / res_));
-  const int bx = static_cast<int>(std::floor(b.x() / res_)), by = static_cast<int>(std::floor(b.y() / res_));
+  const int ax = from.x(), ay = from.y(), bx = to.x(), by = to.y();
   if (!passable_.on(ax, ay) || !passable_.on(bx, by)) return std::nullopt;
+  std::vector<Eigen::Vector2i> cells;
+  if (max_expansions == 0) {
+    if (!jumpSearch(ax, ay, bx, by, cells)) return std::nullopt;
+    return cells;
+  }
   if (++current_ == 0) {
     std::fill(stamp_.get(), stamp_.get() + cells_, 0u);
     current_ = 1;
@@ -104,9 +120,13 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   }
   expansions_ += expanded;
   if (!found) return std::nullopt;
-  std::vector<Eigen::Vector2d> cells;
-  for (int idx = goal; idx >= 0; idx = parent_[idx]) cells.emplace_back((idx % w + 0.5) * res_, (idx / w + 0.5) * res_);
+  for (int idx = goal; idx >= 0; idx = parent_[idx]) cells.emplace_back(idx % w, idx / w);
   std::reverse(cells.begin(), cells.end());
+  return cells;
+}
+
+std::vector<Eigen::Vector2d> GridPaths::pulledTight(std::vector<Eigen::Vector2d> cells, const Eigen::Vector2d& a,
+                                                    const Eigen::Vector2d& b) const {
   cells.front() = a;
   cells.back() = b;
   // String pulling: from each kept vertex, go as far along the grid path as the line of sight allows.

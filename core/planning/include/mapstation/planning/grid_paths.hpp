@@ -31,9 +31,15 @@ class GridPaths {
   // True when every cell the segment a-b touches is passable.
   bool lineOfSight(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
   // Shortest path a -> b (both included), nullopt when b cannot be reached from a, or (with
-  // max_expansions > 0) not within that many expanded grid cells.
+  // max_expansions > 0) not within that many expanded grid cells. Without a limit the search is a
+  // jump point search (grid_jump_search.cpp), with one an A*: paths of the same length.
   std::optional<std::vector<Eigen::Vector2d>> shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                            std::size_t max_expansions = 0);
+  // The cells of a shortest 8-connected path (no corner cutting) between two grid cells, both
+  // included, each a step from the one before; nullopt as for shortestPath. It is what
+  // shortestPath pulls tight.
+  std::optional<std::vector<Eigen::Vector2i>> cellPath(const Eigen::Vector2i& from, const Eigen::Vector2i& to,
+                                                       std::size_t max_expansions = 0);
   // The straight segment when it is free, else shortestPath (remembered: the same query again
   // costs a lookup).
   std::optional<std::vector<Eigen::Vector2d>> connect(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
@@ -44,9 +50,17 @@ class GridPaths {
   std::optional<std::vector<Eigen::Vector2d>> connectCached(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 
   std::size_t searches() const { return searches_; }
-  std::size_t expansions() const { return expansions_; }  // grid cells expanded by all searches
+  // Grid cells expanded (A*) or scanned (jump point search) by all searches.
+  std::size_t expansions() const { return expansions_; }
 
  private:
+  // Jump point search from cell (sx, sy) to (gx, gy): every cell of a shortest path into `cells`.
+  bool jumpSearch(int sx, int sy, int gx, int gy, std::vector<Eigen::Vector2i>& cells);
+  // The cell centres of a grid path from a to b (its ends replaced by a and b), string-pulled:
+  // from each kept vertex as far along the path as the line of sight allows.
+  std::vector<Eigen::Vector2d> pulledTight(std::vector<Eigen::Vector2d> cells, const Eigen::Vector2d& a,
+                                           const Eigen::Vector2d& b) const;
+
   const Mask& passable_;
   double res_;
   struct FreeDeleter {
