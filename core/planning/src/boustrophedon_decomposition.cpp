@@ -27,20 +27,21 @@ int findRoot(std::vector<int>& parent, int i) {
 
 }  // namespace
 
-Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells,
-                        bool continue_cells) {
-  Decomposition d;
-  d.angle = angle;
-  const int w = region.width, h = region.height;
+SweepColumns sweepColumns(const Mask& shape, double angle) {
+  SweepColumns sc;
+  sc.angle = angle;
+  const int w = shape.width, h = shape.height;
   // Rotation by alpha maps the lane direction onto +y (the image columns).
   const double alpha = M_PI / 2.0 - angle;
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  sc.ca = std::cos(alpha), sc.sa = std::sin(alpha);
+  const double ca = sc.ca, sa = sc.sa;
   double qminx = 1e300, qminy = 1e300, qmaxx = -1e300, qmaxy = -1e300;
   for (const auto& [cx, cy] : {std::pair<double, double>{0, 0}, {double(w), 0}, {0, double(h)}, {double(w), double(h)}}) {
     const double qx = ca * cx - sa * cy, qy = sa * cx + ca * cy;
     qminx = std::min(qminx, qx), qmaxx = std::max(qmaxx, qx);
     qminy = std::min(qminy, qy), qmaxy = std::max(qmaxy, qy);
   }
+  sc.qminx = qminx, sc.qminy = qminy;
   const int cols = static_cast<int>(std::ceil(qmaxx - qminx)) + 1;
   const int rows = static_cast<int>(std::ceil(qmaxy - qminy)) + 1;
   const auto sample = [&](int i, int j) {
@@ -48,6 +49,39 @@ Decomposition decompose(const Mask& shape, const Mask& region, double angle, std
     const double cx = ca * qx + sa * qy, cy = -sa * qx + ca * qy;
     return shape.on(static_cast<int>(std::floor(cx)), static_cast<int>(std::floor(cy)));
   };
+  sc.intervals.resize(cols);
+  for (int i = 0; i < cols; ++i) {
+    auto& cur = sc.intervals[i];
+    for (int j = 0; j < rows;) {
+      if (!sample(i, j)) { ++j; continue; }
+      const int lo = j;
+      while (j < rows && sample(i, j)) ++j;
+      // A column running along a rasterized edge alternates in and out every cell or two: close
+      // such gaps (real obstacles in the configuration space are at least two radii wide).
+      if (!cur.empty() && lo - cur.back().second - 1 <= kMaxJaggedGap) {
+        cur.back().second = j - 1;
+      } else {
+        cur.emplace_back(lo, j - 1);
+      }
+    }
+    cur.erase(std::remove_if(cur.begin(), cur.end(),
+                             [](const std::pair<int, int>& iv) { return iv.second - iv.first + 1 < kMinInterval; }),
+              cur.end());
+  }
+  return sc;
+}
+
+Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells,
+                        bool continue_cells) {
+  return decompose(sweepColumns(shape, angle), region, min_cell_cells, continue_cells);
+}
+
+Decomposition decompose(const SweepColumns& sc, const Mask& region, std::size_t min_cell_cells, bool continue_cells) {
+  Decomposition d;
+  d.angle = sc.angle;
+  const int w = region.width, h = region.height;
+  const double ca = sc.ca, sa = sc.sa, qminx = sc.qminx, qminy = sc.qminy;
+  const int cols = static_cast<int>(sc.intervals.size());
 
   std::vector<std::vector<Interval>> columns(cols);
   std::vector<int> parent;
@@ -55,20 +89,8 @@ Decomposition decompose(const Mask& shape, const Mask& region, double angle, std
   std::set<std::pair<int, int>> edges;
   for (int i = 0; i < cols; ++i) {
     std::vector<Interval> cur;
-    for (int j = 0; j < rows;) {
-      if (!sample(i, j)) { ++j; continue; }
-      const int lo = j;
-      while (j < rows && sample(i, j)) ++j;
-      // A column running along a rasterized edge alternates in and out every cell or two: close
-      // such gaps (real obstacles in the configuration space are at least two radii wide).
-      if (!cur.empty() && lo - cur.back().hi - 1 <= kMaxJaggedGap) {
-        cur.back().hi = j - 1;
-      } else {
-        cur.push_back({lo, j - 1, -1});
-      }
-    }
-    cur.erase(std::remove_if(cur.begin(), cur.end(), [](const Interval& iv) { return iv.hi - iv.lo + 1 < kMinInterval; }),
-              cur.end());
+    cur.reserve(sc.intervals[i].size());
+    for (const auto& [lo, hi] : sc.intervals[i]) cur.push_back({lo, hi, -1});
     // Overlap counts between the previous and the current column (4-connected: shared rows).
     std::vector<int> prev_count(prev.size(), 0), cur_count(cur.size(), 0), cur_only(cur.size(), -1);
     for (std::size_t a = 0, b = 0; a < prev.size() && b < cur.size();) {

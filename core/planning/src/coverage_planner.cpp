@@ -379,8 +379,9 @@ CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<s
       if (options.variant != PlannerVariant::Full || !options.continue_cells) {
         ways.push_back({angle, options.continue_cells, decompose(shape, cs.reachable, angle, min_cells, options.continue_cells)});
       } else {
-        Decomposition textbook = decompose(shape, cs.reachable, angle, min_cells, false);
-        Decomposition continuing = decompose(shape, cs.reachable, angle, min_cells, true);
+        const SweepColumns columns = sweepColumns(shape, angle);  // the same sweep line for both
+        Decomposition textbook = decompose(columns, cs.reachable, min_cells, false);
+        Decomposition continuing = decompose(columns, cs.reachable, min_cells, true);
         // A textbook decomposition with many more cells than the continuing one is split by
         // clutter, not by rooms: its sweeps (twice the cells, the most costly part of a
         // candidate) are not made. On the 32 benchmark maps the textbook ones kept had at most

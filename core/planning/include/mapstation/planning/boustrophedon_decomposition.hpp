@@ -33,4 +33,16 @@ struct Decomposition {
 Decomposition decompose(const Mask& shape, const Mask& region, double angle, std::size_t min_cell_cells,
                         bool continue_cells = false);
 
+// The sweep line's view of `shape` along `angle`: per column of the rotated grid (across the lane
+// direction) the intervals of samples inside the shape, the gaps of rasterized edges closed and
+// slivers dropped. Both decompositions of a direction (textbook and continuing) start from it.
+struct SweepColumns {
+  double angle = 0.0, ca = 1.0, sa = 0.0, qminx = 0.0, qminy = 0.0;  // the rotation and its origin
+  std::vector<std::vector<std::pair<int, int>>> intervals;           // per column: [lo, hi] rows
+};
+SweepColumns sweepColumns(const Mask& shape, double angle);
+// decompose(shape, region, angle, ...) is decompose(sweepColumns(shape, angle), region, ...).
+Decomposition decompose(const SweepColumns& columns, const Mask& region, std::size_t min_cell_cells,
+                        bool continue_cells = false);
+
 }  // namespace mapstation::planning
