@@ -394,13 +394,14 @@ CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<s
       }
       decompose_s += cpuSince(tp);
     }
+    RampedUTurns turns(options.limits);  // the U-turn shapes, by lane gap: the same few in every cell
     for (Way& way : ways) {
       auto c = std::make_unique<Candidate>();
       c->decomposition = std::move(way.decomposition);
       double tp = threadCpuSeconds();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
                              options.rounded_turns && options.variant == PlannerVariant::Full,
-                             options.sweep_keep_slack, options.cell_directions);
+                             options.sweep_keep_slack, options.cell_directions, turns);
       sweeps_s += cpuSince(tp);
       tp = threadCpuSeconds();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);

@@ -47,11 +47,11 @@ std::vector<double> cellEdgeDirections(const std::vector<Eigen::Vector2i>& pixel
 
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits, bool rounded_turns, double keep_slack, bool cell_directions) {
+                    const KinematicLimits& limits, bool rounded_turns, double keep_slack, bool cell_directions,
+                    RampedUTurns& turns) {
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
-  RampedUTurns turns(limits);  // every cell's lanes have the same spacing: the same few shapes
   for (int c = 0; c < d.cell_count; ++c) {
     if (pixels[c].empty()) continue;
     const auto inside = [&](int x, int y) {

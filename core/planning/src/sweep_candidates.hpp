@@ -21,9 +21,11 @@ struct NodeSet {
 
 // Per cell of `d` the sweeps along the cell's own direction, the map's `directions` and (with
 // cell_directions) the cell outline's edge directions, pruned to those within keep_slack of the
-// cell's best (negative: all); (b) keeps the best direction only, (a) the decomposition's.
+// cell's best (negative: all); (b) keeps the best direction only, (a) the decomposition's. `turns`
+// (made for `limits`) keeps the U-turn shapes for the other decompositions.
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits, bool rounded_turns, double keep_slack, bool cell_directions);
+                    const KinematicLimits& limits, bool rounded_turns, double keep_slack, bool cell_directions,
+                    RampedUTurns& turns);
 
 }  // namespace mapstation::planning
