@@ -42,15 +42,10 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
 
   // Distance transform over a one-cell border of obstacles: outside the grid is not drivable. On
   // the calling thread (grid_distance.hpp): the plan is measured on one thread.
-  const DistanceField dist = exactDistance(cs.free);
-  cs.clearance.resize(static_cast<std::size_t>(w) * h);
+  cs.clearance = std::move(exactDistance(cs.free).dist);
   const double need = radius / grid.resolution + kClearanceMarginCells;
   cs.cspace = Mask(w, h);
-  for (std::size_t i = 0; i < cs.clearance.size(); ++i) {
-    const float d = dist.distance(i);
-    cs.clearance[i] = d;
-    cs.cspace.v[i] = d >= need;
-  }
+  for (std::size_t i = 0; i < cs.clearance.size(); ++i) cs.cspace.v[i] = cs.clearance[i] >= need;
   cs.cspace_cells = cs.cspace.count();
 
   std::optional<Eigen::Vector2i> start_cell;
@@ -72,9 +67,29 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
   }
 
   // 4-connected components: the path search never cuts a corner, so two parts touching only
-  // diagonally are not one drivable region.
-  const Components comps = components4(cs.cspace);
-  int chosen = -1;
+  // diagonally are not one drivable region. Flood fills over a byte mask (a label per cell of the
+  // whole grid was most of this step's memory on large maps).
+  std::vector<std::int32_t> stack;
+  const auto flood = [&](std::size_t seed, Mask& into) {  // marks seed's component in `into`
+    std::size_t area = 0;
+    into.v[seed] = 1;
+    stack.assign(1, static_cast<std::int32_t>(seed));
+    while (!stack.empty()) {
+      const std::int32_t i = stack.back();
+      stack.pop_back();
+      ++area;
+      const int x = i % w, y = i / w;
+      const auto visit = [&](std::int32_t j) {
+        if (cs.cspace.v[j] && !into.v[j]) into.v[j] = 1, stack.push_back(j);
+      };
+      if (x > 0) visit(i - 1);
+      if (x + 1 < w) visit(i + 1);
+      if (y > 0) visit(i - w);
+      if (y + 1 < h) visit(i + w);
+    }
+    return area;
+  };
+  std::size_t chosen = 0;
   if (start_cell) {
     // The start's component; a start a little too close to a wall snaps to the nearest cell
     // where the disc fits (within one radius), anything farther is refused.
@@ -94,17 +109,21 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
       throw PlanningError("the start is too close to an obstacle: the robot (radius " + std::to_string(radius) +
                           " m) does not fit there");
     }
-    chosen = comps.label[static_cast<std::size_t>(snap.y()) * w + snap.x()];
+    chosen = static_cast<std::size_t>(snap.y()) * w + snap.x();
     cs.start_snapped = snap != *start_cell;
     cs.start = cs.start_snapped ? cs.centre(snap.x(), snap.y()) : *start_local;
   } else {
+    // The largest component, the first in raster order of its first cell among equals.
+    Mask seen(w, h);
     std::size_t best_area = 0;
-    for (std::size_t i = 1; i < comps.area.size(); ++i) {
-      if (comps.area[i] > best_area) best_area = comps.area[i], chosen = static_cast<int>(i);
+    for (std::size_t i = 0; i < seen.v.size(); ++i) {
+      if (!cs.cspace.v[i] || seen.v[i]) continue;
+      const std::size_t area = flood(i, seen);
+      if (area > best_area) best_area = area, chosen = i;
     }
   }
   cs.reachable = Mask(w, h);
-  for (std::size_t i = 0; i < cs.reachable.v.size(); ++i) cs.reachable.v[i] = comps.label[i] == chosen;
+  flood(chosen, cs.reachable);
   cs.reachable_cells = cs.reachable.count();
   return cs;
 }

@@ -5,56 +5,41 @@
 
 namespace mapstation::planning {
 
-float DistanceField::distance(std::size_t i) const {
-  const std::int32_t v = d2[i];
-  return v == std::numeric_limits<std::int32_t>::max() ? std::numeric_limits<float>::infinity()
-                                                       : std::sqrt(static_cast<float>(v));
-}
-
-DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero, bool with_nearest) {
+DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero) {
   // Felzenszwalb & Huttenlocher's separable transform: per column the distance to the nearest zero
   // cell of that column, then per row the lower envelope of the parabolas (x - q)² + g(q)². All in
   // integers (the envelope's breakpoints are exact ratios of integers, so every comparison with an
-  // integer column is exact).
+  // integer column is exact); the square root only at the end.
   const int w = nonzero.width, h = nonzero.height, pad = outside_is_zero ? 1 : 0;
   const int W = w + 2 * pad, H = h + 2 * pad;
   constexpr std::int32_t kNone = std::numeric_limits<std::int32_t>::max();
-  // The zero cells of the padded grid, row-major.
-  std::vector<std::uint8_t> zero(static_cast<std::size_t>(W) * H, 1);
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* in = nonzero.v.data() + static_cast<std::size_t>(y) * w;
-    std::uint8_t* row = zero.data() + static_cast<std::size_t>(y + pad) * W + pad;
-    for (int x = 0; x < w; ++x) row[x] = in[x] == 0;
-  }
+  // A zero cell of the padded grid: the border, or a zero cell of the mask.
+  const auto zero = [&](int X, int Y) {
+    const int x = X - pad, y = Y - pad;
+    return x < 0 || y < 0 || x >= w || y >= h || nonzero.v[static_cast<std::size_t>(y) * w + x] == 0;
+  };
   // Column pass, row by row for all columns at once (the memory order): gy[Y * W + X] = |Y - row
-  // of the nearest zero in column X| (kNone: none), ry = that row.
-  std::vector<std::int32_t> gy(static_cast<std::size_t>(W) * H, kNone), ry(with_nearest ? gy.size() : 0, -1);
+  // of the nearest zero in column X| (kNone: none).
+  std::vector<std::int32_t> gy(static_cast<std::size_t>(W) * H, kNone);
   std::vector<std::int32_t> last(W, -1);
   for (int Y = 0; Y < H; ++Y) {
     const std::size_t row = static_cast<std::size_t>(Y) * W;
     for (int X = 0; X < W; ++X) {
-      if (zero[row + X]) last[X] = Y;
-      if (last[X] >= 0) {
-        gy[row + X] = Y - last[X];
-        if (with_nearest) ry[row + X] = last[X];
-      }
+      if (zero(X, Y)) last[X] = Y;
+      if (last[X] >= 0) gy[row + X] = Y - last[X];
     }
   }
   last.assign(W, -1);
   for (int Y = H - 1; Y >= 0; --Y) {
     const std::size_t row = static_cast<std::size_t>(Y) * W;
     for (int X = 0; X < W; ++X) {
-      if (zero[row + X]) last[X] = Y;
-      if (last[X] >= 0 && last[X] - Y < gy[row + X]) {  // ties keep the lower row: deterministic
-        gy[row + X] = last[X] - Y;
-        if (with_nearest) ry[row + X] = last[X];
-      }
+      if (zero(X, Y)) last[X] = Y;
+      if (last[X] >= 0 && last[X] - Y < gy[row + X]) gy[row + X] = last[X] - Y;
     }
   }
   DistanceField out;
   out.width = w, out.height = h;
-  out.d2.assign(static_cast<std::size_t>(w) * h, kNone);
-  if (with_nearest) out.nearest_x.assign(out.d2.size(), -1), out.nearest_y.assign(out.d2.size(), -1);
+  out.dist.assign(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
   std::vector<int> v(W);
   std::vector<double> z(W + 1);
   std::vector<std::int64_t> f(W);
@@ -81,13 +66,12 @@ DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero, bool with
     }
     if (k < 0) continue;  // no zero cell in reach of this row (only without the border)
     int j = 0;
+    float* row = out.dist.data() + static_cast<std::size_t>(Y - pad) * w;
     for (int X = pad; X < W - pad; ++X) {
       while (z[j + 1] < X) ++j;
       const int p = v[j];
       const std::int64_t d = static_cast<std::int64_t>(X - p) * (X - p) + f[p];
-      const std::size_t i = static_cast<std::size_t>(Y - pad) * w + (X - pad);
-      out.d2[i] = d > kNone ? kNone : static_cast<std::int32_t>(d);
-      if (with_nearest) out.nearest_x[i] = p - pad, out.nearest_y[i] = ry[static_cast<std::size_t>(Y) * W + p] - pad;
+      row[X - pad] = d >= kNone ? std::numeric_limits<float>::infinity() : std::sqrt(static_cast<float>(d));
     }
   }
   return out;

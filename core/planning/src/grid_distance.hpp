@@ -13,18 +13,17 @@ namespace mapstation::planning {
 
 struct DistanceField {
   int width = 0, height = 0;
-  // Per cell: squared distance (cells²) from its centre to the nearest centre of a zero cell of
-  // the mask, cells outside the grid counting as zero cells (a one-cell border), 0 on zero cells.
-  std::vector<std::int32_t> d2;
-  // Optional: that nearest zero cell (x in [-1, width], y in [-1, height]: -1 / width / height
-  // are the border).
-  std::vector<std::int32_t> nearest_x, nearest_y;
-  float distance(std::size_t i) const;  // sqrt(d2) as a float, what cv::DIST_MASK_PRECISE gives
+  // Per cell: the distance (cells) from its centre to the nearest centre of a zero cell of the
+  // mask, cells outside the grid counting as zero cells (a one-cell border), 0 on zero cells,
+  // +inf where there is none: the float square root of the exact integer squared distance, what
+  // cv::DIST_MASK_PRECISE gives.
+  std::vector<float> dist;
+  float distance(std::size_t i) const { return dist[i]; }
 };
 
 // `nonzero` counts as the region (free); with `outside_is_zero` false the grid's outside is not an
-// obstacle (a mask without any zero cell then gets INT32_MAX everywhere).
-DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero = true, bool with_nearest = false);
+// obstacle (a mask without any zero cell then gets +inf everywhere).
+DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero = true);
 
 struct Components {
   std::vector<std::int32_t> label;  // per cell: 0 outside the mask, else 1.. in raster order of first cell
