@@ -10,8 +10,9 @@ using Vec = Eigen::Vector2d;
 
 // The first half of the turn (entry to apex, heading +y to +x) for an entry radius r0: chords
 // turning by at most `step`, the radius R(s) = max(r_min, r0 - 2 s) along the arc length s.
-std::vector<Vec> halfTurn(double r0, double r_min, double step, double min_chord) {
-  std::vector<Vec> pts{Vec::Zero()};
+// `visit(p)` gets each chord's end; returns the apex.
+template <class Visit>
+Vec walkHalfTurn(double r0, double r_min, double step, double min_chord, Visit visit) {
   double heading = 0.0, s = 0.0;
   Vec p = Vec::Zero();
   while (heading < M_PI / 2.0 - 1e-9) {
@@ -21,10 +22,16 @@ std::vector<Vec> halfTurn(double r0, double r_min, double step, double min_chord
     turn = std::min(turn, chord / radius);
     const double h = heading + turn / 2.0;  // a chord of a circle has the mean heading of its ends
     p += chord * Vec(std::sin(h), std::cos(h));
-    pts.push_back(p);
+    visit(p);
     heading += turn;
     s += chord;
   }
+  return p;
+}
+
+std::vector<Vec> halfTurn(double r0, double r_min, double step, double min_chord) {
+  std::vector<Vec> pts{Vec::Zero()};
+  walkHalfTurn(r0, r_min, step, min_chord, [&pts](const Vec& p) { pts.push_back(p); });
   return pts;
 }
 
@@ -38,7 +45,8 @@ RampedUTurnShape rampedUTurnShape(double gap, const KinematicLimits& limits, con
   const double r_min = 1.05 * o.min_chord_m / (2.0 * std::sin(step / 2.0));
   // Beyond this entry radius the speed limit is above v_max: the turn would be driven at v_max.
   const double r_max = limits.v_max * limits.v_max / limits.a_max;
-  const auto width = [&](double r0) { return 2.0 * halfTurn(r0, r_min, step, o.min_chord_m).back().x(); };
+  // The width alone (the bisection's 40 steps need no points).
+  const auto width = [&](double r0) { return 2.0 * walkHalfTurn(r0, r_min, step, o.min_chord_m, [](const Vec&) {}).x(); };
   if (width(r_min) > gap || width(r_max) < gap) return out;
   double lo = r_min, hi = r_max;
   for (int i = 0; i < 40; ++i) {

@@ -80,9 +80,13 @@ void computeProfile(const std::vector<Eigen::Vector2d>& path, const KinematicLim
       v[k] = std::min(lim.v_max, std::sqrt(lim.a_max / curvature));
     }
   }
-  // Forward (acceleration) and backward (braking) passes.
-  for (std::size_t k = 1; k < m; ++k) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * lim.a_max * seg[k - 1]));
-  for (std::size_t k = m - 1; k-- > 0;) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * lim.a_max * seg[k]));
+  // Forward (acceleration) and backward (braking) passes. A limit at or under its neighbour's
+  // speed stands as it is (the square root, at least that speed, cannot lower it: sqrt(x * x) is
+  // x exactly), which is most vertices of a lane or a curve: their square roots are left out.
+  for (std::size_t k = 1; k < m; ++k)
+    if (v[k] > v[k - 1]) v[k] = std::min(v[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * lim.a_max * seg[k - 1]));
+  for (std::size_t k = m - 1; k-- > 0;)
+    if (v[k] > v[k + 1]) v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * lim.a_max * seg[k]));
   auto& tk = pr.tk;
   tk.assign(m, 0.0);
   for (std::size_t k = 0; k + 1 < m; ++k) {
