@@ -160,7 +160,7 @@ Decomposition decompose(const SweepColumns& sc, const Mask& region, std::size_t 
     auto it = std::lower_bound(c.begin(), c.end(), j, [](const Interval& iv, int v) { return iv.hi < v; });
     return it != c.end() && it->lo <= j ? it->cell : -1;
   };
-  std::deque<int> queue;
+  std::vector<int> unlabelled;
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       if (!region.on(x, y)) continue;
@@ -170,10 +170,24 @@ Decomposition decompose(const SweepColumns& sc, const Mask& region, std::size_t 
       int l = lookup(i, j);
       for (int k = 0; l < 0 && k < 9; ++k) l = lookup(i + k % 3 - 1, j + k / 3 - 1);
       d.label[static_cast<std::size_t>(y) * w + x] = l;
-      if (l >= 0) queue.push_back(y * w + x);
+      if (l < 0) unlabelled.push_back(y * w + x);
     }
   }
-  // Region cells the simplified shape left out take the label of the nearest labelled cell.
+  // Region cells the simplified shape left out take the label of the nearest labelled cell: a
+  // breadth-first search from the labelled cells in raster order. Only those next to an
+  // unlabelled cell can give a label (labels are only ever added), so only they are queued, in
+  // the same order: the same labels, without a queue entry per cell of the region.
+  std::vector<int> seeds;
+  for (const int u : unlabelled) {
+    const int x = u % w, y = u / w;
+    for (int k = 0; k < 9; ++k) {
+      const int nx = x + k % 3 - 1, ny = y + k / 3 - 1;
+      if (region.on(nx, ny) && d.label[static_cast<std::size_t>(ny) * w + nx] >= 0) seeds.push_back(ny * w + nx);
+    }
+  }
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  std::deque<int> queue(seeds.begin(), seeds.end());
   while (!queue.empty()) {
     const int idx = queue.front();
     queue.pop_front();
