@@ -98,17 +98,30 @@ TEST(RampedUTurn, FasterOnTheTimeModelThanAHalfCircleOrTwoQuarterCircles) {
   EXPECT_LT(t_ramped.total_time, t_quarters.total_time - 0.6);
 }
 
-TEST(RampedUTurn, LanesEndingAtTheWallsOfARoomTurnWithoutAStop) {
-  // A 6 m x 4 m room at 5 cm: lanes along y end at the walls, where no half circle fits beyond.
-  auto g = test::blankGrid(130, 90);
-  test::fillRect(g, 5, 5, 125, 85, geometry::Occupancy::Free);
-  const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, std::nullopt);
+// A room of `width` x 90 cells at 5 cm with a 5-cell wall, its configuration space and the lanes
+// along y (0.5 m apart) over all of it.
+struct RoomLanes {
+  ConfigurationSpace cs;
+  CellLanes lanes;
+};
+RoomLanes roomLanes(int width) {
+  auto g = test::blankGrid(width, 90);
+  test::fillRect(g, 5, 5, width - 5, 85, geometry::Occupancy::Free);
+  RoomLanes out{buildConfigurationSpace(g, {}, 0.25, std::nullopt), {}};
+  const ConfigurationSpace& cs = out.cs;
   std::vector<Eigen::Vector2i> pixels;
   for (int y = 0; y < cs.reachable.height; ++y)
     for (int x = 0; x < cs.reachable.width; ++x)
       if (cs.reachable.on(x, y)) pixels.emplace_back(x, y);
-  const CellLanes lanes =
-      computeLanes(pixels, [&](int x, int y) { return cs.reachable.on(x, y); }, M_PI / 2.0, 0.5, cs.resolution);
+  out.lanes = computeLanes(pixels, [&](int x, int y) { return cs.reachable.on(x, y); }, M_PI / 2.0, 0.5, cs.resolution);
+  return out;
+}
+
+TEST(RampedUTurn, LanesEndingAtTheWallsOfARoomTurnWithoutAStop) {
+  // A 6 m x 4 m room at 5 cm: lanes along y end at the walls, where no half circle fits beyond.
+  const RoomLanes room = roomLanes(130);
+  const ConfigurationSpace& cs = room.cs;
+  const CellLanes& lanes = room.lanes;
   ASSERT_EQ(lanes.lanes.size(), 12u);  // 5.5 m of configuration space across, lanes under 0.5 m apart
   GridPaths paths(cs.reachable, cs.resolution);
   const KinematicLimits limits;
@@ -131,15 +144,9 @@ TEST(RampedUTurn, TwoOfTheFourVariantsAreTheOtherTwoDrivenBackwards) {
   // 12 lanes (even): variant 1 is variant 0 reversed, 3 is 2 reversed; 11 lanes (odd): 3 is 0
   // reversed, 2 is 1 reversed. Same time (the time model is the same both ways), same length.
   for (const int width : {130, 120}) {
-    auto g = test::blankGrid(width, 90);
-    test::fillRect(g, 5, 5, width - 5, 85, geometry::Occupancy::Free);
-    const ConfigurationSpace cs = buildConfigurationSpace(g, {}, 0.25, std::nullopt);
-    std::vector<Eigen::Vector2i> pixels;
-    for (int y = 0; y < cs.reachable.height; ++y)
-      for (int x = 0; x < cs.reachable.width; ++x)
-        if (cs.reachable.on(x, y)) pixels.emplace_back(x, y);
-    const CellLanes lanes =
-        computeLanes(pixels, [&](int x, int y) { return cs.reachable.on(x, y); }, M_PI / 2.0, 0.5, cs.resolution);
+    const RoomLanes room = roomLanes(width);
+    const ConfigurationSpace& cs = room.cs;
+    const CellLanes& lanes = room.lanes;
     const bool even = lanes.lanes.size() % 2 == 0;
     EXPECT_EQ(lanes.lanes.size(), width == 130 ? 12u : 11u);
     GridPaths paths(cs.reachable, cs.resolution);

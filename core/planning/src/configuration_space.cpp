@@ -71,23 +71,11 @@ ConfigurationSpace buildConfigurationSpace(const geometry::OccupancyGrid& grid, 
   // whole grid was most of this step's memory on large maps).
   std::vector<std::int32_t> stack;
   const auto flood = [&](std::size_t seed, Mask& into) {  // marks seed's component in `into`
-    std::size_t area = 0;
-    into.v[seed] = 1;
-    stack.assign(1, static_cast<std::int32_t>(seed));
-    while (!stack.empty()) {
-      const std::int32_t i = stack.back();
-      stack.pop_back();
-      ++area;
-      const int x = i % w, y = i / w;
-      const auto visit = [&](std::int32_t j) {
-        if (cs.cspace.v[j] && !into.v[j]) into.v[j] = 1, stack.push_back(j);
-      };
-      if (x > 0) visit(i - 1);
-      if (x + 1 < w) visit(i + 1);
-      if (y > 0) visit(i - w);
-      if (y + 1 < h) visit(i + w);
-    }
-    return area;
+    return floodFill4(cs.cspace, seed, stack, [&into](std::size_t j) {
+      if (into.v[j]) return false;
+      into.v[j] = 1;
+      return true;
+    });
   };
   std::size_t chosen = 0;
   if (start_cell) {

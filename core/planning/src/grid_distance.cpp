@@ -79,30 +79,17 @@ DistanceField exactDistance(const Mask& nonzero, bool outside_is_zero) {
 
 Components components4(const Mask& m) {
   Components out;
-  const int w = m.width, h = m.height;
   out.label.assign(m.v.size(), 0);
   out.area.assign(1, 0);
   std::vector<std::int32_t> stack;
   for (std::size_t start = 0; start < m.v.size(); ++start) {
     if (!m.v[start] || out.label[start]) continue;
     const auto id = static_cast<std::int32_t>(out.area.size());
-    std::size_t area = 0;
-    out.label[start] = id;
-    stack.assign(1, static_cast<std::int32_t>(start));
-    while (!stack.empty()) {
-      const std::int32_t i = stack.back();
-      stack.pop_back();
-      ++area;
-      const int x = i % w, y = i / w;
-      const auto visit = [&](int j) {
-        if (m.v[j] && !out.label[j]) out.label[j] = id, stack.push_back(j);
-      };
-      if (x > 0) visit(i - 1);
-      if (x + 1 < w) visit(i + 1);
-      if (y > 0) visit(i - w);
-      if (y + 1 < h) visit(i + w);
-    }
-    out.area.push_back(area);
+    out.area.push_back(floodFill4(m, start, stack, [&](std::size_t j) {
+      if (out.label[j]) return false;
+      out.label[j] = id;
+      return true;
+    }));
   }
   return out;
 }

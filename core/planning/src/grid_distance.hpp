@@ -33,4 +33,29 @@ struct Components {
 // their first cell, as cv::connectedComponents numbers them.
 Components components4(const Mask& m);
 
+// The 4-connected component of the nonzero cells of `m` that holds `seed` (a nonzero cell), by a
+// depth-first fill: `claim(j)` marks cell j and says whether it was unmarked (only then is it
+// filled from); the seed is claimed first. Returns the component's cell count. `stack` is scratch.
+template <class Claim>
+std::size_t floodFill4(const Mask& m, std::size_t seed, std::vector<std::int32_t>& stack, Claim claim) {
+  const int w = m.width, h = m.height;
+  std::size_t area = 0;
+  claim(seed);
+  stack.assign(1, static_cast<std::int32_t>(seed));
+  while (!stack.empty()) {
+    const std::int32_t i = stack.back();
+    stack.pop_back();
+    ++area;
+    const int x = i % w, y = i / w;
+    const auto visit = [&](std::int32_t j) {
+      if (m.v[j] && claim(static_cast<std::size_t>(j))) stack.push_back(j);
+    };
+    if (x > 0) visit(i - 1);
+    if (x + 1 < w) visit(i + 1);
+    if (y > 0) visit(i - w);
+    if (y + 1 < h) visit(i + w);
+  }
+  return area;
+}
+
 }  // namespace mapstation::planning

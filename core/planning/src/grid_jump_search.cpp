@@ -21,15 +21,13 @@
 
 #include "mapstation/planning/grid_paths.hpp"
 
+#include "grid_open_list.hpp"
+
 namespace mapstation::planning {
 
 bool GridPaths::jumpSearch(int sx, int sy, int gx, int gy, std::vector<Eigen::Vector2i>& cells) {
   const int w = passable_.width;
   const auto free = [this](int x, int y) { return passable_.on(x, y); };
-  if (++current_ == 0) {
-    std::fill(stamp_.get(), stamp_.get() + cells_, 0u);
-    current_ = 1;
-  }
   std::size_t scanned = 0;
   // The first cell beyond (x, y) along (dx, dy) where a shortest path may turn, into (x, y);
   // false when the jump runs into an obstacle first.
@@ -59,35 +57,15 @@ bool GridPaths::jumpSearch(int sx, int sy, int gx, int gy, std::vector<Eigen::Ve
     }
   };
 
-  const auto h = [&](int x, int y) {
-    const double dx = std::abs(x - gx), dy = std::abs(y - gy);
-    return static_cast<float>(std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy));
-  };
-  // The open list as in shortestPath: (f, cell) packed in one 64-bit key, the same order anywhere.
-  auto& open = open_;
-  open.clear();
-  const std::greater<std::uint64_t> later;
-  const auto push = [&](float f, int cell) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &f, sizeof bits);
-    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
-    std::push_heap(open.begin(), open.end(), later);
-  };
-  const int start = sy * w + sx, goal = gy * w + gx;
-  stamp_[start] = current_;
-  g_[start] = 0.f;
-  parent_[start] = -1;
-  push(h(sx, sy), start);
+  const auto h = [&](int x, int y) { return octileDistance(x, y, gx, gy); };
+  PackedOpenList open(open_);
+  const int goal = gy * w + gx;
+  startAt(sy * w + sx, h(sx, sy), open);
   bool found = false;
   int dirs[8][2];
   while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), later);
-    const std::uint64_t key = open.back();
-    open.pop_back();
-    const int idx = static_cast<int>(key & 0xffffffffu);
-    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
     float f;
-    std::memcpy(&f, &bits, sizeof f);
+    const int idx = open.pop(f);
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) {
@@ -136,7 +114,7 @@ bool GridPaths::jumpSearch(int sx, int sy, int gx, int gy, std::vector<Eigen::Ve
       stamp_[j] = current_;
       g_[j] = ng;
       parent_[j] = idx;
-      push(ng + h(jx, jy), j);
+      open.push(ng + h(jx, jy), j);
     }
   }
   expansions_ += scanned;

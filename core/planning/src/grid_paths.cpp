@@ -1,5 +1,7 @@
 #include "mapstation/planning/grid_paths.hpp"
 
+#include "grid_open_list.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -29,6 +31,17 @@ bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b
   return free;
 }
 
+void GridPaths::startAt(int start, float priority, PackedOpenList& open) {
+  if (++current_ == 0) {
+    std::fill(stamp_.get(), stamp_.get() + cells_, 0u);
+    current_ = 1;
+  }
+  stamp_[start] = current_;
+  g_[start] = 0.f;
+  parent_[start] = -1;
+  open.push(priority, start);
+}
+
 std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                                                                     std::size_t max_expansions) {
   const Eigen::Vector2i ca(static_cast<int>(std::floor(a.x() / res_)), static_cast<int>(std::floor(a.y() / res_)));
@@ -53,41 +66,15 @@ std::optional<std::vector<Eigen::Vector2i>> GridPaths::cellPath(const Eigen::Vec
     if (!jumpSearch(ax, ay, bx, by, cells)) return std::nullopt;
     return cells;
   }
-  if (++current_ == 0) {
-    std::fill(stamp_.get(), stamp_.get() + cells_, 0u);
-    current_ = 1;
-  }
-  const auto h = [&](int x, int y) {
-    const double dx = std::abs(x - bx), dy = std::abs(y - by);
-    return static_cast<float>(std::max(dx, dy) + (M_SQRT2 - 1.0) * std::min(dx, dy));
-  };
-  // The open list is a binary heap in a member vector whose memory serves every search. An entry
-  // (f, cell) is one 64-bit key, f's bits above the cell: for f >= 0 the integer order is the
-  // (f, cell) order, and no two entries share both, so every heap pops them in the same order.
-  auto& open = open_;
-  open.clear();
-  const std::greater<std::uint64_t> later;
-  const auto push = [&](float f, int cell) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &f, sizeof bits);
-    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
-    std::push_heap(open.begin(), open.end(), later);
-  };
-  const int start = ay * w + ax, goal = by * w + bx;
-  stamp_[start] = current_;
-  g_[start] = 0.f;
-  parent_[start] = -1;
-  push(h(ax, ay), start);
+  const auto h = [&](int x, int y) { return octileDistance(x, y, bx, by); };
+  PackedOpenList open(open_);
+  const int goal = by * w + bx;
+  startAt(ay * w + ax, h(ax, ay), open);
   bool found = false;
   std::size_t expanded = 0;
   while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), later);
-    const std::uint64_t key = open.back();
-    open.pop_back();
-    const int idx = static_cast<int>(key & 0xffffffffu);
-    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
     float f;
-    std::memcpy(&f, &bits, sizeof f);
+    const int idx = open.pop(f);
     const int x = idx % w, y = idx / w;
     if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
     if (idx == goal) { found = true; break; }
@@ -115,7 +102,7 @@ std::optional<std::vector<Eigen::Vector2i>> GridPaths::cellPath(const Eigen::Vec
       stamp_[n] = current_;
       g_[n] = ng;
       parent_[n] = idx;
-      push(ng + h(nx, ny), n);
+      open.push(ng + h(nx, ny), n);
     }
   }
   expansions_ += expanded;
@@ -205,27 +192,15 @@ namespace {
 template <class Set>
 void coarseDijkstra(const std::vector<int>& sources, float cutoff_m, int w, int h, double cell_m,
                     const std::vector<std::uint8_t>& passable, const std::vector<float>& dist,
-                    std::vector<std::uint64_t>& open, Set set) {
-  open.clear();
-  const std::greater<std::uint64_t> later;
-  const auto push = [&](float d, int cell) {
-    std::uint32_t bits;
-    std::memcpy(&bits, &d, sizeof bits);
-    open.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
-    std::push_heap(open.begin(), open.end(), later);
-  };
+                    std::vector<std::uint64_t>& storage, Set set) {
+  PackedOpenList open(storage);
   for (const int n : sources) {
-    if (n >= 0 && dist[n] > 0.f) set(n, 0.f), push(0.f, n);
+    if (n >= 0 && dist[n] > 0.f) set(n, 0.f), open.push(0.f, n);
   }
   const float diag = static_cast<float>(cell_m * M_SQRT2), straight = static_cast<float>(cell_m);
   while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), later);
-    const std::uint64_t key = open.back();
-    open.pop_back();
-    const int idx = static_cast<int>(key & 0xffffffffu);
-    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
     float d;
-    std::memcpy(&d, &bits, sizeof d);
+    const int idx = open.pop(d);
     if (d > dist[idx]) continue;
     if (d >= cutoff_m) break;
     const int x = idx % w, y = idx / w;
@@ -236,7 +211,7 @@ void coarseDijkstra(const std::vector<int>& sources, float cutoff_m, int w, int 
       const int n = ny * w + nx;
       if (!passable[n]) continue;
       const float nd = d + ((dx != 0 && dy != 0) ? diag : straight);
-      if (nd < dist[n]) set(n, nd), push(nd, n);
+      if (nd < dist[n]) set(n, nd), open.push(nd, n);
     }
   }
 }

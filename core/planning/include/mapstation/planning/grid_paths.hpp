@@ -18,6 +18,8 @@
 
 namespace mapstation::planning {
 
+class PackedOpenList;  // grid_open_list.hpp (private)
+
 // Visits the grid cells touched by the segment a-b (cell units), in order, with the entry and exit
 // parameters t0 <= t1 in [0, 1] of the segment inside each; stops when `visit` returns false.
 template <class Visit>
@@ -54,6 +56,9 @@ class GridPaths {
   std::size_t expansions() const { return expansions_; }
 
  private:
+  // A new search from cell `start` (every other cell's g_ and parent_ stale: stamp_ != current_),
+  // the start in `open` with `priority`.
+  void startAt(int start, float priority, PackedOpenList& open);
   // Jump point search from cell (sx, sy) to (gx, gy): every cell of a shortest path into `cells`.
   bool jumpSearch(int sx, int sy, int gx, int gy, std::vector<Eigen::Vector2i>& cells);
   // The cell centres of a grid path from a to b (its ends replaced by a and b), string-pulled:
@@ -71,7 +76,7 @@ class GridPaths {
   std::unique_ptr<int[]> parent_;
   std::unique_ptr<std::uint32_t[], FreeDeleter> stamp_;
   std::uint32_t current_ = 0;
-  std::vector<std::uint64_t> open_;  // A* open list: (f = g + h, cell) packed, see shortestPath
+  std::vector<std::uint64_t> open_;  // the searches' open list (grid_open_list.hpp)
   std::size_t searches_ = 0, expansions_ = 0;
   struct PairHash {
     std::size_t operator()(const std::array<double, 4>& k) const;
