@@ -249,6 +249,29 @@ TEST(CoveragePlanner, StartIsHonouredAndNoGoAvoided) {
   EXPECT_LT(plan.reachable_area_m2, plan.cspace_area_m2 - 1.0);
 }
 
+TEST(CoveragePlanner, ANoGoMaskOfTheWrongSizeIsAnErrorNamingBothSizes) {
+  // A map mostly unknown (planned on its free box) and a fine one (on a working grid): the mask is
+  // checked before either front end reads it, too short or too long.
+  auto coarse = blankGrid(400, 300, 0.05, Occupancy::Unknown);
+  fillRect(coarse, 100, 100, 160, 140, Occupancy::Free);
+  auto fine = blankGrid(200, 150, 0.02, Occupancy::Unknown);
+  fillRect(fine, 20, 20, 180, 130, Occupancy::Free);
+  for (const auto* g : {&coarse, &fine}) {
+    for (const std::size_t n : {g->cells.size() - 1, g->cells.size() + 7, std::size_t{4}}) {
+      const std::vector<std::uint8_t> nogo(n, 0);
+      try {
+        planCoverage(*g, nogo, quick());
+        ADD_FAILURE() << "a mask of " << n << " cells for " << g->cells.size() << " was taken";
+      } catch (const PlanningError& e) {
+        EXPECT_NE(std::string(e.what()).find("the no-go mask is " + std::to_string(n) + " cells, the map " +
+                                             std::to_string(g->cells.size())),
+                  std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
 TEST(CoveragePlanner, SameSeedSamePlan) {
   auto g = blankGrid(160, 120);
   fillRect(g, 5, 5, 155, 115, Occupancy::Free);

@@ -1,12 +1,15 @@
-// GridPaths' two searches against each other: the jump point search (no expansion limit) and the
-// A* (with one) find paths of the same length on random clutter, walls with gaps and rooms, and
-// the same "no path"; every step of the jump point search's path is a move of the grid (one cell,
-// no corner cutting) through passable cells. Also a real map's transfers.
+// GridPaths' two searches against each other and against a plain Dijkstra in double precision
+// (written here, the reference): the jump point search (no expansion limit) and the A* (with one)
+// find paths of the shortest length on random clutter, walls with gaps, a comb whose only path
+// is over 4000 cells long, and a real map, and the same "no path"; every step of a path is a
+// move of the grid (one cell, no corner cutting) through passable cells.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <queue>
 #include <random>
 
 #include "mapstation/io/grid_map_io.hpp"
@@ -38,6 +41,35 @@ double checkedLength(const Mask& m, const std::vector<Eigen::Vector2i>& cells) {
   return len;
 }
 
+// The shortest 8-connected path length (no corner cutting) from a to b, by Dijkstra in double
+// precision; +inf when there is none.
+double referenceLength(const Mask& m, const Eigen::Vector2i& a, const Eigen::Vector2i& b) {
+  const int w = m.width;
+  std::vector<double> dist(m.v.size(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const int start = a.y() * w + a.x(), goal = b.y() * w + b.x();
+  dist[start] = 0.0;
+  open.push({0.0, start});
+  while (!open.empty()) {
+    const auto [d, i] = open.top();
+    open.pop();
+    if (d > dist[i]) continue;
+    if (i == goal) return d;
+    const int x = i % w, y = i / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !m.on(x + dx, y + dy)) continue;
+        if (dx != 0 && dy != 0 && (!m.on(x + dx, y) || !m.on(x, y + dy))) continue;
+        const double nd = d + (dx != 0 && dy != 0 ? M_SQRT2 : 1.0);
+        const int j = (y + dy) * w + x + dx;
+        if (nd < dist[j]) dist[j] = nd, open.push({nd, j});
+      }
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
 void compareSearches(const Mask& m, std::mt19937& rng, int pairs) {
   GridPaths paths(m, 0.05);
   std::uniform_int_distribution<int> ux(0, m.width - 1), uy(0, m.height - 1);
@@ -48,7 +80,9 @@ void compareSearches(const Mask& m, std::mt19937& rng, int pairs) {
     ++q;
     const auto jps = paths.cellPath(a, b);
     const auto astar = paths.cellPath(a, b, kUnlimitedAStar);
-    ASSERT_EQ(jps.has_value(), astar.has_value()) << a.transpose() << " -> " << b.transpose();
+    const double reference = referenceLength(m, a, b);
+    ASSERT_EQ(jps.has_value(), std::isfinite(reference)) << a.transpose() << " -> " << b.transpose();
+    ASSERT_EQ(astar.has_value(), std::isfinite(reference)) << a.transpose() << " -> " << b.transpose();
     if (!jps) {
       ++none;
       continue;
@@ -57,7 +91,9 @@ void compareSearches(const Mask& m, std::mt19937& rng, int pairs) {
     ASSERT_FALSE(jps->empty());
     EXPECT_EQ(jps->front(), a);
     EXPECT_EQ(jps->back(), b);
-    EXPECT_NEAR(checkedLength(m, *jps), checkedLength(m, *astar), 1e-3) << a.transpose() << " -> " << b.transpose();
+    // Float path costs: within a millionth of the length.
+    EXPECT_NEAR(checkedLength(m, *jps), reference, 1e-6 * reference + 1e-6) << a.transpose() << " -> " << b.transpose();
+    EXPECT_NEAR(checkedLength(m, *astar), reference, 1e-6 * reference + 1e-6) << a.transpose() << " -> " << b.transpose();
   }
   EXPECT_GT(found, pairs / 4);
   ::testing::Test::RecordProperty("no_path", none);
@@ -86,6 +122,25 @@ TEST(GridPaths, JumpPointSearchFindsPathsAsShortAsTheAStarThroughWallsWithGaps) 
       if (x % 31 > 2) m.at(x, y) = 0;
   m.at(40, 40) = 0, m.at(41, 41) = 0;  // two cells touching at a corner: no way between them
   compareSearches(m, rng, 300);
+}
+
+TEST(GridPaths, BothSearchesFindTheOnlyPathThroughAComb) {
+  // Walls every 4 columns with a gap at the top and the bottom in turn: the one path from one
+  // corner to the other winds for over 4000 cells. (A priority tolerance of 1e-4 threw valid open
+  // entries away beyond about 2048 cells of g + h: no path was found.)
+  Mask m(400, 40, 1);
+  for (int x = 2, k = 0; x < 400; x += 4, ++k)
+    for (int y = 0; y < 40; ++y)
+      if (k % 2 == 0 ? y != 39 : y != 0) m.at(x, y) = 0;
+  GridPaths paths(m, 0.05);
+  const double reference = referenceLength(m, {0, 0}, {399, 0});
+  ASSERT_GT(reference, 4000.0);
+  const auto jps = paths.cellPath({0, 0}, {399, 0});
+  const auto astar = paths.cellPath({0, 0}, {399, 0}, kUnlimitedAStar);
+  ASSERT_TRUE(jps.has_value());
+  ASSERT_TRUE(astar.has_value());
+  EXPECT_NEAR(checkedLength(m, *jps), reference, 1e-6 * reference);
+  EXPECT_NEAR(checkedLength(m, *astar), reference, 1e-6 * reference);
 }
 
 TEST(GridPaths, ADiagonalGapIsNotAPath) {

@@ -85,8 +85,9 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
   // Two of the four variants are the other two driven backwards: with an even number of lanes
   // 1 is 0 reversed and 3 is 2 reversed, with an odd number 3 is 0 and 2 is 1. A reversed path
   // takes the same time (the time model, like the checker's, is the same both ways: braking
-  // mirrors accelerating) and covers the same cells, and its turns and links are the same
-  // curves, so those two are not built again (half of the sweep generation).
+  // mirrors accelerating; the copy keeps its twin's figure, equal to the reversed path's up to
+  // rounding) and covers the same cells, and its turns and links are the same curves, so those
+  // two are not built again (half of the sweep generation).
   const auto reverseOf = [n](int variant) {
     if (n % 2 == 0) return variant == 1 ? 0 : variant == 3 ? 2 : -1;
     return variant == 3 ? 0 : variant == 2 ? 1 : -1;

@@ -234,6 +234,11 @@ std::string CoveragePlan::uncoveredSummary() const {
 CoveragePlan planCoverage(const geometry::OccupancyGrid& grid, const std::vector<std::uint8_t>& nogo,
                           const CoveragePlanOptions& options) {
   if (const std::string problem = options.validate(); !problem.empty()) throw std::invalid_argument(problem);
+  // Before the front ends read it (the configuration space says the same for a plan on the map).
+  if (!nogo.empty() && nogo.size() != grid.cells.size()) {
+    throw PlanningError("the no-go mask is " + std::to_string(nogo.size()) + " cells, the map " +
+                        std::to_string(grid.cells.size()));
+  }
   // Working grid (issue 21, fine maps; working_grid.hpp): planned on a coarser grid, judged on this one.
   if (auto on_working_grid = planOnWorkingGrid(grid, nogo, options)) return std::move(*on_working_grid);
   if (auto on_box = planOnFreeBox(grid, nogo, options)) return std::move(*on_box);
@@ -523,7 +528,7 @@ CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<s
         pc.first_vertex = done.path.size() >= s.path.size() ? done.path.size() - s.path.size() : 0;
         done.cells.push_back(pc);
       }
-      // The transfers (grid A* paths) and their joints with the sweeps, as curves where the free
+      // The transfers (grid paths) and their joints with the sweeps, as curves where the free
       // space allows: the sweeps are already rounded inside (sweepVariants).
       // Kept only when the time model drives the whole path faster (each corner is judged on a
       // window of it).

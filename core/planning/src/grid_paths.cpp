@@ -76,7 +76,9 @@ std::optional<std::vector<Eigen::Vector2i>> GridPaths::cellPath(const Eigen::Vec
     float f;
     const int idx = open.pop(f);
     const int x = idx % w, y = idx / w;
-    if (f - h(x, y) > g_[idx] + 1e-4f) continue;  // stale entry
+    // Stale unless its priority is the cell's g + h now, computed as it was pushed (a tolerance on
+    // f - h would fail on long paths: f's rounding grows past any fixed one beyond 2048 cells).
+    if (f != g_[idx] + h(x, y)) continue;
     if (idx == goal) { found = true; break; }
     if (++expanded > max_expansions && max_expansions > 0) break;
     // The 3 x 3 neighbourhood's passability read once (bit k = cell (k % 3 - 1, k / 3 - 1)),

@@ -24,7 +24,8 @@ std::vector<std::pair<int, int>> discOffsets(double reach) {
   std::vector<std::pair<int, int>> out;
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
-      if (dx * dx + dy * dy <= reach * reach) out.emplace_back(dx, dy);
+      // As the distance transforms compare it: the float root of the squared distance.
+      if (std::sqrt(static_cast<float>(dx * dx + dy * dy)) <= reach) out.emplace_back(dx, dy);
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
     return a.first * a.first + a.second * a.second < b.first * b.first + b.second * b.second;
   });

@@ -4,7 +4,7 @@
 // the cell. Four variants per direction: the lanes taken from either side (start corner) and the
 // first lane driven either way (direction of travel). Lanes are clipped to the cell and to the
 // configuration space; a lane the cell splits into several runs is driven run by run, and any
-// connection the straight segment cannot make goes around obstacles (grid A*).
+// connection the straight segment cannot make goes around obstacles (a grid search, grid_paths.hpp).
 #include <Eigen/Core>
 #include <utility>
 #include <vector>

@@ -92,6 +92,7 @@ struct CoveragePlanOptions {
   // most real maps are mostly unknown around the floor, free specks and rooms the robot cannot
   // reach lie far from the rest, and every phase scans or allocates the whole grid), each when it
   // saves a tenth of the cells; the plan is reported on the map as if planned on the whole of it.
+  // (A working-grid plan is judged on the map's free box either way: the same figures.)
   bool crop_to_free_box = true;
   std::string validate() const;
 };
