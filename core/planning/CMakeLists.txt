@@ -20,6 +20,7 @@ add_library(mapstation_planning STATIC
   src/uncovered_area.cpp
   src/free_box.cpp
   src/working_grid.cpp
+  src/coverage_plan_options.cpp
   src/coverage_planner.cpp
   src/plan_output.cpp
   src/transfer_estimator.cpp
