@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "mapstation/planning/boustrophedon_decomposition.hpp"
 #include "mapstation/planning/configuration_space.hpp"
@@ -146,6 +149,61 @@ TEST(Decomposition, SmallCellsMergeIntoANeighbour) {
   const Decomposition merged = decompose(poly.simplified, cs.reachable, M_PI / 2, cs.reachable_cells + 1);
   EXPECT_EQ(merged.cell_count, 1);
   EXPECT_EQ(merged.merged_small_cells, 3);
+}
+
+// The sweep line's intervals as the plain definition gives them: every sample of every column of
+// the rotated grid looked up, the gaps of rasterized edges (up to 6 samples) closed, intervals
+// shorter than 2 samples dropped. sweepColumns samples only near the shape; it must agree.
+std::vector<std::vector<std::pair<int, int>>> everySampleIntervals(const Mask& shape, const SweepColumns& sc) {
+  double qmaxx = -1e300, qmaxy = -1e300;
+  for (const auto& [cx, cy] : {std::pair<double, double>{0, 0}, {double(shape.width), 0}, {0, double(shape.height)},
+                               {double(shape.width), double(shape.height)}}) {
+    qmaxx = std::max(qmaxx, sc.ca * cx - sc.sa * cy);
+    qmaxy = std::max(qmaxy, sc.sa * cx + sc.ca * cy);
+  }
+  const int cols = static_cast<int>(std::ceil(qmaxx - sc.qminx)) + 1;
+  const int rows = static_cast<int>(std::ceil(qmaxy - sc.qminy)) + 1;
+  const auto inside = [&](int i, int j) {
+    const double qx = sc.qminx + i + 0.5, qy = sc.qminy + j + 0.5;
+    return shape.on(static_cast<int>(std::floor(sc.ca * qx + sc.sa * qy)),
+                    static_cast<int>(std::floor(-sc.sa * qx + sc.ca * qy)));
+  };
+  std::vector<std::vector<std::pair<int, int>>> out(cols);
+  for (int i = 0; i < cols; ++i) {
+    std::vector<std::pair<int, int>> runs;
+    for (int j = 0; j < rows; ++j) {
+      if (!inside(i, j)) continue;
+      if (!runs.empty() && j - runs.back().second - 1 <= 6) runs.back().second = j;
+      else runs.emplace_back(j, j);
+    }
+    for (const auto& r : runs)
+      if (r.second - r.first + 1 >= 2) out[i].push_back(r);
+  }
+  return out;
+}
+
+TEST(Decomposition, SweepColumnsSampleOnlyNearTheShapeAndGiveEveryInterval) {
+  // Scattered blobs and specks (single cells, lines, rectangles) in a large mostly empty grid,
+  // at axis-aligned, oblique and nearly axis-aligned angles: the samples skipped far from the
+  // shape change no interval.
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 6; ++trial) {
+    Mask shape(180 + 37 * trial, 140 + 23 * trial);
+    std::uniform_int_distribution<int> x(0, shape.width - 1), y(0, shape.height - 1), size(0, 30);
+    for (int blob = 0; blob < 12; ++blob) {
+      const int x0 = x(rng), y0 = y(rng), w = size(rng) / (blob % 3 + 1), h = size(rng) / (blob % 2 + 1);
+      for (int yy = y0; yy <= std::min(shape.height - 1, y0 + h); ++yy)
+        for (int xx = x0; xx <= std::min(shape.width - 1, x0 + w); ++xx) shape.at(xx, yy) = 1;
+    }
+    shape.at(0, 0) = shape.at(shape.width - 1, shape.height - 1) = 1;  // the corners: the border
+    for (double deg : {0.0, 90.0, 0.3, 17.0, 45.0, 116.0, 139.0, 179.7}) {
+      const SweepColumns sc = sweepColumns(shape, deg * M_PI / 180.0);
+      const auto expected = everySampleIntervals(shape, sc);
+      ASSERT_EQ(sc.intervals.size(), expected.size()) << "trial " << trial << " angle " << deg;
+      for (std::size_t i = 0; i < expected.size(); ++i)
+        ASSERT_EQ(sc.intervals[i], expected[i]) << "trial " << trial << " angle " << deg << " column " << i;
+    }
+  }
 }
 
 }  // namespace

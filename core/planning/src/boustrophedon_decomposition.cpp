@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <numeric>
 #include <set>
@@ -49,13 +50,45 @@ SweepColumns sweepColumns(const Mask& shape, double angle) {
     const double cx = ca * qx + sa * qy, cy = -sa * qx + ca * qy;
     return shape.on(static_cast<int>(std::floor(cx)), static_cast<int>(std::floor(cy)));
   };
+  // Each column samples only the rows where it can meet the shape: at an oblique angle the rotated
+  // grid's box is up to twice the grid, and a map's free space often fills a small part of its
+  // image. Blocks of kBlock x kBlock cells are marked when they or one of their 8 neighbours hold
+  // a shape cell (a border of blocks around the grid included). Consecutive samples of a column
+  // are one cell apart, so a sample less than kBlock samples from one inside the shape lies in a
+  // marked block. A pass over every kBlock-th sample finds the first and last marked ones: every
+  // inside sample lies at or after the first and less than kBlock after the last. Only those rows
+  // are sampled; the samples inside, and so the intervals, are those of every row.
+  constexpr int kBlock = 16;
+  const int bw = (w + kBlock - 1) / kBlock + 2, bh = (h + kBlock - 1) / kBlock + 2;
+  std::vector<std::uint8_t> held(static_cast<std::size_t>(bw) * bh, 0), marked(held.size(), 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* row = shape.v.data() + static_cast<std::size_t>(y) * w;
+    std::uint8_t* blocks = held.data() + static_cast<std::size_t>(y / kBlock + 1) * bw + 1;
+    for (int x = 0; x < w; ++x) blocks[x / kBlock] |= row[x] != 0 ? 1 : 0;
+  }
+  for (int by = 1; by + 1 < bh; ++by)
+    for (int bx = 1; bx + 1 < bw; ++bx)
+      if (held[static_cast<std::size_t>(by) * bw + bx])
+        for (int k = 0; k < 9; ++k) marked[static_cast<std::size_t>(by + k / 3 - 1) * bw + bx + k % 3 - 1] = 1;
+  const auto near_shape = [&](int i, int j) {
+    const double qx = qminx + i + 0.5, qy = qminy + j + 0.5;
+    const double cx = ca * qx + sa * qy, cy = -sa * qx + ca * qy;
+    const int bx = static_cast<int>(std::floor(cx / kBlock)) + 1, by = static_cast<int>(std::floor(cy / kBlock)) + 1;
+    return bx >= 0 && by >= 0 && bx < bw && by < bh && marked[static_cast<std::size_t>(by) * bw + bx];
+  };
   sc.intervals.resize(cols);
   for (int i = 0; i < cols; ++i) {
     auto& cur = sc.intervals[i];
-    for (int j = 0; j < rows;) {
+    int first = -1, last = -1;
+    for (int j = 0; j < rows; j += kBlock) {
+      if (near_shape(i, j)) last = j, first = first < 0 ? j : first;
+    }
+    if (first < 0) continue;
+    const int end = std::min(rows, last + kBlock);
+    for (int j = first; j < end;) {
       if (!sample(i, j)) { ++j; continue; }
       const int lo = j;
-      while (j < rows && sample(i, j)) ++j;
+      while (j < end && sample(i, j)) ++j;
       // A column running along a rasterized edge alternates in and out every cell or two: close
       // such gaps (real obstacles in the configuration space are at least two radii wide).
       if (!cur.empty() && lo - cur.back().second - 1 <= kMaxJaggedGap) {
@@ -232,12 +265,17 @@ Decomposition decompose(const SweepColumns& sc, const Mask& region, std::size_t 
     root_size[best] += root_size[rc];
     ++d.merged_small_cells;
   }
-  std::vector<int> compact(parent.size(), -1);
+  // Cells are numbered in the raster order of their first grid cell; each raw cell's root is
+  // looked up once.
+  std::vector<int> compact(parent.size(), -1), final_label(parent.size(), -1);
   for (auto& l : d.label) {
     if (l < 0) continue;
-    const int r = findRoot(parent, l);
-    if (compact[r] < 0) compact[r] = d.cell_count++;
-    l = compact[r];
+    if (final_label[l] < 0) {
+      const int r = findRoot(parent, l);
+      if (compact[r] < 0) compact[r] = d.cell_count++;
+      final_label[l] = compact[r];
+    }
+    l = final_label[l];
   }
   d.cell_size.assign(d.cell_count, 0);
   for (int l : d.label) if (l >= 0) ++d.cell_size[l];
