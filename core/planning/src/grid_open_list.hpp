@@ -1,15 +1,15 @@
 #pragma once
 // The open list of GridPaths' searches and of the coarse distances (private to the planner): a
-// binary heap of (priority, cell) entries, each packed into one 64-bit key, the priority's float
-// bits above the cell. For priorities >= 0 the integer order of the keys is the (priority, cell)
-// order, and no two entries share both, so every heap pops them in the same order: the same
-// paths on any machine. The heap lives in a vector the caller keeps, whose memory serves every
-// search.
+// heap of (priority, cell) entries, each packed into one 64-bit key, the priority's float bits
+// above the cell. For priorities >= 0 the integer order of the keys is the (priority, cell)
+// order, and no two entries share both, so any heap pops them in the same order: the same paths
+// on any machine. It is a 4-ary heap (half the levels of a binary one, the four children of an
+// entry in one cache line), the searches' most frequent operation. The heap lives in a vector the
+// caller keeps, whose memory serves every search.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <functional>
 #include <vector>
 
 namespace mapstation::planning {
@@ -21,20 +21,44 @@ class PackedOpenList {
   void push(float priority, int cell) {
     std::uint32_t bits;
     std::memcpy(&bits, &priority, sizeof bits);
-    heap_.push_back(static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell));
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<std::uint64_t>());
+    const std::uint64_t key = static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(cell);
+    std::size_t i = heap_.size();
+    heap_.push_back(key);
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / kArity;
+      if (heap_[parent] <= key) break;
+      heap_[i] = heap_[parent];
+      i = parent;
+    }
+    heap_[i] = key;
   }
   // The entry of the least priority: its cell, its priority into `priority`.
   int pop(float& priority) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<std::uint64_t>());
-    const std::uint64_t key = heap_.back();
+    const std::uint64_t top = heap_.front();
+    const std::uint64_t last = heap_.back();
     heap_.pop_back();
-    const std::uint32_t bits = static_cast<std::uint32_t>(key >> 32);
+    const std::size_t n = heap_.size();
+    if (n > 0) {
+      std::size_t i = 0;
+      for (;;) {
+        const std::size_t first = kArity * i + 1;
+        if (first >= n) break;
+        std::size_t least = first;
+        for (std::size_t c = first + 1; c < std::min(first + kArity, n); ++c)
+          if (heap_[c] < heap_[least]) least = c;
+        if (heap_[least] >= last) break;
+        heap_[i] = heap_[least];
+        i = least;
+      }
+      heap_[i] = last;
+    }
+    const std::uint32_t bits = static_cast<std::uint32_t>(top >> 32);
     std::memcpy(&priority, &bits, sizeof priority);
-    return static_cast<int>(key & 0xffffffffu);
+    return static_cast<int>(top & 0xffffffffu);
   }
 
  private:
+  static constexpr std::size_t kArity = 4;
   std::vector<std::uint64_t>& heap_;
 };
 

@@ -61,29 +61,36 @@ class Solver {
   }
 
   // Cluster optimisation: the best node of each cluster for this order (exact, by DP).
+  // The DP's tables are flat, position p's entries from start_[p] on, in buffers that serve every
+  // call (the search makes thousands).
   void optimiseNodes(Individual& ind) const {
     const int n = static_cast<int>(ind.order.size());
-    std::vector<std::vector<double>> best(n);
-    std::vector<std::vector<int>> from(n);
+    start_.resize(n + 1);
+    start_[0] = 0;
+    for (int p = 0; p < n; ++p) start_[p + 1] = start_[p] + in_.clusters[ind.order[p]].size();
+    best_.assign(start_[n], kInf);
+    from_.assign(start_[n], -1);
     for (int p = 0; p < n; ++p) {
       const auto& nodes = in_.clusters[ind.order[p]];
-      best[p].assign(nodes.size(), kInf);
-      from[p].assign(nodes.size(), -1);
+      double* best = best_.data() + start_[p];
+      int* from = from_.data() + start_[p];
       for (std::size_t j = 0; j < nodes.size(); ++j) {
-        if (p == 0) { best[p][j] = edge(-1, nodes[j]); continue; }
+        if (p == 0) { best[j] = edge(-1, nodes[j]); continue; }
         const auto& prev = in_.clusters[ind.order[p - 1]];
+        const double* prev_best = best_.data() + start_[p - 1];
         for (std::size_t i = 0; i < prev.size(); ++i) {
-          const double c = best[p - 1][i] + edge(prev[i], nodes[j]);
-          if (c < best[p][j]) best[p][j] = c, from[p][j] = static_cast<int>(i);
+          const double c = prev_best[i] + edge(prev[i], nodes[j]);
+          if (c < best[j]) best[j] = c, from[j] = static_cast<int>(i);
         }
       }
     }
     ind.nodes.assign(n, -1);
-    int j = static_cast<int>(std::min_element(best[n - 1].begin(), best[n - 1].end()) - best[n - 1].begin());
-    ind.cost = best[n - 1][j];
+    const double* last = best_.data() + start_[n - 1];
+    int j = static_cast<int>(std::min_element(last, last + (start_[n] - start_[n - 1])) - last);
+    ind.cost = last[j];
     for (int p = n - 1; p >= 0; --p) {
       ind.nodes[p] = in_.clusters[ind.order[p]][j];
-      j = from[p][j];
+      j = from_[start_[p] + j];
     }
   }
 
@@ -279,6 +286,9 @@ class Solver {
   std::vector<std::vector<int>> near_;
   std::size_t nodes_ = 0;
   mutable std::vector<float> memo_;
+  mutable std::vector<std::size_t> start_;  // optimiseNodes' buffers
+  mutable std::vector<double> best_;
+  mutable std::vector<int> from_;
 };
 
 }  // namespace

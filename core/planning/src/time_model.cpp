@@ -45,14 +45,20 @@ void computeProfile(const std::vector<Eigen::Vector2d>& path, const KinematicLim
   pr.keep.clear();
   pr.sharp_turns = 0;
   pr.length = 0.0;
+  // A kept vertex's distance from the one kept before it is its segment's length: the same
+  // expression, computed once.
+  auto& seg = pr.seg;
+  seg.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (pr.keep.empty() || (path[i] - path[pr.keep.back()]).norm() > 1e-9) pr.keep.push_back(i);
+    if (pr.keep.empty()) {
+      pr.keep.push_back(i);
+      continue;
+    }
+    const double length = (path[i] - path[pr.keep.back()]).norm();
+    if (length > 1e-9) pr.keep.push_back(i), seg.push_back(length);
   }
   const auto& keep = pr.keep;
   const std::size_t m = keep.size();
-  auto& seg = pr.seg;
-  seg.resize(m > 0 ? m - 1 : 0);
-  for (std::size_t k = 0; k + 1 < m; ++k) seg[k] = (path[keep[k + 1]] - path[keep[k]]).norm();
   // Speed limit at each kept vertex: 0 at the ends and at sharp turns.
   auto& v = pr.v;
   v.assign(m, lim.v_max);
