@@ -14,8 +14,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::vector<std::vector<Eigen::Vector2i>> pixelsPerCell(const Decomposition& d, int width) {
   std::vector<std::vector<Eigen::Vector2i>> out(d.cell_count);
-  for (std::size_t i = 0; i < d.label.size(); ++i) {
-    if (d.label[i] >= 0) out[d.label[i]].emplace_back(static_cast<int>(i % width), static_cast<int>(i / width));
+  const int height = width > 0 ? static_cast<int>(d.label.size() / width) : 0;
+  for (int y = 0; y < height; ++y) {
+    const int* row = d.label.data() + static_cast<std::size_t>(y) * width;
+    for (int x = 0; x < width; ++x)
+      if (row[x] >= 0) out[row[x]].emplace_back(x, y);
   }
   return out;
 }

@@ -30,12 +30,14 @@ TransferEstimator::TransferEstimator(const ConfigurationSpace& cs, const Decompo
     std::vector<std::vector<Eigen::Vector2d>> sources(cells_);
     std::vector<int> cluster_of_cell(d.cell_count, -1);
     for (std::size_t c = 0; c < nodes.clusters.size(); ++c) cluster_of_cell[nodes.sweeps[nodes.clusters[c][0]].cell] = static_cast<int>(c);
-    const int w = cs.reachable.width;
-    for (std::size_t i = 0; i < d.label.size(); ++i) {
-      const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
-      if (d.label[i] < 0) continue;
-      const int c = cluster_of_cell[d.label[i]];
-      if (c >= 0) sources[c].push_back(cs.centre(x, y));
+    const int w = cs.reachable.width, h = cs.reachable.height;
+    for (int y = 0; y < h; ++y) {
+      const int* row = d.label.data() + static_cast<std::size_t>(y) * w;
+      for (int x = 0; x < w; ++x) {
+        if (row[x] < 0) continue;
+        const int c = cluster_of_cell[row[x]];
+        if (c >= 0) sources[c].push_back(cs.centre(x, y));
+      }
     }
     table_.resize(cells_ * ports_);
     for (std::size_t c = 0; c < cells_; ++c) {
