@@ -184,18 +184,32 @@ std::vector<std::vector<std::pair<int, int>>> everySampleIntervals(const Mask& s
 
 TEST(Decomposition, SweepColumnsSampleOnlyNearTheShapeAndGiveEveryInterval) {
   // Scattered blobs and specks (single cells, lines, rectangles) in a large mostly empty grid,
-  // at axis-aligned, oblique and nearly axis-aligned angles: the samples skipped far from the
-  // shape change no interval.
+  // some against each of the four borders (where columns enter and leave the grid, at the ends of
+  // the sampled window), at axis-aligned, oblique and nearly axis-aligned angles; and a grid
+  // inside from border to border. The samples skipped far from the shape change no interval.
   std::mt19937 rng(7);
-  for (int trial = 0; trial < 6; ++trial) {
+  for (int trial = 0; trial < 7; ++trial) {
     Mask shape(180 + 37 * trial, 140 + 23 * trial);
     std::uniform_int_distribution<int> x(0, shape.width - 1), y(0, shape.height - 1), size(0, 30);
-    for (int blob = 0; blob < 12; ++blob) {
-      const int x0 = x(rng), y0 = y(rng), w = size(rng) / (blob % 3 + 1), h = size(rng) / (blob % 2 + 1);
-      for (int yy = y0; yy <= std::min(shape.height - 1, y0 + h); ++yy)
-        for (int xx = x0; xx <= std::min(shape.width - 1, x0 + w); ++xx) shape.at(xx, yy) = 1;
+    const auto fill = [&shape](int x0, int y0, int w, int h) {
+      for (int yy = std::max(0, y0); yy <= std::min(shape.height - 1, y0 + h); ++yy)
+        for (int xx = std::max(0, x0); xx <= std::min(shape.width - 1, x0 + w); ++xx) shape.at(xx, yy) = 1;
+    };
+    if (trial == 6) {
+      fill(0, 0, shape.width, shape.height);
+    } else {
+      for (int blob = 0; blob < 12; ++blob) {
+        int x0 = x(rng), y0 = y(rng);
+        const int w = size(rng) / (blob % 3 + 1), h = size(rng) / (blob % 2 + 1);
+        if (blob == 0) x0 = 0;                           // against the left border
+        if (blob == 1) y0 = 0;                           // the bottom
+        if (blob == 2) x0 = shape.width - 1 - w / 2;     // the right
+        if (blob == 3) y0 = shape.height - 1 - h / 2;    // the top
+        fill(x0, y0, w, h);
+      }
+      fill(0, 0, 3, 0);  // a 4-cell strip along the bottom from the corner, and single corner cells
+      shape.at(shape.width - 1, 0) = shape.at(0, shape.height - 1) = shape.at(shape.width - 1, shape.height - 1) = 1;
     }
-    shape.at(0, 0) = shape.at(shape.width - 1, shape.height - 1) = 1;  // the corners: the border
     for (double deg : {0.0, 90.0, 0.3, 17.0, 45.0, 116.0, 139.0, 179.7}) {
       const SweepColumns sc = sweepColumns(shape, deg * M_PI / 180.0);
       const auto expected = everySampleIntervals(shape, sc);

@@ -2,10 +2,10 @@
 // The open list of GridPaths' searches and of the coarse distances (private to the planner): a
 // heap of (priority, cell) entries, each packed into one 64-bit key, the priority's float bits
 // above the cell. For priorities >= 0 the integer order of the keys is the (priority, cell)
-// order, and no two entries share both, so any heap pops them in the same order: the same paths
-// on any machine. It is a 4-ary heap (half the levels of a binary one, the four children of an
-// entry in one cache line), the searches' most frequent operation. The heap lives in a vector the
-// caller keeps, whose memory serves every search.
+// order, and two equal keys cannot be told apart, so any heap pops the same keys in the same order
+// for the same pushes: the same paths on any machine. It is a 4-ary heap (half the levels of a
+// binary one, an entry's four children side by side), the searches' most frequent operation. The
+// heap lives in a vector the caller keeps, whose memory serves every search.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
