@@ -6,6 +6,7 @@
 #include <deque>
 #include <numeric>
 #include <set>
+#include <utility>
 
 namespace mapstation::planning {
 namespace {
@@ -45,9 +46,13 @@ SweepColumns sweepColumns(const Mask& shape, double angle) {
   sc.qminx = qminx, sc.qminy = qminy;
   const int cols = static_cast<int>(std::ceil(qmaxx - qminx)) + 1;
   const int rows = static_cast<int>(std::ceil(qmaxy - qminy)) + 1;
-  const auto sample = [&](int i, int j) {
+  // Sample (i, j) of the rotated grid in grid coordinates (cells).
+  const auto at = [&](int i, int j) {
     const double qx = qminx + i + 0.5, qy = qminy + j + 0.5;
-    const double cx = ca * qx + sa * qy, cy = -sa * qx + ca * qy;
+    return std::pair<double, double>(ca * qx + sa * qy, -sa * qx + ca * qy);
+  };
+  const auto sample = [&](int i, int j) {
+    const auto [cx, cy] = at(i, j);
     return shape.on(static_cast<int>(std::floor(cx)), static_cast<int>(std::floor(cy)));
   };
   // Each column samples only the rows where it can meet the shape: at an oblique angle the rotated
@@ -71,8 +76,7 @@ SweepColumns sweepColumns(const Mask& shape, double angle) {
       if (held[static_cast<std::size_t>(by) * bw + bx])
         for (int k = 0; k < 9; ++k) marked[static_cast<std::size_t>(by + k / 3 - 1) * bw + bx + k % 3 - 1] = 1;
   const auto near_shape = [&](int i, int j) {
-    const double qx = qminx + i + 0.5, qy = qminy + j + 0.5;
-    const double cx = ca * qx + sa * qy, cy = -sa * qx + ca * qy;
+    const auto [cx, cy] = at(i, j);
     const int bx = static_cast<int>(std::floor(cx / kBlock)) + 1, by = static_cast<int>(std::floor(cy / kBlock)) + 1;
     return bx >= 0 && by >= 0 && bx < bw && by < bh && marked[static_cast<std::size_t>(by) * bw + bx];
   };
