@@ -14,6 +14,9 @@ double cross(const Vec& a, const Vec& b) { return a.x() * b.y() - a.y() * b.x();
 // Signed turn from direction a to direction b (rad, left positive).
 double signedTurn(const Vec& a, const Vec& b) { return std::atan2(cross(a, b), a.dot(b)); }
 
+// The most vertices one arc replaces (CornerRoundingOptions::max_merged_vertices is capped here).
+constexpr int kMaxRun = 16;
+
 struct Arc {
   std::vector<Vec> points;  // tangent point in, chord vertices, tangent point out
   double radius = 0.0;
@@ -84,7 +87,7 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
     const double turn0 = in_range && !surely_gentle ? turnAt(k) : 0.0;
     bool done = false;
     if (in_range && std::abs(turn0) > sharp) {
-      const int max_j = std::min<int>(o.max_merged_vertices - 1, static_cast<int>(m) - 2 - static_cast<int>(k));
+      const int max_j = std::min<int>({o.max_merged_vertices - 1, static_cast<int>(m) - 2 - static_cast<int>(k), kMaxRun - 1});
       const std::size_t wend = std::min(m - 1, k + static_cast<std::size_t>(max_j) + 2);
       // The corner as it is: the baseline an arc has to beat (a small arc between close lanes
       // is slower than two stops and the short link between them).
@@ -92,17 +95,27 @@ CornerRoundingResult roundCorners(std::vector<Vec>& path, std::vector<std::uint8
       double best_time = windowTime(corner_pts, k, wend) - 1e-6;
       std::size_t best_e = 0;
       best_arc.clear();
+      // The turns of vertices k..k + max_j summed in order (each run's total below is its
+      // prefix, the same sum), and whether each prefix turns one way: one arctangent per vertex,
+      // not one per vertex and run.
+      double run_total[kMaxRun];
+      bool run_same_way[kMaxRun];
+      {
+        double total = 0.0;
+        bool same_way = true;
+        for (int j = 0; j <= max_j; ++j) {
+          const double tq = j == 0 ? turn0 : turnAt(k + static_cast<std::size_t>(j));
+          same_way &= (tq > 0) == (turn0 > 0) || std::abs(tq) < 1e-9;
+          total += tq;
+          run_total[j] = total, run_same_way[j] = same_way;
+        }
+      }
       // Runs of vertices k..k+j turning the same way whose total turn one arc can take.
       for (int j = max_j; j >= 0; --j) {
         const std::size_t e = k + static_cast<std::size_t>(j);  // last replaced vertex
         if (orig[e] >= last) continue;
-        double total = 0.0;
-        bool same_way = true;
-        for (std::size_t q = k; q <= e; ++q) {
-          const double tq = turnAt(q);
-          same_way &= (tq > 0) == (turn0 > 0) || std::abs(tq) < 1e-9;
-          total += tq;
-        }
+        const double total = run_total[j];
+        const bool same_way = run_same_way[j];
         const double theta = std::abs(total);
         if (!same_way || theta <= sharp || theta > M_PI * 175.0 / 180.0) continue;
         const Vec& a_start = out.back();  // the incoming segment starts here (the previous arc's end)

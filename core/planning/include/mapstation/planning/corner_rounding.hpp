@@ -24,7 +24,7 @@ struct CornerRoundingOptions {
   // How far the arc may pass from a replaced vertex: lane ends lose a sliver of coverage that the
   // fill-in makes up (0.05-0.12 m measured on the grid maps: 0.1 best).
   double max_deviation_m = 0.10;
-  int max_merged_vertices = 4;      // vertices one arc may replace
+  int max_merged_vertices = 4;      // vertices one arc may replace (at most 16)
 };
 
 struct CornerRoundingResult {
