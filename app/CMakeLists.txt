@@ -2,7 +2,7 @@
 # Each subcommand is one cmd_*.cpp that registers itself (see command.hpp).
 file(GLOB MAPSTATION_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 # The command registry and the flag parser, a library of their own so tests/app can test them.
-add_library(mapstation_app_cli STATIC command.cpp flags.cpp)
+add_library(mapstation_app_cli STATIC command.cpp flags.cpp process_memory.cpp)
 target_include_directories(mapstation_app_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mapstation_app_cli PUBLIC mapstation_options)
 target_compile_options(mapstation_app_cli PRIVATE ${MAPSTATION_WARNINGS})

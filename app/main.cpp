@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "process_memory.hpp"
 #include "mapstation/io/error.hpp"
 #include "mapstation/session/session_backup.hpp"
 
@@ -88,6 +89,7 @@ std::string withSessionBackupHint(const mapstation::io::IoError& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  mapstation::app::applyProcessMemoryPolicy();  // before any step allocates (process_memory.hpp)
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) return mapstation::app::runGuiMode(std::nullopt);
   const std::string& first = args.front();

@@ -18,3 +18,6 @@ add_dependencies(convert_cli_tests mapstation)
 mapstation_add_test(app_session_argument_tests SOURCES session_argument_cli_test.cpp
   LIBS mapstation_session mapstation_mapping mapstation_io)
 add_dependencies(app_session_argument_tests mapstation)
+# main()'s process memory policy (app/process_memory.hpp), in an executable of its own: it changes
+# how the whole process allocates.
+mapstation_add_test(app_process_memory_tests SOURCES process_memory_test.cpp LIBS mapstation_app_cli)
