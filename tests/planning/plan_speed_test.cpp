@@ -94,6 +94,36 @@ TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
   expectSamePlan(a, b);
 }
 
+TEST(PlanSpeed, DirectionsFarBeyondTheKeepSlackAreNotSweptAndThePlanIsTheSame) {
+  // The prescreens (sweep_prescreen_margin, sweep_variant_margin) leave out directions whose
+  // estimate or first sweep is far beyond the keep slack's limit. They judge against the best
+  // sweep so far, so what they leave out the slack would drop; on these maps they change no plan
+  // (on fetch_office_2016 the kept decomposition's nodes were 532 against 540 when measured: a
+  // direction within the slack is left out there, and the tour is the same).
+  for (const char* map : {"gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml", "gridmaps/fetch_office_2016/3_1_16_localization.yaml"}) {
+    MAPSTATION_SHARED_DATA_OR_SKIP(yaml, map);
+    const geometry::OccupancyGrid g = io::readGridMap(yaml);
+    CoveragePlanOptions prescreened;
+    CoveragePlanOptions all;
+    all.sweep_prescreen_margin = -1.0;
+    all.sweep_variant_margin = -1.0;
+    const CoveragePlan a = planCoverage(g, {}, prescreened), b = planCoverage(g, {}, all);
+    EXPECT_GT(a.sweep_directions_prescreened, 0u) << map;
+    EXPECT_EQ(b.sweep_directions_prescreened, 0u) << map;
+    EXPECT_LT(a.sweeps_built, b.sweeps_built) << map;
+    EXPECT_LE(a.sweep_candidates, b.sweep_candidates) << map;
+    expectSamePlan(a, b);
+  }
+  auto g = test::blankGrid(40, 40);
+  test::fillRect(g, 5, 5, 35, 35, Occupancy::Free);
+  CoveragePlanOptions bad;
+  bad.sweep_prescreen_margin = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
+  bad = {};
+  bad.sweep_variant_margin = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
+}
+
 TEST(PlanSpeed, CoarseDistancesAtTargetsAreTheFieldsValues) {
   // distancesAt (the transfer estimates) reads distancesFrom's field at the targets, also when
   // called again and again on the same scratch.

@@ -140,6 +140,37 @@ TEST(RampedUTurn, LanesEndingAtTheWallsOfARoomTurnWithoutAStop) {
   }
 }
 
+TEST(RampedUTurn, AFirstVariantSlowerThanTheGiveUpTimeLeavesOutTheVariantsWithOtherLinks) {
+  // The planner's prescreen (sweep_variant_margin): when the first sweep built is already slower
+  // than the caller keeps, the other start corner's pair is not built; what is returned is the
+  // first sweep and its reverse, as the full call gives them.
+  for (const int width : {130, 120}) {
+    const RoomLanes room = roomLanes(width);
+    const ConfigurationSpace& cs = room.cs;
+    GridPaths paths(cs.reachable, cs.resolution);
+    const KinematicLimits limits;
+    const std::vector<Sweep> all = sweepVariants(0, room.lanes, paths, limits, 0.5);
+    ASSERT_EQ(all.size(), 4u);
+    const std::vector<Sweep> early = sweepVariants(0, room.lanes, paths, limits, 0.5, 0, nullptr, 0.9 * all[0].time);
+    ASSERT_EQ(early.size(), 2u) << width;
+    const int twin = room.lanes.lanes.size() % 2 == 0 ? 1 : 3;  // variant 0 driven backwards
+    EXPECT_EQ(early[0].variant, 0);
+    EXPECT_EQ(early[1].variant, twin);
+    for (const Sweep& e : early) {
+      const Sweep* same = nullptr;
+      for (const Sweep& a : all)
+        if (a.variant == e.variant) same = &a;
+      ASSERT_NE(same, nullptr);
+      EXPECT_EQ(e.time, same->time);
+      EXPECT_EQ(e.path, same->path);
+    }
+    // A give-up time the first sweep is within changes nothing.
+    const std::vector<Sweep> kept = sweepVariants(0, room.lanes, paths, limits, 0.5, 0, nullptr, all[0].time);
+    ASSERT_EQ(kept.size(), 4u);
+    for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(kept[i].path, all[i].path);
+  }
+}
+
 TEST(RampedUTurn, TwoOfTheFourVariantsAreTheOtherTwoDrivenBackwards) {
   // 12 lanes (even): variant 1 is variant 0 reversed, 3 is 2 reversed; 11 lanes (odd): 3 is 0
   // reversed, 2 is 1 reversed. Same time (the time model is the same both ways), same length.

@@ -62,7 +62,8 @@ bool roundedUTurn(std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& pre
 }  // namespace
 
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
-                                 double spacing, std::size_t max_link_expansions, RampedUTurns* turns) {
+                                 double spacing, std::size_t max_link_expansions, RampedUTurns* turns,
+                                 double give_up_above_s) {
   std::vector<Sweep> out;
   if (lanes.lanes.empty()) return out;
   const int n = static_cast<int>(lanes.lanes.size());
@@ -93,8 +94,11 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     return variant == 3 ? 0 : variant == 2 ? 1 : -1;
   };
   std::vector<int> built(4, -1);  // variant -> index in `out`
+  bool given_up = false;  // the first variant built is slower than give_up_above_s
   for (int variant = 0; variant < 4; ++variant) {
-    if (const int twin = reverseOf(variant); twin >= 0) {
+    const int twin = reverseOf(variant);
+    if (given_up && twin < 0) continue;
+    if (twin >= 0) {
       if (built[twin] < 0) continue;  // its twin has no path either
       Sweep s = out[built[twin]];
       s.variant = variant;
@@ -153,6 +157,7 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
     s.length = 0.0;
     for (std::size_t i = 1; i < s.path.size(); ++i) s.length += (s.path[i] - s.path[i - 1]).norm();
     built[variant] = static_cast<int>(out.size());
+    given_up = out.empty() && time > give_up_above_s;
     out.push_back(std::move(s));
   }
   return out;

@@ -36,6 +36,8 @@ std::string CoveragePlanOptions::validate() const {
   if (!(small_obstacle_lane_areas >= 0.0) || !std::isfinite(small_obstacle_lane_areas))
     return "small_obstacle_lane_areas must be >= 0";
   if (!std::isfinite(sweep_keep_slack)) return "sweep_keep_slack must be a number (negative: keep all)";
+  if (!std::isfinite(sweep_prescreen_margin)) return "sweep_prescreen_margin must be a number (negative: off)";
+  if (!std::isfinite(sweep_variant_margin)) return "sweep_variant_margin must be a number (negative: off)";
   if (!(working_grid_coverage_floor >= 0.0 && working_grid_coverage_floor <= 1.0))
     return "working_grid_coverage_floor must be within [0, 1]";
   return {};

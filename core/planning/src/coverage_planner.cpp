@@ -350,7 +350,9 @@ CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<s
       double tp = threadCpuSeconds();
       c->nodes = buildSweeps(c->decomposition, cs, paths, plan.directions, options.variant, spacing, options.limits,
                              options.rounded_turns && options.variant == PlannerVariant::Full,
-                             options.sweep_keep_slack, options.cell_directions, turns);
+                             SweepKeep{options.sweep_keep_slack, options.sweep_prescreen_margin,
+                                       options.sweep_variant_margin},
+                             options.cell_directions, turns);
       sweeps_s += cpuSince(tp);
       tp = threadCpuSeconds();
       c->transfers = std::make_unique<TransferEstimator>(cs, c->decomposition, c->nodes, cs.start, options.limits);
@@ -535,6 +537,7 @@ CoveragePlan planOnGrid(const geometry::OccupancyGrid& grid, const std::vector<s
     plan.decomposition = std::move(chosen.decomposition);
     plan.tour = chosen.tour;
     plan.sweep_candidates = chosen.nodes.sweeps.size();
+    for (const auto& c : candidates) plan.sweeps_built += c->nodes.built, plan.sweep_directions_prescreened += c->nodes.prescreened;
     plan.decompositions_tried = candidates.size();
     plan.decompositions_completed = order.size();
     plan.cell_sweeps = std::move(winner.cells);

@@ -124,6 +124,8 @@ nlohmann::json planReport(const CoveragePlan& plan, const CoveragePlanOptions& o
   for (double a : plan.directions) dirs.push_back(a * 180.0 / M_PI);
   j["candidate_directions_deg"] = dirs;
   j["sweep_candidates"] = plan.sweep_candidates;
+  j["sweeps_built"] = plan.sweeps_built;
+  j["sweep_directions_prescreened"] = plan.sweep_directions_prescreened;
   j["decompositions_tried"] = plan.decompositions_tried;
   j["decompositions_completed"] = plan.decompositions_completed;
   j["polygon_vertices"] = plan.polygon_vertices;

@@ -50,8 +50,17 @@ std::vector<double> cellEdgeDirections(const std::vector<Eigen::Vector2i>& pixel
 
 NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPaths& paths,
                     const std::vector<double>& directions, PlannerVariant variant, double spacing,
-                    const KinematicLimits& limits, bool rounded_turns, double keep_slack, bool cell_directions,
+                    const KinematicLimits& limits, bool rounded_turns, const SweepKeep& keep, bool cell_directions,
                     RampedUTurns& turns) {
+  const double keep_slack = keep.slack;
+  // The slowest best sweep a direction may have and be kept, given the cell's best so far.
+  const auto keepLimit = [keep_slack](double best) { return best * (1.0 + keep_slack) + keep_slack * 20.0; };
+  // The prescreens judge a direction against the limit of the best sweep so far (never lower than
+  // the cell's final limit) and leave it out when its estimate, or its first sweep, is far beyond
+  // that. Neither is a bound (the other start corner may still be within the limit): they are
+  // judged by the benchmark, which their default margins left unchanged.
+  const bool prescreen = variant == PlannerVariant::Full && keep_slack >= 0.0 &&
+                         (keep.prescreen_margin >= 0.0 || keep.variant_margin >= 0.0);
   NodeSet out;
   const int w = cs.reachable.width;
   const auto pixels = pixelsPerCell(d, w);
@@ -77,22 +86,62 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
         }
       }
     }
-    std::vector<Sweep> candidates;
+    // With the prescreens the cell's own direction is swept first (it calibrates the estimate);
+    // the sweeps are kept in the order of `angles` either way.
+    std::vector<std::size_t> order(angles.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    if (prescreen) {
+      std::stable_partition(order.begin(), order.end(),
+                            [&](std::size_t i) { return angleDistance(angles[i], d.angle) < 1e-6; });
+    }
+    std::vector<std::vector<Sweep>> per_angle(angles.size());
     double best_time = kInf, best_angle = d.angle;
-    for (double angle : angles) {
+    double turn_cost = -1.0;  // s per run beyond driving the runs at v_max, from the cell's own sweep
+    for (const std::size_t a : order) {
+      const double angle = angles[a];
       const CellLanes lanes = computeLanes(pixels[c], inside, angle, spacing, cs.resolution);
       // A direction the cell is far from monotone in breaks most lanes into pieces: not sweepable.
       const bool natural = angleDistance(angle, d.angle) < 1e-6;
       if (!natural && lanes.runs > 1.5 * lanes.lanes.size() + 1) continue;
+      double run_length = 0.0;
+      if (prescreen) {
+        for (const auto& lane : lanes.lanes)
+          for (const Segment& r : lane) run_length += (r.second - r.first).norm();
+      }
+      double give_up = kInf;
+      if (prescreen && !natural && turn_cost >= 0.0) {
+        const double limit = keepLimit(best_time);
+        // The lanes driven at v_max plus a turn cost per run as the cell's own sweep pays it. Not a
+        // bound: with the default margins (0.8, 0.2) no plan of the 32 benchmark maps changed,
+        // with 0.5 and 0.1 two did, with 0.3 and 0 thirteen.
+        const double estimate = run_length / limits.v_max + lanes.runs * turn_cost;
+        if (keep.prescreen_margin >= 0.0 && estimate > limit * (1.0 + keep.prescreen_margin)) {
+          ++out.prescreened;
+          continue;
+        }
+        if (keep.variant_margin >= 0.0) give_up = limit * (1.0 + keep.variant_margin);
+      }
       // Another direction than the cell's own is only worth a sweep when its runs link up
       // locally: a link that needs a long search around an obstacle drops the variant (such
       // searches were most of the sweep generation's time on cluttered maps).
-      for (Sweep& s : sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0,
-                                    natural ? 0 : kMaxLinkExpansions, &turns)) {
+      std::vector<Sweep> variants = sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0,
+                                                  natural ? 0 : kMaxLinkExpansions, &turns, give_up);
+      out.built += variants.size();
+      // Given up after the first sweep (it and its reverse returned, two sweeps of the four).
+      if (!variants.empty() && variants.front().time > give_up) ++out.prescreened;
+      for (Sweep& s : variants) {
         if (s.time < best_time) best_time = s.time, best_angle = angle;
-        candidates.push_back(std::move(s));
+        per_angle[a].push_back(std::move(s));
+      }
+      if (prescreen && natural && !per_angle[a].empty() && lanes.runs > 0) {
+        double own_best = kInf;
+        for (const Sweep& s : per_angle[a]) own_best = std::min(own_best, s.time);
+        turn_cost = std::max(0.0, (own_best - run_length / limits.v_max) / lanes.runs);
       }
     }
+    std::vector<Sweep> candidates;
+    for (auto& sweeps : per_angle)
+      for (Sweep& s : sweeps) candidates.push_back(std::move(s));
     if (variant == PlannerVariant::OneDirection) {
       candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                       [&](const Sweep& s) { return angleDistance(s.angle, best_angle) > 1e-6; }),
@@ -108,7 +157,7 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
         if (it == best_per_angle.end()) best_per_angle.emplace_back(s.angle, s.time);
         else it->second = std::min(it->second, s.time);
       }
-      const double limit = best_time * (1.0 + keep_slack) + keep_slack * 20.0;
+      const double limit = keepLimit(best_time);
       candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                       [&](const Sweep& s) {
                                         for (const auto& [a, t] : best_per_angle)

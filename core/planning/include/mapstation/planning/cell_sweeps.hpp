@@ -7,6 +7,7 @@
 // connection the straight segment cannot make goes around obstacles (a grid search, grid_paths.hpp).
 #include <Eigen/Core>
 #include <utility>
+#include <limits>
 #include <vector>
 
 #include "mapstation/planning/configuration_space.hpp"
@@ -45,10 +46,13 @@ struct Sweep {
 // space allows, and the other sharp corners are rounded (corner_rounding.hpp). With
 // max_link_expansions > 0 a variant whose run-to-run link is not found within that many grid
 // cells of search is left out. `turns` (made for `limits`; none: a cache of this call's own) keeps
-// the U-turn shapes for the next call.
+// the U-turn shapes for the next call. When the first variant built takes longer than
+// `give_up_above_s`, the variants with other links are not built (the first and its reverse are
+// returned): a caller that drops sweeps slower than that learns it at half the cost.
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
                                  double spacing = 0.0, std::size_t max_link_expansions = 0,
-                                 RampedUTurns* turns = nullptr);
+                                 RampedUTurns* turns = nullptr,
+                                 double give_up_above_s = std::numeric_limits<double>::infinity());
 
 }  // namespace mapstation::planning
 

@@ -55,6 +55,13 @@ struct CoveragePlanOptions {
   // Per cell, sweep directions whose best sweep takes more than (1 + slack) x the cell's best
   // + 20·slack s are dropped before the tour search (negative: keep all).
   double sweep_keep_slack = 0.15;
+  // With the slack, a direction other than the cell's own is not swept when an estimate of its
+  // sweep (its lanes at v_max plus its runs times the turn cost of the cell's own sweep) is more
+  // than (1 + margin) x the slack's limit, and its second start corner is not swept when the first
+  // sweep is more than (1 + variant margin) x over the limit (negative: sweep it all). The limit
+  // is the one of the best sweep so far, so only directions far beyond the slack are left out.
+  double sweep_prescreen_margin = 0.8;
+  double sweep_variant_margin = 0.2;
   // "Fewer, longer lanes": obstacles whose configuration-space hole is at most this many
   // lane-spacings squared do not split cells (the lanes bend around them; 0: every obstacle
   // splits), and cells go on through critical points where their sweep continues (false: a new
@@ -125,6 +132,9 @@ struct CoveragePlan {
   Decomposition decomposition;       // the decomposition used (empty for NaiveLanes)
   std::vector<PlanCell> cell_sweeps; // in visiting order
   std::size_t sweep_candidates = 0;  // E-GTSP nodes
+  // Over every decomposition: the sweeps built (before the keep slack), and the directions the
+  // prescreens did not sweep in full (sweep_prescreen_margin, sweep_variant_margin).
+  std::size_t sweeps_built = 0, sweep_directions_prescreened = 0;
   // Decompositions compared by their tours, and how many of them were completed into plans (the
   // others' tours were more than complete_slack slower than the best).
   std::size_t decompositions_tried = 0, decompositions_completed = 0;
