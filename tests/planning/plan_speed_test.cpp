@@ -70,6 +70,12 @@ TEST(PlanSpeed, SlacksAreValidated) {
   o = {};
   o.refine_slack = std::numeric_limits<double>::infinity();
   EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
+  o = {};
+  o.sweep_prescreen_margin = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
+  o = {};
+  o.sweep_variant_margin = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(planCoverage(g, {}, o), std::invalid_argument);
 }
 
 // The same coverage time and the same path, point for point.
@@ -114,14 +120,6 @@ TEST(PlanSpeed, DirectionsFarBeyondTheKeepSlackAreNotSweptAndThePlanIsTheSame) {
     EXPECT_LE(a.sweep_candidates, b.sweep_candidates) << map;
     expectSamePlan(a, b);
   }
-  auto g = test::blankGrid(40, 40);
-  test::fillRect(g, 5, 5, 35, 35, Occupancy::Free);
-  CoveragePlanOptions bad;
-  bad.sweep_prescreen_margin = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
-  bad = {};
-  bad.sweep_variant_margin = std::numeric_limits<double>::infinity();
-  EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
 }
 
 TEST(PlanSpeed, CoarseDistancesAtTargetsAreTheFieldsValues) {
