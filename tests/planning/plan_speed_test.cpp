@@ -6,6 +6,8 @@
 
 #include <limits>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "mapstation/io/grid_map_io.hpp"
@@ -85,14 +87,18 @@ void expectSamePlan(const CoveragePlan& a, const CoveragePlan& b) {
   for (std::size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
 }
 
+// A map file planned with the default options and with `other` (a speed-up turned off).
+std::pair<CoveragePlan, CoveragePlan> planDefaultAndWith(const std::string& yaml, const CoveragePlanOptions& other) {
+  const geometry::OccupancyGrid g = io::readGridMap(yaml);
+  return {planCoverage(g, {}, CoveragePlanOptions{}), planCoverage(g, {}, other)};
+}
+
 TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
   MAPSTATION_SHARED_DATA_OR_SKIP(yaml, "gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml");
-  const geometry::OccupancyGrid g = io::readGridMap(yaml);
-  CoveragePlanOptions likely;
   CoveragePlanOptions all;
   all.complete_slack = -1.0;
   all.refine_slack = -1.0;
-  const CoveragePlan a = planCoverage(g, {}, likely), b = planCoverage(g, {}, all);
+  const auto [a, b] = planDefaultAndWith(yaml, all);
   // The slack left decompositions out here (two of the three, when the map was measured; three
   // of four before cluttered textbook decompositions were left out, textbook_cell_ratio).
   EXPECT_EQ(b.decompositions_completed, b.decompositions_tried);
@@ -102,18 +108,16 @@ TEST(PlanSpeed, CompletingTheLikelyDecompositionsPlansWhatCompletingAllPlans) {
 
 TEST(PlanSpeed, DirectionsFarBeyondTheKeepSlackAreNotSweptAndThePlanIsTheSame) {
   // The prescreens (sweep_prescreen_margin, sweep_variant_margin) leave out directions whose
-  // estimate or first sweep is far beyond the keep slack's limit. They judge against the best
-  // sweep so far, so what they leave out the slack would drop; on these maps they change no plan
-  // (on fetch_office_2016 the kept decomposition's nodes were 532 against 540 when measured: a
-  // direction within the slack is left out there, and the tour is the same).
+  // estimate or first sweep is far beyond the keep slack's limit. Neither is a bound; on these
+  // maps (as on all 32 benchmark maps) they change no plan. On fetch_office_2016 the kept
+  // decomposition had 532 nodes against 540 when measured: a second start corner within the
+  // slack was left out, and the tour is the same.
   for (const char* map : {"gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml", "gridmaps/fetch_office_2016/3_1_16_localization.yaml"}) {
     MAPSTATION_SHARED_DATA_OR_SKIP(yaml, map);
-    const geometry::OccupancyGrid g = io::readGridMap(yaml);
-    CoveragePlanOptions prescreened;
     CoveragePlanOptions all;
     all.sweep_prescreen_margin = -1.0;
     all.sweep_variant_margin = -1.0;
-    const CoveragePlan a = planCoverage(g, {}, prescreened), b = planCoverage(g, {}, all);
+    const auto [a, b] = planDefaultAndWith(yaml, all);
     EXPECT_GT(a.sweep_directions_prescreened, 0u) << map;
     EXPECT_EQ(b.sweep_directions_prescreened, 0u) << map;
     EXPECT_LT(a.sweeps_built, b.sweeps_built) << map;
@@ -150,17 +154,15 @@ TEST(PlanSpeed, ClutteredTextbookDecompositionsAreLeftOut) {
   // plan kept. Here (3.2 times along the first direction, 1.75 along the second, when measured)
   // leaving it out plans the same path as keeping every decomposition.
   MAPSTATION_SHARED_DATA_OR_SKIP(yaml, "gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml");
-  const geometry::OccupancyGrid g = io::readGridMap(yaml);
-  CoveragePlanOptions ratio;
   CoveragePlanOptions all;
   all.textbook_cell_ratio = -1.0;
-  const CoveragePlan a = planCoverage(g, {}, ratio), b = planCoverage(g, {}, all);
+  const auto [a, b] = planDefaultAndWith(yaml, all);
   EXPECT_EQ(b.decompositions_tried, 4u);
   EXPECT_EQ(a.decompositions_tried, 3u);
   expectSamePlan(a, b);
   CoveragePlanOptions bad;
   bad.textbook_cell_ratio = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(planCoverage(g, {}, bad), std::invalid_argument);
+  EXPECT_THROW(planCoverage(io::readGridMap(yaml), {}, bad), std::invalid_argument);
 }
 
 }  // namespace
