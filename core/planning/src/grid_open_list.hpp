@@ -44,8 +44,16 @@ class PackedOpenList {
         const std::size_t first = kArity * i + 1;
         if (first >= n) break;
         std::size_t least = first;
-        for (std::size_t c = first + 1; c < std::min(first + kArity, n); ++c)
-          if (heap_[c] < heap_[least]) least = c;
+        if (first + kArity <= n) {
+          // All four children: the least of two pairs, without the loop's branches (the first of
+          // equal keys as the loop picks it; equal keys are the same entry anyway).
+          const std::uint64_t* c = heap_.data() + first;
+          const std::size_t a = c[1] < c[0] ? 1 : 0, b = c[3] < c[2] ? 3 : 2;
+          least = first + (c[b] < c[a] ? b : a);
+        } else {
+          for (std::size_t c = first + 1; c < n; ++c)
+            if (heap_[c] < heap_[least]) least = c;
+        }
         if (heap_[least] >= last) break;
         heap_[i] = heap_[least];
         i = least;

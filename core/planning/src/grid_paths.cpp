@@ -26,8 +26,12 @@ GridPaths::GridPaths(const Mask& passable, double resolution) : passable_(passab
 }
 
 bool GridPaths::lineOfSight(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m) const {
+  const Eigen::Vector2d a = a_m / res_, b = b_m / res_;
+  // Both ends in one cell (most chords of a curve): the traversal would visit that cell alone.
+  const int ax = static_cast<int>(std::floor(a.x())), ay = static_cast<int>(std::floor(a.y()));
+  if (ax == static_cast<int>(std::floor(b.x())) && ay == static_cast<int>(std::floor(b.y()))) return passable_.on(ax, ay);
   bool free = true;
-  traverseCells(a_m / res_, b_m / res_, [&](int x, int y, double, double) { return free = passable_.on(x, y); });
+  traverseCells(a, b, [&](int x, int y, double, double) { return free = passable_.on(x, y); });
   return free;
 }
 
