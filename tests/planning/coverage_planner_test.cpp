@@ -185,6 +185,34 @@ TEST(UncoveredArea, CategoriesOfANothingCoveredMapCountedByHand) {
   EXPECT_NEAR(u.total_m2(), (1600 + 400 + 15) * cell, 1e-9);  // a partition of the free area
 }
 
+// Every way of telling the classes apart (per cell, stamped around the boundaries, by distance
+// transforms) gives the same areas to the last bit, on the hand-counted rooms (nothing covered)
+// and on a real map with a third of its free cells covered in stripes.
+TEST(UncoveredArea, EveryMethodGivesTheSameClasses) {
+  const auto expectSame = [](const ConfigurationSpace& cs, const Mask& covered, const char* what) {
+    const UncoveredArea a = classifyUncovered(cs, covered, 0.25, UncoveredMethod::PerCellDisc);
+    for (const UncoveredMethod m : {UncoveredMethod::Auto, UncoveredMethod::StampedDisc, UncoveredMethod::DistanceTransforms}) {
+      const UncoveredArea b = classifyUncovered(cs, covered, 0.25, m);
+      EXPECT_EQ(a.missed_reachable_m2, b.missed_reachable_m2) << what << " method " << static_cast<int>(m);
+      EXPECT_EQ(a.missed_within_reach_m2, b.missed_within_reach_m2) << what << " method " << static_cast<int>(m);
+      EXPECT_EQ(a.disconnected_m2, b.disconnected_m2) << what << " method " << static_cast<int>(m);
+      EXPECT_EQ(a.too_narrow_m2, b.too_narrow_m2) << what << " method " << static_cast<int>(m);
+    }
+    EXPECT_GT(a.missed_within_reach_m2, 0.0) << what;
+    EXPECT_GT(a.disconnected_m2 + a.too_narrow_m2, 0.0) << what;
+  };
+  const auto g = roomsWithSlot();
+  const ConfigurationSpace rooms = buildConfigurationSpace(g, {}, 0.25, Eigen::Vector2d(1.25, 1.25));
+  expectSame(rooms, Mask(g.width, g.height), "rooms");
+  MAPSTATION_SHARED_DATA_OR_SKIP(yaml, "gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml");
+  const geometry::OccupancyGrid map = io::readGridMap(yaml);
+  const ConfigurationSpace cs = buildConfigurationSpace(map, {}, 0.25, std::nullopt);
+  Mask covered(map.width, map.height);
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) covered.at(x, y) = (x / 7) % 3 == 0 && cs.free.on(x, y);
+  expectSame(cs, covered, "giraff_sarmis2");
+}
+
 TEST(UncoveredArea, PlanReportsWhatItLeftAndWhy) {
   const auto g = roomsWithSlot();
   CoveragePlanOptions o = quick();

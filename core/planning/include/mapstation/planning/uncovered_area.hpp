@@ -20,7 +20,12 @@ struct UncoveredArea {
   double total_m2() const { return missed_reachable_m2 + missed_within_reach_m2 + disconnected_m2 + too_narrow_m2; }
 };
 
+// How the uncovered cells outside the reachable part are told apart: the same classes either way;
+// Auto takes the least work for the grid at hand.
+enum class UncoveredMethod { Auto, PerCellDisc, StampedDisc, DistanceTransforms };
+
 // `covered`: the cells the path's coverage disc swept (SweptDisc::covered()); `cover_radius` in m.
-UncoveredArea classifyUncovered(const ConfigurationSpace& cs, const Mask& covered, double cover_radius);
+UncoveredArea classifyUncovered(const ConfigurationSpace& cs, const Mask& covered, double cover_radius,
+                                UncoveredMethod method = UncoveredMethod::Auto);
 
 }  // namespace mapstation::planning
