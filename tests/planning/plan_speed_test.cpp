@@ -110,7 +110,7 @@ TEST(PlanSpeed, DirectionsFarBeyondTheKeepSlackAreNotSweptAndThePlanIsTheSame) {
   // The prescreens (sweep_prescreen_margin, sweep_variant_margin) leave out directions whose
   // estimate or first sweep is far beyond the keep slack's limit. Neither is a bound; on these
   // maps (as on all 32 benchmark maps) they change no plan. On fetch_office_2016 the kept
-  // decomposition had 532 nodes against 540 when measured: a second start corner within the
+  // decomposition had 528 nodes against 540 when measured: a second start corner within the
   // slack was left out, and the tour is the same.
   for (const char* map : {"gridmaps/giraff_sarmis2/Sarmis2_map_adj.yaml", "gridmaps/fetch_office_2016/3_1_16_localization.yaml"}) {
     MAPSTATION_SHARED_DATA_OR_SKIP(yaml, map);

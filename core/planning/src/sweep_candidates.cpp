@@ -112,8 +112,8 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       if (prescreen && !natural && turn_cost >= 0.0) {
         const double limit = keepLimit(best_time);
         // The lanes driven at v_max plus a turn cost per run as the cell's own sweep pays it. Not a
-        // bound: with the default margins (0.8, 0.2) no plan of the 32 benchmark maps changed,
-        // with 0.5 and 0.1 two did, with 0.3 and 0 thirteen.
+        // bound: with the default margins (0.6, 0.15) no plan of the 32 benchmark maps changed,
+        // with (0.5, 0.15) one did, (0.5, 0.1) two, (0.3, 0) thirteen.
         const double estimate = run_length / limits.v_max + lanes.runs * turn_cost;
         if (keep.prescreen_margin >= 0.0 && estimate > limit * (1.0 + keep.prescreen_margin)) {
           ++out.prescreened;

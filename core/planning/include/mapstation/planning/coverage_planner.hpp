@@ -60,8 +60,8 @@ struct CoveragePlanOptions {
   // than (1 + margin) x the slack's limit, and its second start corner is not swept when the first
   // sweep is more than (1 + variant margin) x over the limit (negative: sweep it all). The limit
   // is the one of the best sweep so far, so only directions far beyond the slack are left out.
-  double sweep_prescreen_margin = 0.8;
-  double sweep_variant_margin = 0.2;
+  double sweep_prescreen_margin = 0.6;
+  double sweep_variant_margin = 0.15;
   // "Fewer, longer lanes": obstacles whose configuration-space hole is at most this many
   // lane-spacings squared do not split cells (the lanes bend around them; 0: every obstacle
   // splits), and cells go on through critical points where their sweep continues (false: a new
