@@ -89,7 +89,6 @@ std::string withSessionBackupHint(const mapstation::io::IoError& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mapstation::app::applyProcessMemoryPolicy();  // before any step allocates (process_memory.hpp)
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) return mapstation::app::runGuiMode(std::nullopt);
   const std::string& first = args.front();
@@ -109,6 +108,7 @@ int main(int argc, char** argv) {
         std::cout << c.usage << "\n";
         return 0;
       }
+      mapstation::app::applyProcessMemoryPolicy();  // before the command allocates (process_memory.hpp)
       try {
         return c.run(rest);
       } catch (const mapstation::io::IoError& e) {

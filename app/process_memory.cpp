@@ -6,7 +6,8 @@
 #include <optional>
 #include <string>
 
-#if defined(__GLIBC__)
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+#define MAPSTATION_GLIBC_HEAP 1  // mallinfo2 is glibc 2.33 on
 #include <malloc.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -22,7 +23,7 @@ namespace {
 // (issue 21: 38.7 against 31 ms on giraff_sarmis2, 250 against about 215 ms on strands_g4s_y2).
 // With the heap's working part in transparent huge pages a fault maps 2 MiB.
 
-#if defined(__GLIBC__)
+#if defined(MAPSTATION_GLIBC_HEAP)
 std::size_t hugePageSize() {
   std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string line;
@@ -40,7 +41,7 @@ ProcessMemoryReport apply(const ProcessMemoryPolicy& policy) {
   r.thresholds_set = mallopt(M_MMAP_THRESHOLD, asInt(policy.mmap_threshold_bytes)) == 1 &&
                      mallopt(M_TRIM_THRESHOLD, asInt(policy.trim_threshold_bytes)) == 1;
   if (!r.thresholds_set) {
-    r.note = "the allocator does not take glibc's options (another malloc, a sanitizer's)";
+    r.note = "the allocator refused glibc's thresholds (another malloc, a sanitizer's, or limits of this glibc)";
     return r;
   }
   const char* env = std::getenv("MAPSTATION_HUGE_PAGES");
@@ -57,32 +58,35 @@ ProcessMemoryReport apply(const ProcessMemoryPolicy& policy) {
     r.note = "the heap reserve is smaller than one huge page";
     return r;
   }
-  // The break moved up to a huge page boundary first (glibc takes a foreign sbrk: its next top
-  // chunk starts there, the old top goes to its free lists), so the reserve starts on one.
+  // Blocks of whole huge pages that no free chunk can hold: glibc takes them from a new top chunk.
+  const std::size_t pages = (mallinfo2().fordblks + (std::size_t{1} << 20) + 2 * sizeof(std::size_t) + huge - 1) / huge;
+  const std::size_t block_bytes = pages * huge - 2 * sizeof(std::size_t);  // a chunk of exactly `pages` huge pages
+  if ((pages + 1) * huge + huge > policy.heap_reserve_bytes || (pages + 1) * huge >= policy.mmap_threshold_bytes) {
+    r.note = "the heap's free space is too large for the reserve";
+    return r;
+  }
+  // The break moved up to the next huge page boundary first (glibc takes a foreign sbrk: its next
+  // top chunk starts there, the old top goes to its free lists), so the reserve starts on one.
   auto* const current = static_cast<char*>(sbrk(0));
   if (current == reinterpret_cast<char*>(-1)) {
     r.note = "the heap has no break to grow";
     return r;
   }
   const auto current_addr = reinterpret_cast<std::uintptr_t>(current);
-  const std::uintptr_t begin = (current_addr + huge - 1) & ~(huge - 1);
-  if (begin > current_addr && sbrk(static_cast<intptr_t>(begin - current_addr)) == reinterpret_cast<void*>(-1)) {
+  const std::uintptr_t begin = (current_addr + huge) & ~(huge - 1);  // strictly above: always a foreign sbrk
+  if (sbrk(static_cast<intptr_t>(begin - current_addr)) == reinterpret_cast<void*>(-1)) {
     r.note = "the heap cannot grow";
     return r;
   }
-  // A block no free chunk can hold makes glibc grow the heap by it plus the top pad; freed, it is
-  // all one free top chunk, kept (the trim threshold is above it).
-  const std::size_t ask = mallinfo2().fordblks + (std::size_t{1} << 20);
-  if (ask >= policy.mmap_threshold_bytes) {
-    r.note = "the heap's free space is already larger than the mmap threshold";
-    return r;
-  }
+  // The block grows the heap by itself plus the top pad; freed, it is all one free top chunk from
+  // `begin`, kept (the trim threshold is above it).
   mallopt(M_TOP_PAD, asInt(policy.heap_reserve_bytes));
-  void* volatile block = std::malloc(ask);  // volatile: the pair is not optimised away
+  void* volatile block = std::malloc(block_bytes);  // volatile: the pair is not optimised away
   const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
+  const bool from_break = reinterpret_cast<std::uintptr_t>(block) == begin + 2 * sizeof(std::size_t);
   std::free(block);
   mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again: later growth in small steps
-  if (block == nullptr || end <= begin) {
+  if (!from_break || end <= begin + (pages + 2) * huge) {
     r.note = "the heap did not grow at its break";
     return r;
   }
@@ -90,14 +94,24 @@ ProcessMemoryReport apply(const ProcessMemoryPolicy& policy) {
     r.note = "madvise(MADV_HUGEPAGE) was refused";
     return r;
   }
-  r.reserve_begin = begin;
+  // glibc wrote chunk headers at `begin` and `pages` huge pages on before the madvise, and a huge
+  // page is only made for 2 MiB not touched yet: those pages would stay in 4 KiB pages. A block
+  // held for the life of the process covers them (address space only: two pages of it touched),
+  // so the heap's working part starts on the next huge page.
+  static void* held = nullptr;
+  held = std::malloc((pages + 1) * huge - 2 * sizeof(std::size_t));
+  if (reinterpret_cast<std::uintptr_t>(held) != begin + 2 * sizeof(std::size_t)) {
+    r.note = "the heap's first huge pages could not be set aside";
+    return r;
+  }
+  r.reserve_begin = begin + (pages + 1) * huge;
   r.reserve_end = end;
   return r;
 }
 #else
 ProcessMemoryReport apply(const ProcessMemoryPolicy&) {
   ProcessMemoryReport r;
-  r.note = "not glibc's allocator";
+  r.note = "not glibc's allocator (2.33 or later)";
   return r;
 }
 #endif

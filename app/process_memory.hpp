@@ -1,5 +1,6 @@
 #pragma once
-// Where the mapstation process takes its working memory from: set once, first thing in main.
+// Where a mapstation command takes its working memory from: set once, before the command runs
+// (not for the GUI, a long-lived process whose freed memory should go back to the system).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -27,10 +28,12 @@ struct ProcessMemoryReport {
   std::size_t reserveBytes() const { return reserve_end - reserve_begin; }
 };
 
-// Applies the policy to glibc's allocator. Nothing changes (a note says why) under another
-// allocator (a sanitizer's), when the kernel has no transparent huge pages, when the heap cannot
-// grow, or when MAPSTATION_HUGE_PAGES=0 is in the environment; the process runs as before then.
-// A second call only reports the first one's result.
+// Applies the policy to glibc's allocator (2.33 or later). There is no huge-page range (a note
+// says why) under another allocator (a sanitizer's refuses the thresholds; a preloaded one leaves
+// glibc's heap unused), when the kernel has no transparent huge pages, when the heap cannot grow,
+// or when MAPSTATION_HUGE_PAGES=0 is in the environment. Call it before any other thread starts
+// (it moves the heap's break). A second call only reports the first one's result, whatever policy
+// it is given.
 ProcessMemoryReport applyProcessMemoryPolicy(const ProcessMemoryPolicy& policy = {});
 
 }  // namespace mapstation::app

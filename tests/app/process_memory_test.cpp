@@ -18,14 +18,27 @@ namespace {
 using mapstation::app::applyProcessMemoryPolicy;
 using mapstation::app::ProcessMemoryReport;
 
-bool transparentHugePagesAvailable() {
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MAPSTATION_TEST_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define MAPSTATION_TEST_ASAN 1
+#endif
+
+// The kernel's transparent huge page size, 0 when they are off (or absent).
+std::size_t hugePageBytes() {
   std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
   std::string line;
-  return std::getline(mode, line) && line.find("[never]") == std::string::npos;
+  if (!std::getline(mode, line) || line.find("[never]") != std::string::npos) return 0;
+  std::ifstream size("/sys/kernel/mm/transparent_hugepage/hpage_pmd_size");
+  std::size_t bytes = 0;
+  return size >> bytes ? bytes : 0;
 }
 
-// The VmFlags of the mapping that holds `addr`, from /proc/self/smaps ("" when none holds it).
-std::string vmFlagsAt(std::uintptr_t addr) {
+// A field of the mapping that holds `addr`, from /proc/self/smaps ("" when none holds it).
+std::string smapsField(std::uintptr_t addr, const std::string& field) {
   std::ifstream smaps("/proc/self/smaps");
   std::string line;
   bool inside = false;
@@ -37,14 +50,25 @@ std::string vmFlagsAt(std::uintptr_t addr) {
       inside = addr >= lo && addr < hi;
       continue;
     }
-    if (inside && line.rfind("VmFlags:", 0) == 0) return line;
+    if (inside && line.rfind(field + ":", 0) == 0) return line;
   }
   return {};
 }
 
+// The kernel's count of huge page faults it could not serve (memory too fragmented).
+long thpFaultFallbacks() {
+  std::ifstream vmstat("/proc/vmstat");
+  std::string name;
+  long value = 0;
+  while (vmstat >> name >> value)
+    if (name == "thp_fault_fallback") return value;
+  return -1;
+}
+
 TEST(ProcessMemory, TheReserveIsOneHugePageAlignedRangeMarkedForHugePagesThatLaterArraysComeFrom) {
+  const long fallbacks_before = thpFaultFallbacks();
   const ProcessMemoryReport r = applyProcessMemoryPolicy();
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(MAPSTATION_TEST_ASAN)
   // The sanitizer's allocator takes no glibc options: the policy must leave it alone and say so.
   EXPECT_FALSE(r.thresholds_set);
   EXPECT_EQ(r.reserveBytes(), 0u);
@@ -52,22 +76,33 @@ TEST(ProcessMemory, TheReserveIsOneHugePageAlignedRangeMarkedForHugePagesThatLat
   return;
 #endif
   ASSERT_TRUE(r.thresholds_set) << r.note;
-  if (!transparentHugePagesAvailable()) {
+  const char* env = std::getenv("MAPSTATION_HUGE_PAGES");
+  const std::size_t huge = hugePageBytes();
+  if (huge == 0 || (env && std::string(env) == "0")) {
     EXPECT_EQ(r.reserveBytes(), 0u);
-    GTEST_SKIP() << "this kernel has no transparent huge pages: " << r.note;
+    EXPECT_FALSE(r.note.empty());
+    GTEST_SKIP() << "no transparent huge pages here (or MAPSTATION_HUGE_PAGES=0): " << r.note;
   }
   ASSERT_TRUE(r.note.empty()) << r.note;
   ASSERT_GE(r.reserveBytes(), std::size_t{16} << 20);
-  EXPECT_EQ(r.reserve_begin % (std::size_t{2} << 20), 0u);
-  EXPECT_EQ(r.reserve_end % (std::size_t{2} << 20), 0u);
+  EXPECT_EQ(r.reserve_begin % huge, 0u);
+  EXPECT_EQ(r.reserve_end % huge, 0u);
   // madvise(MADV_HUGEPAGE) shows as "hg" among the mapping's flags.
-  const std::string flags = vmFlagsAt(r.reserve_begin);
+  const std::string flags = smapsField(r.reserve_begin, "VmFlags");
   EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
-  // A grid-sized array made now (a few MB, as the planner's are) lies in the reserve, touched.
+  // A grid-sized array made now (a few MB, as the planner's are) lies in the reserve, and once
+  // touched it is in huge pages (unless the kernel had none to give: it counts that).
   std::vector<float> grid(std::size_t{1} << 20, 1.f);
   const auto at = reinterpret_cast<std::uintptr_t>(grid.data());
   EXPECT_GE(at, r.reserve_begin);
   EXPECT_LE(at + grid.size() * sizeof(float), r.reserve_end);
+  const std::string huge_kb = smapsField(at, "AnonHugePages");
+  std::istringstream kb(huge_kb.substr(huge_kb.find(':') + 1));
+  std::size_t anon_huge_kb = 0;
+  kb >> anon_huge_kb;
+  if (thpFaultFallbacks() == fallbacks_before) {
+    EXPECT_GE(anon_huge_kb * 1024, huge) << huge_kb;
+  }
   // Freed and made again, it does not leave the process (the trim threshold is above the reserve).
   grid = {};
   std::vector<float> again(std::size_t{1} << 20, 2.f);

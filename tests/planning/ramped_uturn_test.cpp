@@ -151,7 +151,10 @@ TEST(RampedUTurn, AFirstVariantSlowerThanTheGiveUpTimeLeavesOutTheVariantsWithOt
     const KinematicLimits limits;
     const std::vector<Sweep> all = sweepVariants(0, room.lanes, paths, limits, 0.5);
     ASSERT_EQ(all.size(), 4u);
-    const std::vector<Sweep> early = sweepVariants(0, room.lanes, paths, limits, 0.5, 0, nullptr, 0.9 * all[0].time);
+    bool gave_up = false;
+    const std::vector<Sweep> early =
+        sweepVariants(0, room.lanes, paths, limits, 0.5, 0, nullptr, 0.9 * all[0].time, &gave_up);
+    EXPECT_TRUE(gave_up);
     ASSERT_EQ(early.size(), 2u) << width;
     const int twin = room.lanes.lanes.size() % 2 == 0 ? 1 : 3;  // variant 0 driven backwards
     EXPECT_EQ(early[0].variant, 0);
@@ -165,7 +168,8 @@ TEST(RampedUTurn, AFirstVariantSlowerThanTheGiveUpTimeLeavesOutTheVariantsWithOt
       EXPECT_EQ(e.path, same->path);
     }
     // A give-up time the first sweep is within changes nothing.
-    const std::vector<Sweep> kept = sweepVariants(0, room.lanes, paths, limits, 0.5, 0, nullptr, all[0].time);
+    const std::vector<Sweep> kept = sweepVariants(0, room.lanes, paths, limits, 0.5, 0, nullptr, all[0].time, &gave_up);
+    EXPECT_FALSE(gave_up);
     ASSERT_EQ(kept.size(), 4u);
     for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(kept[i].path, all[i].path);
   }

@@ -63,7 +63,8 @@ bool roundedUTurn(std::vector<Eigen::Vector2d>& path, const Eigen::Vector2d& pre
 
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
                                  double spacing, std::size_t max_link_expansions, RampedUTurns* turns,
-                                 double give_up_above_s) {
+                                 double give_up_above_s, bool* gave_up) {
+  if (gave_up) *gave_up = false;
   std::vector<Sweep> out;
   if (lanes.lanes.empty()) return out;
   const int n = static_cast<int>(lanes.lanes.size());
@@ -97,7 +98,10 @@ std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& pa
   bool given_up = false;  // the first variant built is slower than give_up_above_s
   for (int variant = 0; variant < 4; ++variant) {
     const int twin = reverseOf(variant);
-    if (given_up && twin < 0) continue;
+    if (given_up && twin < 0) {
+      if (gave_up) *gave_up = true;  // a variant with other links left out
+      continue;
+    }
     if (twin >= 0) {
       if (built[twin] < 0) continue;  // its twin has no path either
       Sweep s = out[built[twin]];

@@ -67,6 +67,7 @@ class PackedOpenList {
 
  private:
   static constexpr std::size_t kArity = 4;
+  static_assert(kArity == 4, "pop() compares the four children of an entry written out");
   std::vector<std::uint64_t>& heap_;
 };
 

@@ -124,11 +124,11 @@ NodeSet buildSweeps(const Decomposition& d, const ConfigurationSpace& cs, GridPa
       // Another direction than the cell's own is only worth a sweep when its runs link up
       // locally: a link that needs a long search around an obstacle drops the variant (such
       // searches were most of the sweep generation's time on cluttered maps).
+      bool gave_up = false;
       std::vector<Sweep> variants = sweepVariants(c, lanes, paths, limits, rounded_turns ? spacing : 0.0,
-                                                  natural ? 0 : kMaxLinkExpansions, &turns, give_up);
+                                                  natural ? 0 : kMaxLinkExpansions, &turns, give_up, &gave_up);
       out.built += variants.size();
-      // Given up after the first sweep (it and its reverse returned, two sweeps of the four).
-      if (!variants.empty() && variants.front().time > give_up) ++out.prescreened;
+      out.prescreened += gave_up;
       for (Sweep& s : variants) {
         if (s.time < best_time) best_time = s.time, best_angle = angle;
         per_angle[a].push_back(std::move(s));

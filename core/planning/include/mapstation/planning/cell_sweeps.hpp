@@ -48,11 +48,13 @@ struct Sweep {
 // cells of search is left out. `turns` (made for `limits`; none: a cache of this call's own) keeps
 // the U-turn shapes for the next call. When the first variant built takes longer than
 // `give_up_above_s`, the variants with other links are not built (the first and its reverse are
-// returned): a caller that drops sweeps slower than that learns it at half the cost.
+// returned, and *gave_up says so): a caller that drops sweeps slower than that learns it at half
+// the cost.
 std::vector<Sweep> sweepVariants(int cell, const CellLanes& lanes, GridPaths& paths, const KinematicLimits& limits,
                                  double spacing = 0.0, std::size_t max_link_expansions = 0,
                                  RampedUTurns* turns = nullptr,
-                                 double give_up_above_s = std::numeric_limits<double>::infinity());
+                                 double give_up_above_s = std::numeric_limits<double>::infinity(),
+                                 bool* gave_up = nullptr);
 
 }  // namespace mapstation::planning
 
