@@ -19,8 +19,8 @@ namespace {
 // Why: every step works on arrays over the whole grid or cloud (distance fields, labels, search
 // state), a few MB each, and a command runs once per process, so nearly all of that memory is
 // touched for the first time: one page fault per 4 KiB, about 7 µs each on the benchmark machine
-// (a VM). That was a fifth of the CPU time of a whole `mapstation plan` on the benchmark maps
-// (issue 21: 38.7 against 31 ms on giraff_sarmis2, 250 against about 215 ms on strands_g4s_y2).
+// (a VM). That was a quarter of the plan's CPU time in `mapstation plan` on the benchmark maps
+// (issue 21: about 32 against 23 ms on giraff_sarmis2, 223 against 170 ms on strands_g4s_y2).
 // With the heap's working part in transparent huge pages a fault maps 2 MiB.
 
 #if defined(MAPSTATION_GLIBC_HEAP)
