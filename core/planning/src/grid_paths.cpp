@@ -58,12 +58,6 @@ std::optional<std::vector<Eigen::Vector2d>> GridPaths::shortestPath(const Eigen:
   return pulledTight(std::move(cells), a, b);
 }
 
-namespace {
-// Neighbour k of a cell is (k % 3 - 1, k / 3 - 1), bit k of the searches' 3 x 3 neighbourhood.
-constexpr int kNeighbourDx[9] = {-1, 0, 1, -1, 0, 1, -1, 0, 1};
-constexpr int kNeighbourDy[9] = {-1, -1, -1, 0, 0, 0, 1, 1, 1};
-}  // namespace
-
 std::optional<std::vector<Eigen::Vector2i>> GridPaths::cellPath(const Eigen::Vector2i& from, const Eigen::Vector2i& to,
                                                                 std::size_t max_expansions) {
   ++searches_;
@@ -97,17 +91,18 @@ std::optional<std::vector<Eigen::Vector2i>> GridPaths::cellPath(const Eigen::Vec
     if (x > 0 && y > 0 && x + 1 < w && y + 1 < hgt) {
       const std::uint8_t* row = pass + (idx - w - 1);
 #pragma GCC unroll 9
-      for (int k = 0; k < 9; ++k) around |= (row[kNeighbourDy[k] * w + kNeighbourDx[k] + w + 1] != 0 ? 1u : 0u) << k;
+      for (int k = 0; k < 9; ++k) around |= (row[(k / 3) * w + k % 3] != 0 ? 1u : 0u) << k;
     } else {
-      for (int k = 0; k < 9; ++k) around |= (passable_.on(x + kNeighbourDx[k], y + kNeighbourDy[k]) ? 1u : 0u) << k;
+      for (int k = 0; k < 9; ++k) around |= (passable_.on(x + k % 3 - 1, y + k / 3 - 1) ? 1u : 0u) << k;
     }
     const float g_here = g_[idx];
-    // Unrolled over a table of the offsets (k / 3 and k % 3 were computed at run time in the loop,
-    // most of an expansion's arithmetic); the neighbours in the same order as before.
+    // Unrolled (k / 3 and k % 3 were computed at run time in the loop, most of an expansion's
+    // arithmetic; unrolled they are constants). Not over a table of offsets: GCC 12 with
+    // -fsanitize=undefined miscompiled that (paths through walls in the sanitizer build).
 #pragma GCC unroll 9
     for (int k = 0; k < 9; ++k) {
       if (k == 4 || !(around >> k & 1u)) continue;
-      const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
+      const int dx = k % 3 - 1, dy = k / 3 - 1;
       const bool diagonal = dx != 0 && dy != 0;
       // No corner cutting: both side cells (dx, 0) and (0, dy) passable.
       if (diagonal && (!(around >> (4 + dx) & 1u) || !(around >> (4 + 3 * dy) & 1u))) continue;
@@ -222,7 +217,7 @@ void coarseDijkstra(const std::vector<int>& sources, float cutoff_m, int w, int 
     const int x = idx % w, y = idx / w;
 #pragma GCC unroll 9
     for (int k = 0; k < 9; ++k) {
-      const int dx = kNeighbourDx[k], dy = kNeighbourDy[k];
+      const int dx = k % 3 - 1, dy = k / 3 - 1;
       const int nx = x + dx, ny = y + dy;
       if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
       const int n = ny * w + nx;
