@@ -20,7 +20,7 @@ namespace {
 // state), a few MB each, and a command runs once per process, so nearly all of that memory is
 // touched for the first time: one page fault per 4 KiB, about 7 µs each on the benchmark machine
 // (a VM). That was a quarter of the plan's CPU time in `mapstation plan` on the benchmark maps
-// (issue 21: about 32 against 23 ms on giraff_sarmis2, 223 against 170 ms on strands_g4s_y2).
+// (issue 21: about 33 against 24 ms on giraff_sarmis2, 229 against 177 ms on strands_g4s_y2).
 // With the heap's working part in transparent huge pages a fault maps 2 MiB.
 
 #if defined(MAPSTATION_GLIBC_HEAP)
